@@ -1,0 +1,197 @@
+use thiserror::Error;
+
+/// Which part of a robot a validation error is about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Location {
+    /// The robot as a whole (top-level keys such as `gravity`, `base`, `tool`).
+    Robot,
+    /// Joint/link with this 0-based index (printed 1-based, as in DH tables).
+    Joint(usize),
+}
+
+impl std::fmt::Display for Location {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Location::Robot => write!(f, "robot"),
+            Location::Joint(i) => write!(f, "joint {}", i + 1),
+        }
+    }
+}
+
+/// Everything that can be wrong with a robot model or with a joint vector handed to it.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum ModelError {
+    /// The robot has no joints.
+    #[error("robot has no joints")]
+    NoJoints,
+    /// An array field has the wrong number of entries.
+    #[error("{at}: `{field}` has {got} entries, expected {expected}")]
+    WrongLength {
+        /// Where.
+        at: Location,
+        /// Field name as written in robot files.
+        field: &'static str,
+        /// Expected number of entries.
+        expected: usize,
+        /// Number of entries found.
+        got: usize,
+    },
+    /// A number is NaN or infinite.
+    #[error("{at}: `{field}` is not finite ({value})")]
+    NonFinite {
+        /// Where.
+        at: Location,
+        /// Field name as written in robot files.
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// A link mass is negative.
+    #[error("{at}: `mass` is negative ({mass} kg)")]
+    NegativeMass {
+        /// Where.
+        at: Location,
+        /// The mass.
+        mass: f64,
+    },
+    /// An inertia matrix is not symmetric.
+    #[error("{at}: `inertia` is not symmetric (entry ({row},{col}) = {upper} but ({col},{row}) = {lower})")]
+    InertiaNotSymmetric {
+        /// Where.
+        at: Location,
+        /// Row of the upper entry (0-based).
+        row: usize,
+        /// Column of the upper entry (0-based).
+        col: usize,
+        /// Value above the diagonal.
+        upper: f64,
+        /// Mirrored value below the diagonal.
+        lower: f64,
+    },
+    /// An inertia matrix has a negative eigenvalue (a negative principal moment).
+    #[error("{at}: `inertia` has a negative principal moment ({eigenvalue:e} kg·m²)")]
+    InertiaNotPositiveSemidefinite {
+        /// Where.
+        at: Location,
+        /// The most negative eigenvalue.
+        eigenvalue: f64,
+    },
+    /// Joint limits with min > max.
+    #[error("{at}: `qlim` min {min} is greater than max {max}")]
+    InvalidLimits {
+        /// Where.
+        at: Location,
+        /// Lower limit.
+        min: f64,
+        /// Upper limit.
+        max: f64,
+    },
+    /// A drive or friction parameter outside its physical range.
+    #[error("{at}: `{field}` = {value} is invalid: {reason}")]
+    InvalidParameter {
+        /// Where.
+        at: Location,
+        /// Field name as written in robot files.
+        field: &'static str,
+        /// The value.
+        value: f64,
+        /// What is required of it.
+        reason: &'static str,
+    },
+    /// `base` or `tool` is not a rigid transform (orthonormal rotation, last row 0 0 0 1).
+    #[error("robot: `{field}` is not a rigid transform ({reason})")]
+    NotRigidTransform {
+        /// `base` or `tool`.
+        field: &'static str,
+        /// What is wrong.
+        reason: &'static str,
+    },
+    /// A robot file could not be parsed: syntax error, unknown field, wrong type.
+    #[error("{format} error at line {line}, column {column}{}: {message}", if path.is_empty() || path == "." { String::new() } else { format!(" (in `{path}`)") })]
+    Parse {
+        /// `TOML` or `JSON`.
+        format: &'static str,
+        /// Path of the field being read, e.g. `joints[2].masss` (`.` at the top level).
+        path: String,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// The parser's message.
+        message: String,
+    },
+    /// A robot file could not be read.
+    #[error("cannot read robot file {path}: {message}")]
+    Io {
+        /// The path.
+        path: String,
+        /// The OS error.
+        message: String,
+    },
+    /// A robot file has an extension other than `.toml` or `.json`.
+    #[error("robot file {path}: unknown extension (expected .toml or .json)")]
+    UnknownFormat {
+        /// The path.
+        path: String,
+    },
+    /// No built-in robot has this name.
+    #[error("unknown robot `{name}` (built-in robots: {known})")]
+    UnknownRobot {
+        /// The name asked for.
+        name: String,
+        /// The names that exist.
+        known: String,
+    },
+    /// A joint-space vector (q, q̇, q̈, τ …) has the wrong length.
+    #[error("`{what}` has length {got}, expected {expected} (the robot's number of joints)")]
+    DimensionMismatch {
+        /// Which argument.
+        what: &'static str,
+        /// The robot's number of joints.
+        expected: usize,
+        /// The length received.
+        got: usize,
+    },
+    /// A joint-space vector contains NaN or ∞.
+    #[error("`{what}[{index}]` is not finite ({value})")]
+    NonFiniteInput {
+        /// Which argument.
+        what: &'static str,
+        /// 0-based index of the entry.
+        index: usize,
+        /// The value.
+        value: f64,
+    },
+}
+
+/// Something legal but suspicious about a model; collected at load time and readable through
+/// [`Robot::warnings`](crate::Robot::warnings).
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum ModelWarning {
+    /// The principal moments of a link inertia break the triangle inequality
+    /// (I₁ ≤ I₂ + I₃ for every permutation): no rigid body has this inertia. The Puma 560 and
+    /// Stanford data of the literature do, and every algorithm stays well defined.
+    TriangleInequality {
+        /// 0-based joint index.
+        joint: usize,
+        /// Principal moments (ascending).
+        principal_moments: [f64; 3],
+    },
+}
+
+impl std::fmt::Display for ModelWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ModelWarning::TriangleInequality { joint, principal_moments: p } => write!(
+                f,
+                "joint {}: inertia is not physically realizable: principal moments [{:.6}, {:.6}, {:.6}] violate the triangle inequality",
+                joint + 1,
+                p[0],
+                p[1],
+                p[2]
+            ),
+        }
+    }
+}

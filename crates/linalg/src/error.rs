@@ -1,0 +1,39 @@
+use thiserror::Error;
+
+/// Errors of the dense linear-algebra operations.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum LinalgError {
+    /// The matrix handed to a Cholesky factorisation is not (numerically) positive definite:
+    /// the pivot of row/column `index` (0-based) was not positive.
+    #[error("matrix is not positive definite (pivot {index} = {pivot:e})")]
+    NotPositiveDefinite {
+        /// 0-based index of the failing pivot.
+        index: usize,
+        /// The value of the pivot before the square root.
+        pivot: f64,
+    },
+    /// An argument has the wrong dimension.
+    #[error("dimension mismatch for {what}: expected {expected}, got {got}")]
+    DimensionMismatch {
+        /// Which argument.
+        what: &'static str,
+        /// Expected size.
+        expected: usize,
+        /// Size received.
+        got: usize,
+    },
+    /// The backend was built for smaller problems than the one it was asked to solve.
+    #[error("backend capacity exceeded: {what} needs {needed}, capacity {capacity}")]
+    CapacityExceeded {
+        /// Which dimension.
+        what: &'static str,
+        /// Required size.
+        needed: usize,
+        /// Capacity the backend was built with.
+        capacity: usize,
+    },
+    /// A solve was requested before any successful factorisation.
+    #[error("no factorisation available: call `cholesky` first")]
+    NotFactored,
+}

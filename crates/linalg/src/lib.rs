@@ -1,0 +1,55 @@
+//! The shared linear-algebra layer of serialink.
+//!
+//! Every algorithm crate of the workspace sits on this crate and on nothing else for its
+//! mathematics:
+//!
+//! * 3-D work uses [glam]'s `f64` types, re-exported here: [`DVec3`] (vectors), [`DMat3`]
+//!   (rotations, inertia tensors) and [`DAffine3`] (rigid transforms). glam matrices are
+//!   column-major: `m.x_axis` is the first column.
+//! * Dense n-dimensional matrices are [faer] matrices, re-exported as [`Mat`], [`MatRef`] and
+//!   [`MatMut`] (column-major, `m[(row, col)]`).
+//! * The dense operations the algorithms need (Cholesky factorisation of a symmetric positive
+//!   definite matrix into preallocated storage, solves with that factor, and the damped
+//!   least-squares solve of inverse kinematics) are named by one trait, [`DenseBackend`], with
+//!   two implementations: [`FaerBackend`] (faer's blocked kernels, best for large n) and
+//!   [`NativeBackend`] (plain loops over one flat buffer, best for the small n of robot arms).
+//!   [`AutoBackend`] picks between them by size and is what the algorithm crates use by default.
+//! * A few rotation helpers that several crates share: [`so3_log`] (axis–angle vector of a
+//!   rotation), [`so3_exp`], and glam↔faer conversions.
+//!
+//! Nothing in this crate allocates after construction of a backend with its capacity.
+//!
+//! # Example
+//! ```
+//! use linalg::{AutoBackend, DenseBackend, Mat};
+//! let a = Mat::from_fn(3, 3, |i, j| if i == j { 4.0 } else { 1.0 });
+//! let mut backend = AutoBackend::with_capacity(3, 6);
+//! backend.cholesky(a.as_ref())?;
+//! let mut b = [6.0, 6.0, 6.0];
+//! backend.cholesky_solve_in_place(&mut b)?;
+//! assert!((b[0] - 1.0).abs() < 1e-15);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+#![warn(missing_docs)]
+
+mod backend;
+mod convert;
+mod error;
+mod faer_backend;
+mod native;
+mod so3;
+
+pub use backend::{AutoBackend, DenseBackend};
+pub use convert::{affine_to_mat4, affine_to_rows, mat3_from_rows, mat3_to_rows, rows_to_affine, write_mat3};
+pub use error::LinalgError;
+pub use faer_backend::FaerBackend;
+pub use glam::{DAffine3, DMat3, DMat4, DQuat, DVec3};
+pub use native::NativeBackend;
+pub use so3::{so3_exp, so3_log};
+
+/// Owned dense matrix (faer, column-major).
+pub type Mat = faer::Mat<f64>;
+/// Borrowed dense matrix view (faer).
+pub type MatRef<'a> = faer::MatRef<'a, f64>;
+/// Mutable dense matrix view (faer).
+pub type MatMut<'a> = faer::MatMut<'a, f64>;

@@ -1,0 +1,146 @@
+use crate::{DenseBackend, LinalgError, MatRef};
+
+/// Dense backend written as plain loops over flat column-major buffers.
+///
+/// Faster than a general blocked library for the small systems of robot arms (n up to a few
+/// dozen): no dispatch, no scratch bookkeeping, loops the compiler can unroll and vectorise.
+#[derive(Debug, Clone)]
+pub struct NativeBackend {
+    cap_n: usize,
+    cap_m: usize,
+    /// Cholesky factor L (k × k, column-major, lower triangle meaningful).
+    l: Vec<f64>,
+    /// Size of the factor in `l`; `None` before the first successful factorisation.
+    k: Option<usize>,
+    /// J·Jᵀ + λ²I and then its factor (m × m, column-major).
+    a_dls: Vec<f64>,
+    /// Right-hand side / solution of the m × m damped system.
+    y_dls: Vec<f64>,
+}
+
+/// In-place Cholesky of the k × k column-major matrix `buf` (lower triangle read and written).
+fn factor_in_place(buf: &mut [f64], k: usize) -> Result<(), LinalgError> {
+    for c in 0..k {
+        let (done, rest) = buf.split_at_mut(c * k);
+        let col = &mut rest[..k];
+        // col[c..] -= sum_{p < c} L[c][p] * L[c..][p]  (left-looking, column by column)
+        for p in 0..c {
+            let lp = &done[p * k..(p + 1) * k];
+            let f = lp[c];
+            if f != 0.0 {
+                for (x, &y) in col[c..].iter_mut().zip(&lp[c..]) {
+                    *x -= f * y;
+                }
+            }
+        }
+        let pivot = col[c];
+        if !(pivot > 0.0) || !pivot.is_finite() {
+            return Err(LinalgError::NotPositiveDefinite { index: c, pivot });
+        }
+        let d = pivot.sqrt();
+        col[c] = d;
+        let inv = 1.0 / d;
+        for x in &mut col[c + 1..] {
+            *x *= inv;
+        }
+    }
+    Ok(())
+}
+
+/// Solves L·Lᵀ·x = b in place with the k × k column-major factor `l`.
+fn solve_in_place(l: &[f64], k: usize, b: &mut [f64]) {
+    // forward: L y = b (column-oriented)
+    for c in 0..k {
+        let col = &l[c * k..(c + 1) * k];
+        let y = b[c] / col[c];
+        b[c] = y;
+        for (bi, &li) in b[c + 1..k].iter_mut().zip(&col[c + 1..]) {
+            *bi -= li * y;
+        }
+    }
+    // backward: Lᵀ x = y (row of Lᵀ = column of L)
+    for c in (0..k).rev() {
+        let col = &l[c * k..(c + 1) * k];
+        let mut s = b[c];
+        for (&bi, &li) in b[c + 1..k].iter().zip(&col[c + 1..]) {
+            s -= li * bi;
+        }
+        b[c] = s / col[c];
+    }
+}
+
+fn check_square(a: MatRef<'_>, cap: usize) -> Result<usize, LinalgError> {
+    let k = a.nrows();
+    if a.ncols() != k {
+        return Err(LinalgError::DimensionMismatch { what: "square matrix columns", expected: k, got: a.ncols() });
+    }
+    if k > cap {
+        return Err(LinalgError::CapacityExceeded { what: "matrix size", needed: k, capacity: cap });
+    }
+    Ok(k)
+}
+
+impl DenseBackend for NativeBackend {
+    fn with_capacity(n: usize, m: usize) -> Self {
+        Self { cap_n: n, cap_m: m, l: vec![0.0; n * n], k: None, a_dls: vec![0.0; m * m], y_dls: vec![0.0; m] }
+    }
+
+    fn cholesky(&mut self, a: MatRef<'_>) -> Result<(), LinalgError> {
+        let k = check_square(a, self.cap_n)?;
+        self.k = None;
+        let buf = &mut self.l[..k * k];
+        for c in 0..k {
+            for r in c..k {
+                buf[c * k + r] = a[(r, c)];
+            }
+        }
+        factor_in_place(buf, k)?;
+        self.k = Some(k);
+        Ok(())
+    }
+
+    fn cholesky_solve_in_place(&self, b: &mut [f64]) -> Result<(), LinalgError> {
+        let k = self.k.ok_or(LinalgError::NotFactored)?;
+        if b.len() != k {
+            return Err(LinalgError::DimensionMismatch { what: "right-hand side", expected: k, got: b.len() });
+        }
+        solve_in_place(&self.l[..k * k], k, b);
+        Ok(())
+    }
+
+    fn dls_solve(&mut self, j: MatRef<'_>, e: &[f64], damping: f64, out: &mut [f64]) -> Result<(), LinalgError> {
+        let (m, n) = (j.nrows(), j.ncols());
+        if e.len() != m {
+            return Err(LinalgError::DimensionMismatch { what: "task error e", expected: m, got: e.len() });
+        }
+        if out.len() != n {
+            return Err(LinalgError::DimensionMismatch { what: "output", expected: n, got: out.len() });
+        }
+        if m > self.cap_m {
+            return Err(LinalgError::CapacityExceeded { what: "task rows", needed: m, capacity: self.cap_m });
+        }
+        let lam2 = damping * damping;
+        let a = &mut self.a_dls[..m * m];
+        for c in 0..m {
+            for r in c..m {
+                let mut s = 0.0;
+                for p in 0..n {
+                    s += j[(r, p)] * j[(c, p)];
+                }
+                a[c * m + r] = if r == c { s + lam2 } else { s };
+            }
+        }
+        factor_in_place(a, m)?;
+        let y = &mut self.y_dls[..m];
+        y.copy_from_slice(e);
+        solve_in_place(a, m, y);
+        for (p, o) in out.iter_mut().enumerate() {
+            let mut s = 0.0;
+            for r in 0..m {
+                s += j[(r, p)] * y[r];
+            }
+            *o = s;
+        }
+        Ok(())
+    }
+}

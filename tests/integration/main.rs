@@ -1,0 +1,5 @@
+//! Cross-crate integration tests: one binary, a module per area, and a `regression` module
+//! whose tests are named after what broke.
+
+mod kinematics;
+mod regression;
