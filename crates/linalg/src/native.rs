@@ -34,7 +34,8 @@ fn factor_in_place(buf: &mut [f64], k: usize) -> Result<(), LinalgError> {
             }
         }
         let pivot = col[c];
-        if !(pivot > 0.0) || !pivot.is_finite() {
+        let positive = pivot.is_finite() && pivot > 0.0;
+        if !positive {
             return Err(LinalgError::NotPositiveDefinite { index: c, pivot });
         }
         let d = pivot.sqrt();
