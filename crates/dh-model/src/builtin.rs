@@ -6,6 +6,8 @@
 //! `pendulum1`/`pendulum3` the seed's pendulums (the reference files `pendulum1_rotor` and
 //! `pendulum3_rotor`).
 
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
+
 use crate::spec::{CoulombSpec, JointSpec, RobotSpec};
 use crate::{Convention, ModelError, Robot, RotorModel};
 
@@ -106,7 +108,7 @@ pub(crate) fn by_name(name: &str) -> Result<Robot, ModelError> {
 pub(crate) fn puma560() -> RobotSpec {
     let joints = vec![
         drive(
-            JointSpec::revolute(0.0, 1.5707963267948966, 0.6718299999999999)
+            JointSpec::revolute(0.0, FRAC_PI_2, 0.6718299999999999)
                 .with_inertia(0.0, [0.0, 0.0, 0.0], [[0.0, 0.0, 0.0], [0.0, 0.35, 0.0], [0.0, 0.0, 0.0]])
                 .with_limits(-2.792526803190927, 2.792526803190927),
             0.0002,
@@ -118,7 +120,7 @@ pub(crate) fn puma560() -> RobotSpec {
         drive(
             JointSpec::revolute(0.4318, 0.0, 0.0)
                 .with_inertia(17.4, [-0.3638, 0.006, 0.2275], [[0.13, 0.0, 0.0], [0.0, 0.524, 0.0], [0.0, 0.0, 0.539]])
-                .with_limits(-0.7853981633974483, 3.9269908169872414),
+                .with_limits(-FRAC_PI_4, 3.9269908169872414),
             0.0002,
             107.815,
             0.000817,
@@ -126,9 +128,9 @@ pub(crate) fn puma560() -> RobotSpec {
             -0.071,
         ),
         drive(
-            JointSpec::revolute(0.0203, -1.5707963267948966, 0.15005)
+            JointSpec::revolute(0.0203, -FRAC_PI_2, 0.15005)
                 .with_inertia(4.8, [-0.0203, -0.0141, 0.07], [[0.066, 0.0, 0.0], [0.0, 0.086, 0.0], [0.0, 0.0, 0.0125]])
-                .with_limits(-3.9269908169872414, 0.7853981633974483),
+                .with_limits(-3.9269908169872414, FRAC_PI_4),
             0.0002,
             -53.7063,
             0.00138,
@@ -136,7 +138,7 @@ pub(crate) fn puma560() -> RobotSpec {
             -0.105,
         ),
         drive(
-            JointSpec::revolute(0.0, 1.5707963267948966, 0.4318)
+            JointSpec::revolute(0.0, FRAC_PI_2, 0.4318)
                 .with_inertia(0.82, [0.0, 0.019, 0.0], [[0.0018, 0.0, 0.0], [0.0, 0.0013, 0.0], [0.0, 0.0, 0.0018]])
                 .with_limits(-1.9198621771937625, 2.9670597283903604),
             3.3e-05,
@@ -146,7 +148,7 @@ pub(crate) fn puma560() -> RobotSpec {
             -0.0169,
         ),
         drive(
-            JointSpec::revolute(0.0, -1.5707963267948966, 0.0)
+            JointSpec::revolute(0.0, -FRAC_PI_2, 0.0)
                 .with_inertia(0.34, [0.0, 0.0, 0.0], [[0.0003, 0.0, 0.0], [0.0, 0.0004, 0.0], [0.0, 0.0, 0.0003]])
                 .with_limits(-1.7453292519943295, 1.7453292519943295),
             3.3e-05,
@@ -175,7 +177,7 @@ pub(crate) fn puma560() -> RobotSpec {
 pub(crate) fn stanford() -> RobotSpec {
     let joints = vec![
         drive(
-            JointSpec::revolute(0.0, -1.5707963267948966, 0.412)
+            JointSpec::revolute(0.0, -FRAC_PI_2, 0.412)
                 .with_inertia(9.29, [0.0, 0.0175, -0.1105], [[0.276, 0.0, 0.0], [0.0, 0.255, 0.0], [0.0, 0.0, 0.071]])
                 .with_limits(-2.9670597283903604, 2.9670597283903604),
             0.953,
@@ -185,7 +187,7 @@ pub(crate) fn stanford() -> RobotSpec {
             0.0,
         ),
         drive(
-            JointSpec::revolute(0.0, 1.5707963267948966, 0.154)
+            JointSpec::revolute(0.0, FRAC_PI_2, 0.154)
                 .with_inertia(5.01, [0.0, -1.054, 0.0], [[0.108, 0.0, 0.0], [0.0, 0.018, 0.0], [0.0, 0.0, 0.1]])
                 .with_limits(-2.9670597283903604, 2.9670597283903604),
             2.193,
@@ -195,7 +197,7 @@ pub(crate) fn stanford() -> RobotSpec {
             0.0,
         ),
         drive(
-            JointSpec::prismatic(0.0203, 0.0, -1.5707963267948966)
+            JointSpec::prismatic(0.0203, 0.0, -FRAC_PI_2)
                 .with_inertia(4.25, [0.0, 0.0, -6.447], [[2.51, 0.0, 0.0], [0.0, 2.51, 0.0], [0.0, 0.0, 0.006]])
                 .with_limits(0.30479999999999996, 1.27),
             0.782,
@@ -205,7 +207,7 @@ pub(crate) fn stanford() -> RobotSpec {
             0.0,
         ),
         drive(
-            JointSpec::revolute(0.0, -1.5707963267948966, 0.0)
+            JointSpec::revolute(0.0, -FRAC_PI_2, 0.0)
                 .with_inertia(1.08, [0.0, 0.092, -0.054], [[0.002, 0.0, 0.0], [0.0, 0.001, 0.0], [0.0, 0.0, 0.001]])
                 .with_limits(-2.9670597283903604, 2.9670597283903604),
             0.106,
@@ -215,9 +217,9 @@ pub(crate) fn stanford() -> RobotSpec {
             0.0,
         ),
         drive(
-            JointSpec::revolute(0.0, 1.5707963267948966, 0.0)
+            JointSpec::revolute(0.0, FRAC_PI_2, 0.0)
                 .with_inertia(0.63, [0.0, 0.566, 0.003], [[0.003, 0.0, 0.0], [0.0, 0.0004, 0.0], [0.0, 0.0, 0.0]])
-                .with_limits(-1.5707963267948966, 1.5707963267948966),
+                .with_limits(-FRAC_PI_2, FRAC_PI_2),
             0.097,
             1.0,
             0.0,
@@ -258,7 +260,7 @@ pub(crate) fn panda() -> RobotSpec {
             0.0,
         ),
         drive(
-            JointSpec::revolute(0.0, -1.5707963267948966, 0.0)
+            JointSpec::revolute(0.0, -FRAC_PI_2, 0.0)
                 .with_inertia(
                     0.646926,
                     [-0.003141, -0.02872, 0.003495],
@@ -272,7 +274,7 @@ pub(crate) fn panda() -> RobotSpec {
             0.0,
         ),
         drive(
-            JointSpec::revolute(0.0, 1.5707963267948966, 0.316)
+            JointSpec::revolute(0.0, FRAC_PI_2, 0.316)
                 .with_inertia(
                     3.228604,
                     [0.027518, 0.039252, -0.066502],
@@ -290,7 +292,7 @@ pub(crate) fn panda() -> RobotSpec {
             0.0,
         ),
         drive(
-            JointSpec::revolute(0.0825, 1.5707963267948966, 0.0)
+            JointSpec::revolute(0.0825, FRAC_PI_2, 0.0)
                 .with_inertia(
                     3.587895,
                     [-0.05317, 0.104419, 0.027454],
@@ -304,7 +306,7 @@ pub(crate) fn panda() -> RobotSpec {
             0.0,
         ),
         drive(
-            JointSpec::revolute(-0.0825, -1.5707963267948966, 0.384)
+            JointSpec::revolute(-0.0825, -FRAC_PI_2, 0.384)
                 .with_inertia(
                     1.225946,
                     [-0.011953, 0.041065, -0.038437],
@@ -322,7 +324,7 @@ pub(crate) fn panda() -> RobotSpec {
             0.0,
         ),
         drive(
-            JointSpec::revolute(0.0, 1.5707963267948966, 0.0)
+            JointSpec::revolute(0.0, FRAC_PI_2, 0.0)
                 .with_inertia(
                     1.666555,
                     [0.060149, -0.014117, -0.010517],
@@ -336,7 +338,7 @@ pub(crate) fn panda() -> RobotSpec {
             0.0,
         ),
         drive(
-            JointSpec::revolute(0.088, 1.5707963267948966, 0.107)
+            JointSpec::revolute(0.088, FRAC_PI_2, 0.107)
                 .with_inertia(
                     0.735522,
                     [0.010517, -0.004252, -0.045403],
