@@ -243,6 +243,9 @@ pub(crate) fn stanford() -> RobotSpec {
 }
 
 /// `panda`: RTB models.DH.Panda: modified DH, RTB's link masses/centres of mass/inertias, no motor inertia or friction, tool = Tz(0.103)*Rz(-pi/4) (included in T and J).
+// The tool rotation is written exactly as the reference file has it (cos and sin of π/4 as
+// computed there), not as the nearest constant.
+#[allow(clippy::approx_constant)]
 pub(crate) fn panda() -> RobotSpec {
     let joints = vec![
         drive(

@@ -25,15 +25,19 @@ impl Robot {
         let joints = rows
             .iter()
             .enumerate()
-            .map(|(i, &[theta, d, a, alpha, sigma])| match sigma {
-                s if s == 0.0 => Ok(JointSpec::revolute(a, alpha, d)),
-                s if s == 1.0 => Ok(JointSpec::prismatic(a, alpha, theta)),
-                s => Err(ModelError::InvalidParameter {
-                    at: Location::Joint(i),
-                    field: "sigma",
-                    value: s,
-                    reason: "must be 0 (revolute) or 1 (prismatic)",
-                }),
+            .map(|(i, &[theta, d, a, alpha, sigma])| {
+                if sigma == 0.0 {
+                    Ok(JointSpec::revolute(a, alpha, d))
+                } else if sigma == 1.0 {
+                    Ok(JointSpec::prismatic(a, alpha, theta))
+                } else {
+                    Err(ModelError::InvalidParameter {
+                        at: Location::Joint(i),
+                        field: "sigma",
+                        value: sigma,
+                        reason: "must be 0 (revolute) or 1 (prismatic)",
+                    })
+                }
             })
             .collect::<Result<Vec<_>, _>>()?;
         Robot::new(&RobotSpec::new("dh-matrix", convention, joints))
