@@ -1,0 +1,67 @@
+//! Inverse dynamics of serial robots described by DH tables: the terms of
+//! `M(q)·q̈ + C(q,q̇)·q̇ + g(q) + τ_f(q̇) = τ` for any robot [`dh_model`] accepts (standard and
+//! modified DH, revolute and prismatic joints, rotors, friction).
+//!
+//! * [`rnea`]: recursive Newton–Euler (Siciliano et al. 2009, §7.5) in local link frames,
+//!   optionally with an end-effector wrench ([`rnea_with_wrench`]); the joint reactions of
+//!   its backward pass stay readable in the workspace.
+//! * [`mass_matrix_rnea`]: M(q) from n RNEA columns (current q, q̇ = 0, q̈ = e_i).
+//! * [`bias_torques`], [`gravity_torques`], [`coriolis_torques`]: τ′ = C·q̇ + g (+ τ_f), g(q),
+//!   C(q,q̇)·q̇.
+//! * [`friction_torques`]: the link-side friction law alone.
+//!
+//! Model/Data split: the [`Robot`](dh_model::Robot) is immutable, a [`DynamicsWorkspace`]
+//! built once from it holds every buffer; the algorithms return borrows into it and never
+//! allocate. Every entry point checks lengths and finiteness and returns a
+//! [`DynamicsError`]; the `_unchecked` variants skip the checks for hot loops.
+//!
+//! # Conventions
+//! SI units (m, rad, s, kg, N, N·m); joint vectors of length n = `robot.dof()`; torques are
+//! link side (what must act at joint i). Gravity is the robot's gravity vector in the world
+//! frame (`T = base·A_1⋯A_n·tool`), entering the recursion as a base acceleration of −g.
+//! [`Motors::None`] is the rigid links alone (the reference data's `tau_rigid`, `M_rigid`);
+//! [`Motors::Model`] adds the rotors per the robot's rotor model: reflected inertia G²·Jm,
+//! or Siciliano's full rotor model (rotor i on link i−1, angular velocity
+//! `ω_{i−1} + G_i·q̇_i·z_mi`, gyroscopic coupling), rotor masses as point masses on link i−1
+//! in both (the ROTORS paragraph of the reference data).
+//!
+//! # Example
+//! ```
+//! use dh_model::Robot;
+//! use rnea_dynamics::{DynamicsWorkspace, Motors, RneaOptions, mass_matrix_rnea, rnea};
+//!
+//! let puma = Robot::builtin("puma560")?;
+//! let mut ws = DynamicsWorkspace::new(&puma);
+//! let q = [0.1, 0.7, -0.4, 0.1, 0.5, 0.0];
+//! let qd = [0.2, -0.1, 0.3, 0.0, 0.5, -1.0];
+//! let qdd = [1.0, 0.0, -0.5, 0.2, 0.0, 0.3];
+//! let tau = rnea(&puma, &mut ws, &q, &qd, &qdd, RneaOptions::FULL)?.to_vec();
+//!
+//! // τ = M(q)·q̈ + bias(q, q̇)
+//! let m = mass_matrix_rnea(&puma, &mut ws, &q, Motors::Model)?.to_owned();
+//! let bias = rnea(&puma, &mut ws, &q, &qd, &[0.0; 6], RneaOptions::FULL)?;
+//! for i in 0..6 {
+//!     let mqdd: f64 = (0..6).map(|j| m[(i, j)] * qdd[j]).sum();
+//!     assert!((mqdd + bias[i] - tau[i]).abs() < 1e-10);
+//! }
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+#![warn(missing_docs)]
+
+mod error;
+mod friction;
+mod mass_rnea;
+mod options;
+mod rnea;
+mod spatial;
+mod workspace;
+
+pub use error::DynamicsError;
+pub use friction::friction_torques;
+pub use mass_rnea::{mass_matrix_rnea, mass_matrix_rnea_unchecked};
+pub use options::{Motors, RneaOptions};
+pub use rnea::{
+    EndEffectorWrench, bias_torques, bias_torques_unchecked, coriolis_torques, gravity_torques, rnea, rnea_unchecked,
+    rnea_with_wrench,
+};
+pub use workspace::DynamicsWorkspace;

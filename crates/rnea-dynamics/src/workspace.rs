@@ -1,0 +1,226 @@
+use dh_model::{Convention, Robot, RotorModel};
+use linalg::{DVec3, Mat, MatRef};
+
+use crate::spatial::{Body, Step};
+use crate::{DynamicsError, Motors};
+
+/// Constant data of one joint, taken from the robot once.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct JointData {
+    pub revolute: bool,
+    /// a_i (standard) or Craig's a_{i−1} (modified), m.
+    pub a: f64,
+    pub sa: f64,
+    pub ca: f64,
+    /// The DH variable the joint does not move: d (revolute, m) or θ (prismatic, rad).
+    pub fixed: f64,
+    pub offset: f64,
+    /// Gear ratio G.
+    pub gear: f64,
+    /// Rotor inertia Jm about its spin axis (kg·m², motor side).
+    pub jm: f64,
+    /// Reflected inertia G²·Jm.
+    pub reflected: f64,
+    /// Spin axis of rotor i in the frame of the link carrying it (link i − 1): standard
+    /// (0, 0, 1), modified (0, −sin α_i, cos α_i).
+    pub rotor_axis: DVec3,
+    /// Full rotor model and a rotor inertia on a moving link: the rotor's spin couples with
+    /// link i − 1's rotation.
+    pub rotor_coupled: bool,
+}
+
+/// Reusable buffers of the dynamics algorithms for one robot (Model/Data split: the
+/// [`Robot`] is the model, this is the data). Built once by [`DynamicsWorkspace::new`];
+/// no algorithm allocates afterwards.
+///
+/// The workspace keeps what it needs of the robot's DH table, link inertias and rotors
+/// (composite bodies are precomputed here), so it must be used with the robot it was built
+/// from; gravity, base and friction are read from the robot on every call.
+///
+/// # Frames of the readable results
+/// Every algorithm works in local link frames. The *joint frame* of joint i is the frame
+/// whose z axis is the joint's axis: {i−1} in standard DH, {i} in modified DH. The joint
+/// reactions ([`joint_forces`](Self::joint_forces), [`joint_moments`](Self::joint_moments))
+/// are the force and moment that link i−1 exerts on link i through joint i (subtree i …
+/// n, the end-effector wrench included), expressed in joint i's frame, the moment about
+/// that frame's origin. Their z component is the link-side joint torque (revolute) or force
+/// (prismatic) of the rigid links; rotor spin terms and friction are added to τ only.
+#[derive(Debug, Clone)]
+pub struct DynamicsWorkspace {
+    pub(crate) n: usize,
+    pub(crate) modified: bool,
+    pub(crate) joints: Vec<JointData>,
+    /// Link bodies alone, link i in frame {i} about its origin.
+    pub(crate) rigid: Vec<Body>,
+    /// Link bodies with the rotor masses (and, full model, the rotors' inertia about their
+    /// spin axes) of the rotors they carry.
+    pub(crate) with_rotors: Vec<Body>,
+    /// Some rotor adds more than the reflected diagonal: rotor masses on moving links or
+    /// coupled full-model rotors.
+    pub(crate) coupled: bool,
+    /// Some rotor is coupled in the full model (spin terms in the recursion).
+    pub(crate) any_rotor_coupled: bool,
+    /// DH steps at the last configuration.
+    pub(crate) steps: Vec<Step>,
+    /// Per link: net force and moment (about the link frame's origin, link frame) of the
+    /// forward pass.
+    pub(crate) link_force: Vec<DVec3>,
+    pub(crate) link_moment: Vec<DVec3>,
+    /// Joint reactions of the last backward pass (see the type's doc).
+    pub(crate) joint_force: Vec<DVec3>,
+    pub(crate) joint_moment: Vec<DVec3>,
+    /// Composite bodies (CRBA).
+    pub(crate) composite: Vec<Body>,
+    /// Result of the torque algorithms, length n.
+    pub(crate) tau: Vec<f64>,
+    /// Scratch joint vectors, length n each.
+    pub(crate) zeros: Vec<f64>,
+    pub(crate) scratch_a: Vec<f64>,
+    pub(crate) scratch_b: Vec<f64>,
+    /// Mass matrix (n × n).
+    pub(crate) mass: Mat,
+    /// Coriolis matrix (n × n).
+    pub(crate) coriolis: Mat,
+}
+
+impl DynamicsWorkspace {
+    /// Buffers and precomputed link and rotor data for `robot`.
+    #[must_use]
+    pub fn new(robot: &Robot) -> Self {
+        let n = robot.dof();
+        let modified = robot.convention() == Convention::Modified;
+        let full = robot.rotor_model() == RotorModel::Full;
+        let joints: Vec<JointData> = robot
+            .joints()
+            .iter()
+            .enumerate()
+            .map(|(i, j)| {
+                let d = j.drive();
+                let rotor_axis = if modified { DVec3::new(0.0, -j.sin_alpha(), j.cos_alpha()) } else { DVec3::Z };
+                JointData {
+                    revolute: j.is_revolute(),
+                    a: j.a(),
+                    sa: j.sin_alpha(),
+                    ca: j.cos_alpha(),
+                    fixed: if j.is_revolute() { j.d() } else { j.theta() },
+                    offset: j.offset(),
+                    gear: d.gear_ratio,
+                    jm: d.motor_inertia,
+                    reflected: j.reflected_inertia(),
+                    rotor_axis,
+                    rotor_coupled: full && i > 0 && d.motor_inertia > 0.0,
+                }
+            })
+            .collect();
+        let rigid: Vec<Body> =
+            robot.joints().iter().map(|j| Body::from_com(j.link().mass, j.link().com, j.link().inertia)).collect();
+        let mut with_rotors = rigid.clone();
+        for (i, j) in robot.joints().iter().enumerate().skip(1) {
+            let jd = &joints[i];
+            // rotor i sits on link i − 1, on joint i's axis: at the origin of {i−1} (standard)
+            // or at (a_{i−1}, 0, 0) in {i−1} (modified, before Rz(θ_i)·Tz(d_i))
+            let p = if modified { DVec3::new(jd.a, 0.0, 0.0) } else { DVec3::ZERO };
+            let mut b = Body::point(j.drive().motor_mass, p);
+            if jd.rotor_coupled {
+                b.i_o += crate::spatial::outer(jd.rotor_axis, jd.rotor_axis) * jd.jm;
+            }
+            with_rotors[i - 1] = with_rotors[i - 1].add(&b);
+        }
+        let any_rotor_coupled = joints.iter().any(|j| j.rotor_coupled);
+        let coupled = any_rotor_coupled || robot.joints().iter().skip(1).any(|j| j.drive().motor_mass > 0.0);
+        Self {
+            n,
+            modified,
+            joints,
+            rigid,
+            with_rotors,
+            coupled,
+            any_rotor_coupled,
+            steps: vec![Step::IDENTITY; n],
+            link_force: vec![DVec3::ZERO; n],
+            link_moment: vec![DVec3::ZERO; n],
+            joint_force: vec![DVec3::ZERO; n],
+            joint_moment: vec![DVec3::ZERO; n],
+            composite: vec![Body::ZERO; n],
+            tau: vec![0.0; n],
+            zeros: vec![0.0; n],
+            scratch_a: vec![0.0; n],
+            scratch_b: vec![0.0; n],
+            mass: Mat::zeros(n, n),
+            coriolis: Mat::zeros(n, n),
+        }
+    }
+
+    /// Number of joints the workspace was built for.
+    #[must_use]
+    pub fn dof(&self) -> usize {
+        self.n
+    }
+
+    /// `true` if the robot's rotors add more than the reflected diagonal G²·Jm (rotor masses
+    /// on moving links, or the full rotor model): the rotor-coupled code paths run only then.
+    #[must_use]
+    pub fn has_rotor_coupling(&self) -> bool {
+        self.coupled
+    }
+
+    /// Joint torques (N·m) or forces (N) of the last torque computation, length n.
+    #[must_use]
+    pub fn tau(&self) -> &[f64] {
+        &self.tau
+    }
+
+    /// Force (N) that link i−1 exerts on link i through joint i, in joint i's frame, after the
+    /// last RNEA call (index i = 0..n, 0-based joints; see the type's doc for the frames).
+    #[must_use]
+    pub fn joint_forces(&self) -> &[DVec3] {
+        &self.joint_force
+    }
+
+    /// Moment (N·m) that link i−1 exerts on link i through joint i, about the origin of
+    /// joint i's frame, in that frame, after the last RNEA call.
+    #[must_use]
+    pub fn joint_moments(&self) -> &[DVec3] {
+        &self.joint_moment
+    }
+
+    /// The mass matrix of the last [`crba`](crate::crba) or
+    /// [`mass_matrix_rnea`](crate::mass_matrix_rnea) call (n × n).
+    #[must_use]
+    pub fn mass_matrix(&self) -> MatRef<'_> {
+        self.mass.as_ref()
+    }
+
+    /// The Coriolis matrix of the last [`coriolis_matrix`](crate::coriolis_matrix) call.
+    #[must_use]
+    pub fn coriolis(&self) -> MatRef<'_> {
+        self.coriolis.as_ref()
+    }
+
+    pub(crate) fn bodies(&self, motors: Motors) -> &[Body] {
+        match motors {
+            Motors::None => &self.rigid,
+            Motors::Model => &self.with_rotors,
+        }
+    }
+
+    #[inline]
+    pub(crate) fn check_robot(&self, robot: &Robot) -> Result<(), DynamicsError> {
+        if self.n != robot.dof() {
+            return Err(DynamicsError::WorkspaceMismatch { workspace: self.n, robot: robot.dof() });
+        }
+        Ok(())
+    }
+
+    /// DH steps (sin/cos of θ once per joint, link offsets) at configuration `q`.
+    #[inline]
+    pub(crate) fn update_steps(&mut self, q: &[f64]) {
+        let modified = self.modified;
+        for ((s, j), &qi) in self.steps.iter_mut().zip(&self.joints).zip(q) {
+            let (theta, d) = if j.revolute { (qi + j.offset, j.fixed) } else { (j.fixed, qi + j.offset) };
+            let (st, ct) = theta.sin_cos();
+            let r = if modified { DVec3::new(j.a, -d * j.sa, d * j.ca) } else { DVec3::new(j.a, d * j.sa, d * j.ca) };
+            *s = Step { st, ct, sa: j.sa, ca: j.ca, r };
+        }
+    }
+}

@@ -1,0 +1,80 @@
+//! Every quantity of every shared reference file (roboticstoolbox-python 1.5.0 and
+//! pinocchio 4.1.0, rotor quantities cross-checked by Lagrange's equations), every case.
+
+use dh_model::{ReferenceCase, ReferenceFile, load_reference};
+use rnea_dynamics::{
+    DynamicsWorkspace, Motors, RneaOptions, coriolis_torques, gravity_torques, mass_matrix_rnea, rnea,
+};
+
+const TOL: f64 = 1e-10;
+
+fn files() -> Vec<(String, ReferenceFile)> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/reference");
+    let mut v: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+        .collect();
+    v.sort();
+    assert_eq!(v.len(), 8);
+    v.into_iter()
+        .map(|p| (p.file_stem().unwrap().to_string_lossy().into_owned(), load_reference(&p).unwrap()))
+        .collect()
+}
+
+/// max|a − b| / (1 + max|b|)
+fn rel(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / (1.0 + scale)
+}
+
+fn rows(m: linalg::MatRef<'_>) -> Vec<f64> {
+    (0..m.nrows()).flat_map(|i| (0..m.ncols()).map(move |j| m[(i, j)])).collect()
+}
+
+fn check(name: &str, k: usize, what: &str, got: &[f64], want: &[f64]) {
+    let e = rel(got, want);
+    assert!(e < TOL, "{name} case {k} {what}: rel diff {e:e}\n got  {got:?}\n want {want:?}");
+}
+
+fn each_case(mut f: impl FnMut(&str, usize, &dh_model::Robot, &mut DynamicsWorkspace, &ReferenceCase)) {
+    for (name, r) in files() {
+        let mut ws = DynamicsWorkspace::new(&r.robot);
+        for (k, c) in r.cases.iter().enumerate() {
+            f(&name, k, &r.robot, &mut ws, c);
+        }
+    }
+}
+
+#[test]
+fn tau_and_tau_rigid() {
+    each_case(|name, k, robot, ws, c| {
+        let t = rnea(robot, ws, &c.q, &c.qd, &c.qdd, RneaOptions::FULL).unwrap();
+        check(name, k, "tau", t, c.vector("tau").unwrap());
+        let t = rnea(robot, ws, &c.q, &c.qd, &c.qdd, RneaOptions::RIGID).unwrap();
+        check(name, k, "tau_rigid", t, c.vector("tau_rigid").unwrap());
+    });
+}
+
+#[test]
+fn gravity_and_coriolis_torques() {
+    each_case(|name, k, robot, ws, c| {
+        let g = gravity_torques(robot, ws, &c.q, Motors::Model).unwrap();
+        check(name, k, "gravity_torque", g, c.vector("gravity_torque").unwrap());
+        let h = coriolis_torques(robot, ws, &c.q, &c.qd, Motors::Model).unwrap();
+        check(name, k, "coriolis_torque", h, c.vector("coriolis_torque").unwrap());
+    });
+}
+
+#[test]
+fn mass_matrices_from_rnea_columns() {
+    each_case(|name, k, robot, ws, c| {
+        let m = rows(mass_matrix_rnea(robot, ws, &c.q, Motors::Model).unwrap());
+        let want: Vec<f64> = c.matrix("M").unwrap().iter().flatten().copied().collect();
+        check(name, k, "M", &m, &want);
+        let m = rows(mass_matrix_rnea(robot, ws, &c.q, Motors::None).unwrap());
+        let want: Vec<f64> = c.matrix("M_rigid").unwrap().iter().flatten().copied().collect();
+        check(name, k, "M_rigid", &m, &want);
+    });
+}
