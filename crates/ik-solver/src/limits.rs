@@ -1,0 +1,82 @@
+//! Joint limits: the projection onto the box `qlim` and the random restarts drawn inside it.
+
+use dh_model::{JointType, Robot, SplitMix64};
+use std::f64::consts::PI;
+
+/// The joint-limit box of a robot, for projection and for drawing restart configurations.
+#[derive(Debug, Clone)]
+pub(crate) struct JointBox {
+    /// Lower bounds of the projection (−∞ where a joint has no limit).
+    lo: Vec<f64>,
+    /// Upper bounds of the projection (+∞ where a joint has no limit).
+    hi: Vec<f64>,
+    /// Lower bounds of the restart draws (finite: qlim, else −π rad or 0 m).
+    draw_lo: Vec<f64>,
+    /// Upper bounds of the restart draws (finite: qlim, else π rad or 1 m).
+    draw_hi: Vec<f64>,
+}
+
+impl JointBox {
+    pub(crate) fn new(robot: &Robot) -> Self {
+        let mut b = Self { lo: vec![], hi: vec![], draw_lo: vec![], draw_hi: vec![] };
+        for j in robot.joints() {
+            let (lo, hi) = match j.qlim() {
+                Some([lo, hi]) => (lo, hi),
+                None => (f64::NEG_INFINITY, f64::INFINITY),
+            };
+            let (dlo, dhi) = match (j.qlim(), j.kind()) {
+                (Some([lo, hi]), _) => (lo, hi),
+                (None, JointType::Revolute) => (-PI, PI),
+                (None, JointType::Prismatic) => (0.0, 1.0),
+            };
+            b.lo.push(lo);
+            b.hi.push(hi);
+            b.draw_lo.push(dlo);
+            b.draw_hi.push(dhi);
+        }
+        b
+    }
+
+    /// Projects `q` onto the box (in place).
+    #[inline]
+    pub(crate) fn project(&self, q: &mut [f64]) {
+        for ((x, &lo), &hi) in q.iter_mut().zip(&self.lo).zip(&self.hi) {
+            *x = x.clamp(lo, hi);
+        }
+    }
+
+    /// Writes a configuration drawn uniformly inside the restart box into `q`.
+    pub(crate) fn draw(&self, rng: &mut SplitMix64, q: &mut [f64]) {
+        for ((x, &lo), &hi) in q.iter_mut().zip(&self.draw_lo).zip(&self.draw_hi) {
+            *x = rng.uniform(lo, hi);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn projection_and_draws_stay_inside() {
+        let robot = Robot::builtin("panda").unwrap();
+        let b = JointBox::new(&robot);
+        let mut rng = SplitMix64::new(1);
+        let mut q = vec![10.0, -10.0, 0.0, 5.0, -5.0, 0.1, 100.0];
+        b.project(&mut q);
+        assert!(robot.within_limits(&q));
+        assert_eq!(q[2], 0.0);
+        for _ in 0..100 {
+            b.draw(&mut rng, &mut q);
+            assert!(robot.within_limits(&q));
+        }
+        // no limits: projection is the identity, draws in [−π, π]
+        let planar = Robot::builtin("planar3").unwrap();
+        let b = JointBox::new(&planar);
+        let mut q = vec![7.0, -7.0, 0.5];
+        b.project(&mut q);
+        assert_eq!(q, [7.0, -7.0, 0.5]);
+        b.draw(&mut rng, &mut q);
+        assert!(q.iter().all(|x| x.abs() <= PI));
+    }
+}

@@ -1,0 +1,210 @@
+//! The solver: options, workspace, and the driver that runs the attempts (the start, then
+//! random restarts inside the joint limits) and keeps the best iterate.
+
+use dh_model::{Robot, SplitMix64};
+use linalg::{AutoBackend, DenseBackend};
+
+use crate::task::CompiledTask;
+use crate::workspace::{AttemptEnd, Work};
+use crate::{IkError, IkOptions, IkOutcome, IkResult, IkStatus, Method, Target, TaskError, Trajectory, dls, lm};
+
+/// A reusable inverse-kinematics solver for one robot: the options and every buffer the
+/// iterations need, built once. Solves allocate nothing but their result
+/// ([`solve_in_place`](Self::solve_in_place) not even that), plus the trajectory when it is
+/// recorded.
+///
+/// Generic over the dense backend of the damped solves ([`AutoBackend`] by default).
+#[derive(Debug)]
+pub struct IkSolver<B: DenseBackend = AutoBackend> {
+    options: IkOptions,
+    work: Work<B>,
+}
+
+impl IkSolver<AutoBackend> {
+    /// A solver for `robot` with `options`.
+    ///
+    /// # Errors
+    /// [`IkError::InvalidOption`] if an option is out of range.
+    pub fn new(robot: &Robot, options: IkOptions) -> Result<Self, IkError> {
+        Self::with_backend(robot, options)
+    }
+}
+
+impl<B: DenseBackend> IkSolver<B> {
+    /// A solver for `robot` with `options` and the dense backend `B`.
+    ///
+    /// # Errors
+    /// [`IkError::InvalidOption`] if an option is out of range.
+    pub fn with_backend(robot: &Robot, options: IkOptions) -> Result<Self, IkError> {
+        options.validate()?;
+        Ok(Self { options, work: Work::new(robot) })
+    }
+
+    /// The options.
+    #[must_use]
+    pub fn options(&self) -> &IkOptions {
+        &self.options
+    }
+
+    /// Replaces the options.
+    ///
+    /// # Errors
+    /// [`IkError::InvalidOption`] if an option is out of range (the old ones are kept).
+    pub fn set_options(&mut self, options: IkOptions) -> Result<(), IkError> {
+        options.validate()?;
+        self.options = options;
+        Ok(())
+    }
+
+    /// Solves for `target` from the start configuration `q0` (length n, rad or m), without a
+    /// secondary goal.
+    ///
+    /// # Errors
+    /// [`IkError::Input`] if `q0` has the wrong length or a NaN/∞; [`IkError::NonFiniteTarget`],
+    /// [`IkError::InvalidRotation`], [`IkError::EmptyMask`] for a bad target;
+    /// [`IkError::WorkspaceMismatch`] if the solver was built for another robot size.
+    /// An unreachable target is not an error: see [`IkResult::status`].
+    pub fn solve(&mut self, robot: &Robot, target: &Target, q0: &[f64]) -> Result<IkResult, IkError> {
+        self.solve_full(robot, target, q0, None)
+    }
+
+    /// Solves for `target` from `q0` and, when [`IkOptions::secondary_goal`] is on (the seed's
+    /// Mq), pursues the configuration `q_des` (length n) in the null space of the task.
+    ///
+    /// # Errors
+    /// As [`solve`](Self::solve), and [`IkError::Input`] for a bad `q_des`.
+    pub fn solve_with_secondary(
+        &mut self,
+        robot: &Robot,
+        target: &Target,
+        q0: &[f64],
+        q_des: &[f64],
+    ) -> Result<IkResult, IkError> {
+        self.solve_full(robot, target, q0, Some(q_des))
+    }
+
+    fn solve_full(
+        &mut self,
+        robot: &Robot,
+        target: &Target,
+        q0: &[f64],
+        q_des: Option<&[f64]>,
+    ) -> Result<IkResult, IkError> {
+        self.check(robot, q0)?;
+        let mut q = q0.to_vec();
+        let outcome = self.solve_in_place(robot, target, &mut q, q_des)?;
+        let trajectory = self
+            .options
+            .record_trajectory
+            .then(|| Trajectory::from_rows(self.work.n, std::mem::take(&mut self.work.traj)));
+        Ok(IkResult {
+            q,
+            status: outcome.status,
+            error: outcome.error,
+            iterations: outcome.iterations,
+            restarts: outcome.restarts,
+            trajectory,
+        })
+    }
+
+    fn check(&self, robot: &Robot, q: &[f64]) -> Result<(), IkError> {
+        if robot.dof() != self.work.n {
+            return Err(IkError::WorkspaceMismatch { solver: self.work.n, robot: robot.dof() });
+        }
+        robot.check_vector("q0", q)?;
+        Ok(())
+    }
+
+    /// Solves in place: `q` holds the start configuration on entry and the solution (or the
+    /// best iterate) on return. `q_des` is the secondary goal, pursued only when
+    /// [`IkOptions::secondary_goal`] is on. Allocates nothing (unless the trajectory is
+    /// recorded: it is then available from [`trajectory`](Self::trajectory)).
+    ///
+    /// # Errors
+    /// As [`solve_with_secondary`](Self::solve_with_secondary).
+    pub fn solve_in_place(
+        &mut self,
+        robot: &Robot,
+        target: &Target,
+        q: &mut [f64],
+        q_des: Option<&[f64]>,
+    ) -> Result<IkOutcome, IkError> {
+        self.check(robot, q)?;
+        if let Some(qd) = q_des {
+            robot.check_vector("q_des", qd)?;
+        }
+        target.validate()?;
+        let q_des = q_des.filter(|_| self.options.secondary_goal);
+        let task = CompiledTask::new(target);
+        let o = self.options;
+        let w = &mut self.work;
+        w.rng = SplitMix64::new(o.random_seed);
+        w.record = o.record_trajectory;
+        w.traj.clear();
+        w.limited = o.respect_limits;
+        w.q.copy_from_slice(q);
+        let mut best: Option<TaskError> = None;
+        let mut total = 0usize;
+        let mut last = AttemptEnd::IterationLimit;
+        let mut restarts = 0;
+        for attempt in 0..=o.max_restarts {
+            if attempt > 0 {
+                w.limits.draw(&mut w.rng, &mut w.q);
+                restarts = attempt;
+            } else if w.limited {
+                w.limits.project(&mut w.q);
+            }
+            w.record_q();
+            let (end, err, iterations) = match &o.method {
+                Method::Dls(p) => dls::attempt(robot, w, &task, p, &o.tolerance, o.max_iterations, q_des),
+                Method::LevenbergMarquardt(p) => {
+                    lm::attempt(robot, w, &task, p, &o.tolerance, o.max_iterations, q_des)
+                }
+            };
+            total += iterations;
+            last = end;
+            if end == AttemptEnd::Converged {
+                q.copy_from_slice(&w.q);
+                return Ok(IkOutcome {
+                    status: IkStatus::Converged { iterations: total },
+                    error: err,
+                    iterations: total,
+                    restarts,
+                });
+            }
+            if err.norm.is_finite() && best.is_none_or(|b| err.norm < b.norm) {
+                best = Some(err);
+                w.q_best.copy_from_slice(&w.q);
+            }
+        }
+        let error = match best {
+            Some(b) => {
+                q.copy_from_slice(&w.q_best);
+                b
+            }
+            // no finite iterate at all: keep the (projected) start
+            None => TaskError { norm: f64::NAN, position: f64::NAN, orientation: f64::NAN },
+        };
+        let status = match last {
+            AttemptEnd::NonFinite => IkStatus::NonFinite { iterations: total },
+            AttemptEnd::Stalled => IkStatus::Stalled { error: error.norm },
+            _ => IkStatus::IterationLimit { error: error.norm },
+        };
+        Ok(IkOutcome { status, error, iterations: total, restarts })
+    }
+
+    /// The trajectory recorded by the last [`solve_in_place`](Self::solve_in_place), row-major
+    /// (rows of length n); empty when recording is off.
+    #[must_use]
+    pub fn trajectory(&self) -> &[f64] {
+        &self.work.traj
+    }
+}
+
+/// Solves once with a fresh solver: a convenience outside loops (allocates the workspace).
+///
+/// # Errors
+/// As [`IkSolver::new`] and [`IkSolver::solve`].
+pub fn solve_ik(robot: &Robot, target: &Target, q0: &[f64], options: IkOptions) -> Result<IkResult, IkError> {
+    IkSolver::new(robot, options)?.solve(robot, target, q0)
+}
