@@ -8,6 +8,9 @@
 //! * [`mass_matrix_rnea`]: M(q) from n RNEA columns (current q, q̇ = 0, q̈ = e_i).
 //! * [`bias_torques`], [`gravity_torques`], [`coriolis_torques`]: τ′ = C·q̇ + g (+ τ_f), g(q),
 //!   C(q,q̇)·q̇.
+//! * [`crba`]: M(q) by the composite-rigid-body algorithm (Featherstone 2008, ch. 6).
+//! * [`coriolis_matrix`]: C(q,q̇) of the Christoffel symbols, `Ṁ − 2C` skew-symmetric.
+//! * [`kinetic_energy`], [`potential_energy`]: energies of links and rotors.
 //! * [`friction_torques`]: the link-side friction law alone.
 //!
 //! Model/Data split: the [`Robot`](dh_model::Robot) is immutable, a [`DynamicsWorkspace`]
@@ -48,6 +51,9 @@
 //! ```
 #![warn(missing_docs)]
 
+mod coriolis;
+mod crba;
+mod energy;
 mod error;
 mod friction;
 mod mass_rnea;
@@ -56,6 +62,9 @@ mod rnea;
 mod spatial;
 mod workspace;
 
+pub use coriolis::coriolis_matrix;
+pub use crba::{crba, crba_unchecked};
+pub use energy::{kinetic_energy, potential_energy};
 pub use error::DynamicsError;
 pub use friction::friction_torques;
 pub use mass_rnea::{mass_matrix_rnea, mass_matrix_rnea_unchecked};

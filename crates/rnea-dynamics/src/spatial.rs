@@ -52,13 +52,6 @@ impl Body {
         z.z += s;
         Self { m, h: hr, i_o: DMat3::from_cols(x, y, z) }
     }
-
-    /// Linear and angular momentum (about O) of the body moving with angular velocity `w`
-    /// and origin velocity `v`: `(m·v + w × h, I·w + h × v)`.
-    #[inline(always)]
-    pub(crate) fn momentum(&self, w: DVec3, v: DVec3) -> (DVec3, DVec3) {
-        (v * self.m + w.cross(self.h), self.i_o * w + self.h.cross(v))
-    }
 }
 
 /// `a·bᵀ`.

@@ -3,7 +3,8 @@
 
 use dh_model::{ReferenceCase, ReferenceFile, load_reference};
 use rnea_dynamics::{
-    DynamicsWorkspace, Motors, RneaOptions, coriolis_torques, gravity_torques, mass_matrix_rnea, rnea,
+    DynamicsWorkspace, Motors, RneaOptions, coriolis_torques, crba, gravity_torques, kinetic_energy, mass_matrix_rnea,
+    rnea,
 };
 
 const TOL: f64 = 1e-10;
@@ -77,4 +78,29 @@ fn mass_matrices_from_rnea_columns() {
         let want: Vec<f64> = c.matrix("M_rigid").unwrap().iter().flatten().copied().collect();
         check(name, k, "M_rigid", &m, &want);
     });
+}
+
+#[test]
+fn mass_matrices_by_crba() {
+    each_case(|name, k, robot, ws, c| {
+        let m = rows(crba(robot, ws, &c.q, Motors::Model).unwrap());
+        let want: Vec<f64> = c.matrix("M").unwrap().iter().flatten().copied().collect();
+        check(name, k, "M (crba)", &m, &want);
+        let m = rows(crba(robot, ws, &c.q, Motors::None).unwrap());
+        let want: Vec<f64> = c.matrix("M_rigid").unwrap().iter().flatten().copied().collect();
+        check(name, k, "M_rigid (crba)", &m, &want);
+    });
+}
+
+#[test]
+fn kinetic_energy_where_present() {
+    let mut seen = 0;
+    each_case(|name, k, robot, ws, c| {
+        if let Some(want) = c.scalar("kinetic_energy") {
+            let t = kinetic_energy(robot, ws, &c.q, &c.qd, Motors::Model).unwrap();
+            check(name, k, "kinetic_energy", &[t], &[want]);
+            seen += 1;
+        }
+    });
+    assert_eq!(seen, 60, "three rotor files of 20 cases");
 }
