@@ -1,0 +1,144 @@
+//! The command line, parsed by hand (two subcommands and a handful of flags need no parser
+//! crate).
+
+use std::path::PathBuf;
+
+use crate::XtaskError;
+
+/// Usage text of `cargo xtask`.
+pub const USAGE: &str = "\
+usage: cargo xtask <command> [options]
+
+commands:
+  validate [--reference DIR] [--json FILE] [--deny-missing] [--no-checks]
+      Compares every quantity of every reference file (*.json in DIR, default
+      tests/data/reference/) with the workspace's algorithms, then runs the cross-crate
+      checks on the built-in and seeded random robots. Prints one table; exits non-zero
+      on any FAIL or unreadable file. MISSING rows (a quantity or check the workspace cannot
+      compute, or a reference key it does not know) are never passes; they fail the run
+      only with --deny-missing. --json FILE writes the same rows as JSON.
+  bench [--quick] [--filter PATTERN] [--report-only]
+      Runs the criterion benchmarks of benches/ (`cargo bench -p serialink-benches`) and
+      writes target/bench/report.json, report.md and SVG plots. --quick: short warm-up and
+      measurement times (smoke run, < 3 min). --filter: criterion's regex on `group/robot`.
+      --report-only: skip the run and report the criterion results already on disk.
+  help
+      This text.";
+
+/// Options of `cargo xtask validate`.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct ValidateArgs {
+    /// Directory of reference files; `None`: `tests/data/reference/` of the workspace.
+    pub reference: Option<PathBuf>,
+    /// Where to write the rows as JSON.
+    pub json: Option<PathBuf>,
+    /// Fail the run on MISSING rows too.
+    pub deny_missing: bool,
+    /// Skip the cross-crate checks (reference files only).
+    pub no_checks: bool,
+}
+
+/// Options of `cargo xtask bench`.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct BenchArgs {
+    /// Short warm-up and measurement times.
+    pub quick: bool,
+    /// Criterion filter (regex on the benchmark id `group/robot`).
+    pub filter: Option<String>,
+    /// Do not run criterion; report what is on disk.
+    pub report_only: bool,
+}
+
+/// A parsed command line.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Command {
+    /// `validate`.
+    Validate(ValidateArgs),
+    /// `bench`.
+    Bench(BenchArgs),
+    /// `help`, `--help`, `-h` or nothing.
+    Help,
+}
+
+fn usage(message: impl Into<String>) -> XtaskError {
+    XtaskError::Usage { message: message.into(), usage: USAGE }
+}
+
+fn value<'a>(flag: &str, it: &mut impl Iterator<Item = &'a String>) -> Result<&'a String, XtaskError> {
+    it.next().ok_or_else(|| usage(format!("{flag} needs a value")))
+}
+
+/// Parses the arguments after `cargo xtask`.
+///
+/// # Errors
+/// [`XtaskError::Usage`] for an unknown command or flag, or a flag without its value.
+pub fn parse(args: &[String]) -> Result<Command, XtaskError> {
+    let mut it = args.iter();
+    let Some(command) = it.next() else { return Ok(Command::Help) };
+    match command.as_str() {
+        "help" | "--help" | "-h" => Ok(Command::Help),
+        "validate" => {
+            let mut a = ValidateArgs::default();
+            while let Some(flag) = it.next() {
+                match flag.as_str() {
+                    "--reference" => a.reference = Some(PathBuf::from(value(flag, &mut it)?)),
+                    "--json" => a.json = Some(PathBuf::from(value(flag, &mut it)?)),
+                    "--deny-missing" => a.deny_missing = true,
+                    "--no-checks" => a.no_checks = true,
+                    other => return Err(usage(format!("unknown option `{other}` of `validate`"))),
+                }
+            }
+            Ok(Command::Validate(a))
+        }
+        "bench" => {
+            let mut a = BenchArgs::default();
+            while let Some(flag) = it.next() {
+                match flag.as_str() {
+                    "--quick" => a.quick = true,
+                    "--filter" => a.filter = Some(value(flag, &mut it)?.clone()),
+                    "--report-only" => a.report_only = true,
+                    other => return Err(usage(format!("unknown option `{other}` of `bench`"))),
+                }
+            }
+            Ok(Command::Bench(a))
+        }
+        other => Err(usage(format!("unknown command `{other}`"))),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn args(s: &str) -> Vec<String> {
+        s.split_whitespace().map(String::from).collect()
+    }
+
+    #[test]
+    fn parses_validate_options() {
+        let c = parse(&args("validate --reference /tmp/r --json out.json --deny-missing")).unwrap();
+        assert_eq!(
+            c,
+            Command::Validate(ValidateArgs {
+                reference: Some("/tmp/r".into()),
+                json: Some("out.json".into()),
+                deny_missing: true,
+                no_checks: false,
+            })
+        );
+    }
+
+    #[test]
+    fn parses_bench_options() {
+        let c = parse(&args("bench --quick --filter fk/puma")).unwrap();
+        assert_eq!(c, Command::Bench(BenchArgs { quick: true, filter: Some("fk/puma".into()), report_only: false }));
+        assert_eq!(parse(&[]).unwrap(), Command::Help);
+    }
+
+    #[test]
+    fn rejects_unknown_flags_and_missing_values() {
+        assert!(parse(&args("validate --frobnicate")).unwrap_err().to_string().contains("--frobnicate"));
+        assert!(parse(&args("validate --json")).unwrap_err().to_string().contains("needs a value"));
+        assert!(parse(&args("deploy")).unwrap_err().to_string().contains("unknown command"));
+    }
+}

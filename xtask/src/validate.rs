@@ -1,0 +1,177 @@
+//! `cargo xtask validate`: reference data and cross-crate checks, one table.
+//!
+//! Rows are PASS, FAIL or MISSING. The run fails (non-zero exit) on any FAIL, which includes a
+//! reference file that cannot be read or parsed (its row says why) and an empty reference
+//! directory. MISSING (a quantity or check the workspace cannot compute yet, or a reference
+//! key it does not know) is never a pass and is counted in the summary; it fails the run only
+//! with `--deny-missing`, which CI uses once every crate has landed.
+
+mod checks;
+mod energy;
+mod reference;
+mod row;
+
+use std::path::{Path, PathBuf};
+
+pub use checks::{CheckRobot, JACOBIAN_FD_TOLERANCE, STATES_PER_CHECK, State, check_robots, run_checks, states};
+pub use energy::{kinetic_energy_by_bodies, potential_energy};
+pub use reference::{
+    Computed, Evaluator, KNOWN_QUANTITIES, NotComputed, REFERENCE_TOLERANCE, compare_file, flatten, quantity_keys,
+    validate_file,
+};
+pub use row::{ErrorStats, Row, Status, table};
+
+use crate::XtaskError;
+use crate::cli::ValidateArgs;
+
+/// What to validate.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ValidateOptions {
+    /// Directory whose `*.json` files are reference files.
+    pub reference_dir: PathBuf,
+    /// Run the cross-crate checks as well.
+    pub checks: bool,
+}
+
+impl Default for ValidateOptions {
+    /// The repository's copy of the reference data, with the checks.
+    fn default() -> Self {
+        Self { reference_dir: crate::workspace_root().join("tests/data/reference"), checks: true }
+    }
+}
+
+/// Row counts by status.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Counts {
+    /// PASS rows.
+    pub pass: usize,
+    /// FAIL rows.
+    pub fail: usize,
+    /// MISSING rows.
+    pub missing: usize,
+}
+
+/// The rows of one validation run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Report {
+    /// Reference rows (file by file, sorted by name), then check rows.
+    pub rows: Vec<Row>,
+}
+
+impl Report {
+    /// Rows by status.
+    #[must_use]
+    pub fn counts(&self) -> Counts {
+        let mut c = Counts::default();
+        for r in &self.rows {
+            match r.status {
+                Status::Pass => c.pass += 1,
+                Status::Fail => c.fail += 1,
+                Status::Missing => c.missing += 1,
+            }
+        }
+        c
+    }
+
+    /// Whether the run passes: no FAIL, and no MISSING when `deny_missing`.
+    #[must_use]
+    pub fn passed(&self, deny_missing: bool) -> bool {
+        let c = self.counts();
+        c.fail == 0 && (!deny_missing || c.missing == 0)
+    }
+
+    /// The failing rows.
+    pub fn failures(&self) -> impl Iterator<Item = &Row> {
+        self.rows.iter().filter(|r| r.status == Status::Fail)
+    }
+
+    /// The rows as pretty JSON: `{"rows": [...], "pass": …, "fail": …, "missing": …}`.
+    #[must_use]
+    pub fn to_json(&self) -> String {
+        let c = self.counts();
+        let v = serde_json::json!({ "rows": self.rows, "pass": c.pass, "fail": c.fail, "missing": c.missing });
+        serde_json::to_string_pretty(&v).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
+    }
+}
+
+/// The `*.json` files of a directory, sorted.
+///
+/// # Errors
+/// [`XtaskError::Io`] if the directory cannot be listed.
+pub fn reference_files(dir: &Path) -> Result<Vec<PathBuf>, XtaskError> {
+    let entries = std::fs::read_dir(dir).map_err(|e| XtaskError::io(dir, &e))?;
+    let mut files = Vec::new();
+    for entry in entries {
+        let path = entry.map_err(|e| XtaskError::io(dir, &e))?.path();
+        if path.extension().is_some_and(|x| x == "json") {
+            files.push(path);
+        }
+    }
+    files.sort();
+    Ok(files)
+}
+
+/// Runs the validation.
+///
+/// # Errors
+/// [`XtaskError::Io`] if the reference directory cannot be listed. Files that cannot be read
+/// are FAIL rows, not errors.
+pub fn validate(opts: &ValidateOptions) -> Result<Report, XtaskError> {
+    let files = reference_files(&opts.reference_dir)?;
+    let mut rows = Vec::new();
+    if files.is_empty() {
+        rows.push(Row::failed(
+            &opts.reference_dir.display().to_string(),
+            "file",
+            "no *.json reference file in the directory",
+        ));
+    }
+    for path in &files {
+        rows.extend(validate_file(path));
+    }
+    if opts.checks {
+        rows.extend(run_checks());
+    }
+    Ok(Report { rows })
+}
+
+/// `cargo xtask validate`: prints the table and the summary, writes `--json`; `Ok(false)` when
+/// the run fails.
+///
+/// # Errors
+/// As [`validate`], and [`XtaskError::Io`] if the JSON file cannot be written.
+pub fn run_cli(args: &ValidateArgs) -> Result<bool, XtaskError> {
+    let mut opts = ValidateOptions::default();
+    if let Some(dir) = &args.reference {
+        opts.reference_dir.clone_from(dir);
+    }
+    opts.checks = !args.no_checks;
+    let started = std::time::Instant::now();
+    let report = validate(&opts)?;
+    print!("{}", table(&report.rows));
+    if let Some(path) = &args.json {
+        std::fs::write(path, report.to_json()).map_err(|e| XtaskError::io(path, &e))?;
+    }
+    let c = report.counts();
+    let passed = report.passed(args.deny_missing);
+    println!(
+        "\nvalidate: {} rows, {} PASS, {} FAIL, {} MISSING ({:.1} s) — {}",
+        report.rows.len(),
+        c.pass,
+        c.fail,
+        c.missing,
+        started.elapsed().as_secs_f64(),
+        if passed { "ok" } else { "FAILED" }
+    );
+    if c.missing > 0 {
+        println!(
+            "note: MISSING rows are not passes; they {} the run{}",
+            if args.deny_missing { "fail" } else { "do not fail" },
+            if args.deny_missing { "" } else { " (use --deny-missing to make them fail)" }
+        );
+    }
+    for r in report.failures() {
+        eprintln!("FAIL {} {}: {}", r.robot, r.quantity, r.note);
+    }
+    Ok(passed)
+}

@@ -1,0 +1,139 @@
+//! `cargo xtask validate` end to end: the repository's reference data passes, a perturbed copy
+//! fails on exactly the perturbed quantity, and an unreadable file fails with its reason.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use serde_json::Value;
+use xtask::validate::{Status, ValidateOptions, validate};
+
+fn reference_dir() -> PathBuf {
+    xtask::workspace_root().join("tests/data/reference")
+}
+
+/// A fresh, empty directory under cargo's per-target temporary directory.
+fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("xtask-{name}-{}", std::process::id()));
+    if dir.exists() {
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn reference_only(dir: &Path) -> ValidateOptions {
+    ValidateOptions { reference_dir: dir.to_path_buf(), checks: false }
+}
+
+fn read_json(path: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// Copies `file` into a scratch directory, applies `edit` to the JSON, returns the directory.
+fn perturbed_copy(name: &str, file: &str, edit: impl FnOnce(&mut Value)) -> PathBuf {
+    let dir = scratch(name);
+    let mut json = read_json(&reference_dir().join(file));
+    edit(&mut json);
+    std::fs::write(dir.join(file), serde_json::to_string(&json).unwrap()).unwrap();
+    dir
+}
+
+#[test]
+fn repository_reference_data_has_no_failure() {
+    let report = validate(&reference_only(&reference_dir())).unwrap();
+    let failures: Vec<_> = report.failures().collect();
+    assert!(failures.is_empty(), "{failures:#?}");
+    let pass = report.rows.iter().filter(|r| r.status == Status::Pass).count();
+    // T and J of eight files at least
+    assert!(pass >= 16, "{pass} PASS rows");
+}
+
+#[test]
+fn unperturbed_copy_passes_and_a_perturbed_value_fails_exactly_its_quantity() {
+    // the untouched copy passes
+    let clean = perturbed_copy("clean", "puma560.json", |_| {});
+    let report = validate(&reference_only(&clean)).unwrap();
+    assert!(report.passed(false), "{:#?}", report.failures().collect::<Vec<_>>());
+
+    // one entry of T in one case, by 1e-6 (far above the 1e-10 tolerance)
+    let dir = perturbed_copy("perturbed-T", "puma560.json", |j| {
+        let x = &mut j["cases"][7]["T"][1][3];
+        *x = Value::from(x.as_f64().unwrap() + 1e-6);
+    });
+    let report = validate(&reference_only(&dir)).unwrap();
+    let failures: Vec<_> = report.failures().collect();
+    assert_eq!(failures.len(), 1, "{failures:#?}");
+    assert_eq!((failures[0].robot.as_str(), failures[0].quantity.as_str()), ("puma560", "T"));
+    assert!(failures[0].note.contains("case 7"), "{}", failures[0].note);
+    assert!(failures[0].max_abs.unwrap() > 0.9e-6);
+    assert!(!report.passed(false));
+}
+
+#[test]
+fn malformed_and_unreadable_files_fail_with_the_reason() {
+    let dir = scratch("malformed");
+    std::fs::write(dir.join("broken.json"), "{ \"name\": \"broken\", \"joints\": [").unwrap();
+    // a directory named like a reference file cannot be read as one
+    std::fs::create_dir(dir.join("folder.json")).unwrap();
+    let report = validate(&reference_only(&dir)).unwrap();
+    assert_eq!(report.rows.len(), 2, "{:#?}", report.rows);
+    for row in &report.rows {
+        assert_eq!((row.quantity.as_str(), row.status), ("file", Status::Fail));
+        assert!(row.note.starts_with("cannot read"), "{}", row.note);
+    }
+    let broken = report.rows.iter().find(|r| r.robot == "broken").unwrap();
+    assert!(broken.note.contains("EOF") || broken.note.contains("line"), "{}", broken.note);
+    assert!(!report.passed(false));
+}
+
+#[test]
+fn empty_reference_directory_fails() {
+    let report = validate(&reference_only(&scratch("empty"))).unwrap();
+    assert_eq!(report.rows.len(), 1);
+    assert_eq!(report.rows[0].status, Status::Fail);
+}
+
+#[test]
+fn missing_reference_directory_is_an_error() {
+    let err = validate(&reference_only(Path::new("/nonexistent/reference"))).unwrap_err();
+    assert!(err.to_string().contains("/nonexistent/reference"), "{err}");
+}
+
+#[test]
+fn binary_exits_non_zero_on_a_perturbed_file_and_writes_json_rows() {
+    let dir = perturbed_copy("cli", "planar3.json", |j| {
+        let x = &mut j["cases"][3]["J"][0][1];
+        *x = Value::from(x.as_f64().unwrap() * (1.0 + 1e-7) + 1e-7);
+    });
+    let json = dir.join("rows.json.out");
+    let out = Command::new(env!("CARGO_BIN_EXE_xtask"))
+        .args(["validate", "--no-checks", "--reference"])
+        .arg(&dir)
+        .arg("--json")
+        .arg(&json)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(1), "{stdout}");
+    assert!(stdout.contains("FAILED"), "{stdout}");
+    let rows = read_json(&json);
+    let failing: Vec<&Value> = rows["rows"].as_array().unwrap().iter().filter(|r| r["status"] == "FAIL").collect();
+    assert_eq!(failing.len(), 1);
+    assert_eq!(failing[0]["quantity"], "J");
+    assert_eq!(rows["fail"], 1);
+
+    // the clean directory exits 0
+    let out = Command::new(env!("CARGO_BIN_EXE_xtask"))
+        .args(["validate", "--no-checks", "--reference"])
+        .arg(reference_dir())
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stdout));
+}
+
+#[test]
+fn binary_rejects_bad_arguments() {
+    let out = Command::new(env!("CARGO_BIN_EXE_xtask")).args(["validate", "--bogus"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--bogus"));
+}
