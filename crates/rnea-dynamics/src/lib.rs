@@ -11,6 +11,8 @@
 //! * [`crba`]: M(q) by the composite-rigid-body algorithm (Featherstone 2008, ch. 6).
 //! * [`coriolis_matrix`]: C(q,q̇) of the Christoffel symbols, `Ṁ − 2C` skew-symmetric.
 //! * [`kinetic_energy`], [`potential_energy`]: energies of links and rotors.
+//! * [`Planar3`]: the closed-form Lagrangian model of the 3-link planar arm (the seed's
+//!   Question 3, derived correctly), an independent check.
 //! * [`friction_torques`]: the link-side friction law alone.
 //!
 //! Model/Data split: the [`Robot`](dh_model::Robot) is immutable, a [`DynamicsWorkspace`]
@@ -56,6 +58,7 @@ mod crba;
 mod energy;
 mod error;
 mod friction;
+mod lagrange3;
 mod mass_rnea;
 mod options;
 mod rnea;
@@ -67,6 +70,7 @@ pub use crba::{crba, crba_unchecked};
 pub use energy::{kinetic_energy, potential_energy};
 pub use error::DynamicsError;
 pub use friction::friction_torques;
+pub use lagrange3::Planar3;
 pub use mass_rnea::{mass_matrix_rnea, mass_matrix_rnea_unchecked};
 pub use options::{Motors, RneaOptions};
 pub use rnea::{
