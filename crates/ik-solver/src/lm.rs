@@ -47,30 +47,20 @@ pub(crate) fn attempt<B: DenseBackend>(
     let mut stall = 0usize;
     for it in 1..=max_iterations {
         let lambda = mu * (p.error_weight * energy + p.bias);
-        let j = w.j.as_ref().submatrix(0, 0, m, n);
-        let solved = match q_des {
-            Some(qd) => {
-                // Δq = Δq₀ + J*(e − J·Δq₀): the secondary step projected into the null space
-                for k in 0..n {
-                    w.qd0[k] = p.secondary_gain * (qd[k] - w.q[k]);
-                }
-                for i in 0..m {
-                    let mut s = 0.0;
-                    for k in 0..n {
-                        s += j[(i, k)] * w.qd0[k];
-                    }
-                    w.r[i] = w.e[i] - s;
-                }
-                let ok = w.backend.dls_solve(j, &w.r[..m], lambda.sqrt(), &mut w.dq).is_ok();
-                for k in 0..n {
-                    w.dq[k] += w.qd0[k];
-                }
-                ok
-            }
-            None => w.backend.dls_solve(j, &w.e[..m], lambda.sqrt(), &mut w.dq).is_ok(),
-        };
-        if !solved {
+        if !step(w, m, lambda, p.secondary_gain, q_des, false) {
             return (AttemptEnd::NonFinite, err, it - 1);
+        }
+        // active set: hold the joints that sit on a limit and are pushed out, and re-solve
+        if w.limited && (0..n).any(|k| w.limits.blocks(k, w.q[k], w.dq[k])) {
+            for k in 0..n {
+                let held = w.limits.blocks(k, w.q[k], w.dq[k]);
+                for i in 0..m {
+                    w.j_held[(i, k)] = if held { 0.0 } else { w.j[(i, k)] };
+                }
+            }
+            if !step(w, m, lambda, p.secondary_gain, q_des, true) {
+                return (AttemptEnd::NonFinite, err, it - 1);
+            }
         }
         for k in 0..n {
             w.q_c[k] = w.q[k] + w.dq[k];
@@ -110,4 +100,40 @@ pub(crate) fn attempt<B: DenseBackend>(
         }
     }
     (AttemptEnd::IterationLimit, err, max_iterations)
+}
+
+/// The damped step `w.dq` at `w.q` with damping λ, from `w.j` (or `w.j_held`, whose zero
+/// columns mark held joints). With a secondary goal: `Δq = Δq₀ + J*(e − J·Δq₀)`,
+/// `Δq₀ = g·(q_des − q)` on the joints that are not held. Returns false if the solve failed.
+fn step<B: DenseBackend>(
+    w: &mut Work<B>,
+    m: usize,
+    lambda: f64,
+    secondary_gain: f64,
+    q_des: Option<&[f64]>,
+    held: bool,
+) -> bool {
+    let n = w.n;
+    let j = if held { w.j_held.as_ref() } else { w.j.as_ref() }.submatrix(0, 0, m, n);
+    match q_des {
+        Some(qd) => {
+            for k in 0..n {
+                let free = !held || (0..m).any(|i| j[(i, k)] != 0.0);
+                w.qd0[k] = if free { secondary_gain * (qd[k] - w.q[k]) } else { 0.0 };
+            }
+            for i in 0..m {
+                let mut s = 0.0;
+                for k in 0..n {
+                    s += j[(i, k)] * w.qd0[k];
+                }
+                w.r[i] = w.e[i] - s;
+            }
+            let ok = w.backend.dls_solve(j, &w.r[..m], lambda.sqrt(), &mut w.dq).is_ok();
+            for k in 0..n {
+                w.dq[k] += w.qd0[k];
+            }
+            ok
+        }
+        None => w.backend.dls_solve(j, &w.e[..m], lambda.sqrt(), &mut w.dq).is_ok(),
+    }
 }

@@ -41,10 +41,14 @@ impl Default for DlsParams {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LmParams {
     /// w: weight of the squared error E in the damping λ, 1/(unit of E) so that w·E has the
-    /// units of JᵀJ (m² per rad² on position rows); ≥ 0. Sugihara: 1.
+    /// units of JᵀJ (m² per rad² on position rows); ≥ 0. Sugihara: 1; default 0.1 (fewer
+    /// heavily damped steps far from the target, measured on puma560 and panda).
     pub error_weight: f64,
     /// w_n: bias of the damping, keeps λ > 0 at solutions and at singular configurations, in
-    /// the units of JᵀJ; must be > 0. Sugihara: 1e-3.
+    /// the units of JᵀJ; must be > 0. Sugihara: 1e-3; default 1e-7, because with 1e-3 the
+    /// steps towards targets near the workspace boundary (a nearly stretched Puma elbow, whose
+    /// smallest singular value is below 0.03) contract the error by only ~0.9 per iteration;
+    /// rejected steps still raise the damping where it is needed.
     pub bias: f64,
     /// Factor (> 1) by which μ grows after a rejected step and shrinks (down to 1) after an
     /// accepted one.
@@ -63,10 +67,10 @@ pub struct LmParams {
 impl Default for LmParams {
     fn default() -> Self {
         Self {
-            error_weight: 1.0,
-            bias: 1e-3,
+            error_weight: 0.1,
+            bias: 1e-7,
             rejection_factor: 10.0,
-            stall_iterations: 4,
+            stall_iterations: 3,
             stall_ratio: 0.05,
             secondary_gain: 0.1,
         }

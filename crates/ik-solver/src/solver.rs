@@ -138,7 +138,7 @@ impl<B: DenseBackend> IkSolver<B> {
         let task = CompiledTask::new(target);
         let o = self.options;
         let w = &mut self.work;
-        w.rng = SplitMix64::new(o.random_seed);
+        w.rng = SplitMix64::new(restart_seed(o.random_seed, &task, q));
         w.record = o.record_trajectory;
         w.traj.clear();
         w.limited = o.respect_limits;
@@ -199,6 +199,20 @@ impl<B: DenseBackend> IkSolver<B> {
     pub fn trajectory(&self) -> &[f64] {
         &self.work.traj
     }
+}
+
+/// The seed of a solve's restarts: `random_seed` mixed with the start and the target, so that
+/// restarts differ from problem to problem but equal inputs give equal results.
+fn restart_seed(seed: u64, task: &CompiledTask, q: &[f64]) -> u64 {
+    let p = task.p_des;
+    let r = task.r_des.x_axis + task.r_des.y_axis * 2.0;
+    let mut h = SplitMix64::new(seed);
+    let mut acc = h.next_u64();
+    for x in q.iter().chain(&[p.x, p.y, p.z, r.x, r.y, r.z, task.phi_des]) {
+        acc = SplitMix64::new(acc ^ x.to_bits()).next_u64();
+    }
+    h = SplitMix64::new(acc);
+    h.next_u64()
 }
 
 /// Solves once with a fresh solver: a convenience outside loops (allocates the workspace).

@@ -24,6 +24,8 @@ pub(crate) struct Work<B: DenseBackend> {
     pub backend: B,
     /// Controlled rows of the Jacobian at `q` (first m of 6 rows, n columns).
     pub j: Mat,
+    /// `j` with the columns of joints held at a limit zeroed.
+    pub j_held: Mat,
     /// Task error at `q` (first m entries).
     pub e: [f64; 6],
     /// Task error at the candidate `q_c`.
@@ -57,6 +59,7 @@ impl<B: DenseBackend> Work<B> {
             kin: KinematicsWorkspace::new(robot),
             backend: B::with_capacity(n.max(6), 6),
             j: Mat::zeros(6, n),
+            j_held: Mat::zeros(6, n),
             e: [0.0; 6],
             e_c: [0.0; 6],
             r: [0.0; 6],
