@@ -1,0 +1,280 @@
+//! Cross-algorithm identities on seeded random robots: both DH conventions, mixed revolute
+//! and prismatic joints, off-diagonal inertias, random base/tool, with and without rotors
+//! (both rotor models) and friction.
+
+use dh_model::{
+    Convention, RandomRobotOptions, Robot, RotorModel, SplitMix64, random_configuration, random_robot, random_vector,
+};
+use linalg::{AutoBackend, DenseBackend, Mat};
+use proptest::prelude::*;
+use rnea_dynamics::{
+    DynamicsWorkspace, Motors, RneaOptions, bias_torques, coriolis_matrix, coriolis_torques, crba, friction_torques,
+    gravity_torques, kinetic_energy, mass_matrix_rnea, potential_energy, rnea,
+};
+
+fn robot(seed: u64, n: usize, modified: bool, drives: bool, full: bool) -> Robot {
+    random_robot(
+        seed,
+        n,
+        RandomRobotOptions {
+            convention: if modified { Convention::Modified } else { Convention::Standard },
+            prismatic_probability: 0.35,
+            drives,
+            rotor_model: if full { RotorModel::Full } else { RotorModel::Reflected },
+            base_and_tool: true,
+        },
+    )
+}
+
+struct State {
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    qdd: Vec<f64>,
+}
+
+fn state(r: &Robot, seed: u64) -> State {
+    let mut rng = SplitMix64::new(seed ^ 0x5eed);
+    let n = r.dof();
+    State {
+        q: random_configuration(r, &mut rng),
+        qd: random_vector(n, -2.0, 2.0, &mut rng),
+        qdd: random_vector(n, -2.0, 2.0, &mut rng),
+    }
+}
+
+fn max_abs(m: &Mat) -> f64 {
+    (0..m.nrows()).flat_map(|i| (0..m.ncols()).map(move |j| (i, j))).fold(0.0f64, |a, (i, j)| a.max(m[(i, j)].abs()))
+}
+
+fn rel_mat(a: &Mat, b: &Mat) -> f64 {
+    let d = Mat::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)] - b[(i, j)]);
+    max_abs(&d) / (1.0 + max_abs(b))
+}
+
+fn rel(a: &[f64], b: &[f64]) -> f64 {
+    let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / (1.0 + scale)
+}
+
+fn motors_cases(drives: bool) -> &'static [Motors] {
+    if drives { &[Motors::None, Motors::Model] } else { &[Motors::Model] }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    #[test]
+    fn rnea_columns_equal_crba_symmetric_positive_definite(
+        seed in any::<u64>(), n in 1usize..9, modified in any::<bool>(), drives in any::<bool>(), full in any::<bool>()
+    ) {
+        let r = robot(seed, n, modified, drives, full);
+        let s = state(&r, seed);
+        let mut ws = DynamicsWorkspace::new(&r);
+        let mut chol = AutoBackend::with_capacity(n, n);
+        for &motors in motors_cases(drives) {
+            let a = mass_matrix_rnea(&r, &mut ws, &s.q, motors).unwrap().to_owned();
+            let b = crba(&r, &mut ws, &s.q, motors).unwrap().to_owned();
+            prop_assert!(rel_mat(&a, &b) < 1e-12, "rnea columns vs crba {:e}", rel_mat(&a, &b));
+            prop_assert!(rel_mat(&b, &b.transpose().to_owned()) == 0.0);
+            prop_assert!(chol.cholesky(b.as_ref()).is_ok());
+        }
+    }
+
+    #[test]
+    fn tau_is_mass_times_qdd_plus_bias(
+        seed in any::<u64>(), n in 1usize..9, modified in any::<bool>(), drives in any::<bool>(), full in any::<bool>()
+    ) {
+        let r = robot(seed, n, modified, drives, full);
+        let s = state(&r, seed);
+        let mut ws = DynamicsWorkspace::new(&r);
+        for opts in [RneaOptions::FULL, RneaOptions::RIGID, RneaOptions::INERTIAL] {
+            let tau = rnea(&r, &mut ws, &s.q, &s.qd, &s.qdd, opts).unwrap().to_vec();
+            let bias = bias_torques(&r, &mut ws, &s.q, &s.qd, opts).unwrap().to_vec();
+            let m = crba(&r, &mut ws, &s.q, opts.motors).unwrap();
+            let want: Vec<f64> = (0..n).map(|i| (0..n).map(|j| m[(i, j)] * s.qdd[j]).sum::<f64>() + bias[i]).collect();
+            prop_assert!(rel(&tau, &want) < 1e-12, "{:e}", rel(&tau, &want));
+        }
+    }
+
+    #[test]
+    fn bias_is_coriolis_plus_gravity_plus_friction(
+        seed in any::<u64>(), n in 1usize..9, modified in any::<bool>(), full in any::<bool>()
+    ) {
+        let r = robot(seed, n, modified, true, full);
+        let s = state(&r, seed);
+        let mut ws = DynamicsWorkspace::new(&r);
+        let mut f = vec![0.0; n];
+        friction_torques(&r, &s.qd, &mut f).unwrap();
+        let c = coriolis_torques(&r, &mut ws, &s.q, &s.qd, Motors::Model).unwrap().to_vec();
+        let g = gravity_torques(&r, &mut ws, &s.q, Motors::Model).unwrap().to_vec();
+        let b = bias_torques(&r, &mut ws, &s.q, &s.qd, RneaOptions::FULL).unwrap();
+        let want: Vec<f64> = (0..n).map(|i| c[i] + g[i] + f[i]).collect();
+        prop_assert!(rel(b, &want) < 1e-12);
+    }
+
+    #[test]
+    fn coriolis_matrix_reproduces_the_coriolis_vector_and_mdot_minus_2c_is_skew(
+        seed in any::<u64>(), n in 1usize..8, modified in any::<bool>(), drives in any::<bool>(), full in any::<bool>()
+    ) {
+        let r = robot(seed, n, modified, drives, full);
+        let s = state(&r, seed);
+        let mut ws = DynamicsWorkspace::new(&r);
+        for &motors in motors_cases(drives) {
+            let c = coriolis_matrix(&r, &mut ws, &s.q, &s.qd, motors).unwrap().to_owned();
+            let cqd: Vec<f64> = (0..n).map(|i| (0..n).map(|j| c[(i, j)] * s.qd[j]).sum()).collect();
+            let h = coriolis_torques(&r, &mut ws, &s.q, &s.qd, motors).unwrap();
+            prop_assert!(rel(&cqd, h) < 1e-12, "C·q̇ {:e}", rel(&cqd, h));
+            // Ṁ along q̇ by a central difference (step 1e-6: error ~1e-11 relative)
+            let eps = 1e-6;
+            let qp: Vec<f64> = s.q.iter().zip(&s.qd).map(|(q, v)| q + eps * v).collect();
+            let qm: Vec<f64> = s.q.iter().zip(&s.qd).map(|(q, v)| q - eps * v).collect();
+            let mp = crba(&r, &mut ws, &qp, motors).unwrap().to_owned();
+            let mm = crba(&r, &mut ws, &qm, motors).unwrap().to_owned();
+            let n_mat = Mat::from_fn(n, n, |i, j| (mp[(i, j)] - mm[(i, j)]) / (2.0 * eps) - 2.0 * c[(i, j)]);
+            let skew_err = Mat::from_fn(n, n, |i, j| n_mat[(i, j)] + n_mat[(j, i)]);
+            prop_assert!(max_abs(&skew_err) < 1e-6 * (1.0 + max_abs(&c)), "skew {:e}", max_abs(&skew_err));
+        }
+    }
+
+    #[test]
+    fn kinetic_energy_is_half_qd_m_qd(
+        seed in any::<u64>(), n in 1usize..9, modified in any::<bool>(), drives in any::<bool>(), full in any::<bool>()
+    ) {
+        let r = robot(seed, n, modified, drives, full);
+        let s = state(&r, seed);
+        let mut ws = DynamicsWorkspace::new(&r);
+        for &motors in motors_cases(drives) {
+            let m = crba(&r, &mut ws, &s.q, motors).unwrap();
+            let want: f64 = (0..n).map(|i| (0..n).map(|j| 0.5 * s.qd[i] * m[(i, j)] * s.qd[j]).sum::<f64>()).sum();
+            let t = kinetic_energy(&r, &mut ws, &s.q, &s.qd, motors).unwrap();
+            prop_assert!((t - want).abs() < 1e-12 * (1.0 + want.abs()));
+        }
+    }
+
+    #[test]
+    fn gravity_torques_are_the_gradient_of_the_potential_energy(
+        seed in any::<u64>(), n in 1usize..9, modified in any::<bool>(), drives in any::<bool>(), full in any::<bool>()
+    ) {
+        let r = robot(seed, n, modified, drives, full);
+        let s = state(&r, seed);
+        let mut ws = DynamicsWorkspace::new(&r);
+        for &motors in motors_cases(drives) {
+            let g = gravity_torques(&r, &mut ws, &s.q, motors).unwrap().to_vec();
+            let eps = 1e-6;
+            let grad: Vec<f64> = (0..n).map(|i| {
+                let (mut qp, mut qm) = (s.q.clone(), s.q.clone());
+                qp[i] += eps;
+                qm[i] -= eps;
+                (potential_energy(&r, &mut ws, &qp, motors).unwrap() - potential_energy(&r, &mut ws, &qm, motors).unwrap())
+                    / (2.0 * eps)
+            }).collect();
+            prop_assert!(rel(&grad, &g) < 1e-8, "{:e}", rel(&grad, &g));
+        }
+    }
+
+    #[test]
+    fn power_balance(
+        seed in any::<u64>(), n in 1usize..8, modified in any::<bool>(), drives in any::<bool>(), full in any::<bool>()
+    ) {
+        // q̇ᵀτ = dE/dt + q̇ᵀτ_f along q(t) = q + q̇·t + ½·q̈·t², E = T + V
+        let r = robot(seed, n, modified, drives, full);
+        let s = state(&r, seed);
+        let mut ws = DynamicsWorkspace::new(&r);
+        let tau = rnea(&r, &mut ws, &s.q, &s.qd, &s.qdd, RneaOptions::FULL).unwrap().to_vec();
+        let mut f = vec![0.0; n];
+        friction_torques(&r, &s.qd, &mut f).unwrap();
+        let mut energy = |t: f64| {
+            let q: Vec<f64> = (0..n).map(|i| s.q[i] + s.qd[i] * t + 0.5 * s.qdd[i] * t * t).collect();
+            let qd: Vec<f64> = (0..n).map(|i| s.qd[i] + s.qdd[i] * t).collect();
+            kinetic_energy(&r, &mut ws, &q, &qd, Motors::Model).unwrap() + potential_energy(&r, &mut ws, &q, Motors::Model).unwrap()
+        };
+        let h = 1e-5;
+        let de_dt = (energy(h) - energy(-h)) / (2.0 * h);
+        let power: f64 = s.qd.iter().zip(&tau).map(|(v, t)| v * t).sum();
+        let friction_power: f64 = s.qd.iter().zip(&f).map(|(v, t)| v * t).sum();
+        prop_assert!((power - de_dt - friction_power).abs() < 1e-6 * (1.0 + power.abs()), "{power} {de_dt} {friction_power}");
+    }
+
+    #[test]
+    fn rotor_free_model_equals_rigid_plus_reflected_diagonal(
+        seed in any::<u64>(), n in 1usize..9, modified in any::<bool>()
+    ) {
+        // rotors with inertia but no mass in the reflected model: M = M_rigid + diag(G²·Jm)
+        let mut spec = dh_model::random_robot_spec(seed, n, RandomRobotOptions {
+            convention: if modified { Convention::Modified } else { Convention::Standard },
+            drives: true, ..RandomRobotOptions::default()
+        });
+        for j in &mut spec.joints { j.motor_mass = 0.0; }
+        let r = Robot::new(&spec).unwrap();
+        let s = state(&r, seed);
+        let mut ws = DynamicsWorkspace::new(&r);
+        prop_assert!(!ws.has_rotor_coupling());
+        let m = crba(&r, &mut ws, &s.q, Motors::Model).unwrap().to_owned();
+        let mr = crba(&r, &mut ws, &s.q, Motors::None).unwrap().to_owned();
+        let want = Mat::from_fn(n, n, |i, j| mr[(i, j)] + if i == j { r.joints()[i].reflected_inertia() } else { 0.0 });
+        prop_assert!(rel_mat(&m, &want) < 1e-14);
+    }
+}
+
+#[test]
+fn static_joint_reactions_carry_the_weight() {
+    // at rest, joint 1 carries the whole arm: its force is −Σm·g (in its frame)
+    for modified in [false, true] {
+        for seed in 0..10 {
+            let r = robot(seed, 6, modified, false, false);
+            let s = state(&r, seed);
+            let mut ws = DynamicsWorkspace::new(&r);
+            let zeros = vec![0.0; 6];
+            let tau = rnea(&r, &mut ws, &s.q, &zeros, &zeros, RneaOptions::RIGID).unwrap().to_vec();
+            let total: f64 = r.joints().iter().map(|j| j.link().mass).sum();
+            let f0 = ws.joint_forces()[0];
+            // joint 1's frame is {0} (standard) or {1} (modified): map the weight into it
+            let g0 = r.base().matrix3.transpose() * r.gravity();
+            let weight = if modified {
+                let j = &r.joints()[0];
+                let (theta, _) = j.dh_variables(s.q[0]);
+                let rot = linalg::DMat3::from_rotation_x(j.alpha()) * linalg::DMat3::from_rotation_z(theta);
+                rot.transpose() * g0 * -total
+            } else {
+                g0 * -total
+            };
+            assert!((f0 - weight).length() < 1e-10 * (1.0 + weight.length()), "{f0} vs {weight}");
+            for (i, j) in r.joints().iter().enumerate() {
+                let z = if j.is_revolute() { ws.joint_moments()[i].z } else { ws.joint_forces()[i].z };
+                assert!((z - tau[i]).abs() < 1e-12 * (1.0 + tau[i].abs()));
+            }
+        }
+    }
+}
+
+#[test]
+fn inputs_are_checked() {
+    let r = Robot::builtin("puma560").unwrap();
+    let mut ws = DynamicsWorkspace::new(&r);
+    let ok = [0.0; 6];
+    let bad_len = [0.0; 5];
+    let nan = [0.0, f64::NAN, 0.0, 0.0, 0.0, 0.0];
+    assert!(matches!(
+        rnea(&r, &mut ws, &bad_len, &ok, &ok, RneaOptions::FULL),
+        Err(rnea_dynamics::DynamicsError::Input(_))
+    ));
+    assert!(matches!(
+        rnea(&r, &mut ws, &ok, &nan, &ok, RneaOptions::FULL),
+        Err(rnea_dynamics::DynamicsError::Input(_))
+    ));
+    assert!(matches!(
+        rnea(&r, &mut ws, &ok, &ok, &nan, RneaOptions::FULL),
+        Err(rnea_dynamics::DynamicsError::Input(_))
+    ));
+    assert!(crba(&r, &mut ws, &nan, Motors::Model).is_err());
+    assert!(mass_matrix_rnea(&r, &mut ws, &bad_len, Motors::Model).is_err());
+    assert!(coriolis_matrix(&r, &mut ws, &ok, &bad_len, Motors::Model).is_err());
+    assert!(kinetic_energy(&r, &mut ws, &ok, &nan, Motors::Model).is_err());
+    assert!(potential_energy(&r, &mut ws, &nan, Motors::Model).is_err());
+    let mut out = [0.0; 5];
+    assert!(friction_torques(&r, &ok, &mut out).is_err());
+    let other = Robot::builtin("panda").unwrap();
+    let e = rnea(&other, &mut ws, &[0.0; 7], &[0.0; 7], &[0.0; 7], RneaOptions::FULL).unwrap_err();
+    assert_eq!(e, rnea_dynamics::DynamicsError::WorkspaceMismatch { workspace: 6, robot: 7 });
+    assert!(e.to_string().contains("6 joints"));
+}
