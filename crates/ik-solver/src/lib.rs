@@ -44,7 +44,7 @@
 //!
 //! // a 6-D pose of the Puma 560 to 1e-9 m and rad
 //! let puma = Robot::builtin("puma560")?;
-//! let goal = end_effector_pose(&puma, &[0.3, -0.8, 0.6, 0.2, 0.9, -0.4])?;
+//! let goal = end_effector_pose(&puma, &[0.3, 0.8, -0.6, 0.2, 0.9, -0.4])?;
 //! let mut fast = IkSolver::new(&puma, IkOptions::precise())?;
 //! let r = fast.solve(&puma, &Target::pose(goal), &[0.0; 6])?;
 //! assert!(r.converged() && r.error.position < 1e-9 && r.error.orientation < 1e-9);

@@ -45,9 +45,12 @@ pub(crate) fn attempt<B: DenseBackend>(
     let mut energy = 0.5 * err.norm * err.norm;
     let mut mu = 1.0f64;
     let mut stall = 0usize;
+    // effective secondary gain: cut after a rejected or a slow step, so that the null-space
+    // motion (which raises E at second order) never keeps the task from converging
+    let mut g = if q_des.is_some() { p.secondary_gain } else { 0.0 };
     for it in 1..=max_iterations {
         let lambda = mu * (p.error_weight * energy + p.bias);
-        if !step(w, m, lambda, p.secondary_gain, q_des, false) {
+        if !step(w, m, lambda, g, q_des, false) {
             return (AttemptEnd::NonFinite, err, it - 1);
         }
         // active set: hold the joints that sit on a limit and are pushed out, and re-solve
@@ -58,7 +61,7 @@ pub(crate) fn attempt<B: DenseBackend>(
                     w.j_held[(i, k)] = if held { 0.0 } else { w.j[(i, k)] };
                 }
             }
-            if !step(w, m, lambda, p.secondary_gain, q_des, true) {
+            if !step(w, m, lambda, g, q_des, true) {
                 return (AttemptEnd::NonFinite, err, it - 1);
             }
         }
@@ -79,11 +82,19 @@ pub(crate) fn attempt<B: DenseBackend>(
             energy = energy_c;
             err = err_c;
             mu = (mu / p.rejection_factor).max(1.0);
+            if progress < 0.5 {
+                // slower than Gauss–Newton: the null-space motion is holding the task back
+                g *= 0.5;
+            }
             w.record_q();
             if tolerance.met(&err) {
                 return (AttemptEnd::Converged, err, it);
             }
             progress
+        } else if g.abs() > 1e-6 * p.secondary_gain.abs() {
+            // first drop the secondary motion, then raise the damping
+            g *= 0.25;
+            continue;
         } else {
             mu = (mu * p.rejection_factor).min(MU_MAX);
             0.0
@@ -135,5 +146,142 @@ fn step<B: DenseBackend>(
             ok
         }
         None => w.backend.dls_solve(j, &w.e[..m], lambda.sqrt(), &mut w.dq).is_ok(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use dh_model::{Robot, SplitMix64, random_configuration};
+    use kinematics::end_effector_pose;
+    use linalg::{DAffine3, DVec3, so3_log};
+
+    use crate::{IkOptions, IkSolver, IkStatus, Target, TaskMask};
+
+    fn pose_error(a: &DAffine3, b: &DAffine3) -> (f64, f64) {
+        ((a.translation - b.translation).length(), so3_log(&(a.matrix3 * b.matrix3.transpose())).length())
+    }
+
+    fn random_targets_to_1e9(name: &str, count: usize) {
+        let robot = Robot::builtin(name).unwrap();
+        let mut rng = SplitMix64::new(11);
+        let mut solver = IkSolver::new(&robot, IkOptions::precise()).unwrap();
+        for case in 0..count {
+            let goal = end_effector_pose(&robot, &random_configuration(&robot, &mut rng)).unwrap();
+            let start = random_configuration(&robot, &mut rng);
+            let res = solver.solve(&robot, &Target::pose(goal), &start).unwrap();
+            assert!(res.converged(), "{name} case {case}: {:?}", res.status);
+            assert!(robot.within_limits(&res.q), "{name} case {case}: {:?} outside the limits", res.q);
+            let (dp, dr) = pose_error(&end_effector_pose(&robot, &res.q).unwrap(), &goal);
+            assert!(dp < 1e-9 && dr < 1e-9, "{name} case {case}: FK off by {dp} m, {dr} rad");
+            assert!((dp - res.error.position).abs() < 1e-12 && (dr - res.error.orientation).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn puma560_poses_to_1e9() {
+        random_targets_to_1e9("puma560", 100);
+    }
+
+    #[test]
+    fn panda_poses_to_1e9() {
+        random_targets_to_1e9("panda", 100);
+    }
+
+    #[test]
+    fn stanford_poses_with_a_prismatic_joint() {
+        random_targets_to_1e9("stanford", 30);
+    }
+
+    #[test]
+    fn masked_tasks_control_only_their_rows() {
+        let robot = Robot::builtin("panda").unwrap();
+        let mut rng = SplitMix64::new(5);
+        let mut solver = IkSolver::new(&robot, IkOptions::precise()).unwrap();
+        let masks = [
+            TaskMask::POSITION,
+            TaskMask::ORIENTATION,
+            TaskMask::from_rows([true, false, true, false, false, true]),
+            TaskMask::from_rows([false, true, false, true, true, false]),
+        ];
+        for mask in masks {
+            for _ in 0..10 {
+                let goal = end_effector_pose(&robot, &random_configuration(&robot, &mut rng)).unwrap();
+                let start = random_configuration(&robot, &mut rng);
+                let res = solver.solve(&robot, &Target::masked(goal, mask), &start).unwrap();
+                assert!(res.converged(), "{mask:?}: {:?}", res.status);
+                let t = end_effector_pose(&robot, &res.q).unwrap();
+                let dp = goal.translation - t.translation;
+                let dw = so3_log(&(goal.matrix3 * t.matrix3.transpose()));
+                let full = [dp.x, dp.y, dp.z, dw.x, dw.y, dw.z];
+                for (row, v) in full.iter().enumerate() {
+                    if mask.contains(row) {
+                        assert!(v.abs() < 1e-9, "{mask:?} row {row}: {v}");
+                    }
+                }
+            }
+        }
+        // position only through its own variant
+        let goal = end_effector_pose(&robot, &random_configuration(&robot, &mut rng)).unwrap();
+        let res = solver.solve(&robot, &Target::position(goal.translation), &[0.0; 7]).unwrap();
+        assert!(res.converged() && res.error.orientation == 0.0);
+        let t = end_effector_pose(&robot, &res.q).unwrap();
+        assert!((t.translation - goal.translation).length() < 1e-9);
+    }
+
+    #[test]
+    fn singular_targets_are_handled_by_the_damping() {
+        // Puma 560 at q = 0: wrist singular (q5 = 0), the start of the classic singularity cases
+        let puma = Robot::builtin("puma560").unwrap();
+        let mut solver = IkSolver::new(&puma, IkOptions::precise()).unwrap();
+        let goal = end_effector_pose(&puma, &[0.0; 6]).unwrap();
+        let res = solver.solve(&puma, &Target::pose(goal), &[0.2, -0.3, 0.4, 0.5, 0.3, -0.2]).unwrap();
+        assert!(res.converged(), "{:?}", res.status);
+        // starting exactly on the singular configuration, towards a nearby pose
+        let goal = end_effector_pose(&puma, &[0.1, 0.1, -0.1, 0.2, 0.05, 0.3]).unwrap();
+        let res = solver.solve(&puma, &Target::pose(goal), &[0.0; 6]).unwrap();
+        assert!(res.converged(), "{:?}", res.status);
+        // planar3 fully stretched: the target lies on the workspace boundary (rank-2 Jacobian)
+        let planar3 = Robot::builtin("planar3").unwrap();
+        let mut solver = IkSolver::new(&planar3, IkOptions::default()).unwrap();
+        let res = solver.solve(&planar3, &Target::planar(3.0, 0.0, 0.0), &[0.3, -0.2, 0.1]).unwrap();
+        assert!(res.converged(), "{:?}", res.status);
+        assert!(res.q.iter().all(|x| crate::wrap_angle(*x).abs() < 2e-3), "{:?}", res.q);
+    }
+
+    #[test]
+    fn unreachable_target_ends_with_the_best_error() {
+        let puma = Robot::builtin("puma560").unwrap();
+        let options = IkOptions::default().with_max_restarts(3);
+        let mut solver = IkSolver::new(&puma, options).unwrap();
+        // 3 m away: the Puma reaches less than 1 m
+        let target = Target::position(DVec3::new(3.0, 0.0, 0.5));
+        let res = solver.solve(&puma, &target, &[0.0; 6]).unwrap();
+        let (IkStatus::Stalled { error } | IkStatus::IterationLimit { error }) = res.status else {
+            panic!("{:?}", res.status)
+        };
+        assert_eq!(error, res.error.norm);
+        assert!(error > 2.0 && error < 3.0, "{error}");
+        assert!(puma.within_limits(&res.q));
+        assert_eq!(res.restarts, 3);
+        assert!(res.iterations <= options.max_iterations * 4);
+        let t = end_effector_pose(&puma, &res.q).unwrap();
+        assert!(((t.translation - DVec3::new(3.0, 0.0, 0.5)).length() - error).abs() < 1e-12);
+    }
+
+    #[test]
+    fn secondary_goal_moves_a_redundant_arm_towards_q_des() {
+        let panda = Robot::builtin("panda").unwrap();
+        let goal = end_effector_pose(&panda, &[0.3, -0.4, 0.2, -2.0, 0.1, 1.6, 0.5]).unwrap();
+        let q_des = [0.0, 0.0, 0.0, -1.5, 0.0, 1.5, 0.8];
+        let start = [0.5, 0.2, -0.3, -1.8, 0.4, 1.2, 0.0];
+        let distance = |q: &[f64]| q.iter().zip(&q_des).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt();
+        let mut results = vec![];
+        for on in [false, true] {
+            let mut solver = IkSolver::new(&panda, IkOptions::precise().with_secondary_goal(on)).unwrap();
+            let res = solver.solve_with_secondary(&panda, &Target::pose(goal), &start, &q_des).unwrap();
+            assert!(res.converged(), "{on}: {:?}", res.status);
+            results.push(distance(&res.q));
+        }
+        assert!(results[1] < results[0], "‖q − q_des‖: {} without, {} with the secondary goal", results[0], results[1]);
     }
 }

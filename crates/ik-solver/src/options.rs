@@ -229,8 +229,10 @@ impl IkOptions {
     /// [`IkError::InvalidOption`] naming the first field out of range.
     pub fn validate(&self) -> Result<(), IkError> {
         let bad = |field, value, reason| Err(IkError::InvalidOption { field, value, reason });
-        let positive = |field, v: f64| if v.is_finite() && v > 0.0 { Ok(()) } else { bad(field, v, "must be finite and > 0") };
-        let nonneg = |field, v: f64| if v.is_finite() && v >= 0.0 { Ok(()) } else { bad(field, v, "must be finite and ≥ 0") };
+        let positive =
+            |field, v: f64| if v.is_finite() && v > 0.0 { Ok(()) } else { bad(field, v, "must be finite and > 0") };
+        let nonneg =
+            |field, v: f64| if v.is_finite() && v >= 0.0 { Ok(()) } else { bad(field, v, "must be finite and ≥ 0") };
         match self.tolerance {
             Tolerance::ErrorNorm(t) => positive("tolerance", t)?,
             Tolerance::Separate { position, orientation } => {

@@ -157,9 +157,7 @@ impl<B: DenseBackend> IkSolver<B> {
             w.record_q();
             let (end, err, iterations) = match &o.method {
                 Method::Dls(p) => dls::attempt(robot, w, &task, p, &o.tolerance, o.max_iterations, q_des),
-                Method::LevenbergMarquardt(p) => {
-                    lm::attempt(robot, w, &task, p, &o.tolerance, o.max_iterations, q_des)
-                }
+                Method::LevenbergMarquardt(p) => lm::attempt(robot, w, &task, p, &o.tolerance, o.max_iterations, q_des),
             };
             total += iterations;
             last = end;
@@ -221,4 +219,106 @@ fn restart_seed(seed: u64, task: &CompiledTask, q: &[f64]) -> u64 {
 /// As [`IkSolver::new`] and [`IkSolver::solve`].
 pub fn solve_ik(robot: &Robot, target: &Target, q0: &[f64], options: IkOptions) -> Result<IkResult, IkError> {
     IkSolver::new(robot, options)?.solve(robot, target, q0)
+}
+
+#[cfg(test)]
+mod tests {
+    use dh_model::{ModelError, Robot};
+    use linalg::{DAffine3, DVec3};
+
+    use super::*;
+    use crate::{DlsParams, Tolerance};
+
+    #[test]
+    fn bad_input_is_an_error() {
+        let puma = Robot::builtin("puma560").unwrap();
+        let mut s = IkSolver::new(&puma, IkOptions::default()).unwrap();
+        let t = Target::pose(DAffine3::from_translation(DVec3::new(0.3, 0.1, 0.4)));
+        assert!(matches!(
+            s.solve(&puma, &t, &[0.0; 5]),
+            Err(IkError::Input(ModelError::DimensionMismatch { what: "q0", expected: 6, got: 5 }))
+        ));
+        assert!(matches!(
+            s.solve(&puma, &t, &[0.0, f64::NAN, 0.0, 0.0, 0.0, 0.0]),
+            Err(IkError::Input(ModelError::NonFiniteInput { what: "q0", index: 1, .. }))
+        ));
+        assert!(matches!(
+            s.solve_with_secondary(&puma, &t, &[0.0; 6], &[0.0; 7]),
+            Err(IkError::Input(ModelError::DimensionMismatch { what: "q_des", .. }))
+        ));
+        let nan = Target::pose(DAffine3::from_translation(DVec3::new(f64::NAN, 0.0, 0.0)));
+        assert!(matches!(s.solve(&puma, &nan, &[0.0; 6]), Err(IkError::NonFiniteTarget { .. })));
+        assert!(matches!(
+            s.solve(&puma, &Target::planar(0.0, f64::INFINITY, 0.0), &[0.0; 6]),
+            Err(IkError::NonFiniteTarget { component: "y", .. })
+        ));
+        let panda = Robot::builtin("panda").unwrap();
+        assert!(matches!(s.solve(&panda, &t, &[0.0; 7]), Err(IkError::WorkspaceMismatch { solver: 6, robot: 7 })));
+        let bad = IkOptions::default().with_tolerance(Tolerance::Separate { position: -1.0, orientation: 1e-6 });
+        assert!(IkSolver::new(&puma, bad).is_err());
+        assert!(s.set_options(bad).is_err());
+        assert_eq!(s.options(), &IkOptions::default());
+    }
+
+    #[test]
+    fn runaway_iterates_end_with_a_status() {
+        // absurd gains overflow q to ∞: the solve stops with NonFinite and the best finite iterate
+        let planar3 = Robot::builtin("planar3").unwrap();
+        let options = IkOptions {
+            method: Method::Dls(DlsParams { gain: [1e300; 6], dt: 1e10, ..DlsParams::seed() }),
+            ..IkOptions::seed()
+        };
+        let mut s = IkSolver::new(&planar3, options).unwrap();
+        let r = s.solve(&planar3, &Target::planar(1.0, 1.0, 0.0), &[0.1, 0.2, 0.3]).unwrap();
+        assert!(matches!(r.status, IkStatus::NonFinite { .. }), "{:?}", r.status);
+        assert!(r.q.iter().all(|x| x.is_finite()));
+        assert!(r.error.norm.is_finite());
+    }
+
+    #[test]
+    fn iterations_are_bounded_and_results_reproducible() {
+        let puma = Robot::builtin("puma560").unwrap();
+        let options = IkOptions::default().with_max_iterations(7).with_max_restarts(4).with_trajectory(true);
+        let mut s = IkSolver::new(&puma, options).unwrap();
+        let far = Target::position(DVec3::new(0.0, 0.0, 5.0));
+        let a = s.solve(&puma, &far, &[0.1; 6]).unwrap();
+        assert!(!a.converged());
+        assert!(a.iterations <= 7 * 5, "{}", a.iterations);
+        let b = s.solve(&puma, &far, &[0.1; 6]).unwrap();
+        assert_eq!(a, b);
+        // the trajectory starts at the start and holds only in-limit rows
+        let traj = a.trajectory.unwrap();
+        assert_eq!(traj.row(0).unwrap(), &[0.1; 6]);
+        assert!(traj.rows().all(|q| puma.within_limits(q)));
+        assert_eq!(traj.to_rows().len(), traj.len());
+    }
+
+    #[test]
+    fn in_place_solve_agrees_with_solve() {
+        let panda = Robot::builtin("panda").unwrap();
+        let goal = kinematics::end_effector_pose(&panda, &[0.2, 0.3, -0.1, -1.9, 0.2, 1.7, 0.4]).unwrap();
+        let mut s = IkSolver::new(&panda, IkOptions::default()).unwrap();
+        let start = [0.0, 0.0, 0.0, -1.5, 0.0, 1.5, 0.0];
+        let r = s.solve(&panda, &Target::pose(goal), &start).unwrap();
+        let mut q = start;
+        let o = s.solve_in_place(&panda, &Target::pose(goal), &mut q, None).unwrap();
+        assert!(o.converged() && r.converged());
+        assert_eq!(q.as_slice(), r.q.as_slice());
+        assert_eq!((o.iterations, o.restarts, o.error), (r.iterations, r.restarts, r.error));
+        assert!(r.trajectory.is_none() && s.trajectory().is_empty());
+        let via_fn = solve_ik(&panda, &Target::pose(goal), &start, IkOptions::default()).unwrap();
+        assert_eq!(via_fn, r);
+    }
+
+    #[test]
+    fn limits_hold_from_a_start_outside_them() {
+        let panda = Robot::builtin("panda").unwrap();
+        let goal = kinematics::end_effector_pose(&panda, &[0.2, 0.3, -0.1, -1.9, 0.2, 1.7, 0.4]).unwrap();
+        let mut s = IkSolver::new(&panda, IkOptions::default().with_trajectory(true)).unwrap();
+        // q4 = 0 lies above panda's upper limit −0.0698
+        let r = s.solve(&panda, &Target::pose(goal), &[0.0; 7]).unwrap();
+        assert!(r.converged(), "{:?}", r.status);
+        assert!(panda.within_limits(&r.q));
+        assert!(r.trajectory.unwrap().rows().all(|q| panda.within_limits(q)));
+    }
 }
