@@ -26,7 +26,7 @@
 
 use dh_model::{Convention, Robot, RotorModel};
 use linalg::{DMat3, DVec3};
-use crate::shim::{Motors, RneaOptions};
+use rnea_dynamics::{Motors, RneaOptions};
 
 use crate::SimError;
 
@@ -90,6 +90,13 @@ impl AbaWorkspace {
     #[must_use]
     pub fn dof(&self) -> usize {
         self.qdd.len()
+    }
+
+    /// The articulated inertias D_i of the last call (+ armature), length n: all > 0 for a
+    /// valid model.
+    #[must_use]
+    pub(crate) fn d_pivots(&self) -> &[f64] {
+        &self.d
     }
 
     /// Joint accelerations of the last [`aba`] call.

@@ -7,6 +7,9 @@ pub enum SimError {
     /// A joint vector of the wrong length or with NaN/∞ (the model's check).
     #[error(transparent)]
     Input(#[from] dh_model::ModelError),
+    /// An error of the inverse-dynamics layer (rnea-dynamics).
+    #[error(transparent)]
+    Dynamics(#[from] rnea_dynamics::DynamicsError),
     /// A dense factorisation failed (e.g. a mass matrix that is not positive definite).
     #[error(transparent)]
     Linalg(#[from] linalg::LinalgError),

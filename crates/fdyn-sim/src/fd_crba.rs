@@ -1,0 +1,56 @@
+//! Forward dynamics by the composite-rigid-body algorithm and a Cholesky solve (Featherstone
+//! 2008, ch. 6: "the joint-space inertia matrix", §6.5 sparse factorisation aside).
+
+use dh_model::Robot;
+use linalg::DenseBackend;
+use rnea_dynamics::{RneaOptions, bias_torques_unchecked, crba_unchecked};
+
+use crate::{FdWorkspace, SimError};
+
+/// Forward dynamics `q̈ = M(q)⁻¹·(τ − τ′(q, q̇))` with M(q) by the composite-rigid-body
+/// algorithm ([`crba`](rnea_dynamics::crba), O(n²)) and τ′ = C·q̇ + g (+ friction) by one RNEA
+/// pass with q̈ = 0, solved by Cholesky (`L·Lᵀ = M`; solved with, not inverted: see
+/// [`fd_rnea_columns`](crate::fd_rnea_columns)). Pinocchio's `crba` + `nonLinearEffects` +
+/// `cholesky::solve`.
+///
+/// Supports every model feature, Siciliano's full rotor model included. `q`, `qd`, `tau`:
+/// length `robot.dof()`; the result lands in [`FdWorkspace::qdd`].
+///
+/// # Errors
+/// [`SimError::Input`], [`SimError::WorkspaceMismatch`]; [`SimError::Linalg`] if M is not
+/// positive definite.
+pub fn fd_crba<'w>(
+    robot: &Robot,
+    ws: &'w mut FdWorkspace,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    opts: RneaOptions,
+) -> Result<&'w [f64], SimError> {
+    ws.check(robot, q, qd, tau)?;
+    fd_crba_unchecked(robot, ws, q, qd, tau, opts)?;
+    Ok(&ws.qdd)
+}
+
+/// [`fd_crba`] without the input checks.
+///
+/// # Errors
+/// [`SimError::Linalg`] if M is not positive definite.
+pub fn fd_crba_unchecked(
+    robot: &Robot,
+    ws: &mut FdWorkspace,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    opts: RneaOptions,
+) -> Result<(), SimError> {
+    let bias = bias_torques_unchecked(robot, &mut ws.dynamics, q, qd, opts);
+    ws.bias.copy_from_slice(bias);
+    for ((x, t), b) in ws.qdd.iter_mut().zip(tau).zip(bias) {
+        *x = t - b;
+    }
+    let m = crba_unchecked(robot, &mut ws.dynamics, q, opts.motors);
+    ws.backend.cholesky(m)?;
+    ws.backend.cholesky_solve_in_place(&mut ws.qdd)?;
+    Ok(())
+}

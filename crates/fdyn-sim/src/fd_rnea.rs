@@ -1,0 +1,63 @@
+//! Forward dynamics the seed's way: M(q) from n RNEA columns, τ′ from one RNEA call with
+//! q̈ = 0, then a Cholesky solve (Siciliano et al. 2009, §7.6: "the inertia matrix …
+//! column by column"; Walker & Orin 1982, method 1).
+
+use dh_model::Robot;
+use linalg::DenseBackend;
+use rnea_dynamics::{RneaOptions, bias_torques_unchecked, mass_matrix_rnea_unchecked};
+
+use crate::{FdWorkspace, SimError};
+
+/// Forward dynamics `q̈ = M(q)⁻¹·(τ − τ′(q, q̇))` with M(q) from n RNEA columns
+/// ([`mass_matrix_rnea`](rnea_dynamics::mass_matrix_rnea)) and τ′ = C(q, q̇)·q̇ + g(q)
+/// (+ friction) from RNEA with q̈ = 0, then `L·Lᵀ = M`, two triangular solves.
+///
+/// M is *solved with*, never inverted (the seed computes M⁻¹): a Cholesky factorisation plus
+/// two triangular solves costs n³/6 + 2n² flops against ≈ n³ + n² for an inverse and a
+/// product, it is backward stable (the error is that of a nearby M, whatever the condition
+/// number), and it reports an indefinite M (a broken model) instead of returning garbage.
+///
+/// `q`, `qd`, `tau`: length `robot.dof()` (rad or m, rad/s or m/s, N·m or N, link side).
+/// `opts`: gravity, friction (evaluated at `qd`, subtracted from τ) and rotors (every rotor
+/// model, the full one included). O(n³) overall (n RNEA passes of O(n) each make M in
+/// O(n²)). The result lands in the workspace ([`FdWorkspace::qdd`]).
+///
+/// # Errors
+/// [`SimError::Input`], [`SimError::WorkspaceMismatch`]; [`SimError::Linalg`] if M is not
+/// positive definite (a joint without inertia).
+pub fn fd_rnea_columns<'w>(
+    robot: &Robot,
+    ws: &'w mut FdWorkspace,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    opts: RneaOptions,
+) -> Result<&'w [f64], SimError> {
+    ws.check(robot, q, qd, tau)?;
+    fd_rnea_columns_unchecked(robot, ws, q, qd, tau, opts)?;
+    Ok(&ws.qdd)
+}
+
+/// [`fd_rnea_columns`] without the input checks (wrong lengths panic, NaN propagates into a
+/// [`SimError::Linalg`] or the result).
+///
+/// # Errors
+/// [`SimError::Linalg`] if M is not positive definite.
+pub fn fd_rnea_columns_unchecked(
+    robot: &Robot,
+    ws: &mut FdWorkspace,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    opts: RneaOptions,
+) -> Result<(), SimError> {
+    let bias = bias_torques_unchecked(robot, &mut ws.dynamics, q, qd, opts);
+    ws.bias.copy_from_slice(bias);
+    for ((x, t), b) in ws.qdd.iter_mut().zip(tau).zip(bias) {
+        *x = t - b;
+    }
+    let m = mass_matrix_rnea_unchecked(robot, &mut ws.dynamics, q, opts.motors);
+    ws.backend.cholesky(m)?;
+    ws.backend.cholesky_solve_in_place(&mut ws.qdd)?;
+    Ok(())
+}

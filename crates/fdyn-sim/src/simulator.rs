@@ -1,0 +1,594 @@
+//! The simulator: forward dynamics, friction with stick–slip, an integrator and a recorder,
+//! with every buffer allocated once.
+
+use dh_model::Robot;
+use linalg::Mat;
+use rnea_dynamics::{RneaOptions, kinetic_energy, potential_energy};
+
+use crate::dopri5::{Dopri5Buffers, dopri5_advance};
+use crate::euler::euler_step;
+use crate::integrator::Rhs;
+use crate::rk4::{Rk4Buffers, rk4_step};
+use crate::semi_implicit::semi_implicit_step;
+use crate::stick_slip::{band_excess, locked_accelerations};
+use crate::{
+    Actuation, FdMethod, FdWorkspace, Integrator, SimError, Trajectory, aba_supports, forward_dynamics_unchecked,
+};
+
+/// Options of a simulation. [`Default`]: RK4, Δt = 1 ms, 10 s, every step recorded, automatic
+/// forward-dynamics method, the full model (gravity, friction, rotors), stick–slip on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimOptions {
+    /// Time integrator.
+    pub integrator: Integrator,
+    /// Time step Δt (s), > 0: the fixed step of Euler, semi-implicit Euler and RK4, the output
+    /// interval of Dormand–Prince (which takes adaptive steps inside it). Stick–slip
+    /// transitions are decided at multiples of Δt.
+    pub dt: f64,
+    /// Simulated time (s), ≥ 0; the last step is shortened to end exactly there.
+    pub duration: f64,
+    /// Record every k-th step (k ≥ 1); the initial and the final state are always recorded.
+    pub record_every: usize,
+    /// Forward-dynamics method (resolved once per simulator, see [`FdMethod::resolve`]).
+    pub fd_method: FdMethod,
+    /// Which model terms act: gravity, friction (the robot's link-side law, with stick–slip
+    /// when [`stick_slip`](Self::stick_slip)), rotors ([`Motors::Model`]).
+    pub model: RneaOptions,
+    /// Coulomb stick–slip handling (see the crate doc). Off: the plain law with Tc(0) = 0,
+    /// which chatters around q̇ = 0 and never comes exactly to rest.
+    pub stick_slip: bool,
+}
+
+impl Default for SimOptions {
+    fn default() -> Self {
+        Self {
+            integrator: Integrator::Rk4,
+            dt: 1e-3,
+            duration: 10.0,
+            record_every: 1,
+            fd_method: FdMethod::Auto,
+            model: RneaOptions::FULL,
+            stick_slip: true,
+        }
+    }
+}
+
+impl SimOptions {
+    /// The seed's experiment: semi-implicit Euler with Δt = 0.5 s, forward dynamics from RNEA
+    /// columns, the full model; `duration` as given.
+    #[must_use]
+    pub fn seed(duration: f64) -> Self {
+        Self {
+            integrator: Integrator::SemiImplicitEuler,
+            dt: 0.5,
+            duration,
+            fd_method: FdMethod::RneaColumns,
+            ..Self::default()
+        }
+    }
+
+    fn validate(&self) -> Result<(), SimError> {
+        if !(self.dt.is_finite() && self.dt > 0.0) {
+            return Err(SimError::InvalidOption { option: "dt", value: self.dt, reason: "must be finite and > 0" });
+        }
+        if !(self.duration.is_finite() && self.duration >= 0.0) {
+            return Err(SimError::InvalidOption {
+                option: "duration",
+                value: self.duration,
+                reason: "must be finite and ≥ 0",
+            });
+        }
+        if self.record_every == 0 {
+            return Err(SimError::InvalidOption { option: "record_every", value: 0.0, reason: "must be ≥ 1" });
+        }
+        if let Integrator::Dopri5(o) = self.integrator {
+            for (option, value) in [("atol", o.atol), ("rtol", o.rtol), ("h_min", o.h_min)] {
+                if !(value.is_finite() && value > 0.0) {
+                    return Err(SimError::InvalidOption { option, value, reason: "must be finite and > 0" });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Number of steps of a run: ⌈duration / Δt⌉ (a duration within 1e-9·Δt of a multiple
+    /// counts as that multiple).
+    #[must_use]
+    pub fn steps(&self) -> usize {
+        let r = self.duration / self.dt;
+        if (r - r.round()).abs() < 1e-9 { r.round() as usize } else { r.ceil() as usize }
+    }
+}
+
+/// The dynamics as the integrators see them, `ẏ = f(t, y)` with `y = (q, q̇, D, W)`.
+#[derive(Debug)]
+struct Plant {
+    robot: Robot,
+    n: usize,
+    method: FdMethod,
+    model: RneaOptions,
+    /// The model without friction: what forward dynamics evaluates (friction is added here).
+    inner: RneaOptions,
+    friction: bool,
+    stick_slip: bool,
+    fd: FdWorkspace,
+    masked: Mat,
+    /// Joints locked by static friction (q̇_i = q̈_i = 0).
+    stuck: Vec<bool>,
+    any_stuck: bool,
+    /// Direction a joint at q̇_i = 0 that is not stuck moves in (±1, 0 unknown): selects its
+    /// Coulomb level.
+    zero_dir: Vec<f64>,
+    /// Joints with a Coulomb level on either side.
+    coulomb: Vec<bool>,
+    /// Actuation torque, friction torque and net torque of the last evaluation.
+    tau: Vec<f64>,
+    fric: Vec<f64>,
+    net: Vec<f64>,
+    /// Scratch for stick–slip decisions.
+    cand: Vec<bool>,
+    qd_saved: Vec<f64>,
+    /// Step being taken (1-based) and its start time, for error reports.
+    step: usize,
+    step_t: f64,
+}
+
+struct Eval<'a> {
+    plant: &'a mut Plant,
+    act: &'a mut dyn Actuation,
+}
+
+impl Rhs for Eval<'_> {
+    fn eval(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), SimError> {
+        self.plant.eval(self.act, t, y, dy)
+    }
+}
+
+impl Plant {
+    fn non_finite(&self, what: &'static str, v: &[f64]) -> Result<(), SimError> {
+        match v.iter().position(|x| !x.is_finite()) {
+            Some(index) => {
+                Err(SimError::NonFinite { step: self.step, time: self.step_t, what, index, value: v[index] })
+            }
+            None => Ok(()),
+        }
+    }
+
+    /// Friction torques of the free joints at `qd` (stuck joints: 0, overwritten by the solve).
+    fn friction_torques(&mut self, qd: &[f64]) {
+        if !self.friction {
+            self.fric.fill(0.0);
+            return;
+        }
+        for (i, j) in self.robot.joints().iter().enumerate() {
+            let v = qd[i];
+            self.fric[i] = if self.stuck[i] {
+                0.0
+            } else if v != 0.0 || self.zero_dir[i] == 0.0 {
+                j.friction(v)
+            } else {
+                let [tp, tn] = j.coulomb_link_side();
+                if self.zero_dir[i] > 0.0 { tp } else { tn }
+            };
+        }
+    }
+
+    /// q̈ at (t, q, q̇) into `self.fd.qdd`, `self.tau` and `self.fric` updated.
+    fn accelerations(&mut self, act: &mut dyn Actuation, t: f64, q: &[f64], qd: &[f64]) -> Result<(), SimError> {
+        self.non_finite("q", q)?;
+        self.non_finite("qd", qd)?;
+        act.torque(t, q, qd, &mut self.tau);
+        self.non_finite("tau", &self.tau)?;
+        self.friction_torques(qd);
+        if self.any_stuck {
+            locked_accelerations(
+                &self.robot,
+                &mut self.fd,
+                &mut self.masked,
+                &self.stuck,
+                q,
+                qd,
+                &self.tau,
+                &mut self.fric,
+                self.inner,
+            )?;
+        } else {
+            for i in 0..self.n {
+                self.net[i] = self.tau[i] - self.fric[i];
+            }
+            forward_dynamics_unchecked(&self.robot, &mut self.fd, self.method, q, qd, &self.net, self.inner)?;
+        }
+        let qdd = &self.fd.qdd;
+        self.non_finite("qdd", qdd)
+    }
+
+    fn eval(&mut self, act: &mut dyn Actuation, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), SimError> {
+        let n = self.n;
+        let (q, qd) = (&y[..n], &y[n..2 * n]);
+        self.accelerations(act, t, q, qd)?;
+        dy[..n].copy_from_slice(qd);
+        dy[n..2 * n].copy_from_slice(&self.fd.qdd);
+        let mut p_fric = 0.0;
+        let mut p_act = 0.0;
+        for i in 0..n {
+            p_fric += self.fric[i] * qd[i];
+            p_act += self.tau[i] * qd[i];
+        }
+        dy[2 * n] = p_fric;
+        dy[2 * n + 1] = p_act;
+        Ok(())
+    }
+
+    /// Stick–slip decisions at a step boundary (see [`crate::stick_slip`]). `qd_prev`: the
+    /// velocities at the start of the step just taken (= the current ones initially).
+    /// Returns whether the state or the stuck set changed.
+    fn update_stick(
+        &mut self,
+        act: &mut dyn Actuation,
+        t: f64,
+        y: &mut [f64],
+        qd_prev: &[f64],
+    ) -> Result<bool, SimError> {
+        if !(self.friction && self.stick_slip) {
+            return Ok(false);
+        }
+        let n = self.n;
+        let mut any = false;
+        for i in 0..n {
+            let v = y[n + i];
+            let s_old = if qd_prev[i] != 0.0 { qd_prev[i].signum() } else { self.zero_dir[i] };
+            let crossed = s_old != 0.0 && v * s_old <= 0.0;
+            self.cand[i] = self.coulomb[i] && (self.stuck[i] || v == 0.0 || crossed);
+            any |= self.cand[i];
+        }
+        if !any {
+            return Ok(false);
+        }
+        let (q, rest) = y.split_at_mut(n);
+        let qd = &mut rest[..n];
+        self.qd_saved.copy_from_slice(qd);
+        let mut reset = false;
+        for i in 0..n {
+            if self.cand[i] && qd[i] != 0.0 {
+                qd[i] = 0.0;
+                reset = true;
+            }
+        }
+        let mut changed = reset;
+        loop {
+            for i in 0..n {
+                if self.stuck[i] != self.cand[i] {
+                    changed = true;
+                }
+                self.stuck[i] = self.cand[i];
+            }
+            self.any_stuck = self.stuck.iter().any(|s| *s);
+            if !self.any_stuck {
+                break;
+            }
+            act.torque(t, q, qd, &mut self.tau);
+            self.non_finite("tau", &self.tau)?;
+            self.friction_torques(qd);
+            locked_accelerations(
+                &self.robot,
+                &mut self.fd,
+                &mut self.masked,
+                &self.stuck,
+                q,
+                qd,
+                &self.tau,
+                &mut self.fric,
+                self.inner,
+            )?;
+            let mut worst = None;
+            let mut worst_excess = 0.0;
+            for (i, j) in self.robot.joints().iter().enumerate() {
+                if self.stuck[i] {
+                    let e = band_excess(self.fric[i], j.coulomb_link_side());
+                    if e > worst_excess {
+                        worst_excess = e;
+                        worst = Some(i);
+                    }
+                }
+            }
+            let Some(i) = worst else { break };
+            self.cand[i] = false;
+            if self.qd_saved[i] != 0.0 {
+                // a genuine reversal: keep the velocity the step produced
+                qd[i] = self.qd_saved[i];
+                self.zero_dir[i] = 0.0;
+            } else {
+                self.zero_dir[i] = self.fric[i].signum();
+            }
+        }
+        for i in 0..n {
+            if self.stuck[i] {
+                self.zero_dir[i] = 0.0;
+            }
+        }
+        if reset {
+            // kinetic energy removed by zeroing the residual velocities counts as dissipated
+            let k_before = kinetic_energy(&self.robot, &mut self.fd.dynamics, q, &self.qd_saved, self.model.motors)?;
+            let k_after = kinetic_energy(&self.robot, &mut self.fd.dynamics, q, qd, self.model.motors)?;
+            y[2 * n] += k_before - k_after;
+        }
+        Ok(changed)
+    }
+}
+
+/// A simulation of one robot: forward dynamics ([`FdMethod`]), friction with stick–slip, an
+/// [`Integrator`] and a [`Trajectory`] recorder. Every buffer is allocated in [`Simulator::new`]
+/// (and the trajectory's storage once per [`simulate`](Self::simulate)); steps never allocate.
+///
+/// ```
+/// use dh_model::Robot;
+/// use fdyn_sim::{SimOptions, Simulator, ZeroTorque};
+/// let robot = Robot::builtin("planar3")?;
+/// let mut sim = Simulator::new(&robot, SimOptions { duration: 0.1, ..SimOptions::default() })?;
+/// let traj = sim.simulate(&[0.0; 3], &[0.0; 3], &mut ZeroTorque)?;
+/// assert_eq!(traj.len(), 101);
+/// assert!(traj.q(traj.last())[0] < 0.0); // the arm falls
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug)]
+pub struct Simulator {
+    plant: Plant,
+    opts: SimOptions,
+    /// State y = (q, q̇, dissipated energy, actuator work), length 2n + 2.
+    y: Vec<f64>,
+    /// ẏ at the current state.
+    k1: Vec<f64>,
+    qd_prev: Vec<f64>,
+    rk4: Rk4Buffers,
+    dopri: Dopri5Buffers,
+    /// Steps taken since the last reset.
+    steps_done: usize,
+    t: f64,
+}
+
+impl Simulator {
+    /// A simulator for `robot` with `opts`.
+    ///
+    /// # Errors
+    /// [`SimError::InvalidOption`] for a non-positive Δt, a negative duration, `record_every = 0`
+    /// or non-positive tolerances; [`SimError::Unsupported`] for [`FdMethod::Aba`] on a model
+    /// it does not support.
+    pub fn new(robot: &Robot, opts: SimOptions) -> Result<Self, SimError> {
+        opts.validate()?;
+        let inner = RneaOptions { friction: false, ..opts.model };
+        if opts.fd_method == FdMethod::Aba && !aba_supports(robot, inner) {
+            return Err(SimError::Unsupported { algorithm: "aba", feature: "the full rotor model (rotor coupling)" });
+        }
+        let n = robot.dof();
+        let len = 2 * n + 2;
+        let coulomb = robot.joints().iter().map(|j| j.coulomb_link_side() != [0.0, 0.0]).collect();
+        let plant = Plant {
+            robot: robot.clone(),
+            n,
+            method: opts.fd_method.resolve(robot, inner),
+            model: opts.model,
+            inner,
+            friction: opts.model.friction && robot.has_friction(),
+            stick_slip: opts.stick_slip,
+            fd: FdWorkspace::new(robot),
+            masked: Mat::zeros(n, n),
+            stuck: vec![false; n],
+            any_stuck: false,
+            zero_dir: vec![0.0; n],
+            coulomb,
+            tau: vec![0.0; n],
+            fric: vec![0.0; n],
+            net: vec![0.0; n],
+            cand: vec![false; n],
+            qd_saved: vec![0.0; n],
+            step: 0,
+            step_t: 0.0,
+        };
+        Ok(Self {
+            plant,
+            opts,
+            y: vec![0.0; len],
+            k1: vec![0.0; len],
+            qd_prev: vec![0.0; n],
+            rk4: Rk4Buffers::new(len),
+            dopri: Dopri5Buffers::new(len),
+            steps_done: 0,
+            t: 0.0,
+        })
+    }
+
+    /// The options.
+    #[must_use]
+    pub fn options(&self) -> &SimOptions {
+        &self.opts
+    }
+    /// The robot simulated (a copy).
+    #[must_use]
+    pub fn robot(&self) -> &Robot {
+        &self.plant.robot
+    }
+    /// The forward-dynamics method in use (`Auto` resolved).
+    #[must_use]
+    pub fn fd_method(&self) -> FdMethod {
+        self.plant.method
+    }
+    /// Current time (s).
+    #[must_use]
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+    /// Current joint coordinates.
+    #[must_use]
+    pub fn q(&self) -> &[f64] {
+        &self.y[..self.plant.n]
+    }
+    /// Current joint velocities.
+    #[must_use]
+    pub fn qd(&self) -> &[f64] {
+        let n = self.plant.n;
+        &self.y[n..2 * n]
+    }
+    /// Joint accelerations at the current state.
+    #[must_use]
+    pub fn qdd(&self) -> &[f64] {
+        let n = self.plant.n;
+        &self.k1[n..2 * n]
+    }
+    /// Actuation torques at the current state.
+    #[must_use]
+    pub fn tau(&self) -> &[f64] {
+        &self.plant.tau
+    }
+    /// Friction torques at the current state (link side; the holding torque of a stuck joint).
+    #[must_use]
+    pub fn friction(&self) -> &[f64] {
+        &self.plant.fric
+    }
+    /// Which joints are stuck by static friction now.
+    #[must_use]
+    pub fn stuck(&self) -> &[bool] {
+        &self.plant.stuck
+    }
+    /// Energy dissipated by friction since the reset (J).
+    #[must_use]
+    pub fn dissipated(&self) -> f64 {
+        self.y[2 * self.plant.n]
+    }
+    /// Work done by the actuation since the reset (J).
+    #[must_use]
+    pub fn actuator_work(&self) -> f64 {
+        self.y[2 * self.plant.n + 1]
+    }
+    /// Steps taken since the reset.
+    #[must_use]
+    pub fn steps_done(&self) -> usize {
+        self.steps_done
+    }
+    /// Internal steps (accepted, rejected) of the adaptive integrator since the simulator was made.
+    #[must_use]
+    pub fn adaptive_steps(&self) -> (usize, usize) {
+        (self.dopri.accepted, self.dopri.rejected)
+    }
+
+    /// Kinetic and potential energy at the current state (J), links and (with
+    /// [`Motors::Model`](crate::Motors::Model)) rotors; potential 0 without gravity.
+    ///
+    /// # Errors
+    /// Those of [`kinetic_energy`] (none for a valid state).
+    pub fn energies(&mut self) -> Result<(f64, f64), SimError> {
+        let n = self.plant.n;
+        let motors = self.plant.model.motors;
+        let (q, qd) = (&self.y[..n], &self.y[n..2 * n]);
+        let robot = &self.plant.robot;
+        let ws = &mut self.plant.fd.dynamics;
+        let k = kinetic_energy(robot, ws, q, qd, motors)?;
+        let v = if self.plant.model.gravity { potential_energy(robot, ws, q, motors)? } else { 0.0 };
+        Ok((k, v))
+    }
+
+    /// Starts a run at t = 0 from `q0`, `qd0` (length n): stick–slip state from rest, energies
+    /// zeroed, accelerations evaluated.
+    ///
+    /// # Errors
+    /// [`SimError::Input`] for vectors of the wrong length or with NaN/∞ or an actuation made
+    /// for another number of joints; the errors of the first evaluation.
+    pub fn reset(&mut self, q0: &[f64], qd0: &[f64], actuation: &mut dyn Actuation) -> Result<(), SimError> {
+        let robot = &self.plant.robot;
+        robot.check_vector("q0", q0)?;
+        robot.check_vector("qd0", qd0)?;
+        let n = robot.dof();
+        if let Some(m) = actuation.dof().filter(|m| *m != n) {
+            return Err(dh_model::ModelError::DimensionMismatch { what: "actuation", expected: n, got: m }.into());
+        }
+        self.y[..n].copy_from_slice(q0);
+        self.y[n..2 * n].copy_from_slice(qd0);
+        self.y[2 * n] = 0.0;
+        self.y[2 * n + 1] = 0.0;
+        self.t = 0.0;
+        self.steps_done = 0;
+        self.dopri.h = 0.0;
+        self.plant.stuck.fill(false);
+        self.plant.any_stuck = false;
+        self.plant.zero_dir.fill(0.0);
+        self.plant.tau.fill(0.0);
+        self.plant.step = 0;
+        self.plant.step_t = 0.0;
+        self.qd_prev.copy_from_slice(qd0);
+        self.plant.update_stick(actuation, 0.0, &mut self.y, &self.qd_prev)?;
+        self.plant.eval(actuation, 0.0, &self.y, &mut self.k1)
+    }
+
+    /// Advances the state by one step, to t = (steps + 1)·Δt, or to `t_end` if given.
+    fn advance(&mut self, actuation: &mut dyn Actuation, t_end: f64) -> Result<(), SimError> {
+        let n = self.plant.n;
+        let t = self.t;
+        let dt = t_end - t;
+        self.plant.step = self.steps_done + 1;
+        self.plant.step_t = t;
+        self.qd_prev.copy_from_slice(&self.y[n..2 * n]);
+        let mut k1_valid = false;
+        match self.opts.integrator {
+            Integrator::ExplicitEuler => euler_step(&mut self.y, &self.k1, dt),
+            Integrator::SemiImplicitEuler => semi_implicit_step(n, &mut self.y, &self.k1, dt),
+            Integrator::Rk4 => {
+                let mut f = Eval { plant: &mut self.plant, act: actuation };
+                rk4_step(&mut f, t, dt, &mut self.y, &self.k1, &mut self.rk4)?;
+            }
+            Integrator::Dopri5(o) => {
+                let mut f = Eval { plant: &mut self.plant, act: actuation };
+                dopri5_advance(&mut f, t, t_end, &mut self.y, &mut self.k1, &mut self.dopri, &o)?;
+                k1_valid = true;
+            }
+        }
+        self.plant.non_finite("q", &self.y[..n])?;
+        self.plant.non_finite("qd", &self.y[n..2 * n])?;
+        self.t = t_end;
+        self.steps_done += 1;
+        let changed = self.plant.update_stick(actuation, t_end, &mut self.y, &self.qd_prev)?;
+        if changed || !k1_valid {
+            self.plant.eval(actuation, t_end, &self.y, &mut self.k1)?;
+        }
+        Ok(())
+    }
+
+    /// One step of Δt from the current state (after [`reset`](Self::reset)).
+    ///
+    /// # Errors
+    /// [`SimError::NonFinite`] naming the step and its start time when the state, the torque
+    /// or the acceleration becomes NaN/∞; [`SimError::StepSizeTooSmall`] (Dormand–Prince);
+    /// [`SimError::Linalg`] if M loses positive definiteness.
+    pub fn step(&mut self, actuation: &mut dyn Actuation) -> Result<(), SimError> {
+        let t_end = (self.steps_done + 1) as f64 * self.opts.dt;
+        self.advance(actuation, t_end)
+    }
+
+    fn record(&mut self, traj: &mut Trajectory) -> Result<(), SimError> {
+        let (k, v) = self.energies()?;
+        let n = self.plant.n;
+        let y = &self.y;
+        traj.push(self.t, &y[..n], &y[n..2 * n], &self.k1[n..2 * n], &self.plant.tau, [k, v, y[2 * n], y[2 * n + 1]]);
+        Ok(())
+    }
+
+    /// Runs the whole simulation of [`SimOptions::duration`] from `q0`, `qd0` under
+    /// `actuation` and returns the recorded [`Trajectory`].
+    ///
+    /// # Errors
+    /// Those of [`reset`](Self::reset) and [`step`](Self::step): a diverging run stops with
+    /// [`SimError::NonFinite`] instead of returning garbage.
+    pub fn simulate(&mut self, q0: &[f64], qd0: &[f64], actuation: &mut dyn Actuation) -> Result<Trajectory, SimError> {
+        let steps = self.opts.steps();
+        let every = self.opts.record_every;
+        let mut traj = Trajectory::with_capacity(self.plant.n, steps / every + 2);
+        self.reset(q0, qd0, actuation)?;
+        self.record(&mut traj)?;
+        for k in 1..=steps {
+            let t_end = if k == steps { self.opts.duration } else { k as f64 * self.opts.dt };
+            self.advance(actuation, t_end)?;
+            if k % every == 0 || k == steps {
+                self.record(&mut traj)?;
+            }
+        }
+        Ok(traj)
+    }
+}
