@@ -70,6 +70,22 @@ fn unperturbed_copy_passes_and_a_perturbed_value_fails_exactly_its_quantity() {
 }
 
 #[test]
+fn one_perturbed_torque_fails_exactly_tau() {
+    let dir = perturbed_copy("perturbed-tau", "puma560_rotor.json", |j| {
+        let x = &mut j["cases"][11]["tau"][2];
+        *x = Value::from(x.as_f64().unwrap() * (1.0 + 1e-8));
+    });
+    let report = validate(&reference_only(&dir)).unwrap();
+    let failures: Vec<_> = report.failures().collect();
+    assert_eq!(failures.len(), 1, "{failures:#?}");
+    assert_eq!((failures[0].robot.as_str(), failures[0].quantity.as_str()), ("puma560_rotor", "tau"));
+    assert!(failures[0].note.contains("case 11"), "{}", failures[0].note);
+    // every other quantity of the file is still compared and passes
+    let tau_rigid = report.rows.iter().find(|r| r.quantity == "tau_rigid").unwrap();
+    assert_eq!((tau_rigid.status, tau_rigid.cases), (Status::Pass, 20));
+}
+
+#[test]
 fn malformed_and_unreadable_files_fail_with_the_reason() {
     let dir = scratch("malformed");
     std::fs::write(dir.join("broken.json"), "{ \"name\": \"broken\", \"joints\": [").unwrap();

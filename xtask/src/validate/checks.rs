@@ -30,13 +30,23 @@ fn random_specs() -> Vec<(&'static str, u64, usize, RandomRobotOptions)> {
             "random-std-drives-reflected-7",
             103,
             7,
-            RandomRobotOptions { convention: Convention::Standard, drives: true, rotor_model: RotorModel::Reflected, ..base },
+            RandomRobotOptions {
+                convention: Convention::Standard,
+                drives: true,
+                rotor_model: RotorModel::Reflected,
+                ..base
+            },
         ),
         (
             "random-mod-drives-full-7",
             104,
             7,
-            RandomRobotOptions { convention: Convention::Modified, drives: true, rotor_model: RotorModel::Full, ..base },
+            RandomRobotOptions {
+                convention: Convention::Modified,
+                drives: true,
+                rotor_model: RotorModel::Full,
+                ..base
+            },
         ),
     ]
 }

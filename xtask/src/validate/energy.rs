@@ -13,7 +13,13 @@ use linalg::DVec3;
 
 /// Velocity of a point rigidly attached to link `last` (0-based; the base for `None`), and
 /// the angular velocity of that link, from the joint axes of the last FK call.
-fn point_velocity(robot: &Robot, ws: &KinematicsWorkspace, last: Option<usize>, p: DVec3, qd: &[f64]) -> (DVec3, DVec3) {
+fn point_velocity(
+    robot: &Robot,
+    ws: &KinematicsWorkspace,
+    last: Option<usize>,
+    p: DVec3,
+    qd: &[f64],
+) -> (DVec3, DVec3) {
     let (mut v, mut w) = (DVec3::ZERO, DVec3::ZERO);
     let Some(last) = last else { return (v, w) };
     for j in 0..=last {

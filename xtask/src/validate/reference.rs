@@ -8,8 +8,12 @@ use std::collections::BTreeSet;
 use std::path::Path;
 
 use dh_model::{RefValue, ReferenceCase, ReferenceFile, Robot, load_reference};
+use fdyn_sim::{AbaWorkspace, aba, aba_supports};
 use kinematics::{KinematicsWorkspace, forward_kinematics, jacobian};
 use linalg::{MatRef, affine_to_rows};
+use rnea_dynamics::{
+    DynamicsWorkspace, Motors, RneaOptions, coriolis_torques, crba, gravity_torques, kinetic_energy, rnea,
+};
 
 use super::row::{ErrorStats, Row};
 
@@ -81,13 +85,20 @@ pub fn flatten(v: &RefValue) -> Option<Computed> {
 pub struct Evaluator<'r> {
     robot: &'r Robot,
     kin: KinematicsWorkspace,
+    dynamics: DynamicsWorkspace,
+    aba: AbaWorkspace,
 }
 
 impl<'r> Evaluator<'r> {
     /// Workspaces for `robot`.
     #[must_use]
     pub fn new(robot: &'r Robot) -> Self {
-        Self { robot, kin: KinematicsWorkspace::new(robot) }
+        Self {
+            robot,
+            kin: KinematicsWorkspace::new(robot),
+            dynamics: DynamicsWorkspace::new(robot),
+            aba: AbaWorkspace::new(robot),
+        }
     }
 
     /// Computes the reference quantity `key` for `case`.
@@ -104,11 +115,40 @@ impl<'r> Evaluator<'r> {
                 Ok(Computed { values: affine_to_rows(t).concat(), shape: (4, 4) })
             }
             "J" => Ok(Computed::matrix(jacobian(robot, &mut self.kin, &case.q).map_err(|e| err(&e))?)),
-            "tau" | "tau_rigid" | "M" | "M_rigid" | "gravity_torque" | "coriolis_torque" | "kinetic_energy" => {
-                Err(NotComputed::Missing("needs crate rnea-dynamics (not in the workspace yet)".into()))
+            "tau" => Ok(Computed::vector(
+                rnea(robot, &mut self.dynamics, &case.q, &case.qd, &case.qdd, RneaOptions::FULL)
+                    .map_err(|e| err(&e))?,
+            )),
+            "tau_rigid" => Ok(Computed::vector(
+                rnea(robot, &mut self.dynamics, &case.q, &case.qd, &case.qdd, RneaOptions::RIGID)
+                    .map_err(|e| err(&e))?,
+            )),
+            "M" => Ok(Computed::matrix(crba(robot, &mut self.dynamics, &case.q, Motors::Model).map_err(|e| err(&e))?)),
+            "M_rigid" => {
+                Ok(Computed::matrix(crba(robot, &mut self.dynamics, &case.q, Motors::None).map_err(|e| err(&e))?))
+            }
+            "gravity_torque" => Ok(Computed::vector(
+                gravity_torques(robot, &mut self.dynamics, &case.q, Motors::Model).map_err(|e| err(&e))?,
+            )),
+            "coriolis_torque" => Ok(Computed::vector(
+                coriolis_torques(robot, &mut self.dynamics, &case.q, &case.qd, Motors::Model).map_err(|e| err(&e))?,
+            )),
+            "kinetic_energy" => {
+                let e =
+                    kinetic_energy(robot, &mut self.dynamics, &case.q, &case.qd, Motors::Model).map_err(|e| err(&e))?;
+                Ok(Computed { values: vec![e], shape: (1, 1) })
             }
             "qdd_fd" | "qdd_fd_rigid" => {
-                Err(NotComputed::Missing("needs crate fdyn-sim (not in the workspace yet)".into()))
+                let opts = if key == "qdd_fd" { RneaOptions::FULL } else { RneaOptions::RIGID };
+                if !aba_supports(robot, opts) {
+                    return Err(NotComputed::Missing(
+                        "fdyn-sim's ABA does not support this rotor model; no other FD method in the workspace yet"
+                            .into(),
+                    ));
+                }
+                Ok(Computed::vector(
+                    aba(robot, &mut self.aba, &case.q, &case.qd, &case.tau_in, opts).map_err(|e| err(&e))?,
+                ))
             }
             _ => Err(NotComputed::Missing(
                 "unknown quantity: not in the reference format, the workspace has no computation for it".into(),
@@ -122,7 +162,8 @@ impl<'r> Evaluator<'r> {
 #[must_use]
 pub fn quantity_keys(file: &ReferenceFile) -> Vec<String> {
     let present: BTreeSet<&str> = file.cases.iter().flat_map(|c| c.values.keys().map(String::as_str)).collect();
-    let mut keys: Vec<String> = KNOWN_QUANTITIES.iter().filter(|k| present.contains(*k)).map(|k| k.to_string()).collect();
+    let mut keys: Vec<String> =
+        KNOWN_QUANTITIES.iter().filter(|k| present.contains(*k)).map(|k| k.to_string()).collect();
     keys.extend(present.iter().filter(|k| !KNOWN_QUANTITIES.contains(k)).map(|k| k.to_string()));
     keys
 }
@@ -149,7 +190,10 @@ pub fn compare_file(label: &str, file: &ReferenceFile) -> Vec<Row> {
                     stats.cases += 1;
                     stats.fail(
                         index,
-                        format!("case {index}: computed {}×{}, reference {}×{}", c.shape.0, c.shape.1, reference.shape.0, reference.shape.1),
+                        format!(
+                            "case {index}: computed {}×{}, reference {}×{}",
+                            c.shape.0, c.shape.1, reference.shape.0, reference.shape.1
+                        ),
                     );
                 }
                 Ok(c) => stats.add(index, &c.values, &reference.values),

@@ -103,7 +103,10 @@ impl ErrorStats {
     pub fn add(&mut self, case: usize, computed: &[f64], reference: &[f64]) {
         self.cases += 1;
         if computed.len() != reference.len() {
-            self.fail(case, format!("case {case}: {} values computed, {} in the reference", computed.len(), reference.len()));
+            self.fail(
+                case,
+                format!("case {case}: {} values computed, {} in the reference", computed.len(), reference.len()),
+            );
             return;
         }
         let mut abs = 0.0_f64;
