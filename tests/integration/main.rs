@@ -2,5 +2,7 @@
 //! whose tests are named after what broke.
 
 mod dynamics;
+mod ik;
 mod kinematics;
 mod regression;
+mod simulation;

@@ -45,10 +45,11 @@ pub struct LmParams {
     /// heavily damped steps far from the target, measured on puma560 and panda).
     pub error_weight: f64,
     /// w_n: bias of the damping, keeps λ > 0 at solutions and at singular configurations, in
-    /// the units of JᵀJ; must be > 0. Sugihara: 1e-3; default 1e-7, because with 1e-3 the
+    /// the units of JᵀJ; must be > 0. Sugihara: 1e-3; default 1e-10, because with 1e-3 the
     /// steps towards targets near the workspace boundary (a nearly stretched Puma elbow, whose
-    /// smallest singular value is below 0.03) contract the error by only ~0.9 per iteration;
-    /// rejected steps still raise the damping where it is needed.
+    /// smallest singular value is below 0.03) contract the error by only ~0.9 per iteration,
+    /// and a target on the boundary (a singular solution) converges only while the squared
+    /// singular value stays above w_n; rejected steps still raise the damping where needed.
     pub bias: f64,
     /// Factor (> 1) by which μ grows after a rejected step and shrinks (down to 1) after an
     /// accepted one.
@@ -68,7 +69,7 @@ impl Default for LmParams {
     fn default() -> Self {
         Self {
             error_weight: 0.1,
-            bias: 1e-7,
+            bias: 1e-10,
             rejection_factor: 10.0,
             stall_iterations: 3,
             stall_ratio: 0.05,
