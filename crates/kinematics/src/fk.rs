@@ -1,7 +1,7 @@
 //! Forward kinematics by DH composition (Siciliano et al. 2009, §2.8–2.9).
 
 use dh_model::{Convention, Robot};
-use linalg::{DAffine3, DMat3, DVec3};
+use linalg::{DAffine3, DMat3, DVec3, fast_sin_cos_slice};
 
 use crate::{KinematicsError, KinematicsWorkspace};
 
@@ -59,27 +59,51 @@ pub fn forward_kinematics<'w>(
 
 /// [`forward_kinematics`] without the input checks, for hot loops whose inputs are known to
 /// be valid. A wrong length panics (index out of bounds); NaN propagates.
+#[inline]
 pub fn forward_kinematics_unchecked(robot: &Robot, ws: &mut KinematicsWorkspace, q: &[f64]) {
-    let conv = robot.convention();
-    let mut t = *robot.base();
-    ws.o_m_i[0] = t;
-    for (i, (joint, &qi)) in robot.joints().iter().zip(q).enumerate() {
-        let (theta, d) = joint.dh_variables(qi);
-        let prev = t;
-        t = dh_compose(&prev, conv, theta.sin_cos(), d, joint.a(), (joint.sin_alpha(), joint.cos_alpha()));
-        match conv {
-            Convention::Standard => {
-                ws.axis[i] = prev.matrix3.z_axis;
-                ws.axis_point[i] = prev.translation;
-            }
-            Convention::Modified => {
-                ws.axis[i] = t.matrix3.z_axis;
-                ws.axis_point[i] = t.translation;
-            }
-        }
-        ws.o_m_i[i + 1] = t;
+    // one loop per convention, so that the convention test is not in the loop body
+    match robot.convention() {
+        Convention::Standard => fk_pass::<true>(robot, ws, q),
+        Convention::Modified => fk_pass::<false>(robot, ws, q),
     }
-    ws.ee = t * *robot.tool();
+}
+
+/// The forward pass: frames {1}..{n}, the joint axes and the end effector.
+/// `STANDARD` selects the convention at compile time.
+///
+/// The DH variables of all joints go first into the workspace, so that their sines and
+/// cosines are computed in one vectorised pass ([`fast_sin_cos_slice`]) off the critical path
+/// of the frame recursion.
+#[inline(always)]
+fn fk_pass<const STANDARD: bool>(robot: &Robot, ws: &mut KinematicsWorkspace, q: &[f64]) {
+    let conv = if STANDARD { Convention::Standard } else { Convention::Modified };
+    let joints = robot.joints();
+    let n = joints.len();
+    let q = &q[..n];
+    let (theta, dv) = (&mut ws.theta[..n], &mut ws.d[..n]);
+    for i in 0..n {
+        (theta[i], dv[i]) = joints[i].dh_variables(q[i]);
+    }
+    fast_sin_cos_slice(theta, &mut ws.sin_theta, &mut ws.cos_theta);
+    let (st, ct) = (&ws.sin_theta[..n], &ws.cos_theta[..n]);
+    let (frames, axes, points) = (&mut ws.o_m_i[..=n], &mut ws.axis[..n], &mut ws.axis_point[..n]);
+    let mut t = *robot.base();
+    frames[0] = t;
+    for i in 0..n {
+        let joint = &joints[i];
+        let prev = t;
+        t = dh_compose(&prev, conv, (st[i], ct[i]), dv[i], joint.a(), (joint.sin_alpha(), joint.cos_alpha()));
+        if STANDARD {
+            axes[i] = prev.matrix3.z_axis;
+            points[i] = prev.translation;
+        } else {
+            axes[i] = t.matrix3.z_axis;
+            points[i] = t.translation;
+        }
+        frames[i + 1] = t;
+    }
+    let tool = robot.tool();
+    ws.ee = if *tool == DAffine3::IDENTITY { t } else { t * *tool };
 }
 
 /// End-effector pose at `q`, allocating a workspace: a convenience outside hot loops.

@@ -19,6 +19,14 @@ pub struct KinematicsWorkspace {
     pub(crate) jacobian: Mat,
     /// Same Jacobian expressed in the end-effector frame.
     pub(crate) jacobian_ee: Mat,
+    /// DH angle θ_i of every joint at the last q (rad), then its sine and cosine.
+    pub(crate) theta: Vec<f64>,
+    /// sin θ_i.
+    pub(crate) sin_theta: Vec<f64>,
+    /// cos θ_i.
+    pub(crate) cos_theta: Vec<f64>,
+    /// DH offset d_i of every joint at the last q (m).
+    pub(crate) d: Vec<f64>,
 }
 
 impl KinematicsWorkspace {
@@ -33,6 +41,10 @@ impl KinematicsWorkspace {
             axis_point: vec![DVec3::ZERO; n],
             jacobian: Mat::zeros(6, n),
             jacobian_ee: Mat::zeros(6, n),
+            theta: vec![0.0; n],
+            sin_theta: vec![0.0; n],
+            cos_theta: vec![1.0; n],
+            d: vec![0.0; n],
         }
     }
 
