@@ -107,11 +107,9 @@ fn unreachable_and_invalid_targets() {
     let nan = Target::pose(DAffine3::from_translation(DVec3::new(0.3, f64::NAN, 0.5)));
     assert!(matches!(solver.solve(&panda, &nan, &[0.0; 7]), Err(IkError::NonFiniteTarget { .. })));
     // a tolerance the seed's DLS cannot meet in a few iterations ends with the limit status
-    let mut seed = IkSolver::new(
-        &panda,
-        IkOptions::seed().with_tolerance(Tolerance::ErrorNorm(1e-9)).with_max_iterations(20),
-    )
-    .unwrap();
+    let mut seed =
+        IkSolver::new(&panda, IkOptions::seed().with_tolerance(Tolerance::ErrorNorm(1e-9)).with_max_iterations(20))
+            .unwrap();
     let goal = end_effector_pose(&panda, &[0.1, 0.2, 0.0, -1.5, 0.0, 1.5, 0.3]).unwrap();
     let res = seed.solve(&panda, &Target::pose(goal), &[0.0, 0.0, 0.0, -1.4, 0.0, 1.4, 0.0]).unwrap();
     assert!(matches!(res.status, IkStatus::IterationLimit { .. }), "{:?}", res.status);

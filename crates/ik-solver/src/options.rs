@@ -60,8 +60,10 @@ pub struct LmParams {
     pub stall_iterations: usize,
     /// Least relative decrease of E per iteration that counts as progress (dimensionless).
     pub stall_ratio: f64,
-    /// Gain of the secondary goal per iteration: the step adds `(I − J*J)·g·(q_des − q)`,
-    /// dimensionless (a fraction of the distance to `q_des`).
+    /// Gain g of the secondary goal per iteration: the step adds `(I − J*J)·g·(q_des − q)`,
+    /// dimensionless (a fraction of the distance to `q_des`). The solver quarters g after a
+    /// rejected step and halves it after a step slower than Gauss–Newton (E lowered by less
+    /// than half), so the null-space motion shapes the path early and never blocks convergence.
     pub secondary_gain: f64,
 }
 
