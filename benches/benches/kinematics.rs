@@ -1,4 +1,5 @@
-//! `fk/<robot>` and `fk_jacobian/<robot>`.
+//! `fk/<robot>` and `fk_jacobian/<robot>` for the robots of the Pinocchio anchor, and
+//! `sin_cos/{std,fast}`: one joint angle's sine and cosine, the largest share of FK.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use kinematics::{KinematicsWorkspace, forward_kinematics_unchecked, jacobian_unchecked};
@@ -36,6 +37,28 @@ fn bench(c: &mut Criterion) {
         });
     }
     fj.finish();
+
+    // 1000 joint angles per iteration: time per call = reported time / 1000
+    let mut rng = dh_model::SplitMix64::new(7);
+    let angles: Vec<f64> = (0..1000).map(|_| rng.uniform(-std::f64::consts::PI, std::f64::consts::PI)).collect();
+    let mut sc = c.benchmark_group("sin_cos");
+    sc.bench_function("std_x1000", |b| {
+        b.iter(|| {
+            black_box(&angles).iter().fold(0.0, |acc, &x| {
+                let (s, c) = x.sin_cos();
+                acc + s * c
+            })
+        });
+    });
+    sc.bench_function("fast_x1000", |b| {
+        b.iter(|| {
+            black_box(&angles).iter().fold(0.0, |acc, &x| {
+                let (s, c) = linalg::fast_sin_cos(x);
+                acc + s * c
+            })
+        });
+    });
+    sc.finish();
 }
 
 criterion_group!(benches, bench);

@@ -70,7 +70,7 @@ pub enum ModelError {
         lower: f64,
     },
     /// An inertia matrix has a negative eigenvalue (a negative principal moment).
-    #[error("{at}: `inertia` has a negative principal moment ({eigenvalue:e} kg·m²)")]
+    #[error("{at}: `inertia` has a negative principal moment ({eigenvalue:.6e} kg·m²)")]
     InertiaNotPositiveSemidefinite {
         /// Where.
         at: Location,

@@ -21,7 +21,12 @@ fn line_col(text: &str, offset: usize) -> (usize, usize) {
 pub fn parse_toml(text: &str) -> Result<RobotSpec, ModelError> {
     let parse_err = |e: &toml::de::Error, path: String| {
         let (line, column) = e.span().map_or((0, 0), |s| line_col(text, s.start));
-        ModelError::Parse { format: "TOML", path, line, column, message: e.message().trim().to_string() }
+        let mut message = e.message().trim().to_string();
+        // toml says only "duplicate key": name it
+        if let Some(key) = e.span().and_then(|s| text.get(s)).filter(|k| message == "duplicate key" && k.len() < 80) {
+            message = format!("duplicate key `{}`", key.trim());
+        }
+        ModelError::Parse { format: "TOML", path, line, column, message }
     };
     let de = toml::Deserializer::parse(text).map_err(|e| parse_err(&e, String::new()))?;
     serde_path_to_error::deserialize(de).map_err(|e| {

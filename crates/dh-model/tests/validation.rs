@@ -47,8 +47,11 @@ fn json_err(top: &str, j1: &str, j2: &str) -> ModelError {
     Robot::from_json_str(&text).expect_err(&format!("should fail:\n{text}"))
 }
 
+/// Extra text for the template: (top level, joint 1, joint 2).
+type Patch<'a> = (&'a str, &'a str, &'a str);
+
 /// Both formats give the same error (lines in `toml` form, entries in `json` form).
-fn both_err(toml: (&str, &str, &str), json: (&str, &str, &str)) -> ModelError {
+fn both_err(toml: Patch, json: Patch) -> ModelError {
     let a = toml_err(toml.0, toml.1, toml.2);
     let b = json_err(json.0, json.1, json.2);
     assert_eq!(a, b, "TOML and JSON disagree");
@@ -86,7 +89,7 @@ fn arrays_of_the_wrong_length() {
     assert_eq!(e, Robot::from_json_str(&json_with("", "", "").replace(gravity, "[0.0, 1.0]")).unwrap_err());
     assert_eq!(e, ModelError::WrongLength { at: Location::Robot, field: "gravity", expected: 3, got: 2 });
     assert_eq!(e.to_string(), "robot: `gravity` has 2 entries, expected 3");
-    let cases: [((&str, &str, &str), (&str, &str, &str), Location, &str, usize, usize); 6] = [
+    let cases: [(Patch, Patch, Location, &str, usize, usize); 6] = [
         (("", "com = [0.1, 0.2]", ""), ("", "\"com\": [0.1, 0.2],", ""), Location::Joint(0), "com", 3, 2),
         (("", "", "com = [1, 2, 3, 4]"), ("", "", "\"com\": [1, 2, 3, 4],"), Location::Joint(1), "com", 3, 4),
         (("", "qlim = [1.0]", ""), ("", "\"qlim\": [1.0],", ""), Location::Joint(0), "qlim", 2, 1),
@@ -179,6 +182,7 @@ fn nan_and_infinity_anywhere() {
     // JSON cannot write NaN, and a number beyond f64 is a syntax error with its position
     for bad in ["NaN", "Infinity", "1e400", "-1e999"] {
         let e = json_err("", &format!("\"mass\": {bad},"), "");
+        println!("{e}");
         match &e {
             ModelError::Parse { format: "JSON", line: 6, column, .. } => assert!(*column > 0, "{e}"),
             other => panic!("{bad}: {other:?}"),
@@ -234,7 +238,7 @@ fn inertia_with_a_negative_eigenvalue() {
         }
         other => panic!("{other:?}"),
     }
-    println!("{e}");
+    assert!(e.to_string().contains("(-1.000000e0 kg·m²)"), "{e}");
     assert!(e.to_string().contains("joint 2: `inertia` has a negative principal moment"));
 }
 
@@ -299,7 +303,8 @@ fn syntax_errors_with_line_and_column() {
     println!("{e}");
     // TOML: duplicate key
     let e = toml_err("", "mass = 3.0", "");
-    assert!(matches!(&e, ModelError::Parse { format: "TOML", line: 7, .. }), "{e}");
+    assert!(matches!(&e, ModelError::Parse { format: "TOML", line: 7, column: 1, .. }), "{e}");
+    assert_eq!(e.to_string(), "TOML error at line 7, column 1: duplicate key `mass`");
     // TOML: unterminated array
     let e = Robot::from_toml_str("[[joints]]\ncom = [0.0, 0.0\n").unwrap_err();
     assert!(matches!(&e, ModelError::Parse { format: "TOML", line: 2 | 3, .. }), "{e}");
