@@ -10,13 +10,13 @@ pub const USAGE: &str = "\
 usage: cargo xtask <command> [options]
 
 commands:
-  validate [--reference DIR] [--json FILE] [--deny-missing] [--no-checks]
+  validate [--reference DIR] [--json FILE] [--allow-missing] [--no-checks]
       Compares every quantity of every reference file (*.json in DIR, default
       tests/data/reference/) with the workspace's algorithms, then runs the cross-crate
       checks on the built-in and seeded random robots. Prints one table; exits non-zero
-      on any FAIL or unreadable file. MISSING rows (a quantity or check the workspace cannot
-      compute, or a reference key it does not know) are never passes; they fail the run
-      only with --deny-missing. --json FILE writes the same rows as JSON.
+      on any FAIL, unreadable file or MISSING row (a reference key the workspace cannot
+      compute: never a pass). --allow-missing: MISSING rows are reported but do not fail
+      the run. --no-checks: reference files only. --json FILE writes the same rows as JSON.
   bench [--quick] [--filter PATTERN] [--report-only]
       Runs the criterion benchmarks of benches/ (`cargo bench -p serialink-benches`) and
       writes target/bench/report.json, report.md and SVG plots. --quick: short warm-up and
@@ -32,8 +32,8 @@ pub struct ValidateArgs {
     pub reference: Option<PathBuf>,
     /// Where to write the rows as JSON.
     pub json: Option<PathBuf>,
-    /// Fail the run on MISSING rows too.
-    pub deny_missing: bool,
+    /// Do not fail the run on MISSING rows (they are still reported).
+    pub allow_missing: bool,
     /// Skip the cross-crate checks (reference files only).
     pub no_checks: bool,
 }
@@ -83,7 +83,7 @@ pub fn parse(args: &[String]) -> Result<Command, XtaskError> {
                 match flag.as_str() {
                     "--reference" => a.reference = Some(PathBuf::from(value(flag, &mut it)?)),
                     "--json" => a.json = Some(PathBuf::from(value(flag, &mut it)?)),
-                    "--deny-missing" => a.deny_missing = true,
+                    "--allow-missing" => a.allow_missing = true,
                     "--no-checks" => a.no_checks = true,
                     other => return Err(usage(format!("unknown option `{other}` of `validate`"))),
                 }
@@ -116,13 +116,13 @@ mod tests {
 
     #[test]
     fn parses_validate_options() {
-        let c = parse(&args("validate --reference /tmp/r --json out.json --deny-missing")).unwrap();
+        let c = parse(&args("validate --reference /tmp/r --json out.json --allow-missing")).unwrap();
         assert_eq!(
             c,
             Command::Validate(ValidateArgs {
                 reference: Some("/tmp/r".into()),
                 json: Some("out.json".into()),
-                deny_missing: true,
+                allow_missing: true,
                 no_checks: false,
             })
         );

@@ -2,9 +2,11 @@
 //!
 //! Rows are PASS, FAIL or MISSING. The run fails (non-zero exit) on any FAIL, which includes a
 //! reference file that cannot be read or parsed (its row says why) and an empty reference
-//! directory. MISSING (a quantity or check the workspace cannot compute yet, or a reference
-//! key it does not know) is never a pass and is counted in the summary; it fails the run only
-//! with `--deny-missing`, which CI uses once every crate has landed.
+//! directory, and on any MISSING: a reference key the workspace has no computation for (a
+//! quantity outside the reference format) would otherwise go unchecked, so it is never a pass.
+//! `--allow-missing` reports MISSING rows without failing the run (for a reference file that
+//! is ahead of the workspace). Every quantity of the format and every check is computed, so
+//! the repository's data gives no MISSING row.
 
 mod checks;
 mod energy;
@@ -13,7 +15,12 @@ mod row;
 
 use std::path::{Path, PathBuf};
 
-pub use checks::{CheckRobot, JACOBIAN_FD_TOLERANCE, STATES_PER_CHECK, State, check_robots, run_checks, states};
+pub use checks::{
+    CheckRobot, EXACT_TOLERANCE, FD_TOLERANCE, IK_TOLERANCE, JACOBIAN_FD_TOLERANCE, PLANAR3_ROBOTS, RK4_DURATION,
+    RK4_ENERGY_TOLERANCE, STATES_PER_CHECK, State, check_robots, crba_vs_rnea_columns, fd_methods_agree,
+    ik_fk_round_trip, jacobian_vs_finite_differences, kinetic_energy_vs_bodies, lagrangian_3link_vs_rnea,
+    random_planar3, rk4_energy_conservation, rnea_fd_round_trip, run_checks, states,
+};
 pub use energy::{kinetic_energy_by_bodies, potential_energy};
 pub use reference::{
     Computed, Evaluator, KNOWN_QUANTITIES, NotComputed, REFERENCE_TOLERANCE, compare_file, flatten, quantity_keys,
@@ -73,11 +80,11 @@ impl Report {
         c
     }
 
-    /// Whether the run passes: no FAIL, and no MISSING when `deny_missing`.
+    /// Whether the run passes: no FAIL, and no MISSING unless `allow_missing`.
     #[must_use]
-    pub fn passed(&self, deny_missing: bool) -> bool {
+    pub fn passed(&self, allow_missing: bool) -> bool {
         let c = self.counts();
-        c.fail == 0 && (!deny_missing || c.missing == 0)
+        c.fail == 0 && (allow_missing || c.missing == 0)
     }
 
     /// The failing rows.
@@ -153,7 +160,7 @@ pub fn run_cli(args: &ValidateArgs) -> Result<bool, XtaskError> {
         std::fs::write(path, report.to_json()).map_err(|e| XtaskError::io(path, &e))?;
     }
     let c = report.counts();
-    let passed = report.passed(args.deny_missing);
+    let passed = report.passed(args.allow_missing);
     println!(
         "\nvalidate: {} rows, {} PASS, {} FAIL, {} MISSING ({:.1} s) — {}",
         report.rows.len(),
@@ -166,12 +173,15 @@ pub fn run_cli(args: &ValidateArgs) -> Result<bool, XtaskError> {
     if c.missing > 0 {
         println!(
             "note: MISSING rows are not passes; they {} the run{}",
-            if args.deny_missing { "fail" } else { "do not fail" },
-            if args.deny_missing { "" } else { " (use --deny-missing to make them fail)" }
+            if args.allow_missing { "do not fail" } else { "fail" },
+            if args.allow_missing { " (--allow-missing)" } else { " (--allow-missing reports them without failing)" }
         );
     }
     for r in report.failures() {
         eprintln!("FAIL {} {}: {}", r.robot, r.quantity, r.note);
+    }
+    for r in report.rows.iter().filter(|r| r.status == Status::Missing) {
+        eprintln!("MISSING {} {}: {}", r.robot, r.quantity, r.note);
     }
     Ok(passed)
 }

@@ -86,6 +86,62 @@ fn one_perturbed_torque_fails_exactly_tau() {
 }
 
 #[test]
+fn a_quantity_unknown_to_the_workspace_is_missing_and_fails_unless_allowed() {
+    let dir = perturbed_copy("unknown-key", "planar3.json", |j| {
+        j["cases"][2]["jerk"] = serde_json::json!([1.0, 2.0, 3.0]);
+    });
+    let report = validate(&reference_only(&dir)).unwrap();
+    let missing: Vec<_> = report.rows.iter().filter(|r| r.status == Status::Missing).collect();
+    assert_eq!(missing.len(), 1, "{missing:#?}");
+    assert_eq!(missing[0].quantity, "jerk");
+    assert_eq!(report.failures().count(), 0);
+    assert!(!report.passed(false), "MISSING fails the run by default");
+    assert!(report.passed(true), "--allow-missing");
+
+    let run = |extra: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_xtask"))
+            .args(["validate", "--no-checks", "--reference"])
+            .arg(&dir)
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    let out = run(&[]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("MISSING planar3 jerk"));
+    assert!(run(&["--allow-missing"]).status.success());
+}
+
+#[test]
+fn repository_data_and_checks_pass_with_no_missing_row() {
+    let report = validate(&ValidateOptions::default()).unwrap();
+    let c = report.counts();
+    assert_eq!(
+        (c.fail, c.missing),
+        (0, 0),
+        "{:#?}",
+        report.rows.iter().filter(|r| r.status != Status::Pass).collect::<Vec<_>>()
+    );
+    // every known quantity of every file, and every check on every robot
+    for q in xtask::validate::KNOWN_QUANTITIES {
+        assert!(report.rows.iter().any(|r| r.quantity == *q), "{q}");
+    }
+    for check in [
+        "jacobian_fd",
+        "crba_vs_rnea_columns",
+        "kinetic_energy_vs_bodies",
+        "fd_methods_agree",
+        "rnea_fd_round_trip",
+        "ik_fk_round_trip",
+        "lagrangian_3link_vs_rnea",
+        "rk4_energy_conservation",
+    ] {
+        let rows = report.rows.iter().filter(|r| r.quantity == format!("check:{check}")).count();
+        assert!(rows >= 3, "{check}: {rows} rows");
+    }
+}
+
+#[test]
 fn malformed_and_unreadable_files_fail_with_the_reason() {
     let dir = scratch("malformed");
     std::fs::write(dir.join("broken.json"), "{ \"name\": \"broken\", \"joints\": [").unwrap();
@@ -99,7 +155,7 @@ fn malformed_and_unreadable_files_fail_with_the_reason() {
     }
     let broken = report.rows.iter().find(|r| r.robot == "broken").unwrap();
     assert!(broken.note.contains("EOF") || broken.note.contains("line"), "{}", broken.note);
-    assert!(!report.passed(false));
+    assert!(!report.passed(true));
 }
 
 #[test]

@@ -8,7 +8,7 @@ use std::collections::BTreeSet;
 use std::path::Path;
 
 use dh_model::{RefValue, ReferenceCase, ReferenceFile, Robot, load_reference};
-use fdyn_sim::{AbaWorkspace, aba, aba_supports};
+use fdyn_sim::{FdMethod, FdWorkspace, forward_dynamics};
 use kinematics::{KinematicsWorkspace, forward_kinematics, jacobian};
 use linalg::{MatRef, affine_to_rows};
 use rnea_dynamics::{
@@ -86,7 +86,7 @@ pub struct Evaluator<'r> {
     robot: &'r Robot,
     kin: KinematicsWorkspace,
     dynamics: DynamicsWorkspace,
-    aba: AbaWorkspace,
+    fd: FdWorkspace,
 }
 
 impl<'r> Evaluator<'r> {
@@ -97,7 +97,7 @@ impl<'r> Evaluator<'r> {
             robot,
             kin: KinematicsWorkspace::new(robot),
             dynamics: DynamicsWorkspace::new(robot),
-            aba: AbaWorkspace::new(robot),
+            fd: FdWorkspace::new(robot),
         }
     }
 
@@ -140,14 +140,9 @@ impl<'r> Evaluator<'r> {
             }
             "qdd_fd" | "qdd_fd_rigid" => {
                 let opts = if key == "qdd_fd" { RneaOptions::FULL } else { RneaOptions::RIGID };
-                if !aba_supports(robot, opts) {
-                    return Err(NotComputed::Missing(
-                        "fdyn-sim's ABA does not support this rotor model; no other FD method in the workspace yet"
-                            .into(),
-                    ));
-                }
                 Ok(Computed::vector(
-                    aba(robot, &mut self.aba, &case.q, &case.qd, &case.tau_in, opts).map_err(|e| err(&e))?,
+                    forward_dynamics(robot, &mut self.fd, FdMethod::Auto, &case.q, &case.qd, &case.tau_in, opts)
+                        .map_err(|e| err(&e))?,
                 ))
             }
             _ => Err(NotComputed::Missing(
