@@ -48,7 +48,8 @@ pub fn parse_json(text: &str) -> Result<RobotSpec, ModelError> {
             format: "JSON",
             path,
             line: inner.line(),
-            column: inner.column(),
+            // serde_json says column 0 for an error at a newline: call it the line's first column
+            column: inner.column().max(1),
             message: strip_position(&inner.to_string()),
         }
     })?;
@@ -56,7 +57,7 @@ pub fn parse_json(text: &str) -> Result<RobotSpec, ModelError> {
         format: "JSON",
         path: String::new(),
         line: e.line(),
-        column: e.column(),
+        column: e.column().max(1),
         message: strip_position(&e.to_string()),
     })?;
     Ok(spec)
