@@ -63,6 +63,7 @@ mod mass_rnea;
 mod options;
 mod rnea;
 mod spatial;
+mod trig;
 mod workspace;
 
 pub use coriolis::coriolis_matrix;

@@ -1,10 +1,9 @@
 //! The joint-space inertia matrix from n RNEA calls (the seed's method).
 
 use dh_model::Robot;
-use linalg::MatRef;
+use linalg::{DVec3, MatRef};
 
-use crate::rnea::pass;
-use crate::{DynamicsError, DynamicsWorkspace, Motors, RneaOptions};
+use crate::{DynamicsError, DynamicsWorkspace, Motors};
 
 /// Joint-space inertia matrix M(q) (n × n, kg·m², kg·m or kg per entry), column by column
 /// from n inverse-dynamics calls: column i = RNEA(q, q̇ = 0, q̈ = e_i) with gravity and
@@ -14,7 +13,8 @@ use crate::{DynamicsError, DynamicsWorkspace, Motors, RneaOptions};
 /// The configuration is the **current q**; only the velocity is zero (q̇ = 0 removes the
 /// velocity terms, gravity off removes g(q)). The seed's text says "q = q̇ = 0", which would
 /// give M(0) for every configuration: wrong. The DH steps (sin/cos) are computed once for
-/// all n columns. `motors` selects rigid links or links with rotors. The result lands in the
+/// all n columns, and each column runs the recursion without the terms that vanish at
+/// q̇ = 0 and for the links before joint i, which do not move. `motors` selects rigid links or links with rotors. The result lands in the
 /// workspace ([`DynamicsWorkspace::mass_matrix`]); [`crba`](crate::crba) gives the same
 /// matrix faster.
 ///
@@ -33,24 +33,93 @@ pub fn mass_matrix_rnea<'w>(
 
 /// [`mass_matrix_rnea`] without the input checks.
 pub fn mass_matrix_rnea_unchecked<'w>(
-    robot: &Robot,
+    _robot: &Robot,
     ws: &'w mut DynamicsWorkspace,
     q: &[f64],
     motors: Motors,
 ) -> MatRef<'w> {
-    let n = ws.n;
     ws.update_steps(q);
-    let opts = RneaOptions { gravity: false, friction: false, motors };
-    let zeros = std::mem::take(&mut ws.zeros);
-    let mut unit = std::mem::take(&mut ws.scratch_a);
-    unit.fill(0.0);
-    for i in 0..n {
-        unit[i] = 1.0;
-        pass(robot, ws, &zeros, &unit, opts, None);
-        unit[i] = 0.0;
-        ws.mass.col_as_slice_mut(i).copy_from_slice(&ws.tau);
+    for col in 0..ws.n {
+        if ws.modified {
+            column::<true>(ws, col, motors);
+        } else {
+            column::<false>(ws, col, motors);
+        }
     }
-    ws.zeros = zeros;
-    ws.scratch_a = unit;
     ws.mass.as_ref()
+}
+
+/// Column `col` of M: the RNEA recursion at q̇ = 0, q̈ = e_col, without gravity and friction.
+/// With q̇ = 0 every velocity product vanishes, and links before joint `col` do not move, so
+/// the forward pass starts at link `col` and the backward pass only carries the wrench of
+/// subtree `col` (plus, full rotor model, rotor `col`'s reaction on link `col` − 1) to the
+/// base. The same recursion as [`rnea`](crate::rnea), term for term, without its zero terms.
+fn column<const MODIFIED: bool>(ws: &mut DynamicsWorkspace, col: usize, motors: Motors) {
+    let n = ws.n;
+    let model = motors == Motors::Model;
+    let spin = model && ws.any_rotor_coupled;
+    let DynamicsWorkspace { joints, rigid, with_rotors, steps, link_force, link_moment, mass, .. } = ws;
+    let bodies = if model { &with_rotors[..n] } else { &rigid[..n] };
+    let (joints, steps) = (&joints[..n], &steps[..n]);
+    let (link_force, link_moment) = (&mut link_force[..n], &mut link_moment[..n]);
+    let out = &mut mass.col_as_slice_mut(col)[..n];
+    out.fill(0.0);
+    if model {
+        out[col] = joints[col].reflected;
+    }
+    // forward pass from link `col`: ω = 0, ω̇ and the origin acceleration in frame {i}
+    let mut dw = DVec3::ZERO;
+    let mut acc = DVec3::ZERO;
+    for i in col..n {
+        let (s, j, b) = (&steps[i], &joints[i], &bodies[i]);
+        let unit = i == col;
+        if MODIFIED {
+            let ap = acc + dw.cross(s.r);
+            dw = s.rot_t::<true>(dw);
+            acc = s.rot_t::<true>(ap);
+            if unit {
+                if j.revolute {
+                    dw.z += 1.0;
+                } else {
+                    acc.z += 1.0;
+                }
+            }
+        } else {
+            if unit && j.revolute {
+                dw.z += 1.0;
+            }
+            dw = s.rot_t::<false>(dw);
+            if unit && !j.revolute {
+                acc.z += 1.0;
+            }
+            acc = s.rot_t::<false>(acc) + dw.cross(s.r);
+        }
+        link_force[i] = acc * b.m + dw.cross(b.h);
+        link_moment[i] = b.i_o * dw + b.h.cross(acc);
+        if spin && i + 1 < n && joints[i + 1].rotor_coupled {
+            let jn = &joints[i + 1];
+            out[i + 1] += jn.gear * jn.jm * jn.rotor_axis.dot(dw);
+        }
+    }
+    // backward pass
+    let (mut fc, mut nc) = (DVec3::ZERO, DVec3::ZERO);
+    for i in (0..n).rev() {
+        let s = &steps[i];
+        let (mut f, mut m) = (fc, nc);
+        if i >= col {
+            f += link_force[i];
+            m += link_moment[i];
+        } else if spin && i + 1 == col && joints[col].rotor_coupled {
+            // rotor `col` spins up on link `col` − 1: its reaction G·Jm·z_m
+            let jc = &joints[col];
+            m += jc.rotor_axis * (jc.gear * jc.jm);
+        }
+        if MODIFIED {
+            out[i] += if joints[i].revolute { m.z } else { f.z };
+            (fc, nc) = s.wrench_to_parent::<true>(f, m);
+        } else {
+            (fc, nc) = s.wrench_to_parent::<false>(f, m);
+            out[i] += if joints[i].revolute { nc.z } else { fc.z };
+        }
+    }
 }

@@ -243,9 +243,16 @@ fn pass_conv<const MODIFIED: bool>(
             }
         }
         (m, true) => {
-            for (i, ((t, j), rj)) in tau.iter_mut().zip(joints).zip(robot.joints()).enumerate() {
-                let r = if m { j.reflected * qdd[i] } else { 0.0 };
-                *t = r + rj.friction(qd[i]);
+            for ((t, j), (&v, &a)) in tau.iter_mut().zip(joints).zip(qd.iter().zip(qdd)) {
+                let r = if m { j.reflected * a } else { 0.0 };
+                let c = if v > 0.0 {
+                    j.coulomb[0]
+                } else if v < 0.0 {
+                    j.coulomb[1]
+                } else {
+                    0.0
+                };
+                *t = r + (j.viscous * v + c);
             }
         }
     }

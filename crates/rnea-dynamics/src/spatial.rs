@@ -54,6 +54,32 @@ impl Body {
     }
 }
 
+/// The symmetric matrix with these six entries.
+#[inline(always)]
+fn sym(xx: f64, yy: f64, zz: f64, xy: f64, xz: f64, yz: f64) -> DMat3 {
+    DMat3::from_cols(DVec3::new(xx, xy, xz), DVec3::new(xy, yy, yz), DVec3::new(xz, yz, zz))
+}
+
+/// `Rz(θ)·S·Rz(θ)ᵀ` of a symmetric S, (c, s) = (cos θ, sin θ).
+#[inline(always)]
+fn sym_rot_z(m: &DMat3, c: f64, s: f64) -> DMat3 {
+    let (xx, yy, zz, xy, xz, yz) = (m.x_axis.x, m.y_axis.y, m.z_axis.z, m.y_axis.x, m.z_axis.x, m.z_axis.y);
+    let (c2, s2) = (c * c - s * s, 2.0 * c * s);
+    let diff = xx - yy;
+    let d = s * s * diff + s2 * xy;
+    sym(xx - d, yy + d, zz, 0.5 * s2 * diff + c2 * xy, c * xz - s * yz, s * xz + c * yz)
+}
+
+/// `Rx(α)·S·Rx(α)ᵀ` of a symmetric S, (c, s) = (cos α, sin α).
+#[inline(always)]
+fn sym_rot_x(m: &DMat3, c: f64, s: f64) -> DMat3 {
+    let (xx, yy, zz, xy, xz, yz) = (m.x_axis.x, m.y_axis.y, m.z_axis.z, m.y_axis.x, m.z_axis.x, m.z_axis.y);
+    let (c2, s2) = (c * c - s * s, 2.0 * c * s);
+    let diff = yy - zz;
+    let d = s * s * diff + s2 * yz;
+    sym(xx, yy - d, zz + d, c * xy - s * xz, s * xy + c * xz, 0.5 * s2 * diff + c2 * yz)
+}
+
 /// `a·bᵀ`.
 pub(crate) fn outer(a: DVec3, b: DVec3) -> DMat3 {
     DMat3::from_cols(a * b.x, a * b.y, a * b.z)
@@ -105,17 +131,14 @@ impl Step {
         }
     }
 
-    /// `R_i·I·R_iᵀ` of a symmetric matrix.
+    /// `R_i·I·R_iᵀ` of a symmetric matrix, as two rotations about coordinate axes.
     #[inline(always)]
     pub(crate) fn rot_sym<const MODIFIED: bool>(&self, i: &DMat3) -> DMat3 {
-        // R·I·Rᵀ = R·(R·I)ᵀ for symmetric I
-        let a = DMat3::from_cols(
-            self.rot::<MODIFIED>(i.x_axis),
-            self.rot::<MODIFIED>(i.y_axis),
-            self.rot::<MODIFIED>(i.z_axis),
-        )
-        .transpose();
-        DMat3::from_cols(self.rot::<MODIFIED>(a.x_axis), self.rot::<MODIFIED>(a.y_axis), self.rot::<MODIFIED>(a.z_axis))
+        if MODIFIED {
+            sym_rot_x(&sym_rot_z(i, self.ct, self.st), self.ca, self.sa)
+        } else {
+            sym_rot_z(&sym_rot_x(i, self.ca, self.sa), self.ct, self.st)
+        }
     }
 
     /// A body expressed in frame {i} (about the origin of {i}) re-expressed in frame {i−1}

@@ -21,6 +21,9 @@ pub(crate) struct JointData {
     pub jm: f64,
     /// Reflected inertia G²·Jm.
     pub reflected: f64,
+    /// Link-side viscous coefficient G²·B + B_link and Coulomb levels [Tc⁺, Tc⁻].
+    pub viscous: f64,
+    pub coulomb: [f64; 2],
     /// Spin axis of rotor i in the frame of the link carrying it (link i − 1): standard
     /// (0, 0, 1), modified (0, −sin α_i, cos α_i).
     pub rotor_axis: DVec3,
@@ -33,9 +36,9 @@ pub(crate) struct JointData {
 /// [`Robot`] is the model, this is the data). Built once by [`DynamicsWorkspace::new`];
 /// no algorithm allocates afterwards.
 ///
-/// The workspace keeps what it needs of the robot's DH table, link inertias and rotors
-/// (composite bodies are precomputed here), so it must be used with the robot it was built
-/// from; gravity, base and friction are read from the robot on every call.
+/// The workspace keeps what it needs of the robot's DH table, link inertias, rotors and
+/// friction (the link bodies with their rotors are precomputed here), so it must be used
+/// with the robot it was built from; gravity and base are read from the robot on every call.
 ///
 /// # Frames of the readable results
 /// Every algorithm works in local link frames. The *joint frame* of joint i is the frame
@@ -69,8 +72,6 @@ pub struct DynamicsWorkspace {
     /// Joint reactions of the last backward pass (see the type's doc).
     pub(crate) joint_force: Vec<DVec3>,
     pub(crate) joint_moment: Vec<DVec3>,
-    /// Composite bodies (CRBA).
-    pub(crate) composite: Vec<Body>,
     /// Result of the torque algorithms, length n.
     pub(crate) tau: Vec<f64>,
     /// Scratch joint vectors, length n each.
@@ -107,6 +108,8 @@ impl DynamicsWorkspace {
                     gear: d.gear_ratio,
                     jm: d.motor_inertia,
                     reflected: j.reflected_inertia(),
+                    viscous: j.viscous_link_side(),
+                    coulomb: j.coulomb_link_side(),
                     rotor_axis,
                     rotor_coupled: full && i > 0 && d.motor_inertia > 0.0,
                 }
@@ -141,7 +144,6 @@ impl DynamicsWorkspace {
             link_moment: vec![DVec3::ZERO; n],
             joint_force: vec![DVec3::ZERO; n],
             joint_moment: vec![DVec3::ZERO; n],
-            composite: vec![Body::ZERO; n],
             tau: vec![0.0; n],
             zeros: vec![0.0; n],
             scratch_a: vec![0.0; n],
@@ -218,7 +220,7 @@ impl DynamicsWorkspace {
         let modified = self.modified;
         for ((s, j), &qi) in self.steps.iter_mut().zip(&self.joints).zip(q) {
             let (theta, d) = if j.revolute { (qi + j.offset, j.fixed) } else { (j.fixed, qi + j.offset) };
-            let (st, ct) = theta.sin_cos();
+            let (st, ct) = crate::trig::sin_cos(theta);
             let r = if modified { DVec3::new(j.a, -d * j.sa, d * j.ca) } else { DVec3::new(j.a, d * j.sa, d * j.ca) };
             *s = Step { st, ct, sa: j.sa, ca: j.ca, r };
         }

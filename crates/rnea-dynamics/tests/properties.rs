@@ -81,6 +81,26 @@ proptest! {
     }
 
     #[test]
+    fn mass_matrix_columns_are_rnea_calls_at_the_current_q_with_zero_velocity(
+        seed in any::<u64>(), n in 1usize..9, modified in any::<bool>(), drives in any::<bool>(), full in any::<bool>()
+    ) {
+        let r = robot(seed, n, modified, drives, full);
+        let s = state(&r, seed);
+        let mut ws = DynamicsWorkspace::new(&r);
+        for &motors in motors_cases(drives) {
+            let m = mass_matrix_rnea(&r, &mut ws, &s.q, motors).unwrap().to_owned();
+            let opts = RneaOptions { gravity: false, friction: false, motors };
+            for i in 0..n {
+                let mut e = vec![0.0; n];
+                e[i] = 1.0;
+                let col = rnea(&r, &mut ws, &s.q, &vec![0.0; n], &e, opts).unwrap();
+                let mcol: Vec<f64> = (0..n).map(|k| m[(k, i)]).collect();
+                prop_assert!(rel(&mcol, col) < 1e-14, "{:e}", rel(&mcol, col));
+            }
+        }
+    }
+
+    #[test]
     fn tau_is_mass_times_qdd_plus_bias(
         seed in any::<u64>(), n in 1usize..9, modified in any::<bool>(), drives in any::<bool>(), full in any::<bool>()
     ) {
