@@ -67,11 +67,13 @@ pub fn cargo_bench_args(quick: bool, filter: Option<&str>) -> Vec<String> {
     args
 }
 
-/// Runs criterion through `$CARGO` in the workspace root.
+/// Runs criterion through `$CARGO` in the workspace root, with `CRITERION_HOME` set to
+/// `criterion_dir` (criterion otherwise asks `cargo metadata`, and falls back to a `target/`
+/// under the bench package when that fails).
 ///
 /// # Errors
 /// [`XtaskError::Command`] if cargo cannot be started or exits non-zero.
-pub fn run_criterion(root: &Path, quick: bool, filter: Option<&str>) -> Result<(), XtaskError> {
+pub fn run_criterion(root: &Path, criterion_dir: &Path, quick: bool, filter: Option<&str>) -> Result<(), XtaskError> {
     let cargo = crate::cargo();
     let args = cargo_bench_args(quick, filter);
     let command = format!("{cargo} {}", args.join(" "));
@@ -79,6 +81,7 @@ pub fn run_criterion(root: &Path, quick: bool, filter: Option<&str>) -> Result<(
     let status = Command::new(&cargo)
         .args(&args)
         .current_dir(root)
+        .env("CRITERION_HOME", criterion_dir)
         .status()
         .map_err(|e| XtaskError::Command { command: command.clone(), message: format!("could not start: {e}") })?;
     if status.success() { Ok(()) } else { Err(XtaskError::Command { command, message: format!("failed ({status})") }) }
@@ -121,7 +124,7 @@ pub fn run_cli(args: &BenchArgs) -> Result<bool, XtaskError> {
     } else {
         // file times have a coarse resolution on some file systems: allow one second
         let start = SystemTime::now() - std::time::Duration::from_secs(1);
-        run_criterion(&root, args.quick, filter)?;
+        run_criterion(&root, &paths.criterion_dir, args.quick, filter)?;
         Some(start)
     };
     // criterion applies its filter as a regex; results already on disk are matched as a substring

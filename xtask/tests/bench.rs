@@ -1,0 +1,92 @@
+//! `cargo xtask bench` report generation from criterion output on disk (the criterion run
+//! itself is exercised by `cargo xtask bench --quick`, not by the test suite).
+
+use std::path::{Path, PathBuf};
+
+use serde_json::{Value, json};
+use xtask::bench::{BenchPaths, FORWARD_DYNAMICS_SVG, MASS_MATRIX_SVG, default_anchor_path, report_from};
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("xtask-bench-{name}-{}", std::process::id()));
+    if dir.exists() {
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// What criterion 0.8 writes for one benchmark.
+fn criterion_result(dir: &Path, group: &str, robot: &str, median: f64) {
+    let new = dir.join(group).join(robot).join("new");
+    std::fs::create_dir_all(&new).unwrap();
+    let estimate = |x: f64| {
+        json!({"confidence_interval": {"confidence_level": 0.95, "lower_bound": x * 0.97, "upper_bound": x * 1.04},
+               "point_estimate": x, "standard_error": x * 0.01})
+    };
+    let est = json!({"mean": estimate(median * 1.02), "median": estimate(median), "median_abs_dev": estimate(median * 0.05),
+                     "slope": estimate(median), "std_dev": estimate(median * 0.1)});
+    std::fs::write(new.join("estimates.json"), est.to_string()).unwrap();
+    let id = json!({"group_id": group, "function_id": robot, "value_str": null, "throughput": null,
+                    "full_id": format!("{group}/{robot}"), "directory_name": format!("{group}/{robot}"),
+                    "title": format!("{group}/{robot}")});
+    std::fs::write(new.join("benchmark.json"), id.to_string()).unwrap();
+}
+
+#[test]
+fn report_files_from_criterion_output() {
+    let root = scratch("report");
+    let criterion = root.join("criterion");
+    for (group, base) in [
+        ("fk", 30.0),
+        ("fk_jacobian", 45.0),
+        ("mass_rnea_columns", 400.0),
+        ("mass_crba", 60.0),
+        ("fd_aba", 120.0),
+        ("fd_crba", 150.0),
+        ("k_fk", 200.0),
+        ("k_jacobian", 400.0),
+    ] {
+        for (robot, n) in [("puma560", 6.0), ("planar3", 3.0), ("planar20", 20.0), ("planar100", 100.0)] {
+            criterion_result(&criterion, group, robot, base * n);
+        }
+    }
+    let paths = BenchPaths {
+        criterion_dir: criterion,
+        out_dir: root.join("bench"),
+        anchor: default_anchor_path(&xtask::workspace_root()),
+    };
+    let (rows, written) = report_from(&paths, None, None, true).unwrap();
+    assert_eq!(rows.len(), 32);
+
+    let json: Value = serde_json::from_str(&std::fs::read_to_string(&written.json).unwrap()).unwrap();
+    let rows = json.as_array().unwrap();
+    assert_eq!(rows.len(), 32);
+    let fk = rows.iter().find(|r| r["group"] == "fk" && r["robot"] == "puma560").unwrap();
+    assert_eq!(fk["dof"], 6);
+    assert!((fk["ns_median"].as_f64().unwrap() - 180.0).abs() < 1e-9);
+    assert!(fk["ns_low"].as_f64().unwrap() < 180.0 && fk["ns_high"].as_f64().unwrap() > 180.0);
+
+    let md = std::fs::read_to_string(&written.markdown).unwrap();
+    // Pinocchio O3-march-native fk on puma560: 206.7 ns; 180 / 206.7 = 0.87
+    assert!(md.contains("| fk | puma560 | 6 | 180 ns |") && md.contains("| 207 ns | 0.87 |"), "{md}");
+    assert!(md.contains("## The `k` crate as a peer"), "{md}");
+    assert!(md.contains("| puma560 | 180 ns | 1.20 µs | 6.67 |"), "{md}");
+    assert!(md.contains(&format!("({MASS_MATRIX_SVG})")) && md.contains(&format!("({FORWARD_DYNAMICS_SVG})")));
+    assert_eq!(written.plots.len(), 2);
+    for plot in &written.plots {
+        let svg = std::fs::read_to_string(plot).unwrap();
+        assert!(svg.starts_with("<svg") && svg.contains("<polyline"));
+    }
+    // mass matrix: serialink's two methods on planar3/20/100, and Pinocchio's two dashed
+    let mass = std::fs::read_to_string(paths.out_dir.join(MASS_MATRIX_SVG)).unwrap();
+    assert_eq!(mass.matches("<polyline").count(), 4);
+    assert_eq!(mass.matches("stroke-dasharray").count(), 4, "two dashed lines and their legend entries");
+}
+
+#[test]
+fn no_results_is_an_error() {
+    let root = scratch("none");
+    let paths = BenchPaths { criterion_dir: root.join("criterion"), out_dir: root.join("bench"), anchor: None };
+    let err = report_from(&paths, None, Some("fk"), false).unwrap_err();
+    assert!(err.to_string().contains("no criterion results"), "{err}");
+}
