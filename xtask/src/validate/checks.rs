@@ -459,7 +459,7 @@ pub fn rk4_energy_conservation(label: &str, robot: &Robot, states: &[State]) -> 
     if let Err(e) = result {
         stats.fail(0, e);
     }
-    stats.into_row(label, CHECK, &format!("total energy over {RK4_DURATION} s, Δt = 1 ms; worst = record index"))
+    stats.into_row(label, CHECK, &format!("E(t) vs E(0) over {RK4_DURATION} s, Δt = 1 ms, every 10th step"))
 }
 
 /// Every check on every robot of [`check_robots`], grouped by check.
