@@ -119,6 +119,10 @@ struct Plant {
     /// Direction a joint at q̇_i = 0 that is not stuck moves in (±1, 0 unknown): selects its
     /// Coulomb level.
     zero_dir: Vec<f64>,
+    /// Coulomb direction of each free joint, frozen for the current step (±1, or 0): the sign
+    /// of q̇_i at the step's start (or `zero_dir`). Keeps the right-hand side smooth within a
+    /// step; zero crossings are handled between steps.
+    dir: Vec<f64>,
     /// Joints with a Coulomb level on either side.
     coulomb: Vec<bool>,
     /// Actuation torque, friction torque and net torque of the last evaluation.
@@ -154,21 +158,42 @@ impl Plant {
         }
     }
 
-    /// Friction torques of the free joints at `qd` (stuck joints: 0, overwritten by the solve).
+    /// Friction torques of the free joints at `qd` (stuck joints: 0, overwritten by the solve):
+    /// viscous at `qd`, Coulomb at the level of the frozen direction (with stick–slip) or of
+    /// sign(q̇) (the plain law without it).
     fn friction_torques(&mut self, qd: &[f64]) {
         if !self.friction {
             self.fric.fill(0.0);
             return;
         }
         for (i, j) in self.robot.joints().iter().enumerate() {
-            let v = qd[i];
             self.fric[i] = if self.stuck[i] {
                 0.0
-            } else if v != 0.0 || self.zero_dir[i] == 0.0 {
-                j.friction(v)
+            } else if !self.stick_slip {
+                j.friction(qd[i])
             } else {
                 let [tp, tn] = j.coulomb_link_side();
-                if self.zero_dir[i] > 0.0 { tp } else { tn }
+                let c = if self.dir[i] > 0.0 {
+                    tp
+                } else if self.dir[i] < 0.0 {
+                    tn
+                } else {
+                    0.0
+                };
+                j.viscous_link_side() * qd[i] + c
+            };
+        }
+    }
+
+    /// Freezes the Coulomb direction of every joint for the next step.
+    fn set_dirs(&mut self, qd: &[f64]) {
+        for i in 0..self.n {
+            self.dir[i] = if self.stuck[i] {
+                0.0
+            } else if qd[i] != 0.0 {
+                qd[i].signum()
+            } else {
+                self.zero_dir[i]
             };
         }
     }
@@ -219,29 +244,32 @@ impl Plant {
         Ok(())
     }
 
-    /// Stick–slip decisions at a step boundary (see [`crate::stick_slip`]). `qd_prev`: the
-    /// velocities at the start of the step just taken (= the current ones initially).
-    /// Returns whether the state or the stuck set changed.
+    /// Stick–slip decisions at a step boundary (see [`crate::stick_slip`]), against the
+    /// directions frozen for the step just taken; `forced`: joints whose velocity zero was
+    /// located here (they stop, then stick or break away from rest). Freezes the directions
+    /// for the next step. Returns whether the state or the stuck set changed.
     fn update_stick(
         &mut self,
         act: &mut dyn Actuation,
         t: f64,
         y: &mut [f64],
-        qd_prev: &[f64],
+        forced: Option<&[bool]>,
     ) -> Result<bool, SimError> {
+        let n = self.n;
         if !(self.friction && self.stick_slip) {
+            self.set_dirs(&y[n..2 * n]);
             return Ok(false);
         }
-        let n = self.n;
         let mut any = false;
         for i in 0..n {
             let v = y[n + i];
-            let s_old = if qd_prev[i] != 0.0 { qd_prev[i].signum() } else { self.zero_dir[i] };
-            let crossed = s_old != 0.0 && v * s_old <= 0.0;
-            self.cand[i] = self.coulomb[i] && (self.stuck[i] || v == 0.0 || crossed);
+            let crossed = self.dir[i] != 0.0 && v * self.dir[i] <= 0.0;
+            let f = forced.is_some_and(|f| f[i]);
+            self.cand[i] = self.coulomb[i] && (self.stuck[i] || v == 0.0 || crossed || f);
             any |= self.cand[i];
         }
         if !any {
+            self.set_dirs(&y[n..2 * n]);
             return Ok(false);
         }
         let (q, rest) = y.split_at_mut(n);
@@ -268,6 +296,7 @@ impl Plant {
             }
             act.torque(t, q, qd, &mut self.tau);
             self.non_finite("tau", &self.tau)?;
+            self.set_dirs(qd);
             self.friction_torques(qd);
             locked_accelerations(
                 &self.robot,
@@ -293,7 +322,7 @@ impl Plant {
             }
             let Some(i) = worst else { break };
             self.cand[i] = false;
-            if self.qd_saved[i] != 0.0 {
+            if self.qd_saved[i] != 0.0 && !forced.is_some_and(|f| f[i]) {
                 // a genuine reversal: keep the velocity the step produced
                 qd[i] = self.qd_saved[i];
                 self.zero_dir[i] = 0.0;
@@ -306,6 +335,7 @@ impl Plant {
                 self.zero_dir[i] = 0.0;
             }
         }
+        self.set_dirs(qd);
         if reset {
             // kinetic energy removed by zeroing the residual velocities counts as dissipated
             let k_before = kinetic_energy(&self.robot, &mut self.fd.dynamics, q, &self.qd_saved, self.model.motors)?;
@@ -338,7 +368,11 @@ pub struct Simulator {
     y: Vec<f64>,
     /// ẏ at the current state.
     k1: Vec<f64>,
-    qd_prev: Vec<f64>,
+    /// State and ẏ at the start of the current (sub)step, to redo it up to a located event.
+    y_start: Vec<f64>,
+    k1_start: Vec<f64>,
+    /// Joints whose velocity zero was located (scratch).
+    forced: Vec<bool>,
     rk4: Rk4Buffers,
     dopri: Dopri5Buffers,
     /// Steps taken since the last reset.
@@ -375,6 +409,7 @@ impl Simulator {
             stuck: vec![false; n],
             any_stuck: false,
             zero_dir: vec![0.0; n],
+            dir: vec![0.0; n],
             coulomb,
             tau: vec![0.0; n],
             fric: vec![0.0; n],
@@ -389,7 +424,9 @@ impl Simulator {
             opts,
             y: vec![0.0; len],
             k1: vec![0.0; len],
-            qd_prev: vec![0.0; n],
+            y_start: vec![0.0; len],
+            k1_start: vec![0.0; len],
+            forced: vec![false; n],
             rk4: Rk4Buffers::new(len),
             dopri: Dopri5Buffers::new(len),
             steps_done: 0,
@@ -513,38 +550,106 @@ impl Simulator {
         self.plant.tau.fill(0.0);
         self.plant.step = 0;
         self.plant.step_t = 0.0;
-        self.qd_prev.copy_from_slice(qd0);
-        self.plant.update_stick(actuation, 0.0, &mut self.y, &self.qd_prev)?;
+        self.plant.dir.fill(0.0);
+        self.plant.update_stick(actuation, 0.0, &mut self.y, None)?;
         self.plant.eval(actuation, 0.0, &self.y, &mut self.k1)
     }
 
-    /// Advances the state by one step, to t = (steps + 1)·Δt, or to `t_end` if given.
-    fn advance(&mut self, actuation: &mut dyn Actuation, t_end: f64) -> Result<(), SimError> {
+    /// Integrates from `t0` to `t1` with the configured integrator; `k1` holds ẏ(t0) on entry.
+    /// Returns whether `k1` holds ẏ(t1) on exit.
+    fn integrate(&mut self, actuation: &mut dyn Actuation, t0: f64, t1: f64) -> Result<bool, SimError> {
         let n = self.plant.n;
-        let t = self.t;
-        let dt = t_end - t;
-        self.plant.step = self.steps_done + 1;
-        self.plant.step_t = t;
-        self.qd_prev.copy_from_slice(&self.y[n..2 * n]);
-        let mut k1_valid = false;
-        match self.opts.integrator {
-            Integrator::ExplicitEuler => euler_step(&mut self.y, &self.k1, dt),
-            Integrator::SemiImplicitEuler => semi_implicit_step(n, &mut self.y, &self.k1, dt),
+        let dt = t1 - t0;
+        let fsal = match self.opts.integrator {
+            Integrator::ExplicitEuler => {
+                euler_step(&mut self.y, &self.k1, dt);
+                false
+            }
+            Integrator::SemiImplicitEuler => {
+                semi_implicit_step(n, &mut self.y, &self.k1, dt);
+                false
+            }
             Integrator::Rk4 => {
                 let mut f = Eval { plant: &mut self.plant, act: actuation };
-                rk4_step(&mut f, t, dt, &mut self.y, &self.k1, &mut self.rk4)?;
+                rk4_step(&mut f, t0, dt, &mut self.y, &self.k1, &mut self.rk4)?;
+                false
             }
             Integrator::Dopri5(o) => {
                 let mut f = Eval { plant: &mut self.plant, act: actuation };
-                dopri5_advance(&mut f, t, t_end, &mut self.y, &mut self.k1, &mut self.dopri, &o)?;
-                k1_valid = true;
+                dopri5_advance(&mut f, t0, t1, &mut self.y, &mut self.k1, &mut self.dopri, &o)?;
+                true
             }
-        }
+        };
         self.plant.non_finite("q", &self.y[..n])?;
         self.plant.non_finite("qd", &self.y[n..2 * n])?;
+        Ok(fsal)
+    }
+
+    /// The earliest velocity zero of a free moving joint within the last (sub)step, as the
+    /// fraction θ ∈ (0, 1) of the step (linear interpolation of q̇), marking the joints that
+    /// reach it in `self.forced`.
+    fn locate_zero_crossing(&mut self) -> Option<f64> {
+        let n = self.plant.n;
+        let mut theta = 1.0;
+        for i in 0..n {
+            let (v0, v1, d) = (self.y_start[n + i], self.y[n + i], self.plant.dir[i]);
+            if self.plant.coulomb[i] && d != 0.0 && v0 * d > 0.0 && v1 * d < 0.0 {
+                theta = f64::min(theta, v0 / (v0 - v1));
+            }
+        }
+        if theta >= 1.0 - 1e-9 || theta <= 1e-9 {
+            return None;
+        }
+        for i in 0..n {
+            let (v0, v1, d) = (self.y_start[n + i], self.y[n + i], self.plant.dir[i]);
+            self.forced[i] = self.plant.coulomb[i]
+                && d != 0.0
+                && v0 * d > 0.0
+                && v1 * d < 0.0
+                && v0 / (v0 - v1) <= theta * (1.0 + 1e-9);
+        }
+        Some(theta)
+    }
+
+    /// Advances the state to `t_end`. With RK4 and Dormand–Prince and stick–slip on, a velocity
+    /// zero of a moving joint inside the step is located (linear interpolation of q̇), the step
+    /// is redone up to it, the joint stops there and sticks or breaks away, and the rest of the
+    /// step follows: the Coulomb switch is not smeared across a step.
+    fn advance(&mut self, actuation: &mut dyn Actuation, t_end: f64) -> Result<(), SimError> {
+        let n = self.plant.n;
+        self.plant.step = self.steps_done + 1;
+        self.plant.step_t = self.t;
+        let locate = self.plant.friction
+            && self.plant.stick_slip
+            && matches!(self.opts.integrator, Integrator::Rk4 | Integrator::Dopri5(_));
+        let mut t0 = self.t;
+        let mut events = 0;
+        let k1_valid = loop {
+            if locate {
+                self.y_start.copy_from_slice(&self.y);
+                self.k1_start.copy_from_slice(&self.k1);
+            }
+            let fsal = self.integrate(actuation, t0, t_end)?;
+            if !locate || events > 4 * n + 4 {
+                break fsal;
+            }
+            let Some(theta) = self.locate_zero_crossing() else { break fsal };
+            events += 1;
+            let t_event = t0 + theta * (t_end - t0);
+            self.y.copy_from_slice(&self.y_start);
+            self.k1.copy_from_slice(&self.k1_start);
+            self.integrate(actuation, t0, t_event)?;
+            let forced = std::mem::take(&mut self.forced);
+            let r = self.plant.update_stick(actuation, t_event, &mut self.y, Some(&forced));
+            self.forced = forced;
+            self.forced.fill(false);
+            r?;
+            self.plant.eval(actuation, t_event, &self.y, &mut self.k1)?;
+            t0 = t_event;
+        };
         self.t = t_end;
         self.steps_done += 1;
-        let changed = self.plant.update_stick(actuation, t_end, &mut self.y, &self.qd_prev)?;
+        let changed = self.plant.update_stick(actuation, t_end, &mut self.y, None)?;
         if changed || !k1_valid {
             self.plant.eval(actuation, t_end, &self.y, &mut self.k1)?;
         }
