@@ -9,6 +9,7 @@ use dh_model::Robot;
 use kinematics::jacobian_unchecked;
 use linalg::DenseBackend;
 
+use crate::damped::mul_j;
 use crate::task::CompiledTask;
 use crate::workspace::{AttemptEnd, Work};
 use crate::{DlsParams, TaskError, Tolerance};
@@ -46,8 +47,7 @@ pub(crate) fn attempt<B: DenseBackend>(
         if t >= max_iterations {
             break AttemptEnd::IterationLimit;
         }
-        task.select_rows(w.kin.jacobian(), w.j.as_mut());
-        let j = w.j.as_ref().submatrix(0, 0, m, n);
+        task.select_rows(w.kin.jacobian(), &mut w.j);
         for i in 0..m {
             w.r[i] = p.gain[task.rows[i]] * w.e[i];
         }
@@ -56,17 +56,15 @@ pub(crate) fn attempt<B: DenseBackend>(
                 for k in 0..n {
                     w.qd0[k] = p.secondary_gain * (qd[k] - w.q[k]);
                 }
+                let mut jqd0 = [0.0; 6];
+                mul_j(&w.j, m, &w.qd0, &mut jqd0);
                 for i in 0..m {
-                    let mut s = 0.0;
-                    for k in 0..n {
-                        s += j[(i, k)] * w.qd0[k];
-                    }
-                    w.r[i] -= s;
+                    w.r[i] -= jqd0[i];
                 }
             }
             None => w.qd0.fill(0.0),
         }
-        if w.backend.dls_solve(j, &w.r[..m], p.damping, &mut w.dq).is_err() {
+        if !w.damped.solve(&mut w.backend, &w.j, m, &w.r[..m], p.damping * p.damping, &mut w.dq) {
             break AttemptEnd::NonFinite;
         }
         for k in 0..n {

@@ -53,6 +53,7 @@
 //! ```
 #![warn(missing_docs)]
 
+mod damped;
 mod dls;
 mod error;
 mod limits;

@@ -13,6 +13,7 @@ use dh_model::Robot;
 use kinematics::jacobian_unchecked;
 use linalg::DenseBackend;
 
+use crate::damped::mul_j;
 use crate::task::CompiledTask;
 use crate::workspace::{AttemptEnd, Work};
 use crate::{LmParams, TaskError, Tolerance};
@@ -41,7 +42,7 @@ pub(crate) fn attempt<B: DenseBackend>(
     if tolerance.met(&err) {
         return (AttemptEnd::Converged, err, 0);
     }
-    task.select_rows(w.kin.jacobian(), w.j.as_mut());
+    task.select_rows(w.kin.jacobian(), &mut w.j);
     let mut energy = 0.5 * err.norm * err.norm;
     let mut mu = 1.0f64;
     let mut stall = 0usize;
@@ -57,8 +58,11 @@ pub(crate) fn attempt<B: DenseBackend>(
         if w.limited && (0..n).any(|k| w.limits.blocks(k, w.q[k], w.dq[k])) {
             for k in 0..n {
                 let held = w.limits.blocks(k, w.q[k], w.dq[k]);
-                for i in 0..m {
-                    w.j_held[(i, k)] = if held { 0.0 } else { w.j[(i, k)] };
+                let dst = &mut w.j_held.col_as_slice_mut(k)[..m];
+                if held {
+                    dst.fill(0.0);
+                } else {
+                    dst.copy_from_slice(&w.j.col_as_slice(k)[..m]);
                 }
             }
             if !step(w, m, lambda, g, q_des, true) {
@@ -78,7 +82,7 @@ pub(crate) fn attempt<B: DenseBackend>(
             let progress = (energy - energy_c) / energy;
             std::mem::swap(&mut w.q, &mut w.q_c);
             w.e = w.e_c;
-            task.select_rows(w.kin.jacobian(), w.j.as_mut());
+            task.select_rows(w.kin.jacobian(), &mut w.j);
             energy = energy_c;
             err = err_c;
             mu = (mu / p.rejection_factor).max(1.0);
@@ -125,27 +129,25 @@ fn step<B: DenseBackend>(
     held: bool,
 ) -> bool {
     let n = w.n;
-    let j = if held { w.j_held.as_ref() } else { w.j.as_ref() }.submatrix(0, 0, m, n);
+    let j = if held { &w.j_held } else { &w.j };
     match q_des {
         Some(qd) => {
             for k in 0..n {
-                let free = !held || (0..m).any(|i| j[(i, k)] != 0.0);
+                let free = !held || j.col_as_slice(k)[..m].iter().any(|&v| v != 0.0);
                 w.qd0[k] = if free { secondary_gain * (qd[k] - w.q[k]) } else { 0.0 };
             }
+            let mut jqd0 = [0.0; 6];
+            mul_j(j, m, &w.qd0, &mut jqd0);
             for i in 0..m {
-                let mut s = 0.0;
-                for k in 0..n {
-                    s += j[(i, k)] * w.qd0[k];
-                }
-                w.r[i] = w.e[i] - s;
+                w.r[i] = w.e[i] - jqd0[i];
             }
-            let ok = w.backend.dls_solve(j, &w.r[..m], lambda.sqrt(), &mut w.dq).is_ok();
+            let ok = w.damped.solve(&mut w.backend, j, m, &w.r[..m], lambda, &mut w.dq);
             for k in 0..n {
                 w.dq[k] += w.qd0[k];
             }
             ok
         }
-        None => w.backend.dls_solve(j, &w.e[..m], lambda.sqrt(), &mut w.dq).is_ok(),
+        None => w.damped.solve(&mut w.backend, j, m, &w.e[..m], lambda, &mut w.dq),
     }
 }
 

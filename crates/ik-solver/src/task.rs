@@ -1,7 +1,7 @@
 //! Tasks, targets and task errors: which rows of the geometric Jacobian are controlled and how
 //! the error `e = p_des − p_e` of each row is measured (Siciliano et al. 2009, §3.7.3).
 
-use linalg::{DAffine3, DMat3, DVec3, MatMut, MatRef, so3_log};
+use linalg::{DAffine3, DMat3, DVec3, Mat, MatRef, so3_log};
 
 use crate::IkError;
 
@@ -251,13 +251,15 @@ impl CompiledTask {
         TaskError { norm: (p2 + o2).sqrt(), position: p2.sqrt(), orientation: o2.sqrt() }
     }
 
-    /// Copies the controlled rows of the 6 × n Jacobian `full` into the first m rows of `out`.
+    /// Copies the controlled rows of the 6 × n Jacobian `full` into the first m rows of `out`
+    /// (6 × n).
     #[inline]
-    pub(crate) fn select_rows(&self, full: MatRef<'_>, mut out: MatMut<'_>) {
+    pub(crate) fn select_rows(&self, full: MatRef<'_>, out: &mut Mat) {
         for c in 0..full.ncols() {
             let src = full.col(c);
+            let dst = out.col_as_slice_mut(c);
             for i in 0..self.m {
-                out[(i, c)] = src[self.rows[i]];
+                dst[i] = src[self.rows[i]];
             }
         }
     }

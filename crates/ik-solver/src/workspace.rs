@@ -4,6 +4,7 @@ use dh_model::{Robot, SplitMix64};
 use kinematics::KinematicsWorkspace;
 use linalg::{DenseBackend, Mat};
 
+use crate::damped::DampedSolve;
 use crate::limits::JointBox;
 
 /// How one attempt (the start or a restart) ended.
@@ -22,6 +23,7 @@ pub(crate) struct Work<B: DenseBackend> {
     pub n: usize,
     pub kin: KinematicsWorkspace,
     pub backend: B,
+    pub damped: DampedSolve,
     /// Controlled rows of the Jacobian at `q` (first m of 6 rows, n columns).
     pub j: Mat,
     /// `j` with the columns of joints held at a limit zeroed.
@@ -57,7 +59,8 @@ impl<B: DenseBackend> Work<B> {
         Self {
             n,
             kin: KinematicsWorkspace::new(robot),
-            backend: B::with_capacity(n.max(6), 6),
+            backend: B::with_capacity(6, 6),
+            damped: DampedSolve::new(),
             j: Mat::zeros(6, n),
             j_held: Mat::zeros(6, n),
             e: [0.0; 6],
