@@ -1,0 +1,147 @@
+//! `serialink dynamics ROBOT --q Q --qd QD --qdd QDD [--tau TAU] [--json]`: inverse dynamics,
+//! mass matrix, gravity and Coriolis torques, and forward dynamics, each with exactly the
+//! meaning of the reference data's key of the same name.
+
+use std::fmt::Write as _;
+
+use dh_model::Robot;
+use linalg::{AutoBackend, DenseBackend};
+use rnea_dynamics::{
+    DynamicsWorkspace, Motors, RneaOptions, bias_torques, coriolis_torques, crba, gravity_torques, kinetic_energy,
+    potential_energy, rnea,
+};
+use serde_json::json;
+
+use crate::args::{joint_vector, load_robot};
+use crate::cli::DynamicsArgs;
+use crate::error::CliError;
+use crate::output::{emit, json_text, matrix_rows, section};
+
+/// Every quantity of one state, named as in the reference data.
+#[derive(Debug, Clone)]
+pub struct DynamicsReport {
+    /// `M(q)·q̈ + C(q,q̇)·q̇ + g(q) + friction(q̇)`, links and rotors.
+    pub tau: Vec<f64>,
+    /// RNEA of the rigid links alone (no rotors, no friction).
+    pub tau_rigid: Vec<f64>,
+    /// Joint-space inertia matrix of links and rotors (rows).
+    pub m: Vec<Vec<f64>>,
+    /// Joint-space inertia matrix of the rigid links (rows).
+    pub m_rigid: Vec<Vec<f64>>,
+    /// g(q) = τ(q, 0, 0) without friction, link and rotor masses.
+    pub gravity_torque: Vec<f64>,
+    /// C(q,q̇)·q̇ without gravity and friction, links and rotors.
+    pub coriolis_torque: Vec<f64>,
+    /// ½·q̇ᵀ·M·q̇ (J).
+    pub kinetic_energy: f64,
+    /// Potential energy of link and rotor masses (J).
+    pub potential_energy: f64,
+    /// With τ_in: M⁻¹·(τ_in − C·q̇ − g − friction(q̇)).
+    pub qdd_fd: Option<Vec<f64>>,
+    /// With τ_in: M_rigid⁻¹·(τ_in − C_rigid·q̇ − g_rigid).
+    pub qdd_fd_rigid: Option<Vec<f64>>,
+}
+
+fn dyn_err(e: impl std::fmt::Display) -> CliError {
+    CliError::algorithm("dynamics", e)
+}
+
+/// Forward dynamics `M⁻¹·(τ_in − bias)` by a Cholesky solve (M is symmetric positive definite
+/// for every robot with mass on each joint; a robot without it is reported, not inverted).
+fn solve(m: &[Vec<f64>], tau_in: &[f64], bias: &[f64], what: &'static str) -> Result<Vec<f64>, CliError> {
+    let n = tau_in.len();
+    let mut backend = AutoBackend::with_capacity(n, n);
+    let mat = linalg::Mat::from_fn(n, n, |i, j| m[i][j]);
+    backend.cholesky(mat.as_ref()).map_err(|e| CliError::Algorithm {
+        what,
+        message: format!("the mass matrix cannot be factored ({e}); does every joint move some mass?"),
+    })?;
+    let mut x: Vec<f64> = tau_in.iter().zip(bias).map(|(t, b)| t - b).collect();
+    backend.cholesky_solve_in_place(&mut x).map_err(|e| CliError::algorithm(what, e))?;
+    Ok(x)
+}
+
+/// Computes every quantity at (q, q̇, q̈) and, with `tau_in`, the forward dynamics.
+pub fn compute(
+    robot: &Robot,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    tau_in: Option<&[f64]>,
+) -> Result<DynamicsReport, CliError> {
+    let mut ws = DynamicsWorkspace::new(robot);
+    let tau = rnea(robot, &mut ws, q, qd, qdd, RneaOptions::FULL).map_err(dyn_err)?.to_vec();
+    let tau_rigid = rnea(robot, &mut ws, q, qd, qdd, RneaOptions::RIGID).map_err(dyn_err)?.to_vec();
+    let m = matrix_rows(crba(robot, &mut ws, q, Motors::Model).map_err(dyn_err)?);
+    let m_rigid = matrix_rows(crba(robot, &mut ws, q, Motors::None).map_err(dyn_err)?);
+    let gravity_torque = gravity_torques(robot, &mut ws, q, Motors::Model).map_err(dyn_err)?.to_vec();
+    let coriolis_torque = coriolis_torques(robot, &mut ws, q, qd, Motors::Model).map_err(dyn_err)?.to_vec();
+    let kinetic = kinetic_energy(robot, &mut ws, q, qd, Motors::Model).map_err(dyn_err)?;
+    let potential = potential_energy(robot, &mut ws, q, Motors::Model).map_err(dyn_err)?;
+    let (qdd_fd, qdd_fd_rigid) = match tau_in {
+        Some(t) => {
+            let bias = bias_torques(robot, &mut ws, q, qd, RneaOptions::FULL).map_err(dyn_err)?.to_vec();
+            let bias_rigid = bias_torques(robot, &mut ws, q, qd, RneaOptions::RIGID).map_err(dyn_err)?.to_vec();
+            (
+                Some(solve(&m, t, &bias, "forward dynamics")?),
+                Some(solve(&m_rigid, t, &bias_rigid, "forward dynamics (rigid)")?),
+            )
+        }
+        None => (None, None),
+    };
+    Ok(DynamicsReport {
+        tau,
+        tau_rigid,
+        m,
+        m_rigid,
+        gravity_torque,
+        coriolis_torque,
+        kinetic_energy: kinetic,
+        potential_energy: potential,
+        qdd_fd,
+        qdd_fd_rigid,
+    })
+}
+
+/// Runs the command.
+pub fn run(args: &DynamicsArgs) -> Result<(), CliError> {
+    let robot = load_robot(&args.robot)?;
+    let q = joint_vector("q", &args.q, &robot)?;
+    let qd = joint_vector("qd", &args.qd, &robot)?;
+    let qdd = joint_vector("qdd", &args.qdd, &robot)?;
+    let tau_in = args.tau.as_deref().map(|t| joint_vector("tau", t, &robot)).transpose()?;
+    let r = compute(&robot, &q, &qd, &qdd, tau_in.as_deref())?;
+
+    if args.json {
+        let mut v = json!({
+            "robot": robot.name(),
+            "q": q, "qd": qd, "qdd": qdd,
+            "tau": r.tau, "tau_rigid": r.tau_rigid,
+            "M": r.m, "M_rigid": r.m_rigid,
+            "gravity_torque": r.gravity_torque, "coriolis_torque": r.coriolis_torque,
+            "kinetic_energy": r.kinetic_energy, "potential_energy": r.potential_energy,
+        });
+        if let (Some(t), Some(a), Some(b)) = (&tau_in, &r.qdd_fd, &r.qdd_fd_rigid) {
+            v["tau_in"] = json!(t);
+            v["qdd_fd"] = json!(a);
+            v["qdd_fd_rigid"] = json!(b);
+        }
+        return emit(&json_text(&v));
+    }
+
+    let mut s = String::new();
+    let _ = writeln!(s, "robot: {} ({} joints); torques in N·m (N for prismatic joints)", robot.name(), robot.dof());
+    let row = |v: &[f64]| vec![v.to_vec()];
+    section(&mut s, "tau = M·qdd + C·qd + g + friction (links and rotors)", &row(&r.tau), None);
+    section(&mut s, "tau_rigid (rigid links only: no rotors, no friction)", &row(&r.tau_rigid), None);
+    section(&mut s, "gravity_torque g(q)", &row(&r.gravity_torque), None);
+    section(&mut s, "coriolis_torque C(q,qd)·qd", &row(&r.coriolis_torque), None);
+    section(&mut s, "M (joint-space inertia, links and rotors)", &r.m, None);
+    section(&mut s, "M_rigid (rigid links only)", &r.m_rigid, None);
+    let _ = writeln!(s, "kinetic_energy: {:.9} J\npotential_energy: {:.9} J", r.kinetic_energy, r.potential_energy);
+    if let (Some(a), Some(b)) = (&r.qdd_fd, &r.qdd_fd_rigid) {
+        section(&mut s, "qdd_fd = M⁻¹·(tau − C·qd − g − friction)", &row(a), None);
+        section(&mut s, "qdd_fd_rigid = M_rigid⁻¹·(tau − C_rigid·qd − g_rigid)", &row(b), None);
+    }
+    emit(&s)
+}

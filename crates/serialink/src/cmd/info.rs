@@ -1,0 +1,196 @@
+//! `serialink info ROBOT`: the DH table, link inertias, drives and load-time warnings.
+
+use std::fmt::Write as _;
+
+use dh_model::{Convention, JointType, Robot, RotorModel};
+use linalg::DAffine3;
+
+use crate::args::load_robot;
+use crate::cli::InfoArgs;
+use crate::error::CliError;
+use crate::output::{emit, matrix_text, transform_rows};
+
+/// Runs the command.
+pub fn run(args: &InfoArgs) -> Result<(), CliError> {
+    let robot = load_robot(&args.robot)?;
+    emit(&describe(&robot))
+}
+
+/// A short form of a number: at most 6 decimals, trailing zeros dropped, tiny values in
+/// scientific notation.
+fn short(x: f64) -> String {
+    if x == 0.0 {
+        return "0".into();
+    }
+    if x.abs() < 1e-3 || x.abs() >= 1e6 {
+        return format!("{x:.3e}");
+    }
+    let s = format!("{x:.6}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" { "0".into() } else { s.to_string() }
+}
+
+/// Right-aligned table with a header row.
+fn table(header: &[&str], rows: &[Vec<String>]) -> String {
+    let mut width: Vec<usize> = header.iter().map(|h| h.chars().count()).collect();
+    for r in rows {
+        for (w, c) in width.iter_mut().zip(r) {
+            *w = (*w).max(c.chars().count());
+        }
+    }
+    let line = |cells: &mut dyn Iterator<Item = String>| {
+        let mut s = String::from(" ");
+        for (c, w) in cells.zip(&width) {
+            let pad = w.saturating_sub(c.chars().count());
+            let _ = write!(s, " {}{}", " ".repeat(pad), c);
+        }
+        s.push('\n');
+        s
+    };
+    let mut out = line(&mut header.iter().map(|h| h.to_string()));
+    for r in rows {
+        out.push_str(&line(&mut r.iter().cloned()));
+    }
+    out
+}
+
+fn transform_line(name: &str, t: &DAffine3) -> String {
+    if *t == DAffine3::IDENTITY {
+        format!("{name}: identity\n")
+    } else {
+        format!("{name}:\n{}", matrix_text(&transform_rows(t), None, 2))
+    }
+}
+
+/// The whole description.
+pub fn describe(robot: &Robot) -> String {
+    let mut s = String::new();
+    let conv = match robot.convention() {
+        Convention::Standard => "standard DH: A_i = Rz(theta)·Tz(d)·Tx(a)·Rx(alpha)",
+        Convention::Modified => "modified DH (Craig): A_i = Tx(a)·Rx(alpha)·Rz(theta)·Tz(d)",
+    };
+    let rotor = match robot.rotor_model() {
+        RotorModel::Reflected => "reflected (G²·Jm on the diagonal)",
+        RotorModel::Full => "full (Siciliano: rotor spin coupled with link i−1)",
+    };
+    let g = robot.gravity();
+    let _ = writeln!(s, "robot: {} ({} joints)", robot.name(), robot.dof());
+    let _ = writeln!(s, "convention: {conv}");
+    let _ = writeln!(s, "rotor model: {rotor}");
+    let _ = writeln!(s, "gravity: [{}, {}, {}] m/s²", short(g.x), short(g.y), short(g.z));
+    s.push_str(&transform_line("base", robot.base()));
+    s.push_str(&transform_line("tool", robot.tool()));
+
+    let _ = writeln!(s, "\nDH table (m, rad; `q` marks the joint variable, offset is added to it):");
+    let rows: Vec<Vec<String>> = robot
+        .joints()
+        .iter()
+        .enumerate()
+        .map(|(i, j)| {
+            let (theta, d) = match j.kind() {
+                JointType::Revolute => ("q".to_string(), short(j.d())),
+                JointType::Prismatic => (short(j.theta()), "q".to_string()),
+            };
+            let qlim = j.qlim().map_or("none".to_string(), |[lo, hi]| format!("[{}, {}]", short(lo), short(hi)));
+            let kind = if j.is_revolute() { "revolute" } else { "prismatic" };
+            vec![
+                (i + 1).to_string(),
+                j.name().to_string(),
+                kind.into(),
+                short(j.a()),
+                short(j.alpha()),
+                d,
+                theta,
+                short(j.offset()),
+                qlim,
+            ]
+        })
+        .collect();
+    s.push_str(&table(&["j", "name", "type", "a", "alpha", "d", "theta", "offset", "qlim"], &rows));
+
+    let _ = writeln!(s, "\nlinks (kg, m, kg·m²; com in frame {{i}}, inertia about the com):");
+    let rows: Vec<Vec<String>> = robot
+        .joints()
+        .iter()
+        .enumerate()
+        .map(|(i, j)| {
+            let l = j.link();
+            let m = l.inertia;
+            vec![
+                (i + 1).to_string(),
+                short(l.mass),
+                short(l.com.x),
+                short(l.com.y),
+                short(l.com.z),
+                short(m.x_axis.x),
+                short(m.y_axis.y),
+                short(m.z_axis.z),
+                short(m.y_axis.x),
+                short(m.z_axis.x),
+                short(m.z_axis.y),
+            ]
+        })
+        .collect();
+    s.push_str(&table(&["j", "mass", "com_x", "com_y", "com_z", "Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz"], &rows));
+
+    let _ = writeln!(s, "\ndrives (Jm, B, Tc motor side; B_link, Tc_link link side; link-side totals last):");
+    let rows: Vec<Vec<String>> = robot
+        .joints()
+        .iter()
+        .enumerate()
+        .map(|(i, j)| {
+            let d = j.drive();
+            let [cp, cn] = j.coulomb_link_side();
+            vec![
+                (i + 1).to_string(),
+                short(d.motor_inertia),
+                short(d.motor_mass),
+                short(d.gear_ratio),
+                short(d.viscous),
+                short(d.coulomb[0]),
+                short(d.coulomb[1]),
+                short(d.link_viscous),
+                short(d.link_coulomb[0]),
+                short(d.link_coulomb[1]),
+                short(j.reflected_inertia()),
+                short(j.viscous_link_side()),
+                format!("[{}, {}]", short(cp), short(cn)),
+            ]
+        })
+        .collect();
+    s.push_str(&table(
+        &["j", "Jm", "m_m", "G", "B", "Tc+", "Tc-", "B_link", "Tc+_link", "Tc-_link", "G²Jm", "B_total", "Tc_total"],
+        &rows,
+    ));
+
+    let _ = writeln!(s, "\nwarnings:");
+    if robot.warnings().is_empty() {
+        let _ = writeln!(s, "  none");
+    }
+    for w in robot.warnings() {
+        let _ = writeln!(s, "  {w}");
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn short_numbers() {
+        assert_eq!(short(0.6718299999999999), "0.67183");
+        assert_eq!(short(-62.6111), "-62.6111");
+        assert_eq!(short(0.0002), "2.000e-4");
+        assert_eq!(short(1.0), "1");
+        assert_eq!(short(0.0), "0");
+    }
+
+    #[test]
+    fn puma_has_its_warnings_and_rows() {
+        let text = describe(&Robot::builtin("puma560").unwrap());
+        assert!(text.contains("robot: puma560 (6 joints)"));
+        assert_eq!(text.matches("triangle inequality").count(), 2);
+        assert!(text.contains("-62.6111"));
+    }
+}

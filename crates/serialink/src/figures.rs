@@ -1,0 +1,175 @@
+//! The figures of the commands and of the demo, built from robots, IK iterates and
+//! simulation trajectories on top of the drawing primitives of [`crate::plot`].
+
+use dh_model::Robot;
+use kinematics::{KinematicsWorkspace, forward_kinematics};
+use linalg::{DAffine3, DVec3};
+
+use crate::error::CliError;
+use crate::plot::{ArmFigure, Posture};
+
+/// World positions of the chain at `q`: base, every frame origin {1}..{n}, and the tool origin
+/// when the tool transform moves it. Repeated points (zero-length links) are kept: the
+/// chain is drawn as it is.
+pub fn chain_points(robot: &Robot, ws: &mut KinematicsWorkspace, q: &[f64]) -> Result<Vec<DVec3>, CliError> {
+    let ee = *forward_kinematics(robot, ws, q).map_err(|e| CliError::algorithm("forward kinematics", e))?;
+    let mut pts: Vec<DVec3> = ws.frames().iter().map(|f| f.translation).collect();
+    if robot.tool().translation != DVec3::ZERO {
+        pts.push(ee.translation);
+    }
+    Ok(pts)
+}
+
+/// Which two world axes a figure shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Projection {
+    /// Index (0 = x, 1 = y, 2 = z) of the horizontal axis.
+    pub h: usize,
+    /// Index of the vertical axis.
+    pub v: usize,
+}
+
+impl Projection {
+    /// The x–y plane (planar arms).
+    pub const XY: Self = Self { h: 0, v: 1 };
+
+    /// The plane of the two axes along which `points` spread most (x–y for a planar arm that
+    /// moves in that plane; x–z, y–z … for a spatial arm).
+    pub fn best(points: impl Iterator<Item = DVec3>) -> Self {
+        let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+        for p in points {
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+        let spread = (hi - lo).to_array();
+        let mut axes = [0usize, 1, 2];
+        axes.sort_by(|&a, &b| spread[b].total_cmp(&spread[a]));
+        let (a, b) = (axes[0].min(axes[1]), axes[0].max(axes[1]));
+        if spread[2] <= 1e-9 * (1.0 + spread[0] + spread[1]) { Self::XY } else { Self { h: a, v: b } }
+    }
+
+    /// The 2-D coordinates of a point.
+    pub fn apply(self, p: DVec3) -> (f64, f64) {
+        let a = p.to_array();
+        (a[self.h], a[self.v])
+    }
+
+    /// Axis labels with units.
+    pub fn labels(self) -> (String, String) {
+        let n = ["x", "y", "z"];
+        (format!("{} (m)", n[self.h]), format!("{} (m)", n[self.v]))
+    }
+
+    /// Angle of a direction in the plane (rad), for the x–y plane φ about z.
+    pub fn angle(self, d: DVec3) -> f64 {
+        let (x, y) = self.apply(d);
+        y.atan2(x)
+    }
+}
+
+/// The chain and end-effector pose of every iterate.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    /// Chain points of each iterate.
+    pub chains: Vec<Vec<DVec3>>,
+    /// End-effector pose of each iterate.
+    pub poses: Vec<DAffine3>,
+}
+
+/// FK of every row of `rows`.
+pub fn sweep(robot: &Robot, rows: &[Vec<f64>]) -> Result<Sweep, CliError> {
+    let mut ws = KinematicsWorkspace::new(robot);
+    let mut chains = Vec::with_capacity(rows.len());
+    let mut poses = Vec::with_capacity(rows.len());
+    for q in rows {
+        chains.push(chain_points(robot, &mut ws, q)?);
+        poses.push(*ws.end_effector());
+    }
+    Ok(Sweep { chains, poses })
+}
+
+/// What the IK figure marks as the target.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TargetMark {
+    /// A planar target (x, y, φ).
+    Planar(f64, f64, f64),
+    /// A target position (m), world frame.
+    Point(DVec3),
+}
+
+/// The IK figure: final posture to scale, faded iterates, end-effector trail and target.
+pub fn ik_figure(
+    robot: &Robot,
+    rows: &[Vec<f64>],
+    target: TargetMark,
+    title: String,
+    subtitle: String,
+) -> Result<ArmFigure, CliError> {
+    let sw = sweep(robot, rows)?;
+    let proj = match target {
+        TargetMark::Planar(..) => Projection::XY,
+        TargetMark::Point(_) => Projection::best(sw.chains.iter().flatten().copied()),
+    };
+    let to2d = |c: &Vec<DVec3>| Posture { points: c.iter().map(|&p| proj.apply(p)).collect() };
+    let last = sw.chains.len().saturating_sub(1);
+    let every = (last / 12).max(1);
+    let ghosts: Vec<Posture> = (1..last).filter(|i| i % every == 0).map(|i| to2d(&sw.chains[i])).collect();
+    let ghost_label =
+        if every == 1 { "every iterate".to_string() } else { format!("every {} iterate", ordinal(every)) };
+    let target = Some(match target {
+        TargetMark::Planar(x, y, phi) => (x, y, Some(phi)),
+        TargetMark::Point(p) => {
+            let (x, y) = proj.apply(p);
+            (x, y, None)
+        }
+    });
+    let final_angle = sw.poses.last().map(|t| proj.angle(t.matrix3.x_axis));
+    let title = if proj == Projection::XY || matches!(target, Some((_, _, Some(_)))) {
+        title
+    } else {
+        let (h, v) = proj.labels();
+        format!("{title} (projection onto the {}–{} plane)", &h[..1], &v[..1])
+    };
+    Ok(ArmFigure {
+        title,
+        subtitle,
+        axis_labels: proj.labels(),
+        posture: to2d(&sw.chains[last]),
+        start: sw.chains.first().filter(|_| last > 0).map(to2d),
+        ghosts,
+        ghost_label,
+        trail: sw.poses.iter().map(|t| proj.apply(t.translation)).collect(),
+        target,
+        final_angle: matches!(target, Some((_, _, Some(_)))).then_some(final_angle).flatten(),
+    })
+}
+
+fn ordinal(k: usize) -> String {
+    match k {
+        1 => "1st".into(),
+        2 => "2nd".into(),
+        3 => "3rd".into(),
+        k => format!("{k}th"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn planar_arm_projects_onto_xy() {
+        let robot = Robot::builtin("planar3").unwrap();
+        let sw = sweep(&robot, &[vec![0.0, 0.5, 0.5], vec![1.0, 0.0, 0.0]]).unwrap();
+        assert_eq!(sw.chains[0].len(), 4);
+        assert!((sw.chains[1][3] - DVec3::new(3.0 * 1f64.cos(), 3.0 * 1f64.sin(), 0.0)).length() < 1e-12);
+        assert_eq!(Projection::best(sw.chains.iter().flatten().copied()), Projection::XY);
+    }
+
+    #[test]
+    fn spatial_arm_picks_its_widest_plane() {
+        let p = Projection::best([DVec3::new(0.0, 0.0, 0.0), DVec3::new(1.0, 0.01, 2.0)].into_iter());
+        assert_eq!(p, Projection { h: 0, v: 2 });
+        assert_eq!(p.labels().1, "z (m)");
+    }
+}

@@ -1,0 +1,42 @@
+//! `serialink`: the command line of the serialink workspace.
+//!
+//! One subcommand per task (`info`, `fk`, `dynamics`, `ik`, `simulate`, `demo`), each in its
+//! own module under `cmd/`. Every user error (a bad robot file, an unknown robot, a vector of
+//! the wrong length or with NaN, an unreachable target) ends with one message on stderr and
+//! exit code 2; clap's usage errors exit with 2 as well.
+
+mod args;
+mod cli;
+mod cmd;
+mod demo;
+mod error;
+mod figures;
+mod output;
+mod plot;
+
+use std::process::ExitCode;
+
+use clap::Parser;
+
+use crate::cli::{Cli, Command};
+use crate::error::CliError;
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Info(a) => cmd::info::run(&a),
+        Command::Fk(a) => cmd::fk::run(&a),
+        Command::Dynamics(a) => cmd::dynamics::run(&a),
+        Command::Ik(a) => cmd::ik::run(&a),
+        Command::Simulate(a) => cmd::simulate::run(&a),
+        Command::Demo(a) => cmd::demo::run(&a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(CliError::BrokenPipe) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.exit_code())
+        }
+    }
+}
