@@ -2,7 +2,7 @@
 //! `sin_cos/{std,fast}`: one joint angle's sine and cosine, the largest share of FK.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use kinematics::{KinematicsWorkspace, forward_kinematics_unchecked, jacobian_unchecked};
+use kinematics::{KinematicsWorkspace, dh_compose, forward_kinematics_unchecked, jacobian_unchecked};
 use serialink_benches::{BENCH_ROBOTS, robot, states};
 use std::hint::black_box;
 
@@ -22,6 +22,31 @@ fn bench(c: &mut Criterion) {
         });
     }
     fk.finish();
+
+    // yardstick for the same run: the plain DH loop with libm's sin/cos (the FK before
+    // `fast_sin_cos_slice`), so that before/after ratios are measured side by side
+    let mut naive = c.benchmark_group("fk_libm");
+    for name in ["puma560", "panda"] {
+        let r = robot(name);
+        let s = states(&r, 1);
+        let mut frames = vec![*r.base(); r.dof() + 1];
+        let mut k = 0;
+        naive.bench_function(name, |b| {
+            b.iter(|| {
+                k = (k + 1) % s.q.len();
+                let q = black_box(&s.q[k]);
+                let mut t = *r.base();
+                for (i, j) in r.joints().iter().enumerate() {
+                    let (theta, d) = j.dh_variables(q[i]);
+                    t = dh_compose(&t, r.convention(), theta.sin_cos(), d, j.a(), (j.sin_alpha(), j.cos_alpha()));
+                    frames[i + 1] = t;
+                }
+                black_box(t * *r.tool());
+                black_box(&frames);
+            });
+        });
+    }
+    naive.finish();
     let mut fj = c.benchmark_group("fk_jacobian");
     for name in BENCH_ROBOTS {
         let r = robot(name);

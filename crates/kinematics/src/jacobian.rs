@@ -17,17 +17,20 @@ use crate::{KinematicsError, KinematicsWorkspace, forward_kinematics_unchecked};
 pub fn jacobian<'w>(robot: &Robot, ws: &'w mut KinematicsWorkspace, q: &[f64]) -> Result<MatRef<'w>, KinematicsError> {
     ws.check(robot, q)?;
     jacobian_unchecked(robot, ws, q);
-    Ok(ws.jacobian.as_ref())
+    Ok(ws.jacobian())
 }
 
 /// [`jacobian`] without the input checks.
+#[inline]
 pub fn jacobian_unchecked(robot: &Robot, ws: &mut KinematicsWorkspace, q: &[f64]) {
     forward_kinematics_unchecked(robot, ws, q);
     let pe = ws.ee.translation;
-    for (i, joint) in robot.joints().iter().enumerate() {
-        let z = ws.axis[i];
-        let (v, w) = if joint.is_revolute() { (z.cross(pe - ws.axis_point[i]), z) } else { (z, DVec3::ZERO) };
-        let col = ws.jacobian.col_as_slice_mut(i);
+    let n = robot.dof();
+    let (axes, points) = (&ws.axis[..n], &ws.axis_point[..n]);
+    for ((joint, col), (z, p)) in
+        robot.joints().iter().zip(ws.jacobian.chunks_exact_mut(6)).zip(axes.iter().zip(points))
+    {
+        let (v, w) = if joint.is_revolute() { (z.cross(pe - *p), *z) } else { (*z, DVec3::ZERO) };
         col.copy_from_slice(&[v.x, v.y, v.z, w.x, w.y, w.z]);
     }
 }
@@ -45,11 +48,10 @@ pub fn jacobian_ee<'w>(
     ws.check(robot, q)?;
     jacobian_unchecked(robot, ws, q);
     let rt = ws.ee.matrix3.transpose();
-    for i in 0..robot.dof() {
-        let c = ws.jacobian.col_as_slice(i);
+    for (c, out) in ws.jacobian.chunks_exact(6).zip(ws.jacobian_ee.chunks_exact_mut(6)) {
         let v = rt * DVec3::new(c[0], c[1], c[2]);
         let w = rt * DVec3::new(c[3], c[4], c[5]);
-        ws.jacobian_ee.col_as_slice_mut(i).copy_from_slice(&[v.x, v.y, v.z, w.x, w.y, w.z]);
+        out.copy_from_slice(&[v.x, v.y, v.z, w.x, w.y, w.z]);
     }
-    Ok(ws.jacobian_ee.as_ref())
+    Ok(ws.jacobian_ee())
 }

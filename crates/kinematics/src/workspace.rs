@@ -1,5 +1,5 @@
 use dh_model::Robot;
-use linalg::{DAffine3, DVec3, Mat, MatRef};
+use linalg::{DAffine3, DVec3, MatRef};
 
 use crate::KinematicsError;
 
@@ -16,9 +16,11 @@ pub struct KinematicsWorkspace {
     /// A point on the axis of joint i in the world frame.
     pub(crate) axis_point: Vec<DVec3>,
     /// Geometric Jacobian, 6 × n, rows vx vy vz ωx ωy ωz, world frame.
-    pub(crate) jacobian: Mat,
+    /// Stored column-major and contiguous (column i at `6·i..6·i + 6`), viewed as a faer
+    /// matrix by [`jacobian`](Self::jacobian).
+    pub(crate) jacobian: Vec<f64>,
     /// Same Jacobian expressed in the end-effector frame.
-    pub(crate) jacobian_ee: Mat,
+    pub(crate) jacobian_ee: Vec<f64>,
     /// DH angle θ_i of every joint at the last q (rad), then its sine and cosine.
     pub(crate) theta: Vec<f64>,
     /// sin θ_i.
@@ -39,8 +41,8 @@ impl KinematicsWorkspace {
             ee: *robot.base(),
             axis: vec![DVec3::Z; n],
             axis_point: vec![DVec3::ZERO; n],
-            jacobian: Mat::zeros(6, n),
-            jacobian_ee: Mat::zeros(6, n),
+            jacobian: vec![0.0; 6 * n],
+            jacobian_ee: vec![0.0; 6 * n],
             theta: vec![0.0; n],
             sin_theta: vec![0.0; n],
             cos_theta: vec![1.0; n],
@@ -87,11 +89,11 @@ impl KinematicsWorkspace {
     /// The world-frame Jacobian of the last [`jacobian`](crate::jacobian) call (6 × n).
     #[must_use]
     pub fn jacobian(&self) -> MatRef<'_> {
-        self.jacobian.as_ref()
+        MatRef::from_column_major_slice(&self.jacobian, 6, self.axis.len())
     }
     /// The end-effector-frame Jacobian of the last [`jacobian_ee`](crate::jacobian_ee) call.
     #[must_use]
     pub fn jacobian_ee(&self) -> MatRef<'_> {
-        self.jacobian_ee.as_ref()
+        MatRef::from_column_major_slice(&self.jacobian_ee, 6, self.axis.len())
     }
 }
