@@ -83,6 +83,13 @@ fn bench(c: &mut Criterion) {
             })
         });
     });
+    let (mut sines, mut cosines) = (vec![0.0; 1000], vec![0.0; 1000]);
+    sc.bench_function("fast_slice_x1000", |b| {
+        b.iter(|| {
+            linalg::fast_sin_cos_slice(black_box(&angles), &mut sines, &mut cosines);
+            black_box((&sines, &cosines));
+        });
+    });
     sc.finish();
 }
 

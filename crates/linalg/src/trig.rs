@@ -1,9 +1,12 @@
 //! A fast, accurate `sin_cos` for joint angles.
 //!
-//! `f64::sin_cos` calls the C library's `sin` and `cos` separately (about 9 ns each on the
-//! benchmark machine), reducing the argument twice; forward kinematics needs both for every
-//! joint. [`fast_sin_cos`] reduces once and evaluates both polynomials, branch-free in the
-//! quadrant: about 3× faster than `f64::sin_cos`, with the same accuracy class.
+//! Forward kinematics needs the sine and cosine of every joint angle, and with the C library
+//! (`f64::sin_cos`, glibc's `sincos`) they are a large share of its time. [`fast_sin_cos`]
+//! reduces the argument once with two multiplies and evaluates both polynomials, branch-free
+//! in the quadrant; [`fast_sin_cos_slice`] does it for a whole slice in a loop the compiler
+//! vectorises. Measured with `sin_cos/*` in `benches/benches/kinematics.rs` (1000 angles in
+//! [−π, π]): 19.8 µs for `f64::sin_cos`, 12.0 µs for `fast_sin_cos`, 5.8 µs for the slice
+//! form, with the same accuracy class.
 //!
 //! Algorithm (fdlibm/musl, Sun Microsystems 1993, public domain):
 //! * Cody–Waite reduction `x = k·π/2 + r`, |r| ≤ π/4, with π/2 split in 33-bit pieces so
@@ -110,8 +113,8 @@ fn kernel_cos(x: f64, y: f64) -> f64 {
     w + (((1.0 - w) - hz) + (z * r - x * y))
 }
 
-/// `(sin x, cos x)`, as `f64::sin_cos`, about three times faster for the arguments of joint
-/// angles.
+/// `(sin x, cos x)`, as `f64::sin_cos`, about 1.6 times faster (3.4 times in the slice form,
+/// [`fast_sin_cos_slice`]).
 ///
 /// Error below 1 ulp for each value (fdlibm's reduction and kernels; differs from the
 /// platform's `f64::sin_cos` by at most 1 ulp on the millions of points of its tests) for
