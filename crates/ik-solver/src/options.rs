@@ -41,8 +41,9 @@ impl Default for DlsParams {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LmParams {
     /// w: weight of the squared error E in the damping λ, 1/(unit of E) so that w·E has the
-    /// units of JᵀJ (m² per rad² on position rows); ≥ 0. Sugihara: 1; default 0.1 (fewer
-    /// heavily damped steps far from the target, measured on puma560 and panda).
+    /// units of JᵀJ (m² per rad² on position rows); ≥ 0. Sugihara: 1; default 0.01 (fewer
+    /// heavily damped steps far from the target: over 10,000 random puma560 and panda targets
+    /// 0.003–0.1 perform alike, 1 needs more iterations, 0 fails often).
     pub error_weight: f64,
     /// w_n: bias of the damping, keeps λ > 0 at solutions and at singular configurations, in
     /// the units of JᵀJ; must be > 0. Sugihara: 1e-3; default 1e-10, because with 1e-3 the
@@ -70,7 +71,7 @@ pub struct LmParams {
 impl Default for LmParams {
     fn default() -> Self {
         Self {
-            error_weight: 0.1,
+            error_weight: 0.01,
             bias: 1e-10,
             rejection_factor: 10.0,
             stall_iterations: 3,
