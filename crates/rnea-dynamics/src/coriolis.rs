@@ -46,12 +46,12 @@ pub fn coriolis_matrix<'w>(
         pass(robot, ws, &v, &zeros, opts, None);
         v[j] = qd[j];
         let scale = 0.25 / s;
-        for ((c, p), m) in ws.coriolis.col_as_slice_mut(j).iter_mut().zip(&plus).zip(&ws.tau) {
+        for ((c, p), m) in ws.coriolis[j * n..(j + 1) * n].iter_mut().zip(&plus).zip(&ws.tau) {
             *c = (p - m) * scale;
         }
     }
     ws.zeros = zeros;
     ws.scratch_a = v;
     ws.scratch_b = plus;
-    Ok(ws.coriolis.as_ref())
+    Ok(ws.coriolis())
 }

@@ -40,7 +40,7 @@ pub fn crba_unchecked<'w>(_robot: &Robot, ws: &'w mut DynamicsWorkspace, q: &[f6
     } else {
         crba_conv::<false>(ws, motors);
     }
-    ws.mass.as_ref()
+    ws.mass_matrix()
 }
 
 /// Wrench (force, moment about the origin) a body needs for a unit acceleration of a joint
@@ -77,7 +77,8 @@ fn crba_conv<const MODIFIED: bool>(ws: &mut DynamicsWorkspace, motors: Motors) {
         if model {
             mii += j.reflected;
         }
-        mass[(i, i)] = mii;
+        let mass = &mut mass[..n * n];
+        mass[i * n + i] = mii;
         let rotor = spin && j.rotor_coupled;
         if rotor && !MODIFIED {
             m += j.rotor_axis * (j.gear * j.jm);
@@ -90,8 +91,8 @@ fn crba_conv<const MODIFIED: bool>(ws: &mut DynamicsWorkspace, motors: Motors) {
                 m += j.rotor_axis * (j.gear * j.jm);
             }
             let v = project(f, m, joints[k].revolute);
-            mass[(k, i)] = v;
-            mass[(i, k)] = v;
+            mass[i * n + k] = v;
+            mass[k * n + i] = v;
         }
     }
 }

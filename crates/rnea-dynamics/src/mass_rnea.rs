@@ -46,7 +46,7 @@ pub fn mass_matrix_rnea_unchecked<'w>(
             column::<false>(ws, col, motors);
         }
     }
-    ws.mass.as_ref()
+    ws.mass_matrix()
 }
 
 /// Column `col` of M: the RNEA recursion at q̇ = 0, q̈ = e_col, without gravity and friction.
@@ -62,7 +62,7 @@ fn column<const MODIFIED: bool>(ws: &mut DynamicsWorkspace, col: usize, motors: 
     let bodies = if model { &with_rotors[..n] } else { &rigid[..n] };
     let (joints, steps) = (&joints[..n], &steps[..n]);
     let (link_force, link_moment) = (&mut link_force[..n], &mut link_moment[..n]);
-    let out = &mut mass.col_as_slice_mut(col)[..n];
+    let out = &mut mass[col * n..(col + 1) * n];
     out.fill(0.0);
     if model {
         out[col] = joints[col].reflected;

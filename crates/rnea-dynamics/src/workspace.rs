@@ -1,5 +1,5 @@
 use dh_model::{Convention, Robot, RotorModel};
-use linalg::{DVec3, Mat, MatRef};
+use linalg::{DVec3, MatRef};
 
 use crate::spatial::{Body, Step};
 use crate::{DynamicsError, Motors};
@@ -78,10 +78,10 @@ pub struct DynamicsWorkspace {
     pub(crate) zeros: Vec<f64>,
     pub(crate) scratch_a: Vec<f64>,
     pub(crate) scratch_b: Vec<f64>,
-    /// Mass matrix (n × n).
-    pub(crate) mass: Mat,
-    /// Coriolis matrix (n × n).
-    pub(crate) coriolis: Mat,
+    /// Mass matrix (n × n, column-major).
+    pub(crate) mass: Vec<f64>,
+    /// Coriolis matrix (n × n, column-major).
+    pub(crate) coriolis: Vec<f64>,
 }
 
 impl DynamicsWorkspace {
@@ -148,8 +148,8 @@ impl DynamicsWorkspace {
             zeros: vec![0.0; n],
             scratch_a: vec![0.0; n],
             scratch_b: vec![0.0; n],
-            mass: Mat::zeros(n, n),
-            coriolis: Mat::zeros(n, n),
+            mass: vec![0.0; n * n],
+            coriolis: vec![0.0; n * n],
         }
     }
 
@@ -190,13 +190,13 @@ impl DynamicsWorkspace {
     /// [`mass_matrix_rnea`](crate::mass_matrix_rnea) call (n × n).
     #[must_use]
     pub fn mass_matrix(&self) -> MatRef<'_> {
-        self.mass.as_ref()
+        MatRef::from_column_major_slice(&self.mass, self.n, self.n)
     }
 
     /// The Coriolis matrix of the last [`coriolis_matrix`](crate::coriolis_matrix) call.
     #[must_use]
     pub fn coriolis(&self) -> MatRef<'_> {
-        self.coriolis.as_ref()
+        MatRef::from_column_major_slice(&self.coriolis, self.n, self.n)
     }
 
     pub(crate) fn bodies(&self, motors: Motors) -> &[Body] {
