@@ -115,3 +115,32 @@ fn unreachable_and_invalid_targets() {
     assert!(matches!(res.status, IkStatus::IterationLimit { .. }), "{:?}", res.status);
     assert_eq!(res.iterations, 20);
 }
+
+#[test]
+fn random_robots_with_prismatic_joints_base_and_tool() {
+    // random 6- and 7-joint DH robots (both conventions, prismatic joints, offsets, base and tool
+    // transforms, limits): every FK pose of an in-limit configuration is reached inside the limits
+    let mut solved = 0;
+    let mut total = 0;
+    for seed in 0..24u64 {
+        let convention = if seed % 2 == 0 { Convention::Standard } else { Convention::Modified };
+        let opts = dh_model::RandomRobotOptions { convention, ..Default::default() };
+        let robot = dh_model::random_robot(seed, 6 + (seed % 2) as usize, opts);
+        let mut rng = dh_model::SplitMix64::new(seed);
+        let mut solver = IkSolver::new(&robot, IkOptions::precise()).unwrap();
+        for _ in 0..5 {
+            let goal = end_effector_pose(&robot, &dh_model::random_configuration(&robot, &mut rng)).unwrap();
+            let start = dh_model::random_configuration(&robot, &mut rng);
+            let res = solver.solve(&robot, &Target::pose(goal), &start).unwrap();
+            total += 1;
+            assert!(robot.within_limits(&res.q));
+            let (dp, dr) = pose_distance(&end_effector_pose(&robot, &res.q).unwrap(), &goal);
+            assert!((dp - res.error.position).abs() < 1e-12 && (dr - res.error.orientation).abs() < 1e-12);
+            if res.converged() {
+                assert!(dp < 1e-9 && dr < 1e-9);
+                solved += 1;
+            }
+        }
+    }
+    assert!(solved * 100 >= total * 95, "only {solved} of {total} random-robot targets solved");
+}
