@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use dh_model::Robot;
-use fdyn_sim::{Integrator, SimOptions, Trajectory, ZeroTorque};
+use fdyn_sim::{Integrator, SimError, SimOptions, Trajectory, ZeroTorque};
 use ik_solver::{IkResult, IkSolver, Target, wrap_angle};
 use rnea_dynamics::{DynamicsWorkspace, Motors, gravity_torques};
 
@@ -146,7 +146,7 @@ fn arm_figure(demo: &mut Demo, run: &IkRun, file: &str, title: String) -> Result
         format!("{}; ‖e‖ = {:.3}; secondary goal off", status_text(r), r.error.norm)
     };
     let (x, y, phi) = run.target;
-    let fig = ik_figure(&run.robot, &run.rows, TargetMark::Planar(x, y, phi), title, sub)?;
+    let fig = ik_figure(&run.robot, &run.rows, &run.result.q, TargetMark::Planar(x, y, phi), title, sub)?;
     demo.svg(&format!("{file}.svg"), arm_svg(&fig, 820, 760))?;
     let csv = trajectory_csv(&run.robot, &run.rows, &run.target())?;
     demo.write(&format!("{file}.csv"), &csv)
@@ -325,11 +325,15 @@ struct PendulumRun {
 }
 
 impl PendulumRun {
-    fn simulate(name: &str, opts: SimOptions) -> Result<Self, CliError> {
+    /// Simulates from rest at q₀ = 0 with zero torque; a run that stops is reported with the
+    /// simulator's own message.
+    fn try_simulate(name: &str, opts: SimOptions) -> Result<Result<Self, SimError>, CliError> {
         let robot = Robot::builtin(name).map_err(CliError::Robot)?;
         let zeros = vec![0.0; robot.dof()];
-        let traj = run_simulation(&robot, opts, &zeros, &zeros, &mut ZeroTorque, false)
-            .map_err(|e| CliError::Simulation(format!("{name}: {e}")))?;
+        let traj = match run_simulation(&robot, opts, &zeros, &zeros, &mut ZeroTorque, false) {
+            Ok(t) => t,
+            Err(e) => return Ok(Err(e)),
+        };
         let mut rest_from = None;
         for k in 0..traj.len() {
             if traj.qd(k).iter().all(|v| *v == 0.0) && k > 0 {
@@ -338,7 +342,11 @@ impl PendulumRun {
                 rest_from = None;
             }
         }
-        Ok(Self { robot, traj, rest_from })
+        Ok(Ok(Self { robot, traj, rest_from }))
+    }
+
+    fn simulate(name: &str, opts: SimOptions) -> Result<Self, CliError> {
+        Self::try_simulate(name, opts)?.map_err(|e| CliError::Simulation(format!("{name}: {e}")))
     }
 
     fn final_q(&self) -> &[f64] {
@@ -479,7 +487,8 @@ fn pendulums(demo: &mut Demo, length: Length) -> Result<(), CliError> {
             Length::Full => 200.0,
             Length::Quick => 20.0,
         };
-        let line = match PendulumRun::simulate(name, SimOptions { record_every: 1, ..SimOptions::seed(duration) }) {
+        let line = match PendulumRun::try_simulate(name, SimOptions { record_every: 1, ..SimOptions::seed(duration) })?
+        {
             Ok(run) => {
                 let wrapped = run.final_q_wrapped();
                 let rest = run.rest_from.map_or("still moving".to_string(), |t| format!("at rest from {t:.1} s"));

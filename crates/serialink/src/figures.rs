@@ -97,15 +97,19 @@ pub enum TargetMark {
     Point(DVec3),
 }
 
-/// The IK figure: final posture to scale, faded iterates, end-effector trail and target.
+/// The IK figure: the solution `q` to scale, faded iterates, end-effector trail and target.
+/// `rows` are the iterates (the start first); `q` is the returned solution, which is the best
+/// iterate and need not be the last one.
 pub fn ik_figure(
     robot: &Robot,
     rows: &[Vec<f64>],
+    q: &[f64],
     target: TargetMark,
     title: String,
     subtitle: String,
 ) -> Result<ArmFigure, CliError> {
     let sw = sweep(robot, rows)?;
+    let solution = sweep(robot, &[q.to_vec()])?;
     let proj = match target {
         TargetMark::Planar(..) => Projection::XY,
         TargetMark::Point(_) => Projection::best(sw.chains.iter().flatten().copied()),
@@ -123,7 +127,7 @@ pub fn ik_figure(
             (x, y, None)
         }
     });
-    let final_angle = sw.poses.last().map(|t| proj.angle(t.matrix3.x_axis));
+    let final_angle = solution.poses.first().map(|t| proj.angle(t.matrix3.x_axis));
     let title = if proj == Projection::XY || matches!(target, Some((_, _, Some(_)))) {
         title
     } else {
@@ -134,7 +138,7 @@ pub fn ik_figure(
         title,
         subtitle,
         axis_labels: proj.labels(),
-        posture: to2d(&sw.chains[last]),
+        posture: to2d(&solution.chains[0]),
         start: sw.chains.first().filter(|_| last > 0).map(to2d),
         ghosts,
         ghost_label,

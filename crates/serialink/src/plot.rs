@@ -147,6 +147,9 @@ fn draw_panel(area: &DrawingArea<SVGBackend<'_>, Shift>, panel: &Panel) -> PlotR
 
 /// A tick label: at most four decimals, trailing zeros dropped.
 fn tick(v: &f64) -> String {
+    if v.abs() < 1e-9 {
+        return "0".into();
+    }
     if v.abs() >= 1e5 || (v.abs() < 1e-3 && *v != 0.0) {
         return format!("{v:.0e}");
     }
@@ -174,6 +177,7 @@ where
         .label_style((FONT, 14))
         .axis_desc_style((FONT, 16))
         .light_line_style(RGBColor(235, 235, 235))
+        .max_light_lines(4)
         .draw()
         .map_err(perr)?;
     for (value, label) in &panel.hlines {
@@ -301,6 +305,7 @@ pub fn arm_svg(fig: &ArmFigure, width: u32, height: u32) -> PlotResult<String> {
             .label_style((FONT, 14))
             .axis_desc_style((FONT, 16))
             .light_line_style(RGBColor(238, 238, 238))
+            .max_light_lines(4)
             .draw()
             .map_err(perr)?;
 

@@ -116,6 +116,9 @@ fn target_of(args: &IkArgs, robot: &Robot) -> Result<(Target, TargetMark, String
     }
     let text = args.target_q.as_deref().unwrap_or_default();
     let qt = joint_vector("target-q", text, robot)?;
+    if args.preset == Preset::Precise && !robot.within_limits(&qt) {
+        eprintln!("note: --target-q lies outside the joint limits; the precise preset keeps its solution inside them");
+    }
     let t = end_effector_pose(robot, &qt).map_err(|e| CliError::algorithm("forward kinematics", e))?;
     let p = t.translation;
     Ok((
@@ -166,8 +169,8 @@ pub fn run(args: &IkArgs) -> Result<(), CliError> {
         write_file(path, trajectory_csv(&robot, &rows, &target)?.as_bytes())?;
     }
     if let Some(path) = &args.plot {
-        let sub = format!("{}; ‖e‖ = {:.4}", status_text(&r), r.error.norm);
-        let fig = ik_figure(&robot, &rows, mark, format!("{}: inverse kinematics", robot.name()), sub)?;
+        let sub = format!("{}; ‖e‖ = {:.3e}", status_text(&r), r.error.norm);
+        let fig = ik_figure(&robot, &rows, &r.q, mark, format!("{}: inverse kinematics", robot.name()), sub)?;
         let svg =
             arm_svg(&fig, 900, 760).map_err(|m| CliError::Plot { path: path.display().to_string(), message: m })?;
         write_file(path, svg.as_bytes())?;
