@@ -34,8 +34,10 @@ use crate::SimError;
 /// never allocates.
 #[derive(Debug, Clone)]
 pub struct AbaWorkspace {
-    /// Rotation of B_i's axes in its parent's coordinates (columns: B_i's axes), per body.
-    rot: Vec<DMat3>,
+    /// Per joint, from the robot: the constant part of its transform and its rigid bodies.
+    consts: Vec<BodyConsts>,
+    /// Rotation of B_i's axes in its parent's coordinates: (sin θ_i, cos θ_i).
+    rot: Vec<(f64, f64)>,
     /// Origin of B_i in its parent's coordinates (m).
     pos: Vec<DVec3>,
     /// Spatial velocity of body i, B_i coordinates: angular (rad/s) and linear (m/s) parts.
@@ -61,13 +63,59 @@ pub struct AbaWorkspace {
     qdd: Vec<f64>,
 }
 
+/// What the articulated-body algorithm needs of one joint and its link, computed once.
+#[derive(Debug, Clone, Copy)]
+struct BodyConsts {
+    revolute: bool,
+    /// ā_i, sin ᾱ_i, cos ᾱ_i of Tx(ā)·Rx(ᾱ); `twist` = sin ᾱ ≠ 0 or cos ᾱ ≠ 1.
+    a: f64,
+    sa: f64,
+    ca: f64,
+    twist: bool,
+    /// Rigid link in B_i: mass, first moment m·c, inertia about B_i's origin.
+    rigid: (f64, DVec3, DMat3),
+    /// The same with the rotor mass of the next joint (carried by this link).
+    with_rotor: (f64, DVec3, DMat3),
+    /// Reflected rotor inertia G²·Jm.
+    armature: f64,
+}
+
 impl AbaWorkspace {
-    /// Buffers for `robot`.
+    /// Buffers for `robot`, with its link inertias moved once into the joint frames. A
+    /// workspace belongs to the robot it was built from (as Pinocchio's `Data` to its `Model`);
+    /// [`aba`] checks the number of joints only.
     #[must_use]
     pub fn new(robot: &Robot) -> Self {
         let n = robot.dof();
+        let consts = (0..n)
+            .map(|i| {
+                let (a, sa, ca) = pre_joint(robot, i);
+                let rigid = body_inertia(robot, i);
+                let mut with_rotor = rigid;
+                if i + 1 < n {
+                    // rotor i+1's mass sits on this link at (ā_{i+1}, 0, 0) of B_i
+                    let mm = robot.joints()[i + 1].drive().motor_mass;
+                    let (a_next, _, _) = pre_joint(robot, i + 1);
+                    let p = DVec3::new(a_next, 0.0, 0.0);
+                    with_rotor.0 += mm;
+                    with_rotor.1 += p * mm;
+                    with_rotor.2 += point_inertia(mm, p);
+                }
+                BodyConsts {
+                    revolute: robot.joints()[i].is_revolute(),
+                    a,
+                    sa,
+                    ca,
+                    twist: sa != 0.0 || ca != 1.0,
+                    rigid,
+                    with_rotor,
+                    armature: robot.joints()[i].reflected_inertia(),
+                }
+            })
+            .collect();
         Self {
-            rot: vec![DMat3::IDENTITY; n],
+            consts,
+            rot: vec![(0.0, 1.0); n],
             pos: vec![DVec3::ZERO; n],
             v_ang: vec![DVec3::ZERO; n],
             v_lin: vec![DVec3::ZERO; n],
@@ -213,35 +261,34 @@ fn pre_joint(robot: &Robot, i: usize) -> (f64, f64, f64) {
 
 /// [`aba`] without the input checks (lengths, finiteness, rotor model, D_i > 0), for hot loops
 /// whose inputs are known to be valid: wrong lengths panic, NaN propagates, the full rotor
-/// model is treated as the reflected one. The result is in `ws.qdd()`.
+/// model is treated as the reflected one. `ws` must have been built from `robot`. The result
+/// is in `ws.qdd()`.
 pub fn aba_unchecked(robot: &Robot, ws: &mut AbaWorkspace, q: &[f64], qd: &[f64], tau: &[f64], opts: RneaOptions) {
-    let n = robot.dof();
+    let n = ws.consts.len();
     let joints = robot.joints();
     let motors = opts.motors == Motors::Model;
 
-    // Pass 1, base to tip: transforms, velocities, velocity-product accelerations, rigid
+    // Pass 1, base to tip: joint rotations, velocities, velocity-product accelerations, rigid
     // inertias and bias forces.
     let mut w_par = DVec3::ZERO;
     let mut v_par = DVec3::ZERO;
     for i in 0..n {
-        let joint = &joints[i];
-        let (theta, d) = joint.dh_variables(q[i]);
+        let k = &ws.consts[i];
+        let (theta, d) = joints[i].dh_variables(q[i]);
         let (st, ct) = theta.sin_cos();
-        let (a, sa, ca) = pre_joint(robot, i);
-        // R = Rx(ᾱ)·Rz(θ) (columns = B_i's axes in parent coordinates), p = (ā, −sᾱ·d, cᾱ·d)
-        let rot = DMat3::from_cols(
-            DVec3::new(ct, ca * st, sa * st),
-            DVec3::new(-st, ca * ct, sa * ct),
-            DVec3::new(0.0, -sa, ca),
-        );
-        let pos = DVec3::new(a, -sa * d, ca * d);
-        ws.rot[i] = rot;
+        // B_i = parent · Tx(ā)·Rx(ᾱ)·Rz(θ)·Tz(d): origin p = (ā, −sᾱ·d, cᾱ·d)
+        let pos = DVec3::new(k.a, -k.sa * d, k.ca * d);
+        ws.rot[i] = (st, ct);
         ws.pos[i] = pos;
-        let rt = rot.transpose();
-        let mut w = rt * w_par;
-        let mut v = rt * (v_par + w_par.cross(pos));
+        // coordinates in B_i: Rz(−θ)·Rx(−ᾱ)·x
+        let to_child = |x: DVec3| {
+            let x = if k.twist { rot_x(x, -k.sa, k.ca) } else { x };
+            rot_z(x, -st, ct)
+        };
+        let mut w = to_child(w_par);
+        let mut v = to_child(v_par + w_par.cross(pos));
         let qdi = qd[i];
-        if joint.is_revolute() {
+        if k.revolute {
             w.z += qdi;
             // c = v × (e_z·q̇) for the motion (ω, v): (ω × e_z q̇, v × e_z q̇)
             ws.c_ang[i] = DVec3::new(w.y * qdi, -w.x * qdi, 0.0);
@@ -253,18 +300,7 @@ pub fn aba_unchecked(robot: &Robot, ws: &mut AbaWorkspace, q: &[f64], qd: &[f64]
         }
         ws.v_ang[i] = w;
         ws.v_lin[i] = v;
-        let (mut m, mut h, mut io) = body_inertia(robot, i);
-        if motors && i + 1 < n {
-            // rotor i+1's mass sits on this link at (ā_{i+1}, 0, 0) of B_i
-            let mm = joints[i + 1].drive().motor_mass;
-            if mm > 0.0 {
-                let (a_next, _, _) = pre_joint(robot, i + 1);
-                let p = DVec3::new(a_next, 0.0, 0.0);
-                m += mm;
-                h += p * mm;
-                io += point_inertia(mm, p);
-            }
-        }
+        let (m, h, io) = if motors { k.with_rotor } else { k.rigid };
         ws.ia_a[i] = io;
         ws.ia_b[i] = skew(h);
         ws.ia_c[i] = DMat3::from_diagonal(DVec3::splat(m));
@@ -279,19 +315,19 @@ pub fn aba_unchecked(robot: &Robot, ws: &mut AbaWorkspace, q: &[f64], qd: &[f64]
 
     // Pass 2, tip to base: articulated inertias and bias forces.
     for i in (0..n).rev() {
-        let joint = &joints[i];
+        let k = &ws.consts[i];
         let mut tau_i = tau[i];
         if opts.friction {
-            tau_i -= joint.friction(qd[i]);
+            tau_i -= joints[i].friction(qd[i]);
         }
         let (a, b, c) = (ws.ia_a[i], ws.ia_b[i], ws.ia_c[i]);
-        let (u_top, u_bot, mut d, u) = if joint.is_revolute() {
+        let (u_top, u_bot, mut d, u) = if k.revolute {
             (a.z_axis, b.row(2), a.z_axis.z, tau_i - ws.pa_n[i].z)
         } else {
             (b.z_axis, c.z_axis, c.z_axis.z, tau_i - ws.pa_f[i].z)
         };
         if motors {
-            d += joint.reflected_inertia();
+            d += k.armature;
         }
         ws.u_top[i] = u_top;
         ws.u_bot[i] = u_bot;
@@ -310,35 +346,43 @@ pub fn aba_unchecked(robot: &Robot, ws: &mut AbaWorkspace, q: &[f64], qd: &[f64]
         let (ca, cl) = (ws.c_ang[i], ws.c_lin[i]);
         let pn = ws.pa_n[i] + a * ca + b * cl + ut_s * u;
         let pf = ws.pa_f[i] + b.transpose() * ca + c * cl + ub_s * u;
-        // to the parent: rotate (R·X·Rᵀ), then move the origin from p to the parent's origin
-        let (rot, pos) = (ws.rot[i], ws.pos[i]);
-        let rt = rot.transpose();
-        let a = rot * a * rt;
-        let b = rot * b * rt;
-        let c = rot * c * rt;
+        // to the parent's axes: R·X·Rᵀ with R = Rx(ᾱ)·Rz(θ), as two plane rotations
+        let (st, ct) = ws.rot[i];
+        let (mut a, mut b, mut c) = (conj_z_sym(a, st, ct), conj_z(b, st, ct), conj_z_sym(c, st, ct));
+        let (mut pn, mut pf) = (rot_z(pn, st, ct), rot_z(pf, st, ct));
+        if k.twist {
+            (a, b, c) = (conj_x_sym(a, k.sa, k.ca), conj_x(b, k.sa, k.ca), conj_x_sym(c, k.sa, k.ca));
+            (pn, pf) = (rot_x(pn, k.sa, k.ca), rot_x(pf, k.sa, k.ca));
+        }
+        // then move the origin from p to the parent's origin
+        let pos = ws.pos[i];
         let px = skew(pos);
         let bpx = b * px;
         let cpx = c * px;
         let a_par = a - bpx - bpx.transpose() - px * cpx;
         let b_par = b - cpx.transpose();
-        let pf_par = rot * pf;
-        let pn_par = rot * pn + pos.cross(pf_par);
+        let pn_par = pn + pos.cross(pf);
         ws.ia_a[i - 1] += a_par;
         ws.ia_b[i - 1] += b_par;
         ws.ia_c[i - 1] += c;
         ws.pa_n[i - 1] += pn_par;
-        ws.pa_f[i - 1] += pf_par;
+        ws.pa_f[i - 1] += pf;
     }
 
     // Pass 3, base to tip: accelerations. The base accelerates at −g (gravity in frame {0}).
     let mut a_ang = DVec3::ZERO;
     let mut a_lin = if opts.gravity { -(robot.base().matrix3.transpose() * robot.gravity()) } else { DVec3::ZERO };
     for i in 0..n {
-        let rt = ws.rot[i].transpose();
-        let mut w = rt * a_ang + ws.c_ang[i];
-        let mut l = rt * (a_lin + a_ang.cross(ws.pos[i])) + ws.c_lin[i];
+        let k = &ws.consts[i];
+        let (st, ct) = ws.rot[i];
+        let to_child = |x: DVec3| {
+            let x = if k.twist { rot_x(x, -k.sa, k.ca) } else { x };
+            rot_z(x, -st, ct)
+        };
+        let mut w = to_child(a_ang) + ws.c_ang[i];
+        let mut l = to_child(a_lin + a_ang.cross(ws.pos[i])) + ws.c_lin[i];
         let qdd = (ws.u[i] - ws.u_top[i].dot(w) - ws.u_bot[i].dot(l)) / ws.d[i];
-        if joints[i].is_revolute() {
+        if k.revolute {
             w.z += qdd;
         } else {
             l.z += qdd;
@@ -347,4 +391,51 @@ pub fn aba_unchecked(robot: &Robot, ws: &mut AbaWorkspace, q: &[f64], qd: &[f64]
         a_ang = w;
         a_lin = l;
     }
+}
+
+/// Rotation about z by (sin, cos) applied to a vector.
+#[inline(always)]
+fn rot_z(v: DVec3, s: f64, c: f64) -> DVec3 {
+    DVec3::new(c * v.x - s * v.y, s * v.x + c * v.y, v.z)
+}
+
+/// Rz·M·Rzᵀ for a general 3 × 3 matrix.
+#[inline(always)]
+fn conj_z(m: DMat3, s: f64, c: f64) -> DMat3 {
+    // Rz·M: rotate every column; then ·Rzᵀ: mix columns 0 and 1
+    let (c0, c1, c2) = (rot_z(m.x_axis, s, c), rot_z(m.y_axis, s, c), rot_z(m.z_axis, s, c));
+    DMat3::from_cols(c0 * c - c1 * s, c0 * s + c1 * c, c2)
+}
+
+/// Rx·M·Rxᵀ for a general 3 × 3 matrix.
+#[inline(always)]
+fn conj_x(m: DMat3, s: f64, c: f64) -> DMat3 {
+    let (c0, c1, c2) = (rot_x(m.x_axis, s, c), rot_x(m.y_axis, s, c), rot_x(m.z_axis, s, c));
+    DMat3::from_cols(c0, c1 * c - c2 * s, c1 * s + c2 * c)
+}
+
+/// Rz·S·Rzᵀ for a symmetric S (the result is symmetric).
+#[inline(always)]
+fn conj_z_sym(m: DMat3, s: f64, c: f64) -> DMat3 {
+    let (s00, s11, s22, s01, s02, s12) = (m.x_axis.x, m.y_axis.y, m.z_axis.z, m.y_axis.x, m.z_axis.x, m.z_axis.y);
+    let (cc, ss, cs) = (c * c, s * s, c * s);
+    let n00 = cc * s00 - 2.0 * cs * s01 + ss * s11;
+    let n11 = ss * s00 + 2.0 * cs * s01 + cc * s11;
+    let n01 = cs * (s00 - s11) + (cc - ss) * s01;
+    let n02 = c * s02 - s * s12;
+    let n12 = s * s02 + c * s12;
+    DMat3::from_cols(DVec3::new(n00, n01, n02), DVec3::new(n01, n11, n12), DVec3::new(n02, n12, s22))
+}
+
+/// Rx·S·Rxᵀ for a symmetric S.
+#[inline(always)]
+fn conj_x_sym(m: DMat3, s: f64, c: f64) -> DMat3 {
+    let (s00, s11, s22, s01, s02, s12) = (m.x_axis.x, m.y_axis.y, m.z_axis.z, m.y_axis.x, m.z_axis.x, m.z_axis.y);
+    let (cc, ss, cs) = (c * c, s * s, c * s);
+    let n11 = cc * s11 - 2.0 * cs * s12 + ss * s22;
+    let n22 = ss * s11 + 2.0 * cs * s12 + cc * s22;
+    let n12 = cs * (s11 - s22) + (cc - ss) * s12;
+    let n01 = c * s01 - s * s02;
+    let n02 = s * s01 + c * s02;
+    DMat3::from_cols(DVec3::new(s00, n01, n02), DVec3::new(n01, n11, n12), DVec3::new(n02, n12, n22))
 }

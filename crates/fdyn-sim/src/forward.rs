@@ -15,15 +15,18 @@ pub enum FdMethod {
     Crba,
     /// Articulated-body algorithm ([`aba`](crate::aba)), O(n); not for the full rotor model.
     Aba,
-    /// ABA where it supports the model and n ≥ [`AUTO_ABA_MIN_DOF`], CRBA + Cholesky otherwise.
+    /// ABA where it supports the model and n ≥ [`AUTO_ABA_MIN_DOF`], CRBA + Cholesky otherwise
+    /// (the full rotor model).
     #[default]
     Auto,
 }
 
-/// Smallest number of joints from which [`FdMethod::Auto`] takes the ABA: measured on puma560,
-/// panda and the planar chains (`cargo bench --bench forward_dynamics`), ABA beats
-/// CRBA + Cholesky from about this size on.
-pub const AUTO_ABA_MIN_DOF: usize = 7;
+/// Smallest number of joints from which [`FdMethod::Auto`] takes the ABA. Measured
+/// (`cargo bench --bench forward_dynamics`, and the `fd_timing` example) on puma560, panda and
+/// planar chains of 3 … 100 links, the DH-specialised ABA is faster than CRBA + Cholesky at
+/// every size (planar3: ≈ 250 vs 290 ns; puma560: ≈ 590 vs 780 ns), so it is taken whenever it
+/// supports the model.
+pub const AUTO_ABA_MIN_DOF: usize = 1;
 
 impl FdMethod {
     /// The concrete method `self` stands for on `robot` with `opts` (resolves `Auto`).

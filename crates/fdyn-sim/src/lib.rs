@@ -1,4 +1,95 @@
-//! Forward dynamics and time integration of DH serial robots.
+//! Forward dynamics and time integration of DH serial robots: q̈ = M(q)⁻¹·(τ_act − τ′(q, q̇))
+//! and its integration over time.
+//!
+//! # Forward dynamics, three ways
+//! * [`fd_rnea_columns`]: the seed's method: M(q) from n RNEA columns, τ′ = C·q̇ + g (+ friction)
+//!   from RNEA with q̈ = 0, then a Cholesky **solve** (the seed inverts M; a solve is cheaper,
+//!   backward stable and reports an indefinite M; see [`fd_rnea_columns`]). O(n³).
+//! * [`fd_crba`]: M(q) by the composite-rigid-body algorithm (Featherstone 2008, ch. 6) + Cholesky.
+//! * [`aba`]: the articulated-body algorithm (Featherstone 2008, ch. 7), O(n), DH-specialised:
+//!   rigid links, reflected rotor inertia G²·Jm (armature) and rotor masses. Siciliano's full
+//!   rotor model (2009, §7.5: rotor spin coupled with the carrying link) is refused with
+//!   [`SimError::Unsupported`], never ignored; RNEA columns and CRBA support it.
+//!
+//! All three agree to 1e-10 with each other and with the reference data (`qdd_fd`,
+//! `qdd_fd_rigid` of every file and case), and `RNEA(q, q̇, FD(q, q̇, τ)) = τ` to 1e-10 on
+//! random robots. [`forward_dynamics`] picks one at run time ([`FdMethod`]); every buffer lives in
+//! an [`FdWorkspace`] (or [`AbaWorkspace`]) built once, and no call allocates.
+//!
+//! # Simulation
+//! A [`Simulator`] owns the robot, the workspaces and the integrator's stage buffers:
+//! [`Integrator::ExplicitEuler`], [`Integrator::SemiImplicitEuler`] (the seed's loop: q̇ first,
+//! then q with the new q̇), [`Integrator::Rk4`] and the adaptive Dormand–Prince 5(4)
+//! [`Integrator::Dopri5`] (Hairer, Nørsett & Wanner 1993, §II.4–5) with atol/rtol. Actuation is
+//! any [`Actuation`] — a closure `(t, q, q̇, τ_out)` or one of [`ZeroTorque`], [`ConstantTorque`],
+//! [`PdController`], [`ComputedTorque`]. The state carries the dissipated energy ∫τ_f·q̇ dt and
+//! the actuator work ∫τ_act·q̇ dt, so a [`Trajectory`] (t, q, q̇, q̈, τ, kinetic, potential,
+//! dissipated; every k-th step; CSV via [`Trajectory::write_csv`]) closes the energy balance
+//! `ΔE + dissipated − work = 0` to the integrator's accuracy. A state, torque or acceleration
+//! that becomes NaN/∞ stops the run with [`SimError::NonFinite`] naming the step and its time.
+//!
+//! ## Coulomb friction and the rest band
+//! Coulomb friction jumps at q̇ = 0. The simulator handles stick–slip ([Karnopp 1985], generalised
+//! to coupled joints): within a step each moving joint's Coulomb direction is frozen, so the
+//! right-hand side is smooth; with RK4 and Dormand–Prince a velocity zero inside a step is
+//! located (linear interpolation) and the step is split there. A joint whose velocity reaches
+//! zero is locked, and stays locked while the torque that holds it — computed from the locked
+//! system `M_FF·q̈_F = τ_F − τ_f,F − bias_F` — lies in its static band `[Tc⁻, Tc⁺]`; otherwise it
+//! slips against the kinetic level. The small residual velocity zeroed on sticking is booked as
+//! dissipated energy. Stuck joints are exactly at rest: no chattering.
+//!
+//! The arm therefore comes to rest wherever static friction can hold it: at every configuration
+//! with |g_i(q)| ≤ Tc_i for all joints (g the gravity torques with rotor masses). For the seed's
+//! pendulums (Tc = 0.9 N·m link side) that band is, about hanging down:
+//! `pendulum1`: |q₁ + π/2| ≤ asin(0.9 / 49.05) = 0.0184 rad;
+//! `pendulum3`: |q₁ + π/2| ≤ 0.0082, |q₂| ≤ 0.0155, |q₃| ≤ 0.026 rad (q mod 2π; the tip link may
+//! whirl several turns before it settles). With RK4 at Δt = 1–2 ms both come to rest within the
+//! band (pendulum1 after ≈ 135 s, pendulum3 after ≈ 410 s), energy balance closed to ≈ 1e-9.
+//!
+//! ## The seed's step Δt = 0.5 s
+//! The seed integrates with semi-implicit Euler and Δt = 0.5 s. For `pendulum1` that is stable:
+//! the reflected rotor inertia G²·Jm = 50 kg·m² makes M = 65 kg·m², ω = √(49.05/65) ≈ 0.87 rad/s
+//! and ω·Δt ≈ 0.43 < 2; the energy error is that of a first-order method (up to ≈ 8 J above the
+//! start on a 49 J swing) and the pendulum comes to rest at q₁ = −1.5864 (inside the band) after
+//! ≈ 139 s. For `pendulum3` it is **unstable**: the energy grows from the first seconds (30 J at
+//! 2.5 s, 10⁶ J at 15 s) and the state overflows at step 38 (t = 18.5 s), which the simulator
+//! reports as [`SimError::NonFinite`]. Semi-implicit Euler with Δt = 0.1 s still diverges (after
+//! ≈ 220 s); Δt ≤ 0.05 s stays bounded but with a large energy error. Use RK4 at Δt ≈ 1 ms, or
+//! Dormand–Prince.
+//!
+//! [Karnopp 1985]: https://doi.org/10.1115/1.3140698
+//!
+//! # Units and frames
+//! SI units (m, rad, s, kg, N, N·m, J); joint vectors of length n = `robot.dof()`; torques link
+//! side; gravity the robot's vector in the world frame. Energies: kinetic ½·q̇ᵀ·M·q̇ and
+//! potential −Σ m·gᵀ·p_com of links and rotors (rnea-dynamics).
+//!
+//! # Example
+//! ```
+//! use dh_model::Robot;
+//! use fdyn_sim::{FdMethod, FdWorkspace, Integrator, RneaOptions, SimOptions, Simulator, ZeroTorque, forward_dynamics};
+//!
+//! // forward dynamics, three ways
+//! let puma = Robot::builtin("puma560")?;
+//! let mut ws = FdWorkspace::new(&puma);
+//! let (q, qd, tau) = ([0.1, 0.7, -0.4, 0.1, 0.5, 0.0], [0.2, -0.1, 0.3, 0.0, 0.5, -1.0], [1.0; 6]);
+//! let a = forward_dynamics(&puma, &mut ws, FdMethod::Aba, &q, &qd, &tau, RneaOptions::FULL)?.to_vec();
+//! let b = forward_dynamics(&puma, &mut ws, FdMethod::Crba, &q, &qd, &tau, RneaOptions::FULL)?;
+//! assert!(a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-10));
+//!
+//! // the seed's pendulum, let go from the horizontal: it falls and settles hanging down
+//! let pendulum = Robot::builtin("pendulum1")?;
+//! let opts = SimOptions { integrator: Integrator::Rk4, dt: 2e-3, duration: 200.0, record_every: 500, ..SimOptions::default() };
+//! let mut sim = Simulator::new(&pendulum, opts)?;
+//! let traj = sim.simulate(&[0.0], &[0.0], &mut ZeroTorque)?;
+//! let last = traj.last();
+//! assert!(sim.stuck()[0] && traj.qd(last)[0] == 0.0);
+//! assert!((traj.q(last)[0] + std::f64::consts::FRAC_PI_2).abs() < 0.0184);
+//! let mut csv = Vec::new();
+//! traj.write_csv(&mut csv)?;
+//! assert!(String::from_utf8(csv)?.starts_with("t,q1,qd1,qdd1,tau1,kinetic,potential,dissipated\n"));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 #![warn(missing_docs)]
 
 mod aba;

@@ -1,0 +1,94 @@
+//! `fd_rnea_columns/<robot>`, `fd_crba/<robot>`, `fd_aba/<robot>`: forward dynamics q̈(q, q̇, τ)
+//! three ways, with gravity and the rotors' reflected inertia (Pinocchio's armature), no
+//! friction — what Pinocchio's `aba` and `fd_crba_chol` compute in the anchor
+//! (`shared/anchors/pinocchio`). `simulate_rk4_1s_1khz/<robot>`: one simulated second of RK4 at
+//! Δt = 1 ms (1000 steps, 4000 forward-dynamics calls) with the full model (friction and
+//! stick–slip included), from a random state.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use fdyn_sim::{
+    AbaWorkspace, FdWorkspace, Integrator, Motors, RneaOptions, SimOptions, Simulator, ZeroTorque, aba_unchecked,
+    fd_crba_unchecked, fd_rnea_columns_unchecked,
+};
+use serialink_benches::{BENCH_ROBOTS, robot, states};
+use std::hint::black_box;
+
+/// Gravity and reflected rotor inertia, no friction: the model of Pinocchio's `aba`.
+const OPTS: RneaOptions = RneaOptions { gravity: true, friction: false, motors: Motors::Model };
+
+fn bench(c: &mut Criterion) {
+    let mut g = c.benchmark_group("fd_rnea_columns");
+    for name in BENCH_ROBOTS {
+        let r = robot(name);
+        let s = states(&r, 1);
+        let mut ws = FdWorkspace::new(&r);
+        let mut k = 0;
+        g.bench_function(*name, |b| {
+            b.iter(|| {
+                k = (k + 1) % s.q.len();
+                fd_rnea_columns_unchecked(&r, &mut ws, black_box(&s.q[k]), black_box(&s.qd[k]), &s.qdd[k], OPTS)
+                    .unwrap();
+                black_box(ws.qdd());
+            });
+        });
+    }
+    g.finish();
+
+    let mut g = c.benchmark_group("fd_crba");
+    for name in BENCH_ROBOTS {
+        let r = robot(name);
+        let s = states(&r, 1);
+        let mut ws = FdWorkspace::new(&r);
+        let mut k = 0;
+        g.bench_function(*name, |b| {
+            b.iter(|| {
+                k = (k + 1) % s.q.len();
+                fd_crba_unchecked(&r, &mut ws, black_box(&s.q[k]), black_box(&s.qd[k]), &s.qdd[k], OPTS).unwrap();
+                black_box(ws.qdd());
+            });
+        });
+    }
+    g.finish();
+
+    let mut g = c.benchmark_group("fd_aba");
+    for name in BENCH_ROBOTS {
+        let r = robot(name);
+        let s = states(&r, 1);
+        let mut ws = AbaWorkspace::new(&r);
+        let mut k = 0;
+        g.bench_function(*name, |b| {
+            b.iter(|| {
+                k = (k + 1) % s.q.len();
+                aba_unchecked(&r, &mut ws, black_box(&s.q[k]), black_box(&s.qd[k]), &s.qdd[k], OPTS);
+                black_box(ws.qdd());
+            });
+        });
+    }
+    g.finish();
+
+    let mut g = c.benchmark_group("simulate_rk4_1s_1khz");
+    g.sample_size(10);
+    for name in ["puma560", "panda", "planar3", "planar20"] {
+        let r = robot(name);
+        let s = states(&r, 2);
+        let opts = SimOptions {
+            integrator: Integrator::Rk4,
+            dt: 1e-3,
+            duration: 1.0,
+            record_every: 1000,
+            ..SimOptions::default()
+        };
+        let mut sim = Simulator::new(&r, opts).unwrap();
+        let mut k = 0;
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                k = (k + 1) % s.q.len();
+                black_box(sim.simulate(&s.q[k], &s.qd[k], &mut ZeroTorque).unwrap());
+            });
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

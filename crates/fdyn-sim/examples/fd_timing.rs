@@ -1,0 +1,67 @@
+//! Quick min-of-batches timing of the three forward-dynamics methods (a noise-robust companion
+//! of `cargo bench --bench forward_dynamics`): `cargo run --release -p fdyn-sim --example fd_timing`.
+use dh_model::{Robot, SplitMix64, random_configuration, random_vector};
+use fdyn_sim::{
+    AbaWorkspace, FdWorkspace, Motors, RneaOptions, aba_unchecked, fd_crba_unchecked, fd_rnea_columns_unchecked,
+};
+use std::hint::black_box;
+use std::time::Instant;
+
+const OPTS: RneaOptions = RneaOptions { gravity: true, friction: false, motors: Motors::Model };
+
+fn time(mut f: impl FnMut(usize)) -> (f64, f64) {
+    let batch = 2000;
+    let mut v: Vec<f64> = (0..31)
+        .map(|r| {
+            let t = Instant::now();
+            for k in 0..batch {
+                f(r * batch + k);
+            }
+            t.elapsed().as_nanos() as f64 / batch as f64
+        })
+        .collect();
+    v.sort_by(f64::total_cmp);
+    (v[0], v[v.len() / 2])
+}
+
+fn main() {
+    let names: Vec<String> = std::env::args().skip(1).collect();
+    let names = if names.is_empty() {
+        ["puma560", "panda", "planar3", "planar7", "planar20", "planar50", "planar100"].map(String::from).to_vec()
+    } else {
+        names
+    };
+    println!(
+        "{:<11} {:>22} {:>22} {:>22}   (ns per call: min / median of 31 batches)",
+        "robot", "fd_rnea_columns", "fd_crba", "fd_aba"
+    );
+    for name in names {
+        let r = Robot::builtin(&name).unwrap();
+        let n = r.dof();
+        let mut rng = SplitMix64::new(1);
+        let qs: Vec<Vec<f64>> = (0..1000).map(|_| random_configuration(&r, &mut rng)).collect();
+        let vs: Vec<Vec<f64>> = (0..1000).map(|_| random_vector(n, -2.0, 2.0, &mut rng)).collect();
+        let ts: Vec<Vec<f64>> = (0..1000).map(|_| random_vector(n, -2.0, 2.0, &mut rng)).collect();
+        let mut ws = FdWorkspace::new(&r);
+        let mut aw = AbaWorkspace::new(&r);
+        let cols = time(|k| {
+            let k = k % 1000;
+            fd_rnea_columns_unchecked(&r, &mut ws, black_box(&qs[k]), &vs[k], &ts[k], OPTS).unwrap();
+            black_box(ws.qdd());
+        });
+        let crba = time(|k| {
+            let k = k % 1000;
+            fd_crba_unchecked(&r, &mut ws, black_box(&qs[k]), &vs[k], &ts[k], OPTS).unwrap();
+            black_box(ws.qdd());
+        });
+        let aba = time(|k| {
+            let k = k % 1000;
+            aba_unchecked(&r, &mut aw, black_box(&qs[k]), &vs[k], &ts[k], OPTS);
+            black_box(aw.qdd());
+        });
+        println!(
+            "{name:<11} {:>10.0} / {:>9.0} {:>10.0} / {:>9.0} {:>10.0} / {:>9.0}",
+            cols.0, cols.1, crba.0, crba.1, aba.0, aba.1
+        );
+    }
+}
