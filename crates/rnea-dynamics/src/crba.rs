@@ -2,7 +2,7 @@
 //! *Rigid Body Dynamics Algorithms*, 2008, ch. 6, Table 6.2), in local DH link frames.
 
 use dh_model::Robot;
-use linalg::{DVec3, MatRef};
+use linalg::{DMat3, DVec3, MatRef};
 
 use crate::spatial::Body;
 use crate::{DynamicsError, DynamicsWorkspace, Motors};
@@ -12,6 +12,11 @@ use crate::{DynamicsError, DynamicsWorkspace, Motors};
 /// is the wrench that a unit acceleration of joint i needs from the composite of subtree i,
 /// carried towards the base and projected on each ancestor's joint axis. O(n²), no trig
 /// beyond one sin/cos per joint.
+///
+/// Short chains carry each column's wrench joint frame by joint frame (22 multiplies per
+/// entry); from [`BASE_FRAME_FROM`] joints on, each column's wrench is moved once to the
+/// base frame and every entry is the dot product of the ancestor's joint axis as a Plücker
+/// line (z, p × z) with it (6 multiplies per entry, an O(n) pass of base-frame poses extra).
 ///
 /// `motors = Motors::Model` adds the rotors as the robot's rotor model says: rotor masses on
 /// link i−1, the reflected inertia G²·Jm on the diagonal and, in the full rotor model, the
@@ -35,13 +40,18 @@ pub fn crba<'w>(
 /// [`crba`] without the input checks.
 pub fn crba_unchecked<'w>(_robot: &Robot, ws: &'w mut DynamicsWorkspace, q: &[f64], motors: Motors) -> MatRef<'w> {
     ws.update_steps(q);
-    if ws.modified {
-        crba_conv::<true>(ws, motors);
-    } else {
-        crba_conv::<false>(ws, motors);
+    match (ws.modified, ws.n >= BASE_FRAME_FROM) {
+        (true, false) => crba_conv::<true>(ws, motors),
+        (false, false) => crba_conv::<false>(ws, motors),
+        (true, true) => crba_base_frame::<true>(ws, motors),
+        (false, true) => crba_base_frame::<false>(ws, motors),
     }
     ws.mass_matrix()
 }
+
+/// Chains with at least this many joints project the off-diagonal entries of the CRBA in the
+/// base frame (see [`crba`]).
+pub const BASE_FRAME_FROM: usize = 10;
 
 /// Wrench (force, moment about the origin) a body needs for a unit acceleration of a joint
 /// along/about the z axis through its origin, at rest.
@@ -59,40 +69,112 @@ fn crba_conv<const MODIFIED: bool>(ws: &mut DynamicsWorkspace, motors: Motors) {
     let n = ws.n;
     let model = motors == Motors::Model;
     let spin = model && ws.any_rotor_coupled;
-    let DynamicsWorkspace { joints, rigid, with_rotors, steps, mass, .. } = ws;
+    let DynamicsWorkspace { joints, rigid, with_rotors, steps, mass, column_force, column_moment, .. } = ws;
     let bodies = if model { &with_rotors[..n] } else { &rigid[..n] };
-    let (joints, steps) = (&joints[..n], &steps[..n]);
+    let (joints, steps, mass) = (&joints[..n], &steps[..n], &mut mass[..n * n]);
+    // wf[c], wm[c]: the wrench of column c (subtree c accelerated by a unit q̈_c), carried
+    // towards the base one joint frame per step; all columns move together, so the
+    // transforms of one step are independent of each other
+    let (wf, wm) = (&mut column_force[..n], &mut column_moment[..n]);
     // composite of subtree i + 1 in frame {i} about its origin
     let mut child = Body::ZERO;
     for i in (0..n).rev() {
         let j = &joints[i];
+        // carry the columns of the subtree into joint i's frame and project on its axis
+        let step = if MODIFIED { steps.get(i + 1) } else { Some(&steps[i]) };
+        if let Some(step) = step {
+            for c in i + 1..n {
+                let (f, mut m) = step.wrench_to_parent::<MODIFIED>(wf[c], wm[c]);
+                if MODIFIED && spin && c == i + 1 && joints[c].rotor_coupled {
+                    // rotor c spins up on link c − 1 = i: its reaction G·Jm·z_m in frame {i}
+                    m += joints[c].rotor_axis * (joints[c].gear * joints[c].jm);
+                }
+                let v = project(f, m, j.revolute);
+                mass[c * n + i] = v;
+                mass[i * n + c] = v;
+                (wf[c], wm[c]) = (f, m);
+            }
+        }
         let sub = bodies[i].add(&child); // subtree i, frame {i}
         // the composite in joint i's frame: {i−1} (standard) or {i} (modified)
-        let c = if MODIFIED { sub } else { steps[i].body_to_parent::<false>(&sub) };
+        let comp = if MODIFIED { sub } else { steps[i].body_to_parent::<false>(&sub) };
         if i > 0 {
-            child = if MODIFIED { steps[i].body_to_parent::<true>(&sub) } else { c };
+            child = if MODIFIED { steps[i].body_to_parent::<true>(&sub) } else { comp };
         }
-        let (mut f, mut m) = unit_motion_wrench(&c, j.revolute);
-        let mut mii = project(f, m, j.revolute);
-        if model {
-            mii += j.reflected;
-        }
-        let mass = &mut mass[..n * n];
-        mass[i * n + i] = mii;
-        let rotor = spin && j.rotor_coupled;
-        if rotor && !MODIFIED {
+        let (f, mut m) = unit_motion_wrench(&comp, j.revolute);
+        mass[i * n + i] = project(f, m, j.revolute) + if model { j.reflected } else { 0.0 };
+        if spin && !MODIFIED && j.rotor_coupled {
+            // rotor i on link i − 1, whose frame is joint i's frame here
             m += j.rotor_axis * (j.gear * j.jm);
         }
-        for k in (0..i).rev() {
-            // from joint k+1's frame to joint k's frame
-            let step = if MODIFIED { &steps[k + 1] } else { &steps[k] };
-            (f, m) = step.wrench_to_parent::<MODIFIED>(f, m);
-            if MODIFIED && rotor && k + 1 == i {
-                m += j.rotor_axis * (j.gear * j.jm);
-            }
-            let v = project(f, m, joints[k].revolute);
-            mass[i * n + k] = v;
-            mass[k * n + i] = v;
+        (wf[i], wm[i]) = (f, m);
+    }
+}
+
+/// CRBA for long chains: composites and diagonal as in [`crba_conv`], then every column's
+/// wrench in the base frame once, and `M_ic = zᵢ·n_c + (pᵢ × zᵢ)·f_c` (revolute i) or
+/// `zᵢ·f_c` (prismatic i), with zᵢ, pᵢ joint i's axis and origin in the base frame.
+fn crba_base_frame<const MODIFIED: bool>(ws: &mut DynamicsWorkspace, motors: Motors) {
+    let n = ws.n;
+    let model = motors == Motors::Model;
+    let spin = model && ws.any_rotor_coupled;
+    let DynamicsWorkspace {
+        joints,
+        rigid,
+        with_rotors,
+        steps,
+        mass,
+        column_force,
+        column_moment,
+        link_force: axis,
+        link_moment: arm,
+        ..
+    } = ws;
+    let bodies = if model { &with_rotors[..n] } else { &rigid[..n] };
+    let (joints, steps, mass) = (&joints[..n], &steps[..n], &mut mass[..n * n]);
+    let (wf, wm, axis, arm) = (&mut column_force[..n], &mut column_moment[..n], &mut axis[..n], &mut arm[..n]);
+    // composites tip → base: the diagonal and each column's wrench in its joint's frame
+    let mut child = Body::ZERO;
+    for i in (0..n).rev() {
+        let j = &joints[i];
+        let sub = bodies[i].add(&child);
+        let comp = if MODIFIED { sub } else { steps[i].body_to_parent::<false>(&sub) };
+        if i > 0 {
+            child = if MODIFIED { steps[i].body_to_parent::<true>(&sub) } else { comp };
+        }
+        let (f, mut m) = unit_motion_wrench(&comp, j.revolute);
+        mass[i * n + i] = project(f, m, j.revolute) + if model { j.reflected } else { 0.0 };
+        if spin && !MODIFIED && j.rotor_coupled {
+            m += j.rotor_axis * (j.gear * j.jm);
+        }
+        (wf[i], wm[i]) = (f, m);
+    }
+    // base → tip: poses of the frames in the base frame, columns and axes there
+    let (mut rot, mut org) = (DMat3::IDENTITY, DVec3::ZERO); // frame {i−1}
+    for i in 0..n {
+        let (s, j) = (&steps[i], &joints[i]);
+        let (rot_prev, org_prev) = (rot, org);
+        rot = rot_prev
+            * DMat3::from_cols(s.rot::<MODIFIED>(DVec3::X), s.rot::<MODIFIED>(DVec3::Y), s.rot::<MODIFIED>(DVec3::Z));
+        org = if MODIFIED { org_prev + rot_prev * s.r } else { org_prev + rot * s.r };
+        // joint i's frame: {i−1} (standard) or {i} (modified)
+        let (jr, jo) = if MODIFIED { (rot, org) } else { (rot_prev, org_prev) };
+        axis[i] = jr.z_axis;
+        arm[i] = jo.cross(jr.z_axis);
+        let f = jr * wf[i];
+        let mut m = jr * wm[i] + jo.cross(f);
+        if spin && MODIFIED && j.rotor_coupled {
+            // rotor i on link i − 1: its reaction G·Jm·z_m, z_m given in frame {i−1}
+            m += rot_prev * (j.rotor_axis * (j.gear * j.jm));
+        }
+        (wf[i], wm[i]) = (f, m);
+    }
+    for c in 1..n {
+        let (f, m) = (wf[c], wm[c]);
+        for i in 0..c {
+            let v = if joints[i].revolute { axis[i].dot(m) + arm[i].dot(f) } else { axis[i].dot(f) };
+            mass[c * n + i] = v;
+            mass[i * n + c] = v;
         }
     }
 }

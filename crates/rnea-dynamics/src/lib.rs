@@ -67,7 +67,7 @@ mod trig;
 mod workspace;
 
 pub use coriolis::coriolis_matrix;
-pub use crba::{crba, crba_unchecked};
+pub use crba::{BASE_FRAME_FROM, crba, crba_unchecked};
 pub use energy::{kinetic_energy, potential_energy};
 pub use error::DynamicsError;
 pub use friction::friction_torques;

@@ -72,6 +72,9 @@ pub struct DynamicsWorkspace {
     /// Joint reactions of the last backward pass (see the type's doc).
     pub(crate) joint_force: Vec<DVec3>,
     pub(crate) joint_moment: Vec<DVec3>,
+    /// CRBA: the wrench of every mass-matrix column on its way to the base.
+    pub(crate) column_force: Vec<DVec3>,
+    pub(crate) column_moment: Vec<DVec3>,
     /// Result of the torque algorithms, length n.
     pub(crate) tau: Vec<f64>,
     /// Scratch joint vectors, length n each.
@@ -144,6 +147,8 @@ impl DynamicsWorkspace {
             link_moment: vec![DVec3::ZERO; n],
             joint_force: vec![DVec3::ZERO; n],
             joint_moment: vec![DVec3::ZERO; n],
+            column_force: vec![DVec3::ZERO; n],
+            column_moment: vec![DVec3::ZERO; n],
             tau: vec![0.0; n],
             zeros: vec![0.0; n],
             scratch_a: vec![0.0; n],

@@ -298,3 +298,23 @@ fn inputs_are_checked() {
     assert_eq!(e, rnea_dynamics::DynamicsError::WorkspaceMismatch { workspace: 6, robot: 7 });
     assert!(e.to_string().contains("6 joints"));
 }
+
+#[test]
+fn long_chains_crba_in_the_base_frame_equals_rnea_columns() {
+    // chains from rnea_dynamics::BASE_FRAME_FROM joints on take the base-frame CRBA
+    for (k, n) in [rnea_dynamics::BASE_FRAME_FROM, 13, 24, 40].into_iter().enumerate() {
+        for modified in [false, true] {
+            for (drives, full) in [(false, false), (true, false), (true, true)] {
+                let seed = 100 + k as u64;
+                let r = robot(seed, n, modified, drives, full);
+                let s = state(&r, seed);
+                let mut ws = DynamicsWorkspace::new(&r);
+                for &motors in motors_cases(drives) {
+                    let a = mass_matrix_rnea(&r, &mut ws, &s.q, motors).unwrap().to_owned();
+                    let b = crba(&r, &mut ws, &s.q, motors).unwrap().to_owned();
+                    assert!(rel_mat(&a, &b) < 1e-12, "n {n} modified {modified} {motors:?}: {:e}", rel_mat(&a, &b));
+                }
+            }
+        }
+    }
+}
