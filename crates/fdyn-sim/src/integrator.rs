@@ -12,7 +12,7 @@ pub(crate) trait Rhs {
 ///
 /// The state is `y = (q, q̇, dissipated energy, actuator work)`; one step goes from t to t + Δt
 /// with Δt = [`SimOptions::dt`](crate::SimOptions::dt).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum Integrator {
     /// Explicit (forward) Euler: `y ← y + Δt·f(t, y)`. First order, not energy-stable: it gains
     /// energy on every oscillation and diverges for large steps.
@@ -21,18 +21,13 @@ pub enum Integrator {
     /// `q ← q + Δt·q̇` with the **new** q̇. First order, symplectic for conservative systems: the
     /// energy error stays bounded instead of drifting.
     SemiImplicitEuler,
-    /// Classic fourth-order Runge–Kutta (Hairer, Nørsett & Wanner, *Solving Ordinary
+    /// Classic fourth-order Runge–Kutta (the default; Hairer, Nørsett & Wanner, *Solving Ordinary
     /// Differential Equations I*, 1993, §II.1), four evaluations per step.
+    #[default]
     Rk4,
     /// Adaptive Dormand–Prince 5(4) with error control (Dormand & Prince 1980; Hairer, Nørsett &
     /// Wanner 1993, §II.4–II.5, Table 5.2): as many internal steps per Δt as the tolerances ask.
     Dopri5(Dopri5Options),
-}
-
-impl Default for Integrator {
-    fn default() -> Self {
-        Integrator::Rk4
-    }
 }
 
 impl Integrator {

@@ -44,7 +44,8 @@
 //! `pendulum1`: |q₁ + π/2| ≤ asin(0.9 / 49.05) = 0.0184 rad;
 //! `pendulum3`: |q₁ + π/2| ≤ 0.0082, |q₂| ≤ 0.0155, |q₃| ≤ 0.026 rad (q mod 2π; the tip link may
 //! whirl several turns before it settles). With RK4 at Δt = 1–2 ms both come to rest within the
-//! band (pendulum1 after ≈ 135 s, pendulum3 after ≈ 410 s), energy balance closed to ≈ 1e-9.
+//! band (pendulum1 after ≈ 137 s; pendulum3, whose motion is chaotic, after ≈ 470 s at Δt = 2 ms),
+//! the energy balance closed to ≈ 1e-9 J (example `seed_pendulums`).
 //!
 //! ## The seed's step Δt = 0.5 s
 //! The seed integrates with semi-implicit Euler and Δt = 0.5 s. For `pendulum1` that is stable:
