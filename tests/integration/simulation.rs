@@ -57,7 +57,9 @@ fn pendulum_comes_to_rest(name: &str, dt: f64, duration: f64) -> (Robot, Traject
     let n = robot.dof();
     let opts = SimOptions { dt, duration, record_every: (1.0 / dt) as usize, ..SimOptions::default() };
     let mut sim = Simulator::new(&robot, opts).unwrap();
-    assert_eq!(sim.fd_method(), FdMethod::Crba, "the full rotor model needs CRBA or RNEA columns");
+    // the full rotor model couples rotors 2…n with their links: ABA cannot, CRBA can
+    let expected = if robot.has_rotor_coupling() { FdMethod::Crba } else { FdMethod::Aba };
+    assert_eq!(sim.fd_method(), expected);
     let tr = sim.simulate(&vec![0.0; n], &vec![0.0; n], &mut ZeroTorque).unwrap();
     let last = tr.last();
     assert!(sim.stuck().iter().all(|s| *s), "{name} not at rest: stuck {:?}", sim.stuck());

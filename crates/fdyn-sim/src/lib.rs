@@ -68,7 +68,9 @@
 //! # Example
 //! ```
 //! use dh_model::Robot;
-//! use fdyn_sim::{FdMethod, FdWorkspace, Integrator, RneaOptions, SimOptions, Simulator, ZeroTorque, forward_dynamics};
+//! use fdyn_sim::{
+//!     FdMethod, FdWorkspace, Integrator, RneaOptions, SimOptions, Simulator, ZeroTorque, forward_dynamics,
+//! };
 //!
 //! // forward dynamics, three ways
 //! let puma = Robot::builtin("puma560")?;
@@ -80,7 +82,13 @@
 //!
 //! // the seed's pendulum, let go from the horizontal: it falls and settles hanging down
 //! let pendulum = Robot::builtin("pendulum1")?;
-//! let opts = SimOptions { integrator: Integrator::Rk4, dt: 2e-3, duration: 200.0, record_every: 500, ..SimOptions::default() };
+//! let opts = SimOptions {
+//!     integrator: Integrator::Rk4,
+//!     dt: 2e-3,
+//!     duration: 200.0,
+//!     record_every: 500,
+//!     ..SimOptions::default()
+//! };
 //! let mut sim = Simulator::new(&pendulum, opts)?;
 //! let traj = sim.simulate(&[0.0], &[0.0], &mut ZeroTorque)?;
 //! let last = traj.last();
