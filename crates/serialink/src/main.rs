@@ -22,6 +22,11 @@ use crate::cli::{Cli, Command};
 use crate::error::CliError;
 
 fn main() -> ExitCode {
+    // No user input reaches a panic (every check returns a `CliError`); should a bug panic
+    // anyway, say so in one line instead of printing a backtrace hint.
+    std::panic::set_hook(Box::new(|info| {
+        eprintln!("error: internal error in serialink ({info}); please report it with the command line used");
+    }));
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Info(a) => cmd::info::run(&a),

@@ -52,15 +52,22 @@ pub fn matrix_rows(m: MatRef<'_>) -> Vec<Vec<f64>> {
     (0..m.nrows()).map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect()).collect()
 }
 
+/// `robot: NAME (N joints)`, the first line of every command's text output.
+pub fn robot_line(robot: &dh_model::Robot) -> String {
+    let n = robot.dof();
+    format!("robot: {} ({n} joint{})", robot.name(), if n == 1 { "" } else { "s" })
+}
+
 /// A value for display: round-off noise below 1e-12 in magnitude and −0 become 0.
-fn clean(x: f64) -> f64 {
+pub fn clean(x: f64) -> f64 {
     if x.abs() < 1e-12 { 0.0 } else { x }
 }
 
 /// One number in the fixed-width text format.
 pub fn num(x: f64) -> String {
     let x = clean(x);
-    if x != 0.0 && (x.abs() >= 1e6 || x.abs() < 1e-4) { format!("{x:>12.4e}") } else { format!("{x:>12.6}") }
+    // the leading space keeps columns apart even when a number outgrows its width
+    if x != 0.0 && (x.abs() >= 1e5 || x.abs() < 1e-4) { format!(" {x:>11.4e}") } else { format!(" {x:>11.6}") }
 }
 
 /// A matrix as aligned text, one row per line, optionally with row labels.
@@ -113,6 +120,7 @@ mod tests {
         assert_eq!(num(1.5), "    1.500000");
         assert_eq!(num(-2.5e-6).trim(), "-2.5000e-6");
         assert_eq!(num(1.0).len(), num(-123.25).len());
+        assert!(num(12197.940883).starts_with(' ') && num(-1.5e9).starts_with(' '));
     }
 
     #[test]

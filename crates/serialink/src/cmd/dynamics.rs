@@ -15,7 +15,7 @@ use serde_json::json;
 use crate::args::{joint_vector, load_robot};
 use crate::cli::DynamicsArgs;
 use crate::error::CliError;
-use crate::output::{emit, json_text, matrix_rows, section};
+use crate::output::{emit, json_text, matrix_rows, robot_line, section};
 
 /// Every quantity of one state, named as in the reference data.
 #[derive(Debug, Clone)]
@@ -130,7 +130,7 @@ pub fn run(args: &DynamicsArgs) -> Result<(), CliError> {
     }
 
     let mut s = String::new();
-    let _ = writeln!(s, "robot: {} ({} joints); torques in N·m (N for prismatic joints)", robot.name(), robot.dof());
+    let _ = writeln!(s, "{}; torques in N·m (N for prismatic joints)", robot_line(&robot));
     let row = |v: &[f64]| vec![v.to_vec()];
     section(&mut s, "tau = M·qdd + C·qd + g + friction (links and rotors)", &row(&r.tau), None);
     section(&mut s, "tau_rigid (rigid links only: no rotors, no friction)", &row(&r.tau_rigid), None);

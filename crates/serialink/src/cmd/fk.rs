@@ -8,7 +8,7 @@ use serde_json::json;
 use crate::args::{joint_vector, load_robot};
 use crate::cli::FkArgs;
 use crate::error::CliError;
-use crate::output::{JACOBIAN_ROWS, emit, json_text, matrix_rows, section, transform_rows, vector_text};
+use crate::output::{JACOBIAN_ROWS, emit, json_text, matrix_rows, robot_line, section, transform_rows, vector_text};
 
 /// Runs the command.
 pub fn run(args: &FkArgs) -> Result<(), CliError> {
@@ -27,7 +27,7 @@ pub fn run(args: &FkArgs) -> Result<(), CliError> {
         return emit(&json_text(&v));
     }
     let mut s = String::new();
-    let _ = writeln!(s, "robot: {} ({} joints)\nq: {}", robot.name(), robot.dof(), vector_text(&q));
+    let _ = writeln!(s, "{}\nq:{}", robot_line(&robot), vector_text(&q));
     section(&mut s, "T (end-effector pose in the world frame, m)", &t, None);
     section(
         &mut s,

@@ -13,7 +13,7 @@ use crate::args::{joint_vector, joint_vector_or_zero, load_robot, task_vector};
 use crate::cli::{IkArgs, Preset};
 use crate::error::CliError;
 use crate::figures::{TargetMark, ik_figure, sweep};
-use crate::output::{emit, json_text, matrix_text, transform_rows, vector_text, write_file};
+use crate::output::{emit, json_text, matrix_text, robot_line, transform_rows, vector_text, write_file};
 use crate::plot::arm_svg;
 
 /// The options of a preset, with the secondary goal on or off and the trajectory recorded.
@@ -198,7 +198,7 @@ pub fn run(args: &IkArgs) -> Result<(), CliError> {
         json_text(&v)
     } else {
         let mut s = String::new();
-        let _ = writeln!(s, "robot: {} ({} joints)", robot.name(), robot.dof());
+        let _ = writeln!(s, "{}", robot_line(&robot));
         let _ = writeln!(s, "target: {target_text}");
         let _ = writeln!(s, "solver: {}", describe_options(&opts));
         let _ = writeln!(s, "secondary goal: {}", if secondary { "on (q_des)" } else { "off" });

@@ -8,7 +8,7 @@ use linalg::DAffine3;
 use crate::args::load_robot;
 use crate::cli::InfoArgs;
 use crate::error::CliError;
-use crate::output::{emit, matrix_text, transform_rows};
+use crate::output::{emit, matrix_text, robot_line, transform_rows};
 
 /// Runs the command.
 pub fn run(args: &InfoArgs) -> Result<(), CliError> {
@@ -74,7 +74,7 @@ pub fn describe(robot: &Robot) -> String {
         RotorModel::Full => "full (Siciliano: rotor spin coupled with link i−1)",
     };
     let g = robot.gravity();
-    let _ = writeln!(s, "robot: {} ({} joints)", robot.name(), robot.dof());
+    let _ = writeln!(s, "{}", robot_line(robot));
     let _ = writeln!(s, "convention: {conv}");
     let _ = writeln!(s, "rotor model: {rotor}");
     let _ = writeln!(s, "gravity: [{}, {}, {}] m/s²", short(g.x), short(g.y), short(g.z));

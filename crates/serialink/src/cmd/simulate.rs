@@ -15,7 +15,7 @@ use serde_json::json;
 use crate::args::{joint_vector, joint_vector_or_zero, load_robot, parse_vector, positive};
 use crate::cli::{IntegratorArg, SimulateArgs};
 use crate::error::CliError;
-use crate::output::{emit, json_text, vector_text, write_file};
+use crate::output::{clean, emit, json_text, robot_line, vector_text, write_file};
 use crate::plot::{Panel, Series, chart_svg, color};
 
 /// The library integrator of a command-line choice.
@@ -275,7 +275,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         }))
     } else {
         let mut s = String::new();
-        let _ = writeln!(s, "robot: {} ({} joints), actuation: {law}", robot.name(), robot.dof());
+        let _ = writeln!(s, "{}, actuation: {law}", robot_line(&robot));
         let _ = writeln!(
             s,
             "integrator: {}, dt = {dt} s, {steps} steps to t = {} s ({wall:.2} s wall clock)",
@@ -287,12 +287,12 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         let _ = writeln!(
             s,
             "energy (J): kinetic {:.6} → {:.6}, potential {:.6} → {:.6}, dissipated {:.6}, actuator work {:.6}",
-            traj.kinetic(0),
-            traj.kinetic(last),
-            traj.potential(0),
-            traj.potential(last),
-            traj.dissipated(last),
-            traj.actuator_work(last)
+            clean(traj.kinetic(0)),
+            clean(traj.kinetic(last)),
+            clean(traj.potential(0)),
+            clean(traj.potential(last)),
+            clean(traj.dissipated(last)),
+            clean(traj.actuator_work(last))
         );
         let _ = writeln!(s, "energy balance error (initial total − final total − dissipated + work): {balance:.3e} J");
         if let Some(p) = &args.csv {
