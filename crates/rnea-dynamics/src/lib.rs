@@ -30,6 +30,16 @@
 //! `ω_{i−1} + G_i·q̇_i·z_mi`, gyroscopic coupling), rotor masses as point masses on link i−1
 //! in both (the ROTORS paragraph of the reference data).
 //!
+//! # Performance
+//! Every recursion runs in the local DH link frames: one sin/cos per joint (a branch-free
+//! fdlibm kernel), the DH rotation `Rz(θ)·Rx(α)` (or `Rx(α)·Rz(θ)`) applied to vectors and
+//! symmetric inertias without forming matrices, link bodies (rotor masses and full-model
+//! rotor inertias folded in) precomputed in the workspace, the rotor spin terms skipped
+//! unless some rotor is coupled. The RNEA-column mass matrix drops the terms that vanish at
+//! q̇ = 0 and for the links before the accelerated joint (still n passes, O(n²) in all, a
+//! fraction of the multiplies of n full RNEA calls); the CRBA carries all columns together (independent transforms)
+//! and, for long chains, projects in the base frame ([`BASE_FRAME_FROM`]).
+//!
 //! # Example
 //! ```
 //! use dh_model::Robot;

@@ -178,14 +178,18 @@ impl DynamicsWorkspace {
     }
 
     /// Force (N) that link i−1 exerts on link i through joint i, in joint i's frame, after the
-    /// last RNEA call (index i = 0..n, 0-based joints; see the type's doc for the frames).
+    /// last call of the RNEA family ([`rnea`](crate::rnea), [`rnea_with_wrench`](crate::rnea_with_wrench),
+    /// [`bias_torques`](crate::bias_torques), [`gravity_torques`](crate::gravity_torques),
+    /// [`coriolis_torques`](crate::coriolis_torques); index i = 0..n, 0-based joints; see the
+    /// type's doc for the frames).
     #[must_use]
     pub fn joint_forces(&self) -> &[DVec3] {
         &self.joint_force
     }
 
     /// Moment (N·m) that link i−1 exerts on link i through joint i, about the origin of
-    /// joint i's frame, in that frame, after the last RNEA call.
+    /// joint i's frame, in that frame, after the last call of the RNEA family (as
+    /// [`joint_forces`](Self::joint_forces)).
     #[must_use]
     pub fn joint_moments(&self) -> &[DVec3] {
         &self.joint_moment
