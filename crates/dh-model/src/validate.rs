@@ -101,7 +101,8 @@ fn inertia(at: Location, spec: &InertiaSpec, warnings: &mut Vec<ModelWarning>) -
         }
     }
     let m = mat3_from_rows(&rows);
-    let ev = symmetric_eigenvalues(&m);
+    // eigenvalues of the matrix scaled to entries ≤ 1, so that squares cannot overflow
+    let ev = if scale > 0.0 { symmetric_eigenvalues(&(m * (1.0 / scale))).map(|e| e * scale) } else { [0.0; 3] };
     if ev[0] < -1e-12 * scale {
         return Err(ModelError::InertiaNotPositiveSemidefinite { at, eigenvalue: ev[0] });
     }

@@ -239,6 +239,16 @@ fn inertia_with_a_negative_eigenvalue() {
         other => panic!("{other:?}"),
     }
     assert!(e.to_string().contains("(-1.000000e0 kg·m²)"), "{e}");
+    // the same at the edge of the f64 range (squares of the entries overflow)
+    let e = toml_err("", "", "inertia = [[1e300, 2e300, 0.0], [2e300, 1e300, 0.0], [0.0, 0.0, 1e300]]");
+    match e {
+        ModelError::InertiaNotPositiveSemidefinite { at: Location::Joint(1), eigenvalue } => {
+            assert!((eigenvalue / 1e300 + 1.0).abs() < 1e-12, "{eigenvalue}")
+        }
+        other => panic!("{other:?}"),
+    }
+    let r = Robot::from_toml_str(&toml_with("", "", "inertia = [1e300, 1e300, 1e300]")).unwrap();
+    assert!(r.warnings().is_empty());
     assert!(e.to_string().contains("joint 2: `inertia` has a negative principal moment"));
 }
 
