@@ -14,7 +14,7 @@ const ROBOT_HELP: &str = "Built-in robot name (puma560, stanford, panda, planar3
 /// used in them (`pi/2`, `-3*pi/4`). A vector that starts with a minus sign can be written
 /// as `--q=-0.5,1` or simply `--q -0.5,1`.
 #[derive(Debug, Parser)]
-#[command(name = "serialink", version, about, long_about = None, max_term_width = 100)]
+#[command(name = "serialink", version, max_term_width = 100)]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]
