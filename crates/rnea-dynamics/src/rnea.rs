@@ -245,13 +245,9 @@ fn pass_conv<const MODIFIED: bool>(
         (m, true) => {
             for ((t, j), (&v, &a)) in tau.iter_mut().zip(joints).zip(qd.iter().zip(qdd)) {
                 let r = if m { j.reflected * a } else { 0.0 };
-                let c = if v > 0.0 {
-                    j.coulomb[0]
-                } else if v < 0.0 {
-                    j.coulomb[1]
-                } else {
-                    0.0
-                };
+                // Tc⁺ for q̇ > 0, Tc⁻ for q̇ < 0, 0 at rest; branch-free (random signs would
+                // defeat the branch predictor), exactly the value of the branching form
+                let c = f64::from(u8::from(v > 0.0)) * j.coulomb[0] + f64::from(u8::from(v < 0.0)) * j.coulomb[1];
                 *t = r + (j.viscous * v + c);
             }
         }
