@@ -347,6 +347,15 @@ mod user_errors {
     }
 
     #[test]
+    fn massless_arm_has_no_forward_dynamics() {
+        let path = tmp("massless.toml");
+        std::fs::write(&path, "[[joints]]\na = 1.0\n").unwrap();
+        let p = path.to_str().unwrap();
+        ok(&["dynamics", p, "--q", "0", "--qd", "0", "--qdd", "0"]);
+        user_error(&["dynamics", p, "--q", "0", "--qd", "0", "--qdd", "0", "--tau", "1"], &["forward dynamics", "mass"]);
+    }
+
+    #[test]
     fn invalid_simulation_settings() {
         user_error(&["simulate", "planar3", "--duration", "-1", "--dt", "0.01"], &["`--duration`", "positive"]);
         user_error(&["simulate", "planar3", "--duration", "1", "--dt", "0"], &["`--dt`"]);

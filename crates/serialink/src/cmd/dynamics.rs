@@ -5,10 +5,10 @@
 use std::fmt::Write as _;
 
 use dh_model::Robot;
-use linalg::{AutoBackend, DenseBackend};
+use fdyn_sim::{FdMethod, FdWorkspace, forward_dynamics};
 use rnea_dynamics::{
-    DynamicsWorkspace, Motors, RneaOptions, bias_torques, coriolis_torques, crba, gravity_torques, kinetic_energy,
-    potential_energy, rnea,
+    DynamicsWorkspace, Motors, RneaOptions, coriolis_torques, crba, gravity_torques, kinetic_energy, potential_energy,
+    rnea,
 };
 use serde_json::json;
 
@@ -46,19 +46,17 @@ fn dyn_err(e: impl std::fmt::Display) -> CliError {
     CliError::algorithm("dynamics", e)
 }
 
-/// Forward dynamics `M⁻¹·(τ_in − bias)` by a Cholesky solve (M is symmetric positive definite
-/// for every robot with mass on each joint; a robot without it is reported, not inverted).
-fn solve(m: &[Vec<f64>], tau_in: &[f64], bias: &[f64], what: &'static str) -> Result<Vec<f64>, CliError> {
-    let n = tau_in.len();
-    let mut backend = AutoBackend::with_capacity(n, n);
-    let mat = linalg::Mat::from_fn(n, n, |i, j| m[i][j]);
-    backend.cholesky(mat.as_ref()).map_err(|e| CliError::Algorithm {
-        what,
-        message: format!("the mass matrix cannot be factored ({e}); does every joint move some mass?"),
-    })?;
-    let mut x: Vec<f64> = tau_in.iter().zip(bias).map(|(t, b)| t - b).collect();
-    backend.cholesky_solve_in_place(&mut x).map_err(|e| CliError::algorithm(what, e))?;
-    Ok(x)
+/// Forward dynamics by fdyn-sim (CRBA + Cholesky, which covers every rotor model): the q̈ that
+/// solves `τ_in = M·q̈ + C·q̇ + g (+ friction)` with the terms of `opts`. A robot whose mass
+/// matrix is singular (a joint that moves no mass) is reported, not inverted.
+fn forward(robot: &Robot, q: &[f64], qd: &[f64], tau_in: &[f64], opts: RneaOptions) -> Result<Vec<f64>, CliError> {
+    let mut ws = FdWorkspace::new(robot);
+    forward_dynamics(robot, &mut ws, FdMethod::Crba, q, qd, tau_in, opts).map(<[f64]>::to_vec).map_err(|e| {
+        CliError::Algorithm {
+            what: "forward dynamics",
+            message: format!("{e} (does every joint move some mass or rotor inertia?)"),
+        }
+    })
 }
 
 /// Computes every quantity at (q, q̇, q̈) and, with `tau_in`, the forward dynamics.
@@ -80,12 +78,7 @@ pub fn compute(
     let potential = potential_energy(robot, &mut ws, q, Motors::Model).map_err(dyn_err)?;
     let (qdd_fd, qdd_fd_rigid) = match tau_in {
         Some(t) => {
-            let bias = bias_torques(robot, &mut ws, q, qd, RneaOptions::FULL).map_err(dyn_err)?.to_vec();
-            let bias_rigid = bias_torques(robot, &mut ws, q, qd, RneaOptions::RIGID).map_err(dyn_err)?.to_vec();
-            (
-                Some(solve(&m, t, &bias, "forward dynamics")?),
-                Some(solve(&m_rigid, t, &bias_rigid, "forward dynamics (rigid)")?),
-            )
+            (Some(forward(robot, q, qd, t, RneaOptions::FULL)?), Some(forward(robot, q, qd, t, RneaOptions::RIGID)?))
         }
         None => (None, None),
     };
