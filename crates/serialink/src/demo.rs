@@ -303,7 +303,13 @@ fn letters(demo: &mut Demo) -> Result<(), CliError> {
     // animation of the letter R being drawn
     let sw = sweep(&runs[0].robot, &runs[0].rows)?;
     let frames: Vec<Vec<(f64, f64)>> = sw.chains.iter().map(|c| c.iter().map(|p| (p.x, p.y)).collect()).collect();
-    let times: Vec<f64> = (0..frames.len()).map(|k| k as f64 * 0.05).collect();
+    let mut frames = frames;
+    let mut times: Vec<f64> = (0..frames.len()).map(|k| k as f64 * 0.05).collect();
+    // hold the letter for a second before the loop starts again
+    if let (Some(f), Some(&t)) = (frames.last().cloned(), times.last()) {
+        frames.push(f);
+        times.push(t + 1.0);
+    }
     demo.write(
         "ik_R_animation.svg",
         &animation_svg("planar20 drawing the letter R (IK iterates, Δt = 0.05)", &frames, &times, ("x (m)", "y (m)")),
@@ -311,7 +317,7 @@ fn letters(demo: &mut Demo) -> Result<(), CliError> {
     let _ = writeln!(
         demo.md,
         "![Animation of the letter R](ik_R_animation.svg)\n\n*Animation (SVG, plays in a browser): the iterates of \
-         image A, one frame per iteration at the seed's Δt = 0.05 s. Data: [`ik_R.csv`](ik_R.csv).*\n"
+         image A, one frame per iteration at the seed's Δt = 0.05 s, holding the letter for a second. Data: [`ik_R.csv`](ik_R.csv).*\n"
     );
     Ok(())
 }

@@ -352,7 +352,10 @@ mod user_errors {
         std::fs::write(&path, "[[joints]]\na = 1.0\n").unwrap();
         let p = path.to_str().unwrap();
         ok(&["dynamics", p, "--q", "0", "--qd", "0", "--qdd", "0"]);
-        user_error(&["dynamics", p, "--q", "0", "--qd", "0", "--qdd", "0", "--tau", "1"], &["forward dynamics", "mass"]);
+        user_error(
+            &["dynamics", p, "--q", "0", "--qd", "0", "--qdd", "0", "--tau", "1"],
+            &["forward dynamics", "mass"],
+        );
     }
 
     #[test]
