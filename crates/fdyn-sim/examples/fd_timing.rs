@@ -63,5 +63,17 @@ fn main() {
             "{name:<11} {:>10.0} / {:>9.0} {:>10.0} / {:>9.0} {:>10.0} / {:>9.0}",
             cols.0, cols.1, crba.0, crba.1, aba.0, aba.1
         );
+        if std::env::var_os("FD_PARTS").is_some() {
+            // the parts of CRBA + Cholesky: CRBA alone, bias (RNEA with q̈ = 0) alone
+            let mut dw = rnea_dynamics::DynamicsWorkspace::new(&r);
+            let m = time(|k| {
+                black_box(rnea_dynamics::crba_unchecked(&r, &mut dw, black_box(&qs[k % 1000]), Motors::Model));
+            });
+            let b = time(|k| {
+                let k = k % 1000;
+                black_box(rnea_dynamics::bias_torques_unchecked(&r, &mut dw, black_box(&qs[k]), &vs[k], OPTS));
+            });
+            println!("{:<11} parts: crba {:.0} ns, bias {:.0} ns (min)", "", m.0, b.0);
+        }
     }
 }
