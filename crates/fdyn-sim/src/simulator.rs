@@ -32,7 +32,7 @@ pub struct SimOptions {
     /// Forward-dynamics method (resolved once per simulator, see [`FdMethod::resolve`]).
     pub fd_method: FdMethod,
     /// Which model terms act: gravity, friction (the robot's link-side law, with stick–slip
-    /// when [`stick_slip`](Self::stick_slip)), rotors ([`Motors::Model`]).
+    /// when [`stick_slip`](Self::stick_slip)), rotors ([`Motors::Model`](crate::Motors::Model)).
     pub model: RneaOptions,
     /// Coulomb stick–slip handling (see the crate doc). Off: the plain law with Tc(0) = 0,
     /// which chatters around q̇ = 0 and never comes exactly to rest.
