@@ -1,6 +1,7 @@
 //! `cargo xtask bench`: runs the criterion benchmarks of `benches/` and writes the reports.
 //!
-//! 1. `$CARGO bench -p serialink-benches --benches -- [quick times] [FILTER]`.
+//! 1. `$CARGO bench -p serialink-benches --bench '*' -- [quick times] [FILTER]` (every bench
+//!    target, not the library, whose libtest harness would reject criterion's options).
 //! 2. Every `<criterion>/<group>/<robot>/new/estimates.json` written by that run (median point
 //!    estimate and its confidence bounds) becomes a row of `target/bench/report.json`.
 //! 3. `target/bench/report.md`: the table with the Pinocchio anchor
@@ -54,10 +55,11 @@ impl BenchPaths {
     }
 }
 
-/// The arguments after `cargo`: `bench -p serialink-benches --benches -- [QUICK_ARGS] [FILTER]`.
+/// The arguments after `cargo`: `bench -p serialink-benches --bench * -- [QUICK_ARGS] [FILTER]`
+/// (`*` is cargo's own glob over the bench targets; no shell is involved).
 #[must_use]
 pub fn cargo_bench_args(quick: bool, filter: Option<&str>) -> Vec<String> {
-    let mut args: Vec<String> = ["bench", "-p", BENCH_PACKAGE, "--benches", "--"].map(String::from).to_vec();
+    let mut args: Vec<String> = ["bench", "-p", BENCH_PACKAGE, "--bench", "*", "--"].map(String::from).to_vec();
     if quick {
         args.extend(QUICK_ARGS.iter().map(|s| (*s).to_string()));
     }
@@ -145,7 +147,7 @@ mod tests {
 
     #[test]
     fn cargo_arguments() {
-        assert_eq!(cargo_bench_args(false, None), ["bench", "-p", "serialink-benches", "--benches", "--"]);
+        assert_eq!(cargo_bench_args(false, None), ["bench", "-p", "serialink-benches", "--bench", "*", "--"]);
         let quick = cargo_bench_args(true, Some("mass_"));
         assert!(quick.contains(&"--measurement-time".to_string()));
         assert_eq!(quick.last().unwrap(), "mass_");
