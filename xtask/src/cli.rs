@@ -20,8 +20,9 @@ commands:
   bench [--quick] [--filter PATTERN] [--report-only]
       Runs the criterion benchmarks of benches/ (`cargo bench -p serialink-benches`) and
       writes target/bench/report.json, report.md and SVG plots. --quick: short warm-up and
-      measurement times (smoke run, < 3 min). --filter: criterion's regex on `group/robot`.
-      --report-only: skip the run and report the criterion results already on disk.
+      measurement times (smoke run, < 3 min once built). --filter: criterion's regex on
+      `group/robot`; the report holds what this run measured. --report-only: skip the run
+      and report the criterion results already on disk (--filter: a substring of the id).
   help
       This text.";
 
