@@ -10,63 +10,87 @@ pub struct NativeBackend {
     cap_m: usize,
     /// Cholesky factor L (k × k, column-major, lower triangle meaningful).
     l: Vec<f64>,
+    /// 1 / L[c][c] of the factor in `l`.
+    inv_diag: Vec<f64>,
     /// Size of the factor in `l`; `None` before the first successful factorisation.
     k: Option<usize>,
     /// J·Jᵀ + λ²I and then its factor (m × m, column-major).
     a_dls: Vec<f64>,
+    /// 1 / diagonal of the damped system's factor.
+    inv_dls: Vec<f64>,
     /// Right-hand side / solution of the m × m damped system.
     y_dls: Vec<f64>,
 }
 
-/// In-place Cholesky of the k × k column-major matrix `buf` (lower triangle read and written).
-fn factor_in_place(buf: &mut [f64], k: usize) -> Result<(), LinalgError> {
+/// In-place Cholesky of the k × k column-major matrix `buf` (lower triangle read and written);
+/// `inv_diag[c]` receives 1 / L[c][c] so that solves multiply instead of divide.
+fn factor_in_place(buf: &mut [f64], inv_diag: &mut [f64], k: usize) -> Result<(), LinalgError> {
+    let buf = &mut buf[..k * k];
+    let inv_diag = &mut inv_diag[..k];
     for c in 0..k {
         let (done, rest) = buf.split_at_mut(c * k);
-        let col = &mut rest[..k];
+        let col = &mut rest[c..k];
         // col[c..] -= sum_{p < c} L[c][p] * L[c..][p]  (left-looking, column by column)
         for p in 0..c {
-            let lp = &done[p * k..(p + 1) * k];
-            let f = lp[c];
-            if f != 0.0 {
-                for (x, &y) in col[c..].iter_mut().zip(&lp[c..]) {
-                    *x -= f * y;
-                }
+            let lp = &done[p * k + c..(p + 1) * k];
+            let f = lp[0];
+            for (x, &y) in col.iter_mut().zip(lp) {
+                *x -= f * y;
             }
         }
-        let pivot = col[c];
+        let pivot = col[0];
         let positive = pivot.is_finite() && pivot > 0.0;
         if !positive {
             return Err(LinalgError::NotPositiveDefinite { index: c, pivot });
         }
         let d = pivot.sqrt();
-        col[c] = d;
         let inv = 1.0 / d;
-        for x in &mut col[c + 1..] {
+        col[0] = d;
+        inv_diag[c] = inv;
+        for x in &mut col[1..] {
             *x *= inv;
         }
     }
     Ok(())
 }
 
-/// Solves L·Lᵀ·x = b in place with the k × k column-major factor `l`.
-fn solve_in_place(l: &[f64], k: usize, b: &mut [f64]) {
+/// Solves L·Lᵀ·x = b in place with the k × k column-major factor `l` and its inverse diagonal.
+fn solve_in_place(l: &[f64], inv_diag: &[f64], k: usize, b: &mut [f64]) {
+    let l = &l[..k * k];
+    let b = &mut b[..k];
+    let inv_diag = &inv_diag[..k];
     // forward: L y = b (column-oriented)
     for c in 0..k {
-        let col = &l[c * k..(c + 1) * k];
-        let y = b[c] / col[c];
+        let y = b[c] * inv_diag[c];
         b[c] = y;
-        for (bi, &li) in b[c + 1..k].iter_mut().zip(&col[c + 1..]) {
+        let col = &l[c * k + c + 1..(c + 1) * k];
+        for (bi, &li) in b[c + 1..].iter_mut().zip(col) {
             *bi -= li * y;
         }
     }
     // backward: Lᵀ x = y (row of Lᵀ = column of L)
     for c in (0..k).rev() {
-        let col = &l[c * k..(c + 1) * k];
+        let col = &l[c * k + c + 1..(c + 1) * k];
         let mut s = b[c];
-        for (&bi, &li) in b[c + 1..k].iter().zip(&col[c + 1..]) {
+        for (&bi, &li) in b[c + 1..].iter().zip(col) {
             s -= li * bi;
         }
-        b[c] = s / col[c];
+        b[c] = s * inv_diag[c];
+    }
+}
+
+/// Copies the lower triangle of `a` (k × k) into the column-major buffer `buf`.
+fn copy_lower(a: MatRef<'_>, buf: &mut [f64], k: usize) {
+    for c in 0..k {
+        let dst = &mut buf[c * k + c..(c + 1) * k];
+        match a.col(c).try_as_col_major() {
+            Some(col) => dst.copy_from_slice(&col.as_slice()[c..k]),
+            None => {
+                for (r, d) in (c..k).zip(dst.iter_mut()) {
+                    *d = a[(r, c)];
+                }
+            }
+        }
     }
 }
 
@@ -83,19 +107,23 @@ fn check_square(a: MatRef<'_>, cap: usize) -> Result<usize, LinalgError> {
 
 impl DenseBackend for NativeBackend {
     fn with_capacity(n: usize, m: usize) -> Self {
-        Self { cap_n: n, cap_m: m, l: vec![0.0; n * n], k: None, a_dls: vec![0.0; m * m], y_dls: vec![0.0; m] }
+        Self {
+            cap_n: n,
+            cap_m: m,
+            l: vec![0.0; n * n],
+            inv_diag: vec![0.0; n],
+            k: None,
+            a_dls: vec![0.0; m * m],
+            inv_dls: vec![0.0; m],
+            y_dls: vec![0.0; m],
+        }
     }
 
     fn cholesky(&mut self, a: MatRef<'_>) -> Result<(), LinalgError> {
         let k = check_square(a, self.cap_n)?;
         self.k = None;
-        let buf = &mut self.l[..k * k];
-        for c in 0..k {
-            for r in c..k {
-                buf[c * k + r] = a[(r, c)];
-            }
-        }
-        factor_in_place(buf, k)?;
+        copy_lower(a, &mut self.l, k);
+        factor_in_place(&mut self.l, &mut self.inv_diag, k)?;
         self.k = Some(k);
         Ok(())
     }
@@ -105,7 +133,7 @@ impl DenseBackend for NativeBackend {
         if b.len() != k {
             return Err(LinalgError::DimensionMismatch { what: "right-hand side", expected: k, got: b.len() });
         }
-        solve_in_place(&self.l[..k * k], k, b);
+        solve_in_place(&self.l, &self.inv_diag, k, b);
         Ok(())
     }
 
@@ -131,10 +159,10 @@ impl DenseBackend for NativeBackend {
                 a[c * m + r] = if r == c { s + lam2 } else { s };
             }
         }
-        factor_in_place(a, m)?;
+        factor_in_place(a, &mut self.inv_dls, m)?;
         let y = &mut self.y_dls[..m];
         y.copy_from_slice(e);
-        solve_in_place(a, m, y);
+        solve_in_place(a, &self.inv_dls, m, y);
         for (p, o) in out.iter_mut().enumerate() {
             let mut s = 0.0;
             for r in 0..m {
