@@ -57,7 +57,13 @@ pub const BASE_FRAME_FROM: usize = 10;
 /// along/about the z axis through its origin, at rest.
 #[inline(always)]
 fn unit_motion_wrench(c: &Body, revolute: bool) -> (DVec3, DVec3) {
-    if revolute { (DVec3::Z.cross(c.h), c.i_o.z_axis) } else { (DVec3::Z * c.m, c.h.cross(DVec3::Z)) }
+    // e_z × h and h × e_z written out: no multiplies by the zeros of e_z
+    let h = c.h;
+    if revolute {
+        (DVec3::new(-h.y, h.x, 0.0), c.i_o.z_axis)
+    } else {
+        (DVec3::new(0.0, 0.0, c.m), DVec3::new(h.y, -h.x, 0.0))
+    }
 }
 
 #[inline(always)]

@@ -201,12 +201,6 @@ pub(crate) fn pass(
     }
 }
 
-#[inline(always)]
-fn cross_z(w: DVec3) -> DVec3 {
-    // w × e_z
-    DVec3::new(w.y, -w.x, 0.0)
-}
-
 fn pass_conv<const MODIFIED: bool>(
     robot: &Robot,
     ws: &mut DynamicsWorkspace,
@@ -253,7 +247,7 @@ fn pass_conv<const MODIFIED: bool>(
         }
     }
 
-    // forward pass: ω, ω̇ of link i and the acceleration of the origin of {i}, in frame {i}
+    // forward pass (products with the zeros of e_z written out): ω, ω̇ of link i and the acceleration of the origin of {i}, in frame {i}
     let mut w = DVec3::ZERO;
     let mut dw = DVec3::ZERO;
     let mut acc = if opts.gravity { -(robot.base().matrix3.transpose() * robot.gravity()) } else { DVec3::ZERO };
@@ -267,17 +261,18 @@ fn pass_conv<const MODIFIED: bool>(
             dw = s.rot_t::<true>(dw);
             acc = s.rot_t::<true>(ap);
             if j.revolute {
-                w = wr + DVec3::Z * v;
-                dw += DVec3::Z * a + cross_z(wr) * v;
+                w = DVec3::new(wr.x, wr.y, wr.z + v);
+                dw += DVec3::new(wr.y * v, -wr.x * v, a);
             } else {
                 w = wr;
-                acc += DVec3::Z * a + cross_z(w) * (2.0 * v);
+                let v2 = 2.0 * v;
+                acc = DVec3::new(acc.x + w.y * v2, acc.y - w.x * v2, acc.z + a);
             }
         } else {
             let r = s.r;
             if j.revolute {
                 let wp = DVec3::new(w.x, w.y, w.z + v);
-                let dwp = DVec3::new(dw.x, dw.y, dw.z + a) + cross_z(w) * v;
+                let dwp = DVec3::new(dw.x + w.y * v, dw.y - w.x * v, dw.z + a);
                 w = s.rot_t::<false>(wp);
                 dw = s.rot_t::<false>(dwp);
                 acc = s.rot_t::<false>(acc) + dw.cross(r) + w.cross(w.cross(r));
