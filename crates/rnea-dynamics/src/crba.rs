@@ -89,16 +89,28 @@ fn crba_conv<const MODIFIED: bool>(ws: &mut DynamicsWorkspace, motors: Motors) {
         // carry the columns of the subtree into joint i's frame and project on its axis
         let step = if MODIFIED { steps.get(i + 1) } else { Some(&steps[i]) };
         if let Some(step) = step {
-            for c in i + 1..n {
-                let (f, mut m) = step.wrench_to_parent::<MODIFIED>(wf[c], wm[c]);
-                if MODIFIED && spin && c == i + 1 && joints[c].rotor_coupled {
-                    // rotor c spins up on link c − 1 = i: its reaction G·Jm·z_m in frame {i}
-                    m += joints[c].rotor_axis * (joints[c].gear * joints[c].jm);
+            if i == 0 {
+                // the last step: only the projection on joint 1's axis is needed
+                for c in 1..n {
+                    let mut v = step.projected_to_parent::<MODIFIED>(wf[c], wm[c], j.revolute);
+                    if MODIFIED && spin && c == 1 && j.revolute && joints[1].rotor_coupled {
+                        v += joints[1].rotor_axis.z * (joints[1].gear * joints[1].jm);
+                    }
+                    mass[c * n] = v;
+                    mass[c] = v;
                 }
-                let v = project(f, m, j.revolute);
-                mass[c * n + i] = v;
-                mass[i * n + c] = v;
-                (wf[c], wm[c]) = (f, m);
+            } else {
+                for c in i + 1..n {
+                    let (f, mut m) = step.wrench_to_parent::<MODIFIED>(wf[c], wm[c]);
+                    if MODIFIED && spin && c == i + 1 && joints[c].rotor_coupled {
+                        // rotor c spins up on link c − 1 = i: its reaction G·Jm·z_m in frame {i}
+                        m += joints[c].rotor_axis * (joints[c].gear * joints[c].jm);
+                    }
+                    let v = project(f, m, j.revolute);
+                    mass[c * n + i] = v;
+                    mass[i * n + c] = v;
+                    (wf[c], wm[c]) = (f, m);
+                }
             }
         }
         let sub = bodies[i].add(&child); // subtree i, frame {i}

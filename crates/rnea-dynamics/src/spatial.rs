@@ -167,6 +167,30 @@ impl Step {
     }
 }
 
+impl Step {
+    /// The z component of [`wrench_to_parent`](Self::wrench_to_parent)'s moment (`revolute`)
+    /// or force: the projection on the parent joint's axis, without the rest of the transform.
+    #[inline(always)]
+    pub(crate) fn projected_to_parent<const MODIFIED: bool>(&self, f: DVec3, n: DVec3, revolute: bool) -> f64 {
+        let (st, ct, sa, ca, r) = (self.st, self.ct, self.sa, self.ca, self.r);
+        if MODIFIED {
+            if revolute {
+                let (fx, fy) = (ct * f.x - st * f.y, st * f.x + ct * f.y);
+                let fy = ca * fy - sa * f.z;
+                sa * (st * n.x + ct * n.y) + ca * n.z + r.x * fy - r.y * fx
+            } else {
+                sa * (st * f.x + ct * f.y) + ca * f.z
+            }
+        } else if revolute {
+            let uy = n.y + r.z * f.x - r.x * f.z;
+            let uz = n.z + r.x * f.y - r.y * f.x;
+            sa * uy + ca * uz
+        } else {
+            sa * f.y + ca * f.z
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -193,6 +217,15 @@ mod tests {
             assert!((rv - r * v).length() < 1e-15);
             assert!((rtv - r.transpose() * v).length() < 1e-15);
             assert!((rir - r * i * r.transpose()).to_cols_array().iter().all(|e| e.abs() < 1e-14));
+            let (f, n) = (DVec3::new(0.4, -0.9, 1.3), DVec3::new(-0.2, 0.5, 0.8));
+            for revolute in [true, false] {
+                let ((fp, np), p) = if modified {
+                    (s.wrench_to_parent::<true>(f, n), s.projected_to_parent::<true>(f, n, revolute))
+                } else {
+                    (s.wrench_to_parent::<false>(f, n), s.projected_to_parent::<false>(f, n, revolute))
+                };
+                assert!((p - if revolute { np.z } else { fp.z }).abs() < 1e-15);
+            }
         }
     }
 
