@@ -260,6 +260,20 @@ pub struct ArmFigure {
     pub final_angle: Option<f64>,
 }
 
+/// Widens one of the ranges `x`, `y` (about its centre) so that one unit spans as many pixels
+/// across as up on a plotting area of `pixels` = (width, height).
+fn equal_scale(x: (f64, f64), y: (f64, f64), pixels: (u32, u32)) -> ((f64, f64), (f64, f64)) {
+    let (pw, ph) = (f64::from(pixels.0.max(1)), f64::from(pixels.1.max(1)));
+    let (sx, sy) = ((x.1 - x.0) / pw, (y.1 - y.0) / ph);
+    if sx > sy {
+        let extra = (sx * ph - (y.1 - y.0)) / 2.0;
+        (x, (y.0 - extra, y.1 + extra))
+    } else {
+        let extra = (sy * pw - (x.1 - x.0)) / 2.0;
+        ((x.0 - extra, x.1 + extra), y)
+    }
+}
+
 /// The arm figure as SVG text, `width` × `height` pixels, equal scale on both axes.
 pub fn arm_svg(fig: &ArmFigure, width: u32, height: u32) -> PlotResult<String> {
     let mut pts: Vec<(f64, f64)> = fig.posture.points.clone();
@@ -287,14 +301,7 @@ pub fn arm_svg(fig: &ArmFigure, width: u32, height: u32) -> PlotResult<String> {
         };
         // equal scaling: widen the range whose metres per pixel are smaller
         let (pw, ph) = build(0.0..1.0, 0.0..1.0).map_err(perr)?.plotting_area().dim_in_pixel();
-        let (sx, sy) = ((x1 - x0) / f64::from(pw.max(1)), (y1 - y0) / f64::from(ph.max(1)));
-        if sx > sy {
-            let extra = (sx * f64::from(ph) - (y1 - y0)) / 2.0;
-            (y0, y1) = (y0 - extra, y1 + extra);
-        } else {
-            let extra = (sy * f64::from(pw) - (x1 - x0)) / 2.0;
-            (x0, x1) = (x0 - extra, x1 + extra);
-        }
+        ((x0, x1), (y0, y1)) = equal_scale((x0, x1), (y0, y1), (pw, ph));
         let mut chart = build(x0..x1, y0..y1).map_err(perr)?;
         chart
             .configure_mesh()
@@ -546,6 +553,16 @@ mod tests {
         let (lo, hi) = padded_range([2.0, 2.0].into_iter());
         assert!(lo < 2.0 && hi > 2.0);
         assert_eq!(padded_range(std::iter::empty()), (0.0, 1.0));
+    }
+
+    #[test]
+    fn equal_scale_gives_square_metres() {
+        for (x, y, px) in [((0.0, 20.0), (0.0, 5.0), (700, 500)), ((-1.0, 1.0), (0.0, 30.0), (800, 600))] {
+            let ((x0, x1), (y0, y1)) = equal_scale(x, y, px);
+            let (per_x, per_y) = ((x1 - x0) / f64::from(px.0), (y1 - y0) / f64::from(px.1));
+            assert!((per_x - per_y).abs() < 1e-12 * per_x, "{per_x} vs {per_y}");
+            assert!(x0 <= x.0 && x1 >= x.1 && y0 <= y.0 && y1 >= y.1, "the data stays inside");
+        }
     }
 
     #[test]
