@@ -31,8 +31,8 @@
 //! in both (the ROTORS paragraph of the reference data).
 //!
 //! # Performance
-//! Every recursion runs in the local DH link frames: one sin/cos per joint (a branch-free
-//! fdlibm kernel), the DH rotation `Rz(θ)·Rx(α)` (or `Rx(α)·Rz(θ)`) applied to vectors and
+//! Every recursion runs in the local DH link frames: one sin/cos per joint (`linalg::fast_sin_cos`,
+//! fdlibm kernels), the DH rotation `Rz(θ)·Rx(α)` (or `Rx(α)·Rz(θ)`) applied to vectors and
 //! symmetric inertias without forming matrices, link bodies (rotor masses and full-model
 //! rotor inertias folded in) precomputed in the workspace, the rotor spin terms skipped
 //! unless some rotor is coupled. The RNEA-column mass matrix drops the terms that vanish at
@@ -73,7 +73,6 @@ mod mass_rnea;
 mod options;
 mod rnea;
 mod spatial;
-mod trig;
 mod workspace;
 
 pub use coriolis::coriolis_matrix;

@@ -229,7 +229,7 @@ impl DynamicsWorkspace {
         let modified = self.modified;
         for ((s, j), &qi) in self.steps.iter_mut().zip(&self.joints).zip(q) {
             let (theta, d) = if j.revolute { (qi + j.offset, j.fixed) } else { (j.fixed, qi + j.offset) };
-            let (st, ct) = crate::trig::sin_cos(theta);
+            let (st, ct) = linalg::fast_sin_cos(theta);
             let r = if modified { DVec3::new(j.a, -d * j.sa, d * j.ca) } else { DVec3::new(j.a, d * j.sa, d * j.ca) };
             *s = Step { st, ct, sa: j.sa, ca: j.ca, r };
         }
