@@ -51,7 +51,7 @@ fn fast_trig_fk_at_multiples_of_half_pi() {
                 (j.sin_alpha(), j.cos_alpha()),
             );
         }
-        want = want * *puma.tool();
+        want *= *puma.tool();
         assert!(t.abs_diff_eq(want, 1e-15), "k = {k}");
     }
 }
