@@ -4,7 +4,8 @@
 use dh_model::Robot;
 use linalg::{DMat3, DVec3, MatRef};
 
-use crate::spatial::Body;
+use crate::spatial::{Body, Step, SymBody};
+use crate::workspace::JointData;
 use crate::{DynamicsError, DynamicsWorkspace, Motors};
 
 /// Joint-space inertia matrix M(q) (n × n, symmetric) by the composite-rigid-body algorithm
@@ -56,11 +57,11 @@ pub const BASE_FRAME_FROM: usize = 10;
 /// Wrench (force, moment about the origin) a body needs for a unit acceleration of a joint
 /// along/about the z axis through its origin, at rest.
 #[inline(always)]
-fn unit_motion_wrench(c: &Body, revolute: bool) -> (DVec3, DVec3) {
+fn unit_motion_wrench(c: &SymBody, revolute: bool) -> (DVec3, DVec3) {
     // e_z × h and h × e_z written out: no multiplies by the zeros of e_z
     let h = c.h;
     if revolute {
-        (DVec3::new(-h.y, h.x, 0.0), c.i_o.z_axis)
+        (DVec3::new(-h.y, h.x, 0.0), c.i_z())
     } else {
         (DVec3::new(0.0, 0.0, c.m), DVec3::new(h.y, -h.x, 0.0))
     }
@@ -71,53 +72,34 @@ fn project(f: DVec3, n: DVec3, revolute: bool) -> f64 {
     if revolute { n.z } else { f.z }
 }
 
-fn crba_conv<const MODIFIED: bool>(ws: &mut DynamicsWorkspace, motors: Motors) {
-    let n = ws.n;
-    let model = motors == Motors::Model;
-    let spin = model && ws.any_rotor_coupled;
-    let DynamicsWorkspace { joints, rigid, with_rotors, steps, mass, column_force, column_moment, .. } = ws;
-    let bodies = if model { &with_rotors[..n] } else { &rigid[..n] };
-    let (joints, steps, mass) = (&joints[..n], &steps[..n], &mut mass[..n * n]);
-    // wf[c], wm[c]: the wrench of column c (subtree c accelerated by a unit q̈_c), carried
-    // towards the base one joint frame per step; all columns move together, so the
-    // transforms of one step are independent of each other
-    let (wf, wm) = (&mut column_force[..n], &mut column_moment[..n]);
+/// Composites tip → base, shared by both variants: the diagonal of M and each column's
+/// wrench in its joint's frame (`wf[i]`, `wm[i]`). The composite inertias are [`SymBody`]s
+/// (mass, first moment, six inertia entries), moved joint to joint by the DH step (two plane
+/// rotations, one where α = 0, and the parallel-axis shift). `before(i, mass, wf, wm)` runs
+/// at the start of step i, while `wf`, `wm` hold the columns i + 1.. of the subtree.
+#[inline(always)]
+fn composites<const MODIFIED: bool>(
+    joints: &[JointData],
+    bodies: &[Body],
+    steps: &[Step],
+    mass: &mut [f64],
+    wf: &mut [DVec3],
+    wm: &mut [DVec3],
+    model: bool,
+    spin: bool,
+    mut before: impl FnMut(usize, &mut [f64], &mut [DVec3], &mut [DVec3]),
+) {
+    let n = joints.len();
     // composite of subtree i + 1 in frame {i} about its origin
-    let mut child = Body::ZERO;
+    let mut child = SymBody::ZERO;
     for i in (0..n).rev() {
+        before(i, mass, wf, wm);
         let j = &joints[i];
-        // carry the columns of the subtree into joint i's frame and project on its axis
-        let step = if MODIFIED { steps.get(i + 1) } else { Some(&steps[i]) };
-        if let Some(step) = step {
-            if i == 0 {
-                // the last step: only the projection on joint 1's axis is needed
-                for c in 1..n {
-                    let mut v = step.projected_to_parent::<MODIFIED>(wf[c], wm[c], j.revolute);
-                    if MODIFIED && spin && c == 1 && j.revolute && joints[1].rotor_coupled {
-                        v += joints[1].rotor_axis.z * (joints[1].gear * joints[1].jm);
-                    }
-                    mass[c * n] = v;
-                    mass[c] = v;
-                }
-            } else {
-                for c in i + 1..n {
-                    let (f, mut m) = step.wrench_to_parent::<MODIFIED>(wf[c], wm[c]);
-                    if MODIFIED && spin && c == i + 1 && joints[c].rotor_coupled {
-                        // rotor c spins up on link c − 1 = i: its reaction G·Jm·z_m in frame {i}
-                        m += joints[c].rotor_axis * (joints[c].gear * joints[c].jm);
-                    }
-                    let v = project(f, m, j.revolute);
-                    mass[c * n + i] = v;
-                    mass[i * n + c] = v;
-                    (wf[c], wm[c]) = (f, m);
-                }
-            }
-        }
-        let sub = bodies[i].add(&child); // subtree i, frame {i}
+        let sub = SymBody::sum(&bodies[i], &child); // subtree i, frame {i}
         // the composite in joint i's frame: {i−1} (standard) or {i} (modified)
-        let comp = if MODIFIED { sub } else { steps[i].body_to_parent::<false>(&sub) };
+        let comp = if MODIFIED { sub } else { sub.moved_to_parent::<false>(&steps[i]) };
         if i > 0 {
-            child = if MODIFIED { steps[i].body_to_parent::<true>(&sub) } else { comp };
+            child = if MODIFIED { sub.moved_to_parent::<true>(&steps[i]) } else { comp };
         }
         let (f, mut m) = unit_motion_wrench(&comp, j.revolute);
         mass[i * n + i] = project(f, m, j.revolute) + if model { j.reflected } else { 0.0 };
@@ -129,6 +111,75 @@ fn crba_conv<const MODIFIED: bool>(ws: &mut DynamicsWorkspace, motors: Motors) {
     }
 }
 
+/// Columns i + 1.. carried from joint i + 1's frame into joint i's (`step`), projected on
+/// joint i's axis (i > 0).
+#[inline(always)]
+fn carry<const MODIFIED: bool, const PLANAR: bool>(
+    i: usize,
+    step: &Step,
+    joints: &[JointData],
+    mass: &mut [f64],
+    wf: &mut [DVec3],
+    wm: &mut [DVec3],
+    spin: bool,
+) {
+    let n = joints.len();
+    let revolute = joints[i].revolute;
+    for c in i + 1..n {
+        let (f, mut m) = if PLANAR {
+            step.wrench_to_parent_planar::<MODIFIED>(wf[c], wm[c])
+        } else {
+            step.wrench_to_parent::<MODIFIED>(wf[c], wm[c])
+        };
+        if MODIFIED && spin && c == i + 1 && joints[c].rotor_coupled {
+            // rotor c spins up on link c − 1 = i: its reaction G·Jm·z_m in frame {i}
+            m += joints[c].rotor_axis * (joints[c].gear * joints[c].jm);
+        }
+        let v = project(f, m, revolute);
+        mass[c * n + i] = v;
+        mass[i * n + c] = v;
+        (wf[c], wm[c]) = (f, m);
+    }
+}
+
+#[inline(never)]
+fn crba_conv<const MODIFIED: bool>(ws: &mut DynamicsWorkspace, motors: Motors) {
+    let n = ws.n;
+    let model = motors == Motors::Model;
+    let spin = model && ws.any_rotor_coupled;
+    let DynamicsWorkspace { joints, rigid, with_rotors, steps, mass, column_force, column_moment, .. } = ws;
+    let bodies = if model { &with_rotors[..n] } else { &rigid[..n] };
+    let (joints, steps, mass) = (&joints[..n], &steps[..n], &mut mass[..n * n]);
+    // wf[c], wm[c]: the wrench of column c (subtree c accelerated by a unit q̈_c), carried
+    // towards the base one joint frame per step; all columns move together, so the
+    // transforms of one step are independent of each other
+    let (wf, wm) = (&mut column_force[..n], &mut column_moment[..n]);
+    composites::<MODIFIED>(joints, bodies, steps, mass, wf, wm, model, spin, |i, mass, wf, wm| {
+        // carry the columns of the subtree into joint i's frame and project on its axis
+        let step = if MODIFIED { steps.get(i + 1) } else { Some(&steps[i]) };
+        let Some(step) = step else { return };
+        let j = &joints[i];
+        if i == 0 {
+            // the last step: only the projection on joint 1's axis is needed
+            for c in 1..n {
+                let mut v = step.projected_to_parent::<MODIFIED>(wf[c], wm[c], j.revolute);
+                if MODIFIED && spin && c == 1 && j.revolute && joints[1].rotor_coupled {
+                    v += joints[1].rotor_axis.z * (joints[1].gear * joints[1].jm);
+                }
+                mass[c * n] = v;
+                mass[c] = v;
+            }
+        } else {
+            // α = 0 (sin α = 0 exactly, so cos α = 1): Rx(α) is the identity, skipped
+            if step.sa == 0.0 {
+                carry::<MODIFIED, true>(i, step, joints, mass, wf, wm, spin);
+            } else {
+                carry::<MODIFIED, false>(i, step, joints, mass, wf, wm, spin);
+            }
+        }
+    });
+}
+
 /// CRBA for long chains: composites and diagonal as in [`crba_conv`], then every column's
 /// wrench in the base frame once, and `M_ic = zᵢ·n_c + (pᵢ × zᵢ)·f_c` (revolute i) or
 /// `zᵢ·f_c` (prismatic i), with zᵢ, pᵢ joint i's axis and origin in the base frame.
@@ -136,50 +187,45 @@ fn crba_base_frame<const MODIFIED: bool>(ws: &mut DynamicsWorkspace, motors: Mot
     let n = ws.n;
     let model = motors == Motors::Model;
     let spin = model && ws.any_rotor_coupled;
-    let DynamicsWorkspace {
-        joints,
-        rigid,
-        with_rotors,
-        steps,
-        mass,
-        column_force,
-        column_moment,
-        link_force: axis,
-        link_moment: arm,
-        ..
-    } = ws;
+    let DynamicsWorkspace { joints, rigid, with_rotors, steps, mass, column_force, column_moment, axis_lines, .. } = ws;
     let bodies = if model { &with_rotors[..n] } else { &rigid[..n] };
     let (joints, steps, mass) = (&joints[..n], &steps[..n], &mut mass[..n * n]);
-    let (wf, wm, axis, arm) = (&mut column_force[..n], &mut column_moment[..n], &mut axis[..n], &mut arm[..n]);
+    let (wf, wm) = (&mut column_force[..n], &mut column_moment[..n]);
+    // joint i's axis as a Plücker line (angular, linear part) against which a base-frame
+    // wrench (n, f) is projected: (z, p × z) revolute, (0, z) prismatic; one slice per
+    // coordinate, so that the projections of a column vectorise
+    let (ax, rest) = axis_lines[..6 * n].split_at_mut(n);
+    let (ay, rest) = rest.split_at_mut(n);
+    let (az, rest) = rest.split_at_mut(n);
+    let (lx, rest) = rest.split_at_mut(n);
+    let (ly, lz) = rest.split_at_mut(n);
     // composites tip → base: the diagonal and each column's wrench in its joint's frame
-    let mut child = Body::ZERO;
-    for i in (0..n).rev() {
-        let j = &joints[i];
-        let sub = bodies[i].add(&child);
-        let comp = if MODIFIED { sub } else { steps[i].body_to_parent::<false>(&sub) };
-        if i > 0 {
-            child = if MODIFIED { steps[i].body_to_parent::<true>(&sub) } else { comp };
-        }
-        let (f, mut m) = unit_motion_wrench(&comp, j.revolute);
-        mass[i * n + i] = project(f, m, j.revolute) + if model { j.reflected } else { 0.0 };
-        if spin && !MODIFIED && j.rotor_coupled {
-            m += j.rotor_axis * (j.gear * j.jm);
-        }
-        (wf[i], wm[i]) = (f, m);
-    }
+    composites::<MODIFIED>(joints, bodies, steps, mass, wf, wm, model, spin, |_, _, _, _| {});
     // base → tip: poses of the frames in the base frame, columns and axes there
     let (mut rot, mut org) = (DMat3::IDENTITY, DVec3::ZERO); // frame {i−1}
     for i in 0..n {
         let (s, j) = (&steps[i], &joints[i]);
         let (rot_prev, org_prev) = (rot, org);
-        rot = rot_prev
-            * DMat3::from_cols(s.rot::<MODIFIED>(DVec3::X), s.rot::<MODIFIED>(DVec3::Y), s.rot::<MODIFIED>(DVec3::Z));
+        rot = if s.sa == 0.0 {
+            // α = 0 (sin α = 0 exactly, so cos α = 1): R_i = Rz(θ_i), the product written out
+            // (the same arithmetic as the general product without its terms in the zeros)
+            let (x, y) = (rot_prev.x_axis, rot_prev.y_axis);
+            DMat3::from_cols(x * s.ct + y * s.st, x * (-s.st) + y * s.ct, rot_prev.z_axis)
+        } else {
+            rot_prev
+                * DMat3::from_cols(
+                    s.rot::<MODIFIED>(DVec3::X),
+                    s.rot::<MODIFIED>(DVec3::Y),
+                    s.rot::<MODIFIED>(DVec3::Z),
+                )
+        };
         org = if MODIFIED { org_prev + rot_prev * s.r } else { org_prev + rot * s.r };
         // joint i's frame: {i−1} (standard) or {i} (modified)
         let (jr, jo) = if MODIFIED { (rot, org) } else { (rot_prev, org_prev) };
-        axis[i] = jr.z_axis;
-        arm[i] = jo.cross(jr.z_axis);
-        let f = jr * wf[i];
+        let (ang, lin) = if j.revolute { (jr.z_axis, jo.cross(jr.z_axis)) } else { (DVec3::ZERO, jr.z_axis) };
+        (ax[i], ay[i], az[i], lx[i], ly[i], lz[i]) = (ang.x, ang.y, ang.z, lin.x, lin.y, lin.z);
+        // a revolute joint's unit-motion force has no z component
+        let f = if j.revolute { jr.x_axis * wf[i].x + jr.y_axis * wf[i].y } else { jr * wf[i] };
         let mut m = jr * wm[i] + jo.cross(f);
         if spin && MODIFIED && j.rotor_coupled {
             // rotor i on link i − 1: its reaction G·Jm·z_m, z_m given in frame {i−1}
@@ -187,12 +233,21 @@ fn crba_base_frame<const MODIFIED: bool>(ws: &mut DynamicsWorkspace, motors: Mot
         }
         (wf[i], wm[i]) = (f, m);
     }
+    // column c, rows 0..c: `a·n + l·f` as `DVec3::dot`s, one contiguous slice per coordinate
     for c in 1..n {
         let (f, m) = (wf[c], wm[c]);
+        let col = &mut mass[c * n..c * n + c];
+        let (ax, ay, az, lx, ly, lz) = (&ax[..c], &ay[..c], &az[..c], &lx[..c], &ly[..c], &lz[..c]);
         for i in 0..c {
-            let v = if joints[i].revolute { axis[i].dot(m) + arm[i].dot(f) } else { axis[i].dot(f) };
-            mass[c * n + i] = v;
-            mass[i * n + c] = v;
+            col[i] = (ax[i] * m.x + ay[i] * m.y + az[i] * m.z) + (lx[i] * f.x + ly[i] * f.y + lz[i] * f.z);
+        }
+    }
+    // the lower triangle mirrored from the upper: column i, rows i + 1.. from row i of the
+    // columns i + 1..
+    for i in 0..n {
+        let (left, right) = mass.split_at_mut((i + 1) * n);
+        for (v, col) in left[i * n + i + 1..].iter_mut().zip(right.chunks_exact(n)) {
+            *v = col[i];
         }
     }
 }

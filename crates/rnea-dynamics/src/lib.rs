@@ -31,9 +31,10 @@
 //! in both (the ROTORS paragraph of the reference data).
 //!
 //! # Performance
-//! Every recursion runs in the local DH link frames: one sin/cos per joint (`linalg::fast_sin_cos`,
-//! fdlibm kernels), the DH rotation `Rz(θ)·Rx(α)` (or `Rx(α)·Rz(θ)`) applied to vectors and
-//! symmetric inertias without forming matrices, link bodies (rotor masses and full-model
+//! Every recursion runs in the local DH link frames: one sin/cos per joint (all joints in one
+//! vectorised pass, `linalg::fast_sin_cos_slice`, fdlibm kernels), the DH rotation
+//! `Rz(θ)·Rx(α)` (or `Rx(α)·Rz(θ)`) applied to vectors and symmetric inertias without forming
+//! matrices (the CRBA skips the identity `Rx(0)` of α = 0 steps), link bodies (rotor masses and full-model
 //! rotor inertias folded in) precomputed in the workspace, the rotor spin terms skipped
 //! unless some rotor is coupled. The RNEA-column mass matrix drops the terms that vanish at
 //! q̇ = 0 and for the links before the accelerated joint (still n passes, O(n²) in all, a

@@ -19,8 +19,6 @@ pub(crate) struct Body {
 }
 
 impl Body {
-    pub(crate) const ZERO: Self = Self { m: 0.0, h: DVec3::ZERO, i_o: DMat3::ZERO };
-
     /// A body of mass `m`, centre of mass `c`, inertia `i_c` about the centre of mass.
     pub(crate) fn from_com(m: f64, c: DVec3, i_c: DMat3) -> Self {
         Self { m, h: c * m, i_o: i_c + (DMat3::from_diagonal(DVec3::splat(c.dot(c))) - outer(c, c)) * m }
@@ -34,50 +32,130 @@ impl Body {
     pub(crate) fn add(&self, o: &Self) -> Self {
         Self { m: self.m + o.m, h: self.h + o.h, i_o: self.i_o + o.i_o }
     }
+}
 
-    /// The same body about the origin O′ with O = O′ + r (same axes).
+/// The six entries of a symmetric matrix, read from its upper triangle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Sym {
+    pub xx: f64,
+    pub yy: f64,
+    pub zz: f64,
+    pub xy: f64,
+    pub xz: f64,
+    pub yz: f64,
+}
+
+impl Sym {
     #[inline(always)]
-    pub(crate) fn shift(&self, r: DVec3) -> Self {
-        let (m, h) = (self.m, self.h);
-        let s = m * r.dot(r) + 2.0 * r.dot(h);
-        let hr = h + r * m; // new first moment
-        // I' = I + s·1 − m·r·rᵀ − h·rᵀ − r·hᵀ = I + s·1 − hr·rᵀ − r·hᵀ
-        let i = self.i_o;
-        let col = |c: DVec3, rk: f64, hk: f64| -> DVec3 { c - hr * rk - r * hk };
-        let mut x = col(i.x_axis, r.x, h.x);
-        let mut y = col(i.y_axis, r.y, h.y);
-        let mut z = col(i.z_axis, r.z, h.z);
-        x.x += s;
-        y.y += s;
-        z.z += s;
-        Self { m, h: hr, i_o: DMat3::from_cols(x, y, z) }
+    fn from_mat(m: &DMat3) -> Self {
+        Self { xx: m.x_axis.x, yy: m.y_axis.y, zz: m.z_axis.z, xy: m.y_axis.x, xz: m.z_axis.x, yz: m.z_axis.y }
+    }
+
+    /// `Rz(θ)·S·Rz(θ)ᵀ`, (c, s) = (cos θ, sin θ): as two plane rotations.
+    #[inline(always)]
+    fn rot_z(&self, c: f64, s: f64) -> Self {
+        let Self { xx, yy, zz, xy, xz, yz } = *self;
+        let (c2, s2) = (c * c - s * s, 2.0 * c * s);
+        let diff = xx - yy;
+        let d = s * s * diff + s2 * xy;
+        Self { xx: xx - d, yy: yy + d, zz, xy: 0.5 * s2 * diff + c2 * xy, xz: c * xz - s * yz, yz: s * xz + c * yz }
+    }
+
+    /// `Rx(α)·S·Rx(α)ᵀ`, (c, s) = (cos α, sin α): as two plane rotations.
+    #[inline(always)]
+    fn rot_x(&self, c: f64, s: f64) -> Self {
+        let Self { xx, yy, zz, xy, xz, yz } = *self;
+        let (c2, s2) = (c * c - s * s, 2.0 * c * s);
+        let diff = yy - zz;
+        let d = s * s * diff + s2 * yz;
+        Self { xx, yy: yy - d, zz: zz + d, xy: c * xy - s * xz, xz: s * xy + c * xz, yz: 0.5 * s2 * diff + c2 * yz }
     }
 }
 
-/// The symmetric matrix with these six entries.
-#[inline(always)]
-fn sym(xx: f64, yy: f64, zz: f64, xy: f64, xz: f64, yz: f64) -> DMat3 {
-    DMat3::from_cols(DVec3::new(xx, xy, xz), DVec3::new(xy, yy, yz), DVec3::new(xz, yz, zz))
+/// A [`Body`] with its rotational inertia as the six entries of the symmetric matrix (the
+/// composite inertias of the CRBA: 10 numbers, no mirrored entries to carry).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct SymBody {
+    pub m: f64,
+    pub h: DVec3,
+    pub i: Sym,
 }
 
-/// `Rz(θ)·S·Rz(θ)ᵀ` of a symmetric S, (c, s) = (cos θ, sin θ).
-#[inline(always)]
-fn sym_rot_z(m: &DMat3, c: f64, s: f64) -> DMat3 {
-    let (xx, yy, zz, xy, xz, yz) = (m.x_axis.x, m.y_axis.y, m.z_axis.z, m.y_axis.x, m.z_axis.x, m.z_axis.y);
-    let (c2, s2) = (c * c - s * s, 2.0 * c * s);
-    let diff = xx - yy;
-    let d = s * s * diff + s2 * xy;
-    sym(xx - d, yy + d, zz, 0.5 * s2 * diff + c2 * xy, c * xz - s * yz, s * xz + c * yz)
-}
+impl SymBody {
+    pub(crate) const ZERO: Self =
+        Self { m: 0.0, h: DVec3::ZERO, i: Sym { xx: 0.0, yy: 0.0, zz: 0.0, xy: 0.0, xz: 0.0, yz: 0.0 } };
 
-/// `Rx(α)·S·Rx(α)ᵀ` of a symmetric S, (c, s) = (cos α, sin α).
-#[inline(always)]
-fn sym_rot_x(m: &DMat3, c: f64, s: f64) -> DMat3 {
-    let (xx, yy, zz, xy, xz, yz) = (m.x_axis.x, m.y_axis.y, m.z_axis.z, m.y_axis.x, m.z_axis.x, m.z_axis.y);
-    let (c2, s2) = (c * c - s * s, 2.0 * c * s);
-    let diff = yy - zz;
-    let d = s * s * diff + s2 * yz;
-    sym(xx, yy - d, zz + d, c * xy - s * xz, s * xy + c * xz, 0.5 * s2 * diff + c2 * yz)
+    /// `b.add(o)` of a body and a composite.
+    #[inline(always)]
+    pub(crate) fn sum(b: &Body, o: &Self) -> Self {
+        let i = Sym::from_mat(&b.i_o);
+        let j = &o.i;
+        Self {
+            m: b.m + o.m,
+            h: b.h + o.h,
+            i: Sym {
+                xx: i.xx + j.xx,
+                yy: i.yy + j.yy,
+                zz: i.zz + j.zz,
+                xy: i.xy + j.xy,
+                xz: i.xz + j.xz,
+                yz: i.yz + j.yz,
+            },
+        }
+    }
+
+    /// The third column of the rotational inertia, `I·e_z`.
+    #[inline(always)]
+    pub(crate) fn i_z(&self) -> DVec3 {
+        DVec3::new(self.i.xz, self.i.yz, self.i.zz)
+    }
+
+    /// The same body about the origin O′ with O = O′ + r (same axes): the parallel-axis
+    /// theorem, `I′ = I + s·1 − h′·rᵀ − r·hᵀ` with `s = m·r·r + 2·r·h`, `h′ = h + m·r`.
+    #[inline(always)]
+    fn shift(&self, r: DVec3) -> Self {
+        let (m, h, i) = (self.m, self.h, &self.i);
+        let s = m * r.dot(r) + 2.0 * r.dot(h);
+        let hr = h + r * m;
+        // entry (j, k), j ≤ k, of column k: I_jk − hr_j·r_k − r_j·h_k
+        Self {
+            m,
+            h: hr,
+            i: Sym {
+                xx: i.xx - hr.x * r.x - r.x * h.x + s,
+                yy: i.yy - hr.y * r.y - r.y * h.y + s,
+                zz: i.zz - hr.z * r.z - r.z * h.z + s,
+                xy: i.xy - hr.x * r.y - r.x * h.y,
+                xz: i.xz - hr.x * r.z - r.x * h.z,
+                yz: i.yz - hr.y * r.z - r.y * h.z,
+            },
+        }
+    }
+
+    /// A body expressed in frame {i} (about the origin of {i}) re-expressed in frame {i−1}
+    /// about the origin of {i−1}: `R_i·I·R_iᵀ` as two rotations about coordinate axes (one
+    /// where α = 0), the translation by the parallel-axis theorem.
+    #[inline(always)]
+    pub(crate) fn moved_to_parent<const MODIFIED: bool>(&self, step: &Step) -> Self {
+        // α = 0 (sin α = 0 exactly, so cos α = 1): Rx(α) is the identity, skipped
+        let planar = step.sa == 0.0;
+        if MODIFIED {
+            let (h, i) = if planar {
+                (step.rot_z(self.h), self.i.rot_z(step.ct, step.st))
+            } else {
+                (step.rot::<MODIFIED>(self.h), self.i.rot_z(step.ct, step.st).rot_x(step.ca, step.sa))
+            };
+            Self { m: self.m, h, i }.shift(step.r)
+        } else {
+            let s = self.shift(step.r);
+            let (h, i) = if planar {
+                (step.rot_z(s.h), s.i.rot_z(step.ct, step.st))
+            } else {
+                (step.rot::<MODIFIED>(s.h), s.i.rot_x(step.ca, step.sa).rot_z(step.ct, step.st))
+            };
+            Self { m: s.m, h, i }
+        }
+    }
 }
 
 /// `a·bᵀ`.
@@ -118,6 +196,25 @@ impl Step {
         }
     }
 
+    /// `Rz(θ_i)·v`: [`rot`](Self::rot) of a step with α = 0 (sin α = 0, cos α = 1).
+    #[inline(always)]
+    pub(crate) fn rot_z(&self, v: DVec3) -> DVec3 {
+        let (st, ct) = (self.st, self.ct);
+        DVec3::new(ct * v.x - st * v.y, st * v.x + ct * v.y, v.z)
+    }
+
+    /// [`wrench_to_parent`](Self::wrench_to_parent) of a step with α = 0 (sin α = 0,
+    /// cos α = 1): the same arithmetic without the identity Rx(α).
+    #[inline(always)]
+    pub(crate) fn wrench_to_parent_planar<const MODIFIED: bool>(&self, f: DVec3, n: DVec3) -> (DVec3, DVec3) {
+        if MODIFIED {
+            let fr = self.rot_z(f);
+            (fr, self.rot_z(n) + self.r.cross(fr))
+        } else {
+            (self.rot_z(f), self.rot_z(n + self.r.cross(f)))
+        }
+    }
+
     /// `R_iᵀ·v` (frame {i−1} → frame {i}).
     #[inline(always)]
     pub(crate) fn rot_t<const MODIFIED: bool>(&self, v: DVec3) -> DVec3 {
@@ -128,29 +225,6 @@ impl Step {
         } else {
             let (x, y) = (ct * v.x + st * v.y, -st * v.x + ct * v.y);
             DVec3::new(x, ca * y + sa * v.z, -sa * y + ca * v.z)
-        }
-    }
-
-    /// `R_i·I·R_iᵀ` of a symmetric matrix, as two rotations about coordinate axes.
-    #[inline(always)]
-    pub(crate) fn rot_sym<const MODIFIED: bool>(&self, i: &DMat3) -> DMat3 {
-        if MODIFIED {
-            sym_rot_x(&sym_rot_z(i, self.ct, self.st), self.ca, self.sa)
-        } else {
-            sym_rot_z(&sym_rot_x(i, self.ca, self.sa), self.ct, self.st)
-        }
-    }
-
-    /// A body expressed in frame {i} (about the origin of {i}) re-expressed in frame {i−1}
-    /// about the origin of {i−1}.
-    #[inline(always)]
-    pub(crate) fn body_to_parent<const MODIFIED: bool>(&self, b: &Body) -> Body {
-        if MODIFIED {
-            let rotated = Body { m: b.m, h: self.rot::<MODIFIED>(b.h), i_o: self.rot_sym::<MODIFIED>(&b.i_o) };
-            rotated.shift(self.r)
-        } else {
-            let s = b.shift(self.r);
-            Body { m: s.m, h: self.rot::<MODIFIED>(s.h), i_o: self.rot_sym::<MODIFIED>(&s.i_o) }
         }
     }
 
@@ -201,30 +275,76 @@ mod tests {
         if modified { rx * rz } else { rz * rx }
     }
 
+    fn step(t: f64, a: f64) -> Step {
+        Step { st: t.sin(), ct: t.cos(), sa: a.sin(), ca: a.cos(), r: DVec3::new(0.1, 0.2, 0.3) }
+    }
+
+    fn mat(b: &SymBody) -> DMat3 {
+        let i = &b.i;
+        DMat3::from_cols(DVec3::new(i.xx, i.xy, i.xz), DVec3::new(i.xy, i.yy, i.yz), DVec3::new(i.xz, i.yz, i.zz))
+    }
+
     #[test]
     fn rotations_match_matrices() {
-        let (t, a) = (0.7f64, -1.3f64);
-        let s = Step { st: t.sin(), ct: t.cos(), sa: a.sin(), ca: a.cos(), r: DVec3::new(0.1, 0.2, 0.3) };
         let v = DVec3::new(0.3, -1.1, 2.0);
-        let i = DMat3::from_cols(DVec3::new(2.0, 0.1, 0.2), DVec3::new(0.1, 3.0, -0.3), DVec3::new(0.2, -0.3, 4.0));
-        for modified in [false, true] {
-            let r = rmat(&s, modified);
-            let (rv, rtv, rir) = if modified {
-                (s.rot::<true>(v), s.rot_t::<true>(v), s.rot_sym::<true>(&i))
-            } else {
-                (s.rot::<false>(v), s.rot_t::<false>(v), s.rot_sym::<false>(&i))
-            };
-            assert!((rv - r * v).length() < 1e-15);
-            assert!((rtv - r.transpose() * v).length() < 1e-15);
-            assert!((rir - r * i * r.transpose()).to_cols_array().iter().all(|e| e.abs() < 1e-14));
-            let (f, n) = (DVec3::new(0.4, -0.9, 1.3), DVec3::new(-0.2, 0.5, 0.8));
-            for revolute in [true, false] {
-                let ((fp, np), p) = if modified {
-                    (s.wrench_to_parent::<true>(f, n), s.projected_to_parent::<true>(f, n, revolute))
+        // α = −1.3 and α = 0 (the plane-rotation shortcuts)
+        for s in [step(0.7, -1.3), step(0.7, 0.0)] {
+            for modified in [false, true] {
+                let r = rmat(&s, modified);
+                let (rv, rtv) = if modified {
+                    (s.rot::<true>(v), s.rot_t::<true>(v))
                 } else {
-                    (s.wrench_to_parent::<false>(f, n), s.projected_to_parent::<false>(f, n, revolute))
+                    (s.rot::<false>(v), s.rot_t::<false>(v))
                 };
-                assert!((p - if revolute { np.z } else { fp.z }).abs() < 1e-15);
+                assert!((rv - r * v).length() < 1e-15);
+                assert!((rtv - r.transpose() * v).length() < 1e-15);
+                if s.sa == 0.0 {
+                    assert!((s.rot_z(v) - r * v).length() < 1e-15);
+                }
+                let (f, n) = (DVec3::new(0.4, -0.9, 1.3), DVec3::new(-0.2, 0.5, 0.8));
+                let (fp, np) =
+                    if modified { s.wrench_to_parent::<true>(f, n) } else { s.wrench_to_parent::<false>(f, n) };
+                // moment about the parent origin: the origin of {i} sits at r (modified: in
+                // {i−1}; standard: in {i})
+                let p = if modified { s.r } else { r * s.r };
+                assert!((fp - r * f).length() < 1e-15);
+                assert!((np - (r * n + p.cross(r * f))).length() < 1e-14);
+                if s.sa == 0.0 {
+                    let (fq, nq) = if modified {
+                        s.wrench_to_parent_planar::<true>(f, n)
+                    } else {
+                        s.wrench_to_parent_planar::<false>(f, n)
+                    };
+                    assert!((fq - fp).length() < 1e-15 && (nq - np).length() < 1e-15);
+                }
+                for revolute in [true, false] {
+                    let p = if modified {
+                        s.projected_to_parent::<true>(f, n, revolute)
+                    } else {
+                        s.projected_to_parent::<false>(f, n, revolute)
+                    };
+                    assert!((p - if revolute { np.z } else { fp.z }).abs() < 1e-15);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn body_to_parent_is_the_rotated_shifted_body() {
+        let (m, c) = (2.5, DVec3::new(0.1, -0.4, 0.3));
+        let ic = DMat3::from_cols(DVec3::new(0.3, 0.01, 0.02), DVec3::new(0.01, 0.2, 0.0), DVec3::new(0.02, 0.0, 0.4));
+        let b = SymBody::sum(&Body::from_com(m, c, ic), &SymBody::ZERO);
+        for s in [step(0.7, -1.3), step(-2.1, 0.0)] {
+            for modified in [false, true] {
+                let r = rmat(&s, modified);
+                let moved = if modified { b.moved_to_parent::<true>(&s) } else { b.moved_to_parent::<false>(&s) };
+                // centre of mass in {i−1}: the origin of {i} at r (modified: r in {i−1})
+                let c_parent = if modified { r * c + s.r } else { r * (c + s.r) };
+                let direct = Body::from_com(m, c_parent, r * ic * r.transpose());
+                assert_eq!(moved.m, m);
+                assert!((moved.h - direct.h).length() < 1e-14);
+                assert!((mat(&moved) - direct.i_o).to_cols_array().iter().all(|e| e.abs() < 1e-14));
+                assert_eq!(moved.i_z(), mat(&moved).z_axis);
             }
         }
     }
@@ -234,9 +354,9 @@ mod tests {
         let (m, c) = (2.5, DVec3::new(0.1, -0.4, 0.3));
         let ic = DMat3::from_cols(DVec3::new(0.3, 0.01, 0.02), DVec3::new(0.01, 0.2, 0.0), DVec3::new(0.02, 0.0, 0.4));
         let r = DVec3::new(-0.5, 0.25, 1.0);
-        let shifted = Body::from_com(m, c, ic).shift(r);
+        let shifted = SymBody::sum(&Body::from_com(m, c, ic), &SymBody::ZERO).shift(r);
         let direct = Body::from_com(m, c + r, ic);
         assert!((shifted.h - direct.h).length() < 1e-15);
-        assert!((shifted.i_o - direct.i_o).to_cols_array().iter().all(|e| e.abs() < 1e-14));
+        assert!((mat(&shifted) - direct.i_o).to_cols_array().iter().all(|e| e.abs() < 1e-14));
     }
 }

@@ -81,6 +81,14 @@ pub struct DynamicsWorkspace {
     pub(crate) zeros: Vec<f64>,
     pub(crate) scratch_a: Vec<f64>,
     pub(crate) scratch_b: Vec<f64>,
+    /// DH angles θ of the last [`update_steps`](Self::update_steps) and their sines and
+    /// cosines (one vectorised pass, [`linalg::fast_sin_cos_slice`]), length n each.
+    pub(crate) theta: Vec<f64>,
+    pub(crate) sin_theta: Vec<f64>,
+    pub(crate) cos_theta: Vec<f64>,
+    /// CRBA of long chains: the joint axes as Plücker lines in the base frame, one slice of
+    /// length n per coordinate (angular x, y, z, linear x, y, z), 6n.
+    pub(crate) axis_lines: Vec<f64>,
     /// Mass matrix (n × n, column-major).
     pub(crate) mass: Vec<f64>,
     /// Coriolis matrix (n × n, column-major).
@@ -153,6 +161,10 @@ impl DynamicsWorkspace {
             zeros: vec![0.0; n],
             scratch_a: vec![0.0; n],
             scratch_b: vec![0.0; n],
+            theta: vec![0.0; n],
+            sin_theta: vec![0.0; n],
+            cos_theta: vec![0.0; n],
+            axis_lines: vec![0.0; 6 * n],
             mass: vec![0.0; n * n],
             coriolis: vec![0.0; n * n],
         }
@@ -223,13 +235,22 @@ impl DynamicsWorkspace {
         Ok(())
     }
 
-    /// DH steps (sin/cos of θ once per joint, link offsets) at configuration `q`.
+    /// DH steps (sin/cos of θ once per joint, link offsets) at configuration `q`. The sines
+    /// and cosines of all joints come from one pass of [`linalg::fast_sin_cos_slice`] (bit
+    /// for bit [`linalg::fast_sin_cos`], vectorised).
     #[inline]
     pub(crate) fn update_steps(&mut self, q: &[f64]) {
         let modified = self.modified;
-        for ((s, j), &qi) in self.steps.iter_mut().zip(&self.joints).zip(q) {
-            let (theta, d) = if j.revolute { (qi + j.offset, j.fixed) } else { (j.fixed, qi + j.offset) };
-            let (st, ct) = linalg::fast_sin_cos(theta);
+        let Self { joints, steps, theta, sin_theta, cos_theta, .. } = self;
+        let n = steps.len().min(q.len());
+        let (joints, steps, q, theta) = (&joints[..n], &mut steps[..n], &q[..n], &mut theta[..n]);
+        for ((t, j), &qi) in theta.iter_mut().zip(joints).zip(q) {
+            *t = if j.revolute { qi + j.offset } else { j.fixed };
+        }
+        let (sin_theta, cos_theta) = (&mut sin_theta[..n], &mut cos_theta[..n]);
+        linalg::fast_sin_cos_slice(theta, sin_theta, cos_theta);
+        for ((((s, j), &qi), &st), &ct) in steps.iter_mut().zip(joints).zip(q).zip(&*sin_theta).zip(&*cos_theta) {
+            let d = if j.revolute { j.fixed } else { qi + j.offset };
             let r = if modified { DVec3::new(j.a, -d * j.sa, d * j.ca) } else { DVec3::new(j.a, d * j.sa, d * j.ca) };
             *s = Step { st, ct, sa: j.sa, ca: j.ca, r };
         }
