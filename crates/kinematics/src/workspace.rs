@@ -62,36 +62,43 @@ impl KinematicsWorkspace {
     ///
     /// # Panics
     /// If `i > n`.
+    #[inline]
     #[must_use]
     pub fn frame(&self, i: usize) -> &DAffine3 {
         &self.o_m_i[i]
     }
     /// All frames {0}..{n} in the world frame.
+    #[inline]
     #[must_use]
     pub fn frames(&self) -> &[DAffine3] {
         &self.o_m_i
     }
     /// End-effector pose (tool included) after the last FK call.
+    #[inline]
     #[must_use]
     pub fn end_effector(&self) -> &DAffine3 {
         &self.ee
     }
     /// World-frame axis of joint i (0-based): z_{i−1} (standard DH) or z_i (modified DH).
+    #[inline]
     #[must_use]
     pub fn joint_axes(&self) -> &[DVec3] {
         &self.axis
     }
     /// World-frame point on the axis of each joint: the origin of the frame whose z axis it is.
+    #[inline]
     #[must_use]
     pub fn joint_points(&self) -> &[DVec3] {
         &self.axis_point
     }
     /// The world-frame Jacobian of the last [`jacobian`](crate::jacobian) call (6 × n).
+    #[inline]
     #[must_use]
     pub fn jacobian(&self) -> MatRef<'_> {
         MatRef::from_column_major_slice(&self.jacobian, 6, self.axis.len())
     }
     /// The end-effector-frame Jacobian of the last [`jacobian_ee`](crate::jacobian_ee) call.
+    #[inline]
     #[must_use]
     pub fn jacobian_ee(&self) -> MatRef<'_> {
         MatRef::from_column_major_slice(&self.jacobian_ee, 6, self.axis.len())
