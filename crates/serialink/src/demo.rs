@@ -377,7 +377,7 @@ impl PendulumRun {
 /// Question 4: the 1-link and 3-link pendulums fall from q₀ = 0 and come to rest.
 fn pendulums(demo: &mut Demo, length: Length) -> Result<(), CliError> {
     let (d1, d3) = match length {
-        Length::Full => (200.0, 500.0),
+        Length::Full => (300.0, 1000.0),
         Length::Quick => (8.0, 8.0),
     };
     let opts = |duration| SimOptions {
@@ -410,7 +410,7 @@ fn pendulums(demo: &mut Demo, length: Length) -> Result<(), CliError> {
         let balance = run.traj.total_energy(0) - (run.traj.total_energy(last) + run.traj.dissipated(last));
         let _ = writeln!(
             demo.md,
-            "| {} | {} s | {} | {} | {} | {:+.4} | {:.3} | {:.3} | {:.1e} |",
+            "| {} | {} s | {} | {} | {} | {:+.2e} | {:.3} | {:.3} | {:.1e} |",
             run.robot.name(),
             run.traj.time(last),
             run.rest_from.map_or("not yet".to_string(), |t| format!("{t:.1} s")),
