@@ -55,3 +55,15 @@ fn fast_trig_fk_at_multiples_of_half_pi() {
         assert!(t.abs_diff_eq(want, 1e-15), "k = {k}");
     }
 }
+
+/// The mutation fuzz of robot files found that `gear_ratio = 1e308` loaded: every field was
+/// finite, but G² overflowed and the link-side viscous coefficient became ∞·0 = NaN.
+#[test]
+fn huge_gear_ratio_is_rejected_not_nan() {
+    let text = "[[joints]]\nmotor_inertia = 0.5\ngear_ratio = 1e308\n";
+    let e = dh_model::Robot::from_toml_str(text).unwrap_err();
+    assert!(matches!(e, dh_model::ModelError::InvalidParameter { field: "gear_ratio", .. }), "{e}");
+    assert!(e.to_string().contains("joint 1"), "{e}");
+    // a large but harmless ratio still loads
+    assert!(dh_model::Robot::from_toml_str("[[joints]]\nmotor_inertia = 0.5\ngear_ratio = 1e100\n").is_ok());
+}

@@ -198,6 +198,18 @@ fn joint(i: usize, s: &JointSpec, warnings: &mut Vec<ModelWarning>) -> Result<Jo
     let viscous_total = g * g * drive.viscous + drive.link_viscous;
     let coulomb_total =
         [g.abs() * drive.coulomb[0] + drive.link_coulomb[0], g.abs() * drive.coulomb[1] + drive.link_coulomb[1]];
+    // the link-side values every algorithm uses must be finite too: a huge gear ratio makes
+    // G²·Jm or G²·B overflow (and ∞·0 = NaN) even when every field is finite by itself
+    let reflected = g * g * drive.motor_inertia;
+    let derived = [g * g, reflected, viscous_total, coulomb_total[0], coulomb_total[1]];
+    if derived.iter().any(|v| !v.is_finite()) {
+        return Err(ModelError::InvalidParameter {
+            at,
+            field: "gear_ratio",
+            value: g,
+            reason: "too large: the reflected inertia G²·Jm or friction G²·B, |G|·Tc overflows",
+        });
+    }
     let (sin_alpha, cos_alpha) = alpha.sin_cos();
     Ok(Joint {
         name: s.name.clone().unwrap_or_else(|| format!("q{}", i + 1)),

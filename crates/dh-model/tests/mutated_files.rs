@@ -212,7 +212,13 @@ fn load(toml: bool, text: &str) -> Result<Robot, ModelError> {
 }
 
 proptest! {
-    #![proptest_config(Config { cases: 3000, failure_persistence: None, ..Config::default() })]
+    // a fixed seed keeps CI reproducible; change it locally to explore other mutations
+    #![proptest_config(Config {
+        cases: 3000,
+        failure_persistence: None,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5e71a11c),
+        ..Config::default()
+    })]
 
     /// 3000 files with 1 to 4 random edits each, TOML and JSON.
     #[test]

@@ -61,7 +61,11 @@ fn motors_cases(drives: bool) -> &'static [Motors] {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig {
+        cases: 64,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0xd7a_2026),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn rnea_columns_equal_crba_symmetric_positive_definite(
