@@ -119,7 +119,13 @@ pub fn report_from(
 /// As [`run_criterion`] and [`report_from`].
 pub fn run_cli(args: &BenchArgs) -> Result<bool, XtaskError> {
     let root = crate::workspace_root();
-    let paths = BenchPaths::for_workspace(&root);
+    let mut paths = BenchPaths::for_workspace(&root);
+    if let Some(anchors) = &args.anchors {
+        if !anchors.is_file() {
+            return Err(XtaskError::Io { path: anchors.clone(), message: "no such file (--anchors)".into() });
+        }
+        paths.anchor = Some(anchors.clone());
+    }
     let filter = args.filter.as_deref();
     let since = if args.report_only {
         None

@@ -17,12 +17,14 @@ commands:
       on any FAIL, unreadable file or MISSING row (a reference key the workspace cannot
       compute: never a pass). --allow-missing: MISSING rows are reported but do not fail
       the run. --no-checks: reference files only. --json FILE writes the same rows as JSON.
-  bench [--quick] [--filter PATTERN] [--report-only]
+  bench [--quick] [--filter PATTERN] [--report-only] [--anchors FILE]
       Runs the criterion benchmarks of benches/ (`cargo bench -p serialink-benches`) and
       writes target/bench/report.json, report.md and SVG plots. --quick: short warm-up and
       measurement times (smoke run, < 3 min once built). --filter: criterion's regex on
       `group/robot`; the report holds what this run measured. --report-only: skip the run
       and report the criterion results already on disk (--filter: a substring of the id).
+      --anchors FILE: Pinocchio results (JSON lines of anchors/pinocchio) for the comparison
+      column instead of benches/anchors/pinocchio_results_cpp.jsonl, e.g. a run made side by side.
   help
       This text.";
 
@@ -48,6 +50,8 @@ pub struct BenchArgs {
     pub filter: Option<String>,
     /// Do not run criterion; report what is on disk.
     pub report_only: bool,
+    /// Pinocchio anchor file to compare with (default: the committed copy).
+    pub anchors: Option<PathBuf>,
 }
 
 /// A parsed command line.
@@ -98,6 +102,7 @@ pub fn parse(args: &[String]) -> Result<Command, XtaskError> {
                     "--quick" => a.quick = true,
                     "--filter" => a.filter = Some(value(flag, &mut it)?.clone()),
                     "--report-only" => a.report_only = true,
+                    "--anchors" => a.anchors = Some(PathBuf::from(value(flag, &mut it)?)),
                     other => return Err(usage(format!("unknown option `{other}` of `bench`"))),
                 }
             }
@@ -131,8 +136,18 @@ mod tests {
 
     #[test]
     fn parses_bench_options() {
+        let c = parse(&args("bench --report-only --anchors /tmp/pin.jsonl")).unwrap();
+        assert!(matches!(c, Command::Bench(BenchArgs { report_only: true, anchors: Some(_), .. })));
         let c = parse(&args("bench --quick --filter fk/puma")).unwrap();
-        assert_eq!(c, Command::Bench(BenchArgs { quick: true, filter: Some("fk/puma".into()), report_only: false }));
+        assert_eq!(
+            c,
+            Command::Bench(BenchArgs {
+                quick: true,
+                filter: Some("fk/puma".into()),
+                report_only: false,
+                anchors: None
+            })
+        );
         assert_eq!(parse(&[]).unwrap(), Command::Help);
     }
 
