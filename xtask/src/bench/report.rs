@@ -111,8 +111,9 @@ pub fn to_markdown(rows: &[BenchRow], anchor: Option<&Anchor>, plots: &[&str], q
         Some(a) => {
             let _ = writeln!(
                 s,
-                "Pinocchio: {} `{ANCHOR_BUILD}` medians from `{}`, a run on another machine of the same kind \
-                 (orientation only; compare runs made side by side). ratio = serialink / Pinocchio: below 1 is faster.",
+                "Pinocchio: {} `{ANCHOR_BUILD}` medians from `{}` (see `benches/anchors/README.md` for where \
+                 that run was made: ratios mean most when it ran side by side with this one). \
+                 ratio = serialink / Pinocchio: below 1 is faster.",
                 if a.lib.is_empty() { "pinocchio" } else { &a.lib },
                 a.source.strip_prefix(crate::workspace_root()).unwrap_or(&a.source).display()
             );
