@@ -2,8 +2,7 @@
 //! 2008, ch. 6: "the joint-space inertia matrix", §6.5 sparse factorisation aside).
 
 use dh_model::Robot;
-use linalg::DenseBackend;
-use rnea_dynamics::{RneaOptions, bias_torques_unchecked, crba_unchecked};
+use rnea_dynamics::{RneaOptions, crba_unchecked};
 
 use crate::{FdWorkspace, SimError};
 
@@ -44,13 +43,5 @@ pub fn fd_crba_unchecked(
     tau: &[f64],
     opts: RneaOptions,
 ) -> Result<(), SimError> {
-    let bias = bias_torques_unchecked(robot, &mut ws.dynamics, q, qd, opts);
-    ws.bias.copy_from_slice(bias);
-    for ((x, t), b) in ws.qdd.iter_mut().zip(tau).zip(bias) {
-        *x = t - b;
-    }
-    let m = crba_unchecked(robot, &mut ws.dynamics, q, opts.motors);
-    ws.backend.cholesky(m)?;
-    ws.backend.cholesky_solve_in_place(&mut ws.qdd)?;
-    Ok(())
+    crate::workspace::dense_forward_dynamics(robot, ws, q, qd, tau, opts, crba_unchecked)
 }

@@ -3,8 +3,7 @@
 //! column by column"; Walker & Orin 1982, method 1).
 
 use dh_model::Robot;
-use linalg::DenseBackend;
-use rnea_dynamics::{RneaOptions, bias_torques_unchecked, mass_matrix_rnea_unchecked};
+use rnea_dynamics::{RneaOptions, mass_matrix_rnea_unchecked};
 
 use crate::{FdWorkspace, SimError};
 
@@ -51,13 +50,5 @@ pub fn fd_rnea_columns_unchecked(
     tau: &[f64],
     opts: RneaOptions,
 ) -> Result<(), SimError> {
-    let bias = bias_torques_unchecked(robot, &mut ws.dynamics, q, qd, opts);
-    ws.bias.copy_from_slice(bias);
-    for ((x, t), b) in ws.qdd.iter_mut().zip(tau).zip(bias) {
-        *x = t - b;
-    }
-    let m = mass_matrix_rnea_unchecked(robot, &mut ws.dynamics, q, opts.motors);
-    ws.backend.cholesky(m)?;
-    ws.backend.cholesky_solve_in_place(&mut ws.qdd)?;
-    Ok(())
+    crate::workspace::dense_forward_dynamics(robot, ws, q, qd, tau, opts, mass_matrix_rnea_unchecked)
 }

@@ -1,6 +1,6 @@
 use dh_model::Robot;
 use linalg::{AutoBackend, DenseBackend, Mat};
-use rnea_dynamics::DynamicsWorkspace;
+use rnea_dynamics::{DynamicsWorkspace, Motors, RneaOptions, bias_torques_unchecked};
 
 use crate::{AbaWorkspace, SimError};
 
@@ -66,4 +66,30 @@ impl FdWorkspace {
         robot.check_vector("tau", tau)?;
         Ok(())
     }
+}
+
+/// A mass-matrix algorithm of rnea-dynamics (CRBA or RNEA columns), unchecked form.
+pub(crate) type MassMatrixFn = for<'w> fn(&Robot, &'w mut DynamicsWorkspace, &[f64], Motors) -> linalg::MatRef<'w>;
+
+/// The dense forward-dynamics body shared by [`fd_crba`](crate::fd_crba) and
+/// [`fd_rnea_columns`](crate::fd_rnea_columns): τ′ by one RNEA pass with q̈ = 0 into
+/// `ws.bias`, M by `mass`, then `q̈ = M⁻¹(τ − τ′)` by a Cholesky solve into `ws.qdd`.
+pub(crate) fn dense_forward_dynamics(
+    robot: &Robot,
+    ws: &mut FdWorkspace,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    opts: RneaOptions,
+    mass: MassMatrixFn,
+) -> Result<(), SimError> {
+    let bias = bias_torques_unchecked(robot, &mut ws.dynamics, q, qd, opts);
+    ws.bias.copy_from_slice(bias);
+    for ((x, t), b) in ws.qdd.iter_mut().zip(tau).zip(bias) {
+        *x = t - b;
+    }
+    let m = mass(robot, &mut ws.dynamics, q, opts.motors);
+    ws.backend.cholesky(m)?;
+    ws.backend.cholesky_solve_in_place(&mut ws.qdd)?;
+    Ok(())
 }
