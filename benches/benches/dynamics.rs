@@ -4,88 +4,55 @@
 //! the Pinocchio anchor plus the one-link arm.
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use dh_model::Robot;
 use rnea_dynamics::{
     DynamicsWorkspace, Motors, RneaOptions, bias_torques_unchecked, crba_unchecked, mass_matrix_rnea_unchecked,
     rnea_unchecked,
 };
-use serialink_benches::{robot, states};
+use serialink_benches::{States, robot, states};
 use std::hint::black_box;
 
 const ROBOTS: &[&str] = &["puma560", "panda", "planar1", "planar3", "planar7", "planar20", "planar50", "planar100"];
 
+/// One criterion group `group/<robot>` over [`ROBOTS`]: model, states and workspace built
+/// outside the timed loop, state `k` cycled through the 1000 random states.
+fn group(c: &mut Criterion, group: &str, mut call: impl FnMut(&Robot, &mut DynamicsWorkspace, &States, usize)) {
+    let mut g = c.benchmark_group(group);
+    for name in ROBOTS {
+        let r = robot(name);
+        let s = states(&r, 1);
+        let mut ws = DynamicsWorkspace::new(&r);
+        let mut k = 0;
+        g.bench_function(*name, |b| {
+            b.iter(|| {
+                k = (k + 1) % s.q.len();
+                call(&r, &mut ws, &s, k);
+            });
+        });
+    }
+    g.finish();
+}
+
 fn bench(c: &mut Criterion) {
-    let mut g = c.benchmark_group("rnea");
-    for name in ROBOTS {
-        let r = robot(name);
-        let s = states(&r, 1);
-        let mut ws = DynamicsWorkspace::new(&r);
-        let mut k = 0;
-        g.bench_function(*name, |b| {
-            b.iter(|| {
-                k = (k + 1) % s.q.len();
-                black_box(rnea_unchecked(
-                    &r,
-                    &mut ws,
-                    black_box(&s.q[k]),
-                    black_box(&s.qd[k]),
-                    black_box(&s.qdd[k]),
-                    RneaOptions::FULL,
-                ));
-            });
-        });
-    }
-    g.finish();
-
-    let mut g = c.benchmark_group("mass_rnea_columns");
-    for name in ROBOTS {
-        let r = robot(name);
-        let s = states(&r, 1);
-        let mut ws = DynamicsWorkspace::new(&r);
-        let mut k = 0;
-        g.bench_function(*name, |b| {
-            b.iter(|| {
-                k = (k + 1) % s.q.len();
-                black_box(mass_matrix_rnea_unchecked(&r, &mut ws, black_box(&s.q[k]), Motors::Model));
-            });
-        });
-    }
-    g.finish();
-
-    let mut g = c.benchmark_group("mass_crba");
-    for name in ROBOTS {
-        let r = robot(name);
-        let s = states(&r, 1);
-        let mut ws = DynamicsWorkspace::new(&r);
-        let mut k = 0;
-        g.bench_function(*name, |b| {
-            b.iter(|| {
-                k = (k + 1) % s.q.len();
-                black_box(crba_unchecked(&r, &mut ws, black_box(&s.q[k]), Motors::Model));
-            });
-        });
-    }
-    g.finish();
-
-    let mut g = c.benchmark_group("bias");
-    for name in ROBOTS {
-        let r = robot(name);
-        let s = states(&r, 1);
-        let mut ws = DynamicsWorkspace::new(&r);
-        let mut k = 0;
-        g.bench_function(*name, |b| {
-            b.iter(|| {
-                k = (k + 1) % s.q.len();
-                black_box(bias_torques_unchecked(
-                    &r,
-                    &mut ws,
-                    black_box(&s.q[k]),
-                    black_box(&s.qd[k]),
-                    RneaOptions::FULL,
-                ));
-            });
-        });
-    }
-    g.finish();
+    group(c, "rnea", |r, ws, s, k| {
+        black_box(rnea_unchecked(
+            r,
+            ws,
+            black_box(&s.q[k]),
+            black_box(&s.qd[k]),
+            black_box(&s.qdd[k]),
+            RneaOptions::FULL,
+        ));
+    });
+    group(c, "mass_rnea_columns", |r, ws, s, k| {
+        black_box(mass_matrix_rnea_unchecked(r, ws, black_box(&s.q[k]), Motors::Model));
+    });
+    group(c, "mass_crba", |r, ws, s, k| {
+        black_box(crba_unchecked(r, ws, black_box(&s.q[k]), Motors::Model));
+    });
+    group(c, "bias", |r, ws, s, k| {
+        black_box(bias_torques_unchecked(r, ws, black_box(&s.q[k]), black_box(&s.qd[k]), RneaOptions::FULL));
+    });
 }
 
 criterion_group!(benches, bench);
