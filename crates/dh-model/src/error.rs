@@ -69,8 +69,9 @@ pub enum ModelError {
         /// Mirrored value below the diagonal.
         lower: f64,
     },
-    /// An inertia matrix has a negative eigenvalue (a negative principal moment).
-    #[error("{at}: `inertia` has a negative principal moment ({eigenvalue:.6e} kg·m²)")]
+    /// An inertia matrix has a negative eigenvalue (a negative principal moment) beyond
+    /// rounding: below −1e-10 × its largest principal moment (smaller ones are accepted).
+    #[error("{at}: `inertia` has a negative principal moment ({eigenvalue:.6e} kg·m²), below the tolerance -{tol:e} × the largest moment", tol = crate::validate::PRINCIPAL_MOMENT_TOLERANCE)]
     InertiaNotPositiveSemidefinite {
         /// Where.
         at: Location,

@@ -46,6 +46,7 @@ mod error;
 mod file;
 mod joint;
 mod matlab;
+mod principal;
 mod random;
 mod reference;
 mod robot;

@@ -2,6 +2,8 @@
 
 use linalg::{DAffine3, DMat3, DVec3, mat3_from_rows};
 
+use crate::principal;
+pub use crate::principal::symmetric_eigenvalues;
 use crate::spec::{CoulombSpec, InertiaSpec, JointSpec, RobotSpec};
 use crate::{Drive, Joint, JointType, LinkInertia, Location, ModelError, ModelWarning, Robot};
 
@@ -60,29 +62,21 @@ fn matrix<const R: usize, const C: usize>(
     Ok(out)
 }
 
-/// Eigenvalues of a symmetric 3×3 matrix, ascending (Smith's trigonometric method).
-#[must_use]
-pub fn symmetric_eigenvalues(m: &DMat3) -> [f64; 3] {
-    let (a, b, c) = (m.x_axis.x, m.y_axis.y, m.z_axis.z);
-    let (d, e, f) = (m.y_axis.x, m.z_axis.y, m.z_axis.x); // (0,1), (1,2), (0,2)
-    let p1 = d * d + e * e + f * f;
-    let mut ev = if p1 == 0.0 {
-        [a, b, c]
-    } else {
-        let q = (a + b + c) / 3.0;
-        let p2 = (a - q).powi(2) + (b - q).powi(2) + (c - q).powi(2) + 2.0 * p1;
-        let p = (p2 / 6.0).sqrt();
-        let bm = (*m - DMat3::from_diagonal(DVec3::splat(q))) * (1.0 / p);
-        let r = (bm.determinant() / 2.0).clamp(-1.0, 1.0);
-        let phi = r.acos() / 3.0;
-        let e1 = q + 2.0 * p * phi.cos();
-        let e3 = q + 2.0 * p * (phi + 2.0 * std::f64::consts::PI / 3.0).cos();
-        [e1, 3.0 * q - e1 - e3, e3]
-    };
-    ev.sort_by(f64::total_cmp);
-    ev
-}
+/// Principal moments down to −`PRINCIPAL_MOMENT_TOLERANCE` × the largest one are accepted as
+/// rounding of a positive semi-definite inertia; the triangle-inequality warning allows the
+/// same relative slack.
+///
+/// 1e-10: far above what exact data carries (an inertia written with 17 significant digits, or
+/// rotated in f64, is off by a few ε ≈ 1e-16 relative, and the principal moments are computed
+/// to a few ε more), above data printed with 11 significant digits and the 1e-12 asymmetry the
+/// symmetry check accepts, and far below anything physical: a moment of −1e-6 × the largest is
+/// refused.
+pub(crate) const PRINCIPAL_MOMENT_TOLERANCE: f64 = 1e-10;
 
+/// A link inertia: a diagonal or a 3×3 matrix, symmetric to 1e-12 × its largest entry, whose
+/// principal moments λ₁ ≤ λ₂ ≤ λ₃ (accurate eigenvalues, [`principal::symmetric_eigen`]) have
+/// λ₁ ≥ −1e-10·λ₃ ([`PRINCIPAL_MOMENT_TOLERANCE`]); a [`ModelWarning::TriangleInequality`] when
+/// λ₃ > λ₁ + λ₂ + 1e-10·λ₃.
 fn inertia(at: Location, spec: &InertiaSpec, warnings: &mut Vec<ModelWarning>) -> Result<DMat3, ModelError> {
     let rows = match spec {
         InertiaSpec::Diagonal(d) => {
@@ -101,12 +95,14 @@ fn inertia(at: Location, spec: &InertiaSpec, warnings: &mut Vec<ModelWarning>) -
         }
     }
     let m = mat3_from_rows(&rows);
-    // eigenvalues of the matrix scaled to entries ≤ 1, so that squares cannot overflow
-    let ev = if scale > 0.0 { symmetric_eigenvalues(&(m * (1.0 / scale))).map(|e| e * scale) } else { [0.0; 3] };
-    if ev[0] < -1e-12 * scale {
+    // accurate principal moments (Jacobi, a few ε·‖I‖ even for repeated moments): Smith's
+    // closed form is off by ~√ε near a repeated moment and refused valid inertias
+    let ev = principal::symmetric_eigen(&rows).values;
+    // (an overflowed largest moment, ∞ for entries near f64::MAX, must not make tol ∞)
+    let tol = PRINCIPAL_MOMENT_TOLERANCE * ev[2].clamp(0.0, f64::MAX);
+    if ev[0] < -tol {
         return Err(ModelError::InertiaNotPositiveSemidefinite { at, eigenvalue: ev[0] });
     }
-    let tol = 1e-9 * scale;
     if ev[2] > ev[0] + ev[1] + tol {
         if let Location::Joint(joint) = at {
             warnings.push(ModelWarning::TriangleInequality { joint, principal_moments: ev });
