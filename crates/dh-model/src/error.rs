@@ -136,6 +136,24 @@ pub enum ModelError {
         /// The path.
         path: String,
     },
+    /// A robot file path names something other than a regular file once symlinks are
+    /// followed (a directory, a FIFO, a device such as `/dev/zero`, a socket): refused before
+    /// it is opened, since reading it may block or never end.
+    #[error("robot file {path}: not a regular file ({kind})")]
+    NotRegularFile {
+        /// The path.
+        path: String,
+        /// What it is instead, e.g. `directory`, `FIFO`, `character device`.
+        kind: &'static str,
+    },
+    /// A robot file is larger than the limit on what is read (64 MiB).
+    #[error("robot file {path}: larger than {} MiB, the limit for robot files", limit >> 20)]
+    FileTooLarge {
+        /// The path.
+        path: String,
+        /// The limit in bytes.
+        limit: u64,
+    },
     /// No built-in robot has this name.
     #[error("unknown robot `{name}` (built-in robots: {known})")]
     UnknownRobot {

@@ -1,5 +1,6 @@
 //! Robot files: TOML and JSON with one schema ([`RobotSpec`]).
 
+use std::io::Read;
 use std::path::Path;
 
 use linalg::{affine_to_rows, mat3_to_rows};
@@ -14,11 +15,13 @@ fn line_col(text: &str, offset: usize) -> (usize, usize) {
     (line, col)
 }
 
-/// Parses TOML text into a spec (no validation beyond the schema).
+/// Parses TOML text into a spec (no validation beyond the schema). A leading UTF-8 byte-order
+/// mark (U+FEFF) is skipped; lines and columns are counted without it.
 ///
 /// # Errors
 /// [`ModelError::Parse`] with the line, column and field path.
 pub fn parse_toml(text: &str) -> Result<RobotSpec, ModelError> {
+    let text = strip_bom(text);
     let parse_err = |e: &toml::de::Error, path: String| {
         let (line, column) = e.span().map_or((0, 0), |s| line_col(text, s.start));
         let mut message = e.message().trim().to_string();
@@ -35,11 +38,13 @@ pub fn parse_toml(text: &str) -> Result<RobotSpec, ModelError> {
     })
 }
 
-/// Parses JSON text into a spec (no validation beyond the schema).
+/// Parses JSON text into a spec (no validation beyond the schema). A leading UTF-8 byte-order
+/// mark (U+FEFF) is skipped; lines and columns are counted without it.
 ///
 /// # Errors
 /// [`ModelError::Parse`] with the line, column and field path.
 pub fn parse_json(text: &str) -> Result<RobotSpec, ModelError> {
+    let text = strip_bom(text);
     let mut de = serde_json::Deserializer::from_str(text);
     let spec: RobotSpec = serde_path_to_error::deserialize(&mut de).map_err(|e| {
         let path = e.path().to_string();
@@ -71,19 +76,97 @@ fn strip_position(msg: &str) -> String {
     }
 }
 
+/// The text without a leading byte-order mark (editors on Windows write one; JSON forbids it,
+/// TOML allows it).
+fn strip_bom(text: &str) -> &str {
+    text.strip_prefix('\u{feff}').unwrap_or(text)
+}
+
+/// The most a robot file may hold, 64 MiB: the largest robot file of the reference data is a
+/// few kB, and a bound keeps a wrong path from filling memory.
+pub(crate) const MAX_ROBOT_FILE_BYTES: u64 = 64 << 20;
+
 /// Reads a `.toml` or `.json` robot file into a spec.
 ///
+/// Only regular files are read (symlinks are followed): a directory, a FIFO, a device or a
+/// socket is refused before it is opened, as is a file over 64 MiB. A leading UTF-8
+/// byte-order mark is skipped.
+///
 /// # Errors
-/// [`ModelError::Io`], [`ModelError::UnknownFormat`], [`ModelError::Parse`].
+/// [`ModelError::UnknownFormat`], [`ModelError::NotRegularFile`], [`ModelError::FileTooLarge`],
+/// [`ModelError::Io`] (also for text that is not UTF-8), [`ModelError::Parse`].
 pub fn read_spec(path: &Path) -> Result<RobotSpec, ModelError> {
     let shown = path.display().to_string();
-    let text =
-        std::fs::read_to_string(path).map_err(|e| ModelError::Io { path: shown.clone(), message: e.to_string() })?;
-    match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
-        Some("toml") => parse_toml(&text),
-        Some("json") => parse_json(&text),
-        _ => Err(ModelError::UnknownFormat { path: shown }),
+    let parse = match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+        Some("toml") => parse_toml,
+        Some("json") => parse_json,
+        _ => return Err(ModelError::UnknownFormat { path: shown }),
+    };
+    parse(&read_text(path)?)
+}
+
+/// The UTF-8 text of a regular file of at most [`MAX_ROBOT_FILE_BYTES`].
+///
+/// # Errors
+/// [`ModelError::NotRegularFile`], [`ModelError::FileTooLarge`], [`ModelError::Io`].
+pub(crate) fn read_text(path: &Path) -> Result<String, ModelError> {
+    let shown = || path.display().to_string();
+    let io = |e: std::io::Error| ModelError::Io { path: shown(), message: e.to_string() };
+    // metadata of the target, before opening: opening a FIFO blocks until a writer comes
+    let check = |meta: &std::fs::Metadata| {
+        if !meta.is_file() {
+            return Err(ModelError::NotRegularFile { path: shown(), kind: file_kind(&meta.file_type()) });
+        }
+        if meta.len() > MAX_ROBOT_FILE_BYTES {
+            return Err(ModelError::FileTooLarge { path: shown(), limit: MAX_ROBOT_FILE_BYTES });
+        }
+        Ok(())
+    };
+    check(&std::fs::metadata(path).map_err(io)?)?;
+    let file = std::fs::File::open(path).map_err(io)?;
+    // the same checks on what was opened (the path may have changed in between)
+    check(&file.metadata().map_err(io)?)?;
+    let bytes = read_capped(file, MAX_ROBOT_FILE_BYTES)
+        .map_err(io)?
+        .ok_or_else(|| ModelError::FileTooLarge { path: shown(), limit: MAX_ROBOT_FILE_BYTES })?;
+    String::from_utf8(bytes).map_err(|e| {
+        let bytes = e.as_bytes();
+        let message = if bytes.starts_with(&[0xFF, 0xFE]) || bytes.starts_with(&[0xFE, 0xFF]) {
+            "the file is UTF-16 text: save it as UTF-8".to_string()
+        } else {
+            format!("the file is not UTF-8 text (invalid byte at offset {})", e.utf8_error().valid_up_to())
+        };
+        ModelError::Io { path: shown(), message }
+    })
+}
+
+/// At most `cap` bytes of `reader`: `None` if there are more (a file that grew after its size
+/// was checked, or one whose size says nothing, such as those in `/proc`).
+fn read_capped(reader: impl Read, cap: u64) -> std::io::Result<Option<Vec<u8>>> {
+    let mut bytes = Vec::new();
+    reader.take(cap.saturating_add(1)).read_to_end(&mut bytes)?;
+    Ok((bytes.len() as u64 <= cap).then_some(bytes))
+}
+
+/// What a file that is not a regular file is, for [`ModelError::NotRegularFile`].
+fn file_kind(t: &std::fs::FileType) -> &'static str {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if t.is_fifo() {
+            return "FIFO";
+        }
+        if t.is_char_device() {
+            return "character device";
+        }
+        if t.is_block_device() {
+            return "block device";
+        }
+        if t.is_socket() {
+            return "socket";
+        }
     }
+    if t.is_dir() { "directory" } else { "neither a file nor a directory" }
 }
 
 pub(crate) fn to_spec(robot: &Robot) -> RobotSpec {
@@ -138,5 +221,26 @@ impl RobotSpec {
     #[must_use]
     pub fn to_json_string(&self) -> String {
         serde_json::to_string_pretty(self).expect("a robot spec always serialises")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reading_stops_after_the_cap() {
+        // an endless reader (like /dev/zero) ends at cap + 1 bytes
+        assert_eq!(read_capped(std::io::repeat(0), 10).unwrap(), None);
+        assert_eq!(read_capped(&[7u8; 10][..], 10).unwrap(), Some(vec![7; 10]));
+        assert_eq!(read_capped(&[7u8; 11][..], 10).unwrap(), None);
+        assert_eq!(read_capped(&[][..], 0).unwrap(), Some(vec![]));
+    }
+
+    #[test]
+    fn a_byte_order_mark_is_skipped_once() {
+        assert_eq!(strip_bom("\u{feff}{}"), "{}");
+        assert_eq!(strip_bom("\u{feff}\u{feff}x"), "\u{feff}x");
+        assert_eq!(strip_bom("x\u{feff}"), "x\u{feff}");
     }
 }

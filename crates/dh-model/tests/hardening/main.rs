@@ -1,7 +1,10 @@
-//! Hardening of the loader (issue 11): valid inertias that were refused. Each test feeds the
-//! input that broke.
+//! Hardening of the loader (issue 11): valid inertias that were refused, robot files that were
+//! read forever, byte-order marks. Each test feeds the input that broke.
 
 mod principal_moments;
+mod robot_files;
+
+use dh_model::{ModelError, Robot};
 
 /// SplitMix64 (Steele et al. 2014): a seeded stream, here rather than dh-model's public one so
 /// that these tests do not depend on the crate's test helpers.
@@ -37,4 +40,17 @@ pub fn temp_dir(test: &str) -> std::path::PathBuf {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
+}
+
+/// Loads a robot file in another thread and fails (instead of hanging) if that takes over 10 s.
+pub fn load_within_10s(path: &std::path::Path) -> Result<Robot, ModelError> {
+    let (send, receive) = std::sync::mpsc::channel();
+    let p = path.to_path_buf();
+    std::thread::spawn(move || {
+        // the receiver is gone only after a timeout, which has already failed the test
+        let _ = send.send(Robot::from_file(&p));
+    });
+    receive
+        .recv_timeout(std::time::Duration::from_secs(10))
+        .unwrap_or_else(|_| panic!("loading {} did not end within 10 s", path.display()))
 }
