@@ -68,4 +68,4 @@ pub use error::IkError;
 pub use options::{DlsParams, IkOptions, LmParams, Method, Tolerance};
 pub use result::{IkOutcome, IkResult, IkStatus, Trajectory};
 pub use solver::{IkSolver, solve_ik};
-pub use task::{Target, TaskError, TaskMask, wrap_angle};
+pub use task::{Target, TaskError, TaskMask, task_error, wrap_angle};

@@ -189,6 +189,18 @@ pub fn wrap_angle(x: f64) -> f64 {
     if r > PI { r - TAU } else { r }
 }
 
+/// The task error of the end-effector pose `ee` (tool frame in the world frame) for `target`,
+/// measured as the solver measures it at every iterate: position rows `p_des − p_e` (m), the
+/// planar angle `φ_des − atan2(R₁₀, R₀₀)` wrapped to (−π, π], orientation rows the axis–angle
+/// vector of `R_des·R_eᵀ` (rad); only the rows of `target.mask()` count. The norms are those an
+/// [`IkResult`](crate::IkResult) reports as its `error`. Does not validate `target` (a
+/// non-finite one gives non-finite norms) and does not allocate.
+#[must_use]
+pub fn task_error(target: &Target, ee: &DAffine3) -> TaskError {
+    let mut e = [0.0; 6];
+    CompiledTask::new(target).error(ee, &mut e)
+}
+
 /// A target compiled for the iterations: row indices and the desired quantities.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct CompiledTask {
@@ -315,6 +327,24 @@ mod tests {
         assert!((e[2] - (6.0 - 2.0 * PI)).abs() < 1e-12, "{}", e[2]);
         assert_eq!((e[0], e[1]), (0.0, 1.0));
         assert!((n.orientation - (2.0 * PI - 6.0)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn public_task_error_is_the_norm_of_the_rows() {
+        let ee = DAffine3::from_mat3_translation(DMat3::from_rotation_x(0.2), DVec3::new(0.5, -0.25, 1.0));
+        let r_des = DMat3::from_axis_angle(DVec3::new(0.3, -1.0, 0.4).normalize(), 1.1);
+        let p_des = DVec3::new(0.1, 0.2, 0.3);
+        let w = so3_log(&(r_des * ee.matrix3.transpose()));
+        let dp = p_des - ee.translation;
+        let pose = task_error(&Target::pose(DAffine3::from_mat3_translation(r_des, p_des)), &ee);
+        assert!((pose.position - dp.length()).abs() < 1e-15);
+        assert!((pose.orientation - w.length()).abs() < 1e-15);
+        assert!((pose.norm - (dp.length_squared() + w.length_squared()).sqrt()).abs() < 1e-15);
+        // rows vy and ωx only
+        let mask = TaskMask::from_rows([false, true, false, true, false, false]);
+        let masked = task_error(&Target::masked(DAffine3::from_mat3_translation(r_des, p_des), mask), &ee);
+        assert_eq!((masked.position, masked.orientation), (dp.y.abs(), w.x.abs()));
+        assert_eq!(task_error(&Target::position(p_des), &ee).orientation, 0.0);
     }
 
     #[test]
