@@ -1,12 +1,19 @@
-//! The figures of the commands and of the demo, built from robots, IK iterates and
-//! simulation trajectories on top of the drawing primitives of [`crate::plot`].
+//! The figures of the commands and of the demo, and the CSV behind them, built from robots,
+//! IK iterates and simulation trajectories on top of the drawing primitives of
+//! [`crate::plot`]. `ik` and `demo` draw IK runs with [`ik_figure`] and write their iterates
+//! with [`ik_trajectory_csv`]; `simulate` and `demo` chart trajectories with
+//! [`trajectory_panels`] and [`wrapped_panel`].
+
+use std::fmt::Write as _;
 
 use dh_model::Robot;
+use fdyn_sim::Trajectory;
+use ik_solver::{Target, task_error, wrap_angle};
 use kinematics::{KinematicsWorkspace, forward_kinematics};
 use linalg::{DAffine3, DVec3};
 
 use crate::error::CliError;
-use crate::plot::{ArmFigure, Posture};
+use crate::plot::{ArmFigure, Panel, Posture, Series, color};
 
 /// World positions of the chain at `q`: base, every frame origin {1}..{n}, and the tool origin
 /// when the tool transform moves it. Repeated points (zero-length links) are kept: the
@@ -148,6 +155,90 @@ pub fn ik_figure(
     })
 }
 
+/// The IK iterates `rows` as CSV: `iteration,q1..qn,x,y,z,error` (end-effector position in m,
+/// task error ‖e‖ as the solver measures it, [`task_error`]).
+pub fn ik_trajectory_csv(robot: &Robot, rows: &[Vec<f64>], target: &Target) -> Result<String, CliError> {
+    let sw = sweep(robot, rows)?;
+    let n = robot.dof();
+    let mut s = String::from("iteration");
+    for i in 1..=n {
+        let _ = write!(s, ",q{i}");
+    }
+    s.push_str(",x,y,z,error\n");
+    for (k, (q, t)) in rows.iter().zip(&sw.poses).enumerate() {
+        let _ = write!(s, "{k}");
+        for v in q {
+            let _ = write!(s, ",{v}");
+        }
+        let p = t.translation;
+        let _ = writeln!(s, ",{},{},{},{}", p.x, p.y, p.z, task_error(target, t).norm);
+    }
+    Ok(s)
+}
+
+/// Sample indices for drawing: at most about `max` of them, first and last included.
+fn thin(len: usize, max: usize) -> Vec<usize> {
+    let stride = len.div_ceil(max.max(1)).max(1);
+    let mut v: Vec<usize> = (0..len).step_by(stride).collect();
+    if len > 0 && v.last() != Some(&(len - 1)) {
+        v.push(len - 1);
+    }
+    v
+}
+
+/// Joint angles and energies over time: panels `[joints, energy]`.
+pub fn trajectory_panels(traj: &Trajectory, name: &str) -> Vec<Panel> {
+    let n = traj.dof();
+    let ks = thin(traj.len(), 4000);
+    let curve = |f: &dyn Fn(usize) -> f64| ks.iter().map(|&k| (traj.time(k), f(k))).collect::<Vec<_>>();
+    let joints: Vec<Series> =
+        (0..n).map(|i| Series::new(format!("q{}", i + 1), curve(&|k| traj.q(k)[i]), color(i))).collect();
+    let e0 = traj.total_energy(0);
+    let energies = vec![
+        Series::new("kinetic", curve(&|k| traj.kinetic(k)), color(0)),
+        Series::new("potential", curve(&|k| traj.potential(k)), color(1)),
+        Series::new("dissipated by friction", curve(&|k| traj.dissipated(k)), color(3)),
+        Series::new("kinetic + potential", curve(&|k| traj.total_energy(k)), color(2)),
+        Series::new(
+            "total: kinetic + potential + dissipated − work",
+            curve(&|k| traj.total_energy(k) + traj.dissipated(k) - traj.actuator_work(k)),
+            color(7),
+        )
+        .dashed(),
+    ];
+    vec![
+        Panel::new(format!("{name}: joint coordinates"), "t (s)", "q (rad or m)", joints),
+        Panel::new(format!("{name}: energy (initial total {e0:.3} J)"), "t (s)", "energy (J)", energies),
+    ]
+}
+
+/// Revolute joint angles wrapped to (−π, π] over time, each curve split where it wraps (no
+/// vertical jumps), with the hanging-down reference −π/2.
+pub fn wrapped_panel(traj: &Trajectory, name: &str) -> Panel {
+    let ks = thin(traj.len(), 4000);
+    let mut series = Vec::new();
+    for i in 0..traj.dof() {
+        let mut piece: Vec<(f64, f64)> = Vec::new();
+        let mut first = true;
+        for &k in &ks {
+            let v = wrap_angle(traj.q(k)[i]);
+            if let Some(&(_, prev)) = piece.last() {
+                if (v - prev).abs() > std::f64::consts::PI {
+                    let label = if first { format!("q{}", i + 1) } else { String::new() };
+                    series.push(Series::new(label, std::mem::take(&mut piece), color(i)));
+                    first = false;
+                }
+            }
+            piece.push((traj.time(k), v));
+        }
+        let label = if first { format!("q{}", i + 1) } else { String::new() };
+        series.push(Series::new(label, piece, color(i)));
+    }
+    let mut p = Panel::new(format!("{name}: joint angles wrapped to (−π, π]"), "t (s)", "q (rad)", series);
+    p.hlines.push((-std::f64::consts::FRAC_PI_2, "−π/2 (hanging down)".into()));
+    p
+}
+
 fn ordinal(k: usize) -> String {
     match k {
         1 => "1st".into(),
@@ -168,6 +259,22 @@ mod tests {
         assert_eq!(sw.chains[0].len(), 4);
         assert!((sw.chains[1][3] - DVec3::new(3.0 * 1f64.cos(), 3.0 * 1f64.sin(), 0.0)).length() < 1e-12);
         assert_eq!(Projection::best(sw.chains.iter().flatten().copied()), Projection::XY);
+    }
+
+    #[test]
+    fn iterate_csv_error_is_the_solvers_norm() {
+        // a 6-D pose mixes position and orientation rows: the column must be the solver's own ‖e‖
+        let robot = Robot::builtin("panda").unwrap();
+        let goal = kinematics::end_effector_pose(&robot, &[0.3, -0.8, 0.6, -2.0, 0.9, 1.4, 0.2]).unwrap();
+        let target = Target::pose(goal);
+        let options = ik_solver::IkOptions::seed().with_trajectory(true);
+        let r = ik_solver::IkSolver::new(&robot, options).unwrap().solve(&robot, &target, &[0.0; 7]).unwrap();
+        let rows = r.trajectory.as_ref().unwrap().to_rows();
+        assert_eq!(rows.last(), Some(&r.q));
+        let csv = ik_trajectory_csv(&robot, &rows, &target).unwrap();
+        assert_eq!(csv.lines().count(), rows.len() + 1);
+        let last: f64 = csv.lines().last().unwrap().rsplit(',').next().unwrap().parse().unwrap();
+        assert_eq!(last, r.error.norm);
     }
 
     #[test]

@@ -1,14 +1,15 @@
 //! `serialink`: the command line of the serialink workspace.
 //!
 //! One subcommand per task (`info`, `fk`, `dynamics`, `ik`, `simulate`, `demo`), each in its
-//! own module under `cmd/`. Every user error (a bad robot file, an unknown robot, a vector of
-//! the wrong length or with NaN, an unreachable target) ends with one message on stderr and
-//! exit code 2; clap's usage errors exit with 2 as well.
+//! own module under `cmd/`. A command never uses another: what several share lives in `args`
+//! (robots and vectors from the command line), `output` (text and JSON), `figures` (figures
+//! and the CSV behind them) and `plot` (SVG drawing). Every user error (a bad robot file, an
+//! unknown robot, a vector of the wrong length or with NaN, an unreachable target) ends with
+//! one message on stderr and exit code 2; clap's usage errors exit with 2 as well.
 
 mod args;
 mod cli;
 mod cmd;
-mod demo;
 mod error;
 mod figures;
 mod output;

@@ -3,6 +3,7 @@
 use std::fmt::Write as _;
 use std::io::Write as _;
 
+use ik_solver::{IkResult, IkStatus};
 use linalg::{DAffine3, MatRef, affine_to_rows};
 use serde_json::Value;
 
@@ -99,6 +100,19 @@ pub fn section(out: &mut String, title: &str, rows: &[Vec<f64>], labels: Option<
 
 /// Row labels of the geometric Jacobian, in the reference data's order.
 pub const JACOBIAN_ROWS: [&str; 6] = ["vx", "vy", "vz", "wx", "wy", "wz"];
+
+/// An IK result's status in words (text output and figure captions).
+pub fn ik_status_text(r: &IkResult) -> String {
+    match r.status {
+        IkStatus::Converged { iterations } => format!("converged after {iterations} iterations"),
+        IkStatus::IterationLimit { error } => {
+            format!("iteration limit reached after {} iterations, best ‖e‖ = {error:.6}", r.iterations)
+        }
+        IkStatus::Stalled { error } => format!("stalled after {} iterations, best ‖e‖ = {error:.6}", r.iterations),
+        IkStatus::NonFinite { iterations } => format!("iterate became non-finite after {iterations} iterations"),
+        _ => format!("ended after {} iterations without converging", r.iterations),
+    }
+}
 
 /// Writes a text file, naming the path on failure; creates missing parent folders.
 pub fn write_file(path: &std::path::Path, contents: &[u8]) -> Result<(), CliError> {

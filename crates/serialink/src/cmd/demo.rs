@@ -1,10 +1,521 @@
-//! `serialink demo [--out DIR]`: see [`crate::demo`].
+//! `serialink demo [--out DIR] [--quick]`: every experiment of the seed report, reproduced with
+//! figures, the CSV behind each figure, and `report.md` that embeds them with captions and
+//! numbers.
+//!
+//! * Question 2, the 20-link planar arm (`planar20`, 1 m links) drawing letters: target
+//!   (x, y, φ) = (0, 10, −π/4) from q₀ = 0 with the seed's DLS preset; q_des picks the letter
+//!   (R, C, S), and with the secondary goal off the arm draws a half-heart (images A–D).
+//! * Question 2, the 3-link comparison (`planar3`): target (2, 2, π/2), q_des = (0, π/2, 0),
+//!   q₀ = 0, secondary goal off (image E) and on (image F).
+//! * Question 4, the 1-link and 3-link pendulums (`pendulum1`, `pendulum3`) falling from
+//!   q₀ = 0 under gravity with zero torque until they rest hanging down at q₁ = −π/2.
+
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use dh_model::Robot;
+use fdyn_sim::{Integrator, SimError, SimOptions, Simulator, Trajectory, ZeroTorque};
+use ik_solver::{IkOptions, IkResult, IkSolver, Target, task_error, wrap_angle};
+use rnea_dynamics::{DynamicsWorkspace, Motors, gravity_torques};
 
 use crate::cli::DemoArgs;
 use crate::error::CliError;
+use crate::figures::{TargetMark, ik_figure, ik_trajectory_csv, sweep, trajectory_panels, wrapped_panel};
+use crate::output::{ik_status_text, write_file};
+use crate::plot::{Panel, Series, animation_svg, arm_svg, chart_svg, color};
 
-/// Runs the command.
+/// Collects the report while the experiments run.
+struct Demo {
+    out: PathBuf,
+    md: String,
+    files: Vec<String>,
+}
+
+impl Demo {
+    fn write(&mut self, name: &str, contents: &str) -> Result<(), CliError> {
+        write_file(&self.out.join(name), contents.as_bytes())?;
+        self.files.push(name.to_string());
+        Ok(())
+    }
+
+    fn svg(&mut self, name: &str, svg: Result<String, String>) -> Result<(), CliError> {
+        let svg = svg.map_err(|m| CliError::Plot { path: self.out.join(name).display().to_string(), message: m })?;
+        self.write(name, &svg)
+    }
+}
+
+/// One IK experiment of Question 2.
+struct IkRun {
+    key: &'static str,
+    name: &'static str,
+    image: &'static str,
+    robot: Robot,
+    target: (f64, f64, f64),
+    q_des: Vec<f64>,
+    secondary: bool,
+    result: IkResult,
+    rows: Vec<Vec<f64>>,
+}
+
+impl IkRun {
+    fn solve(
+        key: &'static str,
+        name: &'static str,
+        image: &'static str,
+        robot: &Robot,
+        target: (f64, f64, f64),
+        q_des: Vec<f64>,
+        secondary: bool,
+    ) -> Result<Self, CliError> {
+        let options = IkOptions::seed().with_secondary_goal(secondary).with_trajectory(true);
+        let mut solver = IkSolver::new(robot, options).map_err(|e| CliError::algorithm("inverse kinematics", e))?;
+        let q0 = vec![0.0; robot.dof()];
+        let t = Target::planar(target.0, target.1, target.2);
+        let result = solver
+            .solve_with_secondary(robot, &t, &q0, &q_des)
+            .map_err(|e| CliError::algorithm("inverse kinematics", e))?;
+        let rows = result.trajectory.as_ref().map(|t| t.to_rows()).unwrap_or_else(|| vec![q0, result.q.clone()]);
+        Ok(Self { key, name, image, robot: robot.clone(), target, q_des, secondary, result, rows })
+    }
+
+    fn distance_to(&self, q_des: &[f64]) -> f64 {
+        self.result.q.iter().zip(q_des).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt()
+    }
+
+    fn target(&self) -> Target {
+        Target::planar(self.target.0, self.target.1, self.target.2)
+    }
+}
+
+fn fmt_q(q: &[f64]) -> String {
+    let items: Vec<String> = q.iter().map(|v| format!("{v:.3}")).collect();
+    format!("[{}]", items.join(", "))
+}
+
+/// How long the demo simulates: the full runs until the pendulums rest, or short runs for
+/// tests.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Length {
+    /// Long enough for both pendulums to come to rest (hundreds of simulated seconds).
+    Full,
+    /// A few simulated seconds per pendulum: every file, figure and table, but no rest.
+    Quick,
+}
+
+/// Runs the command: every experiment, everything written into `--out`.
 pub fn run(args: &DemoArgs) -> Result<(), CliError> {
-    let length = if args.quick { crate::demo::Length::Quick } else { crate::demo::Length::Full };
-    crate::demo::run(&args.out, length)
+    let length = if args.quick { Length::Quick } else { Length::Full };
+    run_all(&args.out, length)
+}
+
+/// Runs every experiment and writes everything into `out`.
+fn run_all(out: &Path, length: Length) -> Result<(), CliError> {
+    let started = Instant::now();
+    let mut demo = Demo { out: out.to_path_buf(), md: String::new(), files: Vec::new() };
+    std::fs::create_dir_all(out)
+        .map_err(|e| CliError::Write { path: out.display().to_string(), message: e.to_string() })?;
+    let _ = writeln!(
+        demo.md,
+        "# serialink demo: the seed report's experiments\n\n\
+         Written by `serialink demo` (`cargo run --release -p serialink -- demo`). Every figure is an SVG \
+         next to this file, and every figure has the CSV it was drawn from. Units: m, rad, s, J.\n"
+    );
+    letters(&mut demo)?;
+    eprintln!("demo: inverse-kinematics experiments done ({:.1} s)", started.elapsed().as_secs_f64());
+    pendulums(&mut demo, length)?;
+    eprintln!("demo: pendulum simulations done ({:.1} s)", started.elapsed().as_secs_f64());
+    let _ = writeln!(
+        demo.md,
+        "\n---\nFiles: {}.\n\nRun time of the demo: {:.1} s.",
+        demo.files.iter().map(|f| format!("`{f}`")).collect::<Vec<_>>().join(", "),
+        started.elapsed().as_secs_f64()
+    );
+    let md = std::mem::take(&mut demo.md);
+    write_file(&out.join("report.md"), md.as_bytes())?;
+    eprintln!(
+        "demo: wrote {} files and report.md to {} in {:.1} s",
+        demo.files.len(),
+        out.display(),
+        started.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+fn arm_figure(demo: &mut Demo, run: &IkRun, file: &str, title: String) -> Result<(), CliError> {
+    let r = &run.result;
+    let sub = if run.secondary {
+        format!("{}; ‖e‖ = {:.3}; ‖q − q_des‖ = {:.3}", ik_status_text(r), r.error.norm, run.distance_to(&run.q_des))
+    } else {
+        format!("{}; ‖e‖ = {:.3}; secondary goal off", ik_status_text(r), r.error.norm)
+    };
+    let (x, y, phi) = run.target;
+    let fig = ik_figure(&run.robot, &run.rows, &run.result.q, TargetMark::Planar(x, y, phi), title, sub)?;
+    demo.svg(&format!("{file}.svg"), arm_svg(&fig, 820, 760))?;
+    let csv = ik_trajectory_csv(&run.robot, &run.rows, &run.target())?;
+    demo.write(&format!("{file}.csv"), &csv)
+}
+
+/// Question 2: letters with the 20-link arm, and the 3-link secondary-goal comparison.
+fn letters(demo: &mut Demo) -> Result<(), CliError> {
+    let arm20 = Robot::builtin("planar20").map_err(CliError::Robot)?;
+    let target = (0.0, 10.0, -FRAC_PI_4);
+    let mut r_des = vec![0.0; 20];
+    r_des[0] = FRAC_PI_2;
+    r_des[11] = -FRAC_PI_2;
+    let mut c_des = vec![0.0; 20];
+    c_des[0] = PI;
+    let s_des = vec![0.0; 20];
+    let runs = [
+        IkRun::solve("R", "letter R", "A", &arm20, target, r_des, true)?,
+        IkRun::solve("C", "letter C", "B", &arm20, target, c_des, true)?,
+        IkRun::solve("S", "letter S", "C", &arm20, target, s_des, true)?,
+        IkRun::solve("half_heart", "half-heart", "D", &arm20, target, vec![0.0; 20], false)?,
+    ];
+    let half = &runs[3];
+
+    let _ = writeln!(
+        demo.md,
+        "## Question 2: the 20-link arm draws letters (images A–D)\n\n\
+         `planar20` (20 revolute links of 1 m in the x–y plane) starts stretched along x (q₀ = 0) and moves its \
+         end effector to (x, y, φ) = (0, 10, −π/4) with the seed's damped least squares: \
+         q̇ = J*·e + (I − J*·J)·(q_des − q), J* = Jᵀ(J·Jᵀ + k²I)⁻¹, k = 0.3, K = I, Δt = 0.05, stop at ‖e‖ < 0.5. \
+         The secondary goal q_des shapes the arm into a letter; without it the arm draws a half-heart. \
+         Each figure shows the final posture to scale (joints as circles, end effector red), faded intermediate \
+         iterates, the start posture (dashed), the end-effector trail with one dot per iteration, and the target \
+         with its direction φ.\n"
+    );
+    for run in &runs {
+        let file = format!("ik_{}", run.key);
+        let title = format!("Image {}: {} (planar20, target (0, 10, −π/4))", run.image, run.name);
+        arm_figure(demo, run, &file, title)?;
+    }
+    let _ = writeln!(
+        demo.md,
+        "| image | drawing | q_des | iterations | final ‖e‖ | ‖q − q_des‖ (goal on) | ‖q − q_des‖ (goal off) | final q₁ (rad) |"
+    );
+    let _ = writeln!(demo.md, "|---|---|---|---|---|---|---|---|");
+    for run in &runs {
+        let q_des_text = match run.key {
+            "R" => "[π/2; 0×10; −π/2; 0×8]",
+            "C" => "[π; 0×19]",
+            "S" => "[0; 0×19]",
+            _ => "— (goal off)",
+        };
+        let (on, off) = if run.secondary {
+            (format!("{:.3}", run.distance_to(&run.q_des)), format!("{:.3}", half.distance_to(&run.q_des)))
+        } else {
+            ("—".into(), "—".into())
+        };
+        let _ = writeln!(
+            demo.md,
+            "| {} | {} | {} | {} | {:.4} | {on} | {off} | {:.3} |",
+            run.image, run.name, q_des_text, run.result.iterations, run.result.error.norm, run.result.q[0]
+        );
+    }
+    let _ = writeln!(
+        demo.md,
+        "\nThe column “goal off” measures the half-heart's final configuration against the same q_des: \
+         with the secondary goal on, the arm ends closer to q_des for every letter.\n"
+    );
+    for run in &runs {
+        let _ = writeln!(
+            demo.md,
+            "![Image {img}: {name}](ik_{key}.svg)\n\n*Image {img} — {name}: {status}, final error ‖e‖ = {e:.4}. \
+             Data: [`ik_{key}.csv`](ik_{key}.csv) (one row per iterate: q, end-effector x, y, z, ‖e‖).*\n",
+            img = run.image,
+            name = run.name,
+            key = run.key,
+            status = ik_status_text(&run.result),
+            e = run.result.error.norm
+        );
+    }
+
+    // the 3-link comparison
+    let arm3 = Robot::builtin("planar3").map_err(CliError::Robot)?;
+    let t3 = (2.0, 2.0, FRAC_PI_2);
+    let q_des3 = vec![0.0, FRAC_PI_2, 0.0];
+    let e = IkRun::solve("E", "secondary goal off", "E", &arm3, t3, q_des3.clone(), false)?;
+    let f = IkRun::solve("F", "secondary goal on", "F", &arm3, t3, q_des3.clone(), true)?;
+    arm_figure(demo, &e, "ik_E_secondary_off", "Image E: planar3, secondary goal off".into())?;
+    arm_figure(demo, &f, "ik_F_secondary_on", "Image F: planar3, secondary goal on, q_des = (0, π/2, 0)".into())?;
+    let (de, df) = (e.distance_to(&q_des3), f.distance_to(&q_des3));
+    let _ = writeln!(
+        demo.md,
+        "## Question 2: the secondary goal on the 3-link arm (images E and F)\n\n\
+         `planar3` (three 1 m links), target (x, y, φ) = (2, 2, π/2), q₀ = 0, q_des = (0, π/2, 0): \
+         the first link along x, the second at 90° to it, the third straight on. \
+         The exact pose is out of reach (the wrist would sit √5 m from the base, beyond the two inner links), \
+         so both runs stop inside the seed's threshold ‖e‖ < 0.5, at slightly different end-effector poses.\n\n\
+         | image | secondary goal | iterations | final ‖e‖ | final q (rad) | ‖q − q_des‖ |\n|---|---|---|---|---|---|\n\
+         | E | off | {} | {:.4} | {} | {de:.3} |\n| F | on | {} | {:.4} | {} | {df:.3} |\n\n\
+         With the goal on, the arm ends {:.2} rad closer to q_des (the seed reports about 0.8 against 1.4).\n\n\
+         ![Image E](ik_E_secondary_off.svg) ![Image F](ik_F_secondary_on.svg)\n\n\
+         *Images E (goal off) and F (goal on): final postures to scale with the iterates and the end-effector trail. \
+         Data: [`ik_E_secondary_off.csv`](ik_E_secondary_off.csv), [`ik_F_secondary_on.csv`](ik_F_secondary_on.csv).*\n",
+        e.result.iterations,
+        e.result.error.norm,
+        fmt_q(&e.result.q),
+        f.result.iterations,
+        f.result.error.norm,
+        fmt_q(&f.result.q),
+        de - df
+    );
+
+    // convergence of all six runs
+    let all: Vec<&IkRun> = runs.iter().chain([&e, &f]).collect();
+    let mut series = Vec::new();
+    let mut csv = String::from("iteration");
+    let longest = all.iter().map(|r| r.rows.len()).max().unwrap_or(0);
+    let mut errors = Vec::new();
+    for (i, run) in all.iter().enumerate() {
+        let sw = sweep(&run.robot, &run.rows)?;
+        let target = run.target();
+        let errs: Vec<f64> = sw.poses.iter().map(|t| task_error(&target, t).norm).collect();
+        series.push(Series::new(
+            format!("{} ({})", run.image, run.name),
+            errs.iter().enumerate().map(|(k, &v)| (k as f64, v)).collect(),
+            color(i),
+        ));
+        let _ = write!(csv, ",{}", run.key);
+        errors.push(errs);
+    }
+    csv.push('\n');
+    for k in 0..longest {
+        let _ = write!(csv, "{k}");
+        for errs in &errors {
+            match errs.get(k) {
+                Some(v) => {
+                    let _ = write!(csv, ",{v}");
+                }
+                None => csv.push(','),
+            }
+        }
+        csv.push('\n');
+    }
+    let mut panel = Panel::new("task error of every iterate", "iteration", "‖e‖ (m and rad)", series);
+    panel.hlines.push((0.5, "threshold 0.5".into()));
+    panel.log_y = true;
+    demo.svg("ik_convergence.svg", chart_svg("Inverse kinematics: convergence (seed preset)", &[panel], 900, 480))?;
+    demo.write("ik_convergence.csv", &csv)?;
+    let _ = writeln!(
+        demo.md,
+        "\n![IK convergence](ik_convergence.svg)\n\n*Task error ‖e‖ of every iterate for images A–F; each run stops \
+         at the first iterate below the threshold 0.5. Data: [`ik_convergence.csv`](ik_convergence.csv).*\n"
+    );
+
+    // animation of the letter R being drawn
+    let sw = sweep(&runs[0].robot, &runs[0].rows)?;
+    let frames: Vec<Vec<(f64, f64)>> = sw.chains.iter().map(|c| c.iter().map(|p| (p.x, p.y)).collect()).collect();
+    let mut frames = frames;
+    let mut times: Vec<f64> = (0..frames.len()).map(|k| k as f64 * 0.05).collect();
+    // hold the letter for a second before the loop starts again
+    if let (Some(f), Some(&t)) = (frames.last().cloned(), times.last()) {
+        frames.push(f);
+        times.push(t + 1.0);
+    }
+    demo.write(
+        "ik_R_animation.svg",
+        &animation_svg("planar20 drawing the letter R (IK iterates, Δt = 0.05)", &frames, &times, ("x (m)", "y (m)")),
+    )?;
+    let _ = writeln!(
+        demo.md,
+        "![Animation of the letter R](ik_R_animation.svg)\n\n*Animation (SVG, plays in a browser): the iterates of \
+         image A, one frame per iteration at the seed's Δt = 0.05 s, holding the letter for a second. Data: [`ik_R.csv`](ik_R.csv).*\n"
+    );
+    Ok(())
+}
+
+/// One pendulum run of Question 4.
+struct PendulumRun {
+    robot: Robot,
+    traj: Trajectory,
+    /// Time from which every joint velocity stays exactly 0 (stick–slip holds it), if any.
+    rest_from: Option<f64>,
+}
+
+impl PendulumRun {
+    /// Simulates from rest at q₀ = 0 with zero torque; a run that stops is reported with the
+    /// simulator's own message.
+    fn try_simulate(name: &str, opts: SimOptions) -> Result<Result<Self, SimError>, CliError> {
+        let robot = Robot::builtin(name).map_err(CliError::Robot)?;
+        let zeros = vec![0.0; robot.dof()];
+        let run = Simulator::new(&robot, opts).and_then(|mut sim| sim.simulate(&zeros, &zeros, &mut ZeroTorque));
+        let traj = match run {
+            Ok(t) => t,
+            Err(e) => return Ok(Err(e)),
+        };
+        let mut rest_from = None;
+        for k in 0..traj.len() {
+            if traj.qd(k).iter().all(|v| *v == 0.0) && k > 0 {
+                rest_from.get_or_insert(traj.time(k));
+            } else {
+                rest_from = None;
+            }
+        }
+        Ok(Ok(Self { robot, traj, rest_from }))
+    }
+
+    fn simulate(name: &str, opts: SimOptions) -> Result<Self, CliError> {
+        Self::try_simulate(name, opts)?.map_err(|e| CliError::Simulation(format!("{name}: {e}")))
+    }
+
+    fn final_q(&self) -> &[f64] {
+        self.traj.q(self.traj.last())
+    }
+
+    /// Final q with every angle wrapped to (−π, π].
+    fn final_q_wrapped(&self) -> Vec<f64> {
+        self.final_q().iter().map(|&v| wrap_angle(v)).collect()
+    }
+
+    /// Largest |g_i(q)| at the final configuration (N·m): below the Coulomb level 0.9 N·m the
+    /// arm can rest there.
+    fn holding_torque(&self) -> Result<f64, CliError> {
+        let mut ws = DynamicsWorkspace::new(&self.robot);
+        let g = gravity_torques(&self.robot, &mut ws, self.final_q(), Motors::Model)
+            .map_err(|e| CliError::algorithm("dynamics", e))?;
+        Ok(g.iter().fold(0.0f64, |m, v| m.max(v.abs())))
+    }
+}
+
+/// Question 4: the 1-link and 3-link pendulums fall from q₀ = 0 and come to rest.
+fn pendulums(demo: &mut Demo, length: Length) -> Result<(), CliError> {
+    let (d1, d3) = match length {
+        Length::Full => (300.0, 1000.0),
+        Length::Quick => (8.0, 8.0),
+    };
+    let opts = |duration| SimOptions {
+        integrator: Integrator::Rk4,
+        dt: 0.002,
+        duration,
+        record_every: 10,
+        ..SimOptions::default()
+    };
+    let runs = [PendulumRun::simulate("pendulum1", opts(d1))?, PendulumRun::simulate("pendulum3", opts(d3))?];
+    let _ = writeln!(
+        demo.md,
+        "## Question 4: the pendulums fall and come to rest\n\n\
+         `pendulum1` and `pendulum3`: links of L = 2 m, m = 5 kg, I = 10 kg·m² about the centre of mass at mid-link, \
+         rotors I_m = 0.005 kg·m², m_m = 5 kg, k_r = 100 (Siciliano's full rotor model), viscous friction 0.05 N·m·s/rad \
+         and Coulomb friction 0.9 N·m per joint, gravity (0, −9.81, 0) m/s². Both start horizontal and at rest \
+         (q₀ = 0, q̇₀ = 0) with zero actuator torque and fall under gravity. Integration: RK4, Δt = 2 ms, \
+         the fdyn-sim stick–slip model for Coulomb friction (a joint sticks when the torque on it stays inside \
+         the Coulomb band), so the arm comes exactly to rest instead of chattering. An arm can rest wherever \
+         the gravity torque at every joint is within the Coulomb level 0.9 N·m: that is the band around q₁ = −π/2.\n"
+    );
+    let _ = writeln!(
+        demo.md,
+        "| robot | simulated | at rest from | final q (rad) | final q wrapped to (−π, π] | q₁ + π/2 | max \\|g(q)\\| (N·m) | energy dissipated (J) | energy balance error (J) |"
+    );
+    let _ = writeln!(demo.md, "|---|---|---|---|---|---|---|---|---|");
+    for run in &runs {
+        let last = run.traj.last();
+        let wrapped = run.final_q_wrapped();
+        let balance = run.traj.total_energy(0) - (run.traj.total_energy(last) + run.traj.dissipated(last));
+        let _ = writeln!(
+            demo.md,
+            "| {} | {} s | {} | {} | {} | {:+.2e} | {:.3} | {:.3} | {:.1e} |",
+            run.robot.name(),
+            run.traj.time(last),
+            run.rest_from.map_or("not yet".to_string(), |t| format!("{t:.1} s")),
+            fmt_q(run.final_q()),
+            fmt_q(&wrapped),
+            wrapped[0] + FRAC_PI_2,
+            run.holding_torque()?,
+            run.traj.dissipated(last),
+            balance
+        );
+    }
+    let _ = writeln!(
+        demo.md,
+        "\nThe energy balance error is the initial energy minus the final kinetic, potential and dissipated energy: \
+         what the integrator lost or gained. A joint angle that ends a multiple of 2π away from 0 has swung over \
+         the top on the way down.\n"
+    );
+    for run in &runs {
+        let name = run.robot.name().to_string();
+        let panels = trajectory_panels(&run.traj, &name);
+        let [mut joints, energy] = <[_; 2]>::try_from(panels)
+            .map_err(|_| CliError::Plot { path: name.clone(), message: "two panels expected".into() })?;
+        let title = format!("{name}: zero torque from q₀ = 0 (RK4, Δt = 2 ms)");
+        joints.hlines.push((-FRAC_PI_2, "−π/2 (hanging down)".into()));
+        let joint_panels =
+            if run.robot.dof() > 1 { vec![joints, wrapped_panel(&run.traj, &name)] } else { vec![joints] };
+        demo.svg(&format!("{name}_joints.svg"), chart_svg(&title, &joint_panels, 960, 420))?;
+        demo.svg(&format!("{name}_energy.svg"), chart_svg(&title, &[energy], 960, 460))?;
+        demo.write(&format!("{name}.csv"), &run.traj.to_csv_string())?;
+        let _ = writeln!(
+            demo.md,
+            "![{name} joint angles]({name}_joints.svg)\n\n*{name}: joint coordinates over time, falling from q₀ = 0 to rest \
+             hanging down (q₁ = −π/2, the other joints straight).{wrap} Data: [`{name}.csv`]({name}.csv) (the fdyn-sim trajectory columns \
+             t, q, q̇, q̈, τ, kinetic, potential, dissipated).*\n\n\
+             ![{name} energy]({name}_energy.svg)\n\n*{name}: kinetic, potential and dissipated energy; \
+             kinetic + potential falls by what friction dissipates, and their sum with the dissipated energy \
+             (dashed) stays at the initial value. Data: [`{name}.csv`]({name}.csv).*\n",
+            wrap = if run.robot.dof() > 1 {
+                " The lower panel wraps the angles to (−π, π]: a joint that swung over the top several times ends a multiple of 2π from where it rests."
+            } else {
+                ""
+            }
+        );
+    }
+
+    // animation of the 3-link pendulum's first seconds, real time at 20 frames per second
+    let p3 = &runs[1];
+    let horizon = p3.traj.time(p3.traj.last()).min(30.0);
+    let samples: Vec<usize> = {
+        let mut v = Vec::new();
+        let mut next = 0.0;
+        for k in 0..p3.traj.len() {
+            let t = p3.traj.time(k);
+            if t > horizon + 1e-9 {
+                break;
+            }
+            if t + 1e-9 >= next {
+                v.push(k);
+                next += 0.05;
+            }
+        }
+        v
+    };
+    let rows: Vec<Vec<f64>> = samples.iter().map(|&k| p3.traj.q(k).to_vec()).collect();
+    let sw = sweep(&p3.robot, &rows)?;
+    let frames: Vec<Vec<(f64, f64)>> = sw.chains.iter().map(|c| c.iter().map(|p| (p.x, p.y)).collect()).collect();
+    let times: Vec<f64> = samples.iter().map(|&k| p3.traj.time(k)).collect();
+    let title = format!("pendulum3 falling from q₀ = 0: first {horizon:.0} s in real time");
+    demo.write("pendulum3_animation.svg", &animation_svg(&title, &frames, &times, ("x (m)", "y (m)")))?;
+    let _ = writeln!(
+        demo.md,
+        "![pendulum3 animation](pendulum3_animation.svg)\n\n*Animation (SVG, plays in a browser): pendulum3's first \
+         {horizon:.0} s, drawn to scale at 20 frames per second of simulated time. Data: [`pendulum3.csv`](pendulum3.csv).*\n"
+    );
+
+    // the seed's own integration step
+    let mut seed_lines = String::new();
+    for name in ["pendulum1", "pendulum3"] {
+        let duration = match length {
+            Length::Full => 200.0,
+            Length::Quick => 20.0,
+        };
+        let line = match PendulumRun::try_simulate(name, SimOptions { record_every: 1, ..SimOptions::seed(duration) })?
+        {
+            Ok(run) => {
+                let wrapped = run.final_q_wrapped();
+                let rest = run.rest_from.map_or("still moving".to_string(), |t| format!("at rest from {t:.1} s"));
+                format!("| {name} | {duration} s | stable, {rest}, final q wrapped {} |", fmt_q(&wrapped))
+            }
+            Err(e) => format!("| {name} | {duration} s | diverged: {e} |"),
+        };
+        let _ = writeln!(seed_lines, "{line}");
+    }
+    let _ = writeln!(
+        demo.md,
+        "### The seed's step: semi-implicit Euler with Δt = 0.5 s\n\n\
+         The seed integrated with its semi-implicit Euler loop (q̇ first, then q with the new q̇) and Δt = 0.5 s. \
+         The same runs here (forward dynamics from RNEA columns, the seed's method):\n\n\
+         | robot | simulated | outcome |\n|---|---|---|\n{seed_lines}"
+    );
+    Ok(())
 }

@@ -4,20 +4,22 @@
 use std::fmt::Write as _;
 
 use dh_model::Robot;
-use ik_solver::{IkOptions, IkResult, IkSolver, IkStatus, Method, Target, Tolerance, wrap_angle};
+use ik_solver::{IkOptions, IkSolver, IkStatus, Method, Target, Tolerance};
 use kinematics::end_effector_pose;
-use linalg::{DAffine3, DMat3, DVec3, so3_log};
+use linalg::{DAffine3, DMat3, DVec3};
 use serde_json::json;
 
 use crate::args::{joint_vector, joint_vector_or_zero, load_robot, task_vector};
 use crate::cli::{IkArgs, Preset};
 use crate::error::CliError;
-use crate::figures::{TargetMark, ik_figure, sweep};
-use crate::output::{emit, json_text, matrix_text, robot_line, transform_rows, vector_text, write_file};
+use crate::figures::{TargetMark, ik_figure, ik_trajectory_csv};
+use crate::output::{
+    emit, ik_status_text, json_text, matrix_text, robot_line, transform_rows, vector_text, write_file,
+};
 use crate::plot::arm_svg;
 
 /// The options of a preset, with the secondary goal on or off and the trajectory recorded.
-pub fn options(preset: Preset, secondary: bool) -> IkOptions {
+fn options(preset: Preset, secondary: bool) -> IkOptions {
     let base = match preset {
         Preset::Seed => IkOptions::seed(),
         Preset::Precise => IkOptions::precise(),
@@ -26,7 +28,7 @@ pub fn options(preset: Preset, secondary: bool) -> IkOptions {
 }
 
 /// One line describing a preset's parameters.
-pub fn describe_options(o: &IkOptions) -> String {
+fn describe_options(o: &IkOptions) -> String {
     let method = match o.method {
         Method::Dls(p) => format!("damped least squares (k = {}, K = I, Δt = {} s)", p.damping, p.dt),
         Method::LevenbergMarquardt(_) => "Levenberg–Marquardt (Sugihara damping, restarts)".to_string(),
@@ -40,46 +42,14 @@ pub fn describe_options(o: &IkOptions) -> String {
     format!("{method}, {tol}, at most {} iterations", o.max_iterations * (1 + o.max_restarts))
 }
 
-/// A status in words.
-pub fn status_text(r: &IkResult) -> String {
-    match r.status {
-        IkStatus::Converged { iterations } => format!("converged after {iterations} iterations"),
-        IkStatus::IterationLimit { error } => {
-            format!("iteration limit reached after {} iterations, best ‖e‖ = {error:.6}", r.iterations)
-        }
-        IkStatus::Stalled { error } => format!("stalled after {} iterations, best ‖e‖ = {error:.6}", r.iterations),
-        IkStatus::NonFinite { iterations } => format!("iterate became non-finite after {iterations} iterations"),
-        _ => format!("ended after {} iterations without converging", r.iterations),
-    }
-}
-
 /// A short machine-readable status name.
-pub fn status_key(s: &IkStatus) -> &'static str {
+fn status_key(s: &IkStatus) -> &'static str {
     match s {
         IkStatus::Converged { .. } => "converged",
         IkStatus::IterationLimit { .. } => "iteration_limit",
         IkStatus::Stalled { .. } => "stalled",
         IkStatus::NonFinite { .. } => "non_finite",
         _ => "not_converged",
-    }
-}
-
-/// ‖e‖ of the task at a pose, as the solver measures it (planar angle wrapped; orientation as
-/// the axis–angle vector of `R_des·R_eᵀ`).
-pub fn task_error(target: &Target, t: &DAffine3) -> f64 {
-    match *target {
-        Target::Planar { x, y, phi } => {
-            let e_phi = wrap_angle(phi - t.matrix3.x_axis.y.atan2(t.matrix3.x_axis.x));
-            ((x - t.translation.x).powi(2) + (y - t.translation.y).powi(2) + e_phi * e_phi).sqrt()
-        }
-        Target::Position(p) => (p - t.translation).length(),
-        Target::Pose(d) | Target::Masked { pose: d, .. } => {
-            let ep = d.translation - t.translation;
-            let eo = so3_log(&(d.matrix3 * t.matrix3.transpose()));
-            let mask = target.mask();
-            let e = [ep.x, ep.y, ep.z, eo.x, eo.y, eo.z];
-            (0..6).filter(|&i| mask.contains(i)).map(|i| e[i] * e[i]).sum::<f64>().sqrt()
-        }
     }
 }
 
@@ -128,27 +98,6 @@ fn target_of(args: &IkArgs, robot: &Robot) -> Result<(Target, TargetMark, String
     ))
 }
 
-/// Writes the iterates as CSV: `iteration,q1..qn,x,y,z,error` (end-effector position in m,
-/// task error ‖e‖).
-pub fn trajectory_csv(robot: &Robot, rows: &[Vec<f64>], target: &Target) -> Result<String, CliError> {
-    let sw = sweep(robot, rows)?;
-    let n = robot.dof();
-    let mut s = String::from("iteration");
-    for i in 1..=n {
-        let _ = write!(s, ",q{i}");
-    }
-    s.push_str(",x,y,z,error\n");
-    for (k, (q, t)) in rows.iter().zip(&sw.poses).enumerate() {
-        let _ = write!(s, "{k}");
-        for v in q {
-            let _ = write!(s, ",{v}");
-        }
-        let p = t.translation;
-        let _ = writeln!(s, ",{},{},{},{}", p.x, p.y, p.z, task_error(target, t));
-    }
-    Ok(s)
-}
-
 /// Runs the command.
 pub fn run(args: &IkArgs) -> Result<(), CliError> {
     let robot = load_robot(&args.robot)?;
@@ -166,10 +115,10 @@ pub fn run(args: &IkArgs) -> Result<(), CliError> {
     let rows = r.trajectory.as_ref().map(|t| t.to_rows()).unwrap_or_else(|| vec![q0.clone(), r.q.clone()]);
 
     if let Some(path) = &args.trajectory {
-        write_file(path, trajectory_csv(&robot, &rows, &target)?.as_bytes())?;
+        write_file(path, ik_trajectory_csv(&robot, &rows, &target)?.as_bytes())?;
     }
     if let Some(path) = &args.plot {
-        let sub = format!("{}; ‖e‖ = {:.3e}", status_text(&r), r.error.norm);
+        let sub = format!("{}; ‖e‖ = {:.3e}", ik_status_text(&r), r.error.norm);
         let fig = ik_figure(&robot, &rows, &r.q, mark, format!("{}: inverse kinematics", robot.name()), sub)?;
         let svg =
             arm_svg(&fig, 900, 760).map_err(|m| CliError::Plot { path: path.display().to_string(), message: m })?;
@@ -202,7 +151,7 @@ pub fn run(args: &IkArgs) -> Result<(), CliError> {
         let _ = writeln!(s, "target: {target_text}");
         let _ = writeln!(s, "solver: {}", describe_options(&opts));
         let _ = writeln!(s, "secondary goal: {}", if secondary { "on (q_des)" } else { "off" });
-        let _ = writeln!(s, "status: {}", status_text(&r));
+        let _ = writeln!(s, "status: {}", ik_status_text(&r));
         let _ = writeln!(
             s,
             "error: ‖e‖ = {:.6e} (position {:.6e} m, orientation {:.6e} rad)",
@@ -222,7 +171,7 @@ pub fn run(args: &IkArgs) -> Result<(), CliError> {
     } else {
         Err(CliError::Unreachable(format!(
             "{} (target {target_text}); the result above is the best iterate",
-            status_text(&r)
+            ik_status_text(&r)
         )))
     }
 }

@@ -1,4 +1,5 @@
-//! One module per subcommand.
+//! One module per subcommand; none uses another (what they share lives in `crate::args`,
+//! `crate::output`, `crate::figures` and `crate::plot`).
 
 pub mod demo;
 pub mod dynamics;

@@ -15,11 +15,12 @@ use serde_json::json;
 use crate::args::{joint_vector, joint_vector_or_zero, load_robot, parse_vector, positive};
 use crate::cli::{IntegratorArg, SimulateArgs};
 use crate::error::CliError;
+use crate::figures::trajectory_panels;
 use crate::output::{clean, emit, json_text, robot_line, vector_text, write_file};
-use crate::plot::{Panel, Series, chart_svg, color};
+use crate::plot::chart_svg;
 
 /// The library integrator of a command-line choice.
-pub fn integrator(arg: IntegratorArg) -> Integrator {
+fn integrator(arg: IntegratorArg) -> Integrator {
     match arg {
         IntegratorArg::Euler => Integrator::ExplicitEuler,
         IntegratorArg::SemiImplicit => Integrator::SemiImplicitEuler,
@@ -29,7 +30,7 @@ pub fn integrator(arg: IntegratorArg) -> Integrator {
 }
 
 /// A simulation error in the user's terms.
-pub fn sim_error(e: SimError) -> CliError {
+fn sim_error(e: SimError) -> CliError {
     let hint = match e {
         SimError::NonFinite { .. } | SimError::StepSizeTooSmall { .. } => {
             "; try a smaller --dt or another --integrator (rk4, dopri5)"
@@ -131,7 +132,7 @@ impl Actuation for Progress<'_> {
 }
 
 /// Simulates, with a progress bar when `progress` is set.
-pub fn run_simulation(
+fn run_simulation(
     robot: &Robot,
     opts: SimOptions,
     q0: &[f64],
@@ -148,69 +149,6 @@ pub fn run_simulation(
     } else {
         sim.simulate(q0, qd0, act)
     }
-}
-
-/// Sample indices for drawing: at most about `max` of them, first and last included.
-fn thin(len: usize, max: usize) -> Vec<usize> {
-    let stride = len.div_ceil(max.max(1)).max(1);
-    let mut v: Vec<usize> = (0..len).step_by(stride).collect();
-    if len > 0 && v.last() != Some(&(len - 1)) {
-        v.push(len - 1);
-    }
-    v
-}
-
-/// Joint angles and energies over time: panels `[joints, energy]`.
-pub fn trajectory_panels(traj: &Trajectory, name: &str) -> Vec<Panel> {
-    let n = traj.dof();
-    let ks = thin(traj.len(), 4000);
-    let curve = |f: &dyn Fn(usize) -> f64| ks.iter().map(|&k| (traj.time(k), f(k))).collect::<Vec<_>>();
-    let joints: Vec<Series> =
-        (0..n).map(|i| Series::new(format!("q{}", i + 1), curve(&|k| traj.q(k)[i]), color(i))).collect();
-    let e0 = traj.total_energy(0);
-    let energies = vec![
-        Series::new("kinetic", curve(&|k| traj.kinetic(k)), color(0)),
-        Series::new("potential", curve(&|k| traj.potential(k)), color(1)),
-        Series::new("dissipated by friction", curve(&|k| traj.dissipated(k)), color(3)),
-        Series::new("kinetic + potential", curve(&|k| traj.total_energy(k)), color(2)),
-        Series::new(
-            "total: kinetic + potential + dissipated − work",
-            curve(&|k| traj.total_energy(k) + traj.dissipated(k) - traj.actuator_work(k)),
-            color(7),
-        )
-        .dashed(),
-    ];
-    vec![
-        Panel::new(format!("{name}: joint coordinates"), "t (s)", "q (rad or m)", joints),
-        Panel::new(format!("{name}: energy (initial total {e0:.3} J)"), "t (s)", "energy (J)", energies),
-    ]
-}
-
-/// Revolute joint angles wrapped to (−π, π] over time, each curve split where it wraps (no
-/// vertical jumps), with the hanging-down reference −π/2.
-pub fn wrapped_panel(traj: &Trajectory, name: &str) -> Panel {
-    let ks = thin(traj.len(), 4000);
-    let mut series = Vec::new();
-    for i in 0..traj.dof() {
-        let mut piece: Vec<(f64, f64)> = Vec::new();
-        let mut first = true;
-        for &k in &ks {
-            let v = ik_solver::wrap_angle(traj.q(k)[i]);
-            if let Some(&(_, prev)) = piece.last() {
-                if (v - prev).abs() > std::f64::consts::PI {
-                    let label = if first { format!("q{}", i + 1) } else { String::new() };
-                    series.push(Series::new(label, std::mem::take(&mut piece), color(i)));
-                    first = false;
-                }
-            }
-            piece.push((traj.time(k), v));
-        }
-        let label = if first { format!("q{}", i + 1) } else { String::new() };
-        series.push(Series::new(label, piece, color(i)));
-    }
-    let mut p = Panel::new(format!("{name}: joint angles wrapped to (−π, π]"), "t (s)", "q (rad)", series);
-    p.hlines.push((-std::f64::consts::FRAC_PI_2, "−π/2 (hanging down)".into()));
-    p
 }
 
 /// Runs the command.
