@@ -1,12 +1,15 @@
 //! Built-in robots, loadable by name with [`Robot::builtin`](crate::Robot::builtin).
 //!
-//! `puma560`, `stanford` and `panda` carry exactly the parameters of the reference files of the
-//! same name (roboticstoolbox-python 1.5.0's DH models); `planar3` is the reference 3-link arm,
-//! `planar<N>` the N-link planar arm of 1 m links (`planar20` is the seed's 20-link arm), and
-//! `pendulum1`/`pendulum3` the seed's pendulums (the reference files `pendulum1_rotor` and
-//! `pendulum3_rotor`).
+//! The fixed robots are data: `puma560`, `stanford` and `panda` are robot files under
+//! `crates/dh-model/robots/`, in the schema users write, compiled in with `include_str!`; they
+//! make exactly the robots of the reference files of the same name (roboticstoolbox-python
+//! 1.5.0's DH models), which the tests check number by number. The families are code:
+//! [`planar_spec`] gives `planar<N>`, the N-link planar arm of 1 m links (1 ≤ N ≤
+//! [`MAX_PLANAR_JOINTS`]; `planar3` is the reference 3-link arm, `planar20` the seed's 20-link
+//! arm), and [`pendulum_spec`] the seed's pendulums `pendulum1`/`pendulum3` (the reference
+//! files `pendulum1_rotor` and `pendulum3_rotor`, with the friction given link side).
 
-use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
+use std::num::IntErrorKind;
 
 use crate::spec::{CoulombSpec, JointSpec, RobotSpec};
 use crate::{Convention, ModelError, Robot, RotorModel};
@@ -20,13 +23,16 @@ pub fn builtin_names() -> &'static [&'static str] {
     BUILTIN_NAMES
 }
 
-fn drive(mut j: JointSpec, motor_inertia: f64, gear_ratio: f64, viscous: f64, tc_pos: f64, tc_neg: f64) -> JointSpec {
-    j.motor_inertia = motor_inertia;
-    j.gear_ratio = gear_ratio;
-    j.viscous = viscous;
-    j.coulomb = CoulombSpec::Pair(vec![tc_pos, tc_neg]);
-    j
-}
+/// The fixed built-in robots: name and robot-file text (TOML).
+const ROBOT_FILES: &[(&str, &str)] = &[
+    ("puma560", include_str!("../robots/puma560.toml")),
+    ("stanford", include_str!("../robots/stanford.toml")),
+    ("panda", include_str!("../robots/panda.toml")),
+];
+
+/// The most joints `planar<N>` accepts by name. Larger chains (which only stress memory) can
+/// still be built in code with [`planar_spec`].
+pub const MAX_PLANAR_JOINTS: usize = 10_000;
 
 /// Parameters of a planar chain of identical revolute links in the x–y plane (standard DH,
 /// α = d = 0), gravity along −y.
@@ -47,7 +53,8 @@ impl Default for PlanarParams {
     }
 }
 
-/// Spec of an n-link planar arm.
+/// Spec of an n-link planar arm. `Robot::builtin("planar<N>")` bounds N by
+/// [`MAX_PLANAR_JOINTS`]; here n is the caller's (the spec holds n joints).
 #[must_use]
 pub fn planar_spec(n: usize, p: PlanarParams) -> RobotSpec {
     let i = p.inertia;
@@ -85,287 +92,76 @@ pub fn pendulum_spec(n: usize) -> RobotSpec {
 }
 
 pub(crate) fn by_name(name: &str) -> Result<Robot, ModelError> {
+    if let Some((_, text)) = ROBOT_FILES.iter().find(|(n, _)| *n == name) {
+        return Robot::from_toml_str(text);
+    }
     let spec = match name {
-        "puma560" => puma560(),
-        "stanford" => stanford(),
-        "panda" => panda(),
         "pendulum1" => pendulum_spec(1),
         "pendulum3" => pendulum_spec(3),
-        _ => match name.strip_prefix("planar").and_then(|n| n.parse::<usize>().ok()) {
-            Some(n) if n >= 1 => planar_spec(n, PlanarParams::default()),
-            _ => {
-                return Err(ModelError::UnknownRobot {
-                    name: name.to_string(),
-                    known: format!("{}, planar<N>", BUILTIN_NAMES.join(", ")),
-                });
+        _ => match name.strip_prefix("planar").map(str::parse::<usize>) {
+            Some(Ok(n @ 1..=MAX_PLANAR_JOINTS)) => planar_spec(n, PlanarParams::default()),
+            Some(Ok(0)) | None => return Err(unknown(name)),
+            Some(Err(e)) if *e.kind() != IntErrorKind::PosOverflow => return Err(unknown(name)),
+            Some(_) => {
+                return Err(ModelError::TooManyJoints { name: name.to_string(), max: MAX_PLANAR_JOINTS });
             }
         },
     };
     Robot::new(&spec)
 }
 
-/// `puma560`: RTB models.DH.Puma560: standard DH, full dynamics including motor inertia, negative gear ratios on joints 1 and 3, viscous and asymmetric Coulomb friction. Link 1 has zero mass and inertia diag(0, 0.35, 0) (RTB's values; not a physically realizable inertia tensor).
-pub(crate) fn puma560() -> RobotSpec {
-    let joints = vec![
-        drive(
-            JointSpec::revolute(0.0, FRAC_PI_2, 0.6718299999999999)
-                .with_inertia(0.0, [0.0, 0.0, 0.0], [[0.0, 0.0, 0.0], [0.0, 0.35, 0.0], [0.0, 0.0, 0.0]])
-                .with_limits(-2.792526803190927, 2.792526803190927),
-            0.0002,
-            -62.6111,
-            0.00148,
-            0.395,
-            -0.435,
-        ),
-        drive(
-            JointSpec::revolute(0.4318, 0.0, 0.0)
-                .with_inertia(17.4, [-0.3638, 0.006, 0.2275], [[0.13, 0.0, 0.0], [0.0, 0.524, 0.0], [0.0, 0.0, 0.539]])
-                .with_limits(-FRAC_PI_4, 3.9269908169872414),
-            0.0002,
-            107.815,
-            0.000817,
-            0.126,
-            -0.071,
-        ),
-        drive(
-            JointSpec::revolute(0.0203, -FRAC_PI_2, 0.15005)
-                .with_inertia(4.8, [-0.0203, -0.0141, 0.07], [[0.066, 0.0, 0.0], [0.0, 0.086, 0.0], [0.0, 0.0, 0.0125]])
-                .with_limits(-3.9269908169872414, FRAC_PI_4),
-            0.0002,
-            -53.7063,
-            0.00138,
-            0.132,
-            -0.105,
-        ),
-        drive(
-            JointSpec::revolute(0.0, FRAC_PI_2, 0.4318)
-                .with_inertia(0.82, [0.0, 0.019, 0.0], [[0.0018, 0.0, 0.0], [0.0, 0.0013, 0.0], [0.0, 0.0, 0.0018]])
-                .with_limits(-1.9198621771937625, 2.9670597283903604),
-            3.3e-05,
-            76.0364,
-            7.12e-05,
-            0.0112,
-            -0.0169,
-        ),
-        drive(
-            JointSpec::revolute(0.0, -FRAC_PI_2, 0.0)
-                .with_inertia(0.34, [0.0, 0.0, 0.0], [[0.0003, 0.0, 0.0], [0.0, 0.0004, 0.0], [0.0, 0.0, 0.0003]])
-                .with_limits(-1.7453292519943295, 1.7453292519943295),
-            3.3e-05,
-            71.923,
-            8.26e-05,
-            0.00926,
-            -0.0145,
-        ),
-        drive(
-            JointSpec::revolute(0.0, 0.0, 0.0)
-                .with_inertia(0.09, [0.0, 0.0, 0.032], [[0.00015, 0.0, 0.0], [0.0, 0.00015, 0.0], [0.0, 0.0, 4e-05]])
-                .with_limits(-4.642575810304916, 4.642575810304916),
-            3.3e-05,
-            76.686,
-            3.67e-05,
-            0.00396,
-            -0.0105,
-        ),
-    ];
-    let mut spec = RobotSpec::new("puma560", Convention::Standard, joints);
-    spec.gravity = vec![0.0, 0.0, -9.81];
-    spec
+fn unknown(name: &str) -> ModelError {
+    ModelError::UnknownRobot { name: name.to_string(), known: format!("{}, planar<N>", BUILTIN_NAMES.join(", ")) }
 }
 
-/// `stanford`: RTB models.DH.Stanford: standard DH, joint 3 prismatic, motor inertia with G=1, no friction.
-pub(crate) fn stanford() -> RobotSpec {
-    let joints = vec![
-        drive(
-            JointSpec::revolute(0.0, -FRAC_PI_2, 0.412)
-                .with_inertia(9.29, [0.0, 0.0175, -0.1105], [[0.276, 0.0, 0.0], [0.0, 0.255, 0.0], [0.0, 0.0, 0.071]])
-                .with_limits(-2.9670597283903604, 2.9670597283903604),
-            0.953,
-            1.0,
-            0.0,
-            0.0,
-            0.0,
-        ),
-        drive(
-            JointSpec::revolute(0.0, FRAC_PI_2, 0.154)
-                .with_inertia(5.01, [0.0, -1.054, 0.0], [[0.108, 0.0, 0.0], [0.0, 0.018, 0.0], [0.0, 0.0, 0.1]])
-                .with_limits(-2.9670597283903604, 2.9670597283903604),
-            2.193,
-            1.0,
-            0.0,
-            0.0,
-            0.0,
-        ),
-        drive(
-            JointSpec::prismatic(0.0203, 0.0, -FRAC_PI_2)
-                .with_inertia(4.25, [0.0, 0.0, -6.447], [[2.51, 0.0, 0.0], [0.0, 2.51, 0.0], [0.0, 0.0, 0.006]])
-                .with_limits(0.30479999999999996, 1.27),
-            0.782,
-            1.0,
-            0.0,
-            0.0,
-            0.0,
-        ),
-        drive(
-            JointSpec::revolute(0.0, -FRAC_PI_2, 0.0)
-                .with_inertia(1.08, [0.0, 0.092, -0.054], [[0.002, 0.0, 0.0], [0.0, 0.001, 0.0], [0.0, 0.0, 0.001]])
-                .with_limits(-2.9670597283903604, 2.9670597283903604),
-            0.106,
-            1.0,
-            0.0,
-            0.0,
-            0.0,
-        ),
-        drive(
-            JointSpec::revolute(0.0, FRAC_PI_2, 0.0)
-                .with_inertia(0.63, [0.0, 0.566, 0.003], [[0.003, 0.0, 0.0], [0.0, 0.0004, 0.0], [0.0, 0.0, 0.0]])
-                .with_limits(-FRAC_PI_2, FRAC_PI_2),
-            0.097,
-            1.0,
-            0.0,
-            0.0,
-            0.0,
-        ),
-        drive(
-            JointSpec::revolute(0.0, 0.0, 0.0)
-                .with_inertia(0.51, [0.0, 0.0, 1.554], [[0.013, 0.0, 0.0], [0.0, 0.013, 0.0], [0.0, 0.0, 0.0003]])
-                .with_limits(-2.9670597283903604, 2.9670597283903604),
-            0.02,
-            1.0,
-            0.0,
-            0.0,
-            0.0,
-        ),
-    ];
-    let mut spec = RobotSpec::new("stanford", Convention::Standard, joints);
-    spec.gravity = vec![0.0, 0.0, -9.81];
-    spec
-}
+#[cfg(test)]
+mod tests {
+    use super::*;
 
-/// `panda`: RTB models.DH.Panda: modified DH, RTB's link masses/centres of mass/inertias, no motor inertia or friction, tool = Tz(0.103)*Rz(-pi/4) (included in T and J).
-// The tool rotation is written exactly as the reference file has it (cos and sin of π/4 as
-// computed there), not as the nearest constant.
-#[allow(clippy::approx_constant)]
-pub(crate) fn panda() -> RobotSpec {
-    let joints = vec![
-        drive(
-            JointSpec::revolute(0.0, 0.0, 0.333)
-                .with_inertia(
-                    4.970684,
-                    [0.003875, 0.002081, 0.0],
-                    [[0.70337, -0.000139, 0.006772], [-0.000139, 0.70661, 0.019169], [0.006772, 0.019169, 0.009117]],
-                )
-                .with_limits(-2.8973, 2.8973),
-            0.0,
-            1.0,
-            0.0,
-            0.0,
-            0.0,
-        ),
-        drive(
-            JointSpec::revolute(0.0, -FRAC_PI_2, 0.0)
-                .with_inertia(
-                    0.646926,
-                    [-0.003141, -0.02872, 0.003495],
-                    [[0.007962, -0.003925, 0.010254], [-0.003925, 0.02811, 0.000704], [0.010254, 0.000704, 0.025995]],
-                )
-                .with_limits(-1.7628, 1.7628),
-            0.0,
-            1.0,
-            0.0,
-            0.0,
-            0.0,
-        ),
-        drive(
-            JointSpec::revolute(0.0, FRAC_PI_2, 0.316)
-                .with_inertia(
-                    3.228604,
-                    [0.027518, 0.039252, -0.066502],
-                    [
-                        [0.037242, -0.004761, -0.011396],
-                        [-0.004761, 0.036155, -0.012805],
-                        [-0.011396, -0.012805, 0.01083],
-                    ],
-                )
-                .with_limits(-2.8973, 2.8973),
-            0.0,
-            1.0,
-            0.0,
-            0.0,
-            0.0,
-        ),
-        drive(
-            JointSpec::revolute(0.0825, FRAC_PI_2, 0.0)
-                .with_inertia(
-                    3.587895,
-                    [-0.05317, 0.104419, 0.027454],
-                    [[0.025853, 0.007796, -0.001332], [0.007796, 0.019552, 0.008641], [-0.001332, 0.008641, 0.028323]],
-                )
-                .with_limits(-3.0718, -0.0698),
-            0.0,
-            1.0,
-            0.0,
-            0.0,
-            0.0,
-        ),
-        drive(
-            JointSpec::revolute(-0.0825, -FRAC_PI_2, 0.384)
-                .with_inertia(
-                    1.225946,
-                    [-0.011953, 0.041065, -0.038437],
-                    [
-                        [0.035549, -0.002117, -0.004037],
-                        [-0.002117, 0.029474, 0.000229],
-                        [-0.004037, 0.000229, 0.008627],
-                    ],
-                )
-                .with_limits(-2.8973, 2.8973),
-            0.0,
-            1.0,
-            0.0,
-            0.0,
-            0.0,
-        ),
-        drive(
-            JointSpec::revolute(0.0, FRAC_PI_2, 0.0)
-                .with_inertia(
-                    1.666555,
-                    [0.060149, -0.014117, -0.010517],
-                    [[0.001964, 0.000109, -0.001158], [0.000109, 0.004354, 0.000341], [-0.001158, 0.000341, 0.005433]],
-                )
-                .with_limits(-0.0175, 3.7525),
-            0.0,
-            1.0,
-            0.0,
-            0.0,
-            0.0,
-        ),
-        drive(
-            JointSpec::revolute(0.088, FRAC_PI_2, 0.107)
-                .with_inertia(
-                    0.735522,
-                    [0.010517, -0.004252, -0.045403],
-                    [
-                        [0.012516, -0.000428, -0.001196],
-                        [-0.000428, 0.010027, -0.000741],
-                        [-0.001196, -0.000741, 0.004815],
-                    ],
-                )
-                .with_limits(-2.8973, 2.8973),
-            0.0,
-            1.0,
-            0.0,
-            0.0,
-            0.0,
-        ),
-    ];
-    let mut spec = RobotSpec::new("panda", Convention::Modified, joints);
-    spec.gravity = vec![0.0, 0.0, -9.81];
-    spec.tool = Some(vec![
-        vec![0.7071067811865476, 0.7071067811865475, 0.0, 0.0],
-        vec![-0.7071067811865475, 0.7071067811865476, 0.0, 0.0],
-        vec![0.0, 0.0, 1.0, 0.10300000000000001],
-        vec![0.0, 0.0, 0.0, 1.0],
-    ]);
-    spec
+    fn reference(name: &str) -> Robot {
+        let path = format!("{}/../../tests/data/reference/{name}.json", env!("CARGO_MANIFEST_DIR"));
+        Robot::from_file(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
+    }
+
+    /// Every number of a built-in robot file is the reference file's, and nothing else differs:
+    /// the robots are equal, and so are their specs with every default filled in.
+    #[test]
+    fn robot_files_are_the_reference_robots() {
+        for (name, text) in ROBOT_FILES {
+            let builtin = Robot::builtin(name).unwrap();
+            assert_eq!(builtin, Robot::from_toml_str(text).unwrap(), "{name}");
+            let file = reference(name);
+            assert_eq!(builtin.to_spec(), file.to_spec(), "{name}");
+            assert_eq!(builtin, file, "{name}");
+            assert!(BUILTIN_NAMES.contains(name), "{name}");
+        }
+    }
+
+    /// Each file in `robots/` is a built-in, and the robot it names.
+    #[test]
+    fn every_robot_file_is_listed() {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/robots");
+        let mut files: Vec<String> =
+            std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+        files.sort();
+        let mut listed: Vec<String> = ROBOT_FILES.iter().map(|(n, _)| format!("{n}.toml")).collect();
+        listed.sort();
+        assert_eq!(files, listed);
+        for (name, _) in ROBOT_FILES {
+            assert_eq!(Robot::builtin(name).unwrap().name(), *name);
+        }
+    }
+
+    #[test]
+    fn planar_count_is_bounded() {
+        assert_eq!(Robot::builtin("planar10000").unwrap().dof(), MAX_PLANAR_JOINTS);
+        for name in ["planar10001", "planar100000000", "planar18446744073709551615", "planar99999999999999999999999"] {
+            let e = Robot::builtin(name).unwrap_err();
+            assert_eq!(e, ModelError::TooManyJoints { name: name.to_string(), max: MAX_PLANAR_JOINTS }, "{name}");
+            assert!(e.to_string().contains("10000"), "{e}");
+        }
+        for name in ["planar0", "planar", "planar-3", "planarx"] {
+            assert!(matches!(Robot::builtin(name), Err(ModelError::UnknownRobot { .. })), "{name}");
+        }
+    }
 }

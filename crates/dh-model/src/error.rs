@@ -143,6 +143,14 @@ pub enum ModelError {
         /// The names that exist.
         known: String,
     },
+    /// A built-in family asked for by name (`planar<N>`) with more joints than it allows.
+    #[error("built-in robot `{name}`: a planar arm by name has at most {max} joints (build longer chains in code)")]
+    TooManyJoints {
+        /// The name asked for.
+        name: String,
+        /// The largest number of joints accepted.
+        max: usize,
+    },
     /// A joint-space vector (q, q̇, q̈, τ …) has the wrong length.
     #[error("`{what}` has length {got}, expected {expected} (the robot's number of joints)")]
     DimensionMismatch {

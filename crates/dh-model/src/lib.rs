@@ -52,7 +52,7 @@ mod robot;
 mod spec;
 mod validate;
 
-pub use builtin::{BUILTIN_NAMES, PlanarParams, builtin_names, pendulum_spec, planar_spec};
+pub use builtin::{BUILTIN_NAMES, MAX_PLANAR_JOINTS, PlanarParams, builtin_names, pendulum_spec, planar_spec};
 pub use error::{Location, ModelError, ModelWarning};
 pub use file::{parse_json, parse_toml, read_spec};
 pub use joint::{Convention, Drive, Joint, JointType, LinkInertia, RotorModel};

@@ -22,12 +22,8 @@ fn every_reference_file_loads() {
 fn builtins_equal_reference_files() {
     for name in ["puma560", "stanford", "panda", "planar3"] {
         let file = Robot::from_file(reference_dir().join(format!("{name}.json"))).unwrap();
-        let builtin = Robot::builtin(name).unwrap();
-        assert_eq!(file.joints(), builtin.joints(), "{name}");
-        assert_eq!(file.gravity(), builtin.gravity(), "{name}");
-        assert_eq!(file.tool(), builtin.tool(), "{name}");
-        assert_eq!(file.base(), builtin.base(), "{name}");
-        assert_eq!(file.convention(), builtin.convention(), "{name}");
+        // every field: DH rows, inertias, drives, limits, gravity, base, tool, name, warnings
+        assert_eq!(Robot::builtin(name).unwrap(), file, "{name}");
     }
     // pendulums: link-side friction in the built-in, motor-side in the files: same effective law
     for (name, file) in [("pendulum1", "pendulum1_rotor"), ("pendulum3", "pendulum3_rotor")] {
