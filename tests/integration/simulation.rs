@@ -106,9 +106,9 @@ fn seed_pendulum3_comes_to_rest_hanging_down() {
 
 /// The seed's own loop and step: semi-implicit Euler, Δt = 0.5 s, M from RNEA columns.
 /// pendulum1 (ω = √(49.05/65) ≈ 0.87 rad/s, ω·Δt ≈ 0.43 < 2) stays stable and comes to rest in
-/// the band, with the O(ω·Δt) energy error of a first-order method (up to ≈ 8 J above the
-/// initial energy on a 49 J swing, bounded); pendulum3 gains energy from the first seconds on and
-/// diverges: the run stops with a typed error instead of writing garbage.
+/// the band, with the O(ω·Δt) energy error of a first-order method (bounded: less than 20 % of
+/// the 49 J swing above the initial energy); pendulum3 gains energy and diverges: the run stops
+/// with a typed error instead of writing garbage.
 #[test]
 fn seed_step_half_second_semi_implicit_euler() {
     let p1 = Robot::builtin("pendulum1").unwrap();

@@ -5,8 +5,8 @@ use rnea_dynamics::RneaOptions;
 
 use crate::{FdWorkspace, SimError, aba_supports, aba_unchecked, fd_crba_unchecked, fd_rnea_columns_unchecked};
 
-/// How forward dynamics is computed. All methods give the same q̈ to rounding (≈ 1e-12
-/// relative on the reference robots).
+/// How forward dynamics is computed. All methods give the same q̈ to rounding: the tests check
+/// 1e-10 relative agreement with each other and with the reference data's `qdd_fd`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum FdMethod {
     /// The seed's method: M from n RNEA columns + Cholesky ([`fd_rnea_columns`](crate::fd_rnea_columns)), O(n³).

@@ -43,20 +43,23 @@
 //! pendulums (Tc = 0.9 N·m link side) that band is, about hanging down:
 //! `pendulum1`: |q₁ + π/2| ≤ asin(0.9 / 49.05) = 0.0184 rad;
 //! `pendulum3`: |q₁ + π/2| ≤ 0.0082, |q₂| ≤ 0.0155, |q₃| ≤ 0.026 rad (q mod 2π; the tip link may
-//! whirl several turns before it settles). With RK4 at Δt = 1–2 ms both come to rest within the
-//! band (pendulum1 after ≈ 137 s; pendulum3, whose motion is chaotic, after ≈ 470 s at Δt = 2 ms),
-//! the energy balance closed to ≈ 1e-9 J (example `seed_pendulums`).
+//! whirl several turns before it settles). The workspace's integration tests drop both from
+//! q₀ = 0 with zero torque under RK4 (pendulum1 at Δt = 1 ms for 250 s; pendulum3, whose motion
+//! is chaotic, at Δt = 2 ms for 600 s) and check that every joint is stuck at least 10 s before
+//! the end, inside the band, and never moves again; that the total energy never rises from one
+//! sample to the next (by more than 1e-9 J); and that the energy balance closes to 1e-8 of the
+//! dissipated energy. The example `seed_pendulums` prints the rest times and energies of such
+//! a run.
 //!
 //! ## The seed's step Δt = 0.5 s
 //! The seed integrates with semi-implicit Euler and Δt = 0.5 s. For `pendulum1` that is stable:
 //! the reflected rotor inertia G²·Jm = 50 kg·m² makes M = 65 kg·m², ω = √(49.05/65) ≈ 0.87 rad/s
-//! and ω·Δt ≈ 0.43 < 2; the energy error is that of a first-order method (up to ≈ 8 J above the
-//! start on a 49 J swing) and the pendulum comes to rest at q₁ = −1.5864 (inside the band) after
-//! ≈ 139 s. For `pendulum3` it is **unstable**: the energy grows from the first seconds (30 J at
-//! 2.5 s, 10⁶ J at 15 s) and the state overflows at step 38 (t = 18.5 s), which the simulator
-//! reports as [`SimError::NonFinite`]. Semi-implicit Euler with Δt = 0.1 s still diverges (after
-//! ≈ 220 s); Δt ≤ 0.05 s stays bounded but with a large energy error. Use RK4 at Δt ≈ 1 ms, or
-//! Dormand–Prince.
+//! and ω·Δt ≈ 0.43 < 2; the energy error is that of a first-order method, bounded (the test keeps
+//! the total energy within 20 % of the 49 J swing above its initial value over 600 s), and the
+//! pendulum comes to rest inside the band. For `pendulum3` it is **unstable**: the energy grows
+//! and the state overflows within the first 200 steps (100 s), which the simulator reports as
+//! [`SimError::NonFinite`] naming the step (test `seed_step_half_second_semi_implicit_euler`).
+//! Use RK4 at Δt = 1–2 ms (the tested setting), or Dormand–Prince.
 //!
 //! [Karnopp 1985]: https://doi.org/10.1115/1.3140698
 //!

@@ -17,8 +17,9 @@
 //! * A few rotation helpers that several crates share: [`so3_log`] (axis–angle vector of a
 //!   rotation), [`so3_exp`], and glam↔faer conversions.
 //! * [`fast_sin_cos`]: sine and cosine of a joint angle with one shared range reduction,
-//!   below 1 ulp, 1.6 times faster than `f64::sin_cos`, 3.4 times over a slice
-//!   ([`fast_sin_cos_slice`]); forward kinematics spends a large share of its time there.
+//!   within 2 ulp of `f64::sin_cos` (the bound its tests check), faster than it and faster
+//!   still over a slice ([`fast_sin_cos_slice`]); forward kinematics spends a large share of
+//!   its time there.
 //!
 //! Nothing in this crate allocates after construction of a backend with its capacity.
 //!

@@ -4,9 +4,8 @@
 //! (`f64::sin_cos`, glibc's `sincos`) they are a large share of its time. [`fast_sin_cos`]
 //! reduces the argument once with two multiplies and evaluates both polynomials, branch-free
 //! in the quadrant; [`fast_sin_cos_slice`] does it for a whole slice in a loop the compiler
-//! vectorises. Measured with `sin_cos/*` in `benches/benches/kinematics.rs` (1000 angles in
-//! [−π, π]): 19.8 µs for `f64::sin_cos`, 12.0 µs for `fast_sin_cos`, 5.8 µs for the slice
-//! form, with the same accuracy class.
+//! vectorises. The benchmarks `sin_cos/*` in `benches/benches/kinematics.rs` (1000 angles in
+//! [−π, π]) time `f64::sin_cos`, `fast_sin_cos` and the slice form side by side.
 //!
 //! Algorithm (fdlibm/musl, Sun Microsystems 1993, public domain):
 //! * Cody–Waite reduction `x = k·π/2 + r`, |r| ≤ π/4, with π/2 split in 33-bit pieces so
@@ -14,7 +13,7 @@
 //!   first subtraction cancels many bits (x close to a multiple of π/2). The reduced argument
 //!   is a double-double `y0 + y1`.
 //! * fdlibm's minimax polynomials for sin (degree 13) and cos (degree 14) on [−π/4, π/4],
-//!   each with an error below 1 ulp, taking the tail `y1` into account.
+//!   taking the tail `y1` into account.
 //! * Quadrant `k mod 4` selects and negates the two values without branches.
 //!
 //! For |x| > [`FAST_SIN_COS_LIMIT`], NaN and ±∞ it returns `f64::sin_cos(x)` exactly.
@@ -113,13 +112,15 @@ fn kernel_cos(x: f64, y: f64) -> f64 {
     w + (((1.0 - w) - hz) + (z * r - x * y))
 }
 
-/// `(sin x, cos x)`, as `f64::sin_cos`, about 1.6 times faster (3.4 times in the slice form,
-/// [`fast_sin_cos_slice`]).
+/// `(sin x, cos x)`, as `f64::sin_cos` but faster (and faster still in the slice form,
+/// [`fast_sin_cos_slice`]; see the `sin_cos/*` benchmarks).
 ///
-/// Error below 1 ulp for each value (fdlibm's reduction and kernels; differs from the
-/// platform's `f64::sin_cos` by at most 1 ulp on the millions of points of its tests) for
-/// |x| ≤ [`FAST_SIN_COS_LIMIT`]; beyond that, and for NaN and ±∞, it returns exactly
-/// `f64::sin_cos(x)`. `fast_sin_cos(-0.0) = (-0.0, 1.0)`.
+/// For |x| ≤ [`FAST_SIN_COS_LIMIT`], fdlibm's reduction and kernels. The tests compare every
+/// value with the platform's `f64::sin_cos`: at most 2 ulp apart on every point they try
+/// (multiples of π/4 and their neighbours, tiny and subnormal values, about five million
+/// random points), and more than 1 ulp apart on at most 50 of the random ones. Beyond the
+/// limit, and for NaN and ±∞, it returns exactly `f64::sin_cos(x)`.
+/// `fast_sin_cos(-0.0) = (-0.0, 1.0)`.
 ///
 /// ```
 /// let (s, c) = linalg::fast_sin_cos(0.5);
