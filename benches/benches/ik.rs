@@ -9,10 +9,10 @@ use std::f64::consts::FRAC_PI_4;
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use dh_model::{SplitMix64, random_configuration};
 use ik_solver::{IkOptions, IkSolver, Target};
 use kinematics::end_effector_pose;
 use serialink_benches::{STATES, robot};
+use test_kit::{SplitMix64, random_configuration};
 
 fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("ik_dls");

@@ -64,7 +64,7 @@ fn bench(c: &mut Criterion) {
     fj.finish();
 
     // 1000 joint angles per iteration: time per call = reported time / 1000
-    let mut rng = dh_model::SplitMix64::new(7);
+    let mut rng = test_kit::SplitMix64::new(7);
     let angles: Vec<f64> = (0..1000).map(|_| rng.uniform(-std::f64::consts::PI, std::f64::consts::PI)).collect();
     let mut sc = c.benchmark_group("sin_cos");
     sc.bench_function("std_x1000", |b| {

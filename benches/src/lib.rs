@@ -1,7 +1,8 @@
 //! Shared setup of the criterion benchmarks: the robots every group runs on, and random
 //! states cycled through so that no benchmark times one memorised input.
 
-use dh_model::{Robot, SplitMix64, random_configuration, random_vector};
+use dh_model::Robot;
+use test_kit::{SplitMix64, random_configuration, random_vector};
 
 /// Robots of the kinematics and dynamics benchmarks, as in the Pinocchio anchor
 /// (`shared/anchors/pinocchio`): puma560, panda and planar chains.

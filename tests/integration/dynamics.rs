@@ -1,64 +1,23 @@
 //! Dynamics across crates: rnea-dynamics against the reference files (through dh-model's
-//! loader and the shared helpers) and against quantities computed independently from
+//! loader and the test kit's key map) and against quantities computed independently from
 //! kinematics' world-frame FK and Jacobians.
 
-use dh_model::{
-    Convention, RandomRobotOptions, Robot, RotorModel, SplitMix64, load_reference, random_configuration, random_robot,
-    random_vector,
-};
+use dh_model::{Convention, Robot, RotorModel};
 use kinematics::{KinematicsWorkspace, forward_kinematics, jacobian};
 use linalg::{DMat3, DVec3};
 use rnea_dynamics::{
-    DynamicsWorkspace, EndEffectorWrench, Motors, RneaOptions, coriolis_torques, crba, gravity_torques, kinetic_energy,
-    mass_matrix_rnea, rnea, rnea_with_wrench,
+    DynamicsWorkspace, EndEffectorWrench, Motors, RneaOptions, crba, kinetic_energy, rnea, rnea_with_wrench,
 };
-use serialink_tests::{reference_files, rel_diff};
+use test_kit::quantity::{Tol, check_reference, ways};
+use test_kit::{RandomRobotOptions, SplitMix64, max_rel_err, random_configuration, random_robot, random_vector};
 
-fn flat(m: linalg::MatRef<'_>) -> Vec<f64> {
-    (0..m.nrows()).flat_map(|i| (0..m.ncols()).map(move |j| m[(i, j)])).collect()
-}
-
+/// Every dynamics quantity of every reference file, every case, by every algorithm that
+/// computes it (M and M_rigid by CRBA and by RNEA columns).
 #[test]
 fn reference_files_every_case_every_quantity() {
-    let mut checked = 0;
-    for path in reference_files() {
-        let r = load_reference(&path).unwrap();
-        let robot = &r.robot;
-        let mut ws = DynamicsWorkspace::new(robot);
-        for (k, c) in r.cases.iter().enumerate() {
-            let at = |what: &str| format!("{} case {k} {what}", path.display());
-            let mut cmp = |what: &str, got: &[f64], want: &[f64]| {
-                let e = rel_diff(got, want);
-                assert!(e < 1e-10, "{}: {e:e}", at(what));
-                checked += 1;
-            };
-            cmp("tau", rnea(robot, &mut ws, &c.q, &c.qd, &c.qdd, RneaOptions::FULL).unwrap(), c.vector("tau").unwrap());
-            cmp(
-                "tau_rigid",
-                rnea(robot, &mut ws, &c.q, &c.qd, &c.qdd, RneaOptions::RIGID).unwrap(),
-                c.vector("tau_rigid").unwrap(),
-            );
-            let m_want: Vec<f64> = c.matrix("M").unwrap().iter().flatten().copied().collect();
-            let mr_want: Vec<f64> = c.matrix("M_rigid").unwrap().iter().flatten().copied().collect();
-            cmp("M (crba)", &flat(crba(robot, &mut ws, &c.q, Motors::Model).unwrap()), &m_want);
-            cmp("M (rnea columns)", &flat(mass_matrix_rnea(robot, &mut ws, &c.q, Motors::Model).unwrap()), &m_want);
-            cmp("M_rigid (crba)", &flat(crba(robot, &mut ws, &c.q, Motors::None).unwrap()), &mr_want);
-            cmp("M_rigid (rnea)", &flat(mass_matrix_rnea(robot, &mut ws, &c.q, Motors::None).unwrap()), &mr_want);
-            cmp(
-                "gravity_torque",
-                gravity_torques(robot, &mut ws, &c.q, Motors::Model).unwrap(),
-                c.vector("gravity_torque").unwrap(),
-            );
-            cmp(
-                "coriolis_torque",
-                coriolis_torques(robot, &mut ws, &c.q, &c.qd, Motors::Model).unwrap(),
-                c.vector("coriolis_torque").unwrap(),
-            );
-            if let Some(t) = c.scalar("kinetic_energy") {
-                cmp("kinetic_energy", &[kinetic_energy(robot, &mut ws, &c.q, &c.qd, Motors::Model).unwrap()], &[t]);
-            }
-        }
-    }
+    let keys = ["tau", "tau_rigid", "M", "M_rigid", "gravity_torque", "coriolis_torque", "kinetic_energy"];
+    let checked: usize =
+        keys.iter().flat_map(|&key| ways(key).iter().map(move |&via| check_reference(key, via, Tol::Rel(1e-10)))).sum();
     assert_eq!(checked, 8 * 20 * 8 + 3 * 20);
 }
 
@@ -158,7 +117,7 @@ fn end_effector_wrench_adds_jacobian_transpose_times_wrench() {
             let with = rnea_with_wrench(&robot, &mut ws, &q, &qd, &qdd, RneaOptions::FULL, &wrench).unwrap().to_vec();
             let j = jacobian(&robot, &mut kws, &q).unwrap();
             let want: Vec<f64> = (0..n).map(|c| base[c] + (0..6).map(|r| j[(r, c)] * w[r]).sum::<f64>()).collect();
-            assert!(rel_diff(&with, &want) < 1e-12, "{}", robot.name());
+            assert!(max_rel_err(&with, &want) < 1e-12, "{}", robot.name());
         }
     }
     let r = Robot::builtin("puma560").unwrap();

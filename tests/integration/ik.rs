@@ -4,11 +4,12 @@
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 
-use dh_model::{Convention, Robot, load_reference};
+use dh_model::{Convention, Robot};
 use ik_solver::{IkError, IkOptions, IkSolver, IkStatus, Target, TaskMask, Tolerance};
 use kinematics::{KinematicsWorkspace, end_effector_pose, forward_kinematics};
 use linalg::{DAffine3, DVec3, rows_to_affine, so3_log};
-use serialink_tests::reference_files;
+use test_kit::reference::reference_data;
+use test_kit::{RandomRobotOptions, SplitMix64, random_configuration, random_robot};
 
 fn pose_distance(a: &DAffine3, b: &DAffine3) -> (f64, f64) {
     ((a.translation - b.translation).length(), so3_log(&(a.matrix3 * b.matrix3.transpose())).length())
@@ -24,15 +25,15 @@ fn reference_pose(rows: &[Vec<f64>]) -> DAffine3 {
 
 #[test]
 fn reference_poses_are_solved_to_1e9() {
-    for path in reference_files() {
-        let reference = load_reference(&path).unwrap();
-        let robot = &reference.robot;
+    for reference in reference_data() {
+        let robot = reference.robot();
         let mut in_limits = IkSolver::new(robot, IkOptions::precise()).unwrap();
         let mut free = IkSolver::new(robot, IkOptions::precise().with_limits(false)).unwrap();
-        for (i, case) in reference.cases.iter().enumerate() {
-            let goal = reference_pose(case.matrix("T").unwrap());
+        for case in reference.cases() {
+            let at = case.at("T");
+            let goal = reference_pose(case.data.matrix("T").unwrap());
             // case 0 (q = 0) may lie outside the limits, and then so may every pose like it
-            let limited = robot.within_limits(&case.q);
+            let limited = robot.within_limits(&case.data.q);
             let solver = if limited { &mut in_limits } else { &mut free };
             // planar arms reach planar poses only: control x, y and the rotation about z
             let target = if robot.name().starts_with("planar") || robot.name().starts_with("pendulum") {
@@ -41,13 +42,12 @@ fn reference_poses_are_solved_to_1e9() {
                 Target::pose(goal)
             };
             let res = solver.solve(robot, &target, &vec![0.1; robot.dof()]).unwrap();
-            let name = path.file_name().unwrap().to_string_lossy();
-            assert!(res.converged(), "{name} case {i}: {:?}", res.status);
+            assert!(res.converged(), "{at}: {:?}", res.status);
             if limited {
-                assert!(robot.within_limits(&res.q), "{name} case {i}: outside the limits");
+                assert!(robot.within_limits(&res.q), "{at}: outside the limits");
             }
             let (dp, dr) = pose_distance(&end_effector_pose(robot, &res.q).unwrap(), &goal);
-            assert!(dp < 1e-9 && dr < 1e-9, "{name} case {i}: {dp} m, {dr} rad from the reference pose");
+            assert!(dp < 1e-9 && dr < 1e-9, "{at}: {dp} m, {dr} rad from the reference pose");
         }
     }
 }
@@ -124,13 +124,13 @@ fn random_robots_with_prismatic_joints_base_and_tool() {
     let mut total = 0;
     for seed in 0..24u64 {
         let convention = if seed % 2 == 0 { Convention::Standard } else { Convention::Modified };
-        let opts = dh_model::RandomRobotOptions { convention, ..Default::default() };
-        let robot = dh_model::random_robot(seed, 6 + (seed % 2) as usize, opts);
-        let mut rng = dh_model::SplitMix64::new(seed);
+        let opts = RandomRobotOptions { convention, ..Default::default() };
+        let robot = random_robot(seed, 6 + (seed % 2) as usize, opts);
+        let mut rng = SplitMix64::new(seed);
         let mut solver = IkSolver::new(&robot, IkOptions::precise()).unwrap();
         for _ in 0..5 {
-            let goal = end_effector_pose(&robot, &dh_model::random_configuration(&robot, &mut rng)).unwrap();
-            let start = dh_model::random_configuration(&robot, &mut rng);
+            let goal = end_effector_pose(&robot, &random_configuration(&robot, &mut rng)).unwrap();
+            let start = random_configuration(&robot, &mut rng);
             let res = solver.solve(&robot, &Target::pose(goal), &start).unwrap();
             total += 1;
             assert!(robot.within_limits(&res.q));

@@ -1,20 +1,12 @@
-//! Kinematics across crates: reference files through dh-model's loader.
+//! Kinematics across crates: reference files through dh-model's loader and the test kit's
+//! key map.
 
-use dh_model::load_reference;
-use kinematics::{KinematicsWorkspace, jacobian};
-use serialink_tests::{max_abs_diff, reference_files};
+use test_kit::quantity::{Tol, Via, check_reference};
+use test_kit::reference::{CASES_PER_FILE, REFERENCE_FILE_COUNT};
 
 #[test]
 fn reference_poses_and_jacobians() {
-    for path in reference_files() {
-        let r = load_reference(&path).unwrap();
-        let mut ws = KinematicsWorkspace::new(&r.robot);
-        for case in &r.cases {
-            let j = jacobian(&r.robot, &mut ws, &case.q).unwrap();
-            let flat: Vec<f64> =
-                (0..6).flat_map(|row| (0..r.robot.dof()).map(move |c| (row, c))).map(|(row, c)| j[(row, c)]).collect();
-            let want: Vec<f64> = case.matrix("J").unwrap().iter().flatten().copied().collect();
-            assert!(max_abs_diff(&flat, &want) < 1e-12, "{}", path.display());
-        }
+    for (key, via) in [("J", Via::Jacobian), ("T", Via::Fk)] {
+        assert_eq!(check_reference(key, via, Tol::Abs(1e-12)), REFERENCE_FILE_COUNT * CASES_PER_FILE, "{key}");
     }
 }

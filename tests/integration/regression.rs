@@ -6,7 +6,7 @@
 fn json_floats_round_trip_exactly() {
     let r = dh_model::Robot::builtin("panda").unwrap();
     assert_eq!(r.tool().translation.z, 0.10300000000000001);
-    let file = dh_model::Robot::from_file(serialink_tests::reference_dir().join("panda.json")).unwrap();
+    let file = dh_model::Robot::from_file(test_kit::reference::reference_dir().join("panda.json")).unwrap();
     assert_eq!(file.tool().translation.z.to_bits(), 0.10300000000000001f64.to_bits());
 }
 

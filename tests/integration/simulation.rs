@@ -3,37 +3,36 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use dh_model::{Robot, SplitMix64, load_reference, random_configuration, random_vector};
+use dh_model::Robot;
 use fdyn_sim::{
-    FdMethod, FdWorkspace, Integrator, RneaOptions, SimError, SimOptions, Simulator, Trajectory, ZeroTorque,
-    aba_supports, forward_dynamics,
+    FdMethod, Integrator, RneaOptions, SimError, SimOptions, Simulator, Trajectory, ZeroTorque, aba_supports,
 };
 use rnea_dynamics::{DynamicsWorkspace, Motors, gravity_torques, rnea};
-use serialink_tests::{reference_files, rel_diff};
+use test_kit::quantity::{Checked, Tol, Via, for_each_case};
+use test_kit::{SplitMix64, max_rel_err, random_configuration, random_vector};
 
 #[test]
 fn fd_methods_match_every_reference_case() {
-    for path in reference_files() {
-        let r = load_reference(&path).unwrap();
-        let mut ws = FdWorkspace::new(&r.robot);
-        let mut dws = DynamicsWorkspace::new(&r.robot);
-        for case in &r.cases {
-            for (opts, key) in [(RneaOptions::FULL, "qdd_fd"), (RneaOptions::RIGID, "qdd_fd_rigid")] {
-                let want = case.vector(key).unwrap();
-                for method in [FdMethod::RneaColumns, FdMethod::Crba, FdMethod::Aba] {
-                    if method == FdMethod::Aba && !aba_supports(&r.robot, opts) {
-                        continue;
-                    }
-                    let got = forward_dynamics(&r.robot, &mut ws, method, &case.q, &case.qd, &case.tau_in, opts)
-                        .unwrap()
-                        .to_vec();
-                    assert!(rel_diff(&got, want) < 1e-10, "{} {method:?} {key}", path.display());
-                    let back = rnea(&r.robot, &mut dws, &case.q, &case.qd, &got, opts).unwrap();
-                    assert!(rel_diff(back, &case.tau_in) < 1e-10, "{} {method:?} round trip", path.display());
+    let mut checked = 0;
+    for_each_case(|case, eval| {
+        let mut dws = DynamicsWorkspace::new(case.robot);
+        let c = case.data;
+        for (opts, key) in [(RneaOptions::FULL, "qdd_fd"), (RneaOptions::RIGID, "qdd_fd_rigid")] {
+            for method in [FdMethod::RneaColumns, FdMethod::Crba, FdMethod::Aba] {
+                if method == FdMethod::Aba && !aba_supports(case.robot, opts) {
+                    continue;
                 }
+                let Checked::Passed(got) = eval.check(case, key, Via::ForwardDynamics(method), Tol::Rel(1e-10)) else {
+                    panic!("{}: {method:?} computes nothing", case.at(key));
+                };
+                let back = rnea(case.robot, &mut dws, &c.q, &c.qd, &got.values, opts).unwrap();
+                assert!(max_rel_err(back, &c.tau_in) < 1e-10, "{}: {method:?} round trip", case.at(key));
+                checked += 1;
             }
         }
-    }
+    });
+    // 8 files × 20 cases × (3 + 3) methods, less ABA on the two files with the coupled full rotor model
+    assert_eq!(checked, 8 * 20 * 6 - 2 * 20);
 }
 
 /// Wraps an angle to (−π, π].

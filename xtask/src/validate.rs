@@ -22,11 +22,9 @@ pub use checks::{
     random_planar3, rk4_energy_conservation, rnea_fd_round_trip, run_checks, states,
 };
 pub use energy::{kinetic_energy_by_bodies, potential_energy};
-pub use reference::{
-    Computed, Evaluator, KNOWN_QUANTITIES, NotComputed, REFERENCE_TOLERANCE, compare_file, flatten, quantity_keys,
-    validate_file,
-};
+pub use reference::{REFERENCE_TOLERANCE, compare_file, quantity_keys, validate_file};
 pub use row::{ErrorStats, Row, Status, table};
+pub use test_kit::reference::KNOWN_QUANTITIES;
 
 use crate::XtaskError;
 use crate::cli::ValidateArgs;
@@ -106,16 +104,7 @@ impl Report {
 /// # Errors
 /// [`XtaskError::Io`] if the directory cannot be listed.
 pub fn reference_files(dir: &Path) -> Result<Vec<PathBuf>, XtaskError> {
-    let entries = std::fs::read_dir(dir).map_err(|e| XtaskError::io(dir, &e))?;
-    let mut files = Vec::new();
-    for entry in entries {
-        let path = entry.map_err(|e| XtaskError::io(dir, &e))?.path();
-        if path.extension().is_some_and(|x| x == "json") {
-            files.push(path);
-        }
-    }
-    files.sort();
-    Ok(files)
+    test_kit::reference::json_files(dir).map_err(|e| XtaskError::io(dir, &e))
 }
 
 /// Runs the validation.

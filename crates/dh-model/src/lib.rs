@@ -46,7 +46,6 @@ mod error;
 mod file;
 mod joint;
 mod matlab;
-mod random;
 mod reference;
 mod robot;
 mod spec;
@@ -56,9 +55,6 @@ pub use builtin::{BUILTIN_NAMES, PlanarParams, builtin_names, pendulum_spec, pla
 pub use error::{Location, ModelError, ModelWarning};
 pub use file::{parse_json, parse_toml, read_spec};
 pub use joint::{Convention, Drive, Joint, JointType, LinkInertia, RotorModel};
-pub use random::{
-    RandomRobotOptions, SplitMix64, random_configuration, random_robot, random_robot_spec, random_vector,
-};
 pub use reference::{RefValue, ReferenceCase, ReferenceFile, load_reference, parse_reference};
 pub use robot::Robot;
 pub use spec::{CoulombSpec, InertiaSpec, JointSpec, RobotSpec};

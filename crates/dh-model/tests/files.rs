@@ -1,21 +1,13 @@
 use dh_model::{Convention, ModelError, Robot, RotorModel};
-
-fn reference_dir() -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/reference")
-}
+use test_kit::reference::{reference_dir, reference_files};
 
 #[test]
 fn every_reference_file_loads() {
-    let mut count = 0;
-    for entry in std::fs::read_dir(reference_dir()).unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().is_some_and(|e| e == "json") {
-            let robot = Robot::from_file(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-            assert!(robot.dof() > 0);
-            count += 1;
-        }
+    // eight files (`reference_files` checks the count), each a robot file
+    for path in reference_files() {
+        let robot = Robot::from_file(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        assert!(robot.dof() > 0);
     }
-    assert_eq!(count, 8);
 }
 
 #[test]

@@ -14,7 +14,7 @@ fn seeds() -> Vec<(bool, String)> {
         v.push((true, spec.to_toml_string()));
         v.push((false, spec.to_json_string()));
     }
-    let reference = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/reference/planar3.json");
+    let reference = test_kit::reference::reference_dir().join("planar3.json");
     v.push((false, std::fs::read_to_string(reference).unwrap()));
     v
 }

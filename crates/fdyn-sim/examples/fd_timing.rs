@@ -1,11 +1,12 @@
 //! Quick min-of-batches timing of the three forward-dynamics methods (a noise-robust companion
 //! of `cargo bench --bench forward_dynamics`): `cargo run --release -p fdyn-sim --example fd_timing`.
-use dh_model::{Robot, SplitMix64, random_configuration, random_vector};
+use dh_model::Robot;
 use fdyn_sim::{
     AbaWorkspace, FdWorkspace, Motors, RneaOptions, aba_unchecked, fd_crba_unchecked, fd_rnea_columns_unchecked,
 };
 use std::hint::black_box;
 use std::time::Instant;
+use test_kit::{SplitMix64, random_configuration, random_vector};
 
 const OPTS: RneaOptions = RneaOptions { gravity: true, friction: false, motors: Motors::Model };
 

@@ -1,58 +1,33 @@
 //! Forward dynamics against the reference data: every file, every case, every method that
 //! supports the file's model.
 
-use dh_model::{
-    RandomRobotOptions, RotorModel, SplitMix64, load_reference, random_configuration, random_robot, random_vector,
-};
+use dh_model::RotorModel;
 use fdyn_sim::{FdMethod, FdWorkspace, RneaOptions, SimError, aba_supports, forward_dynamics};
 use rnea_dynamics::{DynamicsWorkspace, rnea};
-
-fn rel(a: &[f64], b: &[f64]) -> f64 {
-    let scale = 1.0 + b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / scale
-}
-
-fn reference_files() -> Vec<std::path::PathBuf> {
-    let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/reference");
-    let mut v: Vec<_> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "json"))
-        .collect();
-    v.sort();
-    v
-}
+use test_kit::quantity::{Checked, Tol, Via, for_each_case};
+use test_kit::{RandomRobotOptions, SplitMix64, max_rel_err, random_configuration, random_robot, random_vector};
 
 const METHODS: [FdMethod; 4] = [FdMethod::RneaColumns, FdMethod::Crba, FdMethod::Aba, FdMethod::Auto];
 
 #[test]
 fn every_method_matches_qdd_fd_and_qdd_fd_rigid() {
-    let files = reference_files();
-    assert!(files.len() >= 8, "reference files missing: {files:?}");
     let mut checked_full = 0;
-    for path in files {
-        let r = load_reference(&path).unwrap();
-        let robot = &r.robot;
-        let mut ws = FdWorkspace::new(robot);
-        for (k, case) in r.cases.iter().enumerate() {
-            for method in METHODS {
-                for (opts, key) in [(RneaOptions::RIGID, "qdd_fd_rigid"), (RneaOptions::FULL, "qdd_fd")] {
-                    let want = case.vector(key).unwrap();
-                    let got = forward_dynamics(robot, &mut ws, method, &case.q, &case.qd, &case.tau_in, opts);
-                    if method == FdMethod::Aba && !aba_supports(robot, opts) {
-                        assert!(matches!(got, Err(SimError::Unsupported { .. })), "{}: {got:?}", path.display());
-                        continue;
-                    }
-                    let got = got.unwrap();
-                    let e = rel(got, want);
-                    assert!(e < 1e-10, "{} case {k} {method:?} {key}: {e:e}", path.display());
-                    if key == "qdd_fd" && robot.has_rotor_coupling() {
-                        checked_full += 1;
-                    }
+    for_each_case(|case, eval| {
+        for method in METHODS {
+            for (opts, key) in [(RneaOptions::RIGID, "qdd_fd_rigid"), (RneaOptions::FULL, "qdd_fd")] {
+                // ABA refuses the full rotor model with coupling (and only ABA, only that model)
+                let refused = method == FdMethod::Aba && !aba_supports(case.robot, opts);
+                match eval.check(case, key, Via::ForwardDynamics(method), Tol::Rel(1e-10)) {
+                    Checked::Passed(_) => assert!(!refused, "{}: ABA must refuse this model", case.at(key)),
+                    Checked::Unsupported(why) => assert!(refused, "{}: {why}", case.at(key)),
+                    Checked::Absent => panic!("{}: missing from the reference file", case.at(key)),
+                }
+                if key == "qdd_fd" && !refused && case.robot.has_rotor_coupling() {
+                    checked_full += 1;
                 }
             }
         }
-    }
+    });
     assert!(checked_full > 0);
 }
 
@@ -78,10 +53,14 @@ fn methods_agree_and_round_trip_through_rnea_on_random_robots() {
                 let base = forward_dynamics(&robot, &mut ws, FdMethod::Crba, &q, &qd, &tau, opts).unwrap().to_vec();
                 // τ = RNEA(q, q̇, FD(q, q̇, τ))
                 let back = rnea(&robot, &mut dyn_ws, &q, &qd, &base, opts).unwrap();
-                assert!(rel(back, &tau) < 1e-10, "seed {seed}: round trip {:e}", rel(back, &tau));
+                assert!(max_rel_err(back, &tau) < 1e-10, "seed {seed}: round trip {:e}", max_rel_err(back, &tau));
                 for method in [FdMethod::RneaColumns, FdMethod::Aba] {
                     match forward_dynamics(&robot, &mut ws, method, &q, &qd, &tau, opts) {
-                        Ok(qdd) => assert!(rel(qdd, &base) < 1e-10, "seed {seed} {method:?}: {:e}", rel(qdd, &base)),
+                        Ok(qdd) => assert!(
+                            max_rel_err(qdd, &base) < 1e-10,
+                            "seed {seed} {method:?}: {:e}",
+                            max_rel_err(qdd, &base)
+                        ),
                         Err(SimError::Unsupported { .. }) => {
                             assert!(method == FdMethod::Aba && !aba_supports(&robot, opts));
                         }

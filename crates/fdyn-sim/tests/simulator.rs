@@ -1,10 +1,11 @@
 //! The simulator's contract: recording, options, actuation, divergence reports, integrators.
 
-use dh_model::{Robot, SplitMix64, random_configuration, random_vector};
+use dh_model::Robot;
 use fdyn_sim::{
     ComputedTorque, ConstantTorque, Dopri5Options, FdMethod, Integrator, PdController, RneaOptions, SimError,
     SimOptions, Simulator, Trajectory, ZeroTorque,
 };
+use test_kit::{SplitMix64, random_configuration, random_vector};
 
 fn planar3() -> Robot {
     Robot::builtin("planar3").unwrap()

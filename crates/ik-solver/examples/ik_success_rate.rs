@@ -9,9 +9,10 @@
 
 use std::time::Instant;
 
-use dh_model::{Robot, SplitMix64, random_configuration};
+use dh_model::Robot;
 use ik_solver::{IkOptions, IkSolver, Target};
 use kinematics::end_effector_pose;
+use test_kit::{SplitMix64, random_configuration};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);

@@ -82,7 +82,7 @@ mod tests {
 
     #[test]
     fn agrees_with_the_backend_dls_solve() {
-        let mut rng = dh_model::SplitMix64::new(9);
+        let mut rng = linalg::SplitMix64::new(9);
         let mut be = NativeBackend::with_capacity(7, 6);
         let mut d = DampedSolve::new();
         for (m, n) in [(6usize, 6usize), (6, 7), (3, 20), (2, 7), (1, 1)] {

@@ -1,6 +1,7 @@
 //! Joint limits: the projection onto the box `qlim` and the random restarts drawn inside it.
 
-use dh_model::{JointType, Robot, SplitMix64};
+use dh_model::{JointType, Robot};
+use linalg::SplitMix64;
 use std::f64::consts::{PI, TAU};
 
 /// The joint-limit box of a robot, for projection and for drawing restart configurations.

@@ -153,9 +153,10 @@ fn step<B: DenseBackend>(
 
 #[cfg(test)]
 mod tests {
-    use dh_model::{Robot, SplitMix64, random_configuration};
+    use dh_model::Robot;
     use kinematics::end_effector_pose;
     use linalg::{DAffine3, DVec3, so3_log};
+    use test_kit::{SplitMix64, random_configuration};
 
     use crate::{IkOptions, IkSolver, IkStatus, Target, TaskMask};
 

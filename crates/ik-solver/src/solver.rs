@@ -1,8 +1,8 @@
 //! The solver: options, workspace, and the driver that runs the attempts (the start, then
 //! random restarts inside the joint limits) and keeps the best iterate.
 
-use dh_model::{Robot, SplitMix64};
-use linalg::{AutoBackend, DenseBackend};
+use dh_model::Robot;
+use linalg::{AutoBackend, DenseBackend, SplitMix64};
 
 use crate::task::CompiledTask;
 use crate::workspace::{AttemptEnd, Work};

@@ -1,8 +1,8 @@
 //! The buffers every iteration works in, sized once per robot.
 
-use dh_model::{Robot, SplitMix64};
+use dh_model::Robot;
 use kinematics::KinematicsWorkspace;
-use linalg::{DenseBackend, Mat};
+use linalg::{DenseBackend, Mat, SplitMix64};
 
 use crate::damped::DampedSolve;
 use crate::limits::JointBox;

@@ -2,38 +2,13 @@
 //! allocation (counted by a global allocator; this binary holds this one test only, so no
 //! other thread allocates meanwhile).
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
-use dh_model::{Robot, SplitMix64, random_configuration};
+use dh_model::Robot;
 use ik_solver::{IkOptions, IkSolver, Target};
 use kinematics::end_effector_pose;
-
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-#[allow(unsafe_code)]
-// SAFETY: forwards to the system allocator unchanged, only counting calls.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: same contract as the caller's.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        // SAFETY: same contract as the caller's.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
+use test_kit::{CountingAllocator, SplitMix64, count_allocations, random_configuration};
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static ALLOCATOR: CountingAllocator = CountingAllocator;
 
 #[test]
 fn solve_in_place_does_not_allocate() {
@@ -59,15 +34,16 @@ fn solve_in_place_does_not_allocate() {
             .collect();
         let mut solver = IkSolver::new(&robot, options).unwrap();
         let mut q = vec![0.0; robot.dof()];
-        let mut converged = 0;
-        let before = ALLOCATIONS.load(Ordering::Relaxed);
-        for (target, start, q_des) in &cases {
-            q.copy_from_slice(start);
-            let out = solver.solve_in_place(&robot, target, &mut q, Some(q_des)).unwrap();
-            converged += usize::from(out.converged());
-        }
-        let allocations = ALLOCATIONS.load(Ordering::Relaxed) - before;
-        assert_eq!(allocations, 0, "{name}: {allocations} allocations in 50 solves");
+        let (converged, n) = count_allocations(|| {
+            let mut converged = 0;
+            for (target, start, q_des) in &cases {
+                q.copy_from_slice(start);
+                let out = solver.solve_in_place(&robot, target, &mut q, Some(q_des)).unwrap();
+                converged += usize::from(out.converged());
+            }
+            converged
+        });
+        assert_eq!(n.all_threads, 0, "{name}: {n:?} in 50 solves");
         assert!(converged > 40, "{name}: only {converged} of 50 converged");
     }
 }

@@ -8,9 +8,10 @@
 //! ```
 //! First argument `jacobian` (default) or `fk`; second the built-in robot (default puma560).
 
-use dh_model::{Robot, SplitMix64};
+use dh_model::Robot;
 use kinematics::{KinematicsWorkspace, forward_kinematics_unchecked, jacobian_unchecked};
 use std::hint::black_box;
+use test_kit::SplitMix64;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();

@@ -1,37 +1,12 @@
 //! FK and the Jacobians never allocate once the workspace is built: a counting global
 //! allocator (this test binary holds a single test, so no other thread allocates meanwhile).
-#![allow(unsafe_code)] // the GlobalAlloc impl
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
-use dh_model::{Convention, RandomRobotOptions, Robot, random_robot};
+use dh_model::{Convention, Robot};
 use kinematics::{KinematicsWorkspace, forward_kinematics, jacobian, jacobian_ee};
-
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-// SAFETY: forwards every call to the system allocator unchanged, only counting.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        // SAFETY: same contract as the caller's
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: same contract as the caller's
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        // SAFETY: same contract as the caller's
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
+use test_kit::{CountingAllocator, RandomRobotOptions, count_allocations, random_robot};
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static ALLOCATOR: CountingAllocator = CountingAllocator;
 
 #[test]
 fn fk_and_jacobians_do_not_allocate() {
@@ -45,17 +20,13 @@ fn fk_and_jacobians_do_not_allocate() {
             .iter()
             .map(|&x| (0..robot.dof()).map(|i| x + 0.01 * i as f64).collect())
             .collect();
-        let before = ALLOCATIONS.load(Ordering::SeqCst);
-        for q in &qs {
-            forward_kinematics(robot, &mut ws, q).unwrap();
-            jacobian(robot, &mut ws, q).unwrap();
-            jacobian_ee(robot, &mut ws, q).unwrap();
-        }
-        let after = ALLOCATIONS.load(Ordering::SeqCst);
-        assert_eq!(after, before, "{}: {} allocations", robot.name(), after - before);
+        let ((), n) = count_allocations(|| {
+            for q in &qs {
+                forward_kinematics(robot, &mut ws, q).unwrap();
+                jacobian(robot, &mut ws, q).unwrap();
+                jacobian_ee(robot, &mut ws, q).unwrap();
+            }
+        });
+        assert_eq!(n.all_threads, 0, "{}: {n:?}", robot.name());
     }
-    // the counter works
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
-    let v = std::hint::black_box(vec![1u8; 3]);
-    assert!(ALLOCATIONS.load(Ordering::SeqCst) > before && v.len() == 3);
 }

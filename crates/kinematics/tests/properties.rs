@@ -1,12 +1,10 @@
 //! Cross-checks of FK and the Jacobian on random robots: finite differences, standard vs
 //! modified DH, the end-effector-frame Jacobian, and the input errors.
 
-use dh_model::{
-    Convention, ModelError, RandomRobotOptions, Robot, RobotSpec, SplitMix64, random_configuration, random_robot,
-    random_robot_spec,
-};
+use dh_model::{Convention, ModelError, Robot, RobotSpec};
 use kinematics::{KinematicsError, KinematicsWorkspace, end_effector_pose, forward_kinematics, jacobian, jacobian_ee};
 use linalg::{DAffine3, DVec3, affine_to_rows, so3_log};
+use test_kit::{RandomRobotOptions, SplitMix64, random_configuration, random_robot, random_robot_spec};
 
 fn options(convention: Convention) -> RandomRobotOptions {
     RandomRobotOptions { convention, prismatic_probability: 0.4, base_and_tool: true, ..Default::default() }

@@ -16,6 +16,8 @@
 //!   [`AutoBackend`] picks between them by size and is what the algorithm crates use by default.
 //! * A few rotation helpers that several crates share: [`so3_log`] (axis–angle vector of a
 //!   rotation), [`so3_exp`], and glam↔faer conversions.
+//! * [`SplitMix64`]: a seeded generator of uniform numbers, reproducible without a dependency
+//!   (ik-solver's random restarts; the test kit's random robots).
 //! * [`fast_sin_cos`]: sine and cosine of a joint angle with one shared range reduction,
 //!   below 1 ulp, 1.6 times faster than `f64::sin_cos`, 3.4 times over a slice
 //!   ([`fast_sin_cos_slice`]); forward kinematics spends a large share of its time there.
@@ -40,6 +42,7 @@ mod convert;
 mod error;
 mod faer_backend;
 mod native;
+mod rng;
 mod so3;
 mod trig;
 
@@ -49,6 +52,7 @@ pub use error::LinalgError;
 pub use faer_backend::FaerBackend;
 pub use glam::{DAffine3, DMat3, DMat4, DQuat, DVec3};
 pub use native::NativeBackend;
+pub use rng::SplitMix64;
 pub use so3::{so3_exp, so3_log};
 pub use trig::{FAST_SIN_COS_LIMIT, fast_sin_cos, fast_sin_cos_slice};
 

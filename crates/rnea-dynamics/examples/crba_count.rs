@@ -12,9 +12,10 @@
 //!
 //! Prints a checksum of the mass matrices so that two builds can be compared.
 
-use dh_model::{Robot, SplitMix64, random_configuration};
+use dh_model::Robot;
 use rnea_dynamics::{DynamicsWorkspace, Motors, crba_unchecked};
 use std::hint::black_box;
+use test_kit::{SplitMix64, random_configuration};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let only = std::env::args().nth(1);

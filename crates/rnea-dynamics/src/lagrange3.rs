@@ -194,12 +194,8 @@ impl Planar3 {
 mod tests {
     use super::*;
     use crate::{DynamicsWorkspace, Motors, RneaOptions, crba, potential_energy, rnea};
-    use dh_model::{PlanarParams, SplitMix64, planar_spec, random_vector};
-
-    fn rel(a: &[f64], b: &[f64]) -> f64 {
-        let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / (1.0 + scale)
-    }
+    use dh_model::{PlanarParams, planar_spec};
+    use test_kit::{SplitMix64, max_rel_err, random_vector};
 
     /// A planar arm with random lengths, masses, centres of mass, inertias, offsets and
     /// in-plane gravity (plus off-plane inertia entries and com z that must not matter).
@@ -236,17 +232,17 @@ mod tests {
                 let qd: [f64; 3] = random_vector(3, -2.0, 2.0, &mut rng).try_into().unwrap();
                 let qdd: [f64; 3] = random_vector(3, -2.0, 2.0, &mut rng).try_into().unwrap();
                 let tau = rnea(robot, &mut ws, &q, &qd, &qdd, RneaOptions::RIGID).unwrap();
-                let e = rel(&arm.inverse_dynamics(&q, &qd, &qdd), tau);
+                let e = max_rel_err(&arm.inverse_dynamics(&q, &qd, &qdd), tau);
                 assert!(e < 1e-12, "tau {e:e}");
                 let g = rnea(robot, &mut ws, &q, &[0.0; 3], &[0.0; 3], RneaOptions::RIGID).unwrap();
-                assert!(rel(&arm.gravity_torques(&q), g) < 1e-12);
+                assert!(max_rel_err(&arm.gravity_torques(&q), g) < 1e-12);
                 let no_gravity = RneaOptions { gravity: false, ..RneaOptions::RIGID };
                 let h = rnea(robot, &mut ws, &q, &qd, &[0.0; 3], no_gravity).unwrap();
-                assert!(rel(&arm.coriolis_torques(&q, &qd), h) < 1e-12);
+                assert!(max_rel_err(&arm.coriolis_torques(&q, &qd), h) < 1e-12);
                 let m = crba(robot, &mut ws, &q, Motors::None).unwrap();
                 let mc = arm.mass_matrix(&q);
                 let (a, b): (Vec<f64>, Vec<f64>) = (0..9).map(|k| (mc[k / 3][k % 3], m[(k / 3, k % 3)])).unzip();
-                assert!(rel(&a, &b) < 1e-12);
+                assert!(max_rel_err(&a, &b) < 1e-12);
                 // potential energies agree up to the base-frame constant (identity base here)
                 let p = potential_energy(robot, &mut ws, &q, Motors::None).unwrap();
                 let gz = robot.gravity().z;

@@ -2,14 +2,16 @@
 //! and prismatic joints, off-diagonal inertias, random base/tool, with and without rotors
 //! (both rotor models) and friction.
 
-use dh_model::{
-    Convention, RandomRobotOptions, Robot, RotorModel, SplitMix64, random_configuration, random_robot, random_vector,
-};
+use dh_model::{Convention, Robot, RotorModel};
 use linalg::{AutoBackend, DenseBackend, Mat};
 use proptest::prelude::*;
 use rnea_dynamics::{
     DynamicsWorkspace, Motors, RneaOptions, bias_torques, coriolis_matrix, coriolis_torques, crba, friction_torques,
     gravity_torques, kinetic_energy, mass_matrix_rnea, potential_energy, rnea,
+};
+use test_kit::{
+    RandomRobotOptions, SplitMix64, max_abs_mat, max_rel_err, max_rel_err_mat, random_configuration, random_robot,
+    random_vector,
 };
 
 fn robot(seed: u64, n: usize, modified: bool, drives: bool, full: bool) -> Robot {
@@ -42,20 +44,6 @@ fn state(r: &Robot, seed: u64) -> State {
     }
 }
 
-fn max_abs(m: &Mat) -> f64 {
-    (0..m.nrows()).flat_map(|i| (0..m.ncols()).map(move |j| (i, j))).fold(0.0f64, |a, (i, j)| a.max(m[(i, j)].abs()))
-}
-
-fn rel_mat(a: &Mat, b: &Mat) -> f64 {
-    let d = Mat::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)] - b[(i, j)]);
-    max_abs(&d) / (1.0 + max_abs(b))
-}
-
-fn rel(a: &[f64], b: &[f64]) -> f64 {
-    let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / (1.0 + scale)
-}
-
 fn motors_cases(drives: bool) -> &'static [Motors] {
     if drives { &[Motors::None, Motors::Model] } else { &[Motors::Model] }
 }
@@ -78,8 +66,8 @@ proptest! {
         for &motors in motors_cases(drives) {
             let a = mass_matrix_rnea(&r, &mut ws, &s.q, motors).unwrap().to_owned();
             let b = crba(&r, &mut ws, &s.q, motors).unwrap().to_owned();
-            prop_assert!(rel_mat(&a, &b) < 1e-12, "rnea columns vs crba {:e}", rel_mat(&a, &b));
-            prop_assert!(rel_mat(&b, &b.transpose().to_owned()) == 0.0);
+            prop_assert!(max_rel_err_mat(a.as_ref(), b.as_ref()) < 1e-12, "rnea columns vs crba {:e}", max_rel_err_mat(a.as_ref(), b.as_ref()));
+            prop_assert!(max_rel_err_mat(b.as_ref(), b.transpose()) == 0.0);
             prop_assert!(chol.cholesky(b.as_ref()).is_ok());
         }
     }
@@ -99,7 +87,7 @@ proptest! {
                 e[i] = 1.0;
                 let col = rnea(&r, &mut ws, &s.q, &vec![0.0; n], &e, opts).unwrap();
                 let mcol: Vec<f64> = (0..n).map(|k| m[(k, i)]).collect();
-                prop_assert!(rel(&mcol, col) < 1e-14, "{:e}", rel(&mcol, col));
+                prop_assert!(max_rel_err(&mcol, col) < 1e-14, "{:e}", max_rel_err(&mcol, col));
             }
         }
     }
@@ -116,7 +104,7 @@ proptest! {
             let bias = bias_torques(&r, &mut ws, &s.q, &s.qd, opts).unwrap().to_vec();
             let m = crba(&r, &mut ws, &s.q, opts.motors).unwrap();
             let want: Vec<f64> = (0..n).map(|i| (0..n).map(|j| m[(i, j)] * s.qdd[j]).sum::<f64>() + bias[i]).collect();
-            prop_assert!(rel(&tau, &want) < 1e-12, "{:e}", rel(&tau, &want));
+            prop_assert!(max_rel_err(&tau, &want) < 1e-12, "{:e}", max_rel_err(&tau, &want));
         }
     }
 
@@ -133,7 +121,7 @@ proptest! {
         let g = gravity_torques(&r, &mut ws, &s.q, Motors::Model).unwrap().to_vec();
         let b = bias_torques(&r, &mut ws, &s.q, &s.qd, RneaOptions::FULL).unwrap();
         let want: Vec<f64> = (0..n).map(|i| c[i] + g[i] + f[i]).collect();
-        prop_assert!(rel(b, &want) < 1e-12);
+        prop_assert!(max_rel_err(b, &want) < 1e-12);
     }
 
     #[test]
@@ -147,7 +135,7 @@ proptest! {
             let c = coriolis_matrix(&r, &mut ws, &s.q, &s.qd, motors).unwrap().to_owned();
             let cqd: Vec<f64> = (0..n).map(|i| (0..n).map(|j| c[(i, j)] * s.qd[j]).sum()).collect();
             let h = coriolis_torques(&r, &mut ws, &s.q, &s.qd, motors).unwrap();
-            prop_assert!(rel(&cqd, h) < 1e-12, "C·q̇ {:e}", rel(&cqd, h));
+            prop_assert!(max_rel_err(&cqd, h) < 1e-12, "C·q̇ {:e}", max_rel_err(&cqd, h));
             // Ṁ along q̇ by a central difference (step 1e-6: error ~1e-11 relative)
             let eps = 1e-6;
             let qp: Vec<f64> = s.q.iter().zip(&s.qd).map(|(q, v)| q + eps * v).collect();
@@ -156,7 +144,7 @@ proptest! {
             let mm = crba(&r, &mut ws, &qm, motors).unwrap().to_owned();
             let n_mat = Mat::from_fn(n, n, |i, j| (mp[(i, j)] - mm[(i, j)]) / (2.0 * eps) - 2.0 * c[(i, j)]);
             let skew_err = Mat::from_fn(n, n, |i, j| n_mat[(i, j)] + n_mat[(j, i)]);
-            prop_assert!(max_abs(&skew_err) < 1e-6 * (1.0 + max_abs(&c)), "skew {:e}", max_abs(&skew_err));
+            prop_assert!(max_abs_mat(skew_err.as_ref()) < 1e-6 * (1.0 + max_abs_mat(c.as_ref())), "skew {:e}", max_abs_mat(skew_err.as_ref()));
         }
     }
 
@@ -192,7 +180,7 @@ proptest! {
                 (potential_energy(&r, &mut ws, &qp, motors).unwrap() - potential_energy(&r, &mut ws, &qm, motors).unwrap())
                     / (2.0 * eps)
             }).collect();
-            prop_assert!(rel(&grad, &g) < 1e-8, "{:e}", rel(&grad, &g));
+            prop_assert!(max_rel_err(&grad, &g) < 1e-8, "{:e}", max_rel_err(&grad, &g));
         }
     }
 
@@ -224,7 +212,7 @@ proptest! {
         seed in any::<u64>(), n in 1usize..9, modified in any::<bool>()
     ) {
         // rotors with inertia but no mass in the reflected model: M = M_rigid + diag(G²·Jm)
-        let mut spec = dh_model::random_robot_spec(seed, n, RandomRobotOptions {
+        let mut spec = test_kit::random_robot_spec(seed, n, RandomRobotOptions {
             convention: if modified { Convention::Modified } else { Convention::Standard },
             drives: true, ..RandomRobotOptions::default()
         });
@@ -236,7 +224,7 @@ proptest! {
         let m = crba(&r, &mut ws, &s.q, Motors::Model).unwrap().to_owned();
         let mr = crba(&r, &mut ws, &s.q, Motors::None).unwrap().to_owned();
         let want = Mat::from_fn(n, n, |i, j| mr[(i, j)] + if i == j { r.joints()[i].reflected_inertia() } else { 0.0 });
-        prop_assert!(rel_mat(&m, &want) < 1e-14);
+        prop_assert!(max_rel_err_mat(m.as_ref(), want.as_ref()) < 1e-14);
     }
 }
 
@@ -316,7 +304,11 @@ fn long_chains_crba_in_the_base_frame_equals_rnea_columns() {
                 for &motors in motors_cases(drives) {
                     let a = mass_matrix_rnea(&r, &mut ws, &s.q, motors).unwrap().to_owned();
                     let b = crba(&r, &mut ws, &s.q, motors).unwrap().to_owned();
-                    assert!(rel_mat(&a, &b) < 1e-12, "n {n} modified {modified} {motors:?}: {:e}", rel_mat(&a, &b));
+                    assert!(
+                        max_rel_err_mat(a.as_ref(), b.as_ref()) < 1e-12,
+                        "n {n} modified {modified} {motors:?}: {:e}",
+                        max_rel_err_mat(a.as_ref(), b.as_ref())
+                    );
                 }
             }
         }

@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 
 use assert_cmd::cargo::cargo_bin_cmd;
 use serde_json::Value;
+use test_kit::max_rel_err;
 
 fn reference(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/reference").join(name)
@@ -57,13 +58,6 @@ fn text(v: &[f64]) -> String {
     v.iter().map(|x| format!("{x:?}")).collect::<Vec<_>>().join(",")
 }
 
-/// max|a − b| / (1 + max|b|), the reference README's measure.
-fn rel_diff(a: &[f64], b: &[f64]) -> f64 {
-    assert_eq!(a.len(), b.len());
-    let scale = 1.0 + b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / scale
-}
-
 mod happy_paths {
     use super::*;
 
@@ -103,7 +97,7 @@ mod happy_paths {
                 for key in ["T", "J"] {
                     let got: Vec<f64> = matrix(&v[key]).concat();
                     let want: Vec<f64> = matrix(&case[key]).concat();
-                    assert!(rel_diff(&got, &want) < 1e-10, "{file} {key}: {got:?} vs {want:?}");
+                    assert!(max_rel_err(&got, &want) < 1e-10, "{file} {key}: {got:?} vs {want:?}");
                 }
             }
         }
@@ -135,11 +129,11 @@ mod happy_paths {
                     "--json",
                 ]);
                 for key in ["tau", "tau_rigid", "gravity_torque", "coriolis_torque", "qdd_fd", "qdd_fd_rigid"] {
-                    let d = rel_diff(&vector(&v[key]), &vector(&case[key]));
+                    let d = max_rel_err(&vector(&v[key]), &vector(&case[key]));
                     assert!(d < 1e-10, "{file} case {k} {key}: {d:e}");
                 }
                 for key in ["M", "M_rigid"] {
-                    let d = rel_diff(&matrix(&v[key]).concat(), &matrix(&case[key]).concat());
+                    let d = max_rel_err(&matrix(&v[key]).concat(), &matrix(&case[key]).concat());
                     assert!(d < 1e-10, "{file} case {k} {key}: {d:e}");
                 }
                 if let Some(ke) = case["kinetic_energy"].as_f64() {

@@ -2,15 +2,13 @@
 //! conventions, revolute and prismatic joints, drives with both rotor models): each
 //! algorithm against an independent way of computing the same thing.
 
-use dh_model::{
-    BUILTIN_NAMES, Convention, CoulombSpec, JointSpec, RandomRobotOptions, Robot, RobotSpec, RotorModel, SplitMix64,
-    random_configuration, random_robot, random_vector,
-};
+use dh_model::{BUILTIN_NAMES, Convention, CoulombSpec, JointSpec, Robot, RobotSpec, RotorModel};
 use fdyn_sim::{FdMethod, FdWorkspace, Integrator, SimOptions, Simulator, ZeroTorque, aba_supports, forward_dynamics};
 use ik_solver::{IkOptions, IkSolver, Target};
 use kinematics::{KinematicsWorkspace, forward_kinematics, jacobian};
 use linalg::{Mat, affine_to_rows, so3_log};
 use rnea_dynamics::{DynamicsWorkspace, Motors, Planar3, RneaOptions, crba, kinetic_energy, mass_matrix_rnea, rnea};
+use test_kit::{RandomRobotOptions, SplitMix64, random_configuration, random_robot, random_vector, rows};
 
 use super::energy::{kinetic_energy_by_bodies, potential_energy};
 use super::row::{ErrorStats, Row};
@@ -181,11 +179,6 @@ fn jacobian_of_one_vs_differences_of_other(label: &str, robot: &Robot, fk_robot:
     stats.into_row(label, "check:jacobian_fd", "J vs central differences of FK")
 }
 
-/// Column-major `faer` matrix to row-major values.
-fn rows_of(m: linalg::MatRef<'_>) -> Vec<f64> {
-    (0..m.nrows()).flat_map(|i| (0..m.ncols()).map(move |j| m[(i, j)])).collect()
-}
-
 /// Tolerance of the comparisons of two exact algorithms (rounding only).
 pub const EXACT_TOLERANCE: f64 = 1e-11;
 
@@ -211,9 +204,9 @@ pub fn crba_vs_rnea_columns(label: &str, robot: &Robot, states: &[State]) -> Row
                         columns[(r, c)] = tau[r] - base[r];
                     }
                 }
-                let m_crba = rows_of(crba(robot, &mut ws, &s.q, motors)?);
-                stats.add(index, &m_crba, &rows_of(columns.as_ref()));
-                let m_rnea = rows_of(mass_matrix_rnea(robot, &mut ws, &s.q, motors)?);
+                let m_crba = rows(crba(robot, &mut ws, &s.q, motors)?);
+                stats.add(index, &m_crba, &rows(columns.as_ref()));
+                let m_rnea = rows(mass_matrix_rnea(robot, &mut ws, &s.q, motors)?);
                 stats.add(index, &m_rnea, &m_crba);
                 Ok(())
             })();
@@ -277,7 +270,7 @@ pub fn lagrangian_3link_vs_rnea(label: &str, robot: &Robot, states: &[State]) ->
             Err(e) => stats.fail(index, format!("state {index}: {e}")),
         }
         match crba(robot, &mut ws, &s.q, Motors::None) {
-            Ok(m) => stats.add(index, &model.mass_matrix(&q3).concat(), &rows_of(m)),
+            Ok(m) => stats.add(index, &model.mass_matrix(&q3).concat(), &rows(m)),
             Err(e) => stats.fail(index, format!("state {index}: {e}")),
         }
     }

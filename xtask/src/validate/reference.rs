@@ -2,155 +2,20 @@
 //!
 //! Every key of every case is compared, with the tolerance [`REFERENCE_TOLERANCE`] on the
 //! README's measure max|a − b| / (1 + max|b|). A key the workspace cannot compute, or does not
-//! know, gives a MISSING row: never a pass.
+//! know, gives a MISSING row: never a pass. What computes each key is the test kit's map
+//! ([`test_kit::quantity::Evaluator`]), the one the crates' reference tests use.
 
 use std::collections::BTreeSet;
 use std::path::Path;
 
-use dh_model::{RefValue, ReferenceCase, ReferenceFile, Robot, load_reference};
-use fdyn_sim::{FdMethod, FdWorkspace, forward_dynamics};
-use kinematics::{KinematicsWorkspace, forward_kinematics, jacobian};
-use linalg::{MatRef, affine_to_rows};
-use rnea_dynamics::{
-    DynamicsWorkspace, Motors, RneaOptions, coriolis_torques, crba, gravity_torques, kinetic_energy, rnea,
-};
+use dh_model::{ReferenceFile, load_reference};
+use test_kit::quantity::{Evaluator, NotComputed};
+use test_kit::reference::{KNOWN_QUANTITIES, file_label, flatten};
 
 use super::row::{ErrorStats, Row};
 
 /// Relative tolerance of every reference quantity.
 pub const REFERENCE_TOLERANCE: f64 = 1e-10;
-
-/// The quantities of the reference format, in the order of its README.
-pub const KNOWN_QUANTITIES: &[&str] = &[
-    "T",
-    "J",
-    "tau",
-    "tau_rigid",
-    "M",
-    "M_rigid",
-    "gravity_torque",
-    "coriolis_torque",
-    "qdd_fd",
-    "qdd_fd_rigid",
-    "kinetic_energy",
-];
-
-/// A computed quantity: row-major values and the shape (rows, columns); vectors are n × 1,
-/// scalars 1 × 1.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Computed {
-    /// Values, row by row.
-    pub values: Vec<f64>,
-    /// (rows, columns).
-    pub shape: (usize, usize),
-}
-
-impl Computed {
-    fn vector(v: &[f64]) -> Self {
-        Self { values: v.to_vec(), shape: (v.len(), 1) }
-    }
-    fn matrix(m: MatRef<'_>) -> Self {
-        let values = (0..m.nrows()).flat_map(|i| (0..m.ncols()).map(move |j| m[(i, j)])).collect();
-        Self { values, shape: (m.nrows(), m.ncols()) }
-    }
-}
-
-/// Why a quantity has no computed value.
-#[derive(Debug, Clone, PartialEq)]
-pub enum NotComputed {
-    /// The workspace has no computation for it (MISSING).
-    Missing(String),
-    /// The algorithm returned an error (FAIL).
-    Error(String),
-}
-
-/// The reference value flattened row by row, with its shape; `None` for a ragged matrix.
-#[must_use]
-pub fn flatten(v: &RefValue) -> Option<Computed> {
-    match v {
-        RefValue::Scalar(s) => Some(Computed { values: vec![*s], shape: (1, 1) }),
-        RefValue::Vector(x) => Some(Computed::vector(x)),
-        RefValue::Matrix(rows) => {
-            let cols = rows.first().map_or(0, Vec::len);
-            if rows.iter().any(|r| r.len() != cols) {
-                return None;
-            }
-            Some(Computed { values: rows.concat(), shape: (rows.len(), cols) })
-        }
-    }
-}
-
-/// Buffers of every algorithm for one robot, and the map from reference keys to them.
-#[derive(Debug)]
-pub struct Evaluator<'r> {
-    robot: &'r Robot,
-    kin: KinematicsWorkspace,
-    dynamics: DynamicsWorkspace,
-    fd: FdWorkspace,
-}
-
-impl<'r> Evaluator<'r> {
-    /// Workspaces for `robot`.
-    #[must_use]
-    pub fn new(robot: &'r Robot) -> Self {
-        Self {
-            robot,
-            kin: KinematicsWorkspace::new(robot),
-            dynamics: DynamicsWorkspace::new(robot),
-            fd: FdWorkspace::new(robot),
-        }
-    }
-
-    /// Computes the reference quantity `key` for `case`.
-    ///
-    /// # Errors
-    /// [`NotComputed::Missing`] for a key the workspace cannot compute or does not know,
-    /// [`NotComputed::Error`] when the algorithm fails.
-    pub fn compute(&mut self, key: &str, case: &ReferenceCase) -> Result<Computed, NotComputed> {
-        let err = |e: &dyn std::fmt::Display| NotComputed::Error(e.to_string());
-        let robot = self.robot;
-        match key {
-            "T" => {
-                let t = forward_kinematics(robot, &mut self.kin, &case.q).map_err(|e| err(&e))?;
-                Ok(Computed { values: affine_to_rows(t).concat(), shape: (4, 4) })
-            }
-            "J" => Ok(Computed::matrix(jacobian(robot, &mut self.kin, &case.q).map_err(|e| err(&e))?)),
-            "tau" => Ok(Computed::vector(
-                rnea(robot, &mut self.dynamics, &case.q, &case.qd, &case.qdd, RneaOptions::FULL)
-                    .map_err(|e| err(&e))?,
-            )),
-            "tau_rigid" => Ok(Computed::vector(
-                rnea(robot, &mut self.dynamics, &case.q, &case.qd, &case.qdd, RneaOptions::RIGID)
-                    .map_err(|e| err(&e))?,
-            )),
-            "M" => Ok(Computed::matrix(crba(robot, &mut self.dynamics, &case.q, Motors::Model).map_err(|e| err(&e))?)),
-            "M_rigid" => {
-                Ok(Computed::matrix(crba(robot, &mut self.dynamics, &case.q, Motors::None).map_err(|e| err(&e))?))
-            }
-            "gravity_torque" => Ok(Computed::vector(
-                gravity_torques(robot, &mut self.dynamics, &case.q, Motors::Model).map_err(|e| err(&e))?,
-            )),
-            "coriolis_torque" => Ok(Computed::vector(
-                coriolis_torques(robot, &mut self.dynamics, &case.q, &case.qd, Motors::Model).map_err(|e| err(&e))?,
-            )),
-            "kinetic_energy" => {
-                let e =
-                    kinetic_energy(robot, &mut self.dynamics, &case.q, &case.qd, Motors::Model).map_err(|e| err(&e))?;
-                Ok(Computed { values: vec![e], shape: (1, 1) })
-            }
-            "qdd_fd" | "qdd_fd_rigid" => {
-                let opts = if key == "qdd_fd" { RneaOptions::FULL } else { RneaOptions::RIGID };
-                Ok(Computed::vector(
-                    forward_dynamics(robot, &mut self.fd, FdMethod::Auto, &case.q, &case.qd, &case.tau_in, opts)
-                        .map_err(|e| err(&e))?,
-                ))
-            }
-            _ => Err(NotComputed::Missing(
-                "unknown quantity: not in the reference format, the workspace has no computation for it".into(),
-            )),
-        }
-    }
-}
 
 /// The keys present in any case, known quantities first (in [`KNOWN_QUANTITIES`] order),
 /// then unknown keys alphabetically.
@@ -196,7 +61,7 @@ pub fn compare_file(label: &str, file: &ReferenceFile) -> Vec<Row> {
                     missing = Some(why);
                     break;
                 }
-                Err(NotComputed::Error(e)) => {
+                Err(NotComputed::Error(e) | NotComputed::Unsupported(e)) => {
                     stats.cases += 1;
                     stats.fail(index, format!("case {index}: {e}"));
                 }
@@ -214,7 +79,7 @@ pub fn compare_file(label: &str, file: &ReferenceFile) -> Vec<Row> {
 /// FAIL row (`file`) with the reason.
 #[must_use]
 pub fn validate_file(path: &Path) -> Vec<Row> {
-    let label = path.file_stem().map_or_else(|| path.display().to_string(), |s| s.to_string_lossy().into_owned());
+    let label = file_label(path);
     match load_reference(path) {
         Ok(file) => compare_file(&label, &file),
         Err(e) => vec![Row::failed(&label, "file", format!("cannot read {}: {e}", path.display()))],
@@ -225,13 +90,6 @@ pub fn validate_file(path: &Path) -> Vec<Row> {
 mod tests {
     use super::*;
     use dh_model::parse_reference;
-
-    #[test]
-    fn flatten_is_row_major_and_rejects_ragged_matrices() {
-        let m = RefValue::Matrix(vec![vec![1.0, 2.0], vec![3.0, 4.0]]);
-        assert_eq!(flatten(&m).unwrap(), Computed { values: vec![1.0, 2.0, 3.0, 4.0], shape: (2, 2) });
-        assert!(flatten(&RefValue::Matrix(vec![vec![1.0], vec![]])).is_none());
-    }
 
     #[test]
     fn unknown_keys_are_missing_never_passing() {

@@ -109,14 +109,9 @@ impl ErrorStats {
             );
             return;
         }
-        let mut abs = 0.0_f64;
-        let mut scale = 0.0_f64;
-        for (a, b) in computed.iter().zip(reference) {
-            let d = (a - b).abs();
-            abs = if d.is_nan() { f64::INFINITY } else { abs.max(d) };
-            scale = scale.max(b.abs());
-        }
-        let rel = abs / (1.0 + scale);
+        // the test kit's measure: a NaN difference is an infinite error
+        let abs = test_kit::max_abs_diff(computed, reference);
+        let rel = test_kit::max_rel_err(computed, reference);
         self.max_abs = self.max_abs.max(abs);
         if self.worst_case.is_none() || rel > self.max_rel {
             self.max_rel = rel;

@@ -1,38 +1,12 @@
-//! Seeded random robots and configurations for property tests and cross-checks.
+//! Seeded random robots, configurations and vectors for property tests and cross-checks.
 //!
-//! Self-contained (SplitMix64), so that every crate and `cargo xtask validate` draw the same
-//! robots from the same seed without a random-number dependency.
+//! Drawn from [`SplitMix64`] (linalg's, which ik-solver's restarts use too), so that every
+//! crate's tests and `cargo xtask validate` draw the same robots from the same seed without a
+//! random-number dependency. A robot's draws depend only on its seed, the joint count and the
+//! options.
 
-use crate::spec::{CoulombSpec, JointSpec, RobotSpec};
-use crate::{Convention, JointType, Robot, RotorModel};
-
-/// SplitMix64: a tiny, fast, good-quality seeded generator.
-#[derive(Debug, Clone)]
-pub struct SplitMix64(u64);
-
-impl SplitMix64 {
-    /// A generator from a seed.
-    #[must_use]
-    pub fn new(seed: u64) -> Self {
-        Self(seed)
-    }
-    /// Next 64 random bits.
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [0, 1).
-    pub fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
-    /// Uniform in [lo, hi).
-    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-}
+use dh_model::{Convention, CoulombSpec, JointSpec, JointType, Robot, RobotSpec, RotorModel};
+pub use linalg::SplitMix64;
 
 /// What [`random_robot`] may put in a robot.
 #[derive(Debug, Clone, Copy, PartialEq)]
