@@ -5,35 +5,36 @@
 use test_kit::quantity::{Tol, Via, check_reference};
 use test_kit::reference::{CASES_PER_FILE, REFERENCE_FILE_COUNT};
 
-const TOL: Tol = Tol::Rel(1e-10);
-/// Every case of every file.
-const ALL: usize = REFERENCE_FILE_COUNT * CASES_PER_FILE;
+/// Checks each key, computed by its algorithm, in every case of every file.
+fn every_case(checks: &[(&str, Via)]) {
+    for &(key, via) in checks {
+        let compared = check_reference(key, via, Tol::Rel(1e-10));
+        assert_eq!(compared, REFERENCE_FILE_COUNT * CASES_PER_FILE, "{key} ({via})");
+    }
+}
 
 #[test]
 fn tau_and_tau_rigid() {
-    assert_eq!(check_reference("tau", Via::Rnea, TOL), ALL);
-    assert_eq!(check_reference("tau_rigid", Via::Rnea, TOL), ALL);
+    every_case(&[("tau", Via::Rnea), ("tau_rigid", Via::Rnea)]);
 }
 
 #[test]
 fn gravity_and_coriolis_torques() {
-    assert_eq!(check_reference("gravity_torque", Via::GravityTorques, TOL), ALL);
-    assert_eq!(check_reference("coriolis_torque", Via::CoriolisTorques, TOL), ALL);
+    every_case(&[("gravity_torque", Via::GravityTorques), ("coriolis_torque", Via::CoriolisTorques)]);
 }
 
 #[test]
 fn mass_matrices_from_rnea_columns() {
-    assert_eq!(check_reference("M", Via::RneaColumns, TOL), ALL);
-    assert_eq!(check_reference("M_rigid", Via::RneaColumns, TOL), ALL);
+    every_case(&[("M", Via::RneaColumns), ("M_rigid", Via::RneaColumns)]);
 }
 
 #[test]
 fn mass_matrices_by_crba() {
-    assert_eq!(check_reference("M", Via::Crba, TOL), ALL);
-    assert_eq!(check_reference("M_rigid", Via::Crba, TOL), ALL);
+    every_case(&[("M", Via::Crba), ("M_rigid", Via::Crba)]);
 }
 
 #[test]
 fn kinetic_energy_where_present() {
-    assert_eq!(check_reference("kinetic_energy", Via::KineticEnergy, TOL), 60, "three rotor files of 20 cases");
+    let compared = check_reference("kinetic_energy", Via::KineticEnergy, Tol::Rel(1e-10));
+    assert_eq!(compared, 60, "three rotor files of 20 cases");
 }

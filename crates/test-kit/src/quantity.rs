@@ -315,17 +315,17 @@ pub fn check_reference(key: &str, via: Via, tol: Tol) -> usize {
 mod tests {
     use super::*;
     use crate::reference::KNOWN_QUANTITIES;
+    use dh_model::RefValue;
+
+    /// A case of `n` joints with every input `x` and no quantity.
+    fn inputs(n: usize, x: f64) -> ReferenceCase {
+        ReferenceCase { q: vec![x; n], qd: vec![x; n], qdd: vec![x; n], tau_in: vec![x; n], values: Default::default() }
+    }
 
     #[test]
     fn every_known_quantity_has_a_way_and_every_way_computes_it() {
         let robot = Robot::builtin("puma560").unwrap();
-        let case = ReferenceCase {
-            q: vec![0.1; 6],
-            qd: vec![0.2; 6],
-            qdd: vec![0.3; 6],
-            tau_in: vec![0.4; 6],
-            values: Default::default(),
-        };
+        let case = inputs(6, 0.3);
         let mut eval = Evaluator::new(&robot);
         for key in KNOWN_QUANTITIES {
             assert!(!ways(key).is_empty(), "{key}");
@@ -341,16 +341,29 @@ mod tests {
     #[test]
     fn aba_refuses_the_full_rotor_model_as_unsupported() {
         let robot = Robot::builtin("pendulum3").unwrap();
-        let case = ReferenceCase {
-            q: vec![0.0; 3],
-            qd: vec![0.0; 3],
-            qdd: vec![0.0; 3],
-            tau_in: vec![0.0; 3],
-            values: Default::default(),
-        };
         let mut eval = Evaluator::new(&robot);
-        let got = eval.compute_via("qdd_fd", Via::ForwardDynamics(FdMethod::Aba), &case);
+        let got = eval.compute_via("qdd_fd", Via::ForwardDynamics(FdMethod::Aba), &inputs(3, 0.0));
         assert!(matches!(got, Err(NotComputed::Unsupported(_))), "{got:?}");
-        assert!(eval.compute("qdd_fd", &case).is_ok());
+        assert!(eval.compute("qdd_fd", &inputs(3, 0.0)).is_ok());
+    }
+
+    #[test]
+    fn a_perturbed_value_fails_naming_file_case_key_and_algorithm() {
+        let data = reference_data();
+        let puma = data.iter().find(|r| r.name == "puma560").unwrap();
+        let mut perturbed = puma.file.cases[7].clone();
+        let case = Case { file: &puma.name, index: 7, robot: puma.robot(), data: &perturbed };
+        let mut eval = Evaluator::new(puma.robot());
+        assert!(matches!(eval.check(&case, "tau", Via::Rnea, Tol::Rel(1e-10)), Checked::Passed(_)));
+        assert_eq!(eval.check(&case, "kinetic_energy", Via::KineticEnergy, Tol::Rel(1e-10)), Checked::Absent);
+        let Some(RefValue::Vector(tau)) = perturbed.values.get_mut("tau") else { panic!("puma560 has tau") };
+        tau[2] += 1e-6;
+        let case = Case { file: &puma.name, index: 7, robot: puma.robot(), data: &perturbed };
+        let panic = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            let _ = eval.check(&case, "tau", Via::Rnea, Tol::Rel(1e-10));
+        }))
+        .unwrap_err();
+        let message = panic.downcast_ref::<String>().unwrap();
+        assert!(message.starts_with("puma560 case 7 tau (rnea): rel err"), "{message}");
     }
 }
