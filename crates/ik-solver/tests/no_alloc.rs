@@ -1,6 +1,5 @@
 //! The iterations allocate nothing: `solve_in_place` on a built solver makes no heap
-//! allocation (counted by a global allocator; this binary holds this one test only, so no
-//! other thread allocates meanwhile).
+//! allocation (counted per thread by a global allocator: the solve runs on the test's thread).
 
 use dh_model::Robot;
 use ik_solver::{IkOptions, IkSolver, Target};
@@ -43,7 +42,9 @@ fn solve_in_place_does_not_allocate() {
             }
             converged
         });
-        assert_eq!(n.all_threads, 0, "{name}: {n:?} in 50 solves");
+        // the solver runs on this thread; the harness's own threads (timers, output capture) may
+        // allocate meanwhile, which made a process-wide count flaky
+        assert_eq!(n.this_thread, 0, "{name}: {n:?} in 50 solves");
         assert!(converged > 40, "{name}: only {converged} of 50 converged");
     }
 }

@@ -27,6 +27,6 @@ fn fk_and_jacobians_do_not_allocate() {
                 jacobian_ee(robot, &mut ws, q).unwrap();
             }
         });
-        assert_eq!(n.all_threads, 0, "{}: {n:?}", robot.name());
+        assert_eq!(n.this_thread, 0, "{}: {n:?}", robot.name());
     }
 }
