@@ -7,9 +7,10 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use fdyn_sim::{
-    AbaWorkspace, FdWorkspace, Integrator, Motors, RneaOptions, SimOptions, Simulator, ZeroTorque, aba_unchecked,
-    fd_crba_unchecked, fd_rnea_columns_unchecked,
+    FdWorkspace, Integrator, Motors, RneaOptions, SimOptions, Simulator, ZeroTorque, fd_crba_unchecked,
+    fd_rnea_columns_unchecked,
 };
+use rnea_dynamics::{DynamicsWorkspace, aba_unchecked};
 use serialink_benches::{BENCH_ROBOTS, robot, states};
 use std::hint::black_box;
 
@@ -26,9 +27,14 @@ fn bench(c: &mut Criterion) {
         g.bench_function(*name, |b| {
             b.iter(|| {
                 k = (k + 1) % s.q.len();
-                fd_rnea_columns_unchecked(&r, &mut ws, black_box(&s.q[k]), black_box(&s.qd[k]), &s.qdd[k], OPTS)
-                    .unwrap();
-                black_box(ws.qdd());
+                black_box(fd_rnea_columns_unchecked(
+                    &r,
+                    &mut ws,
+                    black_box(&s.q[k]),
+                    black_box(&s.qd[k]),
+                    &s.qdd[k],
+                    OPTS,
+                ));
             });
         });
     }
@@ -43,8 +49,7 @@ fn bench(c: &mut Criterion) {
         g.bench_function(*name, |b| {
             b.iter(|| {
                 k = (k + 1) % s.q.len();
-                fd_crba_unchecked(&r, &mut ws, black_box(&s.q[k]), black_box(&s.qd[k]), &s.qdd[k], OPTS).unwrap();
-                black_box(ws.qdd());
+                black_box(fd_crba_unchecked(&r, &mut ws, black_box(&s.q[k]), black_box(&s.qd[k]), &s.qdd[k], OPTS));
             });
         });
     }
@@ -54,13 +59,12 @@ fn bench(c: &mut Criterion) {
     for name in BENCH_ROBOTS {
         let r = robot(name);
         let s = states(&r, 1);
-        let mut ws = AbaWorkspace::new(&r);
+        let mut ws = DynamicsWorkspace::new(&r);
         let mut k = 0;
         g.bench_function(*name, |b| {
             b.iter(|| {
                 k = (k + 1) % s.q.len();
-                aba_unchecked(&r, &mut ws, black_box(&s.q[k]), black_box(&s.qd[k]), &s.qdd[k], OPTS);
-                black_box(ws.qdd());
+                black_box(aba_unchecked(&r, &mut ws, black_box(&s.q[k]), black_box(&s.qd[k]), &s.qdd[k], OPTS));
             });
         });
     }

@@ -6,9 +6,9 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use dh_model::{Robot, SplitMix64, load_reference, random_configuration, random_vector};
 use fdyn_sim::{
     FdMethod, FdWorkspace, Integrator, RneaOptions, SimError, SimOptions, Simulator, Trajectory, ZeroTorque,
-    aba_supports, forward_dynamics,
+    forward_dynamics,
 };
-use rnea_dynamics::{DynamicsWorkspace, Motors, gravity_torques, rnea};
+use rnea_dynamics::{DynamicsWorkspace, Motors, aba_supports, gravity_torques, rnea};
 use serialink_tests::{reference_files, rel_diff};
 
 #[test]

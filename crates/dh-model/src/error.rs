@@ -18,7 +18,10 @@ impl std::fmt::Display for Location {
     }
 }
 
-/// Everything that can be wrong with a robot model or with a joint vector handed to it.
+/// Everything that can be wrong with a robot model: reading, parsing and validating it.
+///
+/// Bad input to an algorithm (a joint vector of the wrong length or with NaN/∞) is not a model
+/// error: it is a [`linalg::InputError`], reported by every algorithm crate the same way.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum ModelError {
@@ -142,26 +145,6 @@ pub enum ModelError {
         name: String,
         /// The names that exist.
         known: String,
-    },
-    /// A joint-space vector (q, q̇, q̈, τ …) has the wrong length.
-    #[error("`{what}` has length {got}, expected {expected} (the robot's number of joints)")]
-    DimensionMismatch {
-        /// Which argument.
-        what: &'static str,
-        /// The robot's number of joints.
-        expected: usize,
-        /// The length received.
-        got: usize,
-    },
-    /// A joint-space vector contains NaN or ∞.
-    #[error("`{what}[{index}]` is not finite ({value})")]
-    NonFiniteInput {
-        /// Which argument.
-        what: &'static str,
-        /// 0-based index of the entry.
-        index: usize,
-        /// The value.
-        value: f64,
     },
 }
 

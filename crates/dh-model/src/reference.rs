@@ -86,17 +86,14 @@ fn take_vector(
     index: usize,
     n: usize,
 ) -> Result<Vec<f64>, ModelError> {
-    match case.remove(key) {
-        Some(RefValue::Vector(v)) if v.len() == n => Ok(v),
-        Some(RefValue::Vector(v)) => Err(ModelError::DimensionMismatch { what: key, expected: n, got: v.len() }),
-        _ => Err(ModelError::Parse {
-            format: "JSON",
-            path: format!("cases[{index}].{key}"),
-            line: 0,
-            column: 0,
-            message: format!("case {index} has no vector `{key}`"),
-        }),
-    }
+    let message = match case.remove(key) {
+        Some(RefValue::Vector(v)) if v.len() == n => return Ok(v),
+        Some(RefValue::Vector(v)) => {
+            format!("case {index}: `{key}` has {} entries, expected {n} (the robot's number of joints)", v.len())
+        }
+        _ => format!("case {index} has no vector `{key}`"),
+    };
+    Err(ModelError::Parse { format: "JSON", path: format!("cases[{index}].{key}"), line: 0, column: 0, message })
 }
 
 /// Parses a reference file's JSON text.

@@ -1,6 +1,6 @@
 use std::path::Path;
 
-use linalg::{DAffine3, DVec3};
+use linalg::{DAffine3, DVec3, InputError};
 
 use crate::spec::RobotSpec;
 use crate::{Convention, Joint, ModelError, ModelWarning, RotorModel};
@@ -181,19 +181,14 @@ impl Robot {
         self.joints.iter().any(Joint::has_friction)
     }
 
-    /// Checks that a joint-space vector has length [`dof`](Self::dof) and finite entries.
+    /// Checks that a joint-space vector has length [`dof`](Self::dof) and finite entries
+    /// ([`linalg::check_vector`] with n = `dof()`).
     ///
     /// # Errors
-    /// [`ModelError::DimensionMismatch`] or [`ModelError::NonFiniteInput`] naming `what`.
+    /// [`InputError::DimensionMismatch`] or [`InputError::NonFinite`] naming `what`.
     #[inline]
-    pub fn check_vector(&self, what: &'static str, v: &[f64]) -> Result<(), ModelError> {
-        if v.len() != self.dof() {
-            return Err(ModelError::DimensionMismatch { what, expected: self.dof(), got: v.len() });
-        }
-        match v.iter().position(|x| !x.is_finite()) {
-            Some(index) => Err(ModelError::NonFiniteInput { what, index, value: v[index] }),
-            None => Ok(()),
-        }
+    pub fn check_vector(&self, what: &'static str, v: &[f64]) -> Result<(), InputError> {
+        linalg::check_vector(what, v, self.dof())
     }
 
     /// Whether `q` lies inside every joint's limits (joints without limits always do).

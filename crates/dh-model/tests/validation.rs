@@ -500,10 +500,10 @@ fn joint_vectors_are_checked() {
     let r = Robot::builtin("puma560").unwrap();
     assert_eq!(
         r.check_vector("q", &[0.0; 5]).unwrap_err(),
-        ModelError::DimensionMismatch { what: "q", expected: 6, got: 5 }
+        linalg::InputError::DimensionMismatch { what: "q", expected: 6, got: 5 }
     );
     let e = r.check_vector("qd", &[0.0, 0.0, f64::NAN, 0.0, 0.0, 0.0]).unwrap_err();
-    assert!(matches!(e, ModelError::NonFiniteInput { what: "qd", index: 2, .. }));
+    assert!(matches!(e, linalg::InputError::NonFinite { what: "qd", index: 2, .. }));
     assert_eq!(e.to_string(), "`qd[2]` is not finite (NaN)");
     assert!(r.check_vector("q", &[0.0; 6]).is_ok());
     assert!(r.clone().with_gravity(linalg::DVec3::new(0.0, f64::INFINITY, 0.0)).is_err());

@@ -1,9 +1,8 @@
 //! Quick min-of-batches timing of the three forward-dynamics methods (a noise-robust companion
 //! of `cargo bench --bench forward_dynamics`): `cargo run --release -p fdyn-sim --example fd_timing`.
 use dh_model::{Robot, SplitMix64, random_configuration, random_vector};
-use fdyn_sim::{
-    AbaWorkspace, FdWorkspace, Motors, RneaOptions, aba_unchecked, fd_crba_unchecked, fd_rnea_columns_unchecked,
-};
+use fdyn_sim::{FdWorkspace, Motors, RneaOptions, fd_crba_unchecked, fd_rnea_columns_unchecked};
+use rnea_dynamics::{DynamicsWorkspace, aba_unchecked};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -43,21 +42,18 @@ fn main() {
         let vs: Vec<Vec<f64>> = (0..1000).map(|_| random_vector(n, -2.0, 2.0, &mut rng)).collect();
         let ts: Vec<Vec<f64>> = (0..1000).map(|_| random_vector(n, -2.0, 2.0, &mut rng)).collect();
         let mut ws = FdWorkspace::new(&r);
-        let mut aw = AbaWorkspace::new(&r);
+        let mut aw = DynamicsWorkspace::new(&r);
         let cols = time(|k| {
             let k = k % 1000;
-            fd_rnea_columns_unchecked(&r, &mut ws, black_box(&qs[k]), &vs[k], &ts[k], OPTS).unwrap();
-            black_box(ws.qdd());
+            black_box(fd_rnea_columns_unchecked(&r, &mut ws, black_box(&qs[k]), &vs[k], &ts[k], OPTS));
         });
         let crba = time(|k| {
             let k = k % 1000;
-            fd_crba_unchecked(&r, &mut ws, black_box(&qs[k]), &vs[k], &ts[k], OPTS).unwrap();
-            black_box(ws.qdd());
+            black_box(fd_crba_unchecked(&r, &mut ws, black_box(&qs[k]), &vs[k], &ts[k], OPTS));
         });
         let aba = time(|k| {
             let k = k % 1000;
-            aba_unchecked(&r, &mut aw, black_box(&qs[k]), &vs[k], &ts[k], OPTS);
-            black_box(aw.qdd());
+            black_box(aba_unchecked(&r, &mut aw, black_box(&qs[k]), &vs[k], &ts[k], OPTS));
         });
         println!(
             "{name:<11} {:>10.0} / {:>9.0} {:>10.0} / {:>9.0} {:>10.0} / {:>9.0}",
@@ -65,7 +61,7 @@ fn main() {
         );
         if std::env::var_os("FD_PARTS").is_some() {
             // the parts of CRBA + Cholesky: CRBA alone, bias (RNEA with q̈ = 0) alone
-            let mut dw = rnea_dynamics::DynamicsWorkspace::new(&r);
+            let mut dw = DynamicsWorkspace::new(&r);
             let m = time(|k| {
                 black_box(rnea_dynamics::crba_unchecked(&r, &mut dw, black_box(&qs[k % 1000]), Motors::Model));
             });

@@ -1,6 +1,7 @@
 //! Actuation: the joint torques τ_act(t, q, q̇) that drive a simulation.
 
-use dh_model::{ModelError, Robot};
+use dh_model::Robot;
+use linalg::check_vector;
 use rnea_dynamics::{DynamicsWorkspace, RneaOptions, rnea_unchecked};
 
 use crate::SimError;
@@ -38,16 +39,6 @@ impl<F: FnMut(f64, &[f64], &[f64], &mut [f64])> Actuation for F {
     }
 }
 
-fn check_len(what: &'static str, v: &[f64], n: usize) -> Result<(), SimError> {
-    if v.len() != n {
-        return Err(ModelError::DimensionMismatch { what, expected: n, got: v.len() }.into());
-    }
-    if let Some(index) = v.iter().position(|x| !x.is_finite()) {
-        return Err(ModelError::NonFiniteInput { what, index, value: v[index] }.into());
-    }
-    Ok(())
-}
-
 /// No actuation: τ_act = 0 (the arm moves under gravity and friction alone).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct ZeroTorque;
@@ -70,7 +61,7 @@ impl ConstantTorque {
     /// # Errors
     /// [`SimError::Input`] if `tau` has NaN/∞.
     pub fn new(tau: &[f64]) -> Result<Self, SimError> {
-        check_len("tau", tau, tau.len())?;
+        check_vector("tau", tau, tau.len())?;
         Ok(Self { tau: tau.to_vec() })
     }
 }
@@ -101,9 +92,9 @@ impl PdController {
     /// [`SimError::Input`] for lengths that differ or NaN/∞.
     pub fn new(q_ref: &[f64], kp: &[f64], kd: &[f64]) -> Result<Self, SimError> {
         let n = q_ref.len();
-        check_len("q_ref", q_ref, n)?;
-        check_len("kp", kp, n)?;
-        check_len("kd", kd, n)?;
+        check_vector("q_ref", q_ref, n)?;
+        check_vector("kp", kp, n)?;
+        check_vector("kd", kd, n)?;
         Ok(Self { q_ref: q_ref.to_vec(), kp: kp.to_vec(), kd: kd.to_vec() })
     }
 }
@@ -142,9 +133,9 @@ impl ComputedTorque {
     /// [`SimError::Input`] for vectors of the wrong length or with NaN/∞.
     pub fn new(robot: &Robot, q_ref: &[f64], kp: &[f64], kd: &[f64], opts: RneaOptions) -> Result<Self, SimError> {
         let n = robot.dof();
-        check_len("q_ref", q_ref, n)?;
-        check_len("kp", kp, n)?;
-        check_len("kd", kd, n)?;
+        check_vector("q_ref", q_ref, n)?;
+        check_vector("kp", kp, n)?;
+        check_vector("kd", kd, n)?;
         Ok(Self {
             robot: robot.clone(),
             ws: DynamicsWorkspace::new(robot),

@@ -1,42 +1,25 @@
+use rnea_dynamics::DynamicsError;
 use thiserror::Error;
 
-/// Errors of forward dynamics and simulation.
+/// Errors of forward dynamics and simulation. Each failure has one variant: bad input is
+/// always [`SimError::Input`], never nested in another variant.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum SimError {
-    /// A joint vector of the wrong length or with NaN/∞ (the model's check).
+    /// A joint vector of the wrong length or with NaN/∞, an actuation made for another number
+    /// of joints, or a workspace built for another robot size.
     #[error(transparent)]
-    Input(#[from] dh_model::ModelError),
-    /// An error of the inverse-dynamics layer (rnea-dynamics).
+    Input(#[from] linalg::InputError),
+    /// A failure of the rigid-body algorithms (rnea-dynamics) on valid input: the chosen
+    /// method does not support a feature of the model ([`DynamicsError::Unsupported`]), or a
+    /// joint has no inertia in the articulated-body recursion ([`DynamicsError::Singular`]).
+    /// Never an input error: converting a [`DynamicsError`] turns those into
+    /// [`SimError::Input`].
     #[error(transparent)]
-    Dynamics(#[from] rnea_dynamics::DynamicsError),
-    /// A dense factorisation failed (e.g. a mass matrix that is not positive definite).
+    Dynamics(DynamicsError),
+    /// A dense factorisation failed (a mass matrix that is not positive definite).
     #[error(transparent)]
     Linalg(#[from] linalg::LinalgError),
-    /// The workspace was built for a robot with another number of joints.
-    #[error("workspace built for {workspace} joints, robot has {robot}")]
-    WorkspaceMismatch {
-        /// Joints the workspace was built for.
-        workspace: usize,
-        /// Joints of the robot passed in.
-        robot: usize,
-    },
-    /// The chosen algorithm does not support a feature of the robot model.
-    #[error("{algorithm} does not support {feature}")]
-    Unsupported {
-        /// The algorithm (`"aba"`).
-        algorithm: &'static str,
-        /// The model feature it cannot represent.
-        feature: &'static str,
-    },
-    /// A joint has no inertia in the articulated-body recursion (D_i ≤ 0 or not finite).
-    #[error("joint {} has no effective inertia (D = {pivot:e})", joint + 1)]
-    Singular {
-        /// 0-based joint index.
-        joint: usize,
-        /// The articulated inertia D_i found.
-        pivot: f64,
-    },
     /// The simulated state, the acceleration or the actuation torque became NaN or infinite:
     /// the run stopped (typically an explicit integrator diverging with too large a step).
     #[error("simulation diverged at step {step} (t = {time} s): {what}[{index}] = {value}")]
@@ -75,4 +58,15 @@ pub enum SimError {
     /// Writing a trajectory failed.
     #[error("cannot write trajectory: {0}")]
     Io(String),
+}
+
+impl From<DynamicsError> for SimError {
+    /// Flattens a dynamics error: its input errors become [`SimError::Input`], the rest
+    /// [`SimError::Dynamics`].
+    fn from(e: DynamicsError) -> Self {
+        match e {
+            DynamicsError::Input(e) => SimError::Input(e),
+            e => SimError::Dynamics(e),
+        }
+    }
 }

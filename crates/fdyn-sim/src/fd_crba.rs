@@ -4,6 +4,7 @@
 use dh_model::Robot;
 use rnea_dynamics::{RneaOptions, crba_unchecked};
 
+use crate::workspace::{dense_forward_dynamics, qdd_or_nan};
 use crate::{FdWorkspace, SimError};
 
 /// Forward dynamics `q̈ = M(q)⁻¹·(τ − τ′(q, q̇))` with M(q) by the composite-rigid-body
@@ -16,8 +17,8 @@ use crate::{FdWorkspace, SimError};
 /// length `robot.dof()`; the result lands in [`FdWorkspace::qdd`].
 ///
 /// # Errors
-/// [`SimError::Input`], [`SimError::WorkspaceMismatch`]; [`SimError::Linalg`] if M is not
-/// positive definite.
+/// [`SimError::Input`] for a bad vector or a workspace built for another robot size;
+/// [`SimError::Linalg`] if M is not positive definite.
 pub fn fd_crba<'w>(
     robot: &Robot,
     ws: &'w mut FdWorkspace,
@@ -27,21 +28,21 @@ pub fn fd_crba<'w>(
     opts: RneaOptions,
 ) -> Result<&'w [f64], SimError> {
     ws.check(robot, q, qd, tau)?;
-    fd_crba_unchecked(robot, ws, q, qd, tau, opts)?;
+    dense_forward_dynamics(robot, ws, q, qd, tau, opts, crba_unchecked)?;
     Ok(&ws.qdd)
 }
 
-/// [`fd_crba`] without the input checks.
-///
-/// # Errors
-/// [`SimError::Linalg`] if M is not positive definite.
-pub fn fd_crba_unchecked(
+/// [`fd_crba`] without the input checks, for hot loops whose inputs are known to be valid:
+/// wrong lengths panic, NaN propagates, and a mass matrix that is not positive definite gives
+/// NaN accelerations instead of an error.
+pub fn fd_crba_unchecked<'w>(
     robot: &Robot,
-    ws: &mut FdWorkspace,
+    ws: &'w mut FdWorkspace,
     q: &[f64],
     qd: &[f64],
     tau: &[f64],
     opts: RneaOptions,
-) -> Result<(), SimError> {
-    crate::workspace::dense_forward_dynamics(robot, ws, q, qd, tau, opts, crba_unchecked)
+) -> &'w [f64] {
+    let r = dense_forward_dynamics(robot, ws, q, qd, tau, opts, crba_unchecked);
+    qdd_or_nan(ws, r)
 }

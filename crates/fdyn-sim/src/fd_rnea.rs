@@ -5,6 +5,7 @@
 use dh_model::Robot;
 use rnea_dynamics::{RneaOptions, mass_matrix_rnea_unchecked};
 
+use crate::workspace::{dense_forward_dynamics, qdd_or_nan};
 use crate::{FdWorkspace, SimError};
 
 /// Forward dynamics `q̈ = M(q)⁻¹·(τ − τ′(q, q̇))` with M(q) from n RNEA columns
@@ -22,8 +23,8 @@ use crate::{FdWorkspace, SimError};
 /// O(n²)). The result lands in the workspace ([`FdWorkspace::qdd`]).
 ///
 /// # Errors
-/// [`SimError::Input`], [`SimError::WorkspaceMismatch`]; [`SimError::Linalg`] if M is not
-/// positive definite (a joint without inertia).
+/// [`SimError::Input`] for a bad vector or a workspace built for another robot size;
+/// [`SimError::Linalg`] if M is not positive definite (a joint without inertia).
 pub fn fd_rnea_columns<'w>(
     robot: &Robot,
     ws: &'w mut FdWorkspace,
@@ -33,22 +34,20 @@ pub fn fd_rnea_columns<'w>(
     opts: RneaOptions,
 ) -> Result<&'w [f64], SimError> {
     ws.check(robot, q, qd, tau)?;
-    fd_rnea_columns_unchecked(robot, ws, q, qd, tau, opts)?;
+    dense_forward_dynamics(robot, ws, q, qd, tau, opts, mass_matrix_rnea_unchecked)?;
     Ok(&ws.qdd)
 }
 
-/// [`fd_rnea_columns`] without the input checks (wrong lengths panic, NaN propagates into a
-/// [`SimError::Linalg`] or the result).
-///
-/// # Errors
-/// [`SimError::Linalg`] if M is not positive definite.
-pub fn fd_rnea_columns_unchecked(
+/// [`fd_rnea_columns`] without the input checks (as [`fd_crba_unchecked`](crate::fd_crba_unchecked):
+/// wrong lengths panic, NaN propagates, an indefinite M gives NaN accelerations).
+pub fn fd_rnea_columns_unchecked<'w>(
     robot: &Robot,
-    ws: &mut FdWorkspace,
+    ws: &'w mut FdWorkspace,
     q: &[f64],
     qd: &[f64],
     tau: &[f64],
     opts: RneaOptions,
-) -> Result<(), SimError> {
-    crate::workspace::dense_forward_dynamics(robot, ws, q, qd, tau, opts, mass_matrix_rnea_unchecked)
+) -> &'w [f64] {
+    let r = dense_forward_dynamics(robot, ws, q, qd, tau, opts, mass_matrix_rnea_unchecked);
+    qdd_or_nan(ws, r)
 }

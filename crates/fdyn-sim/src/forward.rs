@@ -1,9 +1,12 @@
 //! Forward dynamics by a method chosen at run time.
 
 use dh_model::Robot;
-use rnea_dynamics::RneaOptions;
+use rnea_dynamics::{
+    DynamicsError, RneaOptions, aba_supports, aba_unchecked, crba_unchecked, mass_matrix_rnea_unchecked,
+};
 
-use crate::{FdWorkspace, SimError, aba_supports, aba_unchecked, fd_crba_unchecked, fd_rnea_columns_unchecked};
+use crate::workspace::{dense_forward_dynamics, qdd_or_nan};
+use crate::{FdWorkspace, SimError};
 
 /// How forward dynamics is computed. All methods give the same q̈ to rounding (≈ 1e-12
 /// relative on the reference robots).
@@ -13,27 +16,22 @@ pub enum FdMethod {
     RneaColumns,
     /// CRBA + Cholesky ([`fd_crba`](crate::fd_crba)), O(n³) but with a small constant.
     Crba,
-    /// Articulated-body algorithm ([`aba`](crate::aba)), O(n); not for the full rotor model.
+    /// Articulated-body algorithm ([`aba`](rnea_dynamics::aba)), O(n); not for the full rotor
+    /// model.
     Aba,
-    /// ABA where it supports the model and n ≥ [`AUTO_ABA_MIN_DOF`], CRBA + Cholesky otherwise
-    /// (the full rotor model).
+    /// ABA where it supports the model, CRBA + Cholesky otherwise (the full rotor model). The
+    /// DH-specialised ABA is faster than CRBA + Cholesky on every benchmarked robot (puma560,
+    /// panda, planar chains of 1 … 100 links: `cargo xtask bench`), so no size threshold.
     #[default]
     Auto,
 }
-
-/// Smallest number of joints from which [`FdMethod::Auto`] takes the ABA. Measured
-/// (`cargo bench --bench forward_dynamics`, and the `fd_timing` example) on puma560, panda and
-/// planar chains of 3 … 100 links, the DH-specialised ABA is faster than CRBA + Cholesky at
-/// every size (planar3: ≈ 250 vs 290 ns; puma560: ≈ 590 vs 780 ns), so it is taken whenever it
-/// supports the model.
-pub const AUTO_ABA_MIN_DOF: usize = 1;
 
 impl FdMethod {
     /// The concrete method `self` stands for on `robot` with `opts` (resolves `Auto`).
     #[must_use]
     pub fn resolve(self, robot: &Robot, opts: RneaOptions) -> FdMethod {
         match self {
-            FdMethod::Auto if robot.dof() >= AUTO_ABA_MIN_DOF && aba_supports(robot, opts) => FdMethod::Aba,
+            FdMethod::Auto if aba_supports(robot, opts) => FdMethod::Aba,
             FdMethod::Auto => FdMethod::Crba,
             m => m,
         }
@@ -71,9 +69,10 @@ impl std::str::FromStr for FdMethod {
 /// The result (rad/s² or m/s², length n) lands in [`FdWorkspace::qdd`].
 ///
 /// # Errors
-/// [`SimError::Input`], [`SimError::WorkspaceMismatch`], [`SimError::Linalg`] (M not positive
-/// definite), and for [`FdMethod::Aba`] [`SimError::Unsupported`] (full rotor model) or
-/// [`SimError::Singular`].
+/// [`SimError::Input`] for a bad vector or a workspace built for another robot size,
+/// [`SimError::Linalg`] (M not positive definite), and for [`FdMethod::Aba`]
+/// [`SimError::Dynamics`]: [`DynamicsError::Unsupported`] (full rotor model) or
+/// [`DynamicsError::Singular`].
 pub fn forward_dynamics<'w>(
     robot: &Robot,
     ws: &'w mut FdWorkspace,
@@ -84,20 +83,49 @@ pub fn forward_dynamics<'w>(
     opts: RneaOptions,
 ) -> Result<&'w [f64], SimError> {
     ws.check(robot, q, qd, tau)?;
-    let method = method.resolve(robot, opts);
-    if method == FdMethod::Aba && !aba_supports(robot, opts) {
-        return Err(SimError::Unsupported { algorithm: "aba", feature: "the full rotor model (rotor coupling)" });
-    }
-    forward_dynamics_unchecked(robot, ws, method, q, qd, tau, opts)?;
+    let method = resolve_supported(method, robot, opts)?;
+    forward_dynamics_core(robot, ws, method, q, qd, tau, opts)?;
     Ok(&ws.qdd)
 }
 
-/// [`forward_dynamics`] without the input checks; `method` must be resolved already (`Auto`
-/// is resolved here again) and supported.
+/// [`forward_dynamics`] without the input checks, for hot loops whose inputs are known to be
+/// valid (`method` must be supported; `Auto` is resolved here again): wrong lengths panic, NaN
+/// propagates, and where the checked form reports a numerical failure (M not positive
+/// definite, a joint without inertia) every acceleration is NaN.
+pub fn forward_dynamics_unchecked<'w>(
+    robot: &Robot,
+    ws: &'w mut FdWorkspace,
+    method: FdMethod,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    opts: RneaOptions,
+) -> &'w [f64] {
+    let r = forward_dynamics_core(robot, ws, method, q, qd, tau, opts);
+    qdd_or_nan(ws, r)
+}
+
+/// `method` resolved on `robot` with `opts`, if it supports them.
 ///
 /// # Errors
-/// [`SimError::Linalg`] (M not positive definite), [`SimError::Singular`] (ABA, D_i ≤ 0).
-pub fn forward_dynamics_unchecked(
+/// [`DynamicsError::Unsupported`] for [`FdMethod::Aba`] on a model it does not support.
+pub(crate) fn resolve_supported(method: FdMethod, robot: &Robot, opts: RneaOptions) -> Result<FdMethod, SimError> {
+    let method = method.resolve(robot, opts);
+    if method == FdMethod::Aba && !aba_supports(robot, opts) {
+        return Err(
+            DynamicsError::Unsupported { algorithm: "aba", feature: "the full rotor model (rotor coupling)" }.into()
+        );
+    }
+    Ok(method)
+}
+
+/// The evaluation behind [`forward_dynamics`], [`forward_dynamics_unchecked`] and the
+/// simulator: no input checks, numerical failures reported.
+///
+/// # Errors
+/// [`SimError::Linalg`] (M not positive definite), [`SimError::Dynamics`] with
+/// [`DynamicsError::Singular`] (ABA, D_i ≤ 0).
+pub(crate) fn forward_dynamics_core(
     robot: &Robot,
     ws: &mut FdWorkspace,
     method: FdMethod,
@@ -107,15 +135,12 @@ pub fn forward_dynamics_unchecked(
     opts: RneaOptions,
 ) -> Result<(), SimError> {
     match method.resolve(robot, opts) {
-        FdMethod::RneaColumns => fd_rnea_columns_unchecked(robot, ws, q, qd, tau, opts),
-        FdMethod::Crba | FdMethod::Auto => fd_crba_unchecked(robot, ws, q, qd, tau, opts),
+        FdMethod::RneaColumns => dense_forward_dynamics(robot, ws, q, qd, tau, opts, mass_matrix_rnea_unchecked),
+        FdMethod::Crba | FdMethod::Auto => dense_forward_dynamics(robot, ws, q, qd, tau, opts, crba_unchecked),
         FdMethod::Aba => {
-            aba_unchecked(robot, &mut ws.aba, q, qd, tau, opts);
-            if let Some(joint) = ws.aba.d_pivots().iter().position(|d| !d.is_finite() || *d <= 0.0) {
-                return Err(SimError::Singular { joint, pivot: ws.aba.d_pivots()[joint] });
-            }
-            ws.qdd.copy_from_slice(ws.aba.qdd());
-            Ok(())
+            let qdd = aba_unchecked(robot, &mut ws.dynamics, q, qd, tau, opts);
+            ws.qdd.copy_from_slice(qdd);
+            Ok(ws.dynamics.check_articulated_inertias()?)
         }
     }
 }

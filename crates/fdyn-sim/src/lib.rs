@@ -6,15 +6,18 @@
 //!   from RNEA with q̈ = 0, then a Cholesky **solve** (the seed inverts M; a solve is cheaper,
 //!   backward stable and reports an indefinite M; see [`fd_rnea_columns`]). O(n³).
 //! * [`fd_crba`]: M(q) by the composite-rigid-body algorithm (Featherstone 2008, ch. 6) + Cholesky.
-//! * [`aba`]: the articulated-body algorithm (Featherstone 2008, ch. 7), O(n), DH-specialised:
-//!   rigid links, reflected rotor inertia G²·Jm (armature) and rotor masses. Siciliano's full
-//!   rotor model (2009, §7.5: rotor spin coupled with the carrying link) is refused with
-//!   [`SimError::Unsupported`], never ignored; RNEA columns and CRBA support it.
+//! * [`FdMethod::Aba`]: the articulated-body algorithm of rnea-dynamics
+//!   ([`rnea_dynamics::aba`], Featherstone 2008, ch. 7), O(n), DH-specialised: rigid links,
+//!   reflected rotor inertia G²·Jm (armature) and rotor masses. Siciliano's full rotor model
+//!   (2009, §7.5: rotor spin coupled with the carrying link) is refused with
+//!   [`DynamicsError::Unsupported`] (as [`SimError::Dynamics`]), never ignored; RNEA columns
+//!   and CRBA support it.
 //!
 //! All three agree to 1e-10 with each other and with the reference data (`qdd_fd`,
 //! `qdd_fd_rigid` of every file and case), and `RNEA(q, q̇, FD(q, q̇, τ)) = τ` to 1e-10 on
 //! random robots. [`forward_dynamics`] picks one at run time ([`FdMethod`]); every buffer lives in
-//! an [`FdWorkspace`] (or [`AbaWorkspace`]) built once, and no call allocates.
+//! an [`FdWorkspace`] built once, and no call allocates. This crate owns what integrates over
+//! time; every rigid-body algorithm it calls lives in rnea-dynamics.
 //!
 //! # Simulation
 //! A [`Simulator`] owns the robot, the workspaces and the integrator's stage buffers:
@@ -101,7 +104,6 @@
 //! ```
 #![warn(missing_docs)]
 
-mod aba;
 mod actuation;
 mod dopri5;
 mod error;
@@ -117,14 +119,13 @@ mod stick_slip;
 mod trajectory;
 mod workspace;
 
-pub use aba::{AbaWorkspace, aba, aba_supports, aba_unchecked};
 pub use actuation::{Actuation, ComputedTorque, ConstantTorque, PdController, ZeroTorque};
 pub use error::SimError;
 pub use fd_crba::{fd_crba, fd_crba_unchecked};
 pub use fd_rnea::{fd_rnea_columns, fd_rnea_columns_unchecked};
-pub use forward::{AUTO_ABA_MIN_DOF, FdMethod, forward_dynamics, forward_dynamics_unchecked};
+pub use forward::{FdMethod, forward_dynamics, forward_dynamics_unchecked};
 pub use integrator::{Dopri5Options, Integrator};
-pub use rnea_dynamics::{Motors, RneaOptions};
+pub use rnea_dynamics::{DynamicsError, Motors, RneaOptions};
 pub use simulator::{SimOptions, Simulator};
 pub use trajectory::Trajectory;
 pub use workspace::FdWorkspace;

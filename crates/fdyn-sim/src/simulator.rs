@@ -2,18 +2,17 @@
 //! with every buffer allocated once.
 
 use dh_model::Robot;
-use linalg::Mat;
+use linalg::{InputError, Mat};
 use rnea_dynamics::{RneaOptions, kinetic_energy, potential_energy};
 
 use crate::dopri5::{Dopri5Buffers, dopri5_advance};
 use crate::euler::euler_step;
+use crate::forward::resolve_supported;
 use crate::integrator::Rhs;
 use crate::rk4::{Rk4Buffers, rk4_step};
 use crate::semi_implicit::semi_implicit_step;
-use crate::stick_slip::{band_excess, locked_accelerations};
-use crate::{
-    Actuation, FdMethod, FdWorkspace, Integrator, SimError, Trajectory, aba_supports, forward_dynamics_unchecked,
-};
+use crate::stick_slip::Plant;
+use crate::{Actuation, FdMethod, FdWorkspace, Integrator, SimError, Trajectory};
 
 /// Options of a simulation. [`Default`]: RK4, Δt = 1 ms, 10 s, every step recorded, automatic
 /// forward-dynamics method, the full model (gravity, friction, rotors), stick–slip on.
@@ -100,43 +99,6 @@ impl SimOptions {
     }
 }
 
-/// The dynamics as the integrators see them, `ẏ = f(t, y)` with `y = (q, q̇, D, W)`.
-#[derive(Debug)]
-struct Plant {
-    robot: Robot,
-    n: usize,
-    method: FdMethod,
-    model: RneaOptions,
-    /// The model without friction: what forward dynamics evaluates (friction is added here).
-    inner: RneaOptions,
-    friction: bool,
-    stick_slip: bool,
-    fd: FdWorkspace,
-    masked: Mat,
-    /// Joints locked by static friction (q̇_i = q̈_i = 0).
-    stuck: Vec<bool>,
-    any_stuck: bool,
-    /// Direction a joint at q̇_i = 0 that is not stuck moves in (±1, 0 unknown): selects its
-    /// Coulomb level.
-    zero_dir: Vec<f64>,
-    /// Coulomb direction of each free joint, frozen for the current step (±1, or 0): the sign
-    /// of q̇_i at the step's start (or `zero_dir`). Keeps the right-hand side smooth within a
-    /// step; zero crossings are handled between steps.
-    dir: Vec<f64>,
-    /// Joints with a Coulomb level on either side.
-    coulomb: Vec<bool>,
-    /// Actuation torque, friction torque and net torque of the last evaluation.
-    tau: Vec<f64>,
-    fric: Vec<f64>,
-    net: Vec<f64>,
-    /// Scratch for stick–slip decisions.
-    cand: Vec<bool>,
-    qd_saved: Vec<f64>,
-    /// Step being taken (1-based) and its start time, for error reports.
-    step: usize,
-    step_t: f64,
-}
-
 struct Eval<'a> {
     plant: &'a mut Plant,
     act: &'a mut dyn Actuation,
@@ -145,204 +107,6 @@ struct Eval<'a> {
 impl Rhs for Eval<'_> {
     fn eval(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), SimError> {
         self.plant.eval(self.act, t, y, dy)
-    }
-}
-
-impl Plant {
-    fn non_finite(&self, what: &'static str, v: &[f64]) -> Result<(), SimError> {
-        match v.iter().position(|x| !x.is_finite()) {
-            Some(index) => {
-                Err(SimError::NonFinite { step: self.step, time: self.step_t, what, index, value: v[index] })
-            }
-            None => Ok(()),
-        }
-    }
-
-    /// Friction torques of the free joints at `qd` (stuck joints: 0, overwritten by the solve):
-    /// viscous at `qd`, Coulomb at the level of the frozen direction (with stick–slip) or of
-    /// sign(q̇) (the plain law without it).
-    fn friction_torques(&mut self, qd: &[f64]) {
-        if !self.friction {
-            self.fric.fill(0.0);
-            return;
-        }
-        for (i, j) in self.robot.joints().iter().enumerate() {
-            self.fric[i] = if self.stuck[i] {
-                0.0
-            } else if !self.stick_slip {
-                j.friction(qd[i])
-            } else {
-                let [tp, tn] = j.coulomb_link_side();
-                let c = if self.dir[i] > 0.0 {
-                    tp
-                } else if self.dir[i] < 0.0 {
-                    tn
-                } else {
-                    0.0
-                };
-                j.viscous_link_side() * qd[i] + c
-            };
-        }
-    }
-
-    /// Freezes the Coulomb direction of every joint for the next step.
-    fn set_dirs(&mut self, qd: &[f64]) {
-        for i in 0..self.n {
-            self.dir[i] = if self.stuck[i] {
-                0.0
-            } else if qd[i] != 0.0 {
-                qd[i].signum()
-            } else {
-                self.zero_dir[i]
-            };
-        }
-    }
-
-    /// q̈ at (t, q, q̇) into `self.fd.qdd`, `self.tau` and `self.fric` updated.
-    fn accelerations(&mut self, act: &mut dyn Actuation, t: f64, q: &[f64], qd: &[f64]) -> Result<(), SimError> {
-        self.non_finite("q", q)?;
-        self.non_finite("qd", qd)?;
-        act.torque(t, q, qd, &mut self.tau);
-        self.non_finite("tau", &self.tau)?;
-        self.friction_torques(qd);
-        if self.any_stuck {
-            locked_accelerations(
-                &self.robot,
-                &mut self.fd,
-                &mut self.masked,
-                &self.stuck,
-                q,
-                qd,
-                &self.tau,
-                &mut self.fric,
-                self.inner,
-            )?;
-        } else {
-            for i in 0..self.n {
-                self.net[i] = self.tau[i] - self.fric[i];
-            }
-            forward_dynamics_unchecked(&self.robot, &mut self.fd, self.method, q, qd, &self.net, self.inner)?;
-        }
-        let qdd = &self.fd.qdd;
-        self.non_finite("qdd", qdd)
-    }
-
-    fn eval(&mut self, act: &mut dyn Actuation, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), SimError> {
-        let n = self.n;
-        let (q, qd) = (&y[..n], &y[n..2 * n]);
-        self.accelerations(act, t, q, qd)?;
-        dy[..n].copy_from_slice(qd);
-        dy[n..2 * n].copy_from_slice(&self.fd.qdd);
-        let mut p_fric = 0.0;
-        let mut p_act = 0.0;
-        for i in 0..n {
-            p_fric += self.fric[i] * qd[i];
-            p_act += self.tau[i] * qd[i];
-        }
-        dy[2 * n] = p_fric;
-        dy[2 * n + 1] = p_act;
-        Ok(())
-    }
-
-    /// Stick–slip decisions at a step boundary (see [`crate::stick_slip`]), against the
-    /// directions frozen for the step just taken; `forced`: joints whose velocity zero was
-    /// located here (they stop, then stick or break away from rest). Freezes the directions
-    /// for the next step. Returns whether the state or the stuck set changed.
-    fn update_stick(
-        &mut self,
-        act: &mut dyn Actuation,
-        t: f64,
-        y: &mut [f64],
-        forced: Option<&[bool]>,
-    ) -> Result<bool, SimError> {
-        let n = self.n;
-        if !(self.friction && self.stick_slip) {
-            self.set_dirs(&y[n..2 * n]);
-            return Ok(false);
-        }
-        let mut any = false;
-        for i in 0..n {
-            let v = y[n + i];
-            let crossed = self.dir[i] != 0.0 && v * self.dir[i] <= 0.0;
-            let f = forced.is_some_and(|f| f[i]);
-            self.cand[i] = self.coulomb[i] && (self.stuck[i] || v == 0.0 || crossed || f);
-            any |= self.cand[i];
-        }
-        if !any {
-            self.set_dirs(&y[n..2 * n]);
-            return Ok(false);
-        }
-        let (q, rest) = y.split_at_mut(n);
-        let qd = &mut rest[..n];
-        self.qd_saved.copy_from_slice(qd);
-        let mut reset = false;
-        for i in 0..n {
-            if self.cand[i] && qd[i] != 0.0 {
-                qd[i] = 0.0;
-                reset = true;
-            }
-        }
-        let mut changed = reset;
-        loop {
-            for i in 0..n {
-                if self.stuck[i] != self.cand[i] {
-                    changed = true;
-                }
-                self.stuck[i] = self.cand[i];
-            }
-            self.any_stuck = self.stuck.iter().any(|s| *s);
-            if !self.any_stuck {
-                break;
-            }
-            act.torque(t, q, qd, &mut self.tau);
-            self.non_finite("tau", &self.tau)?;
-            self.set_dirs(qd);
-            self.friction_torques(qd);
-            locked_accelerations(
-                &self.robot,
-                &mut self.fd,
-                &mut self.masked,
-                &self.stuck,
-                q,
-                qd,
-                &self.tau,
-                &mut self.fric,
-                self.inner,
-            )?;
-            let mut worst = None;
-            let mut worst_excess = 0.0;
-            for (i, j) in self.robot.joints().iter().enumerate() {
-                if self.stuck[i] {
-                    let e = band_excess(self.fric[i], j.coulomb_link_side());
-                    if e > worst_excess {
-                        worst_excess = e;
-                        worst = Some(i);
-                    }
-                }
-            }
-            let Some(i) = worst else { break };
-            self.cand[i] = false;
-            if self.qd_saved[i] != 0.0 && !forced.is_some_and(|f| f[i]) {
-                // a genuine reversal: keep the velocity the step produced
-                qd[i] = self.qd_saved[i];
-                self.zero_dir[i] = 0.0;
-            } else {
-                self.zero_dir[i] = self.fric[i].signum();
-            }
-        }
-        for i in 0..n {
-            if self.stuck[i] {
-                self.zero_dir[i] = 0.0;
-            }
-        }
-        self.set_dirs(qd);
-        if reset {
-            // kinetic energy removed by zeroing the residual velocities counts as dissipated
-            let k_before = kinetic_energy(&self.robot, &mut self.fd.dynamics, q, &self.qd_saved, self.model.motors)?;
-            let k_after = kinetic_energy(&self.robot, &mut self.fd.dynamics, q, qd, self.model.motors)?;
-            y[2 * n] += k_before - k_after;
-        }
-        Ok(changed)
     }
 }
 
@@ -385,21 +149,20 @@ impl Simulator {
     ///
     /// # Errors
     /// [`SimError::InvalidOption`] for a non-positive Δt, a negative duration, `record_every = 0`
-    /// or non-positive tolerances; [`SimError::Unsupported`] for [`FdMethod::Aba`] on a model
-    /// it does not support.
+    /// or non-positive tolerances; [`SimError::Dynamics`]
+    /// ([`DynamicsError::Unsupported`](crate::DynamicsError::Unsupported)) for
+    /// [`FdMethod::Aba`] on a model it does not support.
     pub fn new(robot: &Robot, opts: SimOptions) -> Result<Self, SimError> {
         opts.validate()?;
         let inner = RneaOptions { friction: false, ..opts.model };
-        if opts.fd_method == FdMethod::Aba && !aba_supports(robot, inner) {
-            return Err(SimError::Unsupported { algorithm: "aba", feature: "the full rotor model (rotor coupling)" });
-        }
+        let method = resolve_supported(opts.fd_method, robot, inner)?;
         let n = robot.dof();
         let len = 2 * n + 2;
         let coulomb = robot.joints().iter().map(|j| j.coulomb_link_side() != [0.0, 0.0]).collect();
         let plant = Plant {
             robot: robot.clone(),
             n,
-            method: opts.fd_method.resolve(robot, inner),
+            method,
             model: opts.model,
             inner,
             friction: opts.model.friction && robot.has_friction(),
@@ -534,8 +297,8 @@ impl Simulator {
         robot.check_vector("q0", q0)?;
         robot.check_vector("qd0", qd0)?;
         let n = robot.dof();
-        if let Some(m) = actuation.dof().filter(|m| *m != n) {
-            return Err(dh_model::ModelError::DimensionMismatch { what: "actuation", expected: n, got: m }.into());
+        if let Some(got) = actuation.dof().filter(|m| *m != n) {
+            return Err(InputError::DimensionMismatch { what: "actuation", expected: n, got }.into());
         }
         self.y[..n].copy_from_slice(q0);
         self.y[n..2 * n].copy_from_slice(qd0);

@@ -2,18 +2,16 @@ use dh_model::Robot;
 use linalg::{AutoBackend, DenseBackend, Mat};
 use rnea_dynamics::{DynamicsWorkspace, Motors, RneaOptions, bias_torques_unchecked};
 
-use crate::{AbaWorkspace, SimError};
+use crate::SimError;
 
-/// Every buffer of the forward-dynamics algorithms for one robot size: the inverse-dynamics
-/// workspace (RNEA, CRBA, energies), the articulated-body buffers, a Cholesky backend sized
-/// once, and the result. Built once; no forward-dynamics call allocates afterwards.
+/// Every buffer of the forward-dynamics algorithms for one robot size: the rigid-body
+/// workspace (RNEA, CRBA, ABA, energies), a Cholesky backend sized once, and the result.
+/// Built once; no forward-dynamics call allocates afterwards.
 #[derive(Debug)]
 pub struct FdWorkspace {
     pub(crate) n: usize,
-    /// Inverse-dynamics buffers (rnea-dynamics).
+    /// Rigid-body buffers (rnea-dynamics: RNEA, CRBA, ABA).
     pub(crate) dynamics: DynamicsWorkspace,
-    /// Articulated-body buffers.
-    pub(crate) aba: AbaWorkspace,
     /// Dense Cholesky factor storage.
     pub(crate) backend: AutoBackend,
     /// A copy of M(q) that callers may modify (locked joints in the simulator), n × n.
@@ -32,8 +30,7 @@ impl FdWorkspace {
         Self {
             n,
             dynamics: DynamicsWorkspace::new(robot),
-            aba: AbaWorkspace::new(robot),
-            backend: AutoBackend::with_capacity(n, 1),
+            backend: AutoBackend::with_capacity(n),
             mass: Mat::zeros(n, n),
             bias: vec![0.0; n],
             qdd: vec![0.0; n],
@@ -52,15 +49,13 @@ impl FdWorkspace {
         &self.qdd
     }
 
-    /// The inverse-dynamics workspace inside (for energies, RNEA round trips).
+    /// The rigid-body workspace inside (for energies, RNEA round trips).
     pub fn dynamics(&mut self) -> &mut DynamicsWorkspace {
         &mut self.dynamics
     }
 
     pub(crate) fn check(&self, robot: &Robot, q: &[f64], qd: &[f64], tau: &[f64]) -> Result<(), SimError> {
-        if self.n != robot.dof() {
-            return Err(SimError::WorkspaceMismatch { workspace: self.n, robot: robot.dof() });
-        }
+        linalg::check_workspace(self.n, robot.dof())?;
         robot.check_vector("q", q)?;
         robot.check_vector("qd", qd)?;
         robot.check_vector("tau", tau)?;
@@ -74,6 +69,9 @@ pub(crate) type MassMatrixFn = for<'w> fn(&Robot, &'w mut DynamicsWorkspace, &[f
 /// The dense forward-dynamics body shared by [`fd_crba`](crate::fd_crba) and
 /// [`fd_rnea_columns`](crate::fd_rnea_columns): τ′ by one RNEA pass with q̈ = 0 into
 /// `ws.bias`, M by `mass`, then `q̈ = M⁻¹(τ − τ′)` by a Cholesky solve into `ws.qdd`.
+///
+/// # Errors
+/// [`SimError::Linalg`] if M is not positive definite.
 pub(crate) fn dense_forward_dynamics(
     robot: &Robot,
     ws: &mut FdWorkspace,
@@ -92,4 +90,15 @@ pub(crate) fn dense_forward_dynamics(
     ws.backend.cholesky(m)?;
     ws.backend.cholesky_solve_in_place(&mut ws.qdd)?;
     Ok(())
+}
+
+/// What an `_unchecked` forward-dynamics twin returns: the accelerations of a successful
+/// evaluation, or NaN in every entry where the checked form reports a numerical failure (a
+/// mass matrix that is not positive definite, a joint without inertia).
+#[inline]
+pub(crate) fn qdd_or_nan(ws: &mut FdWorkspace, r: Result<(), SimError>) -> &[f64] {
+    if r.is_err() {
+        ws.qdd.fill(f64::NAN);
+    }
+    &ws.qdd
 }

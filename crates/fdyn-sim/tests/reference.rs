@@ -4,8 +4,9 @@
 use dh_model::{
     RandomRobotOptions, RotorModel, SplitMix64, load_reference, random_configuration, random_robot, random_vector,
 };
-use fdyn_sim::{FdMethod, FdWorkspace, RneaOptions, SimError, aba_supports, forward_dynamics};
-use rnea_dynamics::{DynamicsWorkspace, rnea};
+use fdyn_sim::{DynamicsError, FdMethod, FdWorkspace, RneaOptions, SimError, forward_dynamics};
+use linalg::InputError;
+use rnea_dynamics::{DynamicsWorkspace, aba_supports, rnea};
 
 fn rel(a: &[f64], b: &[f64]) -> f64 {
     let scale = 1.0 + b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
@@ -40,7 +41,11 @@ fn every_method_matches_qdd_fd_and_qdd_fd_rigid() {
                     let want = case.vector(key).unwrap();
                     let got = forward_dynamics(robot, &mut ws, method, &case.q, &case.qd, &case.tau_in, opts);
                     if method == FdMethod::Aba && !aba_supports(robot, opts) {
-                        assert!(matches!(got, Err(SimError::Unsupported { .. })), "{}: {got:?}", path.display());
+                        assert!(
+                            matches!(got, Err(SimError::Dynamics(DynamicsError::Unsupported { .. }))),
+                            "{}: {got:?}",
+                            path.display()
+                        );
                         continue;
                     }
                     let got = got.unwrap();
@@ -82,7 +87,7 @@ fn methods_agree_and_round_trip_through_rnea_on_random_robots() {
                 for method in [FdMethod::RneaColumns, FdMethod::Aba] {
                     match forward_dynamics(&robot, &mut ws, method, &q, &qd, &tau, opts) {
                         Ok(qdd) => assert!(rel(qdd, &base) < 1e-10, "seed {seed} {method:?}: {:e}", rel(qdd, &base)),
-                        Err(SimError::Unsupported { .. }) => {
+                        Err(SimError::Dynamics(DynamicsError::Unsupported { .. })) => {
                             assert!(method == FdMethod::Aba && !aba_supports(&robot, opts));
                         }
                         Err(e) => panic!("seed {seed} {method:?}: {e}"),
@@ -101,15 +106,18 @@ fn bad_inputs_are_errors() {
     for method in METHODS {
         assert!(matches!(
             forward_dynamics(&robot, &mut ws, method, &[0.0; 5], &z, &z, RneaOptions::FULL),
-            Err(SimError::Input(_))
+            Err(SimError::Input(InputError::DimensionMismatch { what: "q", expected: 6, got: 5 }))
         ));
         let mut nan = z;
         nan[3] = f64::NAN;
-        assert!(forward_dynamics(&robot, &mut ws, method, &z, &nan, &z, RneaOptions::FULL).is_err());
+        assert!(matches!(
+            forward_dynamics(&robot, &mut ws, method, &z, &nan, &z, RneaOptions::FULL),
+            Err(SimError::Input(InputError::NonFinite { what: "qd", index: 3, .. }))
+        ));
         let other = dh_model::Robot::builtin("planar3").unwrap();
         assert!(matches!(
             forward_dynamics(&other, &mut ws, method, &[0.0; 3], &[0.0; 3], &[0.0; 3], RneaOptions::FULL),
-            Err(SimError::WorkspaceMismatch { .. })
+            Err(SimError::Input(InputError::WorkspaceMismatch { workspace: 6, robot: 3 }))
         ));
     }
     // the full rotor model with coupling: ABA refuses, the others handle it
@@ -117,6 +125,7 @@ fn bad_inputs_are_errors() {
     let mut ws = FdWorkspace::new(&pendulum);
     let z = [0.0; 3];
     let e = forward_dynamics(&pendulum, &mut ws, FdMethod::Aba, &z, &z, &z, RneaOptions::FULL).unwrap_err();
+    assert!(matches!(e, SimError::Dynamics(DynamicsError::Unsupported { algorithm: "aba", .. })), "{e:?}");
     assert!(e.to_string().contains("full rotor model"), "{e}");
     assert_eq!(FdMethod::Auto.resolve(&pendulum, RneaOptions::FULL), FdMethod::Crba);
     assert!(forward_dynamics(&pendulum, &mut ws, FdMethod::Aba, &z, &z, &z, RneaOptions::RIGID).is_ok());

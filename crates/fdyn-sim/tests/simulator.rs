@@ -2,8 +2,8 @@
 
 use dh_model::{Robot, SplitMix64, random_configuration, random_vector};
 use fdyn_sim::{
-    ComputedTorque, ConstantTorque, Dopri5Options, FdMethod, Integrator, PdController, RneaOptions, SimError,
-    SimOptions, Simulator, Trajectory, ZeroTorque,
+    ComputedTorque, ConstantTorque, Dopri5Options, DynamicsError, FdMethod, Integrator, PdController, RneaOptions,
+    SimError, SimOptions, Simulator, Trajectory, ZeroTorque,
 };
 
 fn planar3() -> Robot {
@@ -102,7 +102,10 @@ fn invalid_options_and_inputs_are_errors() {
     }
     let p3 = Robot::builtin("pendulum3").unwrap();
     let aba = SimOptions { fd_method: FdMethod::Aba, ..SimOptions::default() };
-    assert!(matches!(Simulator::new(&p3, aba), Err(SimError::Unsupported { algorithm: "aba", .. })));
+    assert!(matches!(
+        Simulator::new(&p3, aba),
+        Err(SimError::Dynamics(DynamicsError::Unsupported { algorithm: "aba", .. }))
+    ));
     assert_eq!(Simulator::new(&p3, SimOptions::default()).unwrap().fd_method(), FdMethod::Crba);
     assert_eq!(Simulator::new(&r, SimOptions::default()).unwrap().fd_method(), FdMethod::Aba);
 

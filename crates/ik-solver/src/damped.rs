@@ -3,7 +3,7 @@
 //! contiguous Jacobian columns, which for the 6 × 6 systems of robot arms is several times
 //! faster than indexing a general matrix view entry by entry.
 
-use linalg::{DenseBackend, Mat};
+use linalg::{DenseBackend, Mat, NativeBackend};
 
 /// Buffers of the damped solve.
 #[derive(Debug, Clone)]
@@ -22,9 +22,9 @@ impl DampedSolve {
     /// `out = Jᵀ·(J·Jᵀ + λ·I)⁻¹·r`, with J the first `m` rows of `j` (6 × n), `r` of length m,
     /// `out` of length n and `lambda = λ` (the squared damping factor, ≥ 0). Returns false if
     /// the system could not be factored (λ = 0 with a rank-deficient J, or NaN/∞ entries).
-    pub(crate) fn solve<B: DenseBackend>(
+    pub(crate) fn solve(
         &mut self,
-        backend: &mut B,
+        backend: &mut NativeBackend,
         j: &Mat,
         m: usize,
         r: &[f64],
@@ -78,12 +78,11 @@ pub(crate) fn mul_j(j: &Mat, m: usize, x: &[f64], out: &mut [f64]) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use linalg::NativeBackend;
 
     #[test]
-    fn agrees_with_the_backend_dls_solve() {
+    fn solves_the_damped_normal_equations() {
         let mut rng = dh_model::SplitMix64::new(9);
-        let mut be = NativeBackend::with_capacity(7, 6);
+        let mut be = NativeBackend::with_capacity(6);
         let mut d = DampedSolve::new();
         for (m, n) in [(6usize, 6usize), (6, 7), (3, 20), (2, 7), (1, 1)] {
             let mut j = Mat::zeros(6, n);
@@ -93,12 +92,18 @@ mod tests {
                 }
             }
             let e: Vec<f64> = (0..m).map(|_| rng.uniform(-1.0, 1.0)).collect();
-            let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
-            let mut wide = NativeBackend::with_capacity(n, 6);
-            wide.dls_solve(j.as_ref().submatrix(0, 0, m, n), &e, 0.3, &mut a).unwrap();
-            assert!(d.solve(&mut be, &j, m, &e, 0.09, &mut b));
-            for (x, y) in a.iter().zip(&b) {
-                assert!((x - y).abs() < 1e-12, "m={m} n={n}: {x} vs {y}");
+            let mut b = vec![0.0; n];
+            let lambda = 0.09;
+            assert!(d.solve(&mut be, &j, m, &e, lambda, &mut b));
+            // b = Jᵀ·(J·Jᵀ + λ·I)⁻¹·e  ⇔  (Jᵀ·J + λ·I)·b = Jᵀ·e
+            for p in 0..n {
+                let mut lhs = lambda * b[p];
+                for q in 0..n {
+                    let jtj: f64 = (0..m).map(|r| j[(r, p)] * j[(r, q)]).sum();
+                    lhs += jtj * b[q];
+                }
+                let rhs: f64 = (0..m).map(|r| j[(r, p)] * e[r]).sum();
+                assert!((lhs - rhs).abs() < 1e-12, "m={m} n={n}: {lhs} vs {rhs}");
             }
             let mut jx = [0.0; 6];
             mul_j(&j, m, &b, &mut jx);

@@ -7,7 +7,6 @@
 
 use dh_model::Robot;
 use kinematics::jacobian_unchecked;
-use linalg::DenseBackend;
 
 use crate::damped::mul_j;
 use crate::task::CompiledTask;
@@ -16,9 +15,9 @@ use crate::{DlsParams, TaskError, Tolerance};
 
 /// Runs one attempt from `w.q`. On return `w.q` holds the best iterate of the attempt and the
 /// returned error is its error; the count is the number of steps taken.
-pub(crate) fn attempt<B: DenseBackend>(
+pub(crate) fn attempt(
     robot: &Robot,
-    w: &mut Work<B>,
+    w: &mut Work,
     task: &CompiledTask,
     p: &DlsParams,
     tolerance: &Tolerance,

@@ -7,9 +7,10 @@ use thiserror::Error;
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum IkError {
-    /// A joint vector (`q0`, `q_des`) has the wrong length or a NaN/∞ entry (the model's check).
+    /// A joint vector (`q0`, `q_des`) has the wrong length or a NaN/∞ entry, or the solver
+    /// was built for a robot with another number of joints.
     #[error(transparent)]
-    Input(#[from] dh_model::ModelError),
+    Input(#[from] linalg::InputError),
     /// A component of the target is NaN or infinite.
     #[error("target `{component}` is not finite ({value})")]
     NonFiniteTarget {
@@ -38,13 +39,5 @@ pub enum IkError {
         value: f64,
         /// What is required of it.
         reason: &'static str,
-    },
-    /// The solver was built for a robot with another number of joints.
-    #[error("solver built for {solver} joints, robot has {robot}")]
-    WorkspaceMismatch {
-        /// Joints the solver was built for.
-        solver: usize,
-        /// Joints of the robot passed in.
-        robot: usize,
     },
 }

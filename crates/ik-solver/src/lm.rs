@@ -11,7 +11,6 @@
 
 use dh_model::Robot;
 use kinematics::jacobian_unchecked;
-use linalg::DenseBackend;
 
 use crate::damped::mul_j;
 use crate::task::CompiledTask;
@@ -24,9 +23,9 @@ const MU_MAX: f64 = 1e12;
 /// Runs one attempt from `w.q`. On return `w.q` holds the attempt's best (last accepted)
 /// iterate and the returned error is its error; the count is the number of candidate
 /// evaluations (accepted or rejected).
-pub(crate) fn attempt<B: DenseBackend>(
+pub(crate) fn attempt(
     robot: &Robot,
-    w: &mut Work<B>,
+    w: &mut Work,
     task: &CompiledTask,
     p: &LmParams,
     tolerance: &Tolerance,
@@ -120,14 +119,7 @@ pub(crate) fn attempt<B: DenseBackend>(
 /// The damped step `w.dq` at `w.q` with damping λ, from `w.j` (or `w.j_held`, whose zero
 /// columns mark held joints). With a secondary goal: `Δq = Δq₀ + J*(e − J·Δq₀)`,
 /// `Δq₀ = g·(q_des − q)` on the joints that are not held. Returns false if the solve failed.
-fn step<B: DenseBackend>(
-    w: &mut Work<B>,
-    m: usize,
-    lambda: f64,
-    secondary_gain: f64,
-    q_des: Option<&[f64]>,
-    held: bool,
-) -> bool {
+fn step(w: &mut Work, m: usize, lambda: f64, secondary_gain: f64, q_des: Option<&[f64]>, held: bool) -> bool {
     let n = w.n;
     let j = if held { &w.j_held } else { &w.j };
     match q_des {

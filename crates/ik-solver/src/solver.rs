@@ -2,7 +2,6 @@
 //! random restarts inside the joint limits) and keeps the best iterate.
 
 use dh_model::{Robot, SplitMix64};
-use linalg::{AutoBackend, DenseBackend};
 
 use crate::task::CompiledTask;
 use crate::workspace::{AttemptEnd, Work};
@@ -12,30 +11,18 @@ use crate::{IkError, IkOptions, IkOutcome, IkResult, IkStatus, Method, Target, T
 /// iterations need, built once. Solves allocate nothing but their result
 /// ([`solve_in_place`](Self::solve_in_place) not even that), plus the trajectory when it is
 /// recorded.
-///
-/// Generic over the dense backend of the damped solves ([`AutoBackend`] by default).
 #[derive(Debug)]
-pub struct IkSolver<B: DenseBackend = AutoBackend> {
+pub struct IkSolver {
     options: IkOptions,
-    work: Work<B>,
+    work: Work,
 }
 
-impl IkSolver<AutoBackend> {
+impl IkSolver {
     /// A solver for `robot` with `options`.
     ///
     /// # Errors
     /// [`IkError::InvalidOption`] if an option is out of range.
     pub fn new(robot: &Robot, options: IkOptions) -> Result<Self, IkError> {
-        Self::with_backend(robot, options)
-    }
-}
-
-impl<B: DenseBackend> IkSolver<B> {
-    /// A solver for `robot` with `options` and the dense backend `B`.
-    ///
-    /// # Errors
-    /// [`IkError::InvalidOption`] if an option is out of range.
-    pub fn with_backend(robot: &Robot, options: IkOptions) -> Result<Self, IkError> {
         options.validate()?;
         Ok(Self { options, work: Work::new(robot) })
     }
@@ -60,9 +47,9 @@ impl<B: DenseBackend> IkSolver<B> {
     /// secondary goal.
     ///
     /// # Errors
-    /// [`IkError::Input`] if `q0` has the wrong length or a NaN/∞; [`IkError::NonFiniteTarget`],
-    /// [`IkError::InvalidRotation`], [`IkError::EmptyMask`] for a bad target;
-    /// [`IkError::WorkspaceMismatch`] if the solver was built for another robot size.
+    /// [`IkError::Input`] if `q0` has the wrong length or a NaN/∞ or if the solver was built
+    /// for another robot size; [`IkError::NonFiniteTarget`], [`IkError::InvalidRotation`],
+    /// [`IkError::EmptyMask`] for a bad target.
     /// An unreachable target is not an error: see [`IkResult::status`].
     pub fn solve(&mut self, robot: &Robot, target: &Target, q0: &[f64]) -> Result<IkResult, IkError> {
         self.solve_full(robot, target, q0, None)
@@ -108,9 +95,7 @@ impl<B: DenseBackend> IkSolver<B> {
     }
 
     fn check(&self, robot: &Robot, q: &[f64]) -> Result<(), IkError> {
-        if robot.dof() != self.work.n {
-            return Err(IkError::WorkspaceMismatch { solver: self.work.n, robot: robot.dof() });
-        }
+        linalg::check_workspace(self.work.n, robot.dof())?;
         robot.check_vector("q0", q)?;
         Ok(())
     }
@@ -223,8 +208,8 @@ pub fn solve_ik(robot: &Robot, target: &Target, q0: &[f64], options: IkOptions) 
 
 #[cfg(test)]
 mod tests {
-    use dh_model::{ModelError, Robot};
-    use linalg::{DAffine3, DVec3};
+    use dh_model::Robot;
+    use linalg::{DAffine3, DVec3, InputError};
 
     use super::*;
     use crate::{DlsParams, Tolerance};
@@ -236,15 +221,15 @@ mod tests {
         let t = Target::pose(DAffine3::from_translation(DVec3::new(0.3, 0.1, 0.4)));
         assert!(matches!(
             s.solve(&puma, &t, &[0.0; 5]),
-            Err(IkError::Input(ModelError::DimensionMismatch { what: "q0", expected: 6, got: 5 }))
+            Err(IkError::Input(InputError::DimensionMismatch { what: "q0", expected: 6, got: 5 }))
         ));
         assert!(matches!(
             s.solve(&puma, &t, &[0.0, f64::NAN, 0.0, 0.0, 0.0, 0.0]),
-            Err(IkError::Input(ModelError::NonFiniteInput { what: "q0", index: 1, .. }))
+            Err(IkError::Input(InputError::NonFinite { what: "q0", index: 1, .. }))
         ));
         assert!(matches!(
             s.solve_with_secondary(&puma, &t, &[0.0; 6], &[0.0; 7]),
-            Err(IkError::Input(ModelError::DimensionMismatch { what: "q_des", .. }))
+            Err(IkError::Input(InputError::DimensionMismatch { what: "q_des", .. }))
         ));
         let nan = Target::pose(DAffine3::from_translation(DVec3::new(f64::NAN, 0.0, 0.0)));
         assert!(matches!(s.solve(&puma, &nan, &[0.0; 6]), Err(IkError::NonFiniteTarget { .. })));
@@ -253,7 +238,10 @@ mod tests {
             Err(IkError::NonFiniteTarget { component: "y", .. })
         ));
         let panda = Robot::builtin("panda").unwrap();
-        assert!(matches!(s.solve(&panda, &t, &[0.0; 7]), Err(IkError::WorkspaceMismatch { solver: 6, robot: 7 })));
+        assert!(matches!(
+            s.solve(&panda, &t, &[0.0; 7]),
+            Err(IkError::Input(InputError::WorkspaceMismatch { workspace: 6, robot: 7 }))
+        ));
         let bad = IkOptions::default().with_tolerance(Tolerance::Separate { position: -1.0, orientation: 1e-6 });
         assert!(IkSolver::new(&puma, bad).is_err());
         assert!(s.set_options(bad).is_err());

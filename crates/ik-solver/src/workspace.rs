@@ -2,7 +2,7 @@
 
 use dh_model::{Robot, SplitMix64};
 use kinematics::KinematicsWorkspace;
-use linalg::{DenseBackend, Mat};
+use linalg::{DenseBackend, Mat, NativeBackend};
 
 use crate::damped::DampedSolve;
 use crate::limits::JointBox;
@@ -19,10 +19,11 @@ pub(crate) enum AttemptEnd {
 /// Buffers of the solvers for one robot with n joints. After construction nothing here
 /// allocates, except `traj` when the trajectory is recorded.
 #[derive(Debug)]
-pub(crate) struct Work<B: DenseBackend> {
+pub(crate) struct Work {
     pub n: usize,
     pub kin: KinematicsWorkspace,
-    pub backend: B,
+    /// Cholesky of the damped systems (at most 6 × 6: the native loops).
+    pub backend: NativeBackend,
     pub damped: DampedSolve,
     /// Controlled rows of the Jacobian at `q` (first m of 6 rows, n columns).
     pub j: Mat,
@@ -53,13 +54,13 @@ pub(crate) struct Work<B: DenseBackend> {
     pub record: bool,
 }
 
-impl<B: DenseBackend> Work<B> {
+impl Work {
     pub(crate) fn new(robot: &Robot) -> Self {
         let n = robot.dof();
         Self {
             n,
             kin: KinematicsWorkspace::new(robot),
-            backend: B::with_capacity(6, 6),
+            backend: NativeBackend::with_capacity(6),
             damped: DampedSolve::new(),
             j: Mat::zeros(6, n),
             j_held: Mat::zeros(6, n),

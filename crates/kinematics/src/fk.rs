@@ -45,27 +45,27 @@ pub fn dh_compose(
 /// `q`: joint coordinates, length `robot.dof()` (rad or m, offsets not included).
 ///
 /// # Errors
-/// [`KinematicsError::Input`] if `q` has the wrong length or a NaN/∞;
-/// [`KinematicsError::WorkspaceMismatch`] if `ws` was built for another robot size.
+/// [`KinematicsError::Input`] if `q` has the wrong length or a NaN/∞, or if `ws` was built
+/// for another robot size.
 pub fn forward_kinematics<'w>(
     robot: &Robot,
     ws: &'w mut KinematicsWorkspace,
     q: &[f64],
 ) -> Result<&'w DAffine3, KinematicsError> {
     ws.check(robot, q)?;
-    forward_kinematics_unchecked(robot, ws, q);
-    Ok(&ws.ee)
+    Ok(forward_kinematics_unchecked(robot, ws, q))
 }
 
 /// [`forward_kinematics`] without the input checks, for hot loops whose inputs are known to
 /// be valid. A wrong length panics (index out of bounds); NaN propagates.
 #[inline]
-pub fn forward_kinematics_unchecked(robot: &Robot, ws: &mut KinematicsWorkspace, q: &[f64]) {
+pub fn forward_kinematics_unchecked<'w>(robot: &Robot, ws: &'w mut KinematicsWorkspace, q: &[f64]) -> &'w DAffine3 {
     // one loop per convention, so that the convention test is not in the loop body
     match robot.convention() {
         Convention::Standard => fk_pass::<true>(robot, ws, q),
         Convention::Modified => fk_pass::<false>(robot, ws, q),
     }
+    &ws.ee
 }
 
 /// The forward pass: frames {1}..{n}, the joint axes and the end effector.

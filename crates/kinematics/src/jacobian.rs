@@ -16,13 +16,12 @@ use crate::{KinematicsError, KinematicsWorkspace, forward_kinematics_unchecked};
 /// As [`forward_kinematics`](crate::forward_kinematics).
 pub fn jacobian<'w>(robot: &Robot, ws: &'w mut KinematicsWorkspace, q: &[f64]) -> Result<MatRef<'w>, KinematicsError> {
     ws.check(robot, q)?;
-    jacobian_unchecked(robot, ws, q);
-    Ok(ws.jacobian())
+    Ok(jacobian_unchecked(robot, ws, q))
 }
 
-/// [`jacobian`] without the input checks.
+/// [`jacobian`] without the input checks (as [`forward_kinematics_unchecked`]).
 #[inline]
-pub fn jacobian_unchecked(robot: &Robot, ws: &mut KinematicsWorkspace, q: &[f64]) {
+pub fn jacobian_unchecked<'w>(robot: &Robot, ws: &'w mut KinematicsWorkspace, q: &[f64]) -> MatRef<'w> {
     forward_kinematics_unchecked(robot, ws, q);
     let pe = ws.ee.translation;
     let n = robot.dof();
@@ -33,6 +32,7 @@ pub fn jacobian_unchecked(robot: &Robot, ws: &mut KinematicsWorkspace, q: &[f64]
         let (v, w) = if joint.is_revolute() { (z.cross(pe - *p), *z) } else { (*z, DVec3::ZERO) };
         col.copy_from_slice(&[v.x, v.y, v.z, w.x, w.y, w.z]);
     }
+    ws.jacobian()
 }
 
 /// Geometric Jacobian expressed in the end-effector frame: `[Rᵀ 0; 0 Rᵀ]·J`, with R the

@@ -51,9 +51,7 @@ impl KinematicsWorkspace {
     }
 
     pub(crate) fn check(&self, robot: &Robot, q: &[f64]) -> Result<(), KinematicsError> {
-        if self.axis.len() != robot.dof() {
-            return Err(KinematicsError::WorkspaceMismatch { workspace: self.axis.len(), robot: robot.dof() });
-        }
+        linalg::check_workspace(self.axis.len(), robot.dof())?;
         robot.check_vector("q", q)?;
         Ok(())
     }

@@ -2,11 +2,10 @@
 //! modified DH, the end-effector-frame Jacobian, and the input errors.
 
 use dh_model::{
-    Convention, ModelError, RandomRobotOptions, Robot, RobotSpec, SplitMix64, random_configuration, random_robot,
-    random_robot_spec,
+    Convention, RandomRobotOptions, Robot, RobotSpec, SplitMix64, random_configuration, random_robot, random_robot_spec,
 };
 use kinematics::{KinematicsError, KinematicsWorkspace, end_effector_pose, forward_kinematics, jacobian, jacobian_ee};
-use linalg::{DAffine3, DVec3, affine_to_rows, so3_log};
+use linalg::{DAffine3, DVec3, InputError, affine_to_rows, so3_log};
 
 fn options(convention: Convention) -> RandomRobotOptions {
     RandomRobotOptions { convention, prismatic_probability: 0.4, base_and_tool: true, ..Default::default() }
@@ -159,7 +158,7 @@ fn bad_inputs_are_errors_not_panics() {
     nan[3] = f64::NAN;
     let mut inf = [0.1; 6];
     inf[0] = f64::NEG_INFINITY;
-    let wrong_len = |got| KinematicsError::Input(ModelError::DimensionMismatch { what: "q", expected: 6, got });
+    let wrong_len = |got| KinematicsError::Input(InputError::DimensionMismatch { what: "q", expected: 6, got });
     assert_eq!(forward_kinematics(&puma, &mut ws, &short).unwrap_err(), wrong_len(5));
     assert_eq!(jacobian(&puma, &mut ws, &long).unwrap_err(), wrong_len(7));
     assert_eq!(jacobian_ee(&puma, &mut ws, &[]).unwrap_err(), wrong_len(0));
@@ -172,7 +171,7 @@ fn bad_inputs_are_errors_not_panics() {
             end_effector_pose(&puma, q).map(|_| ()).unwrap_err(),
         ] {
             assert!(
-                matches!(e, KinematicsError::Input(ModelError::NonFiniteInput { what: "q", index: i, .. }) if i == index),
+                matches!(e, KinematicsError::Input(InputError::NonFinite { what: "q", index: i, .. }) if i == index),
                 "{e:?}"
             );
         }
@@ -182,7 +181,7 @@ fn bad_inputs_are_errors_not_panics() {
     // a workspace built for another robot size
     let panda = Robot::builtin("panda").unwrap();
     let e = forward_kinematics(&panda, &mut ws, &[0.0; 7]).unwrap_err();
-    assert_eq!(e, KinematicsError::WorkspaceMismatch { workspace: 6, robot: 7 });
+    assert_eq!(e, KinematicsError::Input(InputError::WorkspaceMismatch { workspace: 6, robot: 7 }));
     assert!(jacobian(&panda, &mut ws, &[0.0; 7]).is_err());
     assert!(jacobian_ee(&panda, &mut ws, &[0.0; 7]).is_err());
     assert_eq!(e.to_string(), "workspace built for 6 joints, robot has 7");

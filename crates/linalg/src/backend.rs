@@ -8,9 +8,8 @@ use crate::{FaerBackend, LinalgError, MatRef, NativeBackend};
 ///
 /// [`with_capacity`]: DenseBackend::with_capacity
 pub trait DenseBackend: Send + std::fmt::Debug {
-    /// Builds a backend for square systems up to `n` × `n` and damped least-squares problems
-    /// with up to `m` task rows and `n` unknowns.
-    fn with_capacity(n: usize, m: usize) -> Self
+    /// Builds a backend for square systems up to `n` × `n`.
+    fn with_capacity(n: usize) -> Self
     where
         Self: Sized;
 
@@ -31,17 +30,6 @@ pub trait DenseBackend: Send + std::fmt::Debug {
     ///
     /// [`cholesky`]: DenseBackend::cholesky
     fn cholesky_solve_in_place(&self, b: &mut [f64]) -> Result<(), LinalgError>;
-
-    /// Damped least-squares solve: `out = Jᵀ·(J·Jᵀ + λ²·I)⁻¹·e`, with `j` of size m × n,
-    /// `e` of length m and `out` of length n (`λ = damping`). With `damping = 0` it is the
-    /// minimum-norm solution of `J·out = e` when J has full row rank.
-    ///
-    /// # Errors
-    /// [`LinalgError::DimensionMismatch`] on inconsistent sizes,
-    /// [`LinalgError::CapacityExceeded`] beyond the capacity,
-    /// [`LinalgError::NotPositiveDefinite`] when `J·Jᵀ + λ²·I` is singular (only possible with
-    /// `damping = 0` and a rank-deficient J).
-    fn dls_solve(&mut self, j: MatRef<'_>, e: &[f64], damping: f64, out: &mut [f64]) -> Result<(), LinalgError>;
 }
 
 /// Size above which [`AutoBackend`] hands Cholesky factorisations to faer's blocked kernels.
@@ -57,10 +45,10 @@ pub struct AutoBackend {
 }
 
 impl DenseBackend for AutoBackend {
-    fn with_capacity(n: usize, m: usize) -> Self {
+    fn with_capacity(n: usize) -> Self {
         Self {
-            native: NativeBackend::with_capacity(n, m),
-            faer: (n > AUTO_FAER_THRESHOLD).then(|| FaerBackend::with_capacity(n, m)),
+            native: NativeBackend::with_capacity(n),
+            faer: (n > AUTO_FAER_THRESHOLD).then(|| FaerBackend::with_capacity(n)),
             last_was_faer: false,
         }
     }
@@ -83,10 +71,6 @@ impl DenseBackend for AutoBackend {
             Some(f) if self.last_was_faer => f.cholesky_solve_in_place(b),
             _ => self.native.cholesky_solve_in_place(b),
         }
-    }
-
-    fn dls_solve(&mut self, j: MatRef<'_>, e: &[f64], damping: f64, out: &mut [f64]) -> Result<(), LinalgError> {
-        self.native.dls_solve(j, e, damping, out)
     }
 }
 
@@ -113,7 +97,7 @@ mod tests {
 
     fn check_backend<B: DenseBackend>() {
         let mut rng = StdRng::seed_from_u64(42);
-        let mut be = B::with_capacity(80, 6);
+        let mut be = B::with_capacity(80);
         for n in [1usize, 2, 3, 6, 7, 20, 49, 80] {
             let a = random_spd(n, &mut rng);
             let x: Vec<f64> = (0..n).map(|_| rng.random_range(-1.0..1.0)).collect();
@@ -134,29 +118,6 @@ mod tests {
         assert!(matches!(be.cholesky(Mat::zeros(2, 3).as_ref()), Err(LinalgError::DimensionMismatch { .. })));
         be.cholesky(Mat::identity(2, 2).as_ref()).unwrap();
         assert!(matches!(be.cholesky_solve_in_place(&mut [0.0; 3]), Err(LinalgError::DimensionMismatch { .. })));
-
-        // DLS: residual identity (J Jᵀ + λ² I) y = e with out = Jᵀ y  ⇒  J out + λ² y = e
-        for (m, n) in [(3usize, 3usize), (6, 6), (6, 7), (3, 20), (2, 1)] {
-            let j = Mat::from_fn(m, n, |_, _| rng.random_range(-1.0..1.0));
-            let e: Vec<f64> = (0..m).map(|_| rng.random_range(-1.0..1.0)).collect();
-            let mut out = vec![0.0; n];
-            let lam = 0.3;
-            be.dls_solve(j.as_ref(), &e, lam, &mut out).unwrap();
-            // out = Jᵀ (JJᵀ+λ²I)⁻¹ e  ⇔  (JᵀJ + λ²I) out = Jᵀ e
-            for p in 0..n {
-                let mut lhs = lam * lam * out[p];
-                for q in 0..n {
-                    let jtj: f64 = (0..m).map(|r| j[(r, p)] * j[(r, q)]).sum();
-                    lhs += jtj * out[q];
-                }
-                let rhs: f64 = (0..m).map(|r| j[(r, p)] * e[r]).sum();
-                assert!((lhs - rhs).abs() < 1e-10, "dls m={m} n={n}");
-            }
-        }
-        let j = Mat::zeros(3, 2);
-        assert!(be.dls_solve(j.as_ref(), &[1.0, 2.0], 0.1, &mut [0.0; 2]).is_err());
-        assert!(be.dls_solve(j.as_ref(), &[1.0, 2.0, 3.0], 0.0, &mut [0.0; 2]).is_err());
-        assert!(be.dls_solve(Mat::zeros(7, 2).as_ref(), &[0.0; 7], 0.1, &mut [0.0; 2]).is_err());
     }
 
     #[test]
@@ -177,8 +138,8 @@ mod tests {
     #[test]
     fn backends_agree() {
         let mut rng = StdRng::seed_from_u64(3);
-        let mut nb = NativeBackend::with_capacity(60, 1);
-        let mut fb = FaerBackend::with_capacity(60, 1);
+        let mut nb = NativeBackend::with_capacity(60);
+        let mut fb = FaerBackend::with_capacity(60);
         let a = random_spd(60, &mut rng);
         let mut b1: Vec<f64> = (0..60).map(|_| rng.random_range(-1.0..1.0)).collect();
         let mut b2 = b1.clone();

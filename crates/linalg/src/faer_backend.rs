@@ -1,6 +1,5 @@
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt;
-use faer::reborrow::{Reborrow, ReborrowMut};
 use faer::{Conj, Par};
 
 use crate::{DenseBackend, LinalgError, Mat, MatRef};
@@ -11,21 +10,14 @@ use crate::{DenseBackend, LinalgError, Mat, MatRef};
 /// for large systems (long chains: a 100-link arm).
 pub struct FaerBackend {
     cap_n: usize,
-    cap_m: usize,
     l: Mat,
     k: Option<usize>,
-    a_dls: Mat,
-    y_dls: Mat,
     scratch: MemBuffer,
 }
 
 impl std::fmt::Debug for FaerBackend {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("FaerBackend")
-            .field("cap_n", &self.cap_n)
-            .field("cap_m", &self.cap_m)
-            .field("k", &self.k)
-            .finish()
+        f.debug_struct("FaerBackend").field("cap_n", &self.cap_n).field("k", &self.k).finish()
     }
 }
 
@@ -55,17 +47,9 @@ impl FaerBackend {
 }
 
 impl DenseBackend for FaerBackend {
-    fn with_capacity(n: usize, m: usize) -> Self {
-        let req = llt::factor::cholesky_in_place_scratch::<f64>(n.max(m), Par::Seq, Default::default());
-        Self {
-            cap_n: n,
-            cap_m: m,
-            l: Mat::zeros(n, n),
-            k: None,
-            a_dls: Mat::zeros(m, m),
-            y_dls: Mat::zeros(m, 1),
-            scratch: MemBuffer::new(req),
-        }
+    fn with_capacity(n: usize) -> Self {
+        let req = llt::factor::cholesky_in_place_scratch::<f64>(n, Par::Seq, Default::default());
+        Self { cap_n: n, l: Mat::zeros(n, n), k: None, scratch: MemBuffer::new(req) }
     }
 
     fn cholesky(&mut self, a: MatRef<'_>) -> Result<(), LinalgError> {
@@ -95,40 +79,6 @@ impl DenseBackend for FaerBackend {
             Par::Seq,
             MemStack::new(&mut []),
         );
-        Ok(())
-    }
-
-    fn dls_solve(&mut self, j: MatRef<'_>, e: &[f64], damping: f64, out: &mut [f64]) -> Result<(), LinalgError> {
-        let (m, n) = (j.nrows(), j.ncols());
-        if e.len() != m {
-            return Err(LinalgError::DimensionMismatch { what: "task error e", expected: m, got: e.len() });
-        }
-        if out.len() != n {
-            return Err(LinalgError::DimensionMismatch { what: "output", expected: n, got: out.len() });
-        }
-        if m > self.cap_m {
-            return Err(LinalgError::CapacityExceeded { what: "task rows", needed: m, capacity: self.cap_m });
-        }
-        let mut a = self.a_dls.as_mut().submatrix_mut(0, 0, m, m);
-        faer::linalg::matmul::matmul(a.rb_mut(), faer::Accum::Replace, j, j.transpose(), 1.0, Par::Seq);
-        for i in 0..m {
-            a[(i, i)] += damping * damping;
-        }
-        let stack = MemStack::new(&mut self.scratch);
-        llt::factor::cholesky_in_place(a.rb_mut(), Default::default(), Par::Seq, stack, Default::default()).map_err(
-            |e| match e {
-                llt::factor::LltError::NonPositivePivot { index } => {
-                    LinalgError::NotPositiveDefinite { index, pivot: f64::NAN }
-                }
-            },
-        )?;
-        let mut y = self.y_dls.as_mut().submatrix_mut(0, 0, m, 1);
-        for i in 0..m {
-            y[(i, 0)] = e[i];
-        }
-        llt::solve::solve_in_place_with_conj(a.rb(), Conj::No, y.rb_mut(), Par::Seq, MemStack::new(&mut []));
-        let outm = faer::MatMut::from_column_major_slice_mut(out, n, 1);
-        faer::linalg::matmul::matmul(outm, faer::Accum::Replace, j.transpose(), y.rb(), 1.0, Par::Seq);
         Ok(())
     }
 }

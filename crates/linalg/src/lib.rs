@@ -9,8 +9,8 @@
 //! * Dense n-dimensional matrices are [faer] matrices, re-exported as [`Mat`], [`MatRef`] and
 //!   [`MatMut`] (column-major, `m[(row, col)]`).
 //! * The dense operations the algorithms need (Cholesky factorisation of a symmetric positive
-//!   definite matrix into preallocated storage, solves with that factor, and the damped
-//!   least-squares solve of inverse kinematics) are named by one trait, [`DenseBackend`], with
+//!   definite matrix into preallocated storage and solves with that factor) are named by one
+//!   trait, [`DenseBackend`], with
 //!   two implementations: [`FaerBackend`] (faer's blocked kernels, best for large n) and
 //!   [`NativeBackend`] (plain loops over one flat buffer, best for the small n of robot arms).
 //!   [`AutoBackend`] picks between them by size and is what the algorithm crates use by default.
@@ -20,13 +20,18 @@
 //!   below 1 ulp, 1.6 times faster than `f64::sin_cos`, 3.4 times over a slice
 //!   ([`fast_sin_cos_slice`]); forward kinematics spends a large share of its time there.
 //!
+//! * [`InputError`], the one error type for bad input to any algorithm of the workspace (a
+//!   vector of the wrong length or with NaN/∞, a workspace built for another robot size), and
+//!   the checks that produce it: [`check_len`], [`check_finite`], [`check_vector`],
+//!   [`check_workspace`].
+//!
 //! Nothing in this crate allocates after construction of a backend with its capacity.
 //!
 //! # Example
 //! ```
 //! use linalg::{AutoBackend, DenseBackend, Mat};
 //! let a = Mat::from_fn(3, 3, |i, j| if i == j { 4.0 } else { 1.0 });
-//! let mut backend = AutoBackend::with_capacity(3, 6);
+//! let mut backend = AutoBackend::with_capacity(3);
 //! backend.cholesky(a.as_ref())?;
 //! let mut b = [6.0, 6.0, 6.0];
 //! backend.cholesky_solve_in_place(&mut b)?;
@@ -39,6 +44,7 @@ mod backend;
 mod convert;
 mod error;
 mod faer_backend;
+mod input;
 mod native;
 mod so3;
 mod trig;
@@ -48,6 +54,7 @@ pub use convert::{affine_to_mat4, affine_to_rows, mat3_from_rows, mat3_to_rows, 
 pub use error::LinalgError;
 pub use faer_backend::FaerBackend;
 pub use glam::{DAffine3, DMat3, DMat4, DQuat, DVec3};
+pub use input::{InputError, check_finite, check_len, check_vector, check_workspace};
 pub use native::NativeBackend;
 pub use so3::{so3_exp, so3_log};
 pub use trig::{FAST_SIN_COS_LIMIT, fast_sin_cos, fast_sin_cos_slice};

@@ -7,19 +7,12 @@ use crate::{DenseBackend, LinalgError, MatRef};
 #[derive(Debug, Clone)]
 pub struct NativeBackend {
     cap_n: usize,
-    cap_m: usize,
     /// Cholesky factor L (k × k, column-major, lower triangle meaningful).
     l: Vec<f64>,
     /// 1 / L[c][c] of the factor in `l`.
     inv_diag: Vec<f64>,
     /// Size of the factor in `l`; `None` before the first successful factorisation.
     k: Option<usize>,
-    /// J·Jᵀ + λ²I and then its factor (m × m, column-major).
-    a_dls: Vec<f64>,
-    /// 1 / diagonal of the damped system's factor.
-    inv_dls: Vec<f64>,
-    /// Right-hand side / solution of the m × m damped system.
-    y_dls: Vec<f64>,
 }
 
 /// In-place Cholesky of the k × k column-major matrix `buf` (lower triangle read and written);
@@ -106,17 +99,8 @@ fn check_square(a: MatRef<'_>, cap: usize) -> Result<usize, LinalgError> {
 }
 
 impl DenseBackend for NativeBackend {
-    fn with_capacity(n: usize, m: usize) -> Self {
-        Self {
-            cap_n: n,
-            cap_m: m,
-            l: vec![0.0; n * n],
-            inv_diag: vec![0.0; n],
-            k: None,
-            a_dls: vec![0.0; m * m],
-            inv_dls: vec![0.0; m],
-            y_dls: vec![0.0; m],
-        }
+    fn with_capacity(n: usize) -> Self {
+        Self { cap_n: n, l: vec![0.0; n * n], inv_diag: vec![0.0; n], k: None }
     }
 
     fn cholesky(&mut self, a: MatRef<'_>) -> Result<(), LinalgError> {
@@ -134,42 +118,6 @@ impl DenseBackend for NativeBackend {
             return Err(LinalgError::DimensionMismatch { what: "right-hand side", expected: k, got: b.len() });
         }
         solve_in_place(&self.l, &self.inv_diag, k, b);
-        Ok(())
-    }
-
-    fn dls_solve(&mut self, j: MatRef<'_>, e: &[f64], damping: f64, out: &mut [f64]) -> Result<(), LinalgError> {
-        let (m, n) = (j.nrows(), j.ncols());
-        if e.len() != m {
-            return Err(LinalgError::DimensionMismatch { what: "task error e", expected: m, got: e.len() });
-        }
-        if out.len() != n {
-            return Err(LinalgError::DimensionMismatch { what: "output", expected: n, got: out.len() });
-        }
-        if m > self.cap_m {
-            return Err(LinalgError::CapacityExceeded { what: "task rows", needed: m, capacity: self.cap_m });
-        }
-        let lam2 = damping * damping;
-        let a = &mut self.a_dls[..m * m];
-        for c in 0..m {
-            for r in c..m {
-                let mut s = 0.0;
-                for p in 0..n {
-                    s += j[(r, p)] * j[(c, p)];
-                }
-                a[c * m + r] = if r == c { s + lam2 } else { s };
-            }
-        }
-        factor_in_place(a, &mut self.inv_dls, m)?;
-        let y = &mut self.y_dls[..m];
-        y.copy_from_slice(e);
-        solve_in_place(a, &self.inv_dls, m, y);
-        for (p, o) in out.iter_mut().enumerate() {
-            let mut s = 0.0;
-            for r in 0..m {
-                s += j[(r, p)] * y[r];
-            }
-            *o = s;
-        }
         Ok(())
     }
 }

@@ -19,7 +19,7 @@ use crate::{DynamicsError, DynamicsWorkspace, Motors, RneaOptions};
 /// Christoffel terms too). Result in [`DynamicsWorkspace::coriolis`].
 ///
 /// # Errors
-/// [`DynamicsError::Input`] for a bad `q` or `qd`, [`DynamicsError::WorkspaceMismatch`].
+/// [`DynamicsError::Input`] for a bad `q` or `qd` or a workspace built for another robot size.
 pub fn coriolis_matrix<'w>(
     robot: &Robot,
     ws: &'w mut DynamicsWorkspace,

@@ -26,7 +26,7 @@ use crate::{DynamicsError, DynamicsWorkspace, Motors};
 /// rounding. `q`: length n. The result lands in [`DynamicsWorkspace::mass_matrix`].
 ///
 /// # Errors
-/// [`DynamicsError::Input`] for a bad `q`, [`DynamicsError::WorkspaceMismatch`].
+/// [`DynamicsError::Input`] for a bad `q` or a workspace built for another robot size.
 pub fn crba<'w>(
     robot: &Robot,
     ws: &'w mut DynamicsWorkspace,
@@ -38,8 +38,11 @@ pub fn crba<'w>(
     Ok(crba_unchecked(robot, ws, q, motors))
 }
 
-/// [`crba`] without the input checks.
-pub fn crba_unchecked<'w>(_robot: &Robot, ws: &'w mut DynamicsWorkspace, q: &[f64], motors: Motors) -> MatRef<'w> {
+/// [`crba`] without the input checks, for hot loops whose inputs are known to be valid: a
+/// short `q` panics, NaN propagates. `ws` must have been built from `robot` (checked in debug
+/// builds only).
+pub fn crba_unchecked<'w>(robot: &Robot, ws: &'w mut DynamicsWorkspace, q: &[f64], motors: Motors) -> MatRef<'w> {
+    debug_assert_eq!(ws.n, robot.dof(), "workspace built for another robot");
     ws.update_steps(q);
     match (ws.modified, ws.n >= BASE_FRAME_FROM) {
         (true, false) => crba_conv::<true>(ws, motors),
@@ -206,20 +209,7 @@ fn crba_base_frame<const MODIFIED: bool>(ws: &mut DynamicsWorkspace, motors: Mot
     for i in 0..n {
         let (s, j) = (&steps[i], &joints[i]);
         let (rot_prev, org_prev) = (rot, org);
-        rot = if s.sa == 0.0 {
-            // α = 0 (sin α = 0 exactly, so cos α = 1): R_i = Rz(θ_i), the product written out
-            // (the same arithmetic as the general product without its terms in the zeros)
-            let (x, y) = (rot_prev.x_axis, rot_prev.y_axis);
-            DMat3::from_cols(x * s.ct + y * s.st, x * (-s.st) + y * s.ct, rot_prev.z_axis)
-        } else {
-            rot_prev
-                * DMat3::from_cols(
-                    s.rot::<MODIFIED>(DVec3::X),
-                    s.rot::<MODIFIED>(DVec3::Y),
-                    s.rot::<MODIFIED>(DVec3::Z),
-                )
-        };
-        org = if MODIFIED { org_prev + rot_prev * s.r } else { org_prev + rot * s.r };
+        (rot, org) = s.pose::<MODIFIED>(&rot_prev, org_prev);
         // joint i's frame: {i−1} (standard) or {i} (modified)
         let (jr, jo) = if MODIFIED { (rot, org) } else { (rot_prev, org_prev) };
         let (ang, lin) = if j.revolute { (jr.z_axis, jo.cross(jr.z_axis)) } else { (DVec3::ZERO, jr.z_axis) };

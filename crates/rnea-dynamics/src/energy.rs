@@ -12,7 +12,7 @@ use crate::{DynamicsError, DynamicsWorkspace, Motors};
 /// `q`, `qd`: length n.
 ///
 /// # Errors
-/// [`DynamicsError::Input`] for a bad `q` or `qd`, [`DynamicsError::WorkspaceMismatch`].
+/// [`DynamicsError::Input`] for a bad `q` or `qd` or a workspace built for another robot size.
 pub fn kinetic_energy(
     robot: &Robot,
     ws: &mut DynamicsWorkspace,
@@ -70,7 +70,7 @@ fn kinetic<const MODIFIED: bool>(ws: &DynamicsWorkspace, qd: &[f64], motors: Mot
 /// robot's gravity; V = 0 where every centre of mass is at the world origin. `q`: length n.
 ///
 /// # Errors
-/// [`DynamicsError::Input`] for a bad `q`, [`DynamicsError::WorkspaceMismatch`].
+/// [`DynamicsError::Input`] for a bad `q` or a workspace built for another robot size.
 pub fn potential_energy(
     robot: &Robot,
     ws: &mut DynamicsWorkspace,
@@ -79,21 +79,18 @@ pub fn potential_energy(
 ) -> Result<f64, DynamicsError> {
     ws.check_robot(robot)?;
     robot.check_vector("q", q)?;
-    let bodies = ws.bodies(motors);
-    let mut frame = *robot.base();
-    // Σ m·p_com = Σ (m·p_O + R·h)
+    ws.update_steps(q);
+    Ok(if ws.modified { potential::<true>(robot, ws, motors) } else { potential::<false>(robot, ws, motors) })
+}
+
+/// Σ m·p_com = Σ (m·p_O + R·h) over the frames composed from the workspace's DH steps.
+fn potential<const MODIFIED: bool>(robot: &Robot, ws: &DynamicsWorkspace, motors: Motors) -> f64 {
+    let base = robot.base();
+    let (mut rot, mut org) = (base.matrix3, base.translation);
     let mut first_moment = DVec3::ZERO;
-    for ((j, b), &qi) in robot.joints().iter().zip(bodies).zip(q) {
-        let (theta, d) = j.dh_variables(qi);
-        frame = kinematics::dh_compose(
-            &frame,
-            robot.convention(),
-            theta.sin_cos(),
-            d,
-            j.a(),
-            (j.sin_alpha(), j.cos_alpha()),
-        );
-        first_moment += frame.translation * b.m + frame.matrix3 * b.h;
+    for (s, b) in ws.steps[..ws.n].iter().zip(ws.bodies(motors)) {
+        (rot, org) = s.pose::<MODIFIED>(&rot, org);
+        first_moment += org * b.m + rot * b.h;
     }
-    Ok(-robot.gravity().dot(first_moment))
+    -robot.gravity().dot(first_moment)
 }

@@ -4,27 +4,24 @@ use thiserror::Error;
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum DynamicsError {
-    /// A joint vector of the wrong length or with NaN/∞ (the model's check, naming the
-    /// argument: `q`, `qd`, `qdd`, `wrench` …).
+    /// A joint vector of the wrong length or with NaN/∞ (naming the argument: `q`, `qd`,
+    /// `qdd`, `tau`, `wrench` …), or a workspace built for another robot size.
     #[error(transparent)]
-    Input(#[from] dh_model::ModelError),
-    /// A dense linear-algebra operation failed.
-    #[error(transparent)]
-    Linalg(#[from] linalg::LinalgError),
-    /// The workspace was built for a robot with another number of joints.
-    #[error("workspace built for {workspace} joints, robot has {robot}")]
-    WorkspaceMismatch {
-        /// Joints the workspace was built for.
-        workspace: usize,
-        /// Joints of the robot passed in.
-        robot: usize,
-    },
+    Input(#[from] linalg::InputError),
     /// The algorithm does not cover this robot.
     #[error("{algorithm} does not support {feature}")]
     Unsupported {
-        /// Which algorithm.
+        /// Which algorithm (`"aba"`).
         algorithm: &'static str,
         /// What about the robot it cannot handle.
         feature: &'static str,
+    },
+    /// A joint has no inertia in the articulated-body recursion (D_i ≤ 0 or not finite).
+    #[error("joint {} has no effective inertia (D = {pivot:e})", joint + 1)]
+    Singular {
+        /// 0-based joint index.
+        joint: usize,
+        /// The articulated inertia D_i found.
+        pivot: f64,
     },
 }

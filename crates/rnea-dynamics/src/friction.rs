@@ -14,11 +14,7 @@ use crate::DynamicsError;
 /// [`DynamicsError::Input`] if `qd` or `out` has the wrong length or `qd` a NaN/∞.
 pub fn friction_torques(robot: &Robot, qd: &[f64], out: &mut [f64]) -> Result<(), DynamicsError> {
     robot.check_vector("qd", qd)?;
-    if out.len() != robot.dof() {
-        return Err(
-            dh_model::ModelError::DimensionMismatch { what: "out", expected: robot.dof(), got: out.len() }.into()
-        );
-    }
+    linalg::check_len("out", out, robot.dof())?;
     for ((o, j), &v) in out.iter_mut().zip(robot.joints()).zip(qd) {
         *o = j.friction(v);
     }

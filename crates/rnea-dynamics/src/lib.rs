@@ -1,4 +1,4 @@
-//! Inverse dynamics of serial robots described by DH tables: the terms of
+//! Inverse and forward dynamics of serial robots described by DH tables: the terms of
 //! `M(q)·q̈ + C(q,q̇)·q̇ + g(q) + τ_f(q̇) = τ` for any robot [`dh_model`] accepts (standard and
 //! modified DH, revolute and prismatic joints, rotors, friction).
 //!
@@ -9,6 +9,9 @@
 //! * [`bias_torques`], [`gravity_torques`], [`coriolis_torques`]: τ′ = C·q̇ + g (+ τ_f), g(q),
 //!   C(q,q̇)·q̇.
 //! * [`crba`]: M(q) by the composite-rigid-body algorithm (Featherstone 2008, ch. 6).
+//! * [`aba`]: forward dynamics q̈(q, q̇, τ) by the articulated-body algorithm (Featherstone
+//!   2008, ch. 7), O(n): rigid links, reflected rotor inertia (armature) and rotor masses;
+//!   Siciliano's full rotor model is refused ([`aba_supports`]), never ignored.
 //! * [`coriolis_matrix`]: C(q,q̇) of the Christoffel symbols, `Ṁ − 2C` skew-symmetric.
 //! * [`kinetic_energy`], [`potential_energy`]: energies of links and rotors.
 //! * [`Planar3`]: the closed-form Lagrangian model of the 3-link planar arm (the seed's
@@ -17,8 +20,11 @@
 //!
 //! Model/Data split: the [`Robot`](dh_model::Robot) is immutable, a [`DynamicsWorkspace`]
 //! built once from it holds every buffer; the algorithms return borrows into it and never
-//! allocate. Every entry point checks lengths and finiteness and returns a
-//! [`DynamicsError`]; the `_unchecked` variants skip the checks for hot loops.
+//! allocate. Every algorithm shares one spatial layer in local DH link frames and one source
+//! of DH steps (the sines and cosines of all joints, computed once per call). Every entry
+//! point checks lengths and finiteness and returns a [`DynamicsError`] (bad input as
+//! [`DynamicsError::Input`], a [`linalg::InputError`]); the `_unchecked` twins take the same
+//! arguments, skip the checks and return the same borrow, for hot loops.
 //!
 //! # Conventions
 //! SI units (m, rad, s, kg, N, N·m); joint vectors of length n = `robot.dof()`; torques are
@@ -64,6 +70,7 @@
 //! ```
 #![warn(missing_docs)]
 
+mod aba;
 mod coriolis;
 mod crba;
 mod energy;
@@ -76,6 +83,7 @@ mod rnea;
 mod spatial;
 mod workspace;
 
+pub use aba::{aba, aba_supports, aba_unchecked};
 pub use coriolis::coriolis_matrix;
 pub use crba::{BASE_FRAME_FROM, crba, crba_unchecked};
 pub use energy::{kinetic_energy, potential_energy};

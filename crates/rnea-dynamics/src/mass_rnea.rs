@@ -19,7 +19,7 @@ use crate::{DynamicsError, DynamicsWorkspace, Motors};
 /// matrix faster.
 ///
 /// # Errors
-/// [`DynamicsError::Input`] for a bad `q`, [`DynamicsError::WorkspaceMismatch`].
+/// [`DynamicsError::Input`] for a bad `q` or a workspace built for another robot size.
 pub fn mass_matrix_rnea<'w>(
     robot: &Robot,
     ws: &'w mut DynamicsWorkspace,
@@ -31,13 +31,14 @@ pub fn mass_matrix_rnea<'w>(
     Ok(mass_matrix_rnea_unchecked(robot, ws, q, motors))
 }
 
-/// [`mass_matrix_rnea`] without the input checks.
+/// [`mass_matrix_rnea`] without the input checks (as [`crba_unchecked`](crate::crba_unchecked)).
 pub fn mass_matrix_rnea_unchecked<'w>(
-    _robot: &Robot,
+    robot: &Robot,
     ws: &'w mut DynamicsWorkspace,
     q: &[f64],
     motors: Motors,
 ) -> MatRef<'w> {
+    debug_assert_eq!(ws.n, robot.dof(), "workspace built for another robot");
     ws.update_steps(q);
     for col in 0..ws.n {
         if ws.modified {

@@ -2,8 +2,8 @@
 //! Villani, Oriolo, *Robotics: Modelling, Planning and Control*, 2009, §7.5, with the
 //! rotors of §7.5 and the ROTORS paragraph of the reference data).
 
-use dh_model::{ModelError, Robot};
-use linalg::DVec3;
+use dh_model::Robot;
+use linalg::{DMat3, DVec3};
 
 use crate::{DynamicsError, DynamicsWorkspace, Motors, RneaOptions};
 
@@ -38,8 +38,8 @@ pub struct EndEffectorWrench {
 /// [`DynamicsWorkspace::joint_moments`].
 ///
 /// # Errors
-/// [`DynamicsError::Input`] if a vector has the wrong length or a NaN/∞;
-/// [`DynamicsError::WorkspaceMismatch`] if `ws` was built for another robot size.
+/// [`DynamicsError::Input`] if a vector has the wrong length or a NaN/∞, or if `ws` was built
+/// for another robot size.
 pub fn rnea<'w>(
     robot: &Robot,
     ws: &'w mut DynamicsWorkspace,
@@ -84,27 +84,14 @@ pub fn rnea_with_wrench<'w>(
 ) -> Result<&'w [f64], DynamicsError> {
     check3(robot, ws, q, qd, qdd)?;
     let (fw, mw) = (wrench.force, wrench.moment);
-    let w = [fw.x, fw.y, fw.z, mw.x, mw.y, mw.z];
-    if let Some(index) = w.iter().position(|x| !x.is_finite()) {
-        return Err(ModelError::NonFiniteInput { what: "wrench", index, value: w[index] }.into());
-    }
-    // orientation of frame {n} in the world and the tool origin in {n}
-    let mut frame = *robot.base();
-    for (j, &qi) in robot.joints().iter().zip(q) {
-        let (theta, d) = j.dh_variables(qi);
-        frame = kinematics::dh_compose(
-            &frame,
-            robot.convention(),
-            theta.sin_cos(),
-            d,
-            j.a(),
-            (j.sin_alpha(), j.cos_alpha()),
-        );
-    }
-    let rt = frame.matrix3.transpose();
+    linalg::check_finite("wrench", &[fw.x, fw.y, fw.z, mw.x, mw.y, mw.z])?;
+    ws.update_steps(q);
+    // orientation of frame {n} in the world (composed from the workspace's DH steps) and the
+    // tool origin in {n}
+    let (rot, _) = frame_pose(robot, ws, ws.n);
+    let rt = rot.transpose();
     let f = rt * wrench.force;
     let n = rt * wrench.moment + robot.tool().translation.cross(f);
-    ws.update_steps(q);
     pass(robot, ws, qd, qdd, opts, Some((f, n)));
     Ok(&ws.tau)
 }
@@ -175,6 +162,19 @@ pub fn coriolis_torques<'w>(
     motors: Motors,
 ) -> Result<&'w [f64], DynamicsError> {
     bias_torques(robot, ws, q, qd, RneaOptions { gravity: false, friction: false, motors })
+}
+
+/// Frame {k} in the world frame (rotation, origin) from the DH steps already in `ws.steps`,
+/// base transform included (k = 0: the base).
+fn frame_pose(robot: &Robot, ws: &DynamicsWorkspace, k: usize) -> (DMat3, DVec3) {
+    let base = robot.base();
+    let start = (base.matrix3, base.translation);
+    let steps = &ws.steps[..k];
+    if ws.modified {
+        steps.iter().fold(start, |(rot, org), s| s.pose::<true>(&rot, org))
+    } else {
+        steps.iter().fold(start, |(rot, org), s| s.pose::<false>(&rot, org))
+    }
 }
 
 fn check3(robot: &Robot, ws: &DynamicsWorkspace, q: &[f64], qd: &[f64], qdd: &[f64]) -> Result<(), DynamicsError> {

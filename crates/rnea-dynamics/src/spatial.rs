@@ -1,9 +1,12 @@
-//! Rigid-body bookkeeping in local DH link frames: the rotation of one DH step applied to
-//! vectors and inertias without forming matrices, and inertias shifted between origins.
+//! Rigid-body bookkeeping in local DH link frames, shared by every algorithm of the crate
+//! (RNEA, the RNEA-column mass matrix, CRBA, ABA, energies): the rotation of one DH step applied
+//! to vectors, symmetric and general 3 × 3 matrices without forming rotation matrices, inertias
+//! shifted between origins, and the pose of each frame in the base frame.
 //!
 //! Notation: link i's frame {i}; `R_i` = rotation of {i} relative to {i−1}
 //! (standard: `Rz(θ_i)·Rx(α_i)`, modified: `Rx(α_i)·Rz(θ_i)`); `rot` maps frame-{i}
-//! coordinates to frame {i−1}, `rot_t` the other way.
+//! coordinates to frame {i−1}, `rot_t` the other way. The articulated-body algorithm describes
+//! every chain, standard DH included, by steps of the modified form `Tx(a)·Rx(α)·Rz(θ)·Tz(d)`.
 
 use linalg::{DMat3, DVec3};
 
@@ -46,14 +49,22 @@ pub(crate) struct Sym {
 }
 
 impl Sym {
+    /// The symmetric matrix's six entries, read from the upper triangle of `m`.
     #[inline(always)]
-    fn from_mat(m: &DMat3) -> Self {
+    pub(crate) fn from_mat(m: &DMat3) -> Self {
         Self { xx: m.x_axis.x, yy: m.y_axis.y, zz: m.z_axis.z, xy: m.y_axis.x, xz: m.z_axis.x, yz: m.z_axis.y }
+    }
+
+    /// The full (mirrored) 3 × 3 matrix.
+    #[inline(always)]
+    pub(crate) fn to_mat(self) -> DMat3 {
+        let Self { xx, yy, zz, xy, xz, yz } = self;
+        DMat3::from_cols(DVec3::new(xx, xy, xz), DVec3::new(xy, yy, yz), DVec3::new(xz, yz, zz))
     }
 
     /// `Rz(θ)·S·Rz(θ)ᵀ`, (c, s) = (cos θ, sin θ): as two plane rotations.
     #[inline(always)]
-    fn rot_z(&self, c: f64, s: f64) -> Self {
+    pub(crate) fn rot_z(&self, c: f64, s: f64) -> Self {
         let Self { xx, yy, zz, xy, xz, yz } = *self;
         let (c2, s2) = (c * c - s * s, 2.0 * c * s);
         let diff = xx - yy;
@@ -63,7 +74,7 @@ impl Sym {
 
     /// `Rx(α)·S·Rx(α)ᵀ`, (c, s) = (cos α, sin α): as two plane rotations.
     #[inline(always)]
-    fn rot_x(&self, c: f64, s: f64) -> Self {
+    pub(crate) fn rot_x(&self, c: f64, s: f64) -> Self {
         let Self { xx, yy, zz, xy, xz, yz } = *self;
         let (c2, s2) = (c * c - s * s, 2.0 * c * s);
         let diff = yy - zz;
@@ -84,6 +95,12 @@ pub(crate) struct SymBody {
 impl SymBody {
     pub(crate) const ZERO: Self =
         Self { m: 0.0, h: DVec3::ZERO, i: Sym { xx: 0.0, yy: 0.0, zz: 0.0, xy: 0.0, xz: 0.0, yz: 0.0 } };
+
+    /// The same body with its rotational inertia as a full matrix.
+    #[inline(always)]
+    pub(crate) fn to_body(self) -> Body {
+        Body { m: self.m, h: self.h, i_o: self.i.to_mat() }
+    }
 
     /// `b.add(o)` of a body and a composite.
     #[inline(always)]
@@ -159,6 +176,7 @@ impl SymBody {
 }
 
 /// `a·bᵀ`.
+#[inline(always)]
 pub(crate) fn outer(a: DVec3, b: DVec3) -> DMat3 {
     DMat3::from_cols(a * b.x, a * b.y, a * b.z)
 }
@@ -265,6 +283,78 @@ impl Step {
     }
 }
 
+/// The rotations of the articulated-body algorithm, whose steps all have the modified-DH form
+/// `R = Rx(α)·Rz(θ)`: one plane rotation at a time, so that a step with α = 0 skips `Rx`.
+impl Step {
+    /// `Rx(α)·v`.
+    #[inline(always)]
+    pub(crate) fn rot_x(&self, v: DVec3) -> DVec3 {
+        let (sa, ca) = (self.sa, self.ca);
+        DVec3::new(v.x, ca * v.y - sa * v.z, sa * v.y + ca * v.z)
+    }
+
+    /// `Rz(θ)ᵀ·v`: [`rot_t`](Self::rot_t) of a step with α = 0 (sin α = 0, cos α = 1).
+    #[inline(always)]
+    pub(crate) fn rot_z_t(&self, v: DVec3) -> DVec3 {
+        let (st, ct) = (self.st, self.ct);
+        DVec3::new(ct * v.x + st * v.y, -st * v.x + ct * v.y, v.z)
+    }
+
+    /// `Rz(θ)·M·Rz(θ)ᵀ` of a general 3 × 3 matrix: every column rotated, then columns 0 and 1
+    /// mixed.
+    #[inline(always)]
+    pub(crate) fn conj_z(&self, m: DMat3) -> DMat3 {
+        let (st, ct) = (self.st, self.ct);
+        let (c0, c1, c2) = (self.rot_z(m.x_axis), self.rot_z(m.y_axis), self.rot_z(m.z_axis));
+        DMat3::from_cols(c0 * ct - c1 * st, c0 * st + c1 * ct, c2)
+    }
+
+    /// `Rx(α)·M·Rx(α)ᵀ` of a general 3 × 3 matrix.
+    #[inline(always)]
+    pub(crate) fn conj_x(&self, m: DMat3) -> DMat3 {
+        let (sa, ca) = (self.sa, self.ca);
+        let (c0, c1, c2) = (self.rot_x(m.x_axis), self.rot_x(m.y_axis), self.rot_x(m.z_axis));
+        DMat3::from_cols(c0, c1 * ca - c2 * sa, c1 * sa + c2 * ca)
+    }
+
+    /// `Rz(θ)·S·Rz(θ)ᵀ` of a symmetric S given as a full matrix (its upper triangle is read):
+    /// [`Sym::rot_z`].
+    #[inline(always)]
+    pub(crate) fn conj_z_sym(&self, m: DMat3) -> DMat3 {
+        Sym::from_mat(&m).rot_z(self.ct, self.st).to_mat()
+    }
+
+    /// `Rx(α)·Rz(θ)·S·Rz(θ)ᵀ·Rx(α)ᵀ` of a symmetric S given as a full matrix:
+    /// [`Sym::rot_z`], then [`Sym::rot_x`].
+    #[inline(always)]
+    pub(crate) fn conj_zx_sym(&self, m: DMat3) -> DMat3 {
+        Sym::from_mat(&m).rot_z(self.ct, self.st).rot_x(self.ca, self.sa).to_mat()
+    }
+
+    /// Frame {i} in the base frame, `(rotation, origin)`, from frame {i−1}'s: `R_{0,i} =
+    /// R_{0,i−1}·R_i` and the origin moved by the step's offset `r`. The one place where the
+    /// algorithms compose DH steps into poses (CRBA of long chains, potential energy, the
+    /// end-effector wrench of RNEA).
+    #[inline(always)]
+    pub(crate) fn pose<const MODIFIED: bool>(&self, rot_prev: &DMat3, org_prev: DVec3) -> (DMat3, DVec3) {
+        let rot = if self.sa == 0.0 {
+            // α = 0 (sin α = 0 exactly, so cos α = 1): R_i = Rz(θ_i), the product written out
+            // (the same arithmetic as the general product without its terms in the zeros)
+            let (x, y) = (rot_prev.x_axis, rot_prev.y_axis);
+            DMat3::from_cols(x * self.ct + y * self.st, x * (-self.st) + y * self.ct, rot_prev.z_axis)
+        } else {
+            *rot_prev
+                * DMat3::from_cols(
+                    self.rot::<MODIFIED>(DVec3::X),
+                    self.rot::<MODIFIED>(DVec3::Y),
+                    self.rot::<MODIFIED>(DVec3::Z),
+                )
+        };
+        let org = if MODIFIED { org_prev + *rot_prev * self.r } else { org_prev + rot * self.r };
+        (rot, org)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -345,6 +435,39 @@ mod tests {
                 assert!((moved.h - direct.h).length() < 1e-14);
                 assert!((mat(&moved) - direct.i_o).to_cols_array().iter().all(|e| e.abs() < 1e-14));
                 assert_eq!(moved.i_z(), mat(&moved).z_axis);
+            }
+        }
+    }
+
+    #[test]
+    fn articulated_body_rotations_match_matrices() {
+        let m = DMat3::from_cols(DVec3::new(0.3, -1.2, 0.7), DVec3::new(2.0, 0.1, -0.4), DVec3::new(-0.6, 0.9, 1.5));
+        let sym = m + m.transpose();
+        let v = DVec3::new(0.3, -1.1, 2.0);
+        for s in [step(0.7, -1.3), step(-2.1, 0.0)] {
+            let rz = DMat3::from_rotation_z(s.st.atan2(s.ct));
+            let rx = DMat3::from_rotation_x(s.sa.atan2(s.ca));
+            let close = |a: DMat3, b: DMat3| (a - b).to_cols_array().iter().all(|e| e.abs() < 1e-14);
+            assert!((s.rot_x(v) - rx * v).length() < 1e-15);
+            assert!((s.rot_z_t(v) - rz.transpose() * v).length() < 1e-15);
+            assert!(close(s.conj_z(m), rz * m * rz.transpose()));
+            assert!(close(s.conj_x(m), rx * m * rx.transpose()));
+            assert!(close(s.conj_z_sym(sym), rz * sym * rz.transpose()));
+            assert!(close(s.conj_zx_sym(sym), rx * rz * sym * rz.transpose() * rx.transpose()));
+        }
+    }
+
+    #[test]
+    fn poses_compose_the_steps() {
+        let (rot0, org0) = (DMat3::from_rotation_y(0.4), DVec3::new(0.5, -0.2, 1.0));
+        for s in [step(0.7, -1.3), step(-2.1, 0.0)] {
+            for modified in [false, true] {
+                let r = rmat(&s, modified);
+                let (rot, org) = if modified { s.pose::<true>(&rot0, org0) } else { s.pose::<false>(&rot0, org0) };
+                // the origin of {i}: at r in {i−1} (modified) or at r in {i} (standard)
+                let want = if modified { org0 + rot0 * s.r } else { org0 + rot0 * r * s.r };
+                assert!((rot - rot0 * r).to_cols_array().iter().all(|e| e.abs() < 1e-15));
+                assert!((org - want).length() < 1e-15);
             }
         }
     }

@@ -1,6 +1,7 @@
 use dh_model::{Convention, Robot, RotorModel};
 use linalg::{DVec3, MatRef};
 
+use crate::aba::AbaBuffers;
 use crate::spatial::{Body, Step};
 use crate::{DynamicsError, Motors};
 
@@ -93,6 +94,8 @@ pub struct DynamicsWorkspace {
     pub(crate) mass: Vec<f64>,
     /// Coriolis matrix (n × n, column-major).
     pub(crate) coriolis: Vec<f64>,
+    /// The articulated-body algorithm's joint frames, bodies and buffers, and its result q̈.
+    pub(crate) aba: AbaBuffers,
 }
 
 impl DynamicsWorkspace {
@@ -140,6 +143,7 @@ impl DynamicsWorkspace {
             }
             with_rotors[i - 1] = with_rotors[i - 1].add(&b);
         }
+        let aba = AbaBuffers::new(robot, &rigid);
         let any_rotor_coupled = joints.iter().any(|j| j.rotor_coupled);
         let coupled = any_rotor_coupled || robot.joints().iter().skip(1).any(|j| j.drive().motor_mass > 0.0);
         Self {
@@ -167,6 +171,7 @@ impl DynamicsWorkspace {
             axis_lines: vec![0.0; 6 * n],
             mass: vec![0.0; n * n],
             coriolis: vec![0.0; n * n],
+            aba,
         }
     }
 
@@ -220,6 +225,13 @@ impl DynamicsWorkspace {
         MatRef::from_column_major_slice(&self.coriolis, self.n, self.n)
     }
 
+    /// Joint accelerations (rad/s² or m/s²) of the last [`aba`](crate::aba) or
+    /// [`aba_unchecked`](crate::aba_unchecked) call, length n.
+    #[must_use]
+    pub fn qdd(&self) -> &[f64] {
+        &self.aba.qdd
+    }
+
     pub(crate) fn bodies(&self, motors: Motors) -> &[Body] {
         match motors {
             Motors::None => &self.rigid,
@@ -229,10 +241,7 @@ impl DynamicsWorkspace {
 
     #[inline]
     pub(crate) fn check_robot(&self, robot: &Robot) -> Result<(), DynamicsError> {
-        if self.n != robot.dof() {
-            return Err(DynamicsError::WorkspaceMismatch { workspace: self.n, robot: robot.dof() });
-        }
-        Ok(())
+        Ok(linalg::check_workspace(self.n, robot.dof())?)
     }
 
     /// DH steps (sin/cos of θ once per joint, link offsets) at configuration `q`. The sines

@@ -5,11 +5,12 @@
 use dh_model::{
     Convention, RandomRobotOptions, Robot, RotorModel, SplitMix64, random_configuration, random_robot, random_vector,
 };
-use linalg::{AutoBackend, DenseBackend, Mat};
+use linalg::{AutoBackend, DenseBackend, InputError, Mat};
 use proptest::prelude::*;
 use rnea_dynamics::{
-    DynamicsWorkspace, Motors, RneaOptions, bias_torques, coriolis_matrix, coriolis_torques, crba, friction_torques,
-    gravity_torques, kinetic_energy, mass_matrix_rnea, potential_energy, rnea,
+    DynamicsError, DynamicsWorkspace, Motors, RneaOptions, aba, aba_supports, aba_unchecked, bias_torques,
+    coriolis_matrix, coriolis_torques, crba, friction_torques, gravity_torques, kinetic_energy, mass_matrix_rnea,
+    potential_energy, rnea,
 };
 
 fn robot(seed: u64, n: usize, modified: bool, drives: bool, full: bool) -> Robot {
@@ -74,7 +75,7 @@ proptest! {
         let r = robot(seed, n, modified, drives, full);
         let s = state(&r, seed);
         let mut ws = DynamicsWorkspace::new(&r);
-        let mut chol = AutoBackend::with_capacity(n, n);
+        let mut chol = AutoBackend::with_capacity(n);
         for &motors in motors_cases(drives) {
             let a = mass_matrix_rnea(&r, &mut ws, &s.q, motors).unwrap().to_owned();
             let b = crba(&r, &mut ws, &s.q, motors).unwrap().to_owned();
@@ -101,6 +102,26 @@ proptest! {
                 let mcol: Vec<f64> = (0..n).map(|k| m[(k, i)]).collect();
                 prop_assert!(rel(&mcol, col) < 1e-14, "{:e}", rel(&mcol, col));
             }
+        }
+    }
+
+    #[test]
+    fn aba_inverts_rnea(
+        seed in any::<u64>(), n in 1usize..9, modified in any::<bool>(), drives in any::<bool>(), full in any::<bool>()
+    ) {
+        // aba(q, q̇, rnea(q, q̇, q̈)) = q̈, wherever the ABA supports the model
+        let r = robot(seed, n, modified, drives, full);
+        let s = state(&r, seed);
+        let mut ws = DynamicsWorkspace::new(&r);
+        for opts in [RneaOptions::FULL, RneaOptions::RIGID, RneaOptions::INERTIAL] {
+            if !aba_supports(&r, opts) {
+                continue;
+            }
+            let tau = rnea(&r, &mut ws, &s.q, &s.qd, &s.qdd, opts).unwrap().to_vec();
+            let qdd = aba(&r, &mut ws, &s.q, &s.qd, &tau, opts).unwrap().to_vec();
+            prop_assert!(rel(&qdd, &s.qdd) < 1e-10, "{:e}", rel(&qdd, &s.qdd));
+            prop_assert_eq!(aba_unchecked(&r, &mut ws, &s.q, &s.qd, &tau, opts), qdd.as_slice());
+            prop_assert_eq!(ws.qdd(), qdd.as_slice());
         }
     }
 
@@ -299,8 +320,41 @@ fn inputs_are_checked() {
     assert!(friction_torques(&r, &ok, &mut out).is_err());
     let other = Robot::builtin("panda").unwrap();
     let e = rnea(&other, &mut ws, &[0.0; 7], &[0.0; 7], &[0.0; 7], RneaOptions::FULL).unwrap_err();
-    assert_eq!(e, rnea_dynamics::DynamicsError::WorkspaceMismatch { workspace: 6, robot: 7 });
+    assert_eq!(e, DynamicsError::Input(InputError::WorkspaceMismatch { workspace: 6, robot: 7 }));
     assert!(e.to_string().contains("6 joints"));
+    let e = aba(&r, &mut ws, &ok, &ok, &bad_len, RneaOptions::FULL).unwrap_err();
+    assert_eq!(e, DynamicsError::Input(InputError::DimensionMismatch { what: "tau", expected: 6, got: 5 }));
+    assert!(matches!(
+        aba(&r, &mut ws, &nan, &ok, &ok, RneaOptions::FULL),
+        Err(DynamicsError::Input(InputError::NonFinite { what: "q", index: 1, .. }))
+    ));
+    assert!(aba(&other, &mut ws, &[0.0; 7], &[0.0; 7], &[0.0; 7], RneaOptions::FULL).is_err());
+    let wrench =
+        rnea_dynamics::EndEffectorWrench { force: linalg::DVec3::new(0.0, f64::NAN, 0.0), ..Default::default() };
+    assert!(matches!(
+        rnea_dynamics::rnea_with_wrench(&r, &mut ws, &ok, &ok, &ok, RneaOptions::FULL, &wrench),
+        Err(DynamicsError::Input(InputError::NonFinite { what: "wrench", index: 1, .. }))
+    ));
+}
+
+#[test]
+fn aba_refuses_what_it_cannot_model() {
+    // the full rotor model with rotor inertias on moving links
+    let r = robot(11, 4, false, true, true);
+    assert!(r.has_rotor_coupling() && !aba_supports(&r, RneaOptions::FULL) && aba_supports(&r, RneaOptions::RIGID));
+    let mut ws = DynamicsWorkspace::new(&r);
+    let z = [0.0; 4];
+    assert!(matches!(
+        aba(&r, &mut ws, &z, &z, &z, RneaOptions::FULL),
+        Err(DynamicsError::Unsupported { algorithm: "aba", .. })
+    ));
+    assert!(aba(&r, &mut ws, &z, &z, &z, RneaOptions::RIGID).is_ok());
+    // a massless tip link without rotor inertia has no inertia at all
+    let r = Robot::from_toml_str("[[joints]]\na = 1.0\nmass = 1.0\n[[joints]]\na = 1.0\nmass = 0.0\n").unwrap();
+    let mut ws = DynamicsWorkspace::new(&r);
+    let e = aba(&r, &mut ws, &[0.0; 2], &[0.0; 2], &[0.0; 2], RneaOptions::RIGID).unwrap_err();
+    assert!(matches!(e, DynamicsError::Singular { joint: 1, .. }), "{e:?}");
+    assert!(e.to_string().starts_with("joint 2 has no effective inertia"), "{e}");
 }
 
 #[test]

@@ -3,8 +3,8 @@
 
 use dh_model::{ReferenceCase, ReferenceFile, load_reference};
 use rnea_dynamics::{
-    DynamicsWorkspace, Motors, RneaOptions, coriolis_torques, crba, gravity_torques, kinetic_energy, mass_matrix_rnea,
-    rnea,
+    DynamicsWorkspace, Motors, RneaOptions, aba, aba_supports, coriolis_torques, crba, gravity_torques, kinetic_energy,
+    mass_matrix_rnea, rnea,
 };
 
 const TOL: f64 = 1e-10;
@@ -103,4 +103,24 @@ fn kinetic_energy_where_present() {
         }
     });
     assert_eq!(seen, 60, "three rotor files of 20 cases");
+}
+
+#[test]
+fn aba_matches_qdd_fd_and_qdd_fd_rigid() {
+    let (mut full, mut refused) = (0, 0);
+    each_case(|name, k, robot, ws, c| {
+        for (opts, key) in [(RneaOptions::RIGID, "qdd_fd_rigid"), (RneaOptions::FULL, "qdd_fd")] {
+            match aba(robot, ws, &c.q, &c.qd, &c.tau_in, opts) {
+                Ok(qdd) => {
+                    check(name, k, key, qdd, c.vector(key).unwrap());
+                    full += usize::from(key == "qdd_fd");
+                }
+                Err(e) => {
+                    assert!(!aba_supports(robot, opts), "{name} case {k} {key}: {e}");
+                    refused += 1;
+                }
+            }
+        }
+    });
+    assert!(full > 0 && refused > 0, "{full} {refused}");
 }

@@ -6,11 +6,13 @@ use dh_model::{
     BUILTIN_NAMES, Convention, CoulombSpec, JointSpec, RandomRobotOptions, Robot, RobotSpec, RotorModel, SplitMix64,
     random_configuration, random_robot, random_vector,
 };
-use fdyn_sim::{FdMethod, FdWorkspace, Integrator, SimOptions, Simulator, ZeroTorque, aba_supports, forward_dynamics};
+use fdyn_sim::{FdMethod, FdWorkspace, Integrator, SimOptions, Simulator, ZeroTorque, forward_dynamics};
 use ik_solver::{IkOptions, IkSolver, Target};
 use kinematics::{KinematicsWorkspace, forward_kinematics, jacobian};
 use linalg::{Mat, affine_to_rows, so3_log};
-use rnea_dynamics::{DynamicsWorkspace, Motors, Planar3, RneaOptions, crba, kinetic_energy, mass_matrix_rnea, rnea};
+use rnea_dynamics::{
+    DynamicsWorkspace, Motors, Planar3, RneaOptions, aba_supports, crba, kinetic_energy, mass_matrix_rnea, rnea,
+};
 
 use super::energy::{kinetic_energy_by_bodies, potential_energy};
 use super::row::{ErrorStats, Row};
