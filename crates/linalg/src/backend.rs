@@ -36,7 +36,8 @@ pub trait DenseBackend: Send + std::fmt::Debug {
 pub const AUTO_FAER_THRESHOLD: usize = 48;
 
 /// Backend that uses [`NativeBackend`] for systems up to [`AUTO_FAER_THRESHOLD`] unknowns and
-/// [`FaerBackend`] above; the default backend of every algorithm crate.
+/// [`FaerBackend`] above: the backend for systems of any size (the mass matrices of forward
+/// dynamics).
 #[derive(Debug)]
 pub struct AutoBackend {
     native: NativeBackend,

@@ -10,10 +10,11 @@
 //!   [`MatMut`] (column-major, `m[(row, col)]`).
 //! * The dense operations the algorithms need (Cholesky factorisation of a symmetric positive
 //!   definite matrix into preallocated storage and solves with that factor) are named by one
-//!   trait, [`DenseBackend`], with
-//!   two implementations: [`FaerBackend`] (faer's blocked kernels, best for large n) and
-//!   [`NativeBackend`] (plain loops over one flat buffer, best for the small n of robot arms).
-//!   [`AutoBackend`] picks between them by size and is what the algorithm crates use by default.
+//!   trait, [`DenseBackend`], with two implementations: [`FaerBackend`] (faer's blocked
+//!   kernels, best for large n) and [`NativeBackend`] (plain loops over one flat buffer, best
+//!   for the small n of robot arms).
+//!   [`AutoBackend`] picks between them by size (forward dynamics uses it; inverse
+//!   kinematics, whose damped systems are at most 6 × 6, uses [`NativeBackend`]).
 //! * A few rotation helpers that several crates share: [`so3_log`] (axis–angle vector of a
 //!   rotation), [`so3_exp`], and glam↔faer conversions.
 //! * [`fast_sin_cos`]: sine and cosine of a joint angle with one shared range reduction,
