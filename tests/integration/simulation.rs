@@ -4,10 +4,8 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use dh_model::Robot;
-use fdyn_sim::{
-    FdMethod, Integrator, RneaOptions, SimError, SimOptions, Simulator, Trajectory, ZeroTorque, aba_supports,
-};
-use rnea_dynamics::{DynamicsWorkspace, Motors, gravity_torques, rnea};
+use fdyn_sim::{FdMethod, Integrator, RneaOptions, SimError, SimOptions, Simulator, Trajectory, ZeroTorque};
+use rnea_dynamics::{DynamicsWorkspace, Motors, aba_supports, gravity_torques, rnea};
 use test_kit::quantity::{Checked, Tol, Via, for_each_case};
 use test_kit::{SplitMix64, max_rel_err, random_configuration, random_vector};
 

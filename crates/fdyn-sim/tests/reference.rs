@@ -2,8 +2,9 @@
 //! supports the file's model.
 
 use dh_model::RotorModel;
-use fdyn_sim::{FdMethod, FdWorkspace, RneaOptions, SimError, aba_supports, forward_dynamics};
-use rnea_dynamics::{DynamicsWorkspace, rnea};
+use fdyn_sim::{DynamicsError, FdMethod, FdWorkspace, RneaOptions, SimError, forward_dynamics};
+use linalg::InputError;
+use rnea_dynamics::{DynamicsWorkspace, aba_supports, rnea};
 use test_kit::quantity::{Checked, Tol, Via, for_each_case};
 use test_kit::{RandomRobotOptions, SplitMix64, max_rel_err, random_configuration, random_robot, random_vector};
 
@@ -61,7 +62,7 @@ fn methods_agree_and_round_trip_through_rnea_on_random_robots() {
                             "seed {seed} {method:?}: {:e}",
                             max_rel_err(qdd, &base)
                         ),
-                        Err(SimError::Unsupported { .. }) => {
+                        Err(SimError::Dynamics(DynamicsError::Unsupported { .. })) => {
                             assert!(method == FdMethod::Aba && !aba_supports(&robot, opts));
                         }
                         Err(e) => panic!("seed {seed} {method:?}: {e}"),
@@ -80,15 +81,18 @@ fn bad_inputs_are_errors() {
     for method in METHODS {
         assert!(matches!(
             forward_dynamics(&robot, &mut ws, method, &[0.0; 5], &z, &z, RneaOptions::FULL),
-            Err(SimError::Input(_))
+            Err(SimError::Input(InputError::DimensionMismatch { what: "q", expected: 6, got: 5 }))
         ));
         let mut nan = z;
         nan[3] = f64::NAN;
-        assert!(forward_dynamics(&robot, &mut ws, method, &z, &nan, &z, RneaOptions::FULL).is_err());
+        assert!(matches!(
+            forward_dynamics(&robot, &mut ws, method, &z, &nan, &z, RneaOptions::FULL),
+            Err(SimError::Input(InputError::NonFinite { what: "qd", index: 3, .. }))
+        ));
         let other = dh_model::Robot::builtin("planar3").unwrap();
         assert!(matches!(
             forward_dynamics(&other, &mut ws, method, &[0.0; 3], &[0.0; 3], &[0.0; 3], RneaOptions::FULL),
-            Err(SimError::WorkspaceMismatch { .. })
+            Err(SimError::Input(InputError::WorkspaceMismatch { workspace: 6, robot: 3 }))
         ));
     }
     // the full rotor model with coupling: ABA refuses, the others handle it
@@ -96,6 +100,7 @@ fn bad_inputs_are_errors() {
     let mut ws = FdWorkspace::new(&pendulum);
     let z = [0.0; 3];
     let e = forward_dynamics(&pendulum, &mut ws, FdMethod::Aba, &z, &z, &z, RneaOptions::FULL).unwrap_err();
+    assert!(matches!(e, SimError::Dynamics(DynamicsError::Unsupported { algorithm: "aba", .. })), "{e:?}");
     assert!(e.to_string().contains("full rotor model"), "{e}");
     assert_eq!(FdMethod::Auto.resolve(&pendulum, RneaOptions::FULL), FdMethod::Crba);
     assert!(forward_dynamics(&pendulum, &mut ws, FdMethod::Aba, &z, &z, &z, RneaOptions::RIGID).is_ok());

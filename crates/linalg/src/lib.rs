@@ -9,11 +9,12 @@
 //! * Dense n-dimensional matrices are [faer] matrices, re-exported as [`Mat`], [`MatRef`] and
 //!   [`MatMut`] (column-major, `m[(row, col)]`).
 //! * The dense operations the algorithms need (Cholesky factorisation of a symmetric positive
-//!   definite matrix into preallocated storage, solves with that factor, and the damped
-//!   least-squares solve of inverse kinematics) are named by one trait, [`DenseBackend`], with
-//!   two implementations: [`FaerBackend`] (faer's blocked kernels, best for large n) and
-//!   [`NativeBackend`] (plain loops over one flat buffer, best for the small n of robot arms).
-//!   [`AutoBackend`] picks between them by size and is what the algorithm crates use by default.
+//!   definite matrix into preallocated storage and solves with that factor) are named by one
+//!   trait, [`DenseBackend`], with two implementations: [`FaerBackend`] (faer's blocked
+//!   kernels, best for large n) and [`NativeBackend`] (plain loops over one flat buffer, best
+//!   for the small n of robot arms).
+//!   [`AutoBackend`] picks between them by size (forward dynamics uses it; inverse
+//!   kinematics, whose damped systems are at most 6 × 6, uses [`NativeBackend`]).
 //! * A few rotation helpers that several crates share: [`so3_log`] (axis–angle vector of a
 //!   rotation), [`so3_exp`], and glam↔faer conversions.
 //! * [`SplitMix64`]: a seeded generator of uniform numbers, reproducible without a dependency
@@ -23,13 +24,18 @@
 //!   still over a slice ([`fast_sin_cos_slice`]); forward kinematics spends a large share of
 //!   its time there.
 //!
+//! * [`InputError`], the one error type for bad input to any algorithm of the workspace (a
+//!   vector of the wrong length or with NaN/∞, a workspace built for another robot size), and
+//!   the checks that produce it: [`check_len`], [`check_finite`], [`check_vector`],
+//!   [`check_workspace`].
+//!
 //! Nothing in this crate allocates after construction of a backend with its capacity.
 //!
 //! # Example
 //! ```
 //! use linalg::{AutoBackend, DenseBackend, Mat};
 //! let a = Mat::from_fn(3, 3, |i, j| if i == j { 4.0 } else { 1.0 });
-//! let mut backend = AutoBackend::with_capacity(3, 6);
+//! let mut backend = AutoBackend::with_capacity(3);
 //! backend.cholesky(a.as_ref())?;
 //! let mut b = [6.0, 6.0, 6.0];
 //! backend.cholesky_solve_in_place(&mut b)?;
@@ -42,6 +48,7 @@ mod backend;
 mod convert;
 mod error;
 mod faer_backend;
+mod input;
 mod native;
 mod rng;
 mod so3;
@@ -52,6 +59,7 @@ pub use convert::{affine_to_mat4, affine_to_rows, mat3_from_rows, mat3_to_rows, 
 pub use error::LinalgError;
 pub use faer_backend::FaerBackend;
 pub use glam::{DAffine3, DMat3, DMat4, DQuat, DVec3};
+pub use input::{InputError, check_finite, check_len, check_vector, check_workspace};
 pub use native::NativeBackend;
 pub use rng::SplitMix64;
 pub use so3::{so3_exp, so3_log};

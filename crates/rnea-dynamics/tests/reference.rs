@@ -2,7 +2,8 @@
 //! pinocchio 4.1.0, rotor quantities cross-checked by Lagrange's equations), every case, to
 //! 1e-10 on the reference data's relative measure.
 
-use test_kit::quantity::{Tol, Via, check_reference};
+use rnea_dynamics::{RneaOptions, aba_supports};
+use test_kit::quantity::{Checked, Tol, Via, check_reference, for_each_case};
 use test_kit::reference::{CASES_PER_FILE, REFERENCE_FILE_COUNT};
 
 /// Checks each key, computed by its algorithm, in every case of every file.
@@ -37,4 +38,24 @@ fn mass_matrices_by_crba() {
 fn kinetic_energy_where_present() {
     let compared = check_reference("kinetic_energy", Via::KineticEnergy, Tol::Rel(1e-10));
     assert_eq!(compared, 60, "three rotor files of 20 cases");
+}
+
+#[test]
+fn aba_matches_qdd_fd_and_qdd_fd_rigid() {
+    let (mut passed, mut refused) = (0, 0);
+    for_each_case(|case, eval| {
+        for (opts, key) in [(RneaOptions::RIGID, "qdd_fd_rigid"), (RneaOptions::FULL, "qdd_fd")] {
+            match eval.check(case, key, Via::Aba, Tol::Rel(1e-10)) {
+                Checked::Passed(_) => passed += 1,
+                // ABA refuses only the full rotor model with coupled rotors
+                Checked::Unsupported(why) => {
+                    assert!(!aba_supports(case.robot, opts), "{}: {why}", case.at(key));
+                    refused += 1;
+                }
+                Checked::Absent => panic!("{}: missing from the reference file", case.at(key)),
+            }
+        }
+    });
+    assert_eq!(passed + refused, 2 * REFERENCE_FILE_COUNT * CASES_PER_FILE);
+    assert!(passed > 0 && refused > 0, "{passed} {refused}");
 }

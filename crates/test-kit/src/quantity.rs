@@ -18,8 +18,8 @@ use fdyn_sim::{FdMethod, FdWorkspace, SimError, forward_dynamics};
 use kinematics::{KinematicsWorkspace, forward_kinematics, jacobian};
 use linalg::affine_to_rows;
 use rnea_dynamics::{
-    DynamicsError, DynamicsWorkspace, Motors, RneaOptions, coriolis_torques, crba, gravity_torques, kinetic_energy,
-    mass_matrix_rnea, rnea,
+    DynamicsError, DynamicsWorkspace, Motors, RneaOptions, aba, coriolis_torques, crba, gravity_torques,
+    kinetic_energy, mass_matrix_rnea, rnea,
 };
 
 use crate::reference::{Case, Values, reference_data};
@@ -44,6 +44,8 @@ pub enum Via {
     CoriolisTorques,
     /// `rnea_dynamics::kinetic_energy` (`kinetic_energy`).
     KineticEnergy,
+    /// The articulated-body algorithm itself, `rnea_dynamics::aba` (`qdd_fd`, `qdd_fd_rigid`).
+    Aba,
     /// `fdyn_sim::forward_dynamics` with this method (`qdd_fd`, `qdd_fd_rigid`).
     ForwardDynamics(FdMethod),
 }
@@ -59,6 +61,7 @@ impl fmt::Display for Via {
             Via::GravityTorques => f.write_str("gravity_torques"),
             Via::CoriolisTorques => f.write_str("coriolis_torques"),
             Via::KineticEnergy => f.write_str("kinetic_energy"),
+            Via::Aba => f.write_str("aba"),
             Via::ForwardDynamics(m) => write!(f, "forward_dynamics({})", m.name()),
         }
     }
@@ -125,7 +128,7 @@ fn dynamics_error(e: DynamicsError) -> NotComputed {
 
 fn sim_error(e: SimError) -> NotComputed {
     match e {
-        SimError::Unsupported { .. } => NotComputed::Unsupported(e.to_string()),
+        SimError::Dynamics(d) => dynamics_error(d),
         _ => NotComputed::Error(e.to_string()),
     }
 }
@@ -209,6 +212,9 @@ impl<'r> Evaluator<'r> {
             }
             ("kinetic_energy", Via::KineticEnergy) => {
                 Ok(Values::scalar(kinetic_energy(robot, dynamics, q, qd, Motors::Model).map_err(dynamics_error)?))
+            }
+            ("qdd_fd" | "qdd_fd_rigid", Via::Aba) => {
+                Ok(Values::vector(aba(robot, dynamics, q, qd, tau_in, rnea_options).map_err(dynamics_error)?))
             }
             ("qdd_fd" | "qdd_fd_rigid", Via::ForwardDynamics(method)) => Ok(Values::vector(
                 forward_dynamics(robot, &mut self.fd, method, q, qd, tau_in, rnea_options).map_err(sim_error)?,
