@@ -103,6 +103,8 @@ pub(crate) fn to_spec(robot: &Robot) -> RobotSpec {
                 theta: j.theta(),
                 offset: j.offset(),
                 qlim: j.qlim().map(|l| l.to_vec()),
+                velocity_limit: j.velocity_limit(),
+                effort_limit: j.effort_limit(),
                 mass: j.link().mass,
                 com: j.link().com.to_array().to_vec(),
                 inertia: InertiaSpec::Matrix(mat3_to_rows(&j.link().inertia).iter().map(|r| r.to_vec()).collect()),

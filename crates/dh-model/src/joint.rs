@@ -101,6 +101,8 @@ pub struct Joint {
     pub(crate) theta: f64,
     pub(crate) offset: f64,
     pub(crate) qlim: Option<[f64; 2]>,
+    pub(crate) velocity_limit: Option<f64>,
+    pub(crate) effort_limit: Option<f64>,
     pub(crate) link: LinkInertia,
     pub(crate) drive: Drive,
     // derived once at construction
@@ -166,6 +168,17 @@ impl Joint {
     #[must_use]
     pub fn qlim(&self) -> Option<[f64; 2]> {
         self.qlim
+    }
+    /// Largest joint speed |q̇| (rad/s or m/s), or `None`. Informational (URDF `<limit velocity>`).
+    #[must_use]
+    pub fn velocity_limit(&self) -> Option<f64> {
+        self.velocity_limit
+    }
+    /// Largest joint torque or force |τ| (N·m or N), or `None`. Informational (URDF
+    /// `<limit effort>`).
+    #[must_use]
+    pub fn effort_limit(&self) -> Option<f64> {
+        self.effort_limit
     }
     /// Link mass properties.
     #[must_use]

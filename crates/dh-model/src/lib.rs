@@ -5,7 +5,9 @@
 //! ([`Drive`]: rotor inertia and mass, gear ratio, viscous and Coulomb friction), plus
 //! gravity and base/tool transforms. Robots come from robot files (TOML or JSON, one schema:
 //! [`RobotSpec`]; every file of the reference data loads unchanged), from the toolbox matrix
-//! form ([`Robot::from_dh_matrix`]), from code, or by name ([`Robot::builtin`]).
+//! form ([`Robot::from_dh_matrix`]), from code, by name ([`Robot::builtin`]), or from any
+//! serial chain of a URDF with an exact DH extraction ([`Robot::from_urdf`], rules in
+//! [`urdf`]); [`Robot::to_urdf`] writes any robot as a URDF.
 //!
 //! # Conventions
 //! SI units and radians throughout. Standard DH: `A_i = Rz(θ_i)·Tz(d_i)·Tx(a_i)·Rx(α_i)`;
@@ -50,6 +52,7 @@ mod random;
 mod reference;
 mod robot;
 mod spec;
+pub mod urdf;
 mod validate;
 
 pub use builtin::{BUILTIN_NAMES, PlanarParams, builtin_names, pendulum_spec, planar_spec};
@@ -62,4 +65,5 @@ pub use random::{
 pub use reference::{RefValue, ReferenceCase, ReferenceFile, load_reference, parse_reference};
 pub use robot::Robot;
 pub use spec::{CoulombSpec, InertiaSpec, JointSpec, RobotSpec};
+pub use urdf::{SERIALINK_NS, UrdfError, UrdfImport, UrdfOptions, UrdfReport, load_urdf, load_urdf_str};
 pub use validate::symmetric_eigenvalues;

@@ -134,6 +134,12 @@ pub struct JointSpec {
     /// [min, max] of q, or absent/null for none.
     #[serde(default)]
     pub qlim: Option<Vec<f64>>,
+    /// Largest joint speed (rad/s or m/s), > 0; absent for none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity_limit: Option<f64>,
+    /// Largest joint torque or force (N·m or N), > 0; absent for none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub effort_limit: Option<f64>,
     /// Link mass (kg).
     #[serde(default)]
     pub mass: f64,
@@ -192,6 +198,8 @@ impl Default for JointSpec {
             theta: 0.0,
             offset: 0.0,
             qlim: None,
+            velocity_limit: None,
+            effort_limit: None,
             mass: 0.0,
             com: zero3(),
             inertia: InertiaSpec::default(),

@@ -170,6 +170,16 @@ fn joint(i: usize, s: &JointSpec, warnings: &mut Vec<ModelWarning>) -> Result<Jo
             Some([min, max])
         }
     };
+    let positive = |field: &'static str, v: Option<f64>| -> Result<Option<f64>, ModelError> {
+        match v {
+            Some(x) if finite(at, field, x)? <= 0.0 => {
+                Err(ModelError::InvalidParameter { at, field, value: x, reason: "must be > 0 (absent for none)" })
+            }
+            v => Ok(v),
+        }
+    };
+    let velocity_limit = positive("velocity_limit", s.velocity_limit)?;
+    let effort_limit = positive("effort_limit", s.effort_limit)?;
     let mass = finite(at, "mass", s.mass)?;
     if mass < 0.0 {
         return Err(ModelError::NegativeMass { at, mass });
@@ -220,6 +230,8 @@ fn joint(i: usize, s: &JointSpec, warnings: &mut Vec<ModelWarning>) -> Result<Jo
         theta,
         offset,
         qlim,
+        velocity_limit,
+        effort_limit,
         link: LinkInertia { mass, com, inertia },
         drive,
         cos_alpha,

@@ -1,0 +1,159 @@
+//! serialink's URDF extension elements: what URDF has no element for, written by
+//! [`Robot::to_urdf`](crate::Robot::to_urdf) in the namespace [`SERIALINK_NS`] and read back by
+//! the loader. Other URDF loaders ignore elements of foreign namespaces.
+//!
+//! ```xml
+//! <robot name="puma560" xmlns:serialink="urn:serialink:urdf">
+//!   <serialink:model gravity="0 0 -9.81" rotor_model="full"/>
+//!   <joint name="q1" type="revolute"> …
+//!     <serialink:drive motor_inertia="0.0002" gear_ratio="-62.61" motor_mass="0"
+//!                      viscous="0.00148" coulomb="0.395 -0.435"/>
+//!   </joint>
+//! ```
+//!
+//! `<serialink:drive>` attributes, all optional (defaults: a direct drive without rotor and
+//! without motor-side friction): `motor_inertia` (kg·m², motor side), `motor_mass` (kg),
+//! `gear_ratio`, `viscous` (motor side), `coulomb` ("Tc⁺ Tc⁻", motor side), `link_coulomb`
+//! ("Tc⁺ Tc⁻", link side: overrides `<dynamics friction>` when the levels differ), `qlim`
+//! ("min max": written only where URDF's `<limit>` cannot say it, min = max).
+//! `<serialink:model>`: `gravity` ("x y z", m/s², root frame; default 0 0 −9.81) and
+//! `rotor_model` (`reflected` or `full`).
+
+use std::collections::HashMap;
+
+use super::UrdfError;
+use crate::RotorModel;
+
+/// The XML namespace of serialink's URDF extension elements.
+pub const SERIALINK_NS: &str = "urn:serialink:urdf";
+
+/// `<serialink:drive>` of one joint.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct DriveExt {
+    pub(crate) motor_inertia: f64,
+    pub(crate) motor_mass: f64,
+    pub(crate) gear_ratio: f64,
+    pub(crate) viscous: f64,
+    pub(crate) coulomb: [f64; 2],
+    pub(crate) link_coulomb: Option<[f64; 2]>,
+    pub(crate) qlim: Option<[f64; 2]>,
+}
+
+impl Default for DriveExt {
+    fn default() -> Self {
+        Self {
+            motor_inertia: 0.0,
+            motor_mass: 0.0,
+            gear_ratio: 1.0,
+            viscous: 0.0,
+            coulomb: [0.0; 2],
+            link_coulomb: None,
+            qlim: None,
+        }
+    }
+}
+
+/// `<serialink:model>`.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub(crate) struct ModelExt {
+    pub(crate) gravity: Option<[f64; 3]>,
+    pub(crate) rotor_model: Option<RotorModel>,
+}
+
+/// Every extension element of a document.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub(crate) struct Extensions {
+    pub(crate) model: ModelExt,
+    /// By joint name.
+    pub(crate) drives: HashMap<String, DriveExt>,
+}
+
+fn numbers<const N: usize>(element: &str, attribute: &str, text: &str) -> Result<[f64; N], UrdfError> {
+    let bad = |reason| UrdfError::Extension {
+        element: element.to_string(),
+        attribute: attribute.to_string(),
+        value: text.to_string(),
+        reason,
+    };
+    let mut out = [0.0; N];
+    let mut it = text.split_whitespace();
+    for o in &mut out {
+        let v: f64 = it.next().ok_or_else(|| bad("too few numbers"))?.parse().map_err(|_| bad("not a number"))?;
+        if !v.is_finite() {
+            return Err(bad("not finite"));
+        }
+        *o = v;
+    }
+    if it.next().is_some() {
+        return Err(bad("too many numbers"));
+    }
+    Ok(out)
+}
+
+fn drive(element: &str, e: &xml::Element) -> Result<DriveExt, UrdfError> {
+    let mut d = DriveExt::default();
+    let get = |a: &str| e.get_attribute(a, None);
+    let one = |a: &str| get(a).map(|t| numbers::<1>(element, a, t).map(|v| v[0])).transpose();
+    let two = |a: &str| get(a).map(|t| numbers::<2>(element, a, t)).transpose();
+    if let Some(v) = one("motor_inertia")? {
+        d.motor_inertia = v;
+    }
+    if let Some(v) = one("motor_mass")? {
+        d.motor_mass = v;
+    }
+    if let Some(v) = one("gear_ratio")? {
+        d.gear_ratio = v;
+    }
+    if let Some(v) = one("viscous")? {
+        d.viscous = v;
+    }
+    if let Some(v) = two("coulomb")? {
+        d.coulomb = v;
+    }
+    d.link_coulomb = two("link_coulomb")?;
+    d.qlim = two("qlim")?;
+    Ok(d)
+}
+
+/// Reads the extension elements of a URDF document. Documents that never mention the
+/// namespace are not parsed a second time.
+pub(crate) fn read(text: &str) -> Result<Extensions, UrdfError> {
+    let mut out = Extensions::default();
+    if !text.contains(SERIALINK_NS) {
+        return Ok(out);
+    }
+    let root: xml::Element = text.parse().map_err(|e: xml::BuilderError| UrdfError::Parse { message: e.to_string() })?;
+    for c in &root.children {
+        let xml::Xml::ElementNode(e) = c else { continue };
+        match (e.name.as_str(), e.ns.as_deref()) {
+            ("model", Some(SERIALINK_NS)) => {
+                if let Some(g) = e.get_attribute("gravity", None) {
+                    out.model.gravity = Some(numbers::<3>("<serialink:model>", "gravity", g)?);
+                }
+                if let Some(r) = e.get_attribute("rotor_model", None) {
+                    out.model.rotor_model = Some(match r.trim() {
+                        "reflected" => RotorModel::Reflected,
+                        "full" => RotorModel::Full,
+                        _ => {
+                            return Err(UrdfError::Extension {
+                                element: "<serialink:model>".into(),
+                                attribute: "rotor_model".into(),
+                                value: r.to_string(),
+                                reason: "expected `reflected` or `full`",
+                            });
+                        }
+                    });
+                }
+            }
+            ("joint", ns) if ns != Some(SERIALINK_NS) => {
+                let name = e.get_attribute("name", None).unwrap_or_default();
+                if let Some(d) = e.get_child("drive", Some(SERIALINK_NS)) {
+                    let element = format!("joint `{name}` <serialink:drive>");
+                    out.drives.insert(name.to_string(), drive(&element, d)?);
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok(out)
+}

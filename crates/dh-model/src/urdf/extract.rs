@@ -1,0 +1,294 @@
+//! Exact DH extraction from the joint axes as lines in space at q = 0 (rules: the module
+//! documentation of [`crate::urdf`]).
+//!
+//! The extraction walks the chain with a frame `G_k` whose z axis is joint k's axis (standard
+//! DH frame {k−1}); one [`step`] finds the common normal to the next axis and returns the
+//! (θ, d, a, α) that carry `G_k` to `G_{k+1}`. Standard and modified DH share the steps and
+//! differ only in how the numbers are stored: standard row k = step k, modified row k =
+//! (a, α of step k−1; θ, d of step k). Everything is computed in the local coordinates of
+//! `G_k`, so that the frames are exactly the ones DH composition produces.
+
+use std::f64::consts::PI;
+
+use linalg::{DAffine3, DMat3, DVec3};
+
+use super::pose::{dh_transform, rigid_inverse};
+use crate::Convention;
+
+/// Axes closer to parallel than this (sine of the angle) are treated as parallel: the exact
+/// common normal of two such lines lies 1/sin further away than their offset, and the DH
+/// numbers would drown in rounding. The error of treating them as parallel is at most this
+/// angle times the arm's size.
+pub(crate) const PARALLEL_SIN: f64 = 1e-12;
+/// Parallel axes closer than this (× (1 + distance from the frame origin), m) are coincident.
+const COINCIDENT: f64 = 1e-13;
+/// Skew axes closer than this (× (1 + distance), m) count as intersecting for the choice of
+/// the normal's sign (the numbers stay exact either way).
+const INTERSECTING: f64 = 1e-10;
+/// Tolerances for recognising a URDF link frame as a DH frame (angles in rad, lengths
+/// × (1 + distance)). They choose between equally exact tables, nothing more.
+const MATCH_ANGLE: f64 = 1e-9;
+const MATCH_LENGTH: f64 = 1e-9;
+
+/// A joint axis at q = 0 in the root frame.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Axis {
+    /// A point of the axis (the URDF joint frame's origin).
+    pub(crate) point: DVec3,
+    /// Unit direction (the URDF `<axis>`): the DH z axis and the sign of q.
+    pub(crate) dir: DVec3,
+}
+
+/// θ, d, a, α of one step (θ and d at q = 0, offsets included).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct Step {
+    pub(crate) theta: f64,
+    pub(crate) d: f64,
+    pub(crate) a: f64,
+    pub(crate) alpha: f64,
+}
+
+impl Step {
+    fn transform(&self) -> DAffine3 {
+        dh_transform(Convention::Standard, self.a, self.alpha, self.d, self.theta)
+    }
+}
+
+/// One DH row at q = 0: θ and d include whatever offset the joint variable gets.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct Row {
+    pub(crate) a: f64,
+    pub(crate) alpha: f64,
+    pub(crate) d: f64,
+    pub(crate) theta: f64,
+}
+
+/// The extracted model: rows, base, tool, and the DH frames {0}..{n} at q = 0 (root frame).
+#[derive(Debug, Clone)]
+pub(crate) struct Extraction {
+    pub(crate) rows: Vec<Row>,
+    pub(crate) base: DAffine3,
+    pub(crate) tool: DAffine3,
+    pub(crate) frames: Vec<DAffine3>,
+}
+
+/// A link frame's x axis lies on the common normal with direction ±`n` through `foot`.
+fn x_on_line(p: &DAffine3, n: DVec3, foot: DVec3, scale: f64) -> bool {
+    let x = p.matrix3.x_axis;
+    x.cross(n).length() <= MATCH_ANGLE && (p.translation - foot).cross(n).length() <= MATCH_LENGTH * scale
+}
+
+/// The step from a frame whose z axis is the current joint axis to the next axis, given in
+/// the frame's coordinates as the line `p + t·u` (u unit). `candidates`: poses (same
+/// coordinates) of URDF link frames riding on the current body, whose x axes, where they lie
+/// on a common normal, decide the normal's sign and, for parallel axes, which normal.
+pub(crate) fn step(p: DVec3, u: DVec3, candidates: &[DAffine3]) -> Step {
+    let scale = 1.0 + p.length();
+    let s = u.x.hypot(u.y);
+    if s <= PARALLEL_SIN {
+        // parallel: every normal is a common normal; a URDF frame on one of them picks it,
+        // otherwise the one through this frame's origin (d = 0)
+        let alpha = if u.z > 0.0 { 0.0 } else { PI };
+        let at_height = |h: f64| DVec3::new(p.x - (p.z - h) / u.z * u.x, p.y - (p.z - h) / u.z * u.y, 0.0);
+        let hit = candidates.iter().find(|c| {
+            let (x, o) = (c.matrix3.x_axis, c.translation);
+            if x.z.abs() > MATCH_ANGLE {
+                return false;
+            }
+            let meets_z = (o.x * x.y - o.y * x.x).abs() <= MATCH_LENGTH * scale;
+            let r = at_height(o.z);
+            let meets_next = ((r.x - o.x) * x.y - (r.y - o.y) * x.x).abs() <= MATCH_LENGTH * scale;
+            meets_z && meets_next
+        });
+        let d = hit.map_or(0.0, |c| c.translation.z);
+        let r = at_height(d);
+        let rho = r.length();
+        let hint = hit.map(|c| DVec3::new(c.matrix3.x_axis.x, c.matrix3.x_axis.y, 0.0).normalize());
+        let x = if rho > COINCIDENT * scale {
+            let x = r / rho;
+            if hint.is_some_and(|h| h.dot(x) < 0.0) { -x } else { x }
+        } else {
+            hint.unwrap_or(DVec3::X)
+        };
+        return Step { theta: x.y.atan2(x.x), d, a: r.dot(x), alpha };
+    }
+    // not parallel: one common normal, direction ±(z × u), foot (0, 0, d) on the z axis
+    let n = DVec3::new(-u.y / s, u.x / s, 0.0);
+    let a = p.dot(n);
+    let d = (p.z - u.z * p.dot(u)) / (s * s);
+    let foot = DVec3::new(0.0, 0.0, d);
+    let sign = match candidates.iter().find(|c| x_on_line(c, n, foot, scale)) {
+        Some(c) => c.matrix3.x_axis.dot(n).signum(),
+        None if a.abs() > INTERSECTING * scale => a.signum(),
+        // intersecting axes: x along z × u or its opposite, whichever keeps |θ| ≤ π/2
+        None if n.x > 0.0 || (n.x == 0.0 && n.y > 0.0) => 1.0,
+        None => -1.0,
+    };
+    let x = n * sign;
+    Step { theta: x.y.atan2(x.x), d, a: a * sign, alpha: (sign * s).atan2(u.z) }
+}
+
+/// Frame {0}: on joint 1's axis. The last URDF link frame before joint 1 whose z axis is that
+/// axis, nudged onto it by rounding's worth; otherwise the root frame's origin and x axis
+/// projected onto the axis (the y axis where x is within 26° of the axis).
+fn base_frame(axis: &Axis, before: &[DAffine3]) -> DAffine3 {
+    let (p, u) = (axis.point, axis.dir);
+    let on_axis = |o: DVec3| p + u * (o - p).dot(u);
+    let frame = |o: DVec3, x_hint: DVec3| {
+        let x = (x_hint - u * u.dot(x_hint)).normalize();
+        DAffine3::from_mat3_translation(DMat3::from_cols(x, u.cross(x), u), on_axis(o))
+    };
+    let hit = before.iter().rev().find(|f| {
+        let scale = 1.0 + f.translation.length();
+        (f.matrix3.z_axis - u).length() <= MATCH_ANGLE && (f.translation - on_axis(f.translation)).length() <= MATCH_LENGTH * scale
+    });
+    match hit {
+        Some(f) => frame(f.translation, f.matrix3.x_axis),
+        None => frame(DVec3::ZERO, if u.x.abs() < 0.9 { DVec3::X } else { DVec3::Y }),
+    }
+}
+
+/// The last row (joint n): what frame {n} is, given `g` (standard frame {n−1}, z on joint n's
+/// axis) and the URDF link frames riding on the last body before the tip (local coordinates).
+/// The last of them that is a DH frame of this convention becomes frame {n}; otherwise
+/// frame {n} = `g` at q = 0.
+fn end_step(convention: Convention, candidates: &[DAffine3]) -> Step {
+    for c in candidates.iter().rev() {
+        let (x, z, o) = (c.matrix3.x_axis, c.matrix3.z_axis, c.translation);
+        let scale = 1.0 + o.length();
+        match convention {
+            Convention::Modified => {
+                if (z - DVec3::Z).length() <= MATCH_ANGLE && o.x.hypot(o.y) <= MATCH_LENGTH * scale {
+                    return Step { theta: x.y.atan2(x.x), d: o.z, a: 0.0, alpha: 0.0 };
+                }
+            }
+            Convention::Standard => {
+                if x.z.abs() <= MATCH_ANGLE && (o.x * x.y - o.y * x.x).abs() <= MATCH_LENGTH * scale {
+                    let theta = x.y.atan2(x.x);
+                    let (st, ct) = theta.sin_cos();
+                    // z in the frame turned by θ about z: Rx(α)·ẑ = (0, −sin α, cos α)
+                    let zl = DVec3::new(ct * z.x + st * z.y, -st * z.x + ct * z.y, z.z);
+                    return Step { theta, d: o.z, a: o.x * ct + o.y * st, alpha: (-zl.y).atan2(zl.z) };
+                }
+            }
+        }
+    }
+    Step::default()
+}
+
+/// Extracts the DH model of a chain.
+///
+/// `axes`: joints 1..=n at q = 0 (root frame). `bodies[k]` (k = 0..=n): poses at q = 0 (root
+/// frame) of the chain's link frames riding on body k, root → tip, the tip excluded.
+/// `tip`: the tip link's pose at q = 0.
+pub(crate) fn extract(convention: Convention, axes: &[Axis], bodies: &[Vec<DAffine3>], tip: &DAffine3) -> Extraction {
+    let n = axes.len();
+    debug_assert!(n >= 1 && bodies.len() == n + 1);
+    let base = base_frame(&axes[0], &bodies[0]);
+    let mut steps = Vec::with_capacity(n);
+    let mut g = base;
+    for k in 0..n {
+        let inv = rigid_inverse(&g);
+        let local: Vec<DAffine3> = bodies[k + 1].iter().map(|b| inv * *b).collect();
+        let st = if k + 1 < n {
+            let next = &axes[k + 1];
+            let u = (inv.matrix3 * next.dir).normalize();
+            step(inv.transform_point3(next.point), u, &local)
+        } else {
+            end_step(convention, &local)
+        };
+        g = g * st.transform();
+        steps.push(st);
+    }
+    let rows: Vec<Row> = (0..n)
+        .map(|k| match convention {
+            Convention::Standard => Row { a: steps[k].a, alpha: steps[k].alpha, d: steps[k].d, theta: steps[k].theta },
+            Convention::Modified => {
+                let (a, alpha) = if k == 0 { (0.0, 0.0) } else { (steps[k - 1].a, steps[k - 1].alpha) };
+                Row { a, alpha, d: steps[k].d, theta: steps[k].theta }
+            }
+        })
+        .collect();
+    let mut frames = Vec::with_capacity(n + 1);
+    frames.push(base);
+    for r in &rows {
+        let last = frames[frames.len() - 1];
+        frames.push(last * dh_transform(convention, r.a, r.alpha, r.d, r.theta));
+    }
+    let tool = rigid_inverse(&frames[n]) * *tip;
+    Extraction { rows, base, tool, frames }
+}
+
+/// Largest deviation of the extracted model's joint axes from the URDF's at q = 0: direction
+/// (rad) and, for revolute joints, distance of the URDF axis point from the DH axis (m),
+/// with the index of the worst joint.
+pub(crate) fn axis_error(convention: Convention, ex: &Extraction, axes: &[Axis], revolute: &[bool]) -> (usize, f64) {
+    let mut worst = (0, 0.0f64);
+    for (k, ax) in axes.iter().enumerate() {
+        let f = match convention {
+            Convention::Standard => &ex.frames[k],
+            Convention::Modified => &ex.frames[k + 1],
+        };
+        let z = f.matrix3.z_axis;
+        let mut e = (z - ax.dir).length();
+        if revolute[k] {
+            let v = ax.point - f.translation;
+            e = e.max((v - z * v.dot(z)).length() / (1.0 + ax.point.length()));
+        }
+        if e > worst.1 {
+            worst = (k, e);
+        }
+    }
+    worst
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn line_close(f: &DAffine3, a: &Axis) -> bool {
+        let z = f.matrix3.z_axis;
+        let v = a.point - f.translation;
+        (z - a.dir).length() < 1e-14 && (v - z * v.dot(z)).length() < 1e-14
+    }
+
+    #[test]
+    fn step_puts_the_next_z_on_the_line() {
+        let cases = [
+            (DVec3::new(0.3, -0.2, 0.5), DVec3::new(0.2, 0.5, 0.7)),   // skew
+            (DVec3::new(0.0, 0.0, 0.5), DVec3::new(1.0, 0.0, 0.0)),    // intersecting
+            (DVec3::new(0.4, 0.3, 0.5), DVec3::new(0.0, 0.0, 1.0)),    // parallel
+            (DVec3::new(0.4, 0.3, 0.5), DVec3::new(0.0, 0.0, -1.0)),   // anti-parallel
+            (DVec3::new(0.0, 0.0, 0.7), DVec3::new(0.0, 0.0, -1.0)),   // coincident, opposite
+            (DVec3::new(0.0, 0.0, -0.2), DVec3::new(0.0, 0.0, 1.0)),   // coincident
+        ];
+        for (p, u) in cases {
+            let u = u.normalize();
+            let s = step(p, u, &[]);
+            let g = s.transform();
+            assert!(line_close(&g, &Axis { point: p, dir: u }), "{p} {u}: {s:?}");
+            assert!(s.a >= 0.0, "{s:?}");
+        }
+        // parallel: d = 0; intersecting: a = 0, α in (0, π)
+        let par = step(DVec3::new(0.4, 0.3, 0.5), DVec3::Z, &[]);
+        assert_eq!(par.d, 0.0);
+        assert!((par.a - 0.5).abs() < 1e-15);
+        let int = step(DVec3::new(0.0, 0.0, 0.5), DVec3::X, &[]);
+        assert!(int.a.abs() < 1e-15 && (int.d - 0.5).abs() < 1e-15);
+        assert!(int.theta.abs() <= PI / 2.0, "{int:?}");
+    }
+
+    #[test]
+    fn a_urdf_frame_on_a_common_normal_decides_sign_and_position() {
+        // parallel axes: a frame on the normal at height 0.25 moves the normal there
+        let p = DVec3::new(0.4, 0.0, 0.5);
+        let c = DAffine3::from_translation(DVec3::new(0.1, 0.0, 0.25));
+        let s = step(p, DVec3::Z, &[c]);
+        assert_eq!(s.d, 0.25);
+        // the same frame turned by π about z: the normal's sign flips, a becomes negative
+        let flipped = c * DAffine3::from_rotation_z(PI);
+        let s = step(p, DVec3::Z, &[flipped]);
+        assert!((s.a + 0.4).abs() < 1e-15 && (s.theta.abs() - PI).abs() < 1e-15, "{s:?}");
+        assert!(line_close(&s.transform(), &Axis { point: p, dir: DVec3::Z }));
+    }
+}
