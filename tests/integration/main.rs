@@ -6,3 +6,4 @@ mod ik;
 mod kinematics;
 mod regression;
 mod simulation;
+mod urdf;

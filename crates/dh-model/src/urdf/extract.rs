@@ -128,24 +128,44 @@ pub(crate) fn step(p: DVec3, u: DVec3, candidates: &[DAffine3]) -> Step {
     Step { theta: x.y.atan2(x.x), d, a: a * sign, alpha: (sign * s).atan2(u.z) }
 }
 
-/// Frame {0}: on joint 1's axis. The last URDF link frame before joint 1 whose z axis is that
-/// axis, nudged onto it by rounding's worth; otherwise the root frame's origin and x axis
-/// projected onto the axis (the y axis where x is within 26° of the axis).
-fn base_frame(axis: &Axis, before: &[DAffine3]) -> DAffine3 {
+/// Frame {0} and, in modified DH, Craig's a₀, α₀ (zero in standard DH, whose frame {0} lies on
+/// joint 1's axis). Frame {0} is the last URDF link frame before joint 1 that is a DH frame {0}:
+/// z on joint 1's axis (both conventions) or, in modified DH, x meeting that axis at a right
+/// angle; nudged by rounding's worth so that the axis is met exactly. Otherwise the root
+/// frame's origin and x axis projected onto the axis (the y axis where x is within 26° of it).
+/// Returns frame {0}, the frame `G_1` on joint 1's axis, a₀ and α₀.
+fn base_frame(convention: Convention, axis: &Axis, before: &[DAffine3]) -> (DAffine3, DAffine3, f64, f64) {
     let (p, u) = (axis.point, axis.dir);
     let on_axis = |o: DVec3| p + u * (o - p).dot(u);
+    // the frame at `o` on the axis with z = u and x the hint projected ⊥ u
     let frame = |o: DVec3, x_hint: DVec3| {
         let x = (x_hint - u * u.dot(x_hint)).normalize();
         DAffine3::from_mat3_translation(DMat3::from_cols(x, u.cross(x), u), on_axis(o))
     };
-    let hit = before.iter().rev().find(|f| {
+    for f in before.iter().rev() {
         let scale = 1.0 + f.translation.length();
-        (f.matrix3.z_axis - u).length() <= MATCH_ANGLE && (f.translation - on_axis(f.translation)).length() <= MATCH_LENGTH * scale
-    });
-    match hit {
-        Some(f) => frame(f.translation, f.matrix3.x_axis),
-        None => frame(DVec3::ZERO, if u.x.abs() < 0.9 { DVec3::X } else { DVec3::Y }),
+        let (x, z, o) = (f.matrix3.x_axis, f.matrix3.z_axis, f.translation);
+        if (z - u).length() <= MATCH_ANGLE && (o - on_axis(o)).length() <= MATCH_LENGTH * scale {
+            let g = frame(o, x);
+            return (g, g, 0.0, 0.0);
+        }
+        if convention == Convention::Modified && x.dot(u).abs() <= MATCH_ANGLE {
+            // the x axis meets the joint axis where the axis is closest to it
+            let local = rigid_inverse(f);
+            let (lp, lu) = (local.transform_point3(p), (local.matrix3 * u).normalize());
+            let s = lu.y.hypot(lu.z);
+            let t = -(lp.y * lu.y + lp.z * lu.z) / (s * s);
+            let meet = lp + lu * t;
+            if s > 0.5 && meet.y.hypot(meet.z) <= MATCH_LENGTH * scale {
+                let g = frame(f.transform_point3(meet), x);
+                let (a0, alpha0) = (meet.x, (-lu.y).atan2(lu.z));
+                let f0 = g * DAffine3::from_rotation_x(-alpha0) * DAffine3::from_translation(DVec3::new(-a0, 0.0, 0.0));
+                return (f0, g, a0, alpha0);
+            }
+        }
     }
+    let g = frame(DVec3::ZERO, if u.x.abs() < 0.9 { DVec3::X } else { DVec3::Y });
+    (g, g, 0.0, 0.0)
 }
 
 /// The last row (joint n): what frame {n} is, given `g` (standard frame {n−1}, z on joint n's
@@ -184,9 +204,8 @@ fn end_step(convention: Convention, candidates: &[DAffine3]) -> Step {
 pub(crate) fn extract(convention: Convention, axes: &[Axis], bodies: &[Vec<DAffine3>], tip: &DAffine3) -> Extraction {
     let n = axes.len();
     debug_assert!(n >= 1 && bodies.len() == n + 1);
-    let base = base_frame(&axes[0], &bodies[0]);
+    let (base, mut g, a0, alpha0) = base_frame(convention, &axes[0], &bodies[0]);
     let mut steps = Vec::with_capacity(n);
-    let mut g = base;
     for k in 0..n {
         let inv = rigid_inverse(&g);
         let local: Vec<DAffine3> = bodies[k + 1].iter().map(|b| inv * *b).collect();
@@ -204,7 +223,7 @@ pub(crate) fn extract(convention: Convention, axes: &[Axis], bodies: &[Vec<DAffi
         .map(|k| match convention {
             Convention::Standard => Row { a: steps[k].a, alpha: steps[k].alpha, d: steps[k].d, theta: steps[k].theta },
             Convention::Modified => {
-                let (a, alpha) = if k == 0 { (0.0, 0.0) } else { (steps[k - 1].a, steps[k - 1].alpha) };
+                let (a, alpha) = if k == 0 { (a0, alpha0) } else { (steps[k - 1].a, steps[k - 1].alpha) };
                 Row { a, alpha, d: steps[k].d, theta: steps[k].theta }
             }
         })

@@ -36,8 +36,8 @@ fn point_mass(m: f64, c: DVec3) -> DMat3 {
 
 /// The pieces as one rigid body: total mass, common centre of mass (the frame origin when
 /// massless) and inertia about it. Each term is taken about the common COM (two passes, no
-/// cancellation between |I about the origin| and m·|c|²); the sum is symmetrised, and a
-/// negative principal moment that is rounding (≥ −1e−13 of the largest entry) is lifted to
+/// cancellation between |I about the origin| and m·|c|²); the sum is symmetrised, entries
+/// below 8 ulps of the largest become 0, and a negative principal moment that is rounding (≥ −1e−13 of the largest entry) is lifted to
 /// zero by adding its magnitude to the diagonal, so the result passes dh-model's validation
 /// wherever the pieces are physical.
 pub(crate) fn combine(pieces: &[Piece]) -> Piece {
@@ -49,6 +49,12 @@ pub(crate) fn combine(pieces: &[Piece]) -> Piece {
     }
     let mut inertia = (inertia + inertia.transpose()) * 0.5;
     let scale = inertia.to_cols_array().iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    // entries that are rounding (a rotation by a few ulps of a diagonal inertia) become exact
+    // zeros: the closed-form eigenvalues that validation uses lose half the digits on
+    // near-repeated eigenvalues, and a diagonal with exact zeros keeps them exact
+    let tiny = 8.0 * f64::EPSILON * scale;
+    let snap = |v: DVec3| DVec3::select(v.abs().cmple(DVec3::splat(tiny)), DVec3::ZERO, v);
+    inertia = DMat3::from_cols(snap(inertia.x_axis), snap(inertia.y_axis), snap(inertia.z_axis));
     if scale > 0.0 {
         let ev = symmetric_eigenvalues(&(inertia * (1.0 / scale)))[0] * scale;
         if ev < 0.0 && ev >= -1e-13 * scale {

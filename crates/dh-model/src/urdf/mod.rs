@@ -28,10 +28,10 @@
 //! Where the URDF has a link frame riding on the body between the two joints whose x axis lies
 //! on a common normal (every DH frame is such a frame, in both conventions), that frame wins:
 //! it fixes the normal's direction and, for parallel or coincident axes, which normal. So a
-//! URDF written by [`Robot::to_urdf`] loads back as the same DH table (except a modified
-//! table's a₀, α₀, which go into the base). Frame {0} is the last link frame before joint 1
-//! whose z axis is joint 1's axis, else the root frame's origin and x axis projected onto that
-//! axis; frame {n} is the last link frame on the chain after joint n (the tip excluded) that is
+//! URDF written by [`Robot::to_urdf`] loads back in its convention as the same DH table, base
+//! and tool. Frame {0} is the last link frame before joint 1 whose z axis is joint 1's axis
+//! (or, in modified DH, whose x axis meets it at a right angle: then a₀, α₀ ≠ 0), else the
+//! root frame's origin and x axis projected onto that axis; frame {n} is the last link frame on the chain after joint n (the tip excluded) that is
 //! a DH frame of joint n's axis in the chosen convention, else frame {n} = the frame on joint
 //! n's axis that the steps reached (a_n = α_n = d_n = 0, θ_n = 0 in standard DH). The
 //! **base** is frame {0} in the root frame and the **tool** is the tip link's frame in frame
