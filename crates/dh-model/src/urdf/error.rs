@@ -177,7 +177,7 @@ pub enum UrdfError {
         reason: &'static str,
     },
     /// The joint axes are so close to parallel (but not parallel) that no DH table represents
-    /// them to within 1e-9: the common normal lies absurdly far away.
+    /// them to within 1e-8: the common normal lies absurdly far away.
     #[error("joints `{joint}` and `{next}`: axes at {angle:e} rad are too close to parallel for an accurate DH table (error {error:e})")]
     IllConditioned {
         /// The first joint.

@@ -15,11 +15,12 @@ use linalg::{DAffine3, DMat3, DVec3};
 use super::pose::{dh_transform, rigid_inverse};
 use crate::Convention;
 
-/// Axes closer to parallel than this (sine of the angle) are treated as parallel: the exact
-/// common normal of two such lines lies 1/sin further away than their offset, and the DH
-/// numbers would drown in rounding. The error of treating them as parallel is at most this
-/// angle times the arm's size.
-pub(crate) const PARALLEL_SIN: f64 = 1e-12;
+/// Axes closer to parallel than this (sine of the angle) are treated as parallel. URDFs write
+/// π/2 with 12 digits (xacro's `${pi/2}` → 1.57079632679), which leaves designed-parallel axes
+/// 5e−12 apart per rotation; the exact common normal of two such lines lies 1/sin further away
+/// than their offset, where rounding eats the DH numbers. The error of treating them as
+/// parallel is at most this angle times the arm's size.
+pub(crate) const PARALLEL_SIN: f64 = 1e-9;
 /// Parallel axes closer than this (× (1 + distance from the frame origin), m) are coincident.
 const COINCIDENT: f64 = 1e-13;
 /// Skew axes closer than this (× (1 + distance), m) count as intersecting for the choice of
@@ -239,10 +240,18 @@ pub(crate) fn extract(convention: Convention, axes: &[Axis], bodies: &[Vec<DAffi
 }
 
 /// Largest deviation of the extracted model's joint axes from the URDF's at q = 0: direction
-/// (rad) and, for revolute joints, distance of the URDF axis point from the DH axis (m),
-/// with the index of the worst joint.
+/// (rad) and, for revolute joints, distance of the URDF axis point from the DH axis (m per m
+/// from the root), with the index of the worst joint; at least the rounding that DH numbers
+/// of this size (nearly parallel axes: kilometres) leave in FK away from q = 0.
 pub(crate) fn axis_error(convention: Convention, ex: &Extraction, axes: &[Axis], revolute: &[bool]) -> (usize, f64) {
+    let size = axes.iter().fold(1.0f64, |m, a| m.max(a.point.length()));
     let mut worst = (0, 0.0f64);
+    for (k, r) in ex.rows.iter().enumerate() {
+        let e = 8.0 * f64::EPSILON * r.a.abs().max(r.d.abs()).max(ex.frames[k + 1].translation.length()) / size;
+        if e > worst.1 {
+            worst = (k, e);
+        }
+    }
     for (k, ax) in axes.iter().enumerate() {
         let f = match convention {
             Convention::Standard => &ex.frames[k],

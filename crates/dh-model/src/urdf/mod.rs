@@ -19,7 +19,7 @@
 //! zero. Between consecutive axes the DH x axis is their common normal:
 //! - **skew** axes: the unique common normal, directed so that a ≥ 0;
 //! - **intersecting** axes: a = 0, x = ±z_k × z_{k+1}, the sign that keeps |θ| ≤ π/2;
-//! - **parallel and anti-parallel** axes (sine of the angle ≤ 1e−12, α = 0 or π): the normal
+//! - **parallel and anti-parallel** axes (sine of the angle ≤ 1e−9, α = 0 or π): the normal
 //!   through the previous DH frame's origin, which makes d = 0;
 //! - **coincident** axes: a = 0, d = 0, θ = 0 (x kept);
 //! - **prismatic** joints: the axis line through the URDF joint frame's origin (any parallel line
@@ -37,9 +37,11 @@
 //! **base** is frame {0} in the root frame and the **tool** is the tip link's frame in frame
 //! {n}: `base·A_1(q_1)⋯A_n(q_n)·tool` is the tip link's frame in the root link's frame for
 //! every q, to rounding, since both chains have the same joint screws at q = 0 (product of
-//! exponentials, Lynch & Park 2017 §4.1) and the same pose there. Axes whose angle lies between
-//! rounding and 1e−12 have no well-conditioned DH table: if the extracted axes then deviate
-//! from the URDF's by more than 1e−9 the load fails with [`UrdfError::IllConditioned`].
+//! exponentials, Lynch & Park 2017 §4.1) and the same pose there. Axes within 1e−9 rad of
+//! parallel are taken as parallel (URDFs that write π/2 with 12 digits leave 5e−12 rad; the
+//! error is that angle times the arm's size); axes between that and ~1e−7 rad have no
+//! well-conditioned DH table (the common normal lies kilometres away): if the extracted axes
+//! deviate from the URDF's by more than 1e−8 the load fails with [`UrdfError::IllConditioned`].
 //!
 //! # Inertia, limits, friction
 //! Every link's `<inertial>` (mass, COM and inertia with the inertial origin's rpy) is
@@ -177,9 +179,10 @@ pub struct UrdfImport {
     pub report: UrdfReport,
 }
 
-/// Largest deviation of the extracted DH axes from the URDF's accepted as exact (rad, and m per
-/// m of distance from the root).
-const AXIS_TOLERANCE: f64 = 1e-9;
+/// Largest deviation of the extracted DH axes from the URDF's accepted (rad, and m per m of
+/// distance from the root): above the snapping of [`extract::PARALLEL_SIN`], below what the
+/// ill-conditioned window between it and ~1e−7 rad produces.
+const AXIS_TOLERANCE: f64 = 1e-8;
 
 /// Loads the chain of `opts` from URDF text, with a report of the load.
 ///

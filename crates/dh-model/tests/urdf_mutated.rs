@@ -1,0 +1,276 @@
+//! Property test: mutated URDFs (random edits of real, random and exported URDF text) either
+//! load as a valid robot or return an error; the loader never panics.
+
+use dh_model::{Convention, Robot, UrdfOptions};
+use proptest::prelude::*;
+use proptest::test_runner::Config;
+
+/// URDFs to mutate, each with the tip to ask for: the URDF reference files and URDFs exported
+/// from DH robots with rotors (so that the `<serialink:…>` elements get mutated too).
+fn seeds() -> Vec<(String, Option<String>)> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/urdf");
+    let mut v = Vec::new();
+    for (name, tip) in [
+        ("double_pendulum", "link2"),
+        ("ur5", "tool0"),
+        ("panda", "panda_hand"),
+        ("random_urdf0", "tool"),
+        ("random_urdf1", "tool"),
+    ] {
+        v.push((std::fs::read_to_string(dir.join(format!("{name}.urdf"))).unwrap(), Some(tip.to_string())));
+    }
+    for name in ["puma560", "stanford"] {
+        v.push((Robot::builtin(name).unwrap().to_urdf(), None));
+    }
+    v
+}
+
+fn seeds_cached() -> &'static [(String, Option<String>)] {
+    static SEEDS: std::sync::OnceLock<Vec<(String, Option<String>)>> = std::sync::OnceLock::new();
+    SEEDS.get_or_init(seeds)
+}
+
+/// One random edit of URDF text.
+#[derive(Debug, Clone)]
+enum Edit {
+    /// Delete `len` bytes at relative position `at` (0..1).
+    Delete { at: f64, len: usize },
+    /// Insert a string at a relative position.
+    Insert { at: f64, text: &'static str },
+    /// Replace the `which`-th number of the text by a special value.
+    Number { which: usize, with: &'static str },
+    /// Replace the `which`-th attribute value (between quotes) by another text.
+    Attribute { which: usize, with: &'static str },
+    /// Drop the `which`-th line.
+    DropLine { which: usize },
+    /// Duplicate the `which`-th line.
+    DuplicateLine { which: usize },
+    /// Keep only the first fraction of the text.
+    Truncate { keep: f64 },
+}
+
+const SPECIAL_NUMBERS: &[&str] = &[
+    "nan", "NaN", "inf", "-inf", "1e308", "1e400", "-1e999", "-1", "0", "-0.0", "1e-320", "3.14159", "1 2", "", "x",
+    "1e20", "-7",
+];
+
+const ATTRIBUTES: &[&str] = &[
+    "floating",
+    "planar",
+    "fixed",
+    "continuous",
+    "prismatic",
+    "spherical",
+    "0 0 0",
+    "nan 0 0",
+    "0 0 1",
+    "1e300 1e300 1e300",
+    "panda_link0",
+    "base_link",
+    "link1",
+    "tool",
+    "",
+    "-1",
+    "a b c",
+    "0 -1 0",
+];
+
+const INSERTS: &[&str] = &[
+    "<",
+    ">",
+    "/>",
+    "\"",
+    "&",
+    "&amp;",
+    "</joint>",
+    "</link>",
+    "<link name=\"extra\"/>",
+    "<joint name=\"x\" type=\"floating\"><parent link=\"tool\"/><child link=\"extra\"/></joint>",
+    "<mimic joint=\"j1\"/>",
+    "<axis xyz=\"0 0 0\"/>",
+    "<origin xyz=\"nan 0 0\"/>",
+    "<serialink:drive gear_ratio=\"0\"/>",
+    "<serialink:drive motor_mass=\"1\" coulomb=\"1 -1\"/>",
+    "<serialink:model gravity=\"0 0\"/>",
+    "<foo:bar/>",
+    " xmlns:foo=\"urn:x\" ",
+    " xml:lang=\"en\" ",
+    "<!-- c -->",
+    "<![CDATA[x]]>",
+    "<?pi x?>",
+    "\u{0}",
+    "é",
+    "<inertial><mass value=\"-1\"/></inertial>",
+    "<dynamics damping=\"-1\"/>",
+    "<limit lower=\"1\" upper=\"-1\" effort=\"1\" velocity=\"1\"/>",
+];
+
+fn edit_strategy() -> impl Strategy<Value = Edit> {
+    prop_oneof![
+        (0.0..1.0f64, 1usize..40).prop_map(|(at, len)| Edit::Delete { at, len }),
+        (0.0..1.0f64, prop::sample::select(INSERTS)).prop_map(|(at, text)| Edit::Insert { at, text }),
+        (0usize..2000, prop::sample::select(SPECIAL_NUMBERS)).prop_map(|(which, with)| Edit::Number { which, with }),
+        (0usize..2000, prop::sample::select(ATTRIBUTES)).prop_map(|(which, with)| Edit::Attribute { which, with }),
+        (0usize..400).prop_map(|which| Edit::DropLine { which }),
+        (0usize..400).prop_map(|which| Edit::DuplicateLine { which }),
+        (0.0..1.0f64).prop_map(|keep| Edit::Truncate { keep }),
+    ]
+}
+
+/// Byte offset of relative position `at`, moved back to a character boundary.
+fn offset(text: &str, at: f64) -> usize {
+    let mut i = ((text.len() as f64) * at) as usize;
+    while i > 0 && !text.is_char_boundary(i) {
+        i -= 1;
+    }
+    i.min(text.len())
+}
+
+/// Byte ranges of the numbers in `text`.
+fn numbers(text: &str) -> Vec<(usize, usize)> {
+    let b = text.as_bytes();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < b.len() {
+        let starts = b[i].is_ascii_digit() || (b[i] == b'-' && b.get(i + 1).is_some_and(u8::is_ascii_digit));
+        if starts {
+            let s = i;
+            i += 1;
+            while i < b.len() && (b[i].is_ascii_digit() || matches!(b[i], b'.' | b'e' | b'E' | b'-' | b'+')) {
+                i += 1;
+            }
+            out.push((s, i));
+        } else {
+            i += 1;
+        }
+    }
+    out
+}
+
+/// Byte ranges of the attribute values (`"…"`) in `text`.
+fn attributes(text: &str) -> Vec<(usize, usize)> {
+    let quotes: Vec<usize> = text.match_indices('"').map(|(i, _)| i).collect();
+    quotes.chunks_exact(2).map(|q| (q[0] + 1, q[1])).collect()
+}
+
+fn replace_nth(t: &mut String, ranges: &[(usize, usize)], which: usize, with: &str) {
+    if !ranges.is_empty() {
+        let (s, e) = ranges[which % ranges.len()];
+        t.replace_range(s..e, with);
+    }
+}
+
+fn lines_edit(t: &str, which: usize, duplicate: bool) -> String {
+    let lines: Vec<&str> = t.lines().collect();
+    if lines.is_empty() {
+        return t.to_string();
+    }
+    let k = which % lines.len();
+    let mut out: Vec<&str> = Vec::with_capacity(lines.len() + 1);
+    for (i, l) in lines.iter().enumerate() {
+        if i != k || duplicate {
+            out.push(l);
+        }
+        if i == k && duplicate {
+            out.push(l);
+        }
+    }
+    out.join("\n")
+}
+
+fn apply(text: &str, edit: &Edit) -> String {
+    let mut t = text.to_string();
+    match *edit {
+        Edit::Delete { at, len } => {
+            let s = offset(&t, at);
+            let mut e = (s + len).min(t.len());
+            while !t.is_char_boundary(e) {
+                e += 1;
+            }
+            t.replace_range(s..e, "");
+        }
+        Edit::Insert { at, text } => t.insert_str(offset(&t, at), text),
+        Edit::Number { which, with } => {
+            let r = numbers(&t);
+            replace_nth(&mut t, &r, which, with);
+        }
+        Edit::Attribute { which, with } => {
+            let r = attributes(&t);
+            replace_nth(&mut t, &r, which, with);
+        }
+        Edit::DropLine { which } => t = lines_edit(&t, which, false),
+        Edit::DuplicateLine { which } => t = lines_edit(&t, which, true),
+        Edit::Truncate { keep } => {
+            let s = offset(&t, keep);
+            t.truncate(s);
+        }
+    }
+    t
+}
+
+/// Loads the text; what matters is that this returns. A robot that loads is valid and
+/// round-trips through its own URDF.
+fn load(text: &str, tip: &Option<String>, convention: Convention) {
+    let opts = UrdfOptions { tip: tip.clone(), convention, ..UrdfOptions::default() };
+    match Robot::from_urdf_str(text, &opts) {
+        Ok(robot) => {
+            assert!(robot.dof() > 0);
+            for j in robot.joints() {
+                let l = j.link();
+                assert!(l.mass.is_finite() && l.mass >= 0.0);
+                assert!(l.com.is_finite() && l.inertia.is_finite());
+                assert!(j.a().is_finite() && j.alpha().is_finite() && j.d().is_finite() && j.offset().is_finite());
+            }
+            assert!(robot.base().is_finite() && robot.tool().is_finite());
+            let back = Robot::from_urdf_str(&robot.to_urdf(), &UrdfOptions { convention, ..UrdfOptions::default() });
+            assert!(back.is_ok(), "{:?}", back.unwrap_err());
+        }
+        Err(e) => assert!(!e.to_string().is_empty()),
+    }
+}
+
+proptest! {
+    // a fixed seed keeps CI reproducible; change it locally to explore other mutations
+    #![proptest_config(Config {
+        cases: 3000,
+        failure_persistence: None,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x0072_6466),
+        ..Config::default()
+    })]
+
+    /// 3000 URDFs with 1 to 4 random edits each, both conventions.
+    #[test]
+    fn mutated_urdfs_never_panic(
+        seed in 0usize..7,
+        edits in prop::collection::vec(edit_strategy(), 1..5),
+        standard in any::<bool>(),
+    ) {
+        let (text, tip) = &seeds_cached()[seed];
+        let mut t = text.clone();
+        for e in &edits {
+            t = apply(&t, e);
+        }
+        let convention = if standard { Convention::Standard } else { Convention::Modified };
+        load(&t, tip, convention);
+        // and without a tip: the leaves are listed, or the single leaf is taken
+        load(&t, &None, convention);
+    }
+}
+
+#[test]
+fn seeds_load_and_edits_break_them_sometimes() {
+    let mut broken = 0;
+    for (text, tip) in seeds_cached() {
+        for convention in [Convention::Standard, Convention::Modified] {
+            let opts = UrdfOptions { tip: tip.clone(), convention, ..UrdfOptions::default() };
+            assert!(Robot::from_urdf_str(text, &opts).is_ok());
+        }
+        for with in ATTRIBUTES {
+            let mut t = text.clone();
+            replace_nth(&mut t, &attributes(text), 7, with);
+            let opts = UrdfOptions { tip: tip.clone(), ..UrdfOptions::default() };
+            broken += usize::from(Robot::from_urdf_str(&t, &opts).is_err());
+        }
+    }
+    assert!(broken > 20, "{broken}");
+}
