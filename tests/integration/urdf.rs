@@ -267,6 +267,68 @@ fn a_rotor_robot_keeps_its_rotor_model_and_gravity_through_urdf() {
     compare(&robot, &back, 9);
 }
 
+/// A kinematics-only URDF loads; forward dynamics then says the mass matrix is singular.
+#[test]
+fn a_urdf_without_inertials_loads_and_forward_dynamics_says_singular() {
+    let text = std::fs::read_to_string(urdf_dir().join("ur5.urdf")).unwrap();
+    let bare: String = {
+        // drop every <inertial>…</inertial>
+        let mut out = String::new();
+        let mut rest = text.as_str();
+        while let Some(s) = rest.find("<inertial>") {
+            out.push_str(&rest[..s]);
+            let e = rest[s..].find("</inertial>").unwrap() + s + "</inertial>".len();
+            rest = &rest[e..];
+        }
+        out.push_str(rest);
+        out
+    };
+    let robot = Robot::from_urdf_str(&bare, &UrdfOptions::default().with_tip("tool0")).unwrap();
+    assert!(robot.joints().iter().all(|j| j.link().mass == 0.0));
+    let mut fd = FdWorkspace::new(&robot);
+    let z = vec![0.0; robot.dof()];
+    for method in [FdMethod::Auto, FdMethod::Crba, FdMethod::Aba] {
+        let r = forward_dynamics(&robot, &mut fd, method, &z, &z, &z, RneaOptions::RIGID);
+        let e = r.expect_err("a massless arm has no forward dynamics");
+        assert!(!e.to_string().is_empty());
+    }
+}
+
+/// The URDFs dh-model writes, read by another library's loader (the `k` crate over urdf-rs 0.9):
+/// the same tool pose and Jacobian. k ignores the `<serialink:…>` elements.
+#[test]
+fn exported_urdfs_read_by_the_k_crate_give_the_same_pose_and_jacobian() {
+    let dir = std::env::temp_dir().join(format!("serialink-urdf-k-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut worst = 0.0f64;
+    let mut rng = SplitMix64::new(21);
+    for (i, robot) in dh_robots().iter().enumerate() {
+        let path = dir.join(format!("robot{i}.urdf"));
+        std::fs::write(&path, robot.to_urdf()).unwrap();
+        let chain = k::Chain::<f64>::from_urdf_file(&path).unwrap_or_else(|e| panic!("{}: {e}", robot.name()));
+        let arm = k::SerialChain::from_end(chain.find_link("tool").unwrap());
+        assert_eq!(arm.dof(), robot.dof(), "{}", robot.name());
+        let mut kin = KinematicsWorkspace::new(robot);
+        for _ in 0..5 {
+            let q = random_configuration(robot, &mut rng);
+            arm.set_joint_positions_unchecked(&q);
+            let t = arm.end_transform();
+            let ours = forward_kinematics(robot, &mut kin, &q).unwrap();
+            let m = t.to_homogeneous();
+            let theirs: Vec<f64> = (0..4).flat_map(|r| (0..4).map(move |c| m[(r, c)])).collect();
+            let e = rel_diff(&theirs, &affine_to_rows(ours).concat());
+            assert!(e < 1e-12, "{} T: {e:e}", robot.name());
+            let jk = k::jacobian(&arm);
+            let theirs: Vec<f64> = (0..6).flat_map(|r| (0..robot.dof()).map(move |c| (r, c))).map(|(r, c)| jk[(r, c)]).collect();
+            let e2 = rel_diff(&theirs, &flat(jacobian(robot, &mut kin, &q).unwrap()));
+            assert!(e2 < 1e-12, "{} J: {e2:e}", robot.name());
+            worst = worst.max(e).max(e2);
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    eprintln!("exported URDFs through k: worst rel. difference of T and J {worst:.1e}");
+}
+
 // ---------------------------------------------------------------------------------------
 // random URDF chains against a direct evaluation of the URDF
 
