@@ -454,7 +454,7 @@ fn random_urdf(seed: u64, n: usize) -> RandomUrdf {
         links.len() - 1
     };
     let mut last = 0;
-    for k in 0..n {
+    for _ in 0..n {
         // sometimes fixed joints first
         while rng.unit() < 0.3 {
             let t = DAffine3::from_mat3_translation(
@@ -494,7 +494,6 @@ fn random_urdf(seed: u64, n: usize) -> RandomUrdf {
             random_rotation(&mut rng)
         };
         last = add(&mut links, &mut world, &mut joints, &mut rng, last, DAffine3::from_mat3_translation(r, p), kind, u, true);
-        let _ = k;
         prev = Some((p, u));
         // off-chain branch, locked
         if rng.unit() < 0.2 {

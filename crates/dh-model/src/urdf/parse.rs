@@ -163,17 +163,15 @@ fn joint(j: &urdf_rs::Joint, link_index: &HashMap<String, usize>) -> Result<Join
     let at = |e: &str| format!("joint `{name}` <{e}>");
     let origin = pose_of(|a| at(&format!("origin {a}")), &j.origin)?;
     let raw_axis = DVec3::from_array(finite3(|| at("axis xyz"), *j.axis.xyz)?);
-    let axis = if kind.is_dh_movable() || kind == Kind::Planar {
+    let axis = if kind.is_dh_movable() {
         let len = raw_axis.length();
-        if len == 0.0 || !len.is_finite() {
-            if len == 0.0 {
-                return Err(UrdfError::ZeroAxis { joint: name.clone() });
-            }
-            // overflow of the length: scale first
-            let m = raw_axis.abs().max_element();
-            (raw_axis / m).normalize()
-        } else {
+        if len > 0.0 && len.is_finite() {
             raw_axis / len
+        } else if raw_axis == DVec3::ZERO {
+            return Err(UrdfError::ZeroAxis { joint: name.clone() });
+        } else {
+            // components so large that the length overflows: scale first
+            (raw_axis / raw_axis.abs().max_element()).normalize()
         }
     } else {
         DVec3::Z
