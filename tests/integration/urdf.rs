@@ -74,16 +74,8 @@ impl<'r> Eval<'r> {
 }
 
 /// The URDF reference quantities (README of `tests/data/urdf`).
-const URDF_QUANTITIES: &[&str] = &[
-    "T",
-    "J",
-    "tau_rigid",
-    "M_rigid",
-    "gravity_torque",
-    "coriolis_torque",
-    "qdd_fd_rigid",
-    "kinetic_energy",
-];
+const URDF_QUANTITIES: &[&str] =
+    &["T", "J", "tau_rigid", "M_rigid", "gravity_torque", "coriolis_torque", "qdd_fd_rigid", "kinetic_energy"];
 
 fn numbers(v: &serde_json::Value) -> Vec<f64> {
     match v {
@@ -118,7 +110,8 @@ fn urdf_reference_files_every_quantity_in_both_conventions() {
             let robot = load(&json, convention);
             let mut eval = Eval::new(&robot);
             for (k, c) in json["cases"].as_array().unwrap().iter().enumerate() {
-                let (q, qd, qdd, tau) = (numbers(&c["q"]), numbers(&c["qd"]), numbers(&c["qdd"]), numbers(&c["tau_in"]));
+                let (q, qd, qdd, tau) =
+                    (numbers(&c["q"]), numbers(&c["qd"]), numbers(&c["qdd"]), numbers(&c["tau_in"]));
                 for (w, key) in worst.iter_mut().zip(URDF_QUANTITIES) {
                     let Some(want) = c.get(*key) else { continue };
                     let e = rel_diff(&eval.get(key, &q, &qd, &qdd, &tau), &numbers(want));
@@ -198,7 +191,8 @@ fn dh_to_urdf_to_dh_gives_identical_quantities_rotors_included() {
     for robot in dh_robots() {
         for convention in CONVENTIONS {
             let opts = UrdfOptions::default().with_convention(convention);
-            let back = Robot::from_urdf_str(&robot.to_urdf(), &opts).unwrap_or_else(|e| panic!("{}: {e}", robot.name()));
+            let back =
+                Robot::from_urdf_str(&robot.to_urdf(), &opts).unwrap_or_else(|e| panic!("{}: {e}", robot.name()));
             assert_eq!(back.name(), robot.name());
             assert_eq!(back.rotor_model(), robot.rotor_model());
             assert_eq!(back.gravity(), robot.gravity());
@@ -319,7 +313,8 @@ fn exported_urdfs_read_by_the_k_crate_give_the_same_pose_and_jacobian() {
             let e = rel_diff(&theirs, &affine_to_rows(ours).concat());
             assert!(e < 1e-12, "{} T: {e:e}", robot.name());
             let jk = k::jacobian(&arm);
-            let theirs: Vec<f64> = (0..6).flat_map(|r| (0..robot.dof()).map(move |c| (r, c))).map(|(r, c)| jk[(r, c)]).collect();
+            let theirs: Vec<f64> =
+                (0..6).flat_map(|r| (0..robot.dof()).map(move |c| (r, c))).map(|(r, c)| jk[(r, c)]).collect();
             let e2 = rel_diff(&theirs, &flat(jacobian(robot, &mut kin, &q).unwrap()));
             assert!(e2 < 1e-12, "{} J: {e2:e}", robot.name());
             worst = worst.max(e).max(e2);
@@ -434,14 +429,14 @@ fn random_urdf(seed: u64, n: usize) -> RandomUrdf {
     let mut world = vec![DAffine3::IDENTITY];
     let mut prev: Option<(DVec3, DVec3)> = None;
     let add = |links: &mut Vec<Option<RInertial>>,
-                   world: &mut Vec<DAffine3>,
-                   joints: &mut Vec<RJoint>,
-                   rng: &mut SplitMix64,
-                   parent: usize,
-                   target: DAffine3,
-                   kind: Kind,
-                   axis_world: DVec3,
-                   on_chain: bool| {
+               world: &mut Vec<DAffine3>,
+               joints: &mut Vec<RJoint>,
+               rng: &mut SplitMix64,
+               parent: usize,
+               target: DAffine3,
+               kind: Kind,
+               axis_world: DVec3,
+               on_chain: bool| {
         // the origin as text-exact numbers, and the axis in the joint frame, scaled
         let rel = world[parent].inverse() * target;
         let (xyz, rpy) = (rel.translation.to_array(), rpy_of(&rel.matrix3));
@@ -468,21 +463,22 @@ fn random_urdf(seed: u64, n: usize) -> RandomUrdf {
             x if x < 0.45 => Kind::Continuous,
             _ => Kind::Revolute,
         };
-        let (mut p, mut u) = (world[last].translation + random_unit(&mut rng) * rng.uniform(0.0, 0.4), random_unit(&mut rng));
+        let (mut p, mut u) =
+            (world[last].translation + random_unit(&mut rng) * rng.uniform(0.0, 0.4), random_unit(&mut rng));
         if let Some((pp, pu)) = prev {
             match rng.next_u64() % 7 {
-                0 => u = pu,                                          // parallel
-                1 => u = -pu,                                         // anti-parallel
-                2 => p = pp + pu * rng.uniform(-0.5, 0.5),            // intersecting
+                0 => u = pu,                               // parallel
+                1 => u = -pu,                              // anti-parallel
+                2 => p = pp + pu * rng.uniform(-0.5, 0.5), // intersecting
                 3 => {
-                    p = pp + pu * rng.uniform(-0.5, 0.5);             // coincident
+                    p = pp + pu * rng.uniform(-0.5, 0.5); // coincident
                     u = if rng.unit() < 0.5 { pu } else { -pu };
                 }
                 4 => {
-                    p = pp + pu * rng.uniform(-0.5, 0.5);             // perpendicular, intersecting
+                    p = pp + pu * rng.uniform(-0.5, 0.5); // perpendicular, intersecting
                     u = pu.any_orthonormal_vector();
                 }
-                _ => {}                                               // general
+                _ => {} // general
             }
         }
         // the joint frame: random rotation (the URDF axis is not z in general) or axis = z
@@ -493,7 +489,17 @@ fn random_urdf(seed: u64, n: usize) -> RandomUrdf {
         } else {
             random_rotation(&mut rng)
         };
-        last = add(&mut links, &mut world, &mut joints, &mut rng, last, DAffine3::from_mat3_translation(r, p), kind, u, true);
+        last = add(
+            &mut links,
+            &mut world,
+            &mut joints,
+            &mut rng,
+            last,
+            DAffine3::from_mat3_translation(r, p),
+            kind,
+            u,
+            true,
+        );
         prev = Some((p, u));
         // off-chain branch, locked
         if rng.unit() < 0.2 {
@@ -502,7 +508,10 @@ fn random_urdf(seed: u64, n: usize) -> RandomUrdf {
             add(&mut links, &mut world, &mut joints, &mut rng, last, t, Kind::Revolute, axis, false);
         }
     }
-    let t = DAffine3::from_mat3_translation(random_rotation(&mut rng), world[last].translation + random_unit(&mut rng) * 0.1);
+    let t = DAffine3::from_mat3_translation(
+        random_rotation(&mut rng),
+        world[last].translation + random_unit(&mut rng) * 0.1,
+    );
     let tip = add(&mut links, &mut world, &mut joints, &mut rng, last, t, Kind::Fixed, DVec3::Z, true);
     RandomUrdf { links, joints, tip }
 }
@@ -630,7 +639,7 @@ proptest! {
     #![proptest_config(Config {
         cases: 2000,
         failure_persistence: None,
-        rng_seed: proptest::test_runner::RngSeed::Fixed(0x0u64 ^ 0x75_72_64_66),
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x7572_6466),
         ..Config::default()
     })]
 
@@ -677,10 +686,12 @@ fn random_urdf_worst_errors() {
             let mut dynamics = DynamicsWorkspace::new(&robot);
             let q = random_vector(n, -3.0, 3.0, &mut rng);
             fk = fk.max(pose_diff(forward_kinematics(&robot, &mut kin, &q).unwrap(), &direct(&u, &q).pose[u.tip]));
-            mm = mm.max(rel_diff(&flat(crba(&robot, &mut dynamics, &q, Motors::None).unwrap()), &direct_mass_matrix(&u, &q)));
+            mm = mm.max(rel_diff(
+                &flat(crba(&robot, &mut dynamics, &q, Motors::None).unwrap()),
+                &direct_mass_matrix(&u, &q),
+            ));
         }
     }
     eprintln!("random URDF chains: worst FK error {fk:.1e}, worst M rel. error {mm:.1e}");
     assert!(fk < 1e-12 && mm < 1e-11);
 }
-

@@ -77,7 +77,10 @@ fn broken_trees() {
         "<joint name=\"again\" type=\"fixed\"><parent link=\"a\"/><child link=\"c\"/></joint></robot>",
     );
     fails(&two_parents, &["link `c` is the child of two joints", "`j2`", "`again`"]);
-    fails(&good().replace("<child link=\"c\"/>", "<child link=\"d\"/>"), &["joint `j2`", "child link `d` does not exist"]);
+    fails(
+        &good().replace("<child link=\"c\"/>", "<child link=\"d\"/>"),
+        &["joint `j2`", "child link `d` does not exist"],
+    );
     fails(&good().replace("<child link=\"c\"/>", "<child link=\"b\"/>"), &["joint `j2`", "both parent and child"]);
     fails(&good().replace("name=\"j2\"", "name=\"j1\""), &["two <joint> named `j1`"]);
 }
@@ -109,13 +112,25 @@ fn joints_a_dh_row_cannot_express() {
 
 #[test]
 fn numbers_out_of_range() {
-    fails(&good().replacen("<axis xyz=\"0 0 1\"/>", "<axis xyz=\"0 0 0\"/>", 1), &["joint `j1`", "<axis xyz> is the zero vector"]);
+    fails(
+        &good().replacen("<axis xyz=\"0 0 1\"/>", "<axis xyz=\"0 0 0\"/>", 1),
+        &["joint `j1`", "<axis xyz> is the zero vector"],
+    );
     fails(&good().replace("xyz=\"0 0 0.3\"", "xyz=\"0 NaN 0.3\""), &["joint `j1` <origin xyz>", "not finite"]);
-    fails(&good().replace("rpy=\"1.5707963267948966 0 0\"", "rpy=\"inf 0 0\""), &["joint `j2` <origin rpy>", "not finite"]);
-    fails(&good().replacen("<mass value=\"1\"/>", "<mass value=\"-2\"/>", 1), &["link `b`", "<mass value> is negative"]);
+    fails(
+        &good().replace("rpy=\"1.5707963267948966 0 0\"", "rpy=\"inf 0 0\""),
+        &["joint `j2` <origin rpy>", "not finite"],
+    );
+    fails(
+        &good().replacen("<mass value=\"1\"/>", "<mass value=\"-2\"/>", 1),
+        &["link `b`", "<mass value> is negative"],
+    );
     fails(&good().replacen("ixy=\"0\"", "ixy=\"0.5\"", 1), &["link `b`", "negative principal moment"]);
     fails(&good().replacen("ixx=\"0.1\"", "ixx=\"nan\"", 1), &["link `b` <inertia ixx>", "not finite"]);
-    fails(&good().replacen("lower=\"-1\"", "lower=\"2\"", 1), &["joint `j1` <limit lower> = 2", "greater than <limit upper>"]);
+    fails(
+        &good().replacen("lower=\"-1\"", "lower=\"2\"", 1),
+        &["joint `j1` <limit lower> = 2", "greater than <limit upper>"],
+    );
     let damping = good().replacen("</joint>", "<dynamics damping=\"-1\"/></joint>", 1);
     fails(&damping, &["joint `j1` <dynamics damping>", "must be >= 0"]);
     let friction = good().replacen("</joint>", "<dynamics friction=\"nan\"/></joint>", 1);
@@ -124,12 +139,16 @@ fn numbers_out_of_range() {
 
 #[test]
 fn bad_extension_elements() {
-    let with = |drive: &str| {
-        good()
-            .replace("<robot name=\"arm\">", "<robot name=\"arm\" xmlns:serialink=\"urn:serialink:urdf\">")
-            .replacen("</joint>", &format!("{drive}</joint>"), 1)
-    };
-    fails(&with("<serialink:drive gear_ratio=\"abc\"/>"), &["joint `j1` <serialink:drive>", "gear_ratio", "not a number"]);
+    let with =
+        |drive: &str| {
+            good()
+                .replace("<robot name=\"arm\">", "<robot name=\"arm\" xmlns:serialink=\"urn:serialink:urdf\">")
+                .replacen("</joint>", &format!("{drive}</joint>"), 1)
+        };
+    fails(
+        &with("<serialink:drive gear_ratio=\"abc\"/>"),
+        &["joint `j1` <serialink:drive>", "gear_ratio", "not a number"],
+    );
     fails(&with("<serialink:drive coulomb=\"1\"/>"), &["coulomb", "too few numbers"]);
     fails(&with("<serialink:drive gear_ratio=\"0\"/>"), &["invalid", "gear_ratio"]);
     fails(&with("<serialink:drive motor_inertia=\"-1\"/>"), &["motor_inertia"]);
@@ -171,20 +190,31 @@ fn odd_but_fine() {
     // continuous joints and lower = upper (what exporters write for "unset") have no limits
     let r = Robot::from_urdf_str(&arm("type=\"continuous\"", "type=\"revolute\""), &UrdfOptions::default()).unwrap();
     assert_eq!(r.joints()[0].qlim(), None);
-    let unset = good().replace("lower=\"-1\" upper=\"1\" effort=\"10\" velocity=\"2\"", "lower=\"0\" upper=\"0\" effort=\"0\" velocity=\"0\"");
+    let unset = good().replace(
+        "lower=\"-1\" upper=\"1\" effort=\"10\" velocity=\"2\"",
+        "lower=\"0\" upper=\"0\" effort=\"0\" velocity=\"0\"",
+    );
     let r = Robot::from_urdf_str(&unset, &UrdfOptions::default()).unwrap();
-    assert_eq!((r.joints()[0].qlim(), r.joints()[0].velocity_limit(), r.joints()[0].effort_limit()), (None, None, None));
+    assert_eq!(
+        (r.joints()[0].qlim(), r.joints()[0].velocity_limit(), r.joints()[0].effort_limit()),
+        (None, None, None)
+    );
     // a non-unit axis is normalised: same robot
     let long = good().replacen("<axis xyz=\"0 0 1\"/>", "<axis xyz=\"0 0 7.5\"/>", 1);
-    let (a, b) = (Robot::from_urdf_str(&good(), &UrdfOptions::default()).unwrap(), Robot::from_urdf_str(&long, &UrdfOptions::default()).unwrap());
+    let (a, b) = (
+        Robot::from_urdf_str(&good(), &UrdfOptions::default()).unwrap(),
+        Robot::from_urdf_str(&long, &UrdfOptions::default()).unwrap(),
+    );
     assert_eq!(a, b);
 }
 
 /// j2's axis is j2-frame x turned by the pitch of its origin: at pitch π/2 anti-parallel to j1.
 fn near_parallel(pitch: &str) -> String {
-    good()
-        .replace("rpy=\"1.5707963267948966 0 0\"", &format!("rpy=\"0 {pitch} 0\""))
-        .replacen("<axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"10\" velocity=\"2\"/></joint>\n</robot>", "<axis xyz=\"1 0 0\"/><limit lower=\"-1\" upper=\"1\" effort=\"10\" velocity=\"2\"/></joint>\n</robot>", 1)
+    good().replace("rpy=\"1.5707963267948966 0 0\"", &format!("rpy=\"0 {pitch} 0\"")).replacen(
+        "<axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"10\" velocity=\"2\"/></joint>\n</robot>",
+        "<axis xyz=\"1 0 0\"/><limit lower=\"-1\" upper=\"1\" effort=\"10\" velocity=\"2\"/></joint>\n</robot>",
+        1,
+    )
 }
 
 #[test]

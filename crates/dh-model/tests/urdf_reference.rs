@@ -66,7 +66,7 @@ fn dh_fk(robot: &Robot, q: &[f64]) -> DAffine3 {
         let tz = DAffine3::from_translation(DVec3::Z * d);
         let tx = DAffine3::from_translation(DVec3::X * j.a());
         let rx = DAffine3::from_rotation_x(j.alpha());
-        t = t * match robot.convention() {
+        t *= match robot.convention() {
             Convention::Standard => rz * tz * tx * rx,
             Convention::Modified => tx * rx * rz * tz,
         };

@@ -109,7 +109,9 @@ pub enum UrdfError {
         tip: String,
     },
     /// A joint on the chain is of a type a DH row cannot express.
-    #[error("joint `{joint}` on the chain is `{kind}`: only revolute, continuous, prismatic and fixed joints can be on the chain")]
+    #[error(
+        "joint `{joint}` on the chain is `{kind}`: only revolute, continuous, prismatic and fixed joints can be on the chain"
+    )]
     UnsupportedJoint {
         /// The joint.
         joint: String,
@@ -117,7 +119,9 @@ pub enum UrdfError {
         kind: &'static str,
     },
     /// A joint on the chain mimics another joint: a DH chain has independent joints only.
-    #[error("joint `{joint}` on the chain mimics `{mimics}`: mimic joints are supported off the chain only (locked at 0)")]
+    #[error(
+        "joint `{joint}` on the chain mimics `{mimics}`: mimic joints are supported off the chain only (locked at 0)"
+    )]
     MimicOnChain {
         /// The joint.
         joint: String,
@@ -178,7 +182,9 @@ pub enum UrdfError {
     },
     /// The joint axes are so close to parallel (but not parallel) that no DH table represents
     /// them to within 1e-8: the common normal lies absurdly far away.
-    #[error("joints `{joint}` and `{next}`: axes at {angle:e} rad are too close to parallel for an accurate DH table (error {error:e})")]
+    #[error(
+        "joints `{joint}` and `{next}`: axes at {angle:e} rad are too close to parallel for an accurate DH table (error {error:e})"
+    )]
     IllConditioned {
         /// The first joint.
         joint: String,

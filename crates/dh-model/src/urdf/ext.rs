@@ -122,7 +122,8 @@ pub(crate) fn read(text: &str) -> Result<Extensions, UrdfError> {
     if !text.contains(SERIALINK_NS) {
         return Ok(out);
     }
-    let root: xml::Element = text.parse().map_err(|e: xml::BuilderError| UrdfError::Parse { message: e.to_string() })?;
+    let root: xml::Element =
+        text.parse().map_err(|e: xml::BuilderError| UrdfError::Parse { message: e.to_string() })?;
     for c in &root.children {
         let xml::Xml::ElementNode(e) = c else { continue };
         match (e.name.as_str(), e.ns.as_deref()) {

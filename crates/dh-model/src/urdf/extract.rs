@@ -217,7 +217,7 @@ pub(crate) fn extract(convention: Convention, axes: &[Axis], bodies: &[Vec<DAffi
         } else {
             end_step(convention, &local)
         };
-        g = g * st.transform();
+        g *= st.transform();
         steps.push(st);
     }
     let rows: Vec<Row> = (0..n)
@@ -283,12 +283,12 @@ mod tests {
     #[test]
     fn step_puts_the_next_z_on_the_line() {
         let cases = [
-            (DVec3::new(0.3, -0.2, 0.5), DVec3::new(0.2, 0.5, 0.7)),   // skew
-            (DVec3::new(0.0, 0.0, 0.5), DVec3::new(1.0, 0.0, 0.0)),    // intersecting
-            (DVec3::new(0.4, 0.3, 0.5), DVec3::new(0.0, 0.0, 1.0)),    // parallel
-            (DVec3::new(0.4, 0.3, 0.5), DVec3::new(0.0, 0.0, -1.0)),   // anti-parallel
-            (DVec3::new(0.0, 0.0, 0.7), DVec3::new(0.0, 0.0, -1.0)),   // coincident, opposite
-            (DVec3::new(0.0, 0.0, -0.2), DVec3::new(0.0, 0.0, 1.0)),   // coincident
+            (DVec3::new(0.3, -0.2, 0.5), DVec3::new(0.2, 0.5, 0.7)), // skew
+            (DVec3::new(0.0, 0.0, 0.5), DVec3::new(1.0, 0.0, 0.0)),  // intersecting
+            (DVec3::new(0.4, 0.3, 0.5), DVec3::new(0.0, 0.0, 1.0)),  // parallel
+            (DVec3::new(0.4, 0.3, 0.5), DVec3::new(0.0, 0.0, -1.0)), // anti-parallel
+            (DVec3::new(0.0, 0.0, 0.7), DVec3::new(0.0, 0.0, -1.0)), // coincident, opposite
+            (DVec3::new(0.0, 0.0, -0.2), DVec3::new(0.0, 0.0, 1.0)), // coincident
         ];
         for (p, u) in cases {
             let u = u.normalize();

@@ -344,9 +344,7 @@ fn build(tree: &parse::Tree, ext: &ext::Extensions, opts: &UrdfOptions) -> Resul
         joints: chain.movable.iter().map(|&j| tree.joints[j].name.clone()).collect(),
         merged_fixed_joints: chain.fixed.iter().map(|&j| tree.joints[j].name.clone()).collect(),
         locked_joints: chain.locked.iter().map(|&j| tree.joints[j].name.clone()).collect(),
-        links: (0..tree.links.len())
-            .filter_map(|l| chain.body[l].map(|b| (name(l), b.checked_sub(1))))
-            .collect(),
+        links: (0..tree.links.len()).filter_map(|l| chain.body[l].map(|b| (name(l), b.checked_sub(1)))).collect(),
         ignored_links: (0..tree.links.len()).filter(|&l| chain.body[l].is_none()).map(name).collect(),
     };
     Ok(UrdfImport { robot, report })

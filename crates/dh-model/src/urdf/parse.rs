@@ -346,7 +346,10 @@ mod tests {
     #[test]
     fn namespaced_extension_elements_do_not_disturb_urdf_rs() {
         let ext = TWO
-            .replace("<robot name=\"r\">", "<robot name=\"r\" xmlns:serialink=\"urn:serialink:urdf\"><serialink:model gravity=\"0 0 -1\"/>")
+            .replace(
+                "<robot name=\"r\">",
+                "<robot name=\"r\" xmlns:serialink=\"urn:serialink:urdf\"><serialink:model gravity=\"0 0 -1\"/>",
+            )
             .replace("</joint>", "<serialink:drive gear_ratio=\"2\"/></joint>");
         let t = parse(&ext).unwrap();
         assert_eq!(t.joints.len(), 1);
