@@ -223,8 +223,128 @@ fn joint(j: &urdf_rs::Joint, link_index: &HashMap<String, usize>) -> Result<Join
     })
 }
 
+/// End (exclusive) of the markup starting at `i` that ends with `end`, or `None`.
+fn skip_to(b: &[u8], i: usize, end: &[u8]) -> Option<usize> {
+    b[i..].windows(end.len()).position(|w| w == end).map(|p| i + p + end.len())
+}
+
+/// End (exclusive) of the tag starting at `i` (`<…>`, quotes respected) and whether it is
+/// self-closing.
+fn tag_end(b: &[u8], i: usize) -> Option<(usize, bool)> {
+    let mut quote = None;
+    for k in i + 1..b.len() {
+        match (quote, b[k]) {
+            (Some(q), c) if c == q => quote = None,
+            (Some(_), _) => {}
+            (None, c @ (b'"' | b'\'')) => quote = Some(c),
+            (None, b'>') => return Some((k + 1, b[k - 1] == b'/')),
+            (None, b'<') => return None,
+            _ => {}
+        }
+    }
+    None
+}
+
+/// The name of the element whose start tag begins at `i`, if it is `<visual` or `<collision`.
+fn ignored_element(b: &[u8], i: usize) -> Option<&'static [u8]> {
+    [&b"visual"[..], &b"collision"[..]].into_iter().find(|name| {
+        b[i + 1..].starts_with(name)
+            && b.get(i + 1 + name.len()).is_some_and(|c| c.is_ascii_whitespace() || *c == b'>' || *c == b'/')
+    })
+}
+
+/// The text without comments and without `<visual>`/`<collision>` elements, which the loader
+/// ignores (their meshes are never opened): urdf-rs's two XML passes then read a third less of
+/// a typical URDF. Everything else is kept byte for byte; at anything unusual (a DOCTYPE, an
+/// unterminated tag or comment) the text is returned unchanged, for the parser to judge.
+fn strip_ignored(text: &str) -> std::borrow::Cow<'_, str> {
+    let b = text.as_bytes();
+    let mut out = Vec::with_capacity(b.len());
+    let (mut i, mut copied) = (0, 0);
+    while i < b.len() {
+        if b[i] != b'<' {
+            i += 1;
+            continue;
+        }
+        let rest = &b[i..];
+        let drop_end = if rest.starts_with(b"<!--") {
+            Some(skip_to(b, i + 4, b"-->"))
+        } else if rest.starts_with(b"<![CDATA[") {
+            match skip_to(b, i, b"]]>") {
+                Some(e) => i = e,
+                None => return text.into(),
+            }
+            continue;
+        } else if rest.starts_with(b"<!") {
+            return text.into(); // a DOCTYPE may hide anything: leave it all to the parser
+        } else if let Some(name) = ignored_element(b, i) {
+            Some(element_end(b, i, name))
+        } else {
+            None
+        };
+        match drop_end {
+            Some(Some(e)) => {
+                out.extend_from_slice(&b[copied..i]);
+                i = e;
+                copied = e;
+            }
+            Some(None) => return text.into(),
+            None => i += 1,
+        }
+    }
+    if copied == 0 {
+        return text.into();
+    }
+    out.extend_from_slice(&b[copied..]);
+    // only whole ASCII-delimited markup was removed, so the rest is still UTF-8
+    String::from_utf8(out).map_or(text.into(), Into::into)
+}
+
+/// End (exclusive) of the element `name` whose start tag begins at `i`, nested elements of the
+/// same name, comments and CDATA sections inside it respected.
+fn element_end(b: &[u8], i: usize, name: &[u8]) -> Option<usize> {
+    let (mut k, self_closing) = tag_end(b, i)?;
+    if self_closing {
+        return Some(k);
+    }
+    let mut depth = 1;
+    while k < b.len() {
+        if b[k] != b'<' {
+            k += 1;
+            continue;
+        }
+        let rest = &b[k..];
+        if rest.starts_with(b"<!--") {
+            k = skip_to(b, k + 4, b"-->")?;
+        } else if rest.starts_with(b"<![CDATA[") {
+            k = skip_to(b, k, b"]]>")?;
+        } else if rest.starts_with(b"</") && rest[2..].starts_with(name) {
+            let after = k + 2 + name.len();
+            let close = after + b[after..].iter().take_while(|c| c.is_ascii_whitespace()).count();
+            if b.get(close) == Some(&b'>') {
+                depth -= 1;
+                k = close + 1;
+                if depth == 0 {
+                    return Some(k);
+                }
+            } else {
+                k += 1;
+            }
+        } else if rest[1..].starts_with(name) && ignored_element(b, k).is_some() {
+            let (e, sc) = tag_end(b, k)?;
+            depth += usize::from(!sc);
+            k = e;
+        } else {
+            k += 1;
+        }
+    }
+    None
+}
+
 /// Parses URDF text with urdf-rs and checks it into a [`Tree`].
 pub(crate) fn parse(text: &str) -> Result<Tree, UrdfError> {
+    let text = strip_ignored(text);
+    let text = text.as_ref();
     // urdf-rs re-serialises the document through RustyXML, whose formatter `expect`s on
     // namespace prefixes it cannot find; a malformed document must be an error, not a panic
     let parsed = std::panic::catch_unwind(|| urdf_rs::read_from_string(text)).map_err(|_| UrdfError::Parse {
@@ -298,6 +418,24 @@ mod tests {
     const TWO: &str = r#"<robot name="r"><link name="a"/><link name="b"/>
         <joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 2"/>
         <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#;
+
+    #[test]
+    fn visuals_collisions_and_comments_are_dropped_before_parsing() {
+        let t = "<robot><!-- <visual> --><link name=\"a\"><visual name='x>y'><geometry><mesh filename=\"m.stl\"/></geometry>\
+                 <!-- </visual> --></visual ><inertial/><collision/><visualize/></link><![CDATA[<visual>]]></robot>";
+        assert_eq!(
+            strip_ignored(t),
+            "<robot><link name=\"a\"><inertial/><visualize/></link><![CDATA[<visual>]]></robot>"
+        );
+        // unterminated or unusual: unchanged
+        for t in ["<robot><visual>", "<robot><!-- ", "<!DOCTYPE r><robot/>", "<robot><visual a=\"</robot>"] {
+            assert_eq!(strip_ignored(t), t);
+        }
+        let real = include_str!("../../../../tests/data/urdf/panda.urdf");
+        let stripped = strip_ignored(real);
+        assert!(stripped.len() < real.len() * 2 / 3 && !stripped.contains("<visual") && !stripped.contains("mesh"));
+        assert!(stripped.contains("<inertial>") && stripped.contains("panda_finger_joint2"));
+    }
 
     #[test]
     fn a_two_link_tree() {
