@@ -277,10 +277,8 @@ fn strip_ignored(text: &str) -> std::borrow::Cow<'_, str> {
             continue;
         } else if rest.starts_with(b"<!") {
             return text.into(); // a DOCTYPE may hide anything: leave it all to the parser
-        } else if let Some(name) = ignored_element(b, i) {
-            Some(element_end(b, i, name))
         } else {
-            None
+            ignored_element(b, i).map(|name| element_end(b, i, name))
         };
         match drop_end {
             Some(Some(e)) => {
