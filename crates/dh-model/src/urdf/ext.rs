@@ -1,30 +1,30 @@
-//! serialink's URDF extension elements: what URDF has no element for, written by
-//! [`Robot::to_urdf`](crate::Robot::to_urdf) in the namespace [`SERIALINK_NS`] and read back by
-//! the loader. Other URDF loaders ignore elements of foreign namespaces.
-//!
-//! ```xml
-//! <robot name="puma560" xmlns:serialink="urn:serialink:urdf">
-//!   <serialink:model gravity="0 0 -9.81" rotor_model="full"/>
-//!   <joint name="q1" type="revolute"> …
-//!     <serialink:drive motor_inertia="0.0002" gear_ratio="-62.61" motor_mass="0"
-//!                      viscous="0.00148" coulomb="0.395 -0.435"/>
-//!   </joint>
-//! ```
-//!
-//! `<serialink:drive>` attributes, all optional (defaults: a direct drive without rotor and
-//! without motor-side friction): `motor_inertia` (kg·m², motor side), `motor_mass` (kg),
-//! `gear_ratio`, `viscous` (motor side), `coulomb` ("Tc⁺ Tc⁻", motor side), `link_coulomb`
-//! ("Tc⁺ Tc⁻", link side: overrides `<dynamics friction>` when the levels differ), `qlim`
-//! ("min max": written only where URDF's `<limit>` cannot say it, min = max).
-//! `<serialink:model>`: `gravity` ("x y z", m/s², root frame; default 0 0 −9.81) and
-//! `rotor_model` (`reflected` or `full`).
+//! serialink's URDF extension elements (format: [`SERIALINK_NS`]).
 
 use std::collections::HashMap;
 
 use super::UrdfError;
 use crate::RotorModel;
 
-/// The XML namespace of serialink's URDF extension elements.
+/// The XML namespace of serialink's URDF extension elements: what URDF has no element for,
+/// written by [`Robot::to_urdf`](crate::Robot::to_urdf) and read back by the loader. Other URDF
+/// loaders ignore elements of foreign namespaces.
+///
+/// ```xml
+/// <robot name="puma560" xmlns:serialink="urn:serialink:urdf">
+///   <serialink:model gravity="0 0 -9.81" rotor_model="full"/>
+///   <joint name="q1" type="revolute"> …
+///     <serialink:drive motor_inertia="0.0002" gear_ratio="-62.61" motor_mass="0"
+///                      viscous="0.00148" coulomb="0.395 -0.435"/>
+///   </joint>
+/// ```
+///
+/// `<serialink:drive>` attributes, all optional (defaults: a direct drive without rotor and
+/// without motor-side friction): `motor_inertia` (kg·m², motor side), `motor_mass` (kg),
+/// `gear_ratio`, `viscous` (motor side), `coulomb` ("Tc⁺ Tc⁻", motor side), `link_coulomb`
+/// ("Tc⁺ Tc⁻", link side: overrides `<dynamics friction>` when the levels differ), `qlim`
+/// ("min max": written only where URDF's `<limit>` cannot say it, min = max).
+/// `<serialink:model>`: `gravity` ("x y z", m/s², root frame; default 0 0 −9.81) and
+/// `rotor_model` (`reflected` or `full`).
 pub const SERIALINK_NS: &str = "urn:serialink:urdf";
 
 /// `<serialink:drive>` of one joint.

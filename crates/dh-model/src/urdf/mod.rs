@@ -2,7 +2,8 @@
 //!
 //! # Loading
 //! [`Robot::from_urdf`] / [`Robot::from_urdf_str`] (or [`load_urdf_str`] for a report of what
-//! was merged and locked) parse with urdf-rs, never open a mesh, and take the chain
+//! was merged and locked) parse with urdf-rs (comments, `<visual>` and `<collision>` are
+//! dropped from the text first: meshes are never opened), and take the chain
 //! root → tip of the kinematic tree ([`UrdfOptions`]: default root the tree's root, default tip
 //! the single leaf, otherwise an error listing the leaves). Revolute, continuous and prismatic
 //! joints on the chain become DH joints (q is the URDF joint variable: same zero, same sign);
@@ -31,9 +32,10 @@
 //! URDF written by [`Robot::to_urdf`] loads back in its convention as the same DH table, base
 //! and tool. Frame {0} is the last link frame before joint 1 whose z axis is joint 1's axis
 //! (or, in modified DH, whose x axis meets it at a right angle: then a₀, α₀ ≠ 0), else the
-//! root frame's origin and x axis projected onto that axis; frame {n} is the last link frame on the chain after joint n (the tip excluded) that is
-//! a DH frame of joint n's axis in the chosen convention, else frame {n} = the frame on joint
-//! n's axis that the steps reached (a_n = α_n = d_n = 0, θ_n = 0 in standard DH). The
+//! root frame's origin and x axis projected onto that axis; frame {n} is the last link frame
+//! on the chain after joint n (the tip excluded) that is a DH frame of joint n's axis in the
+//! chosen convention, else frame {n} = the frame on joint n's axis that the steps reached
+//! (θ_n = d_n = 0, and a_n = α_n = 0 in standard DH). The
 //! **base** is frame {0} in the root frame and the **tool** is the tip link's frame in frame
 //! {n}: `base·A_1(q_1)⋯A_n(q_n)·tool` is the tip link's frame in the root link's frame for
 //! every q, to rounding, since both chains have the same joint screws at q = 0 (product of
@@ -61,7 +63,7 @@
 //! `<dynamics>`, and the tool as a fixed joint to `tool`. What URDF has no element for —
 //! rotor inertia and mass, gear ratio, motor-side friction, asymmetric Coulomb levels, the
 //! rotor model and gravity — goes into `<serialink:…>` elements in the namespace
-//! [`SERIALINK_NS`] (format: the `ext` module doc), which other loaders ignore: they read the
+//! [`SERIALINK_NS`] (the format is in its documentation), which other loaders ignore: they read the
 //! rigid model and `<dynamics>`; our loader reads everything back.
 //!
 //! # Example
