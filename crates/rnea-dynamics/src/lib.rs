@@ -66,20 +66,27 @@
 
 mod coriolis;
 mod crba;
+mod derivatives_workspace;
 mod energy;
 mod error;
+mod fd_derivatives;
 mod friction;
 mod lagrange3;
 mod mass_rnea;
 mod options;
 mod rnea;
+mod rnea_derivatives;
 mod spatial;
 mod workspace;
 
 pub use coriolis::coriolis_matrix;
 pub use crba::{BASE_FRAME_FROM, crba, crba_unchecked};
+pub use derivatives_workspace::DerivativesWorkspace;
 pub use energy::{kinetic_energy, potential_energy};
 pub use error::DynamicsError;
+pub use fd_derivatives::{
+    FdDerivatives, Linearization, forward_dynamics_derivatives, forward_dynamics_derivatives_unchecked, linearize,
+};
 pub use friction::friction_torques;
 pub use lagrange3::Planar3;
 pub use mass_rnea::{mass_matrix_rnea, mass_matrix_rnea_unchecked};
@@ -88,4 +95,5 @@ pub use rnea::{
     EndEffectorWrench, bias_torques, bias_torques_unchecked, coriolis_torques, gravity_torques, rnea, rnea_unchecked,
     rnea_with_wrench,
 };
+pub use rnea_derivatives::{RneaDerivatives, rnea_derivatives, rnea_derivatives_unchecked};
 pub use workspace::DynamicsWorkspace;

@@ -1,0 +1,168 @@
+//! Buffers of the dynamics derivatives ([`rnea_derivatives`](crate::rnea_derivatives),
+//! [`forward_dynamics_derivatives`](crate::forward_dynamics_derivatives),
+//! [`linearize`](crate::linearize)).
+
+use dh_model::Robot;
+use linalg::{AutoBackend, DMat3, DVec3, DenseBackend, MatRef};
+
+use crate::spatial::SymBody;
+use crate::{DynamicsError, DynamicsWorkspace};
+
+/// A spatial motion vector (angular part `w`, linear part `v` at a point), Featherstone
+/// 2008 §2.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct Motion {
+    pub w: DVec3,
+    pub v: DVec3,
+}
+
+/// A spatial force vector (moment `n` about a point, force `f`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct Force {
+    pub n: DVec3,
+    pub f: DVec3,
+}
+
+/// Reusable buffers of the derivative algorithms for one robot, built once by
+/// [`DerivativesWorkspace::new`]; no derivative algorithm allocates afterwards.
+///
+/// It holds a [`DynamicsWorkspace`] (the per-link data of the robot, the DH steps, and the
+/// mass matrix and bias torques that forward dynamics needs), a dense backend for the
+/// Cholesky factor of M, and every per-joint buffer of the derivative recursion. Use it with
+/// the robot it was built from.
+#[derive(Debug)]
+pub struct DerivativesWorkspace {
+    pub(crate) dynamics: DynamicsWorkspace,
+    pub(crate) backend: AutoBackend,
+    // ---- per body, local frame {i} about its origin (forward pass → backward pass)
+    /// Spatial momentum I_i·v_i.
+    pub(crate) momentum: Vec<Force>,
+    /// Net spatial force I_i·a_i + v_i ×* I_i·v_i (plus the full-model rotor couple).
+    pub(crate) body_force: Vec<Force>,
+    /// Rate of the body's spatial inertia, v ×* I − I·v× (a "massless inertia": ḣ, İ_O).
+    pub(crate) inertia_rate: Vec<SymBody>,
+    /// Full rotor model: the vector e of the skew term `[e]×` that the carried rotor's
+    /// gyroscopic couple adds to the body's velocity-derivative operator.
+    pub(crate) rotor_skew: Vec<DVec3>,
+    // ---- per joint, in joint i's frame (the frame whose z axis is joint i's axis)
+    /// Angular velocity of link i − 1.
+    pub(crate) parent_w: Vec<DVec3>,
+    /// Ψ̇_i = v_{i−1} × S_i and Ψ̈_i = a_{i−1} × S_i + v_{i−1} × Ψ̇_i.
+    pub(crate) psi_d: Vec<Motion>,
+    pub(crate) psi_dd: Vec<Motion>,
+    /// Pose of joint i's frame in the base frame.
+    pub(crate) joint_rot: Vec<DMat3>,
+    pub(crate) joint_org: Vec<DVec3>,
+    // ---- per joint, base frame: the vectors whose dot products are the entries
+    /// S_i, Ψ̇_i, Ψ̈_i as motion vectors `[wx, wy, wz, vx, vy, vz]`.
+    pub(crate) axis_b: Vec<[f64; 6]>,
+    pub(crate) psi_d_b: Vec<[f64; 6]>,
+    pub(crate) psi_dd_b: Vec<[f64; 6]>,
+    /// Row vectors of the lower triangles, force vectors `[nx, ny, nz, fx, fy, fz]`:
+    /// u_i = 2·B_iᶜᵀ·S_i and w_i = I_iᶜ·S_i (rotor terms included).
+    pub(crate) row_u: Vec<[f64; 6]>,
+    pub(crate) row_w: Vec<[f64; 6]>,
+    /// Column vectors of the strict upper triangles (force vectors).
+    pub(crate) col_q: Vec<[f64; 6]>,
+    pub(crate) col_qd: Vec<[f64; 6]>,
+    // ---- results
+    /// ∂τ/∂q, ∂τ/∂q̇ (n × n, column-major).
+    pub(crate) dtau_dq: Vec<f64>,
+    pub(crate) dtau_dqd: Vec<f64>,
+    /// τ at the point of the last derivative call.
+    pub(crate) tau: Vec<f64>,
+    /// Per joint: q̇_i = 0 with a nonzero Coulomb level at the last call (friction on).
+    pub(crate) coulomb_kink: Vec<bool>,
+    /// Forward dynamics: q̈, M⁻¹, ∂q̈/∂q, ∂q̈/∂q̇ (n × n column-major).
+    pub(crate) qdd: Vec<f64>,
+    pub(crate) minv: Vec<f64>,
+    pub(crate) dqdd_dq: Vec<f64>,
+    pub(crate) dqdd_dqd: Vec<f64>,
+    /// Linearisation: A (2n × 2n) and B (2n × n), column-major.
+    pub(crate) lin_a: Vec<f64>,
+    pub(crate) lin_b: Vec<f64>,
+}
+
+impl DerivativesWorkspace {
+    /// Buffers for `robot`.
+    #[must_use]
+    pub fn new(robot: &Robot) -> Self {
+        let n = robot.dof();
+        Self {
+            dynamics: DynamicsWorkspace::new(robot),
+            backend: AutoBackend::with_capacity(n, 0),
+            momentum: vec![Force::default(); n],
+            body_force: vec![Force::default(); n],
+            inertia_rate: vec![SymBody::ZERO; n],
+            rotor_skew: vec![DVec3::ZERO; n],
+            parent_w: vec![DVec3::ZERO; n],
+            psi_d: vec![Motion::default(); n],
+            psi_dd: vec![Motion::default(); n],
+            joint_rot: vec![DMat3::IDENTITY; n],
+            joint_org: vec![DVec3::ZERO; n],
+            axis_b: vec![[0.0; 6]; n],
+            psi_d_b: vec![[0.0; 6]; n],
+            psi_dd_b: vec![[0.0; 6]; n],
+            row_u: vec![[0.0; 6]; n],
+            row_w: vec![[0.0; 6]; n],
+            col_q: vec![[0.0; 6]; n],
+            col_qd: vec![[0.0; 6]; n],
+            dtau_dq: vec![0.0; n * n],
+            dtau_dqd: vec![0.0; n * n],
+            tau: vec![0.0; n],
+            coulomb_kink: vec![false; n],
+            qdd: vec![0.0; n],
+            minv: vec![0.0; n * n],
+            dqdd_dq: vec![0.0; n * n],
+            dqdd_dqd: vec![0.0; n * n],
+            lin_a: vec![0.0; 4 * n * n],
+            lin_b: vec![0.0; 2 * n * n],
+        }
+    }
+
+    /// Number of joints the workspace was built for.
+    #[must_use]
+    pub fn dof(&self) -> usize {
+        self.dynamics.n
+    }
+
+    /// ∂τ/∂q of the last [`rnea_derivatives`](crate::rnea_derivatives) call, or of the
+    /// inverse dynamics at q̈ = q̈_fd after [`forward_dynamics_derivatives`](crate::forward_dynamics_derivatives)
+    /// (n × n, row i = τ_i, column j = q_j).
+    #[must_use]
+    pub fn dtau_dq(&self) -> MatRef<'_> {
+        let n = self.dof();
+        MatRef::from_column_major_slice(&self.dtau_dq, n, n)
+    }
+
+    /// ∂τ/∂q̇ of the last derivative call (as [`dtau_dq`](Self::dtau_dq)).
+    #[must_use]
+    pub fn dtau_dqd(&self) -> MatRef<'_> {
+        let n = self.dof();
+        MatRef::from_column_major_slice(&self.dtau_dqd, n, n)
+    }
+
+    /// Per joint: `true` if the last derivative call had friction on, q̇_i = 0 exactly and a
+    /// nonzero Coulomb level at joint i, so that τ_i jumps there and ∂τ_i/∂q̇_i is the
+    /// one-sided value (see [`rnea_derivatives`](crate::rnea_derivatives)).
+    #[must_use]
+    pub fn coulomb_kinks(&self) -> &[bool] {
+        &self.coulomb_kink
+    }
+
+    /// The dynamics workspace inside (its mass matrix is M(q) after
+    /// [`forward_dynamics_derivatives`](crate::forward_dynamics_derivatives)).
+    #[must_use]
+    pub fn dynamics(&self) -> &DynamicsWorkspace {
+        &self.dynamics
+    }
+
+    #[inline]
+    pub(crate) fn check(&self, robot: &Robot, vectors: [(&'static str, &[f64]); 3]) -> Result<(), DynamicsError> {
+        self.dynamics.check_robot(robot)?;
+        for (what, v) in vectors {
+            robot.check_vector(what, v)?;
+        }
+        Ok(())
+    }
+}

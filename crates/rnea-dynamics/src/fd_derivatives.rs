@@ -1,0 +1,180 @@
+//! Derivatives of the forward dynamics q̈ = M(q)⁻¹·(τ − τ′(q, q̇)) and the linearisation of
+//! ẋ = f(x, τ), x = (q, q̇), from the analytic inverse-dynamics derivatives.
+
+use dh_model::Robot;
+use linalg::{DenseBackend, MatRef};
+
+use crate::rnea_derivatives::derivatives_at_steps;
+use crate::{DerivativesWorkspace, DynamicsError, RneaOptions, crba_unchecked};
+
+/// The result of [`forward_dynamics_derivatives`]: borrows into the [`DerivativesWorkspace`].
+#[derive(Debug, Clone, Copy)]
+pub struct FdDerivatives<'w> {
+    /// ∂q̈/∂q (n × n, row i = q̈_i, column j = q_j).
+    pub dqdd_dq: MatRef<'w>,
+    /// ∂q̈/∂q̇ (n × n).
+    pub dqdd_dqd: MatRef<'w>,
+    /// ∂q̈/∂τ = M(q)⁻¹ (n × n, symmetric).
+    pub dqdd_dtau: MatRef<'w>,
+    /// q̈ itself, the forward dynamics at (q, q̇, τ) (length n).
+    pub qdd: &'w [f64],
+    /// Per joint: at a Coulomb kink (q̇_i = 0, friction on, nonzero level): column i of
+    /// ∂q̈/∂q̇ is the one-sided value (see [`rnea_derivatives`](crate::rnea_derivatives)).
+    pub coulomb_kink: &'w [bool],
+}
+
+/// Partial derivatives of the forward dynamics `q̈ = M(q)⁻¹·(τ − C(q,q̇)·q̇ − g(q) − τ_f(q̇))`
+/// with respect to q, q̇ and τ, for the model `opts` selects (as [`rnea`](crate::rnea)).
+///
+/// q̈ comes from the mass matrix by the CRBA ([`crba`](crate::crba)), the bias torques by one
+/// RNEA pass and a Cholesky solve (the workspace's [`linalg::AutoBackend`]); then, since
+/// `ID(q, q̇, FD(q, q̇, τ)) = τ`, `∂q̈/∂x = −M⁻¹·∂τ/∂x` at q̈ for x = q, q̇, with the analytic
+/// ∂τ/∂x of [`rnea_derivatives`](crate::rnea_derivatives) (Carpentier & Mansard, RSS 2018,
+/// §IV), and `∂q̈/∂τ = M⁻¹` (its n columns solved with the factor). O(n³) for the products
+/// with M⁻¹, O(n²) otherwise. At a Coulomb kink (q̇_i = 0) the q̇ derivatives are the one-sided
+/// values, flagged in [`FdDerivatives::coulomb_kink`].
+///
+/// `q`, `qd`, `tau`: length `robot.dof()`. Afterwards [`DerivativesWorkspace::dtau_dq`] and
+/// [`DerivativesWorkspace::dtau_dqd`] hold the inverse-dynamics derivatives at q̈, and the
+/// dynamics workspace ([`DerivativesWorkspace::dynamics`]) the mass matrix.
+///
+/// # Errors
+/// [`DynamicsError::Input`], [`DynamicsError::WorkspaceMismatch`] as
+/// [`rnea`](crate::rnea); [`DynamicsError::Linalg`] if M(q) is not positive definite.
+pub fn forward_dynamics_derivatives<'w>(
+    robot: &Robot,
+    ws: &'w mut DerivativesWorkspace,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    opts: RneaOptions,
+) -> Result<FdDerivatives<'w>, DynamicsError> {
+    ws.check(robot, [("q", q), ("qd", qd), ("tau", tau)])?;
+    forward_dynamics_derivatives_unchecked(robot, ws, q, qd, tau, opts)
+}
+
+/// [`forward_dynamics_derivatives`] without the input checks.
+///
+/// # Errors
+/// [`DynamicsError::Linalg`] if M(q) is not positive definite.
+pub fn forward_dynamics_derivatives_unchecked<'w>(
+    robot: &Robot,
+    ws: &'w mut DerivativesWorkspace,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    opts: RneaOptions,
+) -> Result<FdDerivatives<'w>, DynamicsError> {
+    compute(robot, ws, q, qd, tau, opts)?;
+    let n = ws.dof();
+    Ok(FdDerivatives {
+        dqdd_dq: MatRef::from_column_major_slice(&ws.dqdd_dq, n, n),
+        dqdd_dqd: MatRef::from_column_major_slice(&ws.dqdd_dqd, n, n),
+        dqdd_dtau: MatRef::from_column_major_slice(&ws.minv, n, n),
+        qdd: &ws.qdd,
+        coulomb_kink: &ws.coulomb_kink,
+    })
+}
+
+fn compute(
+    robot: &Robot,
+    ws: &mut DerivativesWorkspace,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    opts: RneaOptions,
+) -> Result<(), DynamicsError> {
+    let n = ws.dof();
+    // M(q) (the CRBA sets the DH steps at q), the bias torques at those steps, q̈
+    crba_unchecked(robot, &mut ws.dynamics, q, opts.motors);
+    let zeros = std::mem::take(&mut ws.dynamics.zeros);
+    crate::rnea::pass(robot, &mut ws.dynamics, qd, &zeros, opts, None);
+    ws.dynamics.zeros = zeros;
+    let DerivativesWorkspace { dynamics, backend, qdd, minv, .. } = ws;
+    backend.cholesky(dynamics.mass_matrix())?;
+    for ((a, &t), &b) in qdd[..n].iter_mut().zip(&tau[..n]).zip(&dynamics.tau[..n]) {
+        *a = t - b;
+    }
+    backend.cholesky_solve_in_place(&mut qdd[..n])?;
+    // M⁻¹ column by column
+    minv[..n * n].fill(0.0);
+    for (c, col) in minv[..n * n].chunks_exact_mut(n).enumerate() {
+        col[c] = 1.0;
+        backend.cholesky_solve_in_place(col)?;
+    }
+    // ∂τ/∂q, ∂τ/∂q̇ at q̈ (same steps), then ∂q̈/∂x = −M⁻¹·∂τ/∂x
+    let qdd = std::mem::take(&mut ws.qdd);
+    derivatives_at_steps(robot, ws, qd, &qdd, opts);
+    ws.qdd = qdd;
+    let DerivativesWorkspace { minv, dtau_dq, dtau_dqd, dqdd_dq, dqdd_dqd, .. } = ws;
+    neg_product(&minv[..n * n], &dtau_dq[..n * n], &mut dqdd_dq[..n * n], n);
+    neg_product(&minv[..n * n], &dtau_dqd[..n * n], &mut dqdd_dqd[..n * n], n);
+    Ok(())
+}
+
+/// `out = −a·b`, all n × n column-major: out's column c accumulates the columns of a (axpy
+/// over contiguous columns, which vectorises).
+fn neg_product(a: &[f64], b: &[f64], out: &mut [f64], n: usize) {
+    for (out_c, b_c) in out.chunks_exact_mut(n).zip(b.chunks_exact(n)) {
+        out_c.fill(0.0);
+        for (a_k, &bk) in a.chunks_exact(n).zip(b_c) {
+            let s = -bk;
+            for (o, &x) in out_c.iter_mut().zip(a_k) {
+                *o += x * s;
+            }
+        }
+    }
+}
+
+/// The result of [`linearize`]: borrows into the [`DerivativesWorkspace`].
+#[derive(Debug, Clone, Copy)]
+pub struct Linearization<'w> {
+    /// A = ∂f/∂x (2n × 2n) = `[[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`.
+    pub a: MatRef<'w>,
+    /// B = ∂f/∂τ (2n × n) = `[[0], [M⁻¹]]`.
+    pub b: MatRef<'w>,
+    /// q̈ at the point (the lower half of f(x, τ); the upper half is q̇).
+    pub qdd: &'w [f64],
+    /// Per joint: at a Coulomb kink (see [`FdDerivatives::coulomb_kink`]).
+    pub coulomb_kink: &'w [bool],
+}
+
+/// Linearisation of the state-space dynamics `ẋ = f(x, τ) = (q̇, q̈(q, q̇, τ))`, x = (q, q̇), at
+/// (q, q̇, τ): `δẋ ≈ A·δx + B·δτ` with A (2n × 2n) and B (2n × n) dense, from
+/// [`forward_dynamics_derivatives`]. For control design (LQR, MPC) and stability analysis:
+/// the eigenvalues of A at an equilibrium (τ = g(q), q̇ = 0) are the local modes.
+///
+/// # Errors
+/// As [`forward_dynamics_derivatives`].
+pub fn linearize<'w>(
+    robot: &Robot,
+    ws: &'w mut DerivativesWorkspace,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    opts: RneaOptions,
+) -> Result<Linearization<'w>, DynamicsError> {
+    ws.check(robot, [("q", q), ("qd", qd), ("tau", tau)])?;
+    compute(robot, ws, q, qd, tau, opts)?;
+    let n = ws.dof();
+    let m = 2 * n;
+    let DerivativesWorkspace { lin_a, lin_b, dqdd_dq, dqdd_dqd, minv, .. } = ws;
+    for c in 0..n {
+        let (top, bottom) = lin_a[c * m..(c + 1) * m].split_at_mut(n);
+        top.fill(0.0);
+        bottom.copy_from_slice(&dqdd_dq[c * n..(c + 1) * n]);
+        let (top, bottom) = lin_a[(n + c) * m..(n + c + 1) * m].split_at_mut(n);
+        top.fill(0.0);
+        top[c] = 1.0;
+        bottom.copy_from_slice(&dqdd_dqd[c * n..(c + 1) * n]);
+        let (top, bottom) = lin_b[c * m..(c + 1) * m].split_at_mut(n);
+        top.fill(0.0);
+        bottom.copy_from_slice(&minv[c * n..(c + 1) * n]);
+    }
+    Ok(Linearization {
+        a: MatRef::from_column_major_slice(&ws.lin_a, m, m),
+        b: MatRef::from_column_major_slice(&ws.lin_b, m, n),
+        qdd: &ws.qdd,
+        coulomb_kink: &ws.coulomb_kink,
+    })
+}
