@@ -5,23 +5,9 @@
 use dh_model::Robot;
 use linalg::{AutoBackend, DMat3, DVec3, DenseBackend, MatRef};
 
+use crate::rnea_derivatives::{Composite, Force};
 use crate::spatial::SymBody;
 use crate::{DynamicsError, DynamicsWorkspace};
-
-/// A spatial motion vector (angular part `w`, linear part `v` at a point), Featherstone
-/// 2008 §2.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub(crate) struct Motion {
-    pub w: DVec3,
-    pub v: DVec3,
-}
-
-/// A spatial force vector (moment `n` about a point, force `f`).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub(crate) struct Force {
-    pub n: DVec3,
-    pub f: DVec3,
-}
 
 /// Reusable buffers of the derivative algorithms for one robot, built once by
 /// [`DerivativesWorkspace::new`]; no derivative algorithm allocates afterwards.
@@ -45,24 +31,26 @@ pub struct DerivativesWorkspace {
     /// gyroscopic couple adds to the body's velocity-derivative operator.
     pub(crate) rotor_skew: Vec<DVec3>,
     // ---- per joint, in joint i's frame (the frame whose z axis is joint i's axis)
-    /// Angular velocity of link i − 1.
-    pub(crate) parent_w: Vec<DVec3>,
-    /// Ψ̇_i = v_{i−1} × S_i and Ψ̈_i = a_{i−1} × S_i + v_{i−1} × Ψ̇_i.
-    pub(crate) psi_d: Vec<Motion>,
-    pub(crate) psi_dd: Vec<Motion>,
+    /// Link i − 1's angular velocity ω, the velocity ν of its point at the frame's origin,
+    /// its angular acceleration ω̇ and spatial linear acceleration α = p̈ − ω × ν (α of the
+    /// base: −g).
+    pub(crate) parent_motion: Vec<[DVec3; 4]>,
+    /// Composites of subtree i (inertia, inertia rate, momentum, force, rotor skew).
+    pub(crate) composite: Vec<Composite>,
     /// Pose of joint i's frame in the base frame.
     pub(crate) joint_rot: Vec<DMat3>,
     pub(crate) joint_org: Vec<DVec3>,
-    // ---- per joint, base frame: the vectors whose dot products are the entries
-    /// S_i, Ψ̇_i, Ψ̈_i as motion vectors `[wx, wy, wz, vx, vy, vz]`.
+    // ---- per joint, base frame: the vectors whose dot products are the entries (motion
+    // vectors `[wx, wy, wz, vx, vy, vz]`, force vectors `[nx, ny, nz, fx, fy, fz]`, linear
+    // part and moment at the base origin)
+    /// S_i.
     pub(crate) axis_b: Vec<[f64; 6]>,
-    pub(crate) psi_d_b: Vec<[f64; 6]>,
-    pub(crate) psi_dd_b: Vec<[f64; 6]>,
-    /// Row vectors of the lower triangles, force vectors `[nx, ny, nz, fx, fy, fz]`:
-    /// u_i = 2·B_iᶜᵀ·S_i and w_i = I_iᶜ·S_i (rotor terms included).
-    pub(crate) row_u: Vec<[f64; 6]>,
-    pub(crate) row_w: Vec<[f64; 6]>,
-    /// Column vectors of the strict upper triangles (force vectors).
+    /// Rows of the lower triangles: `[u_i, w_i]`, u_i = 2·B_iᶜᵀ·S_i, w_i = I_iᶜ·S_i (rotor
+    /// terms included).
+    pub(crate) rows: Vec<[f64; 12]>,
+    /// Columns of the lower triangles: `[Ψ̇_j, Ψ̈_j]` (∂τ/∂q) and `[S_j, 2·Ψ̇_j]` (∂τ/∂q̇).
+    pub(crate) col_lower: Vec<[[f64; 12]; 2]>,
+    /// Columns of the strict upper triangles of ∂τ/∂q and ∂τ/∂q̇ (force vectors).
     pub(crate) col_q: Vec<[f64; 6]>,
     pub(crate) col_qd: Vec<[f64; 6]>,
     // ---- results
@@ -91,20 +79,17 @@ impl DerivativesWorkspace {
         Self {
             dynamics: DynamicsWorkspace::new(robot),
             backend: AutoBackend::with_capacity(n, 0),
-            momentum: vec![Force::default(); n],
-            body_force: vec![Force::default(); n],
+            momentum: vec![Force::ZERO; n],
+            body_force: vec![Force::ZERO; n],
             inertia_rate: vec![SymBody::ZERO; n],
             rotor_skew: vec![DVec3::ZERO; n],
-            parent_w: vec![DVec3::ZERO; n],
-            psi_d: vec![Motion::default(); n],
-            psi_dd: vec![Motion::default(); n],
+            parent_motion: vec![[DVec3::ZERO; 4]; n],
+            composite: vec![Composite::ZERO; n],
             joint_rot: vec![DMat3::IDENTITY; n],
             joint_org: vec![DVec3::ZERO; n],
             axis_b: vec![[0.0; 6]; n],
-            psi_d_b: vec![[0.0; 6]; n],
-            psi_dd_b: vec![[0.0; 6]; n],
-            row_u: vec![[0.0; 6]; n],
-            row_w: vec![[0.0; 6]; n],
+            col_lower: vec![[[0.0; 12]; 2]; n],
+            rows: vec![[0.0; 12]; n],
             col_q: vec![[0.0; 6]; n],
             col_qd: vec![[0.0; 6]; n],
             dtau_dq: vec![0.0; n * n],

@@ -37,7 +37,6 @@
 use dh_model::Robot;
 use linalg::{DMat3, DVec3, MatRef};
 
-use crate::derivatives_workspace::{Force, Motion};
 use crate::spatial::{Body, Step, Sym, SymBody};
 use crate::{DerivativesWorkspace, DynamicsError, Motors, RneaOptions};
 
@@ -129,10 +128,10 @@ pub(crate) fn derivatives_at_steps(
     let gravity = if opts.gravity { -(robot.base().matrix3.transpose() * robot.gravity()) } else { DVec3::ZERO };
     let spin = opts.motors == Motors::Model && ws.dynamics.any_rotor_coupled;
     match (ws.dynamics.modified, spin) {
-        (true, true) => recursion::<true, true>(ws, qd, qdd, opts.motors, gravity),
-        (true, false) => recursion::<true, false>(ws, qd, qdd, opts.motors, gravity),
-        (false, true) => recursion::<false, true>(ws, qd, qdd, opts.motors, gravity),
-        (false, false) => recursion::<false, false>(ws, qd, qdd, opts.motors, gravity),
+        (true, true) => passes::<true, true>(ws, qd, qdd, opts.motors, gravity),
+        (true, false) => passes::<true, false>(ws, qd, qdd, opts.motors, gravity),
+        (false, true) => passes::<false, true>(ws, qd, qdd, opts.motors, gravity),
+        (false, false) => passes::<false, false>(ws, qd, qdd, opts.motors, gravity),
     }
     fill(ws);
     if opts.friction {
@@ -162,6 +161,21 @@ fn joint_local_terms(ws: &mut DerivativesWorkspace, qd: &[f64], qdd: &[f64], opt
         }
         tau[i] = t;
     }
+}
+
+/// A spatial motion vector (angular part `w`, linear part `v` at a point), Featherstone
+/// 2008 §2.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Motion {
+    pub w: DVec3,
+    pub v: DVec3,
+}
+
+/// A spatial force vector (moment `n` about a point, force `f`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Force {
+    pub n: DVec3,
+    pub f: DVec3,
 }
 
 /// `a × e_z`.
@@ -240,13 +254,11 @@ impl Motion {
 }
 
 impl Force {
+    pub(crate) const ZERO: Self = Self { n: DVec3::ZERO, f: DVec3::ZERO };
+
     #[inline(always)]
     fn add(self, o: Self) -> Self {
         Self { n: self.n + o.n, f: self.f + o.f }
-    }
-    #[inline(always)]
-    fn sub(self, o: Self) -> Self {
-        Self { n: self.n - o.n, f: self.f - o.f }
     }
     #[inline(always)]
     fn to_parent<const MODIFIED: bool>(self, s: &Step) -> Self {
@@ -262,22 +274,24 @@ impl Force {
     }
 }
 
-/// The composites of one subtree in one frame.
-#[derive(Clone, Copy)]
-struct Composite {
-    inertia: SymBody,
-    rate: SymBody,
-    momentum: Force,
-    force: Force,
-    skew: DVec3,
+/// The composites of one subtree in one frame: inertia Iᶜ, inertia rate İᶜ, momentum
+/// Σ I_k·v_k, force F (the subtree's net force, the RNEA's joint reaction), and the vector e
+/// of the rotor skew operator `[e]×` (full rotor model).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Composite {
+    pub inertia: SymBody,
+    pub rate: SymBody,
+    pub momentum: Force,
+    pub force: Force,
+    pub skew: DVec3,
 }
 
 impl Composite {
-    const ZERO: Self = Self {
+    pub(crate) const ZERO: Self = Self {
         inertia: SymBody::ZERO,
         rate: SymBody::ZERO,
-        momentum: Force { n: DVec3::ZERO, f: DVec3::ZERO },
-        force: Force { n: DVec3::ZERO, f: DVec3::ZERO },
+        momentum: Force::ZERO,
+        force: Force::ZERO,
         skew: DVec3::ZERO,
     };
 
@@ -293,11 +307,52 @@ impl Composite {
     }
 }
 
-/// Forward pass (velocities, accelerations, Ψ̇, Ψ̈, per-body momentum, force, inertia rate,
-/// base-frame poses of the joint frames) and backward pass (composites, τ, and the base-frame
-/// vectors of the entries).
+/// The recursion in passes with short loop bodies (few live values, no spills): poses,
+/// forward (motion, body terms), backward (composites, τ), per-joint vectors in the base frame.
 #[inline(never)]
-fn recursion<const MODIFIED: bool, const SPIN: bool>(
+fn passes<const MODIFIED: bool, const SPIN: bool>(
+    ws: &mut DerivativesWorkspace,
+    qd: &[f64],
+    qdd: &[f64],
+    motors: Motors,
+    gravity: DVec3,
+) {
+    poses::<MODIFIED>(ws);
+    forward::<MODIFIED, SPIN>(ws, qd, qdd, motors, gravity);
+    backward::<MODIFIED, SPIN>(ws, motors);
+    joint_vectors::<SPIN>(ws);
+}
+
+/// Base-frame pose of every joint frame ({i−1} standard, {i} modified), the DH rotation
+/// applied to the parent's axes as two plane rotations.
+#[inline(never)]
+fn poses<const MODIFIED: bool>(ws: &mut DerivativesWorkspace) {
+    let n = ws.dof();
+    let steps = &ws.dynamics.steps[..n];
+    let (joint_rot, joint_org) = (&mut ws.joint_rot[..n], &mut ws.joint_org[..n]);
+    let (mut rot, mut org) = (DMat3::IDENTITY, DVec3::ZERO);
+    for i in 0..n {
+        let s = &steps[i];
+        let (x, y, z) = (rot.x_axis, rot.y_axis, rot.z_axis);
+        let rot_i = if MODIFIED {
+            // R·Rx(α)·Rz(θ)
+            let (y1, z1) = (y * s.ca + z * s.sa, z * s.ca - y * s.sa);
+            DMat3::from_cols(x * s.ct + y1 * s.st, y1 * s.ct - x * s.st, z1)
+        } else {
+            // R·Rz(θ)·Rx(α)
+            let t = y * s.ct - x * s.st;
+            DMat3::from_cols(x * s.ct + y * s.st, t * s.ca + z * s.sa, z * s.ca - t * s.sa)
+        };
+        let org_i = if MODIFIED { org + rot * s.r } else { org + rot_i * s.r };
+        (joint_rot[i], joint_org[i]) = if MODIFIED { (rot_i, org_i) } else { (rot, org) };
+        (rot, org) = (rot_i, org_i);
+    }
+}
+
+/// Forward pass: link i − 1's motion in joint i's frame, link i's motion in {i}, and body i's
+/// momentum, net force and inertia rate (with the full model's rotor terms) in {i}.
+#[inline(never)]
+fn forward<const MODIFIED: bool, const SPIN: bool>(
     ws: &mut DerivativesWorkspace,
     qd: &[f64],
     qdd: &[f64],
@@ -306,42 +361,20 @@ fn recursion<const MODIFIED: bool, const SPIN: bool>(
 ) {
     let n = ws.dof();
     let DerivativesWorkspace {
-        dynamics,
-        momentum,
-        body_force,
-        inertia_rate: rate,
-        rotor_skew,
-        parent_w,
-        psi_d,
-        psi_dd,
-        joint_rot,
-        joint_org,
-        axis_b,
-        psi_d_b,
-        psi_dd_b,
-        row_u,
-        row_w,
-        col_q,
-        col_qd,
-        tau,
-        ..
+        dynamics, momentum, body_force, inertia_rate: rate, rotor_skew, parent_motion, tau, ..
     } = ws;
     let bodies = &dynamics.bodies(motors)[..n];
     let (joints, steps) = (&dynamics.joints[..n], &dynamics.steps[..n]);
     let (qd, qdd, tau) = (&qd[..n], &qdd[..n], &mut tau[..n]);
-
-    // forward pass: link i − 1's spatial velocity (w, nu) and acceleration (dw, al) at the
-    // origin of its frame, in its frame; the pose (rot, org) of that frame in the base frame
+    let (momentum, body_force, rate) = (&mut momentum[..n], &mut body_force[..n], &mut rate[..n]);
+    let (rotor_skew, parent_motion) = (&mut rotor_skew[..n], &mut parent_motion[..n]);
+    // link i − 1's spatial velocity (w, nu) and acceleration (dw, al) at the origin of its
+    // frame, in its frame
     let (mut w, mut nu, mut dw, mut al) = (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO, gravity);
-    let (mut rot, mut org) = (DMat3::IDENTITY, DVec3::ZERO);
     for i in 0..n {
         let (s, j, b) = (&steps[i], &joints[i], &bodies[i]);
         let (v, a) = (qd[i], qdd[i]);
         let r = s.r;
-        // link i's frame in the base frame
-        let rot_i = rot
-            * DMat3::from_cols(s.rot::<MODIFIED>(DVec3::X), s.rot::<MODIFIED>(DVec3::Y), s.rot::<MODIFIED>(DVec3::Z));
-        let org_i = if MODIFIED { org + rot * r } else { org + rot_i * r };
         // link i − 1's motion in joint i's frame: {i−1} (standard), {i} (modified)
         let (jw, jnu, jdw, jal) = if MODIFIED {
             (
@@ -353,23 +386,19 @@ fn recursion<const MODIFIED: bool, const SPIN: bool>(
         } else {
             (w, nu, dw, al)
         };
-        (joint_rot[i], joint_org[i]) = if MODIFIED { (rot_i, org_i) } else { (rot, org) };
-        parent_w[i] = jw;
-        // Ψ̇ = v_{i−1} × S, Ψ̈ = a_{i−1} × S + v_{i−1} × Ψ̇; link i's motion in joint i's frame
-        let (pd, pdd, bw, bnu, bdw, bal);
-        if j.revolute {
-            pd = Motion { w: cross_z(jw), v: cross_z(jnu) };
-            pdd = Motion { w: cross_z(jdw) + jw.cross(pd.w), v: cross_z(jal) + jw.cross(pd.v) + jnu.cross(pd.w) };
-            (bw, bnu) = (DVec3::new(jw.x, jw.y, jw.z + v), jnu);
-            (bdw, bal) = (DVec3::new(jdw.x, jdw.y, jdw.z + a) + pd.w * v, jal + pd.v * v);
+        parent_motion[i] = [jw, jnu, jdw, jal];
+        // link i: v_i = v_{i−1} + S·q̇, a_i = a_{i−1} + S·q̈ + Ψ̇·q̇ (Ψ̇ = v_{i−1} × S)
+        let (bw, bnu, bdw, bal) = if j.revolute {
+            (
+                DVec3::new(jw.x, jw.y, jw.z + v),
+                jnu,
+                DVec3::new(jdw.x + jw.y * v, jdw.y - jw.x * v, jdw.z + a),
+                DVec3::new(jal.x + jnu.y * v, jal.y - jnu.x * v, jal.z),
+            )
         } else {
-            pd = Motion { w: DVec3::ZERO, v: cross_z(jw) };
-            pdd = Motion { w: DVec3::ZERO, v: cross_z(jdw) + jw.cross(pd.v) };
-            (bw, bnu) = (jw, DVec3::new(jnu.x, jnu.y, jnu.z + v));
-            (bdw, bal) = (jdw, DVec3::new(jal.x, jal.y, jal.z + a) + pd.v * v);
-        }
-        (psi_d[i], psi_dd[i]) = (pd, pdd);
-        // link i's motion in its own frame {i}
+            (jw, DVec3::new(jnu.x, jnu.y, jnu.z + v), jdw, DVec3::new(jal.x + jw.y * v, jal.y - jw.x * v, jal.z + a))
+        };
+        // in link i's own frame {i}
         if MODIFIED {
             (w, nu, dw, al) = (bw, bnu, bdw, bal);
         } else {
@@ -378,7 +407,6 @@ fn recursion<const MODIFIED: bool, const SPIN: bool>(
             nu = s.rot_t::<false>(bnu) + w.cross(r);
             al = s.rot_t::<false>(bal) + dw.cross(r);
         }
-        (rot, org) = (rot_i, org_i);
         // momentum, net force and inertia rate of body i in {i}
         let p = Force { n: b.i_o * w + b.h.cross(nu), f: nu * b.m + w.cross(b.h) };
         let mut f = Force {
@@ -403,12 +431,21 @@ fn recursion<const MODIFIED: bool, const SPIN: bool>(
         }
         body_force[i] = f;
     }
+}
 
-    // backward pass: composites of subtree i in joint i's frame
+/// Backward pass: the composites of subtree i in joint i's frame, and τ_i = Sᵀ·F_i.
+#[inline(never)]
+fn backward<const MODIFIED: bool, const SPIN: bool>(ws: &mut DerivativesWorkspace, motors: Motors) {
+    let n = ws.dof();
+    let DerivativesWorkspace { dynamics, momentum, body_force, inertia_rate: rate, rotor_skew, composite, tau, .. } =
+        ws;
+    let bodies = &dynamics.bodies(motors)[..n];
+    let (joints, steps) = (&dynamics.joints[..n], &dynamics.steps[..n]);
+    let (momentum, body_force, rate, rotor_skew) = (&momentum[..n], &body_force[..n], &rate[..n], &rotor_skew[..n]);
+    let (composite, tau) = (&mut composite[..n], &mut tau[..n]);
     let mut child = Composite::ZERO; // subtree i + 1 in {i}
     for i in (0..n).rev() {
         let s = &steps[i];
-        let j = &joints[i];
         let own = Composite {
             inertia: SymBody::sum(&bodies[i], &child.inertia),
             rate: sym_add(&rate[i], &child.rate),
@@ -416,6 +453,7 @@ fn recursion<const MODIFIED: bool, const SPIN: bool>(
             force: body_force[i].add(child.force),
             skew: if SPIN { rotor_skew[i] + child.skew } else { DVec3::ZERO },
         };
+        // joint i's frame: {i} (modified), {i−1} (standard)
         let c = if MODIFIED {
             if i > 0 {
                 child = own.to_parent::<true, SPIN>(s);
@@ -425,83 +463,137 @@ fn recursion<const MODIFIED: bool, const SPIN: bool>(
             child = own.to_parent::<false, SPIN>(s);
             child
         };
-        let (pd, pdd) = (psi_d[i], psi_dd[i]);
+        tau[i] += if joints[i].revolute { c.force.n.z } else { c.force.f.z };
+        composite[i] = c;
+    }
+}
+
+/// Per joint, independently: Ψ̇, Ψ̈, the row vectors u, w and the column vectors of the upper
+/// triangles in joint i's frame (where S = e_z), moved to the base frame.
+#[inline(never)]
+fn joint_vectors<const SPIN: bool>(ws: &mut DerivativesWorkspace) {
+    let n = ws.dof();
+    let DerivativesWorkspace {
+        dynamics,
+        parent_motion,
+        composite,
+        joint_rot,
+        joint_org,
+        axis_b,
+        col_lower,
+        col_q,
+        col_qd,
+        rows,
+        ..
+    } = ws;
+    let joints = &dynamics.joints[..n];
+    let (parent_motion, composite) = (&parent_motion[..n], &composite[..n]);
+    let (joint_rot, joint_org) = (&joint_rot[..n], &joint_org[..n]);
+    let (axis_b, col_lower) = (&mut axis_b[..n], &mut col_lower[..n]);
+    let (col_q, col_qd, rows) = (&mut col_q[..n], &mut col_qd[..n], &mut rows[..n]);
+    for i in 0..n {
+        let j = &joints[i];
+        let [jw, jnu, jdw, jal] = parent_motion[i];
+        let c = &composite[i];
         let (ic, id, p, f, e) = (&c.inertia, &c.rate, c.momentum, c.force, c.skew);
-        // rotor i's couple on link i − 1 and its term in τ_i (full model)
-        let g = if SPIN && j.rotor_coupled { j.gear * j.jm } else { 0.0 };
-        let rotor = if SPIN { cross_z(parent_w[i]) * g } else { DVec3::ZERO };
-        // I·S, İ·S, S ×* p, S ×* F in joint i's frame (S = e_z angular or linear)
-        let (is, ids, sp, sf, tau_i);
+        // Ψ̇ = v_{i−1} × S, Ψ̈ = a_{i−1} × S + v_{i−1} × Ψ̇, and I·S, İ·S, S ×* p, S ×* F
+        let (pd, pdd, is, ids, sp, sf);
         if j.revolute {
+            pd = Motion { w: cross_z(jw), v: cross_z(jnu) };
+            pdd = Motion { w: cross_z(jdw) + jw.cross(pd.w), v: cross_z(jal) + jw.cross(pd.v) + jnu.cross(pd.w) };
             is = Force { n: ic.i_z(), f: z_cross(ic.h) };
             ids = Force { n: id.i_z(), f: z_cross(id.h) };
             sp = Force { n: z_cross(p.n), f: z_cross(p.f) };
             sf = Force { n: z_cross(f.n), f: z_cross(f.f) };
-            tau_i = f.n.z;
         } else {
+            pd = Motion { w: DVec3::ZERO, v: cross_z(jw) };
+            pdd = Motion { w: DVec3::ZERO, v: cross_z(jdw) + jw.cross(pd.v) };
             is = Force { n: cross_z(ic.h), f: DVec3::new(0.0, 0.0, ic.m) };
             ids = Force { n: cross_z(id.h), f: DVec3::ZERO };
             sp = Force { n: z_cross(p.f), f: DVec3::ZERO };
             sf = Force { n: z_cross(f.f), f: DVec3::ZERO };
-            tau_i = f.f.z;
         }
-        tau[i] += tau_i;
-        let mut u = ids.sub(sp);
-        let mut wv = is;
-        let mut yq = inertia_mul(id, pd).add(pd.cross_f(p)).add(inertia_mul(ic, pdd)).add(sf);
-        let i_pd = inertia_mul(ic, pd);
-        let mut yqd = ids.add(sp).add(Force { n: i_pd.n * 2.0, f: i_pd.f * 2.0 });
+        // u = 2·Bᶜᵀ·S = İ·S − S ×* p (+ rotor terms), w = I·S,
+        // y_q = 2·Bᶜ·Ψ̇ + Iᶜ·Ψ̈ + S ×* F, y_q̇ = 2·Bᶜ·S + 2·Iᶜ·Ψ̇
+        let mut u = Force { n: ids.n - sp.n, f: ids.f - sp.f };
+        let mut w = is;
+        let yq = inertia_mul(id, pd).add(pd.cross_f(p)).add(inertia_mul(ic, pdd)).add(sf);
+        let ipd = inertia_mul(ic, pd);
+        let mut yqd = Force { n: ids.n + sp.n + ipd.n * 2.0, f: ids.f + sp.f + ipd.f * 2.0 };
+        let mut yq = yq;
         if SPIN {
+            // the skew operator [e]× of the rotors on the subtree (angular block of 2·Bᶜ)
             if j.revolute {
                 u.n += z_cross(e);
                 yq.n += e.cross(pd.w);
                 yqd.n += cross_z(e);
             }
-            u.n += rotor;
-            wv.n.z += g;
-            yqd.n += rotor;
+            // rotor i: its couple G·Jm·q̇·ω_{i−1} × z on link i − 1 and G·Jm·z·ω̇_{i−1} in τ_i
+            if j.rotor_coupled {
+                let g = j.gear * j.jm;
+                let rotor = cross_z(jw) * g;
+                u.n += rotor;
+                w.n.z += g;
+                yqd.n += rotor;
+            }
         }
         // to the base frame
         let (r, o) = (&joint_rot[i], joint_org[i]);
         let z = r.z_axis;
-        axis_b[i] = if j.revolute {
+        let axis = if j.revolute {
             let l = o.cross(z);
             [z.x, z.y, z.z, l.x, l.y, l.z]
         } else {
             [0.0, 0.0, 0.0, z.x, z.y, z.z]
         };
-        psi_d_b[i] = pd.to_base(r, o);
-        psi_dd_b[i] = pdd.to_base(r, o);
-        row_u[i] = u.to_base(r, o);
-        row_w[i] = wv.to_base(r, o);
+        axis_b[i] = axis;
+        let (pdb, pddb) = (pd.to_base(r, o), pdd.to_base(r, o));
+        let (ub, wb) = (u.to_base(r, o), w.to_base(r, o));
+        let (mut xq, mut xqd, mut row) = ([0.0; 12], [0.0; 12], [0.0; 12]);
+        for k in 0..6 {
+            (xq[k], xq[6 + k]) = (pdb[k], pddb[k]);
+            (xqd[k], xqd[6 + k]) = (axis[k], 2.0 * pdb[k]);
+            (row[k], row[6 + k]) = (ub[k], wb[k]);
+        }
+        col_lower[i] = [xq, xqd];
+        rows[i] = row;
         col_q[i] = yq.to_base(r, o);
         col_qd[i] = yqd.to_base(r, o);
     }
 }
 
-#[inline(always)]
-fn dot6(a: &[f64; 6], b: &[f64; 6]) -> f64 {
-    (a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) + (a[3] * b[3] + a[4] * b[4] + a[5] * b[5])
-}
-
-/// The n² entries from the base-frame vectors.
+/// The n² entries from the base-frame vectors: column c of ∂τ/∂q is `S_r·y_q,c` above the
+/// diagonal and `u_r·Ψ̇_c + w_r·Ψ̈_c` from it down; of ∂τ/∂q̇ `S_r·y_q̇,c` and
+/// `u_r·S_c + 2·w_r·Ψ̇_c` (fixed-size dot products: the chains are short, a vectorised loop
+/// over rows would not pay for its set-up).
+#[inline(never)]
 fn fill(ws: &mut DerivativesWorkspace) {
     let n = ws.dof();
-    let DerivativesWorkspace { axis_b, psi_d_b, psi_dd_b, row_u, row_w, col_q, col_qd, dtau_dq, dtau_dqd, .. } = ws;
-    let (axis, pd, pdd) = (&axis_b[..n], &psi_d_b[..n], &psi_dd_b[..n]);
-    let (u, w, yq, yqd) = (&row_u[..n], &row_w[..n], &col_q[..n], &col_qd[..n]);
+    let DerivativesWorkspace { axis_b, col_lower, col_q, col_qd, rows, dtau_dq, dtau_dqd, .. } = ws;
+    let (axis_b, col_lower, col_q, col_qd, rows) =
+        (&axis_b[..n], &col_lower[..n], &col_q[..n], &col_qd[..n], &rows[..n]);
     for c in 0..n {
         let (dq, dqd) = (&mut dtau_dq[c * n..(c + 1) * n], &mut dtau_dqd[c * n..(c + 1) * n]);
+        let (yq, yqd) = (&col_q[c], &col_qd[c]);
         for r in 0..c {
-            dq[r] = dot6(&axis[r], &yq[c]);
-            dqd[r] = dot6(&axis[r], &yqd[c]);
+            dq[r] = dot::<6>(&axis_b[r], yq);
+            dqd[r] = dot::<6>(&axis_b[r], yqd);
         }
-        let pd2 = pd[c].map(|x| 2.0 * x);
+        let [xq, xqd] = &col_lower[c];
         for r in c..n {
-            dq[r] = dot6(&u[r], &pd[c]) + dot6(&w[r], &pdd[c]);
-            dqd[r] = dot6(&u[r], &axis[c]) + dot6(&w[r], &pd2);
+            dq[r] = dot::<12>(&rows[r], xq);
+            dqd[r] = dot::<12>(&rows[r], xqd);
         }
     }
+}
+
+#[inline(always)]
+fn dot<const N: usize>(a: &[f64; N], b: &[f64; N]) -> f64 {
+    let mut s = 0.0;
+    for k in (0..N).step_by(3) {
+        s += (a[k] * b[k] + a[k + 1] * b[k + 1]) + a[k + 2] * b[k + 2];
+    }
+    s
 }
 
 #[cfg(test)]
