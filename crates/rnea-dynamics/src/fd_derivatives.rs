@@ -107,21 +107,48 @@ fn compute(
     derivatives_at_steps(robot, ws, qd, &qdd, opts);
     ws.qdd = qdd;
     let DerivativesWorkspace { minv, dtau_dq, dtau_dqd, dqdd_dq, dqdd_dqd, .. } = ws;
-    neg_product(&minv[..n * n], &dtau_dq[..n * n], &mut dqdd_dq[..n * n], n);
-    neg_product(&minv[..n * n], &dtau_dqd[..n * n], &mut dqdd_dqd[..n * n], n);
+    neg_products(
+        &minv[..n * n],
+        [&dtau_dq[..n * n], &dtau_dqd[..n * n]],
+        [&mut dqdd_dq[..n * n], &mut dqdd_dqd[..n * n]],
+        n,
+    );
     Ok(())
 }
 
-/// `out = −a·b`, all n × n column-major: out's column c accumulates the columns of a (axpy
-/// over contiguous columns, which vectorises).
-fn neg_product(a: &[f64], b: &[f64], out: &mut [f64], n: usize) {
-    for (out_c, b_c) in out.chunks_exact_mut(n).zip(b.chunks_exact(n)) {
-        out_c.fill(0.0);
-        for (a_k, &bk) in a.chunks_exact(n).zip(b_c) {
-            let s = -bk;
-            for (o, &x) in out_c.iter_mut().zip(a_k) {
-                *o += x * s;
+/// `x = −a·b` and `y = −a·c`, all n × n column-major. Blocks of 4 rows of a column of x
+/// and y are accumulated in registers over the columns of a (each column of a loaded once for
+/// both products), then stored.
+fn neg_products(a: &[f64], [b, c]: [&[f64]; 2], [x, y]: [&mut [f64]; 2], n: usize) {
+    const R: usize = 4;
+    for j in 0..n {
+        let (b_j, c_j) = (&b[j * n..(j + 1) * n], &c[j * n..(j + 1) * n]);
+        let (x_j, y_j) = (&mut x[j * n..(j + 1) * n], &mut y[j * n..(j + 1) * n]);
+        let full = n / R * R;
+        for r0 in (0..full).step_by(R) {
+            let (mut u, mut v) = ([0.0; R], [0.0; R]);
+            for k in 0..n {
+                let col: &[f64; R] = a[k * n + r0..k * n + r0 + R].try_into().expect("R rows");
+                let (s, t) = (b_j[k], c_j[k]);
+                for l in 0..R {
+                    u[l] += col[l] * s;
+                    v[l] += col[l] * t;
+                }
             }
+            for l in 0..R {
+                x_j[r0 + l] = -u[l];
+                y_j[r0 + l] = -v[l];
+            }
+        }
+        for r in full..n {
+            let (mut u, mut v) = (0.0, 0.0);
+            for k in 0..n {
+                let e = a[k * n + r];
+                u += e * b_j[k];
+                v += e * c_j[k];
+            }
+            x_j[r] = -u;
+            y_j[r] = -v;
         }
     }
 }

@@ -240,10 +240,6 @@ fn inertia_rate(b: &Body, w: DVec3, nu: DVec3) -> SymBody {
 }
 
 impl Motion {
-    #[inline(always)]
-    fn cross_f(self, f: Force) -> Force {
-        Force { n: self.w.cross(f.n) + self.v.cross(f.f), f: self.w.cross(f.f) }
-    }
     /// Joint frame → base frame (rotation `r`, origin `o`); linear part at the base origin.
     #[inline(always)]
     fn to_base(self, r: &DMat3, o: DVec3) -> [f64; 6] {
@@ -296,7 +292,7 @@ impl Composite {
     };
 
     #[inline(always)]
-    fn to_parent<const MODIFIED: bool, const SPIN: bool>(&self, s: &Step) -> Self {
+    fn moved_to_parent<const MODIFIED: bool, const SPIN: bool>(&self, s: &Step) -> Self {
         Self {
             inertia: self.inertia.moved_to_parent::<MODIFIED>(s),
             rate: self.rate.moved_to_parent::<MODIFIED>(s),
@@ -456,11 +452,11 @@ fn backward<const MODIFIED: bool, const SPIN: bool>(ws: &mut DerivativesWorkspac
         // joint i's frame: {i} (modified), {i−1} (standard)
         let c = if MODIFIED {
             if i > 0 {
-                child = own.to_parent::<true, SPIN>(s);
+                child = own.moved_to_parent::<true, SPIN>(s);
             }
             own
         } else {
-            child = own.to_parent::<false, SPIN>(s);
+            child = own.moved_to_parent::<false, SPIN>(s);
             child
         };
         tau[i] += if joints[i].revolute { c.force.n.z } else { c.force.f.z };
@@ -495,64 +491,85 @@ fn joint_vectors<const SPIN: bool>(ws: &mut DerivativesWorkspace) {
         let j = &joints[i];
         let [jw, jnu, jdw, jal] = parent_motion[i];
         let c = &composite[i];
-        let (ic, id, p, f, e) = (&c.inertia, &c.rate, c.momentum, c.force, c.skew);
-        // Ψ̇ = v_{i−1} × S, Ψ̈ = a_{i−1} × S + v_{i−1} × Ψ̇, and I·S, İ·S, S ×* p, S ×* F
-        let (pd, pdd, is, ids, sp, sf);
-        if j.revolute {
-            pd = Motion { w: cross_z(jw), v: cross_z(jnu) };
-            pdd = Motion { w: cross_z(jdw) + jw.cross(pd.w), v: cross_z(jal) + jw.cross(pd.v) + jnu.cross(pd.w) };
-            is = Force { n: ic.i_z(), f: z_cross(ic.h) };
-            ids = Force { n: id.i_z(), f: z_cross(id.h) };
-            sp = Force { n: z_cross(p.n), f: z_cross(p.f) };
-            sf = Force { n: z_cross(f.n), f: z_cross(f.f) };
-        } else {
-            pd = Motion { w: DVec3::ZERO, v: cross_z(jw) };
-            pdd = Motion { w: DVec3::ZERO, v: cross_z(jdw) + jw.cross(pd.v) };
-            is = Force { n: cross_z(ic.h), f: DVec3::new(0.0, 0.0, ic.m) };
-            ids = Force { n: cross_z(id.h), f: DVec3::ZERO };
-            sp = Force { n: z_cross(p.f), f: DVec3::ZERO };
-            sf = Force { n: z_cross(f.f), f: DVec3::ZERO };
-        }
-        // u = 2·Bᶜᵀ·S = İ·S − S ×* p (+ rotor terms), w = I·S,
-        // y_q = 2·Bᶜ·Ψ̇ + Iᶜ·Ψ̈ + S ×* F, y_q̇ = 2·Bᶜ·S + 2·Iᶜ·Ψ̇
-        let mut u = Force { n: ids.n - sp.n, f: ids.f - sp.f };
-        let mut w = is;
-        let yq = inertia_mul(id, pd).add(pd.cross_f(p)).add(inertia_mul(ic, pdd)).add(sf);
-        let ipd = inertia_mul(ic, pd);
-        let mut yqd = Force { n: ids.n + sp.n + ipd.n * 2.0, f: ids.f + sp.f + ipd.f * 2.0 };
-        let mut yq = yq;
-        if SPIN {
-            // the skew operator [e]× of the rotors on the subtree (angular block of 2·Bᶜ)
-            if j.revolute {
-                u.n += z_cross(e);
-                yq.n += e.cross(pd.w);
-                yqd.n += cross_z(e);
-            }
-            // rotor i: its couple G·Jm·q̇·ω_{i−1} × z on link i − 1 and G·Jm·z·ω̇_{i−1} in τ_i
-            if j.rotor_coupled {
-                let g = j.gear * j.jm;
-                let rotor = cross_z(jw) * g;
-                u.n += rotor;
-                w.n.z += g;
-                yqd.n += rotor;
-            }
-        }
-        // to the base frame
+        let (ic, id, p, f) = (&c.inertia, &c.rate, c.momentum, c.force);
         let (r, o) = (&joint_rot[i], joint_org[i]);
         let z = r.z_axis;
-        let axis = if j.revolute {
+        // in joint i's frame S = e_z: Ψ̇ = v_{i−1} × S, Ψ̈ = a_{i−1} × S + v_{i−1} × Ψ̇,
+        // u = 2·Bᶜᵀ·S = İᶜ·S − S ×* p, w = Iᶜ·S, y_q = 2·Bᶜ·Ψ̇ + Iᶜ·Ψ̈ + S ×* F,
+        // y_q̇ = 2·Bᶜ·S + 2·Iᶜ·Ψ̇ (2·Bᶜ·x = İᶜ·x + x ×* p); vectors whose z components vanish
+        // are kept as (x, y) pairs (the products with their zeros are not formed)
+        let (axis, pd_b, pdd_b, mut u, mut w, mut yq, mut yqd);
+        if j.revolute {
+            let (a, b) = (jw.y, -jw.x); // Ψ̇ angular: ω × e_z
+            let (cx, cy) = (jnu.y, -jnu.x); // Ψ̇ linear: ν × e_z
+            let pd_w = DVec3::new(a, b, 0.0);
+            let pd_v = DVec3::new(cx, cy, 0.0);
+            let pdd = Motion { w: cross_z(jdw) + jw.cross(pd_w), v: cross_z(jal) + jw.cross(pd_v) + jnu.cross(pd_w) };
+            // İᶜ·Ψ̇ + Ψ̇ ×* p (massless İᶜ), Iᶜ·Ψ̇
+            let bpd = Force {
+                n: sym_mul_xy(&id.i, a, b) + cross_xy(id.h, cx, cy) + xy_cross(a, b, p.n) + xy_cross(cx, cy, p.f),
+                f: xy_cross(a, b, p.f) - cross_xy(id.h, a, b),
+            };
+            let ipd =
+                Force { n: sym_mul_xy(&ic.i, a, b) + cross_xy(ic.h, cx, cy), f: pd_v * ic.m - cross_xy(ic.h, a, b) };
+            let ipdd = inertia_mul(ic, pdd);
+            let ids_n = id.i_z();
+            let (sp_n, sf_n, sf_f) = (z_cross(p.n), z_cross(f.n), z_cross(f.f));
+            // f parts with zero z: İᶜ·S → e_z × ḣ, S ×* p → e_z × p_f, Iᶜ·S → e_z × h
+            let (ufx, ufy) = (p.f.y - id.h.y, id.h.x - p.f.x);
+            let (wfx, wfy) = (-ic.h.y, ic.h.x);
+            u = Force { n: ids_n - sp_n, f: DVec3::new(ufx, ufy, 0.0) };
+            w = Force { n: ic.i_z(), f: DVec3::new(wfx, wfy, 0.0) };
+            yq = Force { n: bpd.n + ipdd.n + sf_n, f: bpd.f + ipdd.f + sf_f };
+            let ids_f = z_cross(id.h);
+            yqd = Force { n: ids_n + sp_n + ipd.n * 2.0, f: ids_f + z_cross(p.f) + ipd.f * 2.0 };
             let l = o.cross(z);
-            [z.x, z.y, z.z, l.x, l.y, l.z]
+            axis = [z.x, z.y, z.z, l.x, l.y, l.z];
+            // to the base frame
+            let pw = rot_xy(r, a, b);
+            let pv = rot_xy(r, cx, cy) + o.cross(pw);
+            pd_b = [pw.x, pw.y, pw.z, pv.x, pv.y, pv.z];
+            pdd_b = pdd.to_base(r, o);
+            if SPIN {
+                // the skew operator [e]× of the subtree's rotors (angular block of 2·Bᶜ)
+                let e = c.skew;
+                u.n += z_cross(e);
+                yq.n += e.cross(pd_w);
+                yqd.n += cross_z(e);
+            }
         } else {
-            [0.0, 0.0, 0.0, z.x, z.y, z.z]
-        };
-        axis_b[i] = axis;
-        let (pdb, pddb) = (pd.to_base(r, o), pdd.to_base(r, o));
+            let (cx, cy) = (jw.y, -jw.x); // Ψ̇ = (0, ω × e_z)
+            let pd_v = DVec3::new(cx, cy, 0.0);
+            let pdd_v = cross_z(jdw) + jw.cross(pd_v);
+            // İᶜ·Ψ̇ + Ψ̇ ×* p, Iᶜ·Ψ̇, Iᶜ·Ψ̈ with Ψ̇, Ψ̈ purely linear
+            let bpd = Force { n: cross_xy(id.h, cx, cy) + xy_cross(cx, cy, p.f), f: DVec3::ZERO };
+            let ipd = Force { n: cross_xy(ic.h, cx, cy), f: pd_v * ic.m };
+            let ipdd = Force { n: ic.h.cross(pdd_v), f: pdd_v * ic.m };
+            let sp_n = z_cross(p.f);
+            u = Force { n: cross_z(id.h) - sp_n, f: DVec3::ZERO };
+            w = Force { n: cross_z(ic.h), f: DVec3::new(0.0, 0.0, ic.m) };
+            yq = Force { n: bpd.n + ipdd.n + z_cross(f.f), f: ipdd.f };
+            yqd = Force { n: cross_z(id.h) + sp_n + ipd.n * 2.0, f: ipd.f * 2.0 };
+            axis = [0.0, 0.0, 0.0, z.x, z.y, z.z];
+            let pv = rot_xy(r, cx, cy);
+            pd_b = [0.0, 0.0, 0.0, pv.x, pv.y, pv.z];
+            let pv = *r * pdd_v;
+            pdd_b = [0.0, 0.0, 0.0, pv.x, pv.y, pv.z];
+        }
+        if SPIN && j.rotor_coupled {
+            // rotor i: its couple G·Jm·q̇·ω_{i−1} × z on link i − 1 and G·Jm·z·ω̇_{i−1} in τ_i
+            let g = j.gear * j.jm;
+            let rotor = cross_z(jw) * g;
+            u.n += rotor;
+            w.n.z += g;
+            yqd.n += rotor;
+        }
         let (ub, wb) = (u.to_base(r, o), w.to_base(r, o));
+        axis_b[i] = axis;
         let (mut xq, mut xqd, mut row) = ([0.0; 12], [0.0; 12], [0.0; 12]);
         for k in 0..6 {
-            (xq[k], xq[6 + k]) = (pdb[k], pddb[k]);
-            (xqd[k], xqd[6 + k]) = (axis[k], 2.0 * pdb[k]);
+            (xq[k], xq[6 + k]) = (pd_b[k], pdd_b[k]);
+            (xqd[k], xqd[6 + k]) = (axis[k], 2.0 * pd_b[k]);
             (row[k], row[6 + k]) = (ub[k], wb[k]);
         }
         col_lower[i] = [xq, xqd];
@@ -560,6 +577,30 @@ fn joint_vectors<const SPIN: bool>(ws: &mut DerivativesWorkspace) {
         col_q[i] = yq.to_base(r, o);
         col_qd[i] = yqd.to_base(r, o);
     }
+}
+
+/// `S·(x, y, 0)` for a symmetric S.
+#[inline(always)]
+fn sym_mul_xy(s: &Sym, x: f64, y: f64) -> DVec3 {
+    DVec3::new(s.xx * x + s.xy * y, s.xy * x + s.yy * y, s.xz * x + s.yz * y)
+}
+
+/// `h × (x, y, 0)`.
+#[inline(always)]
+fn cross_xy(h: DVec3, x: f64, y: f64) -> DVec3 {
+    DVec3::new(-h.z * y, h.z * x, h.x * y - h.y * x)
+}
+
+/// `(x, y, 0) × v`.
+#[inline(always)]
+fn xy_cross(x: f64, y: f64, v: DVec3) -> DVec3 {
+    DVec3::new(y * v.z, -x * v.z, x * v.y - y * v.x)
+}
+
+/// `R·(x, y, 0)`.
+#[inline(always)]
+fn rot_xy(r: &DMat3, x: f64, y: f64) -> DVec3 {
+    r.x_axis * x + r.y_axis * y
 }
 
 /// The n² entries from the base-frame vectors: column c of ∂τ/∂q is `S_r·y_q,c` above the

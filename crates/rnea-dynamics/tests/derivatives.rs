@@ -92,10 +92,10 @@ fn robot(seed: u64, n: usize, modified: bool, drives: bool, full: bool) -> Robot
 /// Random robots of every kind: (robot, label).
 fn random_robots() -> Vec<(Robot, String)> {
     let mut v = Vec::new();
-    let mut seed = 0x0de2_1u64;
-    for n in [1usize, 2, 3, 5, 7] {
+    let mut seed = 0xde21_u64;
+    for n in [1usize, 2, 3, 4, 6, 9] {
         for modified in [false, true] {
-            for (drives, full) in [(false, false), (true, false), (true, true)] {
+            for (drives, full) in [(false, false), (true, false), (true, true), (true, true)] {
                 seed += 1;
                 let label = format!("seed {seed} n {n} modified {modified} drives {drives} full {full}");
                 v.push((robot(seed, n, modified, drives, full), label));
@@ -107,7 +107,7 @@ fn random_robots() -> Vec<(Robot, String)> {
 
 /// A state with every |q̇_i| ≥ 0.2 (away from the Coulomb kinks).
 fn state(r: &Robot, seed: u64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
-    let mut rng = SplitMix64::new(seed ^ 0xd5_7a7e);
+    let mut rng = SplitMix64::new(seed ^ 0x00d5_7a7e);
     let n = r.dof();
     let q = random_configuration(r, &mut rng);
     let qd = random_vector(n, -2.0, 2.0, &mut rng).into_iter().map(|x| x + 0.2f64.copysign(x)).collect();
@@ -466,7 +466,7 @@ fn full_rotor_reference_cases_against_exact_differences_of_our_rnea() {
         let (mut ws, mut dw) = (DerivativesWorkspace::new(r), DynamicsWorkspace::new(r));
         let mut worst = [(0.0f64, 0.0f64); 4];
         for (dc, c) in d["cases"].as_array().unwrap().iter().zip(&reference.cases) {
-            if c.qd.iter().any(|&x| x == 0.0) {
+            if c.qd.contains(&0.0) {
                 continue;
             }
             let h = c.qd.iter().fold(0.1f64, |m, x| m.min(0.5 * x.abs()));
