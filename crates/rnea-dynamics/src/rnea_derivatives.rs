@@ -303,8 +303,9 @@ impl Composite {
     }
 }
 
-/// The recursion in passes with short loop bodies (few live values, no spills): poses,
-/// forward (motion, body terms), backward (composites, τ), per-joint vectors in the base frame.
+/// The recursion in passes with short loop bodies (few live values): poses, forward (motion,
+/// body terms), backward (composites, τ), per-joint vectors in the base frame. Each pass is
+/// its own function (`inline(never)`), so that each gets its own register allocation.
 #[inline(never)]
 fn passes<const MODIFIED: bool, const SPIN: bool>(
     ws: &mut DerivativesWorkspace,
@@ -605,36 +606,40 @@ fn rot_xy(r: &DMat3, x: f64, y: f64) -> DVec3 {
 
 /// The n² entries from the base-frame vectors: column c of ∂τ/∂q is `S_r·y_q,c` above the
 /// diagonal and `u_r·Ψ̇_c + w_r·Ψ̈_c` from it down; of ∂τ/∂q̇ `S_r·y_q̇,c` and
-/// `u_r·S_c + 2·w_r·Ψ̇_c` (fixed-size dot products: the chains are short, a vectorised loop
-/// over rows would not pay for its set-up).
+/// `u_r·S_c + 2·w_r·Ψ̇_c`. Fixed-size dot products row by row: the row's vectors stay in
+/// registers and each column's are read contiguously (the chains are short: a loop
+/// vectorised over rows would not pay for its set-up).
 #[inline(never)]
 fn fill(ws: &mut DerivativesWorkspace) {
     let n = ws.dof();
     let DerivativesWorkspace { axis_b, col_lower, col_q, col_qd, rows, dtau_dq, dtau_dqd, .. } = ws;
     let (axis_b, col_lower, col_q, col_qd, rows) =
         (&axis_b[..n], &col_lower[..n], &col_q[..n], &col_qd[..n], &rows[..n]);
-    for c in 0..n {
-        let (dq, dqd) = (&mut dtau_dq[c * n..(c + 1) * n], &mut dtau_dqd[c * n..(c + 1) * n]);
-        let (yq, yqd) = (&col_q[c], &col_qd[c]);
-        for r in 0..c {
-            dq[r] = dot::<6>(&axis_b[r], yq);
-            dqd[r] = dot::<6>(&axis_b[r], yqd);
+    let (dtau_dq, dtau_dqd) = (&mut dtau_dq[..n * n], &mut dtau_dqd[..n * n]);
+    // row r at a time: its vectors stay in registers, the columns' are read contiguously
+    for r in 0..n {
+        let (row, s) = (&rows[r], &axis_b[r]);
+        for c in 0..=r {
+            let [xq, xqd] = &col_lower[c];
+            dtau_dq[c * n + r] = dot(row, xq);
+            dtau_dqd[c * n + r] = dot(row, xqd);
         }
-        let [xq, xqd] = &col_lower[c];
-        for r in c..n {
-            dq[r] = dot::<12>(&rows[r], xq);
-            dqd[r] = dot::<12>(&rows[r], xqd);
+        for c in r + 1..n {
+            dtau_dq[c * n + r] = dot(s, &col_q[c]);
+            dtau_dqd[c * n + r] = dot(s, &col_qd[c]);
         }
     }
 }
 
+/// Dot product in two lanes (even and odd entries), summed at the end.
 #[inline(always)]
 fn dot<const N: usize>(a: &[f64; N], b: &[f64; N]) -> f64 {
-    let mut s = 0.0;
-    for k in (0..N).step_by(3) {
-        s += (a[k] * b[k] + a[k + 1] * b[k + 1]) + a[k + 2] * b[k + 2];
+    let (mut even, mut odd) = (0.0, 0.0);
+    for k in (0..N).step_by(2) {
+        even += a[k] * b[k];
+        odd += a[k + 1] * b[k + 1];
     }
-    s
+    even + odd
 }
 
 #[cfg(test)]
