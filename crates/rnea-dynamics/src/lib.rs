@@ -14,6 +14,9 @@
 //! * [`Planar3`]: the closed-form Lagrangian model of the 3-link planar arm (the seed's
 //!   Question 3, derived correctly), an independent check.
 //! * [`friction_torques`]: the link-side friction law alone.
+//! * [`rnea_derivatives`]: ∂τ/∂q, ∂τ/∂q̇ analytically (one local-frame recursion, O(n²)
+//!   base-frame dot products); [`forward_dynamics_derivatives`]: ∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ = M⁻¹;
+//!   [`linearize`]: A, B of ẋ = f(x, τ). Their buffers: [`DerivativesWorkspace`].
 //!
 //! Model/Data split: the [`Robot`](dh_model::Robot) is immutable, a [`DynamicsWorkspace`]
 //! built once from it holds every buffer; the algorithms return borrows into it and never
