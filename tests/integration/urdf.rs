@@ -4,10 +4,7 @@
 
 use std::path::PathBuf;
 
-use dh_model::{
-    Convention, RandomRobotOptions, Robot, RotorModel, SplitMix64, UrdfOptions, load_reference, load_urdf,
-    random_configuration, random_robot, random_vector,
-};
+use dh_model::{Convention, Robot, RotorModel, UrdfOptions, load_reference, load_urdf};
 use fdyn_sim::{FdMethod, FdWorkspace, forward_dynamics};
 use kinematics::{KinematicsWorkspace, forward_kinematics, jacobian};
 use linalg::{DAffine3, DMat3, DVec3, affine_to_rows};
@@ -17,7 +14,9 @@ use rnea_dynamics::{
     DynamicsWorkspace, Motors, RneaOptions, coriolis_torques, crba, friction_torques, gravity_torques, kinetic_energy,
     rnea,
 };
-use serialink_tests::{reference_files, rel_diff};
+use test_kit::max_rel_err as rel_diff;
+use test_kit::reference::reference_files;
+use test_kit::{RandomRobotOptions, SplitMix64, random_configuration, random_robot, random_vector};
 
 const CONVENTIONS: [Convention; 2] = [Convention::Standard, Convention::Modified];
 

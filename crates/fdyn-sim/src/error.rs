@@ -61,11 +61,12 @@ pub enum SimError {
 }
 
 impl From<DynamicsError> for SimError {
-    /// Flattens a dynamics error: its input errors become [`SimError::Input`], the rest
-    /// [`SimError::Dynamics`].
+    /// Flattens a dynamics error: its input errors become [`SimError::Input`], its
+    /// factorisation errors [`SimError::Linalg`], the rest [`SimError::Dynamics`].
     fn from(e: DynamicsError) -> Self {
         match e {
             DynamicsError::Input(e) => SimError::Input(e),
+            DynamicsError::Linalg(e) => SimError::Linalg(e),
             e => SimError::Dynamics(e),
         }
     }

@@ -8,6 +8,10 @@ pub enum DynamicsError {
     /// `qdd`, `tau`, `wrench` …), or a workspace built for another robot size.
     #[error(transparent)]
     Input(#[from] linalg::InputError),
+    /// A dense factorisation failed (the mass matrix of a derivative computation is not
+    /// positive definite, e.g. a link chain without inertia).
+    #[error(transparent)]
+    Linalg(#[from] linalg::LinalgError),
     /// The algorithm does not cover this robot.
     #[error("{algorithm} does not support {feature}")]
     Unsupported {

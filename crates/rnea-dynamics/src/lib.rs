@@ -17,6 +17,9 @@
 //! * [`Planar3`]: the closed-form Lagrangian model of the 3-link planar arm (the seed's
 //!   Question 3, derived correctly), an independent check.
 //! * [`friction_torques`]: the link-side friction law alone.
+//! * [`rnea_derivatives`]: ∂τ/∂q, ∂τ/∂q̇ analytically (one local-frame recursion, O(n²)
+//!   base-frame dot products); [`forward_dynamics_derivatives`]: ∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ = M⁻¹;
+//!   [`linearize`]: A, B of ẋ = f(x, τ). Their buffers: [`DerivativesWorkspace`].
 //!
 //! Model/Data split: the [`Robot`](dh_model::Robot) is immutable, a [`DynamicsWorkspace`]
 //! built once from it holds every buffer; the algorithms return borrows into it and never
@@ -73,21 +76,28 @@
 mod aba;
 mod coriolis;
 mod crba;
+mod derivatives_workspace;
 mod energy;
 mod error;
+mod fd_derivatives;
 mod friction;
 mod lagrange3;
 mod mass_rnea;
 mod options;
 mod rnea;
+mod rnea_derivatives;
 mod spatial;
 mod workspace;
 
 pub use aba::{aba, aba_supports, aba_unchecked};
 pub use coriolis::coriolis_matrix;
 pub use crba::{BASE_FRAME_FROM, crba, crba_unchecked};
+pub use derivatives_workspace::DerivativesWorkspace;
 pub use energy::{kinetic_energy, potential_energy};
 pub use error::DynamicsError;
+pub use fd_derivatives::{
+    FdDerivatives, Linearization, forward_dynamics_derivatives, forward_dynamics_derivatives_unchecked, linearize,
+};
 pub use friction::friction_torques;
 pub use lagrange3::Planar3;
 pub use mass_rnea::{mass_matrix_rnea, mass_matrix_rnea_unchecked};
@@ -96,4 +106,5 @@ pub use rnea::{
     EndEffectorWrench, bias_torques, bias_torques_unchecked, coriolis_torques, gravity_torques, rnea, rnea_unchecked,
     rnea_with_wrench,
 };
+pub use rnea_derivatives::{RneaDerivatives, rnea_derivatives, rnea_derivatives_unchecked};
 pub use workspace::DynamicsWorkspace;

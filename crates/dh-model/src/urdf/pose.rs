@@ -74,7 +74,7 @@ pub(crate) fn rigid_inverse(t: &DAffine3) -> DAffine3 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::SplitMix64;
+    use linalg::SplitMix64;
 
     fn max_diff(a: &DMat3, b: &DMat3) -> f64 {
         (*a - *b).to_cols_array().iter().fold(0.0f64, |m, v| m.max(v.abs()))
