@@ -93,7 +93,7 @@ pub fn run_criterion(root: &Path, criterion_dir: &Path, quick: bool, filter: Opt
 /// substring of `group/robot`, if given) and writes the reports.
 ///
 /// # Errors
-/// [`XtaskError::NoBenchResults`] when nothing is found; as [`collect`] and [`write`]; an
+/// [`XtaskError::NoBenchResults`] when nothing is found; as [`collect`] and [`write`](fn@write); an
 /// anchor file that exists but does not parse.
 pub fn report_from(
     paths: &BenchPaths,

@@ -2,7 +2,7 @@
 //!
 //! * [`validate`]: every reference file against the workspace's algorithms, then cross-crate
 //!   checks on the built-in and seeded random robots; one table of PASS/FAIL/MISSING rows.
-//! * [`bench`]: runs the criterion benchmarks of `benches/` and writes
+//! * [`bench`](mod@bench): runs the criterion benchmarks of `benches/` and writes
 //!   `target/bench/report.{json,md}` with the Pinocchio anchor and the `k` peer side by side,
 //!   and log-log SVG plots of time against the number of joints.
 //!

@@ -196,7 +196,7 @@ pub fn aba<'w>(
         return Err(SimError::Unsupported { algorithm: "aba", feature: "the full rotor model (rotor coupling)" });
     }
     aba_unchecked(robot, ws, q, qd, tau, opts);
-    if let Some(joint) = ws.d.iter().position(|d| !d.is_finite() || *d <= 0.0) {
+    if let Some(joint) = ws.d.iter().rposition(|d| !d.is_finite() || *d <= 0.0) {
         return Err(SimError::Singular { joint, pivot: ws.d[joint] });
     }
     Ok(&ws.qdd)

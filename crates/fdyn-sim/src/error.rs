@@ -45,7 +45,9 @@ pub enum SimError {
         step: usize,
         /// Time at the start of that step (s).
         time: f64,
-        /// Which quantity: `"q"`, `"qd"`, `"qdd"`, `"tau"`.
+        /// Which quantity: `"q"`, `"qd"`, `"qdd"`, `"tau"`, or an energy of a recorded
+        /// sample or of the state: `"kinetic_energy"`, `"potential_energy"`, `"dissipated"`,
+        /// `"actuator_work"` (index 0).
         what: &'static str,
         /// 0-based joint index.
         index: usize,

@@ -111,7 +111,7 @@ pub fn forward_dynamics_unchecked(
         FdMethod::Crba | FdMethod::Auto => fd_crba_unchecked(robot, ws, q, qd, tau, opts),
         FdMethod::Aba => {
             aba_unchecked(robot, &mut ws.aba, q, qd, tau, opts);
-            if let Some(joint) = ws.aba.d_pivots().iter().position(|d| !d.is_finite() || *d <= 0.0) {
+            if let Some(joint) = ws.aba.d_pivots().iter().rposition(|d| !d.is_finite() || *d <= 0.0) {
                 return Err(SimError::Singular { joint, pivot: ws.aba.d_pivots()[joint] });
             }
             ws.qdd.copy_from_slice(ws.aba.qdd());

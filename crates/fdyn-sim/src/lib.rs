@@ -131,3 +131,17 @@ pub use rnea_dynamics::{Motors, RneaOptions};
 pub use simulator::{SimOptions, Simulator};
 pub use trajectory::Trajectory;
 pub use workspace::FdWorkspace;
+
+pub use simulator::{MAX_STEPS, MAX_TRAJECTORY_BYTES};
+pub use trajectory::Sample;
+
+// What a simulation needs from the crates below: the robot model and its errors, and those
+// crates themselves (`fdyn_sim::dh_model`, `fdyn_sim::rnea_dynamics`, `fdyn_sim::linalg`), so
+// that depending on fdyn-sim alone is enough.
+pub use dh_model::{self, ModelError, Robot};
+pub use {linalg, rnea_dynamics};
+
+/// The workspace README, so that its Rust examples are compiled and run exactly as shown.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;

@@ -11,6 +11,7 @@ use crate::integrator::Rhs;
 use crate::rk4::{Rk4Buffers, rk4_step};
 use crate::semi_implicit::semi_implicit_step;
 use crate::stick_slip::{band_excess, locked_accelerations};
+use crate::trajectory::Sample;
 use crate::{
     Actuation, FdMethod, FdWorkspace, Integrator, SimError, Trajectory, aba_supports, forward_dynamics_unchecked,
 };
@@ -81,6 +82,14 @@ impl SimOptions {
         if self.record_every == 0 {
             return Err(SimError::InvalidOption { option: "record_every", value: 0.0, reason: "must be ≥ 1" });
         }
+        let ratio = self.duration / self.dt;
+        if ratio.is_nan() || ratio > MAX_STEPS as f64 {
+            return Err(SimError::InvalidOption {
+                option: "dt",
+                value: self.dt,
+                reason: "too small for the duration: duration / dt exceeds the 2^53 steps a run can count",
+            });
+        }
         if let Integrator::Dopri5(o) = self.integrator {
             for (option, value) in [("atol", o.atol), ("rtol", o.rtol), ("h_min", o.h_min)] {
                 if !(value.is_finite() && value > 0.0) {
@@ -92,13 +101,29 @@ impl SimOptions {
     }
 
     /// Number of steps of a run: ⌈duration / Δt⌉ (a duration within 1e-9·Δt of a multiple
-    /// counts as that multiple).
+    /// counts as that multiple). Saturates at [`MAX_STEPS`] (options beyond it are refused by
+    /// [`Simulator::new`]).
     #[must_use]
     pub fn steps(&self) -> usize {
-        let r = self.duration / self.dt;
+        let r = (self.duration / self.dt).min(MAX_STEPS as f64);
         if (r - r.round()).abs() < 1e-9 { r.round() as usize } else { r.ceil() as usize }
     }
+
+    /// Number of samples a run records: the initial state, every
+    /// [`record_every`](Self::record_every)-th step and the final one.
+    #[must_use]
+    pub fn samples(&self) -> usize {
+        1 + self.steps().div_ceil(self.record_every.max(1))
+    }
 }
+
+/// The most steps a run takes: 2^53, up to which every step index and step time k·Δt is exact.
+pub const MAX_STEPS: usize = 1 << 53;
+
+/// The most memory [`Simulator::simulate`] gives a [`Trajectory`] (bytes, 2 GiB); a longer
+/// recording is refused before the run starts: record fewer samples
+/// ([`SimOptions::record_every`]) or stream them with [`Simulator::simulate_with`].
+pub const MAX_TRAJECTORY_BYTES: usize = 2 << 30;
 
 /// The dynamics as the integrators see them, `ẏ = f(t, y)` with `y = (q, q̇, D, W)`.
 #[derive(Debug)]
@@ -582,6 +607,8 @@ impl Simulator {
         };
         self.plant.non_finite("q", &self.y[..n])?;
         self.plant.non_finite("qd", &self.y[n..2 * n])?;
+        self.plant.non_finite("dissipated", &self.y[2 * n..2 * n + 1])?;
+        self.plant.non_finite("actuator_work", &self.y[2 * n + 1..])?;
         Ok(fsal)
     }
 
@@ -667,33 +694,81 @@ impl Simulator {
         self.advance(actuation, t_end)
     }
 
-    fn record(&mut self, traj: &mut Trajectory) -> Result<(), SimError> {
+    /// The current state as a sample, its energies checked: a kinetic or potential energy
+    /// that overflows ends the run as [`SimError::NonFinite`] like the state does.
+    fn record(&mut self, on_sample: &mut dyn FnMut(&Sample<'_>) -> Result<(), SimError>) -> Result<(), SimError> {
         let (k, v) = self.energies()?;
+        self.plant.non_finite("kinetic_energy", &[k])?;
+        self.plant.non_finite("potential_energy", &[v])?;
         let n = self.plant.n;
         let y = &self.y;
-        traj.push(self.t, &y[..n], &y[n..2 * n], &self.k1[n..2 * n], &self.plant.tau, [k, v, y[2 * n], y[2 * n + 1]]);
-        Ok(())
+        on_sample(&Sample {
+            t: self.t,
+            q: &y[..n],
+            qd: &y[n..2 * n],
+            qdd: &self.k1[n..2 * n],
+            tau: &self.plant.tau,
+            kinetic: k,
+            potential: v,
+            dissipated: y[2 * n],
+            actuator_work: y[2 * n + 1],
+        })
     }
 
     /// Runs the whole simulation of [`SimOptions::duration`] from `q0`, `qd0` under
-    /// `actuation` and returns the recorded [`Trajectory`].
+    /// `actuation` and returns the recorded [`Trajectory`] ([`SimOptions::samples`] rows).
+    ///
+    /// # Errors
+    /// [`SimError::InvalidOption`] (`record_every`) before the run when the trajectory would
+    /// exceed [`MAX_TRAJECTORY_BYTES`]; those of [`simulate_with`](Self::simulate_with).
+    pub fn simulate(&mut self, q0: &[f64], qd0: &[f64], actuation: &mut dyn Actuation) -> Result<Trajectory, SimError> {
+        let rows = self.opts.samples();
+        if rows.saturating_mul(Trajectory::row_values(self.plant.n)).saturating_mul(8) > MAX_TRAJECTORY_BYTES {
+            return Err(SimError::InvalidOption {
+                option: "record_every",
+                value: self.opts.record_every as f64,
+                reason: "too small: the trajectory would exceed 2 GiB; record fewer samples or stream them \
+                         with Simulator::simulate_with",
+            });
+        }
+        let mut traj = Trajectory::with_capacity(self.plant.n, rows);
+        self.simulate_with(q0, qd0, actuation, &mut |s| {
+            traj.push_sample(s);
+            Ok(())
+        })?;
+        Ok(traj)
+    }
+
+    /// Runs the whole simulation like [`simulate`](Self::simulate), handing each recorded
+    /// [`Sample`] (the initial state, every [`SimOptions::record_every`]-th step and the final
+    /// state) to `on_sample` as it is produced instead of storing it: memory does not grow with
+    /// the run, and a caller can stream samples to a file. Returns the number of samples.
     ///
     /// # Errors
     /// Those of [`reset`](Self::reset) and [`step`](Self::step): a diverging run stops with
-    /// [`SimError::NonFinite`] instead of returning garbage.
-    pub fn simulate(&mut self, q0: &[f64], qd0: &[f64], actuation: &mut dyn Actuation) -> Result<Trajectory, SimError> {
+    /// [`SimError::NonFinite`] (state, acceleration, torque, energies) instead of returning
+    /// garbage, after the samples before it were handed over; the first error `on_sample`
+    /// returns, which ends the run.
+    pub fn simulate_with(
+        &mut self,
+        q0: &[f64],
+        qd0: &[f64],
+        actuation: &mut dyn Actuation,
+        on_sample: &mut dyn FnMut(&Sample<'_>) -> Result<(), SimError>,
+    ) -> Result<usize, SimError> {
         let steps = self.opts.steps();
         let every = self.opts.record_every;
-        let mut traj = Trajectory::with_capacity(self.plant.n, steps / every + 2);
         self.reset(q0, qd0, actuation)?;
-        self.record(&mut traj)?;
+        self.record(on_sample)?;
+        let mut samples = 1;
         for k in 1..=steps {
             let t_end = if k == steps { self.opts.duration } else { k as f64 * self.opts.dt };
             self.advance(actuation, t_end)?;
             if k % every == 0 || k == steps {
-                self.record(&mut traj)?;
+                self.record(on_sample)?;
+                samples += 1;
             }
         }
-        Ok(traj)
+        Ok(samples)
     }
 }

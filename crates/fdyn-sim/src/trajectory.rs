@@ -4,6 +4,58 @@ use std::io::Write;
 
 use crate::SimError;
 
+/// One sample of a run as the simulator records it, borrowed from the simulator (the argument
+/// of the callback of [`Simulator::simulate_with`](crate::Simulator::simulate_with)): what one
+/// [`Trajectory`] row holds. Units as in [`Trajectory`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample<'a> {
+    /// Time (s).
+    pub t: f64,
+    /// Joint coordinates, length n.
+    pub q: &'a [f64],
+    /// Joint velocities, length n.
+    pub qd: &'a [f64],
+    /// Joint accelerations, length n.
+    pub qdd: &'a [f64],
+    /// Actuation torques, length n.
+    pub tau: &'a [f64],
+    /// Kinetic energy (J).
+    pub kinetic: f64,
+    /// Potential energy (J).
+    pub potential: f64,
+    /// Energy dissipated by friction since the start (J).
+    pub dissipated: f64,
+    /// Work done by the actuation since the start (J).
+    pub actuator_work: f64,
+}
+
+impl Sample<'_> {
+    /// Writes the sample as one CSV line in the layout of [`Trajectory::csv_header`] (the
+    /// format of [`Trajectory::write_csv`]).
+    ///
+    /// # Errors
+    /// Those of the writer.
+    pub fn write_csv_row<W: Write + ?Sized>(&self, w: &mut W) -> std::io::Result<()> {
+        write_csv_number(w, self.t)?;
+        for v in [self.q, self.qd, self.qdd, self.tau].into_iter().flatten() {
+            w.write_all(b",")?;
+            write_csv_number(w, *v)?;
+        }
+        for v in [self.kinetic, self.potential, self.dissipated] {
+            w.write_all(b",")?;
+            write_csv_number(w, v)?;
+        }
+        w.write_all(b"\n")
+    }
+}
+
+/// One CSV number: Rust's shortest round-trip form, in exponent notation below 1e-5 and from
+/// 1e16 on.
+fn write_csv_number<W: Write + ?Sized>(w: &mut W, v: f64) -> std::io::Result<()> {
+    let a = v.abs();
+    if a != 0.0 && !(1e-5..1e16).contains(&a) { write!(w, "{v:e}") } else { write!(w, "{v}") }
+}
+
 /// Recorded samples of a simulation: time, q, q̇, q̈, τ_act and the energies, every
 /// [`record_every`](crate::SimOptions::record_every)-th step plus the final state.
 ///
@@ -25,7 +77,51 @@ impl Trajectory {
     const WIDTH_EXTRA: usize = 5;
 
     pub(crate) fn with_capacity(n: usize, rows: usize) -> Self {
-        Self { n, data: Vec::with_capacity(rows * (4 * n + Self::WIDTH_EXTRA)) }
+        Self { n, data: Vec::with_capacity(rows * Self::row_values(n)) }
+    }
+
+    /// An empty trajectory of an n-joint robot, to be filled with [`push_sample`](Self::push_sample)
+    /// (e.g. every k-th sample of [`Simulator::simulate_with`](crate::Simulator::simulate_with)).
+    #[must_use]
+    pub fn new(n: usize) -> Self {
+        Self { n, data: Vec::new() }
+    }
+
+    /// Numbers stored per sample of an n-joint robot: 4n + 5.
+    #[must_use]
+    pub fn row_values(n: usize) -> usize {
+        4 * n + Self::WIDTH_EXTRA
+    }
+
+    /// Appends a sample (its vectors must have the trajectory's length n).
+    ///
+    /// # Panics
+    /// If a vector of the sample does not have length n.
+    pub fn push_sample(&mut self, s: &Sample<'_>) {
+        for v in [s.q, s.qd, s.qdd, s.tau] {
+            assert_eq!(v.len(), self.n, "sample of another robot");
+        }
+        self.data.reserve(self.width());
+        self.push_row(s.t, s.q, s.qd, s.qdd, s.tau, [s.kinetic, s.potential, s.dissipated, s.actuator_work]);
+    }
+
+    /// Sample k.
+    ///
+    /// # Panics
+    /// If `k >= self.len()`.
+    #[must_use]
+    pub fn sample(&self, k: usize) -> Sample<'_> {
+        Sample {
+            t: self.time(k),
+            q: self.q(k),
+            qd: self.qd(k),
+            qdd: self.qdd(k),
+            tau: self.tau(k),
+            kinetic: self.kinetic(k),
+            potential: self.potential(k),
+            dissipated: self.dissipated(k),
+            actuator_work: self.actuator_work(k),
+        }
     }
 
     fn width(&self) -> usize {
@@ -37,8 +133,7 @@ impl Trajectory {
         &self.data[k * w..(k + 1) * w]
     }
 
-    pub(crate) fn push(&mut self, t: f64, q: &[f64], qd: &[f64], qdd: &[f64], tau: &[f64], energies: [f64; 4]) {
-        debug_assert!(self.data.len() < self.data.capacity(), "trajectory sized at setup");
+    fn push_row(&mut self, t: f64, q: &[f64], qd: &[f64], qdd: &[f64], tau: &[f64], energies: [f64; 4]) {
         self.data.push(t);
         self.data.extend_from_slice(q);
         self.data.extend_from_slice(qd);
@@ -150,21 +245,8 @@ impl Trajectory {
     pub fn write_csv<W: Write>(&self, mut w: W) -> Result<(), SimError> {
         let io = |e: std::io::Error| SimError::Io(e.to_string());
         writeln!(w, "{}", Self::csv_header(self.n)).map_err(io)?;
-        let cols = 4 * self.n + 4;
         for k in 0..self.len() {
-            let row = &self.row(k)[..cols];
-            for (j, v) in row.iter().enumerate() {
-                if j > 0 {
-                    w.write_all(b",").map_err(io)?;
-                }
-                let a = v.abs();
-                if a != 0.0 && !(1e-5..1e16).contains(&a) {
-                    write!(w, "{v:e}").map_err(io)?;
-                } else {
-                    write!(w, "{v}").map_err(io)?;
-                }
-            }
-            w.write_all(b"\n").map_err(io)?;
+            self.sample(k).write_csv_row(&mut w).map_err(io)?;
         }
         w.flush().map_err(io)
     }
@@ -186,8 +268,8 @@ mod tests {
     fn csv_layout() {
         assert_eq!(Trajectory::csv_header(2), "t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2,kinetic,potential,dissipated");
         let mut tr = Trajectory::with_capacity(1, 2);
-        tr.push(0.0, &[1.0], &[2.0], &[3.0], &[4.0], [5.0, 6.0, 7.0, 8.0]);
-        tr.push(0.5, &[-1.5], &[0.25], &[1e-20], &[0.0], [0.0, -6.0, 7.5, 9.0]);
+        tr.push_row(0.0, &[1.0], &[2.0], &[3.0], &[4.0], [5.0, 6.0, 7.0, 8.0]);
+        tr.push_row(0.5, &[-1.5], &[0.25], &[1e-20], &[0.0], [0.0, -6.0, 7.5, 9.0]);
         assert_eq!(tr.len(), 2);
         assert_eq!(tr.actuator_work(1), 9.0);
         assert_eq!(tr.total_energy(0), 11.0);
@@ -197,5 +279,14 @@ mod tests {
             lines,
             ["t,q1,qd1,qdd1,tau1,kinetic,potential,dissipated", "0,1,2,3,4,5,6,7", "0.5,-1.5,0.25,1e-20,0,0,-6,7.5"]
         );
+        // a trajectory rebuilt sample by sample is the same, and writes the same rows
+        let mut copy = Trajectory::new(1);
+        for k in 0..tr.len() {
+            copy.push_sample(&tr.sample(k));
+        }
+        assert_eq!(copy, tr);
+        let mut row = Vec::new();
+        tr.sample(1).write_csv_row(&mut row).unwrap();
+        assert_eq!(String::from_utf8(row).unwrap(), format!("{}\n", lines[2]));
     }
 }

@@ -34,8 +34,3 @@ pub use error::KinematicsError;
 pub use fk::{dh_compose, end_effector_pose, forward_kinematics, forward_kinematics_unchecked, point_in_world};
 pub use jacobian::{jacobian, jacobian_ee, jacobian_unchecked};
 pub use workspace::KinematicsWorkspace;
-
-/// The workspace README, so that its example is compiled and run as a doctest.
-#[cfg(doctest)]
-#[doc = include_str!("../../../README.md")]
-pub struct ReadmeDoctests;

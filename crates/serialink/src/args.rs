@@ -6,23 +6,65 @@ use dh_model::{ModelError, Robot};
 
 use crate::error::CliError;
 
-/// Loads ROBOT: a built-in name or a path to a `.toml`/`.json` robot file (reference-data
-/// files included). File errors carry the path; an unknown name lists the built-in ones.
-pub fn load_robot(name_or_path: &str) -> Result<Robot, CliError> {
-    Robot::load(name_or_path).map_err(|e| match e {
-        ModelError::UnknownRobot { .. } => CliError::Robot(e),
-        ModelError::Io { .. } | ModelError::UnknownFormat { .. } => CliError::Robot(e),
-        other if looks_like_file(name_or_path) => CliError::RobotFile { path: name_or_path.to_string(), source: other },
+/// Whether a ROBOT argument names a file: it contains a path separator or ends in `.toml`,
+/// `.json` or `.urdf` (any case). Anything else is a built-in name, even when a file of that
+/// name exists in the working folder (write `./panda` to read it).
+#[must_use]
+pub fn names_a_file(arg: &str) -> bool {
+    let lower = arg.to_ascii_lowercase();
+    arg.chars().any(std::path::is_separator) || [".toml", ".json", ".urdf"].iter().any(|e| lower.ends_with(e))
+}
+
+/// The robot file a ROBOT argument names, if it names one ([`names_a_file`]).
+#[must_use]
+pub fn robot_file(arg: &str) -> Option<&Path> {
+    names_a_file(arg).then(|| Path::new(arg))
+}
+
+/// Loads ROBOT: a robot file or a built-in name, by the rule of [`names_a_file`]. File errors
+/// carry the path; an unknown name lists the built-in ones.
+pub fn load_robot(arg: &str) -> Result<Robot, CliError> {
+    if names_a_file(arg) {
+        return Robot::from_file(arg).map_err(|e| match e {
+            // these name the path themselves
+            ModelError::Io { .. } | ModelError::UnknownFormat { .. } => CliError::Robot(e),
+            other => CliError::RobotFile { path: arg.to_string(), source: other },
+        });
+    }
+    Robot::builtin(arg).map_err(|e| match e {
+        ModelError::UnknownRobot { .. } if Path::new(arg).exists() => CliError::Usage(format!(
+            "{e}; a file `{arg}` exists here, but a ROBOT without a path separator or a .toml/.json/.urdf \
+             extension is a built-in name: write `./{arg}` to read the file"
+        )),
         other => CliError::Robot(other),
     })
 }
 
-fn looks_like_file(s: &str) -> bool {
-    s.ends_with(".toml") || s.ends_with(".json") || Path::new(s).exists()
+/// The most joints `dynamics` and `simulate` take: both build n×n matrices (M, the Coriolis
+/// matrix, the Cholesky factor), 32 MB each at this size.
+pub const MAX_DENSE_JOINTS: usize = 2000;
+
+/// Refuses a robot with more than [`MAX_DENSE_JOINTS`] joints for `command`, before any n×n
+/// workspace is built.
+pub fn require_dense_size(command: &'static str, robot: &Robot) -> Result<(), CliError> {
+    if robot.dof() > MAX_DENSE_JOINTS {
+        return Err(CliError::TooManyJoints {
+            command,
+            robot: robot.name().to_string(),
+            joints: robot.dof(),
+            max: MAX_DENSE_JOINTS,
+        });
+    }
+    Ok(())
 }
 
-/// One number: a decimal literal, or a product/quotient of literals and `pi`
-/// (`pi/2`, `-3*pi/4`, `2pi` is not accepted). `None` if it does not parse.
+/// Whether `s` is the constant π: `pi` in any case, or `π`.
+fn is_pi(s: &str) -> bool {
+    s.eq_ignore_ascii_case("pi") || s == "π"
+}
+
+/// One number: a decimal literal, or a product/quotient of literals and π (`pi`, `PI`, `π`:
+/// `pi/2`, `-3*π/4`, `PI`; `2pi` is not accepted). `None` if it does not parse.
 fn parse_number(text: &str) -> Option<f64> {
     let t = text.trim();
     if t.is_empty() {
@@ -32,7 +74,7 @@ fn parse_number(text: &str) -> Option<f64> {
         Some(rest) => (-1.0, rest.trim_start()),
         None => (1.0, t.strip_prefix('+').unwrap_or(t).trim_start()),
     };
-    if !body.contains("pi") {
+    if !body.contains(['*', '/']) && !is_pi(body) {
         // plain literal (also `nan`, `inf`, which the finiteness check reports)
         return t.parse::<f64>().ok();
     }
@@ -41,10 +83,8 @@ fn parse_number(text: &str) -> Option<f64> {
     let mut rest = body;
     loop {
         let end = rest.find(['*', '/']).unwrap_or(rest.len());
-        let factor = match rest[..end].trim() {
-            "pi" | "PI" | "π" => std::f64::consts::PI,
-            s => s.parse::<f64>().ok().filter(|v| v.is_finite())?,
-        };
+        let item = rest[..end].trim();
+        let factor = if is_pi(item) { std::f64::consts::PI } else { item.parse::<f64>().ok().filter(|v| v.is_finite())? };
         value = if divide { value / factor } else { value * factor };
         if end == rest.len() {
             break;
@@ -112,7 +152,7 @@ pub fn positive(flag: &'static str, value: f64) -> Result<f64, CliError> {
     } else {
         Err(CliError::InvalidValue {
             flag,
-            value: value.to_string(),
+            value: crate::output::g(value),
             reason: "must be a positive finite number".into(),
         })
     }
@@ -132,6 +172,22 @@ mod tests {
             assert!((a - b).abs() < 1e-15, "{a} vs {b}");
         }
         assert!(parse_vector("q", "").unwrap().is_empty());
+        // π, PI and Pi alone and in expressions, like pi
+        for text in ["π", "PI", "Pi", "pi", "1*π", "π/1", "2*PI/2"] {
+            assert_eq!(parse_vector("q", text).unwrap(), vec![PI], "{text}");
+        }
+        assert_eq!(parse_vector("q", "-π/2").unwrap(), vec![-PI / 2.0]);
+        assert_eq!(parse_vector("q", "3/4").unwrap(), vec![0.75]);
+    }
+
+    #[test]
+    fn robot_argument_rule() {
+        for file in ["arm.toml", "ARM.JSON", "x.urdf", "./panda", "dir/planar3", "/abs/robot"] {
+            assert!(names_a_file(file), "{file}");
+        }
+        for name in ["panda", "planar3", "puma560", "tomljson"] {
+            assert!(!names_a_file(name), "{name}");
+        }
     }
 
     #[test]

@@ -5,16 +5,24 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
-const ROBOT_HELP: &str = "Built-in robot name (puma560, stanford, panda, planar3, planar20, planar<N>, pendulum1, \
-                          pendulum3) or path to a .toml/.json robot file (reference-data files too)";
+const ROBOT_HELP: &str = "Robot file or built-in name. An argument with a path separator or a .toml, .json or .urdf \
+                          extension is a file (reference-data files too; write ./NAME for a file without one); \
+                          anything else is a built-in: puma560, stanford, panda, planar<N> (1 ≤ N ≤ 10000, e.g. \
+                          planar3, planar20), pendulum1, pendulum3";
+
+const EXIT_CODES: &str = "Exit codes: 0 success; 1 the computation ran but did not succeed (inverse kinematics did not \
+                          converge, the simulation diverged: the result is still printed on stdout and the files are \
+                          written); 2 bad input or an I/O error (one message on stderr, nothing written).\n\n\
+                          Output files are written atomically (a temporary file renamed at the end), never through a \
+                          symbolic link, never over the robot file read, and never two on one path.";
 
 /// Kinematics and dynamics of serial robot arms from DH tables.
 ///
-/// Units are SI (m, rad, kg, s, N, N·m). Vectors are comma-separated numbers; `pi` may be
-/// used in them (`pi/2`, `-3*pi/4`). A vector that starts with a minus sign can be written
-/// as `--q=-0.5,1` or simply `--q -0.5,1`.
+/// Units are SI (m, rad, kg, s, N, N·m). Vectors are comma-separated numbers; `pi` (also `PI`,
+/// `π`) may be used in them, alone or in products and quotients (`pi/2`, `-3*π/4`). A vector
+/// that starts with a minus sign can be written as `--q=-0.5,1` or simply `--q -0.5,1`.
 #[derive(Debug, Parser)]
-#[command(name = "serialink", version, max_term_width = 100)]
+#[command(name = "serialink", version, max_term_width = 100, after_help = EXIT_CODES)]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]
@@ -40,20 +48,34 @@ pub enum Command {
 
 /// `serialink info`.
 #[derive(Debug, Args)]
+#[command(after_help = EXIT_CODES)]
 pub struct InfoArgs {
     #[arg(value_name = "ROBOT", help = ROBOT_HELP)]
     pub robot: String,
 }
 
+/// The frame a Jacobian is expressed in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FrameArg {
+    /// The world (base) frame.
+    World,
+    /// The end-effector (tool) frame.
+    Ee,
+}
+
 /// `serialink fk`.
 #[derive(Debug, Args)]
+#[command(after_help = EXIT_CODES)]
 pub struct FkArgs {
     #[arg(value_name = "ROBOT", help = ROBOT_HELP)]
     pub robot: String,
     /// Joint coordinates (rad for revolute, m for prismatic joints), one per joint.
     #[arg(long, value_name = "Q", allow_hyphen_values = true)]
     pub q: String,
-    /// Also print every link frame {0} (base) … {n}.
+    /// Frame of the Jacobian's rows: `world` (the base frame) or `ee` (the end-effector frame).
+    #[arg(long, value_enum, default_value_t = FrameArg::World)]
+    pub frame: FrameArg,
+    /// Also print every link frame, from frame 0 (the base) to the last joint's frame.
     #[arg(long)]
     pub frames: bool,
     /// Print JSON with the reference-data key names (T, J, frames).
@@ -63,6 +85,7 @@ pub struct FkArgs {
 
 /// `serialink dynamics`.
 #[derive(Debug, Args)]
+#[command(after_help = EXIT_CODES)]
 pub struct DynamicsArgs {
     #[arg(value_name = "ROBOT", help = ROBOT_HELP)]
     pub robot: String,
@@ -94,15 +117,18 @@ pub enum Preset {
 
 /// `serialink ik`.
 #[derive(Debug, Args)]
-#[command(group(clap::ArgGroup::new("target").required(true).args(["position", "planar", "target_q"])))]
+#[command(
+    group(clap::ArgGroup::new("target").required(true).args(["position", "planar", "target_q"])),
+    after_help = EXIT_CODES
+)]
 pub struct IkArgs {
     #[arg(value_name = "ROBOT", help = ROBOT_HELP)]
     pub robot: String,
     /// Target position x,y,z of the end effector (m), world frame.
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
     pub position: Option<String>,
-    /// With --position: target orientation as roll,pitch,yaw (rad, R = Rz(yaw)·Ry(pitch)·Rx(roll)); 6-D task.
-    #[arg(long, value_name = "R,P,Y", allow_hyphen_values = true, requires = "position")]
+    /// With --position only: target orientation as roll,pitch,yaw (rad, R = Rz(yaw)·Ry(pitch)·Rx(roll)); 6-D task.
+    #[arg(long, value_name = "R,P,Y", allow_hyphen_values = true)]
     pub rpy: Option<String>,
     /// Planar target x,y,phi (m, m, rad): position in the x–y plane and rotation about z.
     #[arg(long, value_name = "X,Y,PHI", allow_hyphen_values = true)]
@@ -113,10 +139,11 @@ pub struct IkArgs {
     /// Start configuration (default: zeros).
     #[arg(long, value_name = "Q", allow_hyphen_values = true)]
     pub q0: Option<String>,
-    /// Secondary goal q_des pursued in the null space of the task (default: the start configuration).
+    /// Secondary goal q_des pursued in the null space of the task (default: none, the secondary goal is off).
     #[arg(long, value_name = "Q", allow_hyphen_values = true)]
     pub q_des: Option<String>,
-    /// Switch the secondary goal off (the seed's Mq = 0).
+    /// Switch the secondary goal off even with --q-des (the seed's Mq = 0; --q-des then only
+    /// reports ‖q − q_des‖).
     #[arg(long)]
     pub no_secondary: bool,
     /// Parameter preset.
@@ -148,6 +175,7 @@ pub enum IntegratorArg {
 
 /// `serialink simulate`.
 #[derive(Debug, Args)]
+#[command(after_help = EXIT_CODES)]
 pub struct SimulateArgs {
     #[arg(value_name = "ROBOT", help = ROBOT_HELP)]
     pub robot: String,
@@ -177,7 +205,8 @@ pub struct SimulateArgs {
     /// Derivative gain(s) of `pd` (N·m·s/rad) and `computed-torque` (1/s).
     #[arg(long, value_name = "KD", default_value = "20", allow_hyphen_values = true)]
     pub kd: String,
-    /// Record every K-th step (the first and last state are always recorded).
+    /// Record every K-th step (the first and last state are always recorded); the recorded
+    /// samples are streamed to --csv as they are produced.
     #[arg(long, value_name = "K", default_value_t = 1)]
     pub record_every: usize,
     /// Write the trajectory (t, q, qd, qdd, tau, kinetic, potential, dissipated) to this CSV file.
@@ -193,10 +222,16 @@ pub struct SimulateArgs {
 
 /// `serialink demo`.
 #[derive(Debug, Args)]
+#[command(after_help = EXIT_CODES)]
 pub struct DemoArgs {
-    /// Output folder (created if needed).
+    /// Output folder: created if it does not exist; an existing one must be empty or hold an
+    /// earlier demo's output (its report.md), see --force.
     #[arg(long, value_name = "DIR", default_value = "out/demo")]
     pub out: PathBuf,
+    /// Write into a non-empty --out folder, replacing the files the demo writes (other files are
+    /// left alone; a folder holding a symbolic link is still refused).
+    #[arg(long)]
+    pub force: bool,
     /// Short simulations (a few seconds instead of until rest): every file, for tests.
     #[arg(long, hide = true)]
     pub quick: bool,

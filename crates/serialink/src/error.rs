@@ -40,7 +40,11 @@ pub enum CliError {
         value: f64,
     },
     /// A joint-space vector whose length is not the robot's number of joints.
-    #[error("`--{flag}` has {got} values, but robot `{robot}` has {expected} joints")]
+    #[error(
+        "`--{flag}` has {got} value{}, but robot `{robot}` has {expected} joint{}",
+        plural(*got),
+        plural(*expected)
+    )]
     WrongLength {
         /// The flag without its dashes.
         flag: &'static str,
@@ -73,9 +77,45 @@ pub enum CliError {
         /// What is required of it.
         reason: String,
     },
-    /// Inverse kinematics ended without reaching the target.
+    /// Two options that do not go together, or an option that does not apply.
+    #[error("{0}")]
+    Usage(String),
+    /// A robot too large for a command that builds n×n matrices.
+    #[error(
+        "robot `{robot}` has {joints} joints; `{command}` builds {joints}×{joints} matrices and takes robots of at most \
+         {max} joints"
+    )]
+    TooManyJoints {
+        /// The subcommand.
+        command: &'static str,
+        /// Robot name.
+        robot: String,
+        /// Its number of joints.
+        joints: usize,
+        /// The most the command takes.
+        max: usize,
+    },
+    /// Inverse kinematics ended without reaching the target (exit code 1: the best iterate is
+    /// printed).
     #[error("inverse kinematics did not reach the target: {0}")]
     Unreachable(String),
+    /// A simulation that diverged after it started (exit code 1: the last sample is printed).
+    #[error("simulation diverged: {0}")]
+    Diverged(String),
+    /// A result that is not a finite number: finite inputs so large that the arithmetic
+    /// overflows.
+    #[error(
+        "{quantity} is {value}, not a finite number: the inputs overflow ({inputs} too large for \
+         floating-point arithmetic)"
+    )]
+    Overflow {
+        /// The quantity and entry, e.g. `M[2][3]` (1-based).
+        quantity: String,
+        /// The value (NaN or ±∞).
+        value: f64,
+        /// Which inputs, in words.
+        inputs: &'static str,
+    },
     /// A computation failed on valid-looking input (the message of the algorithm crate).
     #[error("{what}: {message}")]
     Algorithm {
@@ -103,18 +143,48 @@ pub enum CliError {
         /// The drawing error.
         message: String,
     },
-    /// Standard output was closed by the reader (e.g. `| head`): not an error for the user.
-    #[error("standard output closed")]
-    BrokenPipe,
+    /// An output path that cannot be written safely (a folder, a symbolic link, a demo
+    /// folder that is not empty).
+    #[error("output `{path}` {reason}")]
+    OutputPath {
+        /// The path as given.
+        path: String,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// An output path that is the robot file the command reads.
+    #[error("`--{flag} {path}` would overwrite the robot file the command reads; choose another output path")]
+    OutputIsInput {
+        /// The output's flag without its dashes.
+        flag: &'static str,
+        /// The path as given.
+        path: String,
+    },
+    /// Two outputs on one path.
+    #[error("`--{first}` and `--{second}` both write `{path}`; give each output its own path")]
+    SameOutput {
+        /// The first output's flag.
+        first: &'static str,
+        /// The second output's flag.
+        second: &'static str,
+        /// The path of the second, as given.
+        path: String,
+    },
+}
+
+/// `"s"` unless `n` is 1.
+fn plural(n: usize) -> &'static str {
+    if n == 1 { "" } else { "s" }
 }
 
 impl CliError {
-    /// The process exit code: 2 for everything the user can fix, 1 for a figure that could not
-    /// be drawn (an internal failure).
+    /// The process exit code: 1 when the computation ran but did not succeed (IK did not
+    /// converge, the simulation diverged; the result is still printed), 2 for bad input and
+    /// I/O errors (nothing printed on stdout).
     #[must_use]
     pub fn exit_code(&self) -> u8 {
         match self {
-            CliError::Plot { .. } => 1,
+            CliError::Unreachable(_) | CliError::Diverged(_) => 1,
             _ => 2,
         }
     }

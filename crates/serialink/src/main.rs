@@ -1,17 +1,49 @@
-//! `serialink`: the command line of the serialink workspace.
+//! `serialink`: the command line of the serialink workspace: kinematics, dynamics, inverse
+//! kinematics and simulation of serial robot arms given by DH tables.
 //!
-//! One subcommand per task (`info`, `fk`, `dynamics`, `ik`, `simulate`, `demo`), each in its
-//! own module under `cmd/`. A command never uses another: what several share lives in `args`
-//! (robots and vectors from the command line), `output` (text and JSON), `figures` (figures
-//! and the CSV behind them) and `plot` (SVG drawing). Every user error (a bad robot file, an
-//! unknown robot, a vector of the wrong length or with NaN, an unreachable target) ends with
-//! one message on stderr and exit code 2; clap's usage errors exit with 2 as well.
+//! ```text
+//! serialink info ROBOT
+//! serialink fk ROBOT --q Q [--frame world|ee] [--frames] [--json]
+//! serialink dynamics ROBOT --q Q --qd QD --qdd QDD [--tau TAU] [--json]
+//! serialink ik ROBOT (--position X,Y,Z [--rpy R,P,Y] | --planar X,Y,PHI | --target-q Q) [...]
+//! serialink simulate ROBOT --duration S --dt S [...] [--csv FILE] [--plot FILE.svg] [--json]
+//! serialink demo [--out DIR] [--force]
+//! ```
+//!
+//! # Arguments
+//! ROBOT is a robot file when it contains a path separator or ends in `.toml`, `.json` or
+//! `.urdf`, and a built-in name otherwise (`puma560`, `stanford`, `panda`, `planar<N>`,
+//! `pendulum1`, `pendulum3`): a file named like a built-in in the working folder is read as
+//! `./panda`. Vectors are comma-separated numbers; `pi`, `PI` and `π` may appear in products
+//! and quotients (`pi/2`, `-3*π/4`).
+//!
+//! # Exit codes
+//! * 0: success;
+//! * 1: the computation ran but did not succeed: inverse kinematics did not converge, or the
+//!   simulation diverged. The result (the best iterate, the last sample) is still printed on
+//!   stdout, and the files asked for are written;
+//! * 2: bad input (arguments, robot file, a result that overflows) or an I/O error: one
+//!   message on stderr, nothing on stdout, no file written.
+//!
+//! # Output files
+//! Every file is written atomically (a temporary file in the same folder, renamed at the
+//! end), never through a symbolic link, never over the robot file the command reads, and never
+//! two outputs on one path (`crate::outfile`). `demo --out DIR` writes into a new or empty
+//! folder, or with `--force` replaces only the files it names.
+//!
+//! # Code map
+//! One module per subcommand under `cmd/` (`info`, `fk`, `dynamics`, `ik`, `simulate`,
+//! `demo`); none uses another. What several share: `args` (robots and vectors from the
+//! command line), `output` (text and JSON, stdout and stderr), `outfile` (safe, atomic output
+//! files), `figures` (figures and the CSV behind them) and `plot` (drawing); `error` the one
+//! error type and its exit codes.
 
 mod args;
 mod cli;
 mod cmd;
 mod error;
 mod figures;
+mod outfile;
 mod output;
 mod plot;
 
@@ -20,15 +52,23 @@ use std::process::ExitCode;
 use clap::Parser;
 
 use crate::cli::{Cli, Command};
-use crate::error::CliError;
+use crate::output::diag;
 
 fn main() -> ExitCode {
     // No user input reaches a panic (every check returns a `CliError`); should a bug panic
-    // anyway, say so in one line instead of printing a backtrace hint.
+    // anyway, say so in one line (never aborting on a closed stderr) instead of a backtrace hint.
     std::panic::set_hook(Box::new(|info| {
-        eprintln!("error: internal error in serialink ({info}); please report it with the command line used");
+        diag(&format!("error: internal error in serialink ({info}); please report it with the command line used"));
     }));
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            // help and version go to stdout with code 0, usage errors to stderr with code 2;
+            // a closed stream is ignored
+            let _ = e.print();
+            return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
+        }
+    };
     let result = match cli.command {
         Command::Info(a) => cmd::info::run(&a),
         Command::Fk(a) => cmd::fk::run(&a),
@@ -39,9 +79,8 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        Err(CliError::BrokenPipe) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            diag(&format!("error: {e}"));
             ExitCode::from(e.exit_code())
         }
     }

@@ -1,5 +1,6 @@
 //! Text and JSON output: matrix formatting, reference-data key names, stdout handling.
 
+use std::borrow::Cow;
 use std::fmt::Write as _;
 use std::io::Write as _;
 
@@ -9,14 +10,87 @@ use serde_json::Value;
 
 use crate::error::CliError;
 
-/// Writes `text` to stdout; a closed pipe (e.g. `| head`) ends the command quietly.
+/// Writes `text` to stdout. A closed pipe (e.g. `| head`) is not an error: the rest of the
+/// output is dropped and the command still ends with its own exit code.
+///
+/// # Errors
+/// [`CliError::Write`] for any other write failure (e.g. a full disk).
 pub fn emit(text: &str) -> Result<(), CliError> {
     let mut out = std::io::stdout().lock();
     match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
         Ok(()) => Ok(()),
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Err(CliError::BrokenPipe),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
         Err(e) => Err(CliError::Write { path: "<stdout>".into(), message: e.to_string() }),
     }
+}
+
+/// Writes one diagnostic line (a progress note, a warning, an error) to stderr, control
+/// characters escaped. Failures are ignored: a closed or full stderr never stops a command.
+pub fn diag(line: &str) {
+    let mut err = std::io::stderr().lock();
+    let _ = writeln!(err, "{}", escape_control(line, true));
+    let _ = err.flush();
+}
+
+/// `s` with its control characters escaped (`\u{1b}`, `\n` …) so that a name read from a
+/// file cannot move the cursor or recolour the terminal; with `keep_newlines`, line breaks
+/// stay.
+#[must_use]
+pub fn escape_control(s: &str, keep_newlines: bool) -> Cow<'_, str> {
+    if !s.chars().any(|c| c.is_control() && !(keep_newlines && c == '\n')) {
+        return Cow::Borrowed(s);
+    }
+    let mut out = String::with_capacity(s.len() + 8);
+    for c in s.chars() {
+        if c.is_control() && !(keep_newlines && c == '\n') {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    Cow::Owned(out)
+}
+
+/// A number in its shortest exact form, in exponent form from 1e9 on and below 1e-5 (never
+/// hundreds of digits): `0.002`, `1e300`, `-2.5e-7`.
+#[must_use]
+pub fn g(x: f64) -> String {
+    let a = x.abs();
+    if a != 0.0 && a.is_finite() && !(1e-5..1e9).contains(&a) { format!("{x:e}") } else { format!("{x}") }
+}
+
+/// A number with `prec` decimals, in exponent form (with `prec` decimals) from 1e9 on.
+#[must_use]
+pub fn fixed(x: f64, prec: usize) -> String {
+    if x.abs() >= 1e9 && x.is_finite() { format!("{x:.prec$e}") } else { format!("{x:.prec$}") }
+}
+
+/// Checks that every value of a result is finite; `quantity` names it in the error, with the
+/// 1-based entry for a vector.
+///
+/// # Errors
+/// [`CliError::Overflow`] naming the quantity and the entry, saying which `inputs` overflow.
+pub fn check_finite(quantity: &str, values: &[f64], inputs: &'static str) -> Result<(), CliError> {
+    match values.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(i) => {
+            let quantity = if values.len() == 1 { quantity.to_string() } else { format!("{quantity}[{}]", i + 1) };
+            Err(CliError::Overflow { quantity, value: values[i], inputs })
+        }
+    }
+}
+
+/// [`check_finite`] of a matrix given by rows: the entry is named `M[row][col]`, 1-based.
+///
+/// # Errors
+/// As [`check_finite`].
+pub fn check_finite_rows(quantity: &str, rows: &[Vec<f64>], inputs: &'static str) -> Result<(), CliError> {
+    for (i, row) in rows.iter().enumerate() {
+        if let Some(j) = row.iter().position(|v| !v.is_finite()) {
+            return Err(CliError::Overflow { quantity: format!("{quantity}[{}][{}]", i + 1, j + 1), value: row[j], inputs });
+        }
+    }
+    Ok(())
 }
 
 /// JSON text of `value` with a trailing newline: one top-level key per line, a matrix one row
@@ -56,7 +130,7 @@ pub fn matrix_rows(m: MatRef<'_>) -> Vec<Vec<f64>> {
 /// `robot: NAME (N joints)`, the first line of every command's text output.
 pub fn robot_line(robot: &dh_model::Robot) -> String {
     let n = robot.dof();
-    format!("robot: {} ({n} joint{})", robot.name(), if n == 1 { "" } else { "s" })
+    format!("robot: {} ({n} joint{})", escape_control(robot.name(), false), if n == 1 { "" } else { "s" })
 }
 
 /// A value for display: round-off noise below 1e-12 in magnitude and −0 become 0.
@@ -106,21 +180,12 @@ pub fn ik_status_text(r: &IkResult) -> String {
     match r.status {
         IkStatus::Converged { iterations } => format!("converged after {iterations} iterations"),
         IkStatus::IterationLimit { error } => {
-            format!("iteration limit reached after {} iterations, best ‖e‖ = {error:.6}", r.iterations)
+            format!("iteration limit reached after {} iterations, best ‖e‖ = {error:.6e}", r.iterations)
         }
-        IkStatus::Stalled { error } => format!("stalled after {} iterations, best ‖e‖ = {error:.6}", r.iterations),
+        IkStatus::Stalled { error } => format!("stalled after {} iterations, best ‖e‖ = {error:.6e}", r.iterations),
         IkStatus::NonFinite { iterations } => format!("iterate became non-finite after {iterations} iterations"),
         _ => format!("ended after {} iterations without converging", r.iterations),
     }
-}
-
-/// Writes a text file, naming the path on failure; creates missing parent folders.
-pub fn write_file(path: &std::path::Path, contents: &[u8]) -> Result<(), CliError> {
-    let err = |e: std::io::Error| CliError::Write { path: path.display().to_string(), message: e.to_string() };
-    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-        std::fs::create_dir_all(parent).map_err(err)?;
-    }
-    std::fs::write(path, contents).map_err(err)
 }
 
 #[cfg(test)]
@@ -144,6 +209,28 @@ mod tests {
         assert!(text.contains("    [1.0,0.5],\n"), "{text}");
         let back: Value = serde_json::from_str(&text).unwrap();
         assert_eq!(back, v);
+    }
+
+    #[test]
+    fn long_numbers_use_exponents_and_names_are_escaped() {
+        assert_eq!(g(0.002), "0.002");
+        assert_eq!(g(1e300), "1e300");
+        assert_eq!(g(-2.5e-7), "-2.5e-7");
+        assert_eq!(g(0.0), "0");
+        assert_eq!(fixed(1e300, 3), "1.000e300");
+        assert_eq!(fixed(2.5, 3), "2.500");
+        assert_eq!(escape_control("arm\u{1b}[31m\n", false), "arm\\u{1b}[31m\\n");
+        assert_eq!(escape_control("a\nb\r", true), "a\nb\\r");
+        assert!(matches!(escape_control("plain π", false), Cow::Borrowed(_)));
+    }
+
+    #[test]
+    fn non_finite_results_name_the_entry() {
+        let e = check_finite("tau", &[1.0, f64::NAN], "q").unwrap_err().to_string();
+        assert!(e.starts_with("tau[2] is NaN, not a finite number"), "{e}");
+        let e = check_finite_rows("M", &[vec![1.0], vec![f64::INFINITY]], "q").unwrap_err().to_string();
+        assert!(e.starts_with("M[2][1] is inf"), "{e}");
+        assert!(check_finite("kinetic_energy", &[f64::NAN], "q").unwrap_err().to_string().starts_with("kinetic_energy is NaN"));
     }
 
     #[test]

@@ -179,7 +179,8 @@ fn sci(x: Option<f64>) -> String {
 /// The rows as one aligned text table.
 #[must_use]
 pub fn table(rows: &[Row]) -> String {
-    let header = ["robot", "quantity", "cases", "max abs", "max rel", "tol", "status", "note"];
+    // the tolerance applies to the relative error: say so in its column's name
+    let header = ["robot", "quantity", "cases", "max abs", "max rel", "tol (max rel)", "status", "note"];
     let cells: Vec<[String; 8]> = rows
         .iter()
         .map(|r| {
@@ -262,5 +263,8 @@ mod tests {
         let t = table(&rows);
         assert_eq!(t.lines().count(), 4);
         assert!(t.contains("MISSING") && t.contains("FAIL"));
+        // a row `max abs 1.15e-6 … tol 1.00e-6 PASS` must not read as a failure: the header
+        // says the tolerance is on the relative error
+        assert!(t.lines().next().unwrap().contains("max rel  tol (max rel)"), "{t}");
     }
 }

@@ -23,7 +23,8 @@ use rnea_dynamics::{DynamicsWorkspace, Motors, gravity_torques};
 use crate::cli::DemoArgs;
 use crate::error::CliError;
 use crate::figures::{TargetMark, ik_figure, ik_trajectory_csv, sweep, trajectory_panels, wrapped_panel};
-use crate::output::{ik_status_text, write_file};
+use crate::outfile::{prepare_fresh_dir, write_atomic};
+use crate::output::{diag, ik_status_text};
 use crate::plot::{Panel, Series, animation_svg, arm_svg, chart_svg, color};
 
 /// Collects the report while the experiments run.
@@ -35,7 +36,7 @@ struct Demo {
 
 impl Demo {
     fn write(&mut self, name: &str, contents: &str) -> Result<(), CliError> {
-        write_file(&self.out.join(name), contents.as_bytes())?;
+        write_atomic(&self.out.join(name), contents.as_bytes())?;
         self.files.push(name.to_string());
         Ok(())
     }
@@ -107,25 +108,35 @@ enum Length {
 /// Runs the command: every experiment, everything written into `--out`.
 pub fn run(args: &DemoArgs) -> Result<(), CliError> {
     let length = if args.quick { Length::Quick } else { Length::Full };
+    prepare_fresh_dir(&args.out, args.force || holds_earlier_demo(&args.out))?;
     run_all(&args.out, length)
+}
+
+/// The first line of every `report.md` the demo writes.
+const REPORT_HEADING: &str = "# serialink demo: the seed report's experiments";
+
+/// Whether `dir` holds an earlier demo's output: a regular file `report.md` (not a link) that
+/// starts with the demo's heading. Such a folder is rewritten without `--force`.
+fn holds_earlier_demo(dir: &Path) -> bool {
+    let report = dir.join("report.md");
+    std::fs::symlink_metadata(&report).is_ok_and(|m| m.is_file())
+        && std::fs::read(&report).is_ok_and(|b| b.starts_with(REPORT_HEADING.as_bytes()))
 }
 
 /// Runs every experiment and writes everything into `out`.
 fn run_all(out: &Path, length: Length) -> Result<(), CliError> {
     let started = Instant::now();
     let mut demo = Demo { out: out.to_path_buf(), md: String::new(), files: Vec::new() };
-    std::fs::create_dir_all(out)
-        .map_err(|e| CliError::Write { path: out.display().to_string(), message: e.to_string() })?;
     let _ = writeln!(
         demo.md,
-        "# serialink demo: the seed report's experiments\n\n\
+        "{REPORT_HEADING}\n\n\
          Written by `serialink demo` (`cargo run --release -p serialink -- demo`). Every figure is an SVG \
          next to this file, and every figure has the CSV it was drawn from. Units: m, rad, s, J.\n"
     );
     letters(&mut demo)?;
-    eprintln!("demo: inverse-kinematics experiments done ({:.1} s)", started.elapsed().as_secs_f64());
+    diag(&format!("demo: inverse-kinematics experiments done ({:.1} s)", started.elapsed().as_secs_f64()));
     pendulums(&mut demo, length)?;
-    eprintln!("demo: pendulum simulations done ({:.1} s)", started.elapsed().as_secs_f64());
+    diag(&format!("demo: pendulum simulations done ({:.1} s)", started.elapsed().as_secs_f64()));
     let _ = writeln!(
         demo.md,
         "\n---\nFiles: {}.\n\nRun time of the demo: {:.1} s.",
@@ -133,13 +144,13 @@ fn run_all(out: &Path, length: Length) -> Result<(), CliError> {
         started.elapsed().as_secs_f64()
     );
     let md = std::mem::take(&mut demo.md);
-    write_file(&out.join("report.md"), md.as_bytes())?;
-    eprintln!(
+    write_atomic(&out.join("report.md"), md.as_bytes())?;
+    diag(&format!(
         "demo: wrote {} files and report.md to {} in {:.1} s",
         demo.files.len(),
         out.display(),
         started.elapsed().as_secs_f64()
-    );
+    ));
     Ok(())
 }
 

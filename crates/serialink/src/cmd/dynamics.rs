@@ -5,17 +5,21 @@
 use std::fmt::Write as _;
 
 use dh_model::Robot;
-use fdyn_sim::{FdMethod, FdWorkspace, forward_dynamics};
+use fdyn_sim::{FdMethod, FdWorkspace, SimError, forward_dynamics};
+use linalg::LinalgError;
 use rnea_dynamics::{
     DynamicsWorkspace, Motors, RneaOptions, coriolis_torques, crba, gravity_torques, kinetic_energy, potential_energy,
     rnea,
 };
 use serde_json::json;
 
-use crate::args::{joint_vector, load_robot};
+use crate::args::{joint_vector, load_robot, require_dense_size};
 use crate::cli::DynamicsArgs;
 use crate::error::CliError;
-use crate::output::{emit, json_text, matrix_rows, robot_line, section};
+use crate::output::{check_finite, check_finite_rows, emit, fixed, json_text, matrix_rows, robot_line, section};
+
+/// What overflows when a dynamics quantity is not finite.
+const INPUTS: &str = "q, qd, qdd, tau or the robot's parameters";
 
 /// Every quantity of one state, named as in the reference data.
 #[derive(Debug, Clone)]
@@ -48,14 +52,20 @@ fn dyn_err(e: impl std::fmt::Display) -> CliError {
 
 /// Forward dynamics by fdyn-sim (CRBA + Cholesky, which covers every rotor model): the q̈ that
 /// solves `τ_in = M·q̈ + C·q̇ + g (+ friction)` with the terms of `opts`. A robot whose mass
-/// matrix is singular (a joint that moves no mass) is reported, not inverted.
+/// matrix is singular (a joint that moves no mass) is reported with the joint (1-based), not
+/// inverted.
 fn forward(robot: &Robot, q: &[f64], qd: &[f64], tau_in: &[f64], opts: RneaOptions) -> Result<Vec<f64>, CliError> {
     let mut ws = FdWorkspace::new(robot);
     forward_dynamics(robot, &mut ws, FdMethod::Crba, q, qd, tau_in, opts).map(<[f64]>::to_vec).map_err(|e| {
-        CliError::Algorithm {
-            what: "forward dynamics",
-            message: format!("{e} (does every joint move some mass or rotor inertia?)"),
-        }
+        let message = match e {
+            SimError::Linalg(LinalgError::NotPositiveDefinite { index, pivot }) => format!(
+                "the mass matrix is singular at joint {} (Cholesky pivot {pivot:e}): does every joint move some \
+                 mass or rotor inertia?",
+                index + 1
+            ),
+            e => format!("{e} (does every joint move some mass or rotor inertia?)"),
+        };
+        CliError::Algorithm { what: "forward dynamics", message }
     })
 }
 
@@ -67,19 +77,29 @@ pub fn compute(
     qdd: &[f64],
     tau_in: Option<&[f64]>,
 ) -> Result<DynamicsReport, CliError> {
+    require_dense_size("dynamics", robot)?;
     let mut ws = DynamicsWorkspace::new(robot);
-    let tau = rnea(robot, &mut ws, q, qd, qdd, RneaOptions::FULL).map_err(dyn_err)?.to_vec();
-    let tau_rigid = rnea(robot, &mut ws, q, qd, qdd, RneaOptions::RIGID).map_err(dyn_err)?.to_vec();
+    // every quantity is checked as it is computed: the first one that overflows is named (M
+    // before the forward dynamics that would factor it)
+    let vector = |name: &str, v: &[f64]| check_finite(name, v, INPUTS).map(|()| v.to_vec());
+    let tau = vector("tau", rnea(robot, &mut ws, q, qd, qdd, RneaOptions::FULL).map_err(dyn_err)?)?;
+    let tau_rigid = vector("tau_rigid", rnea(robot, &mut ws, q, qd, qdd, RneaOptions::RIGID).map_err(dyn_err)?)?;
     let m = matrix_rows(crba(robot, &mut ws, q, Motors::Model).map_err(dyn_err)?);
+    check_finite_rows("M", &m, INPUTS)?;
     let m_rigid = matrix_rows(crba(robot, &mut ws, q, Motors::None).map_err(dyn_err)?);
-    let gravity_torque = gravity_torques(robot, &mut ws, q, Motors::Model).map_err(dyn_err)?.to_vec();
-    let coriolis_torque = coriolis_torques(robot, &mut ws, q, qd, Motors::Model).map_err(dyn_err)?.to_vec();
+    check_finite_rows("M_rigid", &m_rigid, INPUTS)?;
+    let gravity_torque = vector("gravity_torque", gravity_torques(robot, &mut ws, q, Motors::Model).map_err(dyn_err)?)?;
+    let coriolis_torque =
+        vector("coriolis_torque", coriolis_torques(robot, &mut ws, q, qd, Motors::Model).map_err(dyn_err)?)?;
     let kinetic = kinetic_energy(robot, &mut ws, q, qd, Motors::Model).map_err(dyn_err)?;
+    check_finite("kinetic_energy", &[kinetic], INPUTS)?;
     let potential = potential_energy(robot, &mut ws, q, Motors::Model).map_err(dyn_err)?;
+    check_finite("potential_energy", &[potential], INPUTS)?;
     let (qdd_fd, qdd_fd_rigid) = match tau_in {
-        Some(t) => {
-            (Some(forward(robot, q, qd, t, RneaOptions::FULL)?), Some(forward(robot, q, qd, t, RneaOptions::RIGID)?))
-        }
+        Some(t) => (
+            Some(vector("qdd_fd", &forward(robot, q, qd, t, RneaOptions::FULL)?)?),
+            Some(vector("qdd_fd_rigid", &forward(robot, q, qd, t, RneaOptions::RIGID)?)?),
+        ),
         None => (None, None),
     };
     Ok(DynamicsReport {
@@ -131,7 +151,12 @@ pub fn run(args: &DynamicsArgs) -> Result<(), CliError> {
     section(&mut s, "coriolis_torque C(q,qd)·qd", &row(&r.coriolis_torque), None);
     section(&mut s, "M (joint-space inertia, links and rotors)", &r.m, None);
     section(&mut s, "M_rigid (rigid links only)", &r.m_rigid, None);
-    let _ = writeln!(s, "kinetic_energy: {:.9} J\npotential_energy: {:.9} J", r.kinetic_energy, r.potential_energy);
+    let _ = writeln!(
+        s,
+        "kinetic_energy: {} J\npotential_energy: {} J",
+        fixed(r.kinetic_energy, 9),
+        fixed(r.potential_energy, 9)
+    );
     if let (Some(a), Some(b)) = (&r.qdd_fd, &r.qdd_fd_rigid) {
         section(&mut s, "qdd_fd = M⁻¹·(tau − C·qd − g − friction)", &row(a), None);
         section(&mut s, "qdd_fd_rigid = M_rigid⁻¹·(tau − C_rigid·qd − g_rigid)", &row(b), None);

@@ -95,7 +95,7 @@ pub fn describe(robot: &Robot) -> String {
             let kind = if j.is_revolute() { "revolute" } else { "prismatic" };
             vec![
                 (i + 1).to_string(),
-                j.name().to_string(),
+                crate::output::escape_control(j.name(), false).into_owned(),
                 kind.into(),
                 short(j.a()),
                 short(j.alpha()),
@@ -168,7 +168,7 @@ pub fn describe(robot: &Robot) -> String {
         let _ = writeln!(s, "  none");
     }
     for w in robot.warnings() {
-        let _ = writeln!(s, "  {w}");
+        let _ = writeln!(s, "  {}", crate::output::escape_control(&w.to_string(), false));
     }
     s
 }

@@ -5,19 +5,30 @@ use std::fmt::Write as _;
 use std::io::{IsTerminal, Write as _};
 use std::time::{Duration, Instant};
 
+use std::path::Path;
+
 use dh_model::Robot;
 use fdyn_sim::{
-    Actuation, ComputedTorque, ConstantTorque, Dopri5Options, Integrator, PdController, RneaOptions, SimError,
-    SimOptions, Simulator, Trajectory, ZeroTorque,
+    Actuation, ComputedTorque, ConstantTorque, Dopri5Options, Integrator, MAX_STEPS, PdController, RneaOptions,
+    Sample, SimError, SimOptions, Simulator, Trajectory, ZeroTorque,
 };
 use serde_json::json;
 
-use crate::args::{joint_vector, joint_vector_or_zero, load_robot, parse_vector, positive};
+use crate::args::{
+    joint_vector, joint_vector_or_zero, load_robot, parse_vector, positive, require_dense_size, robot_file,
+};
 use crate::cli::{IntegratorArg, SimulateArgs};
 use crate::error::CliError;
 use crate::figures::trajectory_panels;
-use crate::output::{clean, emit, json_text, robot_line, vector_text, write_file};
+use crate::outfile::{AtomicFile, check_outputs, write_atomic};
+use crate::output::{check_finite, clean, diag, emit, fixed, g, json_text, robot_line, vector_text};
 use crate::plot::chart_svg;
+
+/// What overflows when a simulated quantity is not finite at the first step.
+const INPUTS: &str = "--q0, --qd0, the torques, the gains or --dt";
+
+/// The most samples kept in memory for `--plot` (the figure thins to 4000 points anyway).
+const PLOT_SAMPLES: usize = 8000;
 
 /// The library integrator of a command-line choice.
 fn integrator(arg: IntegratorArg) -> Integrator {
@@ -29,15 +40,101 @@ fn integrator(arg: IntegratorArg) -> Integrator {
     }
 }
 
-/// A simulation error in the user's terms.
+/// A simulation error that is not a divergence, in the user's terms (exit code 2).
 fn sim_error(e: SimError) -> CliError {
-    let hint = match e {
-        SimError::NonFinite { .. } | SimError::StepSizeTooSmall { .. } => {
-            "; try a smaller --dt or another --integrator (rk4, dopri5)"
+    match e {
+        SimError::Linalg(linalg::LinalgError::NotPositiveDefinite { index, pivot }) => CliError::Simulation(format!(
+            "the mass matrix is singular at joint {} (Cholesky pivot {pivot:e}): does every joint move some mass or \
+             rotor inertia?",
+            index + 1
+        )),
+        e => CliError::Simulation(e.to_string()),
+    }
+}
+
+/// The name of a quantity of [`SimError::NonFinite`] with its 1-based joint.
+fn quantity_name(what: &str, index: usize) -> String {
+    match what {
+        "q" | "qd" | "qdd" | "tau" => format!("{what}[{}]", index + 1),
+        "kinetic_energy" => "the kinetic energy".into(),
+        "potential_energy" => "the potential energy".into(),
+        "dissipated" => "the dissipated energy".into(),
+        "actuator_work" => "the actuator work".into(),
+        other => other.to_string(),
+    }
+}
+
+/// A divergence in words: the step, its time and the quantity that left the numbers.
+fn divergence_text(e: &SimError) -> String {
+    match e {
+        SimError::NonFinite { step, time, what, index, value } => format!(
+            "{} = {value} at step {step} (t = {} s); try a smaller --dt or another --integrator (rk4, dopri5)",
+            quantity_name(what, *index),
+            g(*time)
+        ),
+        e => format!("{e}; try a smaller --dt or another --integrator (rk4, dopri5)"),
+    }
+}
+
+/// One sample copied out of the stream (the first and the last of a run).
+#[derive(Debug, Clone, Default)]
+struct Kept {
+    t: f64,
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    qdd: Vec<f64>,
+    tau: Vec<f64>,
+    energies: [f64; 4],
+}
+
+impl Kept {
+    fn set(&mut self, s: &Sample<'_>) {
+        self.t = s.t;
+        for (dst, src) in [(&mut self.q, s.q), (&mut self.qd, s.qd), (&mut self.qdd, s.qdd), (&mut self.tau, s.tau)] {
+            dst.clear();
+            dst.extend_from_slice(src);
         }
-        _ => "",
-    };
-    CliError::Simulation(format!("{e}{hint}"))
+        self.energies = [s.kinetic, s.potential, s.dissipated, s.actuator_work];
+    }
+
+    fn sample(&self) -> Sample<'_> {
+        let [kinetic, potential, dissipated, actuator_work] = self.energies;
+        Sample { t: self.t, q: &self.q, qd: &self.qd, qdd: &self.qdd, tau: &self.tau, kinetic, potential, dissipated, actuator_work }
+    }
+
+    fn total(&self) -> f64 {
+        self.energies[0] + self.energies[1]
+    }
+}
+
+/// What the run streamed: how many samples, the first and last, and a thinned trajectory for
+/// the figure.
+struct Recording {
+    count: usize,
+    first: Kept,
+    last: Kept,
+    /// Every `stride`-th sample (and, after the run, the last), for `--plot`.
+    plot: Option<(Trajectory, usize)>,
+    csv: Option<AtomicFile>,
+}
+
+impl Recording {
+    fn take(&mut self, s: &Sample<'_>) -> Result<(), SimError> {
+        if self.count == 0 {
+            self.first.set(s);
+        }
+        self.last.set(s);
+        if let Some((traj, stride)) = &mut self.plot {
+            if self.count % *stride == 0 {
+                traj.push_sample(s);
+            }
+        }
+        if let Some(file) = &mut self.csv {
+            s.write_csv_row(file.writer()).map_err(|e| SimError::Io(e.to_string()))?;
+        }
+        self.count += 1;
+        Ok(())
+    }
 }
 
 /// Gains: one value for every joint, or one per joint.
@@ -105,7 +202,7 @@ impl Progress<'_> {
         let done = (frac * f64::from(width)).round() as usize;
         let bar: String = "#".repeat(done) + &"-".repeat(width as usize - done);
         let mut err = std::io::stderr().lock();
-        let _ = write!(err, "\r  [{bar}] {:>5.1} %  t = {t:.3} / {:.3} s", 100.0 * frac, self.duration);
+        let _ = write!(err, "\r  [{bar}] {:>5.1} %  t = {} / {} s", 100.0 * frac, fixed(t, 3), fixed(self.duration, 3));
         let _ = err.flush();
         self.shown = true;
     }
@@ -113,7 +210,7 @@ impl Progress<'_> {
     fn finish(&mut self) {
         if self.shown {
             self.draw(self.duration);
-            eprintln!();
+            diag("");
         }
     }
 }
@@ -131,7 +228,8 @@ impl Actuation for Progress<'_> {
     }
 }
 
-/// Simulates, with a progress bar when `progress` is set.
+/// Simulates, streaming each recorded sample into `rec`, with a progress bar when `progress`
+/// is set.
 fn run_simulation(
     robot: &Robot,
     opts: SimOptions,
@@ -139,21 +237,56 @@ fn run_simulation(
     qd0: &[f64],
     act: &mut dyn Actuation,
     progress: bool,
-) -> Result<Trajectory, SimError> {
+    rec: &mut Recording,
+) -> Result<usize, SimError> {
     let mut sim = Simulator::new(robot, opts)?;
+    let mut take = |s: &Sample<'_>| rec.take(s);
     if progress {
         let mut p = Progress { inner: act, duration: opts.duration, last: Instant::now(), shown: false };
-        let r = sim.simulate(q0, qd0, &mut p);
+        let r = sim.simulate_with(q0, qd0, &mut p, &mut take);
         p.finish();
         r
     } else {
-        sim.simulate(q0, qd0, act)
+        sim.simulate_with(q0, qd0, act, &mut take)
     }
 }
 
-/// Runs the command.
+/// The step count of `--duration` and `--dt`, refused when it is 0 or more than a run counts.
+fn step_count(duration: f64, dt: f64, opts: &SimOptions) -> Result<usize, CliError> {
+    let ratio = duration / dt;
+    if ratio.is_nan() || ratio > MAX_STEPS as f64 {
+        return Err(CliError::InvalidValue {
+            flag: "dt",
+            value: g(dt),
+            reason: format!(
+                "too small for --duration {}: {} steps, more than the 2^53 a run can count; use a larger --dt",
+                g(duration),
+                g(ratio)
+            ),
+        });
+    }
+    match opts.steps() {
+        0 => Err(CliError::InvalidValue {
+            flag: "duration",
+            value: g(duration),
+            reason: format!("is shorter than one step of --dt {} s: the run would take no step", g(dt)),
+        }),
+        steps => Ok(steps),
+    }
+}
+
+/// Runs the command. The recorded samples stream to `--csv` as they are produced; memory
+/// holds the first and last sample and at most [`PLOT_SAMPLES`] for `--plot`. A run that
+/// diverges after its first step prints its last sample and exits with code 1; a value that
+/// is not finite at the first step means the inputs overflow (exit code 2, no file written).
 pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     let robot = load_robot(&args.robot)?;
+    let outputs: Vec<(&'static str, &Path)> = [("csv", &args.csv), ("plot", &args.plot)]
+        .into_iter()
+        .filter_map(|(flag, p)| p.as_deref().map(|p| (flag, p)))
+        .collect();
+    check_outputs(robot_file(&args.robot), &outputs)?;
+    require_dense_size("simulate", &robot)?;
     let q0 = joint_vector_or_zero("q0", args.q0.as_deref(), &robot)?;
     let qd0 = joint_vector_or_zero("qd0", args.qd0.as_deref(), &robot)?;
     let duration = positive("duration", args.duration)?;
@@ -173,70 +306,122 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         record_every: args.record_every,
         ..SimOptions::default()
     };
-    let steps = opts.steps();
+    let steps = step_count(duration, dt, &opts)?;
+    let n = robot.dof();
+    let mut rec = Recording {
+        count: 0,
+        first: Kept::default(),
+        last: Kept::default(),
+        plot: args.plot.as_ref().map(|_| (Trajectory::new(n), opts.samples().div_ceil(PLOT_SAMPLES).max(1))),
+        csv: args.csv.as_deref().map(AtomicFile::create).transpose()?,
+    };
+    if let Some(file) = &mut rec.csv {
+        writeln!(file.writer(), "{}", Trajectory::csv_header(n)).map_err(|e| file.error(&e))?;
+    }
     // a bar only where a person watches and the run takes a while
-    let long = steps.saturating_mul(robot.dof().max(1)) > 200_000
+    let long = steps.saturating_mul(n.max(1)) > 200_000
         || matches!(args.integrator, IntegratorArg::Dopri5) && duration > 20.0;
     let progress = std::io::stderr().is_terminal() && long;
     let started = Instant::now();
-    let traj = run_simulation(&robot, opts, &q0, &qd0, act.as_mut(), progress).map_err(sim_error)?;
+    let result = run_simulation(&robot, opts, &q0, &qd0, act.as_mut(), progress, &mut rec);
     let wall = started.elapsed().as_secs_f64();
+    let diverged = match result {
+        Ok(_) => None,
+        Err(SimError::Io(message)) => {
+            let path = args.csv.as_deref().map(|p| p.display().to_string()).unwrap_or_default();
+            return Err(CliError::Write { path, message });
+        }
+        Err(SimError::NonFinite { step, what, index, value, .. }) if step <= 1 || rec.count == 0 => {
+            // one step cannot overflow from moderate values: the inputs are too large
+            return Err(CliError::Overflow {
+                quantity: format!(
+                    "{} {}",
+                    quantity_name(what, index),
+                    if step == 0 { "at the start" } else { "at the first step" }
+                ),
+                value,
+                inputs: INPUTS,
+            });
+        }
+        Err(e @ (SimError::NonFinite { .. } | SimError::StepSizeTooSmall { .. })) => Some(divergence_text(&e)),
+        Err(e) => return Err(sim_error(e)),
+    };
+    let (first, last) = (&rec.first, &rec.last);
+    let balance = first.total() - (last.total() + last.energies[2] - last.energies[3]);
+    check_finite("energy_balance_error", &[balance], INPUTS)?;
 
-    if let Some(path) = &args.csv {
-        write_file(path, traj.to_csv_string().as_bytes())?;
+    if let Some(file) = rec.csv.take() {
+        file.commit()?;
     }
-    if let Some(path) = &args.plot {
-        let title = format!("{}: {} with {}, Δt = {dt} s", robot.name(), law, opts.integrator.name());
+    if let (Some(path), Some((mut traj, stride))) = (&args.plot, rec.plot.take()) {
+        if (rec.count - 1) % stride != 0 {
+            traj.push_sample(&last.sample());
+        }
+        let title = format!("{}: {} with {}, Δt = {} s", robot.name(), law, opts.integrator.name(), g(dt));
         let svg = chart_svg(&title, &trajectory_panels(&traj, robot.name()), 960, 420)
             .map_err(|m| CliError::Plot { path: path.display().to_string(), message: m })?;
-        write_file(path, svg.as_bytes())?;
+        write_atomic(path, svg.as_bytes())?;
     }
-    let last = traj.last();
-    let balance = traj.total_energy(0) - (traj.total_energy(last) + traj.dissipated(last) - traj.actuator_work(last));
+    let status = if diverged.is_some() { "diverged" } else { "finished" };
     let text = if args.json {
-        json_text(&json!({
+        let mut v = json!({
             "robot": robot.name(),
+            "status": status,
             "integrator": opts.integrator.name(),
             "dt": dt,
             "duration": duration,
             "steps": steps,
-            "samples": traj.len(),
-            "t": traj.time(last),
-            "q": traj.q(last),
-            "qd": traj.qd(last),
-            "qdd": traj.qdd(last),
-            "kinetic_energy": traj.kinetic(last),
-            "potential_energy": traj.potential(last),
-            "dissipated": traj.dissipated(last),
-            "actuator_work": traj.actuator_work(last),
+            "samples": rec.count,
+            "t": last.t,
+            "q": last.q,
+            "qd": last.qd,
+            "qdd": last.qdd,
+            "kinetic_energy": last.energies[0],
+            "potential_energy": last.energies[1],
+            "dissipated": last.energies[2],
+            "actuator_work": last.energies[3],
             "energy_balance_error": balance,
-        }))
+        });
+        if let Some(d) = &diverged {
+            v["divergence"] = json!(d);
+        }
+        json_text(&v)
     } else {
         let mut s = String::new();
         let _ = writeln!(s, "{}, actuation: {law}", robot_line(&robot));
         let _ = writeln!(
             s,
-            "integrator: {}, dt = {dt} s, {steps} steps to t = {} s ({wall:.2} s wall clock)",
+            "integrator: {}, dt = {} s, {steps} steps to t = {} s ({wall:.2} s wall clock)",
             opts.integrator.name(),
-            traj.time(last)
+            g(dt),
+            g(duration)
         );
-        let _ = writeln!(s, "q({:.3} s):{}", traj.time(last), vector_text(traj.q(last)));
-        let _ = writeln!(s, "qd({:.3} s):{}", traj.time(last), vector_text(traj.qd(last)));
+        if let Some(d) = &diverged {
+            let _ = writeln!(s, "status: diverged: {d}; below: the last recorded sample");
+        }
+        let t = fixed(last.t, 3);
+        let _ = writeln!(s, "q({t} s):{}", vector_text(&last.q));
+        let _ = writeln!(s, "qd({t} s):{}", vector_text(&last.qd));
+        let e = |x: f64| fixed(clean(x), 6);
         let _ = writeln!(
             s,
-            "energy (J): kinetic {:.6} → {:.6}, potential {:.6} → {:.6}, dissipated {:.6}, actuator work {:.6}",
-            clean(traj.kinetic(0)),
-            clean(traj.kinetic(last)),
-            clean(traj.potential(0)),
-            clean(traj.potential(last)),
-            clean(traj.dissipated(last)),
-            clean(traj.actuator_work(last))
+            "energy (J): kinetic {} → {}, potential {} → {}, dissipated {}, actuator work {}",
+            e(first.energies[0]),
+            e(last.energies[0]),
+            e(first.energies[1]),
+            e(last.energies[1]),
+            e(last.energies[2]),
+            e(last.energies[3])
         );
         let _ = writeln!(s, "energy balance error (initial total − final total − dissipated + work): {balance:.3e} J");
         if let Some(p) = &args.csv {
-            let _ = writeln!(s, "trajectory: {} samples written to {}", traj.len(), p.display());
+            let _ = writeln!(s, "trajectory: {} samples written to {}", rec.count, p.display());
         }
         s
     };
-    emit(&text)
+    emit(&text)?;
+    match diverged {
+        None => Ok(()),
+        Some(d) => Err(CliError::Diverged(format!("{d}; the output above is the last recorded sample"))),
+    }
 }

@@ -1,0 +1,363 @@
+//! Output files: which paths a command may write, and writing them atomically.
+//!
+//! Every file a command writes (CSV, SVG, PNG, `report.md`) goes through [`write_atomic`],
+//! [`write_atomic_with`] or, for a file streamed while a computation runs, [`AtomicFile`]:
+//! the bytes go to a temporary file in the same folder, which is renamed over the target
+//! only once it is complete, so an interrupted run never leaves a half-written file where a
+//! good one was. Before a command computes anything it checks its outputs with
+//! [`check_outputs`]: no output may be the robot file it reads, and no two outputs may share
+//! a path.
+//!
+//! Paths are compared as the file system resolves them ([`resolve`]): the canonical path of
+//! an existing file, and the canonical parent folder joined with the file name for a file that
+//! does not exist yet. A path that is a symbolic link is refused (nothing is ever written
+//! through a link), unless the link leads to a device or a pipe (`/dev/stdout`,
+//! `/dev/null`), which is written directly: such a file cannot be replaced atomically.
+
+use std::ffi::OsString;
+use std::fs::{File, OpenOptions};
+use std::io::{self, BufWriter, Write};
+use std::path::{Component, Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use crate::error::CliError;
+
+/// Where an output path leads.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Target {
+    /// A regular file, existing or to be created, written by rename: its resolved path.
+    File(PathBuf),
+    /// A device or pipe (`/dev/null`, `/dev/stdout`), written in place: the path as given.
+    Special(PathBuf),
+}
+
+impl Target {
+    /// The path that identifies the target (for comparisons).
+    #[must_use]
+    pub fn path(&self) -> &Path {
+        match self {
+            Target::File(p) | Target::Special(p) => p,
+        }
+    }
+}
+
+fn path_error(path: &Path, reason: impl Into<String>) -> CliError {
+    CliError::OutputPath { path: path.display().to_string(), reason: reason.into() }
+}
+
+/// `path` made absolute without touching the file system.
+fn absolute(path: &Path) -> io::Result<PathBuf> {
+    if path.is_absolute() { Ok(path.to_path_buf()) } else { Ok(std::env::current_dir()?.join(path)) }
+}
+
+/// The canonical form of `path`, which need not exist: its deepest existing ancestor is
+/// canonicalised (resolving links) and the components that do not exist yet are appended,
+/// with `.` dropped and `..` applied lexically (a folder that does not exist is no link).
+fn canonical_of_new(path: &Path) -> io::Result<PathBuf> {
+    let abs = absolute(path)?;
+    let mut existing = abs.as_path();
+    let mut rest: Vec<OsString> = Vec::new();
+    loop {
+        if std::fs::symlink_metadata(existing).is_ok() {
+            break;
+        }
+        match (existing.parent(), existing.file_name()) {
+            (Some(parent), Some(name)) => {
+                rest.push(name.to_os_string());
+                existing = parent;
+            }
+            // `..` as the last component, or the root: let canonicalize report it
+            _ => break,
+        }
+    }
+    let mut out = std::fs::canonicalize(existing)?;
+    for name in rest.iter().rev() {
+        match Path::new(name).components().next() {
+            Some(Component::ParentDir) => {
+                out.pop();
+            }
+            Some(Component::CurDir) | None => {}
+            Some(_) => out.push(name),
+        }
+    }
+    Ok(out)
+}
+
+/// Where `path` leads (see the module doc).
+///
+/// # Errors
+/// [`CliError::OutputPath`] for a folder, a symbolic link to anything but a device or pipe
+/// (dangling links included), or a path whose folder cannot be resolved.
+pub fn resolve(path: &Path) -> Result<Target, CliError> {
+    if path.as_os_str().is_empty() {
+        return Err(path_error(path, "an empty path"));
+    }
+    match std::fs::symlink_metadata(path) {
+        Err(e) if e.kind() == io::ErrorKind::NotFound => canonical_of_new(path)
+            .map(Target::File)
+            .map_err(|e| path_error(path, format!("its folder cannot be resolved ({e})"))),
+        Err(e) => Err(path_error(path, e.to_string())),
+        Ok(m) if m.file_type().is_symlink() => match std::fs::metadata(path) {
+            Ok(t) if !t.is_file() && !t.is_dir() => Ok(Target::Special(absolute(path).unwrap_or_else(|_| path.to_path_buf()))),
+            _ => Err(path_error(
+                path,
+                "is a symbolic link; serialink never writes through a link: give the path of the file itself",
+            )),
+        },
+        Ok(m) if m.is_dir() => Err(path_error(path, "is a folder, not a file")),
+        Ok(m) if m.is_file() => std::fs::canonicalize(path)
+            .map(Target::File)
+            .map_err(|e| path_error(path, format!("cannot be resolved ({e})"))),
+        Ok(_) => Ok(Target::Special(std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf()))),
+    }
+}
+
+/// Checks a command's outputs before it computes anything: each output is a path
+/// [`resolve`] accepts, none is the robot file `input` the command reads (when the robot is a
+/// file), and no two of them lead to the same file. `outputs` pairs each path with its flag
+/// (without dashes), for the message.
+///
+/// # Errors
+/// [`CliError::OutputPath`], [`CliError::OutputIsInput`] or [`CliError::SameOutput`].
+pub fn check_outputs(input: Option<&Path>, outputs: &[(&'static str, &Path)]) -> Result<(), CliError> {
+    let input = input.and_then(|p| std::fs::canonicalize(p).ok());
+    let mut seen: Vec<(&'static str, Target)> = Vec::new();
+    for &(flag, path) in outputs {
+        let target = resolve(path)?;
+        if input.as_deref() == Some(target.path()) {
+            return Err(CliError::OutputIsInput { flag, path: path.display().to_string() });
+        }
+        if let Some((first, _)) = seen.iter().find(|(_, t)| t.path() == target.path()) {
+            return Err(CliError::SameOutput { first, second: flag, path: path.display().to_string() });
+        }
+        seen.push((flag, target));
+    }
+    Ok(())
+}
+
+/// A counter that makes temporary names unique within the process.
+static TEMP_COUNTER: AtomicUsize = AtomicUsize::new(0);
+
+/// A file being written: bytes go to a temporary file next to the target, which
+/// [`commit`](Self::commit) renames over it. Dropped without a commit (an error, a
+/// computation that failed), the temporary file is removed and the target is untouched.
+#[derive(Debug)]
+pub struct AtomicFile {
+    /// The path as given (for messages).
+    shown: String,
+    /// The file renamed over at commit (`None`: a device written in place).
+    target: Option<PathBuf>,
+    /// The temporary file, until it is renamed.
+    temp: Option<PathBuf>,
+    out: BufWriter<File>,
+}
+
+impl AtomicFile {
+    /// Starts writing `path`: resolves it, creates its missing folders and a fresh temporary
+    /// file beside it (never opening an existing file, so never following a link).
+    ///
+    /// # Errors
+    /// Those of [`resolve`], and [`CliError::Write`] if the folder or the file cannot be made.
+    pub fn create(path: &Path) -> Result<Self, CliError> {
+        let shown = path.display().to_string();
+        let err = |e: io::Error| CliError::Write { path: shown.clone(), message: e.to_string() };
+        match resolve(path)? {
+            Target::Special(p) => {
+                let file = OpenOptions::new().write(true).open(&p).map_err(err)?;
+                Ok(Self { shown, target: None, temp: None, out: BufWriter::new(file) })
+            }
+            Target::File(target) => {
+                let dir = target.parent().ok_or_else(|| path_error(path, "has no folder"))?.to_path_buf();
+                std::fs::create_dir_all(&dir).map_err(err)?;
+                let name = target.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+                let (file, temp) = loop {
+                    let k = TEMP_COUNTER.fetch_add(1, Ordering::Relaxed);
+                    let temp = dir.join(format!(".{name}.{}-{k}.serialink-tmp", std::process::id()));
+                    match OpenOptions::new().write(true).create_new(true).open(&temp) {
+                        Ok(f) => break (f, temp),
+                        Err(e) if e.kind() == io::ErrorKind::AlreadyExists && k < 1_000_000 => {}
+                        Err(e) => return Err(err(e)),
+                    }
+                };
+                Ok(Self { shown, target: Some(target), temp: Some(temp), out: BufWriter::new(file) })
+            }
+        }
+    }
+
+    /// The writer of the file's contents.
+    pub fn writer(&mut self) -> &mut BufWriter<File> {
+        &mut self.out
+    }
+
+    /// A write error on this file, naming it.
+    #[must_use]
+    pub fn error(&self, e: &io::Error) -> CliError {
+        CliError::Write { path: self.shown.clone(), message: e.to_string() }
+    }
+
+    /// Finishes the file: flushes it to disk and renames it over the target (keeping the
+    /// permissions of the file it replaces).
+    ///
+    /// # Errors
+    /// [`CliError::Write`] if flushing or renaming fails (the target is then untouched).
+    pub fn commit(mut self) -> Result<(), CliError> {
+        self.out.flush().map_err(|e| self.error(&e))?;
+        let (Some(target), Some(temp)) = (self.target.clone(), self.temp.clone()) else { return Ok(()) };
+        let file = self.out.get_ref();
+        file.sync_all().map_err(|e| self.error(&e))?;
+        if let Ok(m) = std::fs::metadata(&target) {
+            let _ = file.set_permissions(m.permissions());
+        }
+        std::fs::rename(&temp, &target).map_err(|e| self.error(&e))?;
+        self.temp = None;
+        Ok(())
+    }
+}
+
+impl Drop for AtomicFile {
+    fn drop(&mut self) {
+        if let Some(temp) = self.temp.take() {
+            let _ = std::fs::remove_file(temp);
+        }
+    }
+}
+
+/// Writes `path` atomically with what `fill` writes (see [`AtomicFile`]).
+///
+/// # Errors
+/// Those of [`AtomicFile::create`] and [`AtomicFile::commit`], and [`CliError::Write`] when
+/// `fill` fails.
+pub fn write_atomic_with(path: &Path, fill: impl FnOnce(&mut dyn Write) -> io::Result<()>) -> Result<(), CliError> {
+    let mut file = AtomicFile::create(path)?;
+    fill(file.writer()).map_err(|e| file.error(&e))?;
+    file.commit()
+}
+
+/// Writes `bytes` to `path` atomically (see [`AtomicFile`]); creates missing folders.
+///
+/// # Errors
+/// As [`write_atomic_with`].
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
+    write_atomic_with(path, |w| w.write_all(bytes))
+}
+
+/// Prepares the demo's output folder `dir`: a folder that does not exist is created; an
+/// existing one must be empty, or, with `force`, hold nothing but regular files and folders
+/// (no symbolic links, devices or pipes: the demo then replaces only the files it names and
+/// leaves the rest alone).
+///
+/// # Errors
+/// [`CliError::OutputPath`] for a path that is not a folder, a non-empty folder without
+/// `force`, or one that holds a link or a special file; [`CliError::Write`] when it cannot be
+/// created or read.
+pub fn prepare_fresh_dir(dir: &Path, force: bool) -> Result<(), CliError> {
+    let shown = dir.display().to_string();
+    let err = |e: io::Error| CliError::Write { path: shown.clone(), message: e.to_string() };
+    match std::fs::metadata(dir) {
+        Err(e) if e.kind() == io::ErrorKind::NotFound => {
+            if std::fs::symlink_metadata(dir).is_ok() {
+                return Err(path_error(dir, "is a dangling symbolic link"));
+            }
+            return std::fs::create_dir_all(dir).map_err(err);
+        }
+        Err(e) => return Err(err(e)),
+        Ok(m) if !m.is_dir() => return Err(path_error(dir, "exists and is not a folder")),
+        Ok(_) => {}
+    }
+    let mut entries: Vec<(String, std::fs::FileType)> = Vec::new();
+    for entry in std::fs::read_dir(dir).map_err(err)? {
+        let entry = entry.map_err(err)?;
+        let kind = entry.file_type().map_err(err)?;
+        entries.push((entry.file_name().to_string_lossy().into_owned(), kind));
+    }
+    if entries.is_empty() {
+        return Ok(());
+    }
+    entries.sort_by(|a, b| a.0.cmp(&b.0));
+    if !force {
+        let first = &entries[0].0;
+        return Err(path_error(
+            dir,
+            format!(
+                "is not empty ({} entr{}, e.g. `{first}`): the demo writes into a new or empty folder; \
+                 pass --force to replace the files it writes there (other files are left alone)",
+                entries.len(),
+                if entries.len() == 1 { "y" } else { "ies" }
+            ),
+        ));
+    }
+    if let Some((name, _)) = entries.iter().find(|(_, k)| !k.is_file() && !k.is_dir()) {
+        return Err(path_error(
+            dir,
+            format!(
+                "holds `{name}`, a symbolic link or special file: the demo never writes through one; \
+                 remove it or choose another folder"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scratch(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("serialink-outfile-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    #[test]
+    fn a_new_file_resolves_through_its_existing_folder() {
+        let d = scratch("new");
+        let canon = std::fs::canonicalize(&d).unwrap();
+        assert_eq!(resolve(&d.join("a.csv")).unwrap(), Target::File(canon.join("a.csv")));
+        assert_eq!(resolve(&d.join("x/../b/./c.svg")).unwrap(), Target::File(canon.join("b/c.svg")));
+        assert!(resolve(&d).is_err(), "a folder is no output");
+        let _ = std::fs::remove_dir_all(&d);
+    }
+
+    #[test]
+    fn written_files_replace_the_target_and_leave_no_temporary() {
+        let d = scratch("write");
+        let p = d.join("sub/out.txt");
+        write_atomic(&p, b"one").unwrap();
+        write_atomic(&p, b"two").unwrap();
+        assert_eq!(std::fs::read_to_string(&p).unwrap(), "two");
+        let failed = write_atomic_with(&p, |w| {
+            w.write_all(b"half")?;
+            Err(io::Error::other("interrupted"))
+        });
+        assert!(failed.is_err());
+        assert_eq!(std::fs::read_to_string(&p).unwrap(), "two", "a failed write leaves the old file");
+        assert_eq!(std::fs::read_dir(d.join("sub")).unwrap().count(), 1, "no temporary file left");
+        let _ = std::fs::remove_dir_all(&d);
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn links_are_refused_but_devices_are_written() {
+        let d = scratch("links");
+        std::fs::write(d.join("real.txt"), "keep").unwrap();
+        std::os::unix::fs::symlink(d.join("real.txt"), d.join("link.txt")).unwrap();
+        assert!(matches!(resolve(&d.join("link.txt")), Err(CliError::OutputPath { .. })));
+        assert!(write_atomic(&d.join("link.txt"), b"x").is_err());
+        assert_eq!(std::fs::read_to_string(d.join("real.txt")).unwrap(), "keep");
+        write_atomic(Path::new("/dev/null"), b"discarded").unwrap();
+        let _ = std::fs::remove_dir_all(&d);
+    }
+
+    #[test]
+    fn fresh_dir_rules() {
+        let d = scratch("fresh");
+        prepare_fresh_dir(&d.join("new/deeper"), false).unwrap();
+        prepare_fresh_dir(&d.join("new/deeper"), false).unwrap(); // empty: fine
+        std::fs::write(d.join("new/deeper/mine.txt"), "user data").unwrap();
+        assert!(prepare_fresh_dir(&d.join("new/deeper"), false).is_err());
+        prepare_fresh_dir(&d.join("new/deeper"), true).unwrap();
+        assert!(prepare_fresh_dir(&d.join("new/deeper/mine.txt"), true).is_err());
+        let _ = std::fs::remove_dir_all(&d);
+    }
+}
