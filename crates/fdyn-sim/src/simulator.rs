@@ -772,3 +772,83 @@ impl Simulator {
         Ok(samples)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{ConstantTorque, ZeroTorque};
+
+    fn pendulum() -> Robot {
+        Robot::builtin("pendulum1").unwrap()
+    }
+
+    #[test]
+    fn streamed_samples_are_the_trajectory() {
+        let robot = Robot::builtin("planar3").unwrap();
+        let opts = SimOptions { duration: 0.05, dt: 0.002, record_every: 3, ..SimOptions::default() };
+        let traj = Simulator::new(&robot, opts).unwrap().simulate(&[0.1; 3], &[0.0; 3], &mut ZeroTorque).unwrap();
+        let mut streamed = Trajectory::new(3);
+        let count = Simulator::new(&robot, opts)
+            .unwrap()
+            .simulate_with(&[0.1; 3], &[0.0; 3], &mut ZeroTorque, &mut |s| {
+                streamed.push_sample(s);
+                Ok(())
+            })
+            .unwrap();
+        assert_eq!(streamed, traj);
+        assert_eq!((count, traj.len()), (opts.samples(), opts.samples()));
+        assert_eq!(opts.samples(), 1 + 25usize.div_ceil(3));
+        // an error of the callback ends the run
+        let mut seen = 0;
+        let r = Simulator::new(&robot, opts).unwrap().simulate_with(&[0.0; 3], &[0.0; 3], &mut ZeroTorque, &mut |_| {
+            seen += 1;
+            if seen == 2 { Err(SimError::Io("disk full".into())) } else { Ok(()) }
+        });
+        assert_eq!(r, Err(SimError::Io("disk full".into())));
+        assert_eq!(seen, 2);
+    }
+
+    #[test]
+    fn step_counts_beyond_2_to_the_53_are_refused() {
+        for (duration, dt) in [(1.0, 1e-320), (1e300, 1e-300), (1e20, 1.0)] {
+            let opts = SimOptions { duration, dt, ..SimOptions::default() };
+            assert!(
+                matches!(Simulator::new(&pendulum(), opts), Err(SimError::InvalidOption { option: "dt", .. })),
+                "{duration} / {dt}"
+            );
+        }
+        let opts = SimOptions { duration: 1e-300, dt: 0.1, ..SimOptions::default() };
+        assert_eq!(opts.steps(), 0);
+        assert_eq!(opts.samples(), 1);
+    }
+
+    #[test]
+    fn a_trajectory_too_large_for_memory_is_refused_before_the_run() {
+        // 1e9 steps recorded one by one would need 72 GB
+        let opts = SimOptions { duration: 100_000.0, dt: 1e-4, ..SimOptions::default() };
+        let mut sim = Simulator::new(&pendulum(), opts).unwrap();
+        let r = sim.simulate(&[0.0], &[0.0], &mut ZeroTorque);
+        assert!(matches!(r, Err(SimError::InvalidOption { option: "record_every", .. })), "{r:?}");
+        assert_eq!(sim.steps_done(), 0, "refused before the first step");
+    }
+
+    #[test]
+    fn energies_that_overflow_end_the_run() {
+        // a finite velocity whose kinetic energy overflows: caught when the sample is recorded
+        let opts = SimOptions { duration: 1.0, dt: 0.1, ..SimOptions::default() };
+        let r = Simulator::new(&pendulum(), opts).unwrap().simulate(&[0.0], &[1e160], &mut ZeroTorque);
+        assert!(matches!(r, Err(SimError::NonFinite { what: "kinetic_energy", step: 0, .. })), "{r:?}");
+        // a torque whose work overflows within the first step
+        let mut act = ConstantTorque::new(&[1e160]).unwrap();
+        let r = Simulator::new(&pendulum(), opts).unwrap().simulate(&[0.0], &[0.0], &mut act);
+        match r {
+            Err(SimError::NonFinite { what, step: 1, .. }) => {
+                assert!(
+                    ["dissipated", "actuator_work", "kinetic_energy", "potential_energy"].contains(&what),
+                    "{what}"
+                );
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+}

@@ -5,8 +5,9 @@ use thiserror::Error;
 #[non_exhaustive]
 pub enum LinalgError {
     /// The matrix handed to a Cholesky factorisation is not (numerically) positive definite:
-    /// the pivot of row/column `index` (0-based) was not positive.
-    #[error("matrix is not positive definite (pivot {index} = {pivot:e})")]
+    /// the pivot of row/column `index` (0-based) was not positive. The message counts rows
+    /// from 1, as every user-facing message does (row i is joint i of a mass matrix).
+    #[error("matrix is not positive definite (pivot of row {} = {pivot:e})", index + 1)]
     NotPositiveDefinite {
         /// 0-based index of the failing pivot.
         index: usize,
@@ -36,4 +37,15 @@ pub enum LinalgError {
     /// A solve was requested before any successful factorisation.
     #[error("no factorisation available: call `cholesky` first")]
     NotFactored,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pivot_rows_count_from_one() {
+        let e = LinalgError::NotPositiveDefinite { index: 2, pivot: 0.0 }.to_string();
+        assert!(e.contains("row 3") && !e.contains("pivot 2"), "{e}");
+    }
 }

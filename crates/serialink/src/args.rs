@@ -84,7 +84,8 @@ fn parse_number(text: &str) -> Option<f64> {
     loop {
         let end = rest.find(['*', '/']).unwrap_or(rest.len());
         let item = rest[..end].trim();
-        let factor = if is_pi(item) { std::f64::consts::PI } else { item.parse::<f64>().ok().filter(|v| v.is_finite())? };
+        let factor =
+            if is_pi(item) { std::f64::consts::PI } else { item.parse::<f64>().ok().filter(|v| v.is_finite())? };
         value = if divide { value / factor } else { value * factor };
         if end == rest.len() {
             break;

@@ -57,16 +57,14 @@ fn canonical_of_new(path: &Path) -> io::Result<PathBuf> {
     let abs = absolute(path)?;
     let mut existing = abs.as_path();
     let mut rest: Vec<OsString> = Vec::new();
-    loop {
-        if std::fs::symlink_metadata(existing).is_ok() {
-            break;
-        }
-        match (existing.parent(), existing.file_name()) {
-            (Some(parent), Some(name)) => {
-                rest.push(name.to_os_string());
+    while std::fs::symlink_metadata(existing).is_err() {
+        // the last component (a name, `.` or `..`) does not exist: keep it for later
+        match (existing.parent(), existing.components().next_back()) {
+            (Some(parent), Some(last)) => {
+                rest.push(last.as_os_str().to_os_string());
                 existing = parent;
             }
-            // `..` as the last component, or the root: let canonicalize report it
+            // the root: let canonicalize report it
             _ => break,
         }
     }
@@ -90,7 +88,7 @@ fn canonical_of_new(path: &Path) -> io::Result<PathBuf> {
 /// (dangling links included), or a path whose folder cannot be resolved.
 pub fn resolve(path: &Path) -> Result<Target, CliError> {
     if path.as_os_str().is_empty() {
-        return Err(path_error(path, "an empty path"));
+        return Err(path_error(path, "is an empty path"));
     }
     match std::fs::symlink_metadata(path) {
         Err(e) if e.kind() == io::ErrorKind::NotFound => canonical_of_new(path)
@@ -98,7 +96,9 @@ pub fn resolve(path: &Path) -> Result<Target, CliError> {
             .map_err(|e| path_error(path, format!("its folder cannot be resolved ({e})"))),
         Err(e) => Err(path_error(path, e.to_string())),
         Ok(m) if m.file_type().is_symlink() => match std::fs::metadata(path) {
-            Ok(t) if !t.is_file() && !t.is_dir() => Ok(Target::Special(absolute(path).unwrap_or_else(|_| path.to_path_buf()))),
+            Ok(t) if !t.is_file() && !t.is_dir() => {
+                Ok(Target::Special(absolute(path).unwrap_or_else(|_| path.to_path_buf())))
+            }
             _ => Err(path_error(
                 path,
                 "is a symbolic link; serialink never writes through a link: give the path of the file itself",
@@ -251,6 +251,9 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
 /// `force`, or one that holds a link or a special file; [`CliError::Write`] when it cannot be
 /// created or read.
 pub fn prepare_fresh_dir(dir: &Path, force: bool) -> Result<(), CliError> {
+    if dir.as_os_str().is_empty() {
+        return Err(path_error(dir, "is an empty path"));
+    }
     let shown = dir.display().to_string();
     let err = |e: io::Error| CliError::Write { path: shown.clone(), message: e.to_string() };
     match std::fs::metadata(dir) {

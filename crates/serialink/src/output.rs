@@ -87,7 +87,11 @@ pub fn check_finite(quantity: &str, values: &[f64], inputs: &'static str) -> Res
 pub fn check_finite_rows(quantity: &str, rows: &[Vec<f64>], inputs: &'static str) -> Result<(), CliError> {
     for (i, row) in rows.iter().enumerate() {
         if let Some(j) = row.iter().position(|v| !v.is_finite()) {
-            return Err(CliError::Overflow { quantity: format!("{quantity}[{}][{}]", i + 1, j + 1), value: row[j], inputs });
+            return Err(CliError::Overflow {
+                quantity: format!("{quantity}[{}][{}]", i + 1, j + 1),
+                value: row[j],
+                inputs,
+            });
         }
     }
     Ok(())
@@ -230,7 +234,12 @@ mod tests {
         assert!(e.starts_with("tau[2] is NaN, not a finite number"), "{e}");
         let e = check_finite_rows("M", &[vec![1.0], vec![f64::INFINITY]], "q").unwrap_err().to_string();
         assert!(e.starts_with("M[2][1] is inf"), "{e}");
-        assert!(check_finite("kinetic_energy", &[f64::NAN], "q").unwrap_err().to_string().starts_with("kinetic_energy is NaN"));
+        assert!(
+            check_finite("kinetic_energy", &[f64::NAN], "q")
+                .unwrap_err()
+                .to_string()
+                .starts_with("kinetic_energy is NaN")
+        );
     }
 
     #[test]

@@ -15,8 +15,8 @@ use crate::error::CliError;
 use crate::figures::{TargetMark, ik_figure, ik_trajectory_csv};
 use crate::outfile::{check_outputs, write_atomic};
 use crate::output::{
-    check_finite, check_finite_rows, diag, emit, g, ik_status_text, json_text, matrix_text, robot_line,
-    transform_rows, vector_text,
+    check_finite, check_finite_rows, diag, emit, g, ik_status_text, json_text, matrix_text, robot_line, transform_rows,
+    vector_text,
 };
 use crate::plot::arm_svg;
 
@@ -67,7 +67,8 @@ fn rpy(r: f64, p: f64, y: f64) -> DMat3 {
 /// The task of the arguments, and the mark the figure draws for it.
 fn target_of(args: &IkArgs, robot: &Robot) -> Result<(Target, TargetMark, String), CliError> {
     if args.rpy.is_some() && args.position.is_none() {
-        let with = if args.planar.is_some() { "--planar (whose phi is its orientation)" } else { "--target-q (a full pose)" };
+        let with =
+            if args.planar.is_some() { "--planar (whose phi is its orientation)" } else { "--target-q (a full pose)" };
         return Err(CliError::Usage(format!(
             "`--rpy` sets the orientation of a `--position` target and cannot be used with {with}"
         )));
@@ -150,7 +151,7 @@ pub fn run(args: &IkArgs) -> Result<(), CliError> {
     .map_err(|e| CliError::algorithm("inverse kinematics", e))?;
     if let IkStatus::NonFinite { iterations } = r.status {
         return Err(CliError::Overflow {
-            quantity: format!("the iterate after {iterations} iterations"),
+            quantity: format!("the inverse-kinematics iterate after {iterations} iterations"),
             value: f64::NAN,
             inputs: INPUTS,
         });

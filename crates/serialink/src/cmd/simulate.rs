@@ -9,8 +9,8 @@ use std::path::Path;
 
 use dh_model::Robot;
 use fdyn_sim::{
-    Actuation, ComputedTorque, ConstantTorque, Dopri5Options, Integrator, MAX_STEPS, PdController, RneaOptions,
-    Sample, SimError, SimOptions, Simulator, Trajectory, ZeroTorque,
+    Actuation, ComputedTorque, ConstantTorque, Dopri5Options, Integrator, MAX_STEPS, PdController, RneaOptions, Sample,
+    SimError, SimOptions, Simulator, Trajectory, ZeroTorque,
 };
 use serde_json::json;
 
@@ -99,7 +99,17 @@ impl Kept {
 
     fn sample(&self) -> Sample<'_> {
         let [kinetic, potential, dissipated, actuator_work] = self.energies;
-        Sample { t: self.t, q: &self.q, qd: &self.qd, qdd: &self.qdd, tau: &self.tau, kinetic, potential, dissipated, actuator_work }
+        Sample {
+            t: self.t,
+            q: &self.q,
+            qd: &self.qd,
+            qdd: &self.qdd,
+            tau: &self.tau,
+            kinetic,
+            potential,
+            dissipated,
+            actuator_work,
+        }
     }
 
     fn total(&self) -> f64 {
@@ -319,8 +329,8 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         writeln!(file.writer(), "{}", Trajectory::csv_header(n)).map_err(|e| file.error(&e))?;
     }
     // a bar only where a person watches and the run takes a while
-    let long = steps.saturating_mul(n.max(1)) > 200_000
-        || matches!(args.integrator, IntegratorArg::Dopri5) && duration > 20.0;
+    let long =
+        steps.saturating_mul(n.max(1)) > 200_000 || matches!(args.integrator, IntegratorArg::Dopri5) && duration > 20.0;
     let progress = std::io::stderr().is_terminal() && long;
     let started = Instant::now();
     let result = run_simulation(&robot, opts, &q0, &qd0, act.as_mut(), progress, &mut rec);

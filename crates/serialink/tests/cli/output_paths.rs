@@ -1,0 +1,140 @@
+//! Output paths that would destroy data (issue 11, item 2): an output on the robot file read,
+//! two outputs on one path, symbolic links, the demo's folder, and atomic writes.
+
+use super::*;
+
+#[test]
+fn an_output_on_the_robot_file_read_is_refused() {
+    let dir = fresh_dir("out_is_input");
+    let arm = dir.join("arm.toml");
+    std::fs::write(&arm, TWO_LINK_TOML).unwrap();
+    let mine = dir.join("mine.json");
+    std::fs::write(&mine, serde_json::to_string(&serde_json::json!({"joints": [{"a": 1.0, "mass": 1.0}]})).unwrap())
+        .unwrap();
+    let (a, m) = (s(&arm), s(&mine));
+    for args in [
+        vec!["ik", a, "--position", "1,0.2,0", "--trajectory", a],
+        vec!["ik", a, "--position", "1,0.2,0", "--plot", a],
+        vec!["simulate", m, "--duration", "0.1", "--dt", "0.01", "--csv", m],
+        vec!["simulate", m, "--duration", "0.1", "--dt", "0.01", "--plot", m],
+    ] {
+        user_error(&args, &["would overwrite the robot file"]);
+    }
+    // the same file spelt another way, from the robot's folder
+    user_error_in(
+        Some(&dir),
+        &["ik", "arm.toml", "--planar", "1,1,0", "--trajectory", "sub/../arm.toml"],
+        &["--trajectory sub/../arm.toml", "robot file"],
+    );
+    user_error_in(Some(&dir), &["ik", "./arm.toml", "--planar", "1,1,0", "--plot", "arm.toml"], &["robot file"]);
+    assert_eq!(std::fs::read_to_string(&arm).unwrap(), TWO_LINK_TOML, "the robot file is untouched");
+    assert!(std::fs::read_to_string(&mine).unwrap().contains("\"joints\""));
+    assert_eq!(entries(&dir), ["arm.toml", "mine.json"], "nothing else written");
+}
+
+#[test]
+fn two_outputs_on_one_path_are_refused() {
+    let dir = fresh_dir("same_output");
+    let same = dir.join("same.out");
+    user_error(
+        &["simulate", "pendulum1", "--duration", "0.1", "--dt", "0.01", "--csv", s(&same), "--plot", s(&same)],
+        &["`--csv` and `--plot` both write"],
+    );
+    // the second spelling of a file that does not exist yet: its folder is resolved
+    user_error_in(
+        Some(&dir),
+        &["ik", "planar3", "--planar", "2,2,0", "--trajectory", "t.csv", "--plot", "./sub/../t.csv"],
+        &["`--trajectory` and `--plot` both write"],
+    );
+    #[cfg(unix)]
+    {
+        // through a linked folder
+        std::fs::create_dir(dir.join("real")).unwrap();
+        std::os::unix::fs::symlink(dir.join("real"), dir.join("alias")).unwrap();
+        user_error_in(
+            Some(&dir),
+            &["ik", "planar3", "--planar", "2,2,0", "--trajectory", "real/x.out", "--plot", "alias/x.out"],
+            &["both write"],
+        );
+    }
+    let left: Vec<String> = entries(&dir).into_iter().filter(|e| e != "real" && e != "alias").collect();
+    assert!(left.is_empty(), "nothing written: {left:?}");
+}
+
+#[cfg(unix)]
+#[test]
+fn outputs_never_write_through_a_symbolic_link() {
+    let dir = fresh_dir("symlink_output");
+    let victim = dir.join("victim.txt");
+    std::fs::write(&victim, "the user's data").unwrap();
+    let link = dir.join("out.csv");
+    std::os::unix::fs::symlink(&victim, &link).unwrap();
+    user_error(&["simulate", "pendulum1", "--duration", "0.1", "--dt", "0.01", "--csv", s(&link)], &["symbolic link"]);
+    let dangling = dir.join("dangling.svg");
+    std::os::unix::fs::symlink(dir.join("nowhere"), &dangling).unwrap();
+    user_error(&["ik", "planar3", "--planar", "2,2,0", "--plot", s(&dangling)], &["symbolic link"]);
+    assert_eq!(std::fs::read_to_string(&victim).unwrap(), "the user's data");
+    assert!(!dir.join("nowhere").exists());
+    // devices are written in place
+    ok(&["simulate", "pendulum1", "--duration", "0.1", "--dt", "0.01", "--csv", "/dev/null", "--plot", "/dev/stdout"]);
+    user_error(&["ik", "planar3", "--planar", "2,2,0", "--plot", s(&dir)], &["is a folder"]);
+}
+
+#[test]
+fn files_are_replaced_atomically_and_a_failed_run_keeps_the_old_one() {
+    let dir = fresh_dir("atomic");
+    let csv = dir.join("p.csv");
+    let svg = dir.join("p.svg");
+    let sim = |extra: &[&str]| {
+        let mut a =
+            vec!["simulate", "pendulum1", "--duration", "0.2", "--dt", "0.01", "--csv", s(&csv), "--plot", s(&svg)];
+        a.extend_from_slice(extra);
+        run(&a)
+    };
+    assert_eq!(sim(&[]).0, 0);
+    let good = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(good.lines().count(), 22, "header and 21 samples, streamed");
+    let figure = std::fs::read_to_string(&svg).unwrap();
+    // a run whose inputs overflow ends before anything replaces the good files
+    let (code, _, err) = sim(&["--torque", "constant=1e160"]);
+    assert_eq!(code, 2, "{err}");
+    assert_eq!(std::fs::read_to_string(&csv).unwrap(), good);
+    assert_eq!(std::fs::read_to_string(&svg).unwrap(), figure);
+    assert_eq!(entries(&dir), ["p.csv", "p.svg"], "no temporary file left behind");
+    // a new run replaces both
+    assert_eq!(sim(&["--torque", "constant=1"]).0, 0);
+    assert_ne!(std::fs::read_to_string(&csv).unwrap(), good);
+    assert_eq!(entries(&dir), ["p.csv", "p.svg"]);
+}
+
+#[test]
+fn demo_writes_only_into_a_new_empty_or_earlier_demo_folder() {
+    let root = fresh_dir("demo_folders");
+    let user = root.join("user");
+    std::fs::create_dir(&user).unwrap();
+    std::fs::write(user.join("thesis.tex"), "years of work").unwrap();
+    std::fs::write(user.join("report.md"), "my own report").unwrap();
+    user_error(&["demo", "--quick", "--out", s(&user)], &["is not empty", "--force"]);
+    assert_eq!(std::fs::read_to_string(user.join("report.md")).unwrap(), "my own report");
+    assert_eq!(entries(&user), ["report.md", "thesis.tex"]);
+    // a file is no folder
+    user_error(&["demo", "--quick", "--out", s(&user.join("thesis.tex"))], &["not a folder"]);
+    #[cfg(unix)]
+    {
+        // with --force, a folder holding a link is still refused: nothing is written through it
+        let victim = root.join("victim.txt");
+        std::fs::write(&victim, "keep").unwrap();
+        let linked = root.join("linked");
+        std::fs::create_dir(&linked).unwrap();
+        std::os::unix::fs::symlink(&victim, linked.join("ik_R.svg")).unwrap();
+        user_error(&["demo", "--quick", "--force", "--out", s(&linked)], &["symbolic link"]);
+        assert_eq!(std::fs::read_to_string(&victim).unwrap(), "keep");
+    }
+    // --force writes beside the user's files and replaces only the demo's own
+    ok(&["demo", "--quick", "--force", "--out", s(&user)]);
+    assert_eq!(std::fs::read_to_string(user.join("thesis.tex")).unwrap(), "years of work");
+    let report = std::fs::read_to_string(user.join("report.md")).unwrap();
+    assert!(report.starts_with("# serialink demo"), "{}", &report[..40]);
+    assert!(user.join("ik_R.svg").exists() && user.join("pendulum1.csv").exists());
+    assert!(entries(&user).iter().all(|e| !e.contains("serialink-tmp")), "{:?}", entries(&user));
+}
