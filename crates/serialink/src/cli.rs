@@ -10,11 +10,15 @@ const ROBOT_HELP: &str = "Robot file or built-in name. An argument with a path s
                           anything else is a built-in: puma560, stanford, panda, planar<N> (1 ≤ N ≤ 10000, e.g. \
                           planar3, planar20), pendulum1, pendulum3";
 
-const EXIT_CODES: &str = "Exit codes: 0 success; 1 the computation ran but did not succeed (inverse kinematics did not \
-                          converge, the simulation diverged: the result is still printed on stdout and the files are \
-                          written); 2 bad input or an I/O error (one message on stderr, nothing written).\n\n\
-                          Output files are written atomically (a temporary file renamed at the end), never through a \
-                          symbolic link, never over the robot file read, and never two on one path.";
+const EXIT_CODES: &str = "\
+Exit codes:
+  0  success
+  1  the computation ran but did not succeed (inverse kinematics did not converge, the
+     simulation diverged): the result is still printed on stdout and the files are written
+  2  bad input or an I/O error: one message on stderr, nothing on stdout, no file written
+
+Output files are written atomically (a temporary file renamed at the end), never through a
+symbolic link, never over the robot file read, and never two on one path.";
 
 /// Kinematics and dynamics of serial robot arms from DH tables.
 ///

@@ -124,7 +124,8 @@ pub enum CliError {
         /// Its error message.
         message: String,
     },
-    /// A simulation stopped (diverged, or its model could not be integrated).
+    /// A simulation that could not start or go on for a reason other than divergence (e.g. a
+    /// mass matrix that is singular: a joint that moves no mass).
     #[error("simulation stopped: {0}")]
     Simulation(String),
     /// A file could not be written.

@@ -33,6 +33,7 @@ fn a_billion_steps_run_in_constant_memory() {
     }
     // the interrupted run left its temporary file at most, never a half-written long.csv
     assert!(!csv.exists());
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]

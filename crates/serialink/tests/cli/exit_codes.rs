@@ -188,6 +188,7 @@ fn the_seed_preset_says_when_q_leaves_the_joint_limits() {
 fn help_documents_the_exit_codes() {
     for args in [&["--help"][..], &["ik", "--help"], &["simulate", "--help"]] {
         let help = ok(args);
-        assert!(help.contains("Exit codes: 0 success; 1") && help.contains("2 bad input"), "{args:?}: {help}");
+        assert!(help.contains("Exit codes:\n  0  success\n  1  the computation ran but did not succeed"), "{help}");
+        assert!(help.contains("2  bad input or an I/O error"), "{args:?}: {help}");
     }
 }

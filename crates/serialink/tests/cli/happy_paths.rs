@@ -220,4 +220,7 @@ fn demo_writes_every_figure_csv_and_the_report() {
         assert!(out.join(target).exists(), "report links to missing {target}");
     }
     assert!(report.contains("| A | letter R |") && report.contains("| E | off |"), "{report}");
+    // a folder that holds an earlier demo's output is rewritten without --force
+    ok(&["demo", "--quick", "--out", out.to_str().unwrap()]);
+    assert!(entries(&out).iter().all(|e| !e.contains("serialink-tmp")));
 }
