@@ -8,28 +8,13 @@ use dh_model::Robot;
 use rnea_dynamics::{
     DerivativesWorkspace, RneaOptions, forward_dynamics_derivatives_unchecked, rnea_derivatives_unchecked,
 };
-use serialink_benches::{States, robot, states};
+use serialink_benches::{States, state_group};
 use std::hint::black_box;
 
 const ROBOTS: &[&str] = &["puma560", "panda", "planar20"];
 
-/// One criterion group `group/<robot>` over [`ROBOTS`]: model, states and workspace built
-/// outside the timed loop, state `k` cycled through the 1000 random states.
-fn group(c: &mut Criterion, group: &str, mut call: impl FnMut(&Robot, &mut DerivativesWorkspace, &States, usize)) {
-    let mut g = c.benchmark_group(group);
-    for name in ROBOTS {
-        let r = robot(name);
-        let s = states(&r, 1);
-        let mut ws = DerivativesWorkspace::new(&r);
-        let mut k = 0;
-        g.bench_function(*name, |b| {
-            b.iter(|| {
-                k = (k + 1) % s.q.len();
-                call(&r, &mut ws, &s, k);
-            });
-        });
-    }
-    g.finish();
+fn group(c: &mut Criterion, group: &str, call: impl FnMut(&Robot, &mut DerivativesWorkspace, &States, usize)) {
+    state_group(c, group, ROBOTS, DerivativesWorkspace::new, call);
 }
 
 fn bench(c: &mut Criterion) {

@@ -42,3 +42,29 @@ pub fn states(robot: &Robot, seed: u64) -> States {
 pub fn robot(name: &str) -> Robot {
     Robot::builtin(name).unwrap_or_else(|e| panic!("{e}"))
 }
+
+/// One criterion group `group/<robot>` over `robots`: model, states (seed 1) and the
+/// workspace `workspace(robot)` built outside the timed loop; each iteration times
+/// `call(robot, workspace, states, k)` with state `k` cycled through the random states.
+pub fn state_group<W>(
+    c: &mut criterion::Criterion,
+    group: &str,
+    robots: &[&str],
+    workspace: impl Fn(&Robot) -> W,
+    mut call: impl FnMut(&Robot, &mut W, &States, usize),
+) {
+    let mut g = c.benchmark_group(group);
+    for name in robots {
+        let r = robot(name);
+        let s = states(&r, 1);
+        let mut ws = workspace(&r);
+        let mut k = 0;
+        g.bench_function(*name, |b| {
+            b.iter(|| {
+                k = (k + 1) % s.q.len();
+                call(&r, &mut ws, &s, k);
+            });
+        });
+    }
+    g.finish();
+}
