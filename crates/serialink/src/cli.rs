@@ -125,8 +125,9 @@ pub struct IkArgs {
     /// Write every iterate (one row per iteration: it, q1..qn, error) to this CSV file.
     #[arg(long, value_name = "FILE.csv")]
     pub trajectory: Option<PathBuf>,
-    /// Draw the final posture with the end-effector trail of the iterates to this SVG file.
-    #[arg(long, value_name = "FILE.svg")]
+    /// Draw the final posture with the end-effector trail of the iterates to this file: PNG
+    /// (1600 px wide) if its name ends in .png, SVG otherwise.
+    #[arg(long, value_name = "FILE.svg|FILE.png")]
     pub plot: Option<PathBuf>,
     /// Print JSON (status, iterations, q, error, T).
     #[arg(long)]
@@ -183,8 +184,9 @@ pub struct SimulateArgs {
     /// Write the trajectory (t, q, qd, qdd, tau, kinetic, potential, dissipated) to this CSV file.
     #[arg(long, value_name = "FILE.csv")]
     pub csv: Option<PathBuf>,
-    /// Draw joint angles and energies over time to this SVG file.
-    #[arg(long, value_name = "FILE.svg")]
+    /// Draw joint angles and energies over time to this file: PNG (1600 px wide) if its name
+    /// ends in .png, SVG otherwise.
+    #[arg(long, value_name = "FILE.svg|FILE.png")]
     pub plot: Option<PathBuf>,
     /// Print a JSON summary (final state, energies, steps).
     #[arg(long)]
@@ -197,7 +199,22 @@ pub struct DemoArgs {
     /// Output folder (created if needed).
     #[arg(long, value_name = "DIR", default_value = "out/demo")]
     pub out: PathBuf,
+    /// Figure files: png (1600 px wide, animations as GIF), svg (animations as self-playing
+    /// SVG) or both.
+    #[arg(long, value_enum, default_value_t = FigureFormats::Both)]
+    pub format: FigureFormats,
     /// Short simulations (a few seconds instead of until rest): every file, for tests.
     #[arg(long, hide = true)]
     pub quick: bool,
+}
+
+/// Which files the demo draws its figures to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FigureFormats {
+    /// PNG figures and GIF animations.
+    Png,
+    /// SVG figures and self-playing SVG animations.
+    Svg,
+    /// Both.
+    Both,
 }

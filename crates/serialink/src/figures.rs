@@ -2,18 +2,79 @@
 //! IK iterates and simulation trajectories on top of the drawing primitives of
 //! [`crate::plot`]. `ik` and `demo` draw IK runs with [`ik_figure`] and write their iterates
 //! with [`ik_trajectory_csv`]; `simulate` and `demo` chart trajectories with
-//! [`trajectory_panels`] and [`wrapped_panel`].
+//! [`trajectory_panels`] and [`wrapped_panel`]. Every figure file is written by
+//! [`write_figure`], and subtitles print errors with [`error_text`].
 
 use std::fmt::Write as _;
+use std::path::Path;
 
 use dh_model::Robot;
 use fdyn_sim::Trajectory;
-use ik_solver::{Target, task_error, wrap_angle};
+use ik_solver::{Target, TaskError, Tolerance, task_error, wrap_angle};
 use kinematics::{KinematicsWorkspace, forward_kinematics};
 use linalg::{DAffine3, DVec3};
 
 use crate::error::CliError;
-use crate::plot::{ArmFigure, Panel, Posture, Series, color};
+use crate::output::write_file;
+use crate::plot::{ArmFigure, Panel, PlotResult, Posture, Series, color};
+
+/// Writes the bytes of a figure (SVG, PNG or GIF) to `path`, or reports the drawing error of
+/// `figure` naming the path. Every figure file goes through here.
+pub fn write_figure(path: &Path, figure: PlotResult<Vec<u8>>) -> Result<(), CliError> {
+    let bytes = figure.map_err(|message| CliError::Plot { path: path.display().to_string(), message })?;
+    write_file(path, &bytes)
+}
+
+/// `value` with enough digits that it compares with `limit` as the value itself does: at least
+/// three significant digits, more while rounding would cross the limit (0.4996 against 0.5
+/// prints `0.4996`, not `0.500`). Fixed notation from 1e-3 to 1e4, exponent form outside.
+#[must_use]
+pub fn digits_against(value: f64, limit: f64) -> String {
+    if !value.is_finite() || value == 0.0 {
+        return format!("{value}");
+    }
+    let exponent = value.abs() >= 1e4 || value.abs() < 1e-3;
+    let magnitude = value.abs().log10().floor() as i32;
+    let text = |significant: i32| {
+        if exponent {
+            format!("{:.*e}", (significant - 1) as usize, value)
+        } else {
+            format!("{:.*}", (significant - 1 - magnitude).max(0) as usize, value)
+        }
+    };
+    for significant in 3..=17 {
+        let s = text(significant);
+        let shown: f64 = s.parse().unwrap_or(value);
+        if (shown < limit) == (value < limit) {
+            return s;
+        }
+    }
+    text(17)
+}
+
+/// A limit as a short number: `0.5`, `1e-9`.
+fn limit_text(limit: f64) -> String {
+    if limit != 0.0 && (limit.abs() < 1e-3 || limit.abs() >= 1e4) { format!("{limit:e}") } else { format!("{limit}") }
+}
+
+/// The task error against the stop rule, e.g. `‖e‖ = 0.4996 < 0.5` or `‖e‖ = 0.71 ≥ 0.5`;
+/// for separate tolerances the position (m) and orientation (rad) errors against theirs. Every
+/// number is printed with enough digits to show on which side of its limit it lies.
+#[must_use]
+pub fn error_text(error: &TaskError, tolerance: &Tolerance) -> String {
+    let against = |what: &str, value: f64, limit: f64, unit: &str| {
+        let rel = if value < limit { "<" } else { "≥" };
+        format!("{what} = {}{unit} {rel} {}{unit}", digits_against(value, limit), limit_text(limit))
+    };
+    match *tolerance {
+        Tolerance::ErrorNorm(t) => against("‖e‖", error.norm, t, ""),
+        Tolerance::Separate { position, orientation } => format!(
+            "{}, {}",
+            against("position error", error.position, position, " m"),
+            against("orientation error", error.orientation, orientation, " rad")
+        ),
+    }
+}
 
 /// World positions of the chain at `q`: base, every frame origin {1}..{n}, and the tool origin
 /// when the tool transform moves it. Repeated points (zero-length links) are kept: the
@@ -275,6 +336,32 @@ mod tests {
         assert_eq!(csv.lines().count(), rows.len() + 1);
         let last: f64 = csv.lines().last().unwrap().rsplit(',').next().unwrap().parse().unwrap();
         assert_eq!(last, r.error.norm);
+    }
+
+    #[test]
+    fn error_text_shows_which_side_of_the_stop_rule_it_is() {
+        // image E: 0.4996 rounds to 0.500 at three digits, which reads as a failed rule
+        assert_eq!(digits_against(0.499_6, 0.5), "0.4996");
+        assert_eq!(digits_against(0.486_564_9, 0.5), "0.487");
+        assert_eq!(digits_against(0.499_999_97, 0.5), "0.49999997");
+        assert_eq!(digits_against(0.5, 0.5), "0.500");
+        assert_eq!(digits_against(0.500_04, 0.5), "0.500");
+        assert_eq!(digits_against(9.999_6e-10, 1e-9), "9.9996e-10");
+        assert_eq!(digits_against(123_456.0, 0.5), "1.23e5");
+        assert_eq!(digits_against(0.0, 0.5), "0");
+        for v in [0.499_6, 0.499_999, 0.5, 0.500_001, 0.123, 1e-7, 4.999_999_9e-10] {
+            for limit in [0.5, 1e-9, 0.123] {
+                let shown: f64 = digits_against(v, limit).parse().unwrap();
+                assert_eq!(shown < limit, v < limit, "{v} against {limit}");
+            }
+        }
+        let e = TaskError { norm: 0.499_6, position: 0.3, orientation: 0.39 };
+        assert_eq!(error_text(&e, &Tolerance::ErrorNorm(0.5)), "‖e‖ = 0.4996 < 0.5");
+        let e = TaskError { norm: 1.0, position: 2e-10, orientation: 1.5e-9 };
+        assert_eq!(
+            error_text(&e, &Tolerance::Separate { position: 1e-9, orientation: 1e-9 }),
+            "position error = 2.00e-10 m < 1e-9 m, orientation error = 1.50e-9 rad ≥ 1e-9 rad"
+        );
     }
 
     #[test]

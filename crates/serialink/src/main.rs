@@ -3,7 +3,8 @@
 //! One subcommand per task (`info`, `fk`, `dynamics`, `ik`, `simulate`, `demo`), each in its
 //! own module under `cmd/`. A command never uses another: what several share lives in `args`
 //! (robots and vectors from the command line), `output` (text and JSON), `figures` (figures
-//! and the CSV behind them) and `plot` (SVG drawing). Every user error (a bad robot file, an
+//! and the CSV behind them), `plot` (drawing, SVG or PNG), `legend` (legends and where they go)
+//! and `raster` (the bundled font, PNG and GIF encoding). Every user error (a bad robot file, an
 //! unknown robot, a vector of the wrong length or with NaN, an unreachable target) ends with
 //! one message on stderr and exit code 2; clap's usage errors exit with 2 as well.
 
@@ -12,8 +13,10 @@ mod cli;
 mod cmd;
 mod error;
 mod figures;
+mod legend;
 mod output;
 mod plot;
+mod raster;
 
 use std::process::ExitCode;
 

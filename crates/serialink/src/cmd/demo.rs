@@ -1,6 +1,6 @@
-//! `serialink demo [--out DIR] [--quick]`: every experiment of the seed report, reproduced with
-//! figures, the CSV behind each figure, and `report.md` that embeds them with captions and
-//! numbers.
+//! `serialink demo [--out DIR] [--format png|svg|both] [--quick]`: every experiment of the seed
+//! report, reproduced with figures (PNG and/or SVG; animations as GIF and/or self-playing SVG),
+//! the CSV behind each figure, and `report.md` that embeds them with captions and numbers.
 //!
 //! * Question 2, the 20-link planar arm (`planar20`, 1 m links) drawing letters: target
 //!   (x, y, φ) = (0, 10, −π/4) from q₀ = 0 with the seed's DLS preset; q_des picks the letter
@@ -20,17 +20,21 @@ use fdyn_sim::{Integrator, SimError, SimOptions, Simulator, Trajectory, ZeroTorq
 use ik_solver::{IkOptions, IkResult, IkSolver, Target, task_error, wrap_angle};
 use rnea_dynamics::{DynamicsWorkspace, Motors, gravity_torques};
 
-use crate::cli::DemoArgs;
+use crate::cli::{DemoArgs, FigureFormats};
 use crate::error::CliError;
-use crate::figures::{TargetMark, ik_figure, ik_trajectory_csv, sweep, trajectory_panels, wrapped_panel};
+use crate::figures::{
+    TargetMark, error_text, ik_figure, ik_trajectory_csv, sweep, trajectory_panels, wrapped_panel, write_figure,
+};
+use crate::legend::Marker;
 use crate::output::{ik_status_text, write_file};
-use crate::plot::{Panel, Series, animation_svg, arm_svg, chart_svg, color};
+use crate::plot::{self, Format, Panel, PlotResult, Series, animation_gif, animation_svg, color};
 
 /// Collects the report while the experiments run.
 struct Demo {
     out: PathBuf,
     md: String,
     files: Vec<String>,
+    formats: FigureFormats,
 }
 
 impl Demo {
@@ -40,9 +44,52 @@ impl Demo {
         Ok(())
     }
 
-    fn svg(&mut self, name: &str, svg: Result<String, String>) -> Result<(), CliError> {
-        let svg = svg.map_err(|m| CliError::Plot { path: self.out.join(name).display().to_string(), message: m })?;
-        self.write(name, &svg)
+    fn png(&self) -> bool {
+        matches!(self.formats, FigureFormats::Png | FigureFormats::Both)
+    }
+
+    fn svg(&self) -> bool {
+        matches!(self.formats, FigureFormats::Svg | FigureFormats::Both)
+    }
+
+    /// Draws figure `stem` in every chosen format: `stem.png`, `stem.svg`.
+    fn figure(&mut self, stem: &str, draw: impl Fn(Format) -> PlotResult<Vec<u8>>) -> Result<(), CliError> {
+        let formats = [(self.png(), Format::Png), (self.svg(), Format::Svg)];
+        for format in formats.into_iter().filter_map(|(on, f)| on.then_some(f)) {
+            let name = format!("{stem}.{}", format.extension());
+            write_figure(&self.out.join(&name), draw(format))?;
+            self.files.push(name);
+        }
+        Ok(())
+    }
+
+    /// Writes animation `stem` in every chosen format: `stem.gif`, and `stem.svg` (SMIL).
+    fn animation(
+        &mut self,
+        stem: &str,
+        gif: impl FnOnce() -> PlotResult<Vec<u8>>,
+        svg: impl FnOnce() -> String,
+    ) -> Result<(), CliError> {
+        if self.png() {
+            let name = format!("{stem}.gif");
+            write_figure(&self.out.join(&name), gif())?;
+            self.files.push(name);
+        }
+        if self.svg() {
+            self.write(&format!("{stem}.svg"), &svg())?;
+        }
+        Ok(())
+    }
+
+    /// Markdown showing figure `stem`: the PNG (with a link to the SVG where there is one), or
+    /// the SVG. With `animation`, the GIF in place of the PNG.
+    fn shows(&self, alt: &str, stem: &str, animation: bool) -> String {
+        let bitmap = if animation { "gif" } else { "png" };
+        match self.formats {
+            FigureFormats::Png => format!("![{alt}]({stem}.{bitmap})"),
+            FigureFormats::Svg => format!("![{alt}]({stem}.svg)"),
+            FigureFormats::Both => format!("![{alt}]({stem}.{bitmap}) ([SVG]({stem}.svg))"),
+        }
     }
 }
 
@@ -107,19 +154,26 @@ enum Length {
 /// Runs the command: every experiment, everything written into `--out`.
 pub fn run(args: &DemoArgs) -> Result<(), CliError> {
     let length = if args.quick { Length::Quick } else { Length::Full };
-    run_all(&args.out, length)
+    run_all(&args.out, length, args.format)
 }
 
-/// Runs every experiment and writes everything into `out`.
-fn run_all(out: &Path, length: Length) -> Result<(), CliError> {
+/// Runs every experiment and writes everything into `out`, figures in `formats`.
+fn run_all(out: &Path, length: Length, formats: FigureFormats) -> Result<(), CliError> {
     let started = Instant::now();
-    let mut demo = Demo { out: out.to_path_buf(), md: String::new(), files: Vec::new() };
+    let mut demo = Demo { out: out.to_path_buf(), md: String::new(), files: Vec::new(), formats };
     std::fs::create_dir_all(out)
         .map_err(|e| CliError::Write { path: out.display().to_string(), message: e.to_string() })?;
+    let files = match formats {
+        FigureFormats::Png => "a PNG (1600 px wide; animations are GIFs)",
+        FigureFormats::Svg => "an SVG (animations are self-playing SVGs: open them in a browser)",
+        FigureFormats::Both => {
+            "a PNG (1600 px wide) and an SVG (animations: a GIF and a self-playing SVG that opens in a browser)"
+        }
+    };
     let _ = writeln!(
         demo.md,
         "# serialink demo: the seed report's experiments\n\n\
-         Written by `serialink demo` (`cargo run --release -p serialink -- demo`). Every figure is an SVG \
+         Written by `serialink demo` (`cargo run --release -p serialink -- demo`). Every figure is {files} \
          next to this file, and every figure has the CSV it was drawn from. Units: m, rad, s, J.\n"
     );
     letters(&mut demo)?;
@@ -145,14 +199,16 @@ fn run_all(out: &Path, length: Length) -> Result<(), CliError> {
 
 fn arm_figure(demo: &mut Demo, run: &IkRun, file: &str, title: String) -> Result<(), CliError> {
     let r = &run.result;
+    // enough digits to show the stop rule holds (0.4996 < 0.5, not "0.500")
+    let error = error_text(&r.error, &IkOptions::seed().tolerance);
     let sub = if run.secondary {
-        format!("{}; ‖e‖ = {:.3}; ‖q − q_des‖ = {:.3}", ik_status_text(r), r.error.norm, run.distance_to(&run.q_des))
+        format!("{}; {error}; ‖q − q_des‖ = {:.3}", ik_status_text(r), run.distance_to(&run.q_des))
     } else {
-        format!("{}; ‖e‖ = {:.3}; secondary goal off", ik_status_text(r), r.error.norm)
+        format!("{}; {error}; secondary goal off", ik_status_text(r))
     };
     let (x, y, phi) = run.target;
     let fig = ik_figure(&run.robot, &run.rows, &run.result.q, TargetMark::Planar(x, y, phi), title, sub)?;
-    demo.svg(&format!("{file}.svg"), arm_svg(&fig, 820, 760))?;
+    demo.figure(file, |format| plot::arm(&fig, 820, 760, format))?;
     let csv = ik_trajectory_csv(&run.robot, &run.rows, &run.target())?;
     demo.write(&format!("{file}.csv"), &csv)
 }
@@ -222,8 +278,9 @@ fn letters(demo: &mut Demo) -> Result<(), CliError> {
     for run in &runs {
         let _ = writeln!(
             demo.md,
-            "![Image {img}: {name}](ik_{key}.svg)\n\n*Image {img} — {name}: {status}, final error ‖e‖ = {e:.4}. \
+            "{shows}\n\n*Image {img} — {name}: {status}, final error ‖e‖ = {e:.4}. \
              Data: [`ik_{key}.csv`](ik_{key}.csv) (one row per iterate: q, end-effector x, y, z, ‖e‖).*\n",
+            shows = demo.shows(&format!("Image {}: {}", run.image, run.name), &format!("ik_{}", run.key), false),
             img = run.image,
             name = run.name,
             key = run.key,
@@ -251,7 +308,7 @@ fn letters(demo: &mut Demo) -> Result<(), CliError> {
          | image | secondary goal | iterations | final ‖e‖ | final q (rad) | ‖q − q_des‖ |\n|---|---|---|---|---|---|\n\
          | E | off | {} | {:.4} | {} | {de:.3} |\n| F | on | {} | {:.4} | {} | {df:.3} |\n\n\
          With the goal on, the arm ends {:.2} rad closer to q_des (the seed reports about 0.8 against 1.4).\n\n\
-         ![Image E](ik_E_secondary_off.svg) ![Image F](ik_F_secondary_on.svg)\n\n\
+         {} {}\n\n\
          *Images E (goal off) and F (goal on): final postures to scale with the iterates and the end-effector trail. \
          Data: [`ik_E_secondary_off.csv`](ik_E_secondary_off.csv), [`ik_F_secondary_on.csv`](ik_F_secondary_on.csv).*\n",
         e.result.iterations,
@@ -260,10 +317,13 @@ fn letters(demo: &mut Demo) -> Result<(), CliError> {
         f.result.iterations,
         f.result.error.norm,
         fmt_q(&f.result.q),
-        de - df
+        de - df,
+        demo.shows("Image E", "ik_E_secondary_off", false),
+        demo.shows("Image F", "ik_F_secondary_on", false)
     );
 
-    // convergence of all six runs
+    // convergence of all six runs: C and D nearly coincide, so every curve has its own dash
+    // pattern and marker (markers on different iterations), and D is drawn dashed over a wider C
     let all: Vec<&IkRun> = runs.iter().chain([&e, &f]).collect();
     let mut series = Vec::new();
     let mut csv = String::from("iteration");
@@ -273,11 +333,12 @@ fn letters(demo: &mut Demo) -> Result<(), CliError> {
         let sw = sweep(&run.robot, &run.rows)?;
         let target = run.target();
         let errs: Vec<f64> = sw.poses.iter().map(|t| task_error(&target, t).norm).collect();
-        series.push(Series::new(
+        let s = Series::new(
             format!("{} ({})", run.image, run.name),
             errs.iter().enumerate().map(|(k, &v)| (k as f64, v)).collect(),
             color(i),
-        ));
+        );
+        series.push(convergence_style(s, i));
         let _ = write!(csv, ",{}", run.key);
         errors.push(errs);
     }
@@ -295,36 +356,64 @@ fn letters(demo: &mut Demo) -> Result<(), CliError> {
         csv.push('\n');
     }
     let mut panel = Panel::new("task error of every iterate", "iteration", "‖e‖ (m and rad)", series);
-    panel.hlines.push((0.5, "threshold 0.5".into()));
+    panel.hlines.push((0.5, "stop rule: ‖e‖ < 0.5".into()));
     panel.log_y = true;
-    demo.svg("ik_convergence.svg", chart_svg("Inverse kinematics: convergence (seed preset)", &[panel], 900, 480))?;
+    let title = "Inverse kinematics: convergence (seed preset)";
+    demo.figure("ik_convergence", |format| plot::chart(title, std::slice::from_ref(&panel), 900, 480, format))?;
     demo.write("ik_convergence.csv", &csv)?;
     let _ = writeln!(
         demo.md,
-        "\n![IK convergence](ik_convergence.svg)\n\n*Task error ‖e‖ of every iterate for images A–F; each run stops \
-         at the first iterate below the threshold 0.5. Data: [`ik_convergence.csv`](ik_convergence.csv).*\n"
+        "\n{}\n\n*Task error ‖e‖ of every iterate for images A–F; each run stops \
+         at the first iterate below the threshold 0.5. Data: [`ik_convergence.csv`](ik_convergence.csv).*\n",
+        demo.shows("IK convergence", "ik_convergence", false)
     );
 
     // animation of the letter R being drawn
     let sw = sweep(&runs[0].robot, &runs[0].rows)?;
     let frames: Vec<Vec<(f64, f64)>> = sw.chains.iter().map(|c| c.iter().map(|p| (p.x, p.y)).collect()).collect();
-    let mut frames = frames;
-    let mut times: Vec<f64> = (0..frames.len()).map(|k| k as f64 * 0.05).collect();
+    let times: Vec<f64> = (0..frames.len()).map(|k| k as f64 * 0.05).collect();
+    let title = "planar20 drawing the letter R (IK iterates, Δt = 0.05)";
+    let axes = ("x (m)", "y (m)");
     // hold the letter for a second before the loop starts again
-    if let (Some(f), Some(&t)) = (frames.last().cloned(), times.last()) {
-        frames.push(f);
-        times.push(t + 1.0);
-    }
-    demo.write(
-        "ik_R_animation.svg",
-        &animation_svg("planar20 drawing the letter R (IK iterates, Δt = 0.05)", &frames, &times, ("x (m)", "y (m)")),
+    demo.animation(
+        "ik_R_animation",
+        || animation_gif(title, &frames, &times, axes, 1.0),
+        || {
+            let (mut frames, mut times) = (frames.clone(), times.clone());
+            if let (Some(f), Some(&t)) = (frames.last().cloned(), times.last()) {
+                frames.push(f);
+                times.push(t + 1.0);
+            }
+            animation_svg(title, &frames, &times, axes)
+        },
     )?;
     let _ = writeln!(
         demo.md,
-        "![Animation of the letter R](ik_R_animation.svg)\n\n*Animation (SVG, plays in a browser): the iterates of \
-         image A, one frame per iteration at the seed's Δt = 0.05 s, holding the letter for a second. Data: [`ik_R.csv`](ik_R.csv).*\n"
+        "{}\n\n*Animation: the iterates of image A, one frame per iteration at the seed's Δt = 0.05 s, holding the \
+         letter for a second. Data: [`ik_R.csv`](ik_R.csv).*\n",
+        demo.shows("Animation of the letter R", "ik_R_animation", true)
     );
     Ok(())
+}
+
+/// The style of the `i`-th convergence curve: its own dash pattern and marker, the markers of
+/// different curves on different iterations (curves C and D nearly coincide: D is drawn dashed
+/// over a wider C).
+fn convergence_style(s: Series, i: usize) -> Series {
+    let s = s.with_marker(
+        [Marker::Circle, Marker::Square, Marker::Triangle, Marker::HollowCircle, Marker::Diamond, Marker::HollowSquare]
+            [i % 6],
+        6,
+        i,
+    );
+    match i % 6 {
+        0 => s,
+        1 => s.with_dash(8.0, 4.0),
+        2 => s.with_width(4.0),
+        3 => s.with_dash(6.0, 4.0),
+        4 => s.with_dash(2.0, 3.0).with_width(2.5),
+        _ => s.with_dash(14.0, 4.0),
+    }
 }
 
 /// One pendulum run of Question 4.
@@ -443,17 +532,21 @@ fn pendulums(demo: &mut Demo, length: Length) -> Result<(), CliError> {
         joints.hlines.push((-FRAC_PI_2, "−π/2 (hanging down)".into()));
         let joint_panels =
             if run.robot.dof() > 1 { vec![joints, wrapped_panel(&run.traj, &name)] } else { vec![joints] };
-        demo.svg(&format!("{name}_joints.svg"), chart_svg(&title, &joint_panels, 960, 420))?;
-        demo.svg(&format!("{name}_energy.svg"), chart_svg(&title, &[energy], 960, 460))?;
+        demo.figure(&format!("{name}_joints"), |format| plot::chart(&title, &joint_panels, 960, 420, format))?;
+        demo.figure(&format!("{name}_energy"), |format| {
+            plot::chart(&title, std::slice::from_ref(&energy), 960, 460, format)
+        })?;
         demo.write(&format!("{name}.csv"), &run.traj.to_csv_string())?;
         let _ = writeln!(
             demo.md,
-            "![{name} joint angles]({name}_joints.svg)\n\n*{name}: joint coordinates over time, falling from q₀ = 0 to rest \
+            "{joints_md}\n\n*{name}: joint coordinates over time, falling from q₀ = 0 to rest \
              hanging down (q₁ = −π/2, the other joints straight).{wrap} Data: [`{name}.csv`]({name}.csv) (the fdyn-sim trajectory columns \
              t, q, q̇, q̈, τ, kinetic, potential, dissipated).*\n\n\
-             ![{name} energy]({name}_energy.svg)\n\n*{name}: kinetic, potential and dissipated energy; \
+             {energy_md}\n\n*{name}: kinetic, potential and dissipated energy; \
              kinetic + potential falls by what friction dissipates, and their sum with the dissipated energy \
              (dashed) stays at the initial value. Data: [`{name}.csv`]({name}.csv).*\n",
+            joints_md = demo.shows(&format!("{name} joint angles"), &format!("{name}_joints"), false),
+            energy_md = demo.shows(&format!("{name} energy"), &format!("{name}_energy"), false),
             wrap = if run.robot.dof() > 1 {
                 " The lower panel wraps the angles to (−π, π]: a joint that swung over the top several times ends a multiple of 2π from where it rests."
             } else {
@@ -485,11 +578,20 @@ fn pendulums(demo: &mut Demo, length: Length) -> Result<(), CliError> {
     let frames: Vec<Vec<(f64, f64)>> = sw.chains.iter().map(|c| c.iter().map(|p| (p.x, p.y)).collect()).collect();
     let times: Vec<f64> = samples.iter().map(|&k| p3.traj.time(k)).collect();
     let title = format!("pendulum3 falling from q₀ = 0: first {horizon:.0} s in real time");
-    demo.write("pendulum3_animation.svg", &animation_svg(&title, &frames, &times, ("x (m)", "y (m)")))?;
+    let axes = ("x (m)", "y (m)");
+    // the GIF shows every other frame (10 per second): half the file, still smooth
+    let (gif_frames, gif_times): (Vec<_>, Vec<_>) =
+        frames.iter().cloned().zip(times.iter().copied()).step_by(2).unzip();
+    demo.animation(
+        "pendulum3_animation",
+        || animation_gif(&title, &gif_frames, &gif_times, axes, 0.0),
+        || animation_svg(&title, &frames, &times, axes),
+    )?;
     let _ = writeln!(
         demo.md,
-        "![pendulum3 animation](pendulum3_animation.svg)\n\n*Animation (SVG, plays in a browser): pendulum3's first \
-         {horizon:.0} s, drawn to scale at 20 frames per second of simulated time. Data: [`pendulum3.csv`](pendulum3.csv).*\n"
+        "{}\n\n*Animation: pendulum3's first {horizon:.0} s, drawn to scale in real time \
+         (the SVG at 20 frames per second of simulated time, the GIF at 10). Data: [`pendulum3.csv`](pendulum3.csv).*\n",
+        demo.shows("pendulum3 animation", "pendulum3_animation", true)
     );
 
     // the seed's own integration step

@@ -12,11 +12,11 @@ use serde_json::json;
 use crate::args::{joint_vector, joint_vector_or_zero, load_robot, task_vector};
 use crate::cli::{IkArgs, Preset};
 use crate::error::CliError;
-use crate::figures::{TargetMark, ik_figure, ik_trajectory_csv};
+use crate::figures::{TargetMark, error_text, ik_figure, ik_trajectory_csv, write_figure};
 use crate::output::{
     emit, ik_status_text, json_text, matrix_text, robot_line, transform_rows, vector_text, write_file,
 };
-use crate::plot::arm_svg;
+use crate::plot::{self, Format};
 
 /// The options of a preset, with the secondary goal on or off and the trajectory recorded.
 fn options(preset: Preset, secondary: bool) -> IkOptions {
@@ -118,11 +118,9 @@ pub fn run(args: &IkArgs) -> Result<(), CliError> {
         write_file(path, ik_trajectory_csv(&robot, &rows, &target)?.as_bytes())?;
     }
     if let Some(path) = &args.plot {
-        let sub = format!("{}; ‖e‖ = {:.3e}", ik_status_text(&r), r.error.norm);
+        let sub = format!("{}; {}", ik_status_text(&r), error_text(&r.error, &opts.tolerance));
         let fig = ik_figure(&robot, &rows, &r.q, mark, format!("{}: inverse kinematics", robot.name()), sub)?;
-        let svg =
-            arm_svg(&fig, 900, 760).map_err(|m| CliError::Plot { path: path.display().to_string(), message: m })?;
-        write_file(path, svg.as_bytes())?;
+        write_figure(path, plot::arm(&fig, 900, 760, Format::for_path(path)))?;
     }
     let t = end_effector_pose(&robot, &r.q).map_err(|e| CliError::algorithm("forward kinematics", e))?;
     let dist = q_des.as_ref().map(|qd| r.q.iter().zip(qd).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt());

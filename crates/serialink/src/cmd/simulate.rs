@@ -1,5 +1,5 @@
 //! `serialink simulate ROBOT [--q0 Q] [--qd0 QD] --duration S --dt S [--integrator …]
-//! [--torque …] [--csv FILE] [--plot FILE.svg] [--json]`: forward dynamics integrated over time.
+//! [--torque …] [--csv FILE] [--plot FILE.svg|FILE.png] [--json]`: forward dynamics integrated over time.
 
 use std::fmt::Write as _;
 use std::io::{IsTerminal, Write as _};
@@ -15,9 +15,9 @@ use serde_json::json;
 use crate::args::{joint_vector, joint_vector_or_zero, load_robot, parse_vector, positive};
 use crate::cli::{IntegratorArg, SimulateArgs};
 use crate::error::CliError;
-use crate::figures::trajectory_panels;
+use crate::figures::{trajectory_panels, write_figure};
 use crate::output::{clean, emit, json_text, robot_line, vector_text, write_file};
-use crate::plot::chart_svg;
+use crate::plot::{self, Format};
 
 /// The library integrator of a command-line choice.
 fn integrator(arg: IntegratorArg) -> Integrator {
@@ -187,9 +187,8 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     }
     if let Some(path) = &args.plot {
         let title = format!("{}: {} with {}, Δt = {dt} s", robot.name(), law, opts.integrator.name());
-        let svg = chart_svg(&title, &trajectory_panels(&traj, robot.name()), 960, 420)
-            .map_err(|m| CliError::Plot { path: path.display().to_string(), message: m })?;
-        write_file(path, svg.as_bytes())?;
+        let panels = trajectory_panels(&traj, robot.name());
+        write_figure(path, plot::chart(&title, &panels, 960, 420, Format::for_path(path)))?;
     }
     let last = traj.last();
     let balance = traj.total_energy(0) - (traj.total_energy(last) + traj.dissipated(last) - traj.actuator_work(last));
