@@ -45,6 +45,28 @@ fn user_error(args: &[&str], needles: &[&str]) -> String {
     err
 }
 
+/// The size of a PNG file, after checking its signature; the image must decode.
+fn png_size(path: &Path) -> (u32, u32) {
+    let bytes = std::fs::read(path).unwrap();
+    assert!(bytes.starts_with(b"\x89PNG\r\n\x1a\n"), "{} is no PNG", path.display());
+    let mut reader = png::Decoder::new(std::io::Cursor::new(bytes)).read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    (info.width, info.height)
+}
+
+/// The number of frames of a GIF file, after checking its signature; every frame must decode.
+fn gif_frames(path: &Path) -> usize {
+    let bytes = std::fs::read(path).unwrap();
+    assert!(bytes.starts_with(b"GIF89a"), "{} is no GIF", path.display());
+    let mut d = gif::DecodeOptions::new().read_info(std::io::Cursor::new(bytes)).unwrap();
+    let mut n = 0;
+    while d.read_next_frame().unwrap().is_some() {
+        n += 1;
+    }
+    n
+}
+
 fn vector(v: &Value) -> Vec<f64> {
     v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
 }
@@ -264,6 +286,7 @@ mod happy_paths {
 
     #[test]
     fn demo_writes_every_figure_csv_and_the_report() {
+        // the default --format both: every figure as PNG and SVG, animations as GIF and SVG
         let out = tmp("demo");
         let _ = std::fs::remove_dir_all(&out);
         ok(&["demo", "--quick", "--out", out.to_str().unwrap()]);
@@ -272,16 +295,23 @@ mod happy_paths {
             ["ik_R", "ik_C", "ik_S", "ik_half_heart", "ik_E_secondary_off", "ik_F_secondary_on", "ik_convergence"]
         {
             assert!(out.join(format!("{name}.svg")).exists() && out.join(format!("{name}.csv")).exists(), "{name}");
+            assert_eq!(png_size(&out.join(format!("{name}.png"))).0, 1600, "{name}");
+            assert!(report.contains(&format!("]({name}.png)")), "report shows no PNG of {name}");
             assert!(report.contains(&format!("]({name}.svg)")), "report lacks {name}");
         }
         for name in ["pendulum1", "pendulum3"] {
             for f in [format!("{name}_joints.svg"), format!("{name}_energy.svg"), format!("{name}.csv")] {
                 assert!(out.join(&f).exists(), "{f}");
             }
+            for f in [format!("{name}_joints.png"), format!("{name}_energy.png")] {
+                assert_eq!(png_size(&out.join(&f)).0, 1600, "{f}");
+            }
         }
-        for f in ["pendulum3_animation.svg", "ik_R_animation.svg"] {
-            let svg = std::fs::read_to_string(out.join(f)).unwrap();
+        for f in ["pendulum3_animation", "ik_R_animation"] {
+            let svg = std::fs::read_to_string(out.join(format!("{f}.svg"))).unwrap();
             assert!(svg.contains("<animate attributeName=\"points\""), "{f}");
+            assert!(gif_frames(&out.join(format!("{f}.gif"))) > 10, "{f}");
+            assert!(report.contains(&format!("]({f}.gif)")), "report shows no GIF of {f}");
         }
         // every embedded figure and linked CSV exists
         for piece in report.split("](").skip(1) {
@@ -289,6 +319,85 @@ mod happy_paths {
             assert!(out.join(target).exists(), "report links to missing {target}");
         }
         assert!(report.contains("| A | letter R |") && report.contains("| E | off |"), "{report}");
+    }
+}
+
+mod figures {
+    use super::*;
+
+    fn files_with(dir: &Path, extension: &str) -> Vec<PathBuf> {
+        let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == extension))
+            .collect();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn ik_plot_png_is_1600_px_wide() {
+        let png = tmp("ik_planar3.png");
+        let _ = std::fs::remove_file(&png);
+        ok(&["ik", "planar3", "--planar", "2,2,pi/2", "--q-des", "0,pi/2,0", "--plot", png.to_str().unwrap()]);
+        let (w, h) = png_size(&png);
+        assert_eq!(w, 1600);
+        assert!(h > 1000, "{h}: drawn to the SVG's proportions");
+        // the same figure as SVG still is SVG text
+        let svg = tmp("ik_planar3_again.svg");
+        ok(&["ik", "planar3", "--planar", "2,2,pi/2", "--plot", svg.to_str().unwrap()]);
+        let text = std::fs::read_to_string(&svg).unwrap();
+        assert!(text.starts_with("<svg") && text.contains("final posture") && text.contains("‖e‖ = "), "{text:.200}");
+    }
+
+    #[test]
+    fn simulate_plot_png_is_1600_px_wide() {
+        let png = tmp("sim.PNG");
+        let _ = std::fs::remove_file(&png);
+        ok(&["simulate", "pendulum3", "--duration", "1", "--dt", "0.01", "--plot", png.to_str().unwrap()]);
+        assert_eq!(png_size(&png).0, 1600);
+    }
+
+    #[test]
+    fn demo_format_png_writes_pngs_and_gifs_only() {
+        let out = tmp("demo_png");
+        let _ = std::fs::remove_dir_all(&out);
+        ok(&["demo", "--quick", "--format", "png", "--out", out.to_str().unwrap()]);
+        let pngs = files_with(&out, "png");
+        assert_eq!(pngs.len(), 11, "{pngs:?}");
+        for p in &pngs {
+            assert_eq!(png_size(p).0, 1600, "{}", p.display());
+        }
+        let gifs = files_with(&out, "gif");
+        assert_eq!(gifs.len(), 2, "{gifs:?}");
+        for g in &gifs {
+            assert!(gif_frames(g) > 10, "{}", g.display());
+        }
+        assert_eq!(files_with(&out, "svg"), Vec::<PathBuf>::new());
+        let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+        assert!(!report.contains(".svg"), "the report links no SVG");
+        for piece in report.split("](").skip(1) {
+            let target = &piece[..piece.find(')').unwrap()];
+            assert!(out.join(target).exists(), "report links to missing {target}");
+        }
+    }
+
+    #[test]
+    fn demo_format_svg_writes_no_bitmaps() {
+        let out = tmp("demo_svg");
+        let _ = std::fs::remove_dir_all(&out);
+        ok(&["demo", "--quick", "--format", "svg", "--out", out.to_str().unwrap()]);
+        assert_eq!(files_with(&out, "svg").len(), 13);
+        assert!(files_with(&out, "png").is_empty() && files_with(&out, "gif").is_empty());
+        let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+        assert!(report.contains("](ik_R.svg)") && !report.contains(".png") && !report.contains(".gif"));
+    }
+
+    #[test]
+    fn unknown_figure_format_is_a_usage_error() {
+        let (code, _, err) = run(&["demo", "--format", "jpeg", "--out", tmp("demo_jpeg").to_str().unwrap()]);
+        assert_eq!(code, 2, "{err}");
+        assert!(err.contains("png") && err.contains("svg") && err.contains("both"), "{err}");
     }
 }
 
