@@ -60,6 +60,9 @@ pub struct Gif {
 /// A cell of [`Gif::lut`] not looked up yet.
 const UNKNOWN: u16 = u16::MAX;
 
+/// The palette index that leaves the previous frame's pixel in place.
+const TRANSPARENT: u8 = 255;
+
 impl std::fmt::Debug for Gif {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Gif").field("width", &self.width).field("height", &self.height).finish_non_exhaustive()
@@ -94,16 +97,23 @@ impl Gif {
             return Ok(());
         };
         self.flush()?;
-        let mut indices = vec![0u8; w * h];
+        // inside the rectangle, a pixel that did not change is transparent: long runs of one
+        // index, which LZW packs tightly
+        let first = self.previous.is_empty();
+        let mut indices = vec![TRANSPARENT; w * h];
         let mut i = 0;
         for row in y..y + h {
-            let line = &rgb[(row * self.width + x) * 3..(row * self.width + x + w) * 3];
-            for p in line.chunks_exact(3) {
-                let c = cell(p);
-                if self.lut[c] == UNKNOWN {
-                    self.lut[c] = u16::from(nearest(c));
+            let span = (row * self.width + x) * 3..(row * self.width + x + w) * 3;
+            let line = &rgb[span.clone()];
+            let before = if first { line } else { &self.previous[span] };
+            for (p, q) in line.chunks_exact(3).zip(before.chunks_exact(3)) {
+                if first || p != q {
+                    let c = cell(p);
+                    if self.lut[c] == UNKNOWN {
+                        self.lut[c] = u16::from(nearest(c));
+                    }
+                    indices[i] = self.lut[c] as u8;
                 }
-                indices[i] = self.lut[c] as u8;
                 i += 1;
             }
         }
@@ -115,6 +125,7 @@ impl Gif {
             height: h as u16,
             delay,
             dispose: gif::DisposalMethod::Keep,
+            transparent: (!first).then_some(TRANSPARENT),
             buffer: Cow::Owned(indices),
             ..gif::Frame::default()
         };
@@ -185,7 +196,8 @@ fn last_difference(a: &[u8], b: &[u8]) -> Option<usize> {
 }
 
 /// The GIF palette: white, then black and the ten curve colours each blended with white in 23
-/// steps (anti-aliased edges and text fall on or near these), then greys to fill 256 entries.
+/// steps (anti-aliased edges and text fall on or near these), a grey, and last the
+/// [`TRANSPARENT`] entry: 256 entries.
 fn palette() -> Vec<[u8; 3]> {
     const STEPS: u32 = 23;
     let mut p = vec![[255u8; 3]];
@@ -196,12 +208,11 @@ fn palette() -> Vec<[u8; 3]> {
             p.push([blend(ink[0]), blend(ink[1]), blend(ink[2])]);
         }
     }
-    let mut grey = 0u8;
-    while p.len() < 256 {
-        grey = grey.wrapping_add(85);
-        p.push([grey; 3]);
+    while p.len() < usize::from(TRANSPARENT) {
+        p.push([128; 3]);
     }
-    p.truncate(256);
+    p.truncate(usize::from(TRANSPARENT));
+    p.push([255; 3]);
     p
 }
 
@@ -214,6 +225,7 @@ fn cell(p: &[u8]) -> usize {
 fn nearest(cell: usize) -> u8 {
     static PALETTE_RGB: OnceLock<Vec<[u8; 3]>> = OnceLock::new();
     let pal = PALETTE_RGB.get_or_init(palette);
+    let pal = &pal[..usize::from(TRANSPARENT)];
     // a cell's centre, except at the top of the range, whose exact colours (white) sit at its end
     let centre =
         [(cell >> 10) & 31, (cell >> 5) & 31, cell & 31].map(|c| if c == 31 { 255 } else { (c * 8 + 4) as i32 });
@@ -266,19 +278,22 @@ mod tests {
             let err: i32 = (0..3).map(|j| (i32::from(got[j]) - i32::from(c[j])).abs()).max().unwrap();
             assert!(err <= 8, "{c:?} → {got:?}");
         }
-        assert_eq!(pal[usize::from(nearest(cell(&[255, 255, 255])))], [255, 255, 255]);
+        assert_eq!(nearest(cell(&[255, 255, 255])), 0, "white is the first entry, never the transparent one");
     }
 
     #[test]
     fn gif_frames_hold_only_what_changed_and_repeats_lengthen_the_previous_frame() {
         let (w, h) = (20usize, 10usize);
         let blank = vec![255u8; w * h * 3];
-        let mut dot = blank.clone();
-        dot[(5 * w + 7) * 3..(5 * w + 8) * 3].copy_from_slice(&[31, 119, 180]);
+        // two dots with an unchanged pixel between them
+        let mut dots = blank.clone();
+        for x in [7, 9] {
+            dots[(5 * w + x) * 3..(5 * w + x + 1) * 3].copy_from_slice(&[31, 119, 180]);
+        }
         let mut g = Gif::new(w as u32, h as u32).unwrap();
         g.push(&blank, 5).unwrap();
-        g.push(&dot, 5).unwrap();
-        g.push(&dot, 5).unwrap();
+        g.push(&dots, 5).unwrap();
+        g.push(&dots, 5).unwrap();
         g.push(&blank, 5).unwrap();
         let bytes = g.finish().unwrap();
         assert_eq!(&bytes[..6], b"GIF89a");
@@ -287,8 +302,14 @@ mod tests {
         let mut d = options.read_info(std::io::Cursor::new(bytes)).unwrap();
         let mut frames = Vec::new();
         while let Some(f) = d.read_next_frame().unwrap() {
-            frames.push((f.left, f.top, f.width, f.height, f.delay));
+            frames.push(((f.left, f.top, f.width, f.height, f.delay), f.transparent, f.buffer.to_vec()));
         }
-        assert_eq!(frames, vec![(0, 0, 20, 10, 5), (7, 5, 1, 1, 10), (7, 5, 1, 1, 5)]);
+        let blue = nearest(cell(&[31, 119, 180]));
+        assert_eq!(frames[0].0, (0, 0, 20, 10, 5));
+        assert_eq!(frames[0].1, None, "the first frame is opaque");
+        assert!(frames[0].2.iter().all(|&i| i == 0), "white");
+        assert_eq!(frames[1], ((7, 5, 3, 1, 10), Some(TRANSPARENT), vec![blue, TRANSPARENT, blue]));
+        assert_eq!(frames[2], ((7, 5, 3, 1, 5), Some(TRANSPARENT), vec![0, TRANSPARENT, 0]));
+        assert_eq!(frames.len(), 3);
     }
 }
