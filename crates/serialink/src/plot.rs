@@ -48,8 +48,10 @@ pub fn color(i: usize) -> RGBColor {
     PALETTE[i % PALETTE.len()]
 }
 
-/// The font family of every figure (the bundled DejaVu Sans in bitmaps).
-pub(crate) const FONT: &str = "sans-serif";
+/// The font family of every figure: the bundled DejaVu Sans sets bitmap text and measures all
+/// text; an SVG names it first, so a viewer that has it shows the same widths as the layout,
+/// and any other viewer falls back to its own sans-serif font.
+pub(crate) const FONT: &str = "DejaVu Sans, sans-serif";
 
 /// Width of every PNG figure, pixels.
 pub const PNG_WIDTH: u32 = 1600;
@@ -1213,6 +1215,8 @@ mod tests {
         let p = Panel::new("q", "t (s)", "q (rad)", vec![Series::new("q1", vec![(0.0, 0.0), (1.0, -1.5)], color(0))]);
         let svg = String::from_utf8(chart("title", &[p], 600, 300, Format::Svg).unwrap()).unwrap();
         assert!(svg.starts_with("<svg") && svg.contains("t (s)") && svg.contains("q (rad)") && svg.contains("q1"));
+        // the SVG names the font its layout was measured with, then a fallback
+        assert!(svg.contains(r#"font-family="DejaVu Sans, sans-serif""#), "{svg:.400}");
     }
 
     #[test]
