@@ -6,8 +6,8 @@
 //! serialink fk ROBOT --q Q [--frame world|ee] [--frames] [--json]
 //! serialink dynamics ROBOT --q Q --qd QD --qdd QDD [--tau TAU] [--json]
 //! serialink ik ROBOT (--position X,Y,Z [--rpy R,P,Y] | --planar X,Y,PHI | --target-q Q) [...]
-//! serialink simulate ROBOT --duration S --dt S [...] [--csv FILE] [--plot FILE.svg] [--json]
-//! serialink demo [--out DIR] [--force]
+//! serialink simulate ROBOT --duration S --dt S [...] [--csv FILE] [--plot FILE.svg|FILE.png] [--json]
+//! serialink demo [--out DIR] [--force] [--format png|svg|both]
 //! ```
 //!
 //! # Arguments
@@ -35,17 +35,20 @@
 //! One module per subcommand under `cmd/` (`info`, `fk`, `dynamics`, `ik`, `simulate`,
 //! `demo`); none uses another. What several share: `args` (robots and vectors from the
 //! command line), `output` (text and JSON, stdout and stderr), `outfile` (safe, atomic output
-//! files), `figures` (figures and the CSV behind them) and `plot` (drawing); `error` the one
-//! error type and its exit codes.
+//! files), `figures` (figures and the CSV behind them), `plot` (drawing, SVG or PNG),
+//! `legend` (legends and where they go) and `raster` (the bundled font, PNG and GIF
+//! encoding); `error` the one error type and its exit codes.
 
 mod args;
 mod cli;
 mod cmd;
 mod error;
 mod figures;
+mod legend;
 mod outfile;
 mod output;
 mod plot;
+mod raster;
 
 use std::process::ExitCode;
 

@@ -12,13 +12,13 @@ use serde_json::json;
 use crate::args::{joint_vector, joint_vector_or_zero, load_robot, robot_file, task_vector};
 use crate::cli::{IkArgs, Preset};
 use crate::error::CliError;
-use crate::figures::{TargetMark, ik_figure, ik_trajectory_csv};
+use crate::figures::{TargetMark, error_text, ik_figure, ik_trajectory_csv, write_figure};
 use crate::outfile::{check_outputs, write_atomic};
 use crate::output::{
     check_finite, check_finite_rows, diag, emit, g, ik_status_text, json_text, matrix_text, robot_line, transform_rows,
     vector_text,
 };
-use crate::plot::arm_svg;
+use crate::plot::{self, Format};
 
 /// What overflows when an IK result is not finite.
 const INPUTS: &str = "the target, --q0, --q-des or the robot's lengths";
@@ -177,11 +177,9 @@ pub fn run(args: &IkArgs) -> Result<(), CliError> {
         write_atomic(path, csv.as_bytes())?;
     }
     if let Some(path) = &args.plot {
-        let sub = format!("{}; ‖e‖ = {:.3e}", ik_status_text(&r), r.error.norm);
+        let sub = format!("{}; {}", ik_status_text(&r), error_text(&r.error, &opts.tolerance));
         let fig = ik_figure(&robot, &rows, &r.q, mark, format!("{}: inverse kinematics", robot.name()), sub)?;
-        let svg =
-            arm_svg(&fig, 900, 760).map_err(|m| CliError::Plot { path: path.display().to_string(), message: m })?;
-        write_atomic(path, svg.as_bytes())?;
+        write_figure(path, plot::arm(&fig, 900, 760, Format::for_path(path)))?;
     }
 
     let text = if args.json {

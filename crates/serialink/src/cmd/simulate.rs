@@ -1,5 +1,5 @@
 //! `serialink simulate ROBOT [--q0 Q] [--qd0 QD] --duration S --dt S [--integrator …]
-//! [--torque …] [--csv FILE] [--plot FILE.svg] [--json]`: forward dynamics integrated over time.
+//! [--torque …] [--csv FILE] [--plot FILE.svg|FILE.png] [--json]`: forward dynamics integrated over time.
 
 use std::fmt::Write as _;
 use std::io::{IsTerminal, Write as _};
@@ -19,10 +19,10 @@ use crate::args::{
 };
 use crate::cli::{IntegratorArg, SimulateArgs};
 use crate::error::CliError;
-use crate::figures::trajectory_panels;
-use crate::outfile::{AtomicFile, check_outputs, write_atomic};
+use crate::figures::{trajectory_panels, write_figure};
+use crate::outfile::{AtomicFile, check_outputs};
 use crate::output::{check_finite, clean, diag, emit, fixed, g, json_text, robot_line, vector_text};
-use crate::plot::chart_svg;
+use crate::plot::{self, Format};
 
 /// What overflows when a simulated quantity is not finite at the first step.
 const INPUTS: &str = "--q0, --qd0, the torques, the gains or --dt";
@@ -368,9 +368,8 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
             traj.push_sample(&last.sample());
         }
         let title = format!("{}: {} with {}, Δt = {} s", robot.name(), law, opts.integrator.name(), g(dt));
-        let svg = chart_svg(&title, &trajectory_panels(&traj, robot.name()), 960, 420)
-            .map_err(|m| CliError::Plot { path: path.display().to_string(), message: m })?;
-        write_atomic(path, svg.as_bytes())?;
+        let panels = trajectory_panels(&traj, robot.name());
+        write_figure(path, plot::chart(&title, &panels, 960, 420, Format::for_path(path)))?;
     }
     let status = if diverged.is_some() { "diverged" } else { "finished" };
     let text = if args.json {

@@ -197,22 +197,30 @@ fn simulate_writes_csv_and_figure() {
 
 #[test]
 fn demo_writes_every_figure_csv_and_the_report() {
+    // the default --format both: every figure as PNG and SVG, animations as GIF and SVG
     let out = tmp("demo");
     let _ = std::fs::remove_dir_all(&out);
     ok(&["demo", "--quick", "--out", out.to_str().unwrap()]);
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     for name in ["ik_R", "ik_C", "ik_S", "ik_half_heart", "ik_E_secondary_off", "ik_F_secondary_on", "ik_convergence"] {
         assert!(out.join(format!("{name}.svg")).exists() && out.join(format!("{name}.csv")).exists(), "{name}");
+        assert_eq!(png_size(&out.join(format!("{name}.png"))).0, 1600, "{name}");
+        assert!(report.contains(&format!("]({name}.png)")), "report shows no PNG of {name}");
         assert!(report.contains(&format!("]({name}.svg)")), "report lacks {name}");
     }
     for name in ["pendulum1", "pendulum3"] {
         for f in [format!("{name}_joints.svg"), format!("{name}_energy.svg"), format!("{name}.csv")] {
             assert!(out.join(&f).exists(), "{f}");
         }
+        for f in [format!("{name}_joints.png"), format!("{name}_energy.png")] {
+            assert_eq!(png_size(&out.join(&f)).0, 1600, "{f}");
+        }
     }
-    for f in ["pendulum3_animation.svg", "ik_R_animation.svg"] {
-        let svg = std::fs::read_to_string(out.join(f)).unwrap();
+    for f in ["pendulum3_animation", "ik_R_animation"] {
+        let svg = std::fs::read_to_string(out.join(format!("{f}.svg"))).unwrap();
         assert!(svg.contains("<animate attributeName=\"points\""), "{f}");
+        assert!(gif_frames(&out.join(format!("{f}.gif"))) > 10, "{f}");
+        assert!(report.contains(&format!("]({f}.gif)")), "report shows no GIF of {f}");
     }
     // every embedded figure and linked CSV exists
     for piece in report.split("](").skip(1) {

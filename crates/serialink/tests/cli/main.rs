@@ -1,11 +1,12 @@
 //! The `serialink` binary, run as a user runs it, one module per area: every command's happy
 //! path and `--json` against the reference data, user errors (exit code 2), output-path
 //! safety, results that overflow, crashes and hangs, exit codes and messages, the
-//! documentation's promises, and a property test over random argument vectors.
+//! documentation's promises, PNG/GIF/SVG figures, and a property test over random argument vectors.
 
 mod crashes;
 mod docs;
 mod exit_codes;
+mod figures;
 mod fuzz;
 mod happy_paths;
 mod non_finite;
@@ -188,3 +189,25 @@ fn entries(dir: &Path) -> Vec<String> {
 const TWO_LINK_TOML: &str = "name = \"two\"\n[[joints]]\na = 1.0\nmass = 1.0\ncom = [-0.5, 0.0, 0.0]\n\
                              inertia = [0.1, 0.1, 0.1]\n[[joints]]\na = 1.0\nmass = 1.0\n\
                              com = [-0.5, 0.0, 0.0]\ninertia = [0.1, 0.1, 0.1]\n";
+
+/// The size of a PNG file, after checking its signature; the image must decode.
+fn png_size(path: &Path) -> (u32, u32) {
+    let bytes = std::fs::read(path).unwrap();
+    assert!(bytes.starts_with(b"\x89PNG\r\n\x1a\n"), "{} is no PNG", path.display());
+    let mut reader = png::Decoder::new(std::io::Cursor::new(bytes)).read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    (info.width, info.height)
+}
+
+/// The number of frames of a GIF file, after checking its signature; every frame must decode.
+fn gif_frames(path: &Path) -> usize {
+    let bytes = std::fs::read(path).unwrap();
+    assert!(bytes.starts_with(b"GIF89a"), "{} is no GIF", path.display());
+    let mut d = gif::DecodeOptions::new().read_info(std::io::Cursor::new(bytes)).unwrap();
+    let mut n = 0;
+    while d.read_next_frame().unwrap().is_some() {
+        n += 1;
+    }
+    n
+}
