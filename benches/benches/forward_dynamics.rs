@@ -11,64 +11,22 @@ use fdyn_sim::{
     fd_rnea_columns_unchecked,
 };
 use rnea_dynamics::{DynamicsWorkspace, aba_unchecked};
-use serialink_benches::{BENCH_ROBOTS, robot, states};
+use serialink_benches::{BENCH_ROBOTS, robot, state_group, states};
 use std::hint::black_box;
 
 /// Gravity and reflected rotor inertia, no friction: the model of Pinocchio's `aba`.
 const OPTS: RneaOptions = RneaOptions { gravity: true, friction: false, motors: Motors::Model };
 
 fn bench(c: &mut Criterion) {
-    let mut g = c.benchmark_group("fd_rnea_columns");
-    for name in BENCH_ROBOTS {
-        let r = robot(name);
-        let s = states(&r, 1);
-        let mut ws = FdWorkspace::new(&r);
-        let mut k = 0;
-        g.bench_function(*name, |b| {
-            b.iter(|| {
-                k = (k + 1) % s.q.len();
-                black_box(fd_rnea_columns_unchecked(
-                    &r,
-                    &mut ws,
-                    black_box(&s.q[k]),
-                    black_box(&s.qd[k]),
-                    &s.qdd[k],
-                    OPTS,
-                ));
-            });
-        });
-    }
-    g.finish();
-
-    let mut g = c.benchmark_group("fd_crba");
-    for name in BENCH_ROBOTS {
-        let r = robot(name);
-        let s = states(&r, 1);
-        let mut ws = FdWorkspace::new(&r);
-        let mut k = 0;
-        g.bench_function(*name, |b| {
-            b.iter(|| {
-                k = (k + 1) % s.q.len();
-                black_box(fd_crba_unchecked(&r, &mut ws, black_box(&s.q[k]), black_box(&s.qd[k]), &s.qdd[k], OPTS));
-            });
-        });
-    }
-    g.finish();
-
-    let mut g = c.benchmark_group("fd_aba");
-    for name in BENCH_ROBOTS {
-        let r = robot(name);
-        let s = states(&r, 1);
-        let mut ws = DynamicsWorkspace::new(&r);
-        let mut k = 0;
-        g.bench_function(*name, |b| {
-            b.iter(|| {
-                k = (k + 1) % s.q.len();
-                black_box(aba_unchecked(&r, &mut ws, black_box(&s.q[k]), black_box(&s.qd[k]), &s.qdd[k], OPTS));
-            });
-        });
-    }
-    g.finish();
+    state_group(c, "fd_rnea_columns", BENCH_ROBOTS, FdWorkspace::new, |r, ws, s, k| {
+        black_box(fd_rnea_columns_unchecked(r, ws, black_box(&s.q[k]), black_box(&s.qd[k]), &s.qdd[k], OPTS));
+    });
+    state_group(c, "fd_crba", BENCH_ROBOTS, FdWorkspace::new, |r, ws, s, k| {
+        black_box(fd_crba_unchecked(r, ws, black_box(&s.q[k]), black_box(&s.qd[k]), &s.qdd[k], OPTS));
+    });
+    state_group(c, "fd_aba", BENCH_ROBOTS, DynamicsWorkspace::new, |r, ws, s, k| {
+        black_box(aba_unchecked(r, ws, black_box(&s.q[k]), black_box(&s.qd[k]), &s.qdd[k], OPTS));
+    });
 
     let mut g = c.benchmark_group("simulate_rk4_1s_1khz");
     g.sample_size(10);

@@ -4,6 +4,7 @@
 use dh_model::{ModelError, Robot};
 use proptest::prelude::*;
 use proptest::test_runner::Config;
+use test_kit::mutate;
 
 /// Valid robot files to mutate: every built-in written as TOML and as JSON, plus a reference
 /// file as it is kept in the repository.
@@ -100,89 +101,31 @@ fn edit_strategy() -> impl Strategy<Value = Edit> {
     ]
 }
 
-/// Byte offset of relative position `at`, moved back to a character boundary.
-fn offset(text: &str, at: f64) -> usize {
-    let mut i = ((text.len() as f64) * at) as usize;
-    while i > 0 && !text.is_char_boundary(i) {
-        i -= 1;
-    }
-    i.min(text.len())
-}
-
-/// Byte ranges of the numbers in `text`.
-fn numbers(text: &str) -> Vec<(usize, usize)> {
-    let b = text.as_bytes();
-    let mut out = Vec::new();
-    let mut i = 0;
-    while i < b.len() {
-        let starts = b[i].is_ascii_digit() || (b[i] == b'-' && b.get(i + 1).is_some_and(u8::is_ascii_digit));
-        if starts {
-            let s = i;
-            i += 1;
-            while i < b.len() && (b[i].is_ascii_digit() || matches!(b[i], b'.' | b'e' | b'E' | b'-' | b'+')) {
-                i += 1;
-            }
-            out.push((s, i));
-        } else {
-            i += 1;
-        }
-    }
-    out
-}
-
 fn apply(text: &str, edit: &Edit) -> String {
     let mut t = text.to_string();
     match *edit {
-        Edit::Delete { at, len } => {
-            let s = offset(&t, at);
-            let mut e = (s + len).min(t.len());
-            while !t.is_char_boundary(e) {
-                e += 1;
-            }
-            t.replace_range(s..e, "");
-        }
-        Edit::Insert { at, text } => t.insert_str(offset(&t, at), text),
+        Edit::Delete { at, len } => mutate::delete(&mut t, at, len),
+        Edit::Insert { at, text } => mutate::insert(&mut t, at, text),
         Edit::Replace { at, with } => {
-            let s = offset(&t, at);
+            let s = mutate::offset(&t, at);
             if let Some(c) = t[s..].chars().next() {
                 t.replace_range(s..s + c.len_utf8(), with.encode_utf8(&mut [0; 4]));
             }
         }
         Edit::Number { which, with } => {
-            let nums = numbers(&t);
-            if !nums.is_empty() {
-                let (s, e) = nums[which % nums.len()];
-                t.replace_range(s..e, with);
-            }
+            let nums = mutate::numbers(&t);
+            mutate::replace_nth(&mut t, &nums, which, with);
         }
         Edit::DropKey { which } => {
             let lines: Vec<&str> = t.lines().collect();
             let keyed: Vec<usize> =
                 (0..lines.len()).filter(|&i| lines[i].contains('=') || lines[i].contains("\": ")).collect();
             if !keyed.is_empty() {
-                let drop = keyed[which % keyed.len()];
-                t = lines
-                    .iter()
-                    .enumerate()
-                    .filter(|&(i, _)| i != drop)
-                    .map(|(_, l)| *l)
-                    .collect::<Vec<_>>()
-                    .join("\n");
+                t = mutate::drop_line(&t, keyed[which % keyed.len()]);
             }
         }
-        Edit::DuplicateLine { which } => {
-            let lines: Vec<&str> = t.lines().collect();
-            if !lines.is_empty() {
-                let k = which % lines.len();
-                let mut out: Vec<&str> = lines[..=k].to_vec();
-                out.extend_from_slice(&lines[k..]);
-                t = out.join("\n");
-            }
-        }
-        Edit::Truncate { keep } => {
-            let s = offset(&t, keep);
-            t.truncate(s);
-        }
+        Edit::DuplicateLine { which } => t = mutate::duplicate_line(&t, which),
+        Edit::Truncate { keep } => mutate::truncate(&mut t, keep),
     }
     t
 }

@@ -4,6 +4,7 @@
 use dh_model::{Convention, Robot, UrdfOptions};
 use proptest::prelude::*;
 use proptest::test_runner::Config;
+use test_kit::mutate;
 
 /// URDFs to mutate, each with the tip to ask for: the URDF reference files and URDFs exported
 /// from DH robots with rotors (so that the `<serialink:…>` elements get mutated too).
@@ -117,93 +118,22 @@ fn edit_strategy() -> impl Strategy<Value = Edit> {
     ]
 }
 
-/// Byte offset of relative position `at`, moved back to a character boundary.
-fn offset(text: &str, at: f64) -> usize {
-    let mut i = ((text.len() as f64) * at) as usize;
-    while i > 0 && !text.is_char_boundary(i) {
-        i -= 1;
-    }
-    i.min(text.len())
-}
-
-/// Byte ranges of the numbers in `text`.
-fn numbers(text: &str) -> Vec<(usize, usize)> {
-    let b = text.as_bytes();
-    let mut out = Vec::new();
-    let mut i = 0;
-    while i < b.len() {
-        let starts = b[i].is_ascii_digit() || (b[i] == b'-' && b.get(i + 1).is_some_and(u8::is_ascii_digit));
-        if starts {
-            let s = i;
-            i += 1;
-            while i < b.len() && (b[i].is_ascii_digit() || matches!(b[i], b'.' | b'e' | b'E' | b'-' | b'+')) {
-                i += 1;
-            }
-            out.push((s, i));
-        } else {
-            i += 1;
-        }
-    }
-    out
-}
-
-/// Byte ranges of the attribute values (`"…"`) in `text`.
-fn attributes(text: &str) -> Vec<(usize, usize)> {
-    let quotes: Vec<usize> = text.match_indices('"').map(|(i, _)| i).collect();
-    quotes.chunks_exact(2).map(|q| (q[0] + 1, q[1])).collect()
-}
-
-fn replace_nth(t: &mut String, ranges: &[(usize, usize)], which: usize, with: &str) {
-    if !ranges.is_empty() {
-        let (s, e) = ranges[which % ranges.len()];
-        t.replace_range(s..e, with);
-    }
-}
-
-fn lines_edit(t: &str, which: usize, duplicate: bool) -> String {
-    let lines: Vec<&str> = t.lines().collect();
-    if lines.is_empty() {
-        return t.to_string();
-    }
-    let k = which % lines.len();
-    let mut out: Vec<&str> = Vec::with_capacity(lines.len() + 1);
-    for (i, l) in lines.iter().enumerate() {
-        if i != k || duplicate {
-            out.push(l);
-        }
-        if i == k && duplicate {
-            out.push(l);
-        }
-    }
-    out.join("\n")
-}
-
 fn apply(text: &str, edit: &Edit) -> String {
     let mut t = text.to_string();
     match *edit {
-        Edit::Delete { at, len } => {
-            let s = offset(&t, at);
-            let mut e = (s + len).min(t.len());
-            while !t.is_char_boundary(e) {
-                e += 1;
-            }
-            t.replace_range(s..e, "");
-        }
-        Edit::Insert { at, text } => t.insert_str(offset(&t, at), text),
+        Edit::Delete { at, len } => mutate::delete(&mut t, at, len),
+        Edit::Insert { at, text } => mutate::insert(&mut t, at, text),
         Edit::Number { which, with } => {
-            let r = numbers(&t);
-            replace_nth(&mut t, &r, which, with);
+            let r = mutate::numbers(&t);
+            mutate::replace_nth(&mut t, &r, which, with);
         }
         Edit::Attribute { which, with } => {
-            let r = attributes(&t);
-            replace_nth(&mut t, &r, which, with);
+            let r = mutate::quoted(&t);
+            mutate::replace_nth(&mut t, &r, which, with);
         }
-        Edit::DropLine { which } => t = lines_edit(&t, which, false),
-        Edit::DuplicateLine { which } => t = lines_edit(&t, which, true),
-        Edit::Truncate { keep } => {
-            let s = offset(&t, keep);
-            t.truncate(s);
-        }
+        Edit::DropLine { which } => t = mutate::drop_line(&t, which),
+        Edit::DuplicateLine { which } => t = mutate::duplicate_line(&t, which),
+        Edit::Truncate { keep } => mutate::truncate(&mut t, keep),
     }
     t
 }
@@ -267,7 +197,7 @@ fn seeds_load_and_edits_break_them_sometimes() {
         }
         for with in ATTRIBUTES {
             let mut t = text.clone();
-            replace_nth(&mut t, &attributes(text), 7, with);
+            mutate::replace_nth(&mut t, &mutate::quoted(text), 7, with);
             let opts = UrdfOptions { tip: tip.clone(), ..UrdfOptions::default() };
             broken += usize::from(Robot::from_urdf_str(&t, &opts).is_err());
         }

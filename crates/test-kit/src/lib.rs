@@ -14,6 +14,7 @@
 //! * [`CountingAllocator`] and [`count_allocations`]: the proof that an algorithm does not
 //!   allocate; a test binary installs the allocator in one line.
 //! * [`random`]: seeded random robots, configurations and vectors ([`SplitMix64`]).
+//! * [`mutate`]: the text edits of the loaders' fuzz-style property tests.
 //!
 //! # Layering
 //!
@@ -46,6 +47,7 @@
 #![warn(missing_docs)]
 
 mod alloc;
+pub mod mutate;
 #[cfg(feature = "algorithms")]
 pub mod quantity;
 pub mod random;
