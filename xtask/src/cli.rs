@@ -12,11 +12,13 @@ usage: cargo xtask <command> [options]
 commands:
   validate [--reference DIR] [--json FILE] [--allow-missing] [--no-checks]
       Compares every quantity of every reference file (*.json in DIR, default
-      tests/data/reference/) with the workspace's algorithms, then runs the cross-crate
-      checks on the built-in and seeded random robots. Prints one table; exits non-zero
+      tests/data/reference/) with the workspace's algorithms, then every quantity of the
+      URDF reference data (tests/data/urdf: each URDF and the DH file exported from it),
+      then runs the cross-crate checks on the built-in and seeded random robots. Prints
+      one table; exits non-zero
       on any FAIL, unreadable file or MISSING row (a reference key the workspace cannot
       compute: never a pass). --allow-missing: MISSING rows are reported but do not fail
-      the run. --no-checks: reference files only. --json FILE writes the same rows as JSON.
+      the run. --no-checks: the reference files of DIR only. --json FILE writes the same rows as JSON.
   bench [--quick] [--filter PATTERN] [--report-only] [--anchors FILE]
       Runs the criterion benchmarks of benches/ (`cargo bench -p serialink-benches`) and
       writes target/bench/report.json, report.md and SVG plots. --quick: short warm-up and

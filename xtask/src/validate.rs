@@ -12,6 +12,7 @@ mod checks;
 mod energy;
 mod reference;
 mod row;
+mod urdf;
 
 use std::path::{Path, PathBuf};
 
@@ -25,6 +26,7 @@ pub use energy::{kinetic_energy_by_bodies, potential_energy};
 pub use reference::{REFERENCE_TOLERANCE, compare_file, quantity_keys, validate_file};
 pub use row::{ErrorStats, Row, Status, table};
 pub use test_kit::reference::KNOWN_QUANTITIES;
+pub use urdf::{validate_urdf, validate_urdf_dir};
 
 use crate::XtaskError;
 use crate::cli::ValidateArgs;
@@ -34,7 +36,7 @@ use crate::cli::ValidateArgs;
 pub struct ValidateOptions {
     /// Directory whose `*.json` files are reference files.
     pub reference_dir: PathBuf,
-    /// Run the cross-crate checks as well.
+    /// Run the URDF reference data (`tests/data/urdf`) and the cross-crate checks as well.
     pub checks: bool,
 }
 
@@ -59,7 +61,7 @@ pub struct Counts {
 /// The rows of one validation run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Report {
-    /// Reference rows (file by file, sorted by name), then check rows.
+    /// Reference rows (file by file, sorted by name), then URDF reference rows, then check rows.
     pub rows: Vec<Row>,
 }
 
@@ -126,6 +128,7 @@ pub fn validate(opts: &ValidateOptions) -> Result<Report, XtaskError> {
         rows.extend(validate_file(path));
     }
     if opts.checks {
+        rows.extend(validate_urdf());
         rows.extend(run_checks());
     }
     Ok(Report { rows })

@@ -2,8 +2,9 @@
 
 use std::path::Path;
 
-use dh_model::{ModelError, Robot};
+use dh_model::{Convention, ModelError, Robot, UrdfError, UrdfOptions, UrdfReport};
 
+use crate::cli::{ConventionArg, RobotArgs, UrdfArgs};
 use crate::error::CliError;
 
 /// Whether a ROBOT argument names a file: it contains a path separator or ends in `.toml`,
@@ -38,6 +39,90 @@ pub fn load_robot(arg: &str) -> Result<Robot, CliError> {
         )),
         other => CliError::Robot(other),
     })
+}
+
+/// Whether a ROBOT argument names a URDF file: a file ([`names_a_file`]) whose extension is
+/// `.urdf` (any case).
+#[must_use]
+pub fn is_urdf(arg: &str) -> bool {
+    names_a_file(arg) && Path::new(arg).extension().is_some_and(|e| e.eq_ignore_ascii_case("urdf"))
+}
+
+/// A robot read from ROBOT, with the report of the URDF load when ROBOT is a URDF file.
+#[derive(Debug, Clone)]
+pub struct LoadedRobot {
+    /// The DH robot.
+    pub robot: Robot,
+    /// What the URDF load merged and locked (`None`: not a URDF).
+    pub urdf: Option<UrdfReport>,
+}
+
+impl UrdfArgs {
+    /// The flags given, as they are written (`--tip`, …), for the message that they apply to
+    /// URDF files only.
+    fn given(&self) -> Vec<&'static str> {
+        [("--tip", self.tip.is_some()), ("--root", self.root.is_some()), ("--convention", self.convention.is_some())]
+            .into_iter()
+            .filter_map(|(flag, given)| given.then_some(flag))
+            .collect()
+    }
+
+    /// The library's options: the links given, the convention (default modified).
+    #[must_use]
+    pub fn options(&self) -> UrdfOptions {
+        UrdfOptions {
+            root: self.root.clone(),
+            tip: self.tip.clone(),
+            convention: match self.convention {
+                Some(ConventionArg::Standard) => Convention::Standard,
+                Some(ConventionArg::Modified) | None => Convention::Modified,
+            },
+        }
+    }
+}
+
+/// Loads ROBOT as [`load_robot`] does, and a `.urdf` file ([`is_urdf`]) as the chain `urdf`
+/// asks for. The URDF flags with any other ROBOT are a usage error.
+///
+/// # Errors
+/// Those of [`load_robot`]; [`CliError::Usage`] for URDF flags on a robot that is no URDF;
+/// [`CliError::Urdf`]/[`CliError::UrdfFile`] with the library's message for a URDF that
+/// does not load.
+pub fn load_robot_with(arg: &str, urdf: &UrdfArgs) -> Result<LoadedRobot, CliError> {
+    if !is_urdf(arg) {
+        let given = urdf.given();
+        if !given.is_empty() {
+            let what = if names_a_file(arg) { "a DH robot file" } else { "a built-in robot" };
+            return Err(CliError::Usage(format!(
+                "{} appl{} to URDF files only (a ROBOT ending in .urdf); `{arg}` is {what}",
+                given.join(", "),
+                if given.len() == 1 { "ies" } else { "y" }
+            )));
+        }
+        return Ok(LoadedRobot { robot: load_robot(arg)?, urdf: None });
+    }
+    let import = dh_model::load_urdf(arg, &urdf.options()).map_err(|e| match e {
+        // it names the path itself
+        UrdfError::Io { .. } => CliError::Urdf(e),
+        other => CliError::UrdfFile { path: arg.to_string(), source: other },
+    })?;
+    Ok(LoadedRobot { robot: import.robot, urdf: Some(import.report) })
+}
+
+impl RobotArgs {
+    /// The robot ([`load_robot_with`]).
+    ///
+    /// # Errors
+    /// As [`load_robot_with`].
+    pub fn load(&self) -> Result<Robot, CliError> {
+        load_robot_with(&self.robot, &self.urdf).map(|l| l.robot)
+    }
+
+    /// The robot file read, if ROBOT names one ([`robot_file`]).
+    #[must_use]
+    pub fn file(&self) -> Option<&Path> {
+        robot_file(&self.robot)
+    }
 }
 
 /// The most joints `dynamics` and `simulate` take: both build n×n matrices (M, the Coriolis

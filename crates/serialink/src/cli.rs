@@ -48,14 +48,54 @@ pub enum Command {
     Simulate(SimulateArgs),
     /// Reproduce every experiment of the seed report with figures, CSV data and report.md.
     Demo(DemoArgs),
+    /// Convert a robot: a URDF to a DH robot file (TOML or JSON), a DH robot file or built-in to a URDF.
+    Convert(ConvertArgs),
+}
+
+/// ROBOT, and for a `.urdf` ROBOT which chain to read and in which DH convention: flattened
+/// into every command that takes ROBOT.
+#[derive(Debug, Clone, Args)]
+pub struct RobotArgs {
+    #[arg(value_name = "ROBOT", help = ROBOT_HELP)]
+    pub robot: String,
+    #[command(flatten)]
+    pub urdf: UrdfArgs,
+}
+
+/// The DH conventions a URDF is extracted in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ConventionArg {
+    /// Standard DH: A_i = Rz(θ)·Tz(d)·Tx(a)·Rx(α), frame {i} on joint i+1's axis.
+    Standard,
+    /// Modified DH (Craig): A_i = Tx(a)·Rx(α)·Rz(θ)·Tz(d), frame {i} on joint i's own axis.
+    Modified,
+}
+
+/// The help heading of the URDF flags.
+const URDF_HEADING: &str = "URDF options (a .urdf ROBOT only)";
+
+/// How a URDF file is read (a usage error with any other robot).
+#[derive(Debug, Clone, Default, Args)]
+pub struct UrdfArgs {
+    /// Tip link of the chain: its frame is the end effector (default: the single leaf link of
+    /// the tree; with several leaves the error lists them).
+    #[arg(long, value_name = "LINK", help_heading = URDF_HEADING)]
+    pub tip: Option<String>,
+    /// Root link of the chain: the world frame of T and of gravity (default: the tree's root).
+    #[arg(long, value_name = "LINK", help_heading = URDF_HEADING)]
+    pub root: Option<String>,
+    /// DH convention of the extracted table [default: modified, which keeps each joint's frame
+    /// on its own axis].
+    #[arg(long, value_enum, value_name = "CONVENTION", help_heading = URDF_HEADING)]
+    pub convention: Option<ConventionArg>,
 }
 
 /// `serialink info`.
 #[derive(Debug, Args)]
 #[command(after_help = EXIT_CODES)]
 pub struct InfoArgs {
-    #[arg(value_name = "ROBOT", help = ROBOT_HELP)]
-    pub robot: String,
+    #[command(flatten)]
+    pub robot: RobotArgs,
 }
 
 /// The frame a Jacobian is expressed in.
@@ -71,8 +111,8 @@ pub enum FrameArg {
 #[derive(Debug, Args)]
 #[command(after_help = EXIT_CODES)]
 pub struct FkArgs {
-    #[arg(value_name = "ROBOT", help = ROBOT_HELP)]
-    pub robot: String,
+    #[command(flatten)]
+    pub robot: RobotArgs,
     /// Joint coordinates (rad for revolute, m for prismatic joints), one per joint.
     #[arg(long, value_name = "Q", allow_hyphen_values = true)]
     pub q: String,
@@ -91,8 +131,8 @@ pub struct FkArgs {
 #[derive(Debug, Args)]
 #[command(after_help = EXIT_CODES)]
 pub struct DynamicsArgs {
-    #[arg(value_name = "ROBOT", help = ROBOT_HELP)]
-    pub robot: String,
+    #[command(flatten)]
+    pub robot: RobotArgs,
     /// Joint coordinates q (rad or m).
     #[arg(long, value_name = "Q", allow_hyphen_values = true)]
     pub q: String,
@@ -126,8 +166,8 @@ pub enum Preset {
     after_help = EXIT_CODES
 )]
 pub struct IkArgs {
-    #[arg(value_name = "ROBOT", help = ROBOT_HELP)]
-    pub robot: String,
+    #[command(flatten)]
+    pub robot: RobotArgs,
     /// Target position x,y,z of the end effector (m), world frame.
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
     pub position: Option<String>,
@@ -182,8 +222,8 @@ pub enum IntegratorArg {
 #[derive(Debug, Args)]
 #[command(after_help = EXIT_CODES)]
 pub struct SimulateArgs {
-    #[arg(value_name = "ROBOT", help = ROBOT_HELP)]
-    pub robot: String,
+    #[command(flatten)]
+    pub robot: RobotArgs,
     /// Initial joint coordinates (default: zeros).
     #[arg(long, value_name = "Q", allow_hyphen_values = true)]
     pub q0: Option<String>,
@@ -225,6 +265,38 @@ pub struct SimulateArgs {
     #[arg(long)]
     pub json: bool,
 }
+
+/// `serialink convert`.
+#[derive(Debug, Args)]
+#[command(after_help = CONVERT_HELP)]
+pub struct ConvertArgs {
+    /// The robot to convert: a URDF file, a DH robot file (.toml, .json) or a built-in name
+    /// (the ROBOT rule of the other commands).
+    #[arg(value_name = "IN")]
+    pub input: String,
+    /// The file to write; its extension picks the format: .urdf, .toml or .json.
+    #[arg(value_name = "OUT")]
+    pub output: PathBuf,
+    #[command(flatten)]
+    pub urdf: UrdfArgs,
+    /// Replace OUT if it exists (never the IN file itself).
+    #[arg(long)]
+    pub force: bool,
+}
+
+const CONVERT_HELP: &str = "\
+A URDF is read as its chain root → tip with an exact DH extraction (fixed joints merged,
+joints off the chain locked at 0); the DH file reproduces its poses, Jacobians and dynamics.
+A URDF written from a DH robot has one link per DH frame; rotor inertias and masses, gear
+ratios and motor-side friction go into <serialink:drive> elements that other URDF loaders
+ignore (they read the rigid model and <dynamics>): the command says so on stderr.
+
+Exit codes:
+  0  success
+  2  bad input or an I/O error: one message on stderr, nothing written
+
+OUT is written atomically (a temporary file renamed at the end), never through a symbolic
+link, never over IN, and never over an existing file without --force.";
 
 /// `serialink demo`.
 #[derive(Debug, Args)]

@@ -1,6 +1,6 @@
 //! The one error type of the command line; each variant says what went wrong and where.
 
-use dh_model::ModelError;
+use dh_model::{ModelError, UrdfError};
 use thiserror::Error;
 
 /// Everything a `serialink` command can fail with.
@@ -16,6 +16,18 @@ pub enum CliError {
         /// What is wrong with it.
         source: ModelError,
     },
+    /// A URDF file that does not load as the chain asked for; `path` is the file, the URDF
+    /// error names the element (link, joint, attribute) or lists the links to choose from.
+    #[error("URDF file `{path}`: {source}")]
+    UrdfFile {
+        /// The file as given on the command line.
+        path: String,
+        /// What is wrong with it.
+        source: UrdfError,
+    },
+    /// A URDF file that cannot be read (the message names the path).
+    #[error("{0}")]
+    Urdf(UrdfError),
     /// An unknown built-in name (the message lists the known ones).
     #[error("{0}")]
     Robot(ModelError),

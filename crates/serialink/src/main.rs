@@ -8,7 +8,12 @@
 //! serialink ik ROBOT (--position X,Y,Z [--rpy R,P,Y] | --planar X,Y,PHI | --target-q Q) [...]
 //! serialink simulate ROBOT --duration S --dt S [...] [--csv FILE] [--plot FILE.svg|FILE.png] [--json]
 //! serialink demo [--out DIR] [--force] [--format png|svg|both]
+//! serialink convert IN OUT [--tip LINK] [--root LINK] [--convention standard|modified] [--force]
 //! ```
+//!
+//! Every command that takes ROBOT takes a `.urdf` file too, with `--tip LINK`, `--root LINK`
+//! and `--convention standard|modified` (default modified) choosing the chain and the DH
+//! convention of its exact extraction; these flags on any other robot are a usage error.
 //!
 //! # Arguments
 //! ROBOT is a robot file when it contains a path separator or ends in `.toml`, `.json` or
@@ -33,7 +38,7 @@
 //!
 //! # Code map
 //! One module per subcommand under `cmd/` (`info`, `fk`, `dynamics`, `ik`, `simulate`,
-//! `demo`); none uses another. What several share: `args` (robots and vectors from the
+//! `demo`, `convert`); none uses another. What several share: `args` (robots and vectors from the
 //! command line), `output` (text and JSON, stdout and stderr), `outfile` (safe, atomic output
 //! files), `figures` (figures and the CSV behind them), `plot` (drawing, SVG or PNG),
 //! `legend` (legends and where they go) and `raster` (the bundled font, PNG and GIF
@@ -79,6 +84,7 @@ fn main() -> ExitCode {
         Command::Ik(a) => cmd::ik::run(&a),
         Command::Simulate(a) => cmd::simulate::run(&a),
         Command::Demo(a) => cmd::demo::run(&a),
+        Command::Convert(a) => cmd::convert::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

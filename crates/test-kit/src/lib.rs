@@ -7,6 +7,8 @@
 //!   mismatched lengths never pass.
 //! * [`reference`]: the reference files (`tests/data/reference/*.json`, read by dh-model's
 //!   reader), every case of every file, and failure messages that name file, case and key.
+//! * [`urdf`]: the URDF reference data (`tests/data/urdf/*.json`: each file's URDF, tip link
+//!   and cases, read as reference cases for the same key map).
 //! * [`quantity`] (feature `algorithms`): the map from a reference key (`T`, `J`, `tau`,
 //!   `M_rigid`, `qdd_fd` …) to the call that computes it — one function,
 //!   [`quantity::Evaluator::compute_via`], shared by the reference tests of the crates,
@@ -26,8 +28,8 @@
 //! * A **unit test** (`#[cfg(test)]` inside `src/`) is a second compilation of its crate, so
 //!   a type of that crate seen through this one is a *different* type there.
 //!
-//! Hence two layers. The root — relative error, [`reference`] iteration, the allocator,
-//! [`random`] — is built on linalg and dh-model only, which sit below every algorithm crate;
+//! Hence two layers. The root — relative error, [`reference`] and [`urdf`] iteration, the
+//! allocator, [`random`] — is built on linalg and dh-model only, which sit below every algorithm crate;
 //! unit tests of kinematics, rnea-dynamics, ik-solver and fdyn-sim may use it (dh-model's and
 //! linalg's own unit tests may use only the parts that carry none of their types).
 //! [`quantity`] calls kinematics, rnea-dynamics and fdyn-sim; it exists only with the feature
@@ -51,6 +53,7 @@ pub mod quantity;
 pub mod random;
 pub mod reference;
 mod rel;
+pub mod urdf;
 
 pub use alloc::{Allocations, CountingAllocator, count_allocations};
 pub use random::{

@@ -199,12 +199,25 @@ pub fn load_urdf_str(text: &str, opts: &UrdfOptions) -> Result<UrdfImport, UrdfE
 
 /// Loads the chain of `opts` from a URDF file, with a report of the load.
 ///
+/// The file is read as robot files are: only a regular file (a directory, a FIFO or a device
+/// is refused before it is opened, since reading it may block or never end) of at most
+/// 64 MiB, UTF-8 text.
+///
 /// # Errors
 /// [`UrdfError::Io`], then as [`load_urdf_str`].
 pub fn load_urdf(path: impl AsRef<Path>, opts: &UrdfOptions) -> Result<UrdfImport, UrdfError> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| UrdfError::Io { path: path.display().to_string(), message: e.to_string() })?;
+    let shown = path.display().to_string();
+    let text = crate::file::read_text(path).map_err(|e| match e {
+        crate::ModelError::Io { path, message } => UrdfError::Io { path, message },
+        crate::ModelError::NotRegularFile { kind, .. } => {
+            UrdfError::Io { path: shown.clone(), message: format!("not a regular file ({kind})") }
+        }
+        crate::ModelError::FileTooLarge { limit, .. } => {
+            UrdfError::Io { path: shown.clone(), message: format!("larger than the {} MiB limit", limit >> 20) }
+        }
+        other => UrdfError::Io { path: shown.clone(), message: other.to_string() },
+    })?;
     load_urdf_str(&text, opts)
 }
 

@@ -13,7 +13,7 @@ use rnea_dynamics::{
 };
 use serde_json::json;
 
-use crate::args::{joint_vector, load_robot, require_dense_size};
+use crate::args::{joint_vector, require_dense_size};
 use crate::cli::DynamicsArgs;
 use crate::error::CliError;
 use crate::output::{check_finite, check_finite_rows, emit, fixed, json_text, matrix_rows, robot_line, section};
@@ -118,7 +118,7 @@ pub fn compute(
 
 /// Runs the command.
 pub fn run(args: &DynamicsArgs) -> Result<(), CliError> {
-    let robot = load_robot(&args.robot)?;
+    let robot = args.robot.load()?;
     let q = joint_vector("q", &args.q, &robot)?;
     let qd = joint_vector("qd", &args.qd, &robot)?;
     let qdd = joint_vector("qdd", &args.qdd, &robot)?;

@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 use kinematics::{KinematicsWorkspace, jacobian, jacobian_ee};
 use serde_json::json;
 
-use crate::args::{joint_vector, load_robot};
+use crate::args::joint_vector;
 use crate::cli::{FkArgs, FrameArg};
 use crate::error::CliError;
 use crate::output::{
@@ -18,7 +18,7 @@ const INPUTS: &str = "the joint coordinates or the robot's lengths";
 
 /// Runs the command.
 pub fn run(args: &FkArgs) -> Result<(), CliError> {
-    let robot = load_robot(&args.robot)?;
+    let robot = args.robot.load()?;
     let q = joint_vector("q", &args.q, &robot)?;
     let mut ws = KinematicsWorkspace::new(&robot);
     let fk_err = |e| CliError::algorithm("forward kinematics", e);

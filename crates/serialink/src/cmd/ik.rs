@@ -9,7 +9,7 @@ use kinematics::end_effector_pose;
 use linalg::{DAffine3, DMat3, DVec3};
 use serde_json::json;
 
-use crate::args::{joint_vector, joint_vector_or_zero, load_robot, robot_file, task_vector};
+use crate::args::{joint_vector, joint_vector_or_zero, task_vector};
 use crate::cli::{IkArgs, Preset};
 use crate::error::CliError;
 use crate::figures::{TargetMark, error_text, ik_figure, ik_trajectory_csv, write_figure};
@@ -132,12 +132,12 @@ fn outside_limits(robot: &Robot, q: &[f64]) -> Vec<usize> {
 
 /// Runs the command.
 pub fn run(args: &IkArgs) -> Result<(), CliError> {
-    let robot = load_robot(&args.robot)?;
+    let robot = args.robot.load()?;
     let outputs: Vec<(&'static str, &std::path::Path)> = [("trajectory", &args.trajectory), ("plot", &args.plot)]
         .into_iter()
         .filter_map(|(flag, p)| p.as_deref().map(|p| (flag, p)))
         .collect();
-    check_outputs(robot_file(&args.robot), &outputs)?;
+    check_outputs(args.robot.file(), &outputs)?;
     let (target, mark, target_text) = target_of(args, &robot)?;
     let q0 = joint_vector_or_zero("q0", args.q0.as_deref(), &robot)?;
     let q_des = args.q_des.as_deref().map(|t| joint_vector("q-des", t, &robot)).transpose()?;

@@ -1,19 +1,56 @@
-//! `serialink info ROBOT`: the DH table, link inertias, drives and load-time warnings.
+//! `serialink info ROBOT`: the DH table, base and tool, joint limits, link inertias, drives and
+//! load-time warnings; for a URDF also the chain and which links were merged or locked.
 
 use std::fmt::Write as _;
 
-use dh_model::{Convention, JointType, Robot, RotorModel};
+use dh_model::{Convention, JointType, Robot, RotorModel, UrdfReport};
 use linalg::DAffine3;
 
-use crate::args::load_robot;
+use crate::args::load_robot_with;
 use crate::cli::InfoArgs;
 use crate::error::CliError;
 use crate::output::{emit, matrix_text, robot_line, transform_rows};
 
 /// Runs the command.
 pub fn run(args: &InfoArgs) -> Result<(), CliError> {
-    let robot = load_robot(&args.robot)?;
-    emit(&describe(&robot))
+    let loaded = load_robot_with(&args.robot.robot, &args.robot.urdf)?;
+    let mut text = describe(&loaded.robot);
+    if let Some(report) = &loaded.urdf {
+        text.push_str(&urdf_section(report));
+    }
+    emit(&text)
+}
+
+/// What a URDF load did: the chain, the URDF joints behind the DH joints, the fixed joints
+/// merged, the joints locked off the chain, and which links ride on which DH link.
+pub fn urdf_section(r: &UrdfReport) -> String {
+    let esc = |x: &str| crate::output::escape_control(x, false).into_owned();
+    let list = |v: &[String]| {
+        if v.is_empty() { "none".to_string() } else { v.iter().map(|x| esc(x)).collect::<Vec<_>>().join(", ") }
+    };
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "\nURDF chain: root link `{}` (frame of T and gravity) → tip link `{}` (the tool frame)",
+        esc(&r.root),
+        esc(&r.tip)
+    );
+    let _ = writeln!(s, "  DH joints 1..{}: {}", r.joints.len(), list(&r.joints));
+    let _ = writeln!(s, "  merged (fixed joints on the chain): {}", list(&r.merged_fixed_joints));
+    let _ = writeln!(s, "  locked at q = 0 (movable joints off the chain): {}", list(&r.locked_joints));
+    let _ = writeln!(s, "  links by the DH link they ride on:");
+    let fixed: Vec<String> = r.links.iter().filter(|(_, b)| b.is_none()).map(|(l, _)| l.clone()).collect();
+    if !fixed.is_empty() {
+        let _ = writeln!(s, "    base (fixed to the root): {}", list(&fixed));
+    }
+    for k in 0..r.joints.len() {
+        let on: Vec<String> = r.links.iter().filter(|(_, b)| *b == Some(k)).map(|(l, _)| l.clone()).collect();
+        let _ = writeln!(s, "    link {}: {}", k + 1, list(&on));
+    }
+    if !r.ignored_links.is_empty() {
+        let _ = writeln!(s, "  ignored (not below the root): {}", list(&r.ignored_links));
+    }
+    s
 }
 
 /// A short form of a number: at most 6 decimals, trailing zeros dropped, tiny values in
@@ -107,6 +144,20 @@ pub fn describe(robot: &Robot) -> String {
         })
         .collect();
     s.push_str(&table(&["j", "name", "type", "a", "alpha", "d", "theta", "offset", "qlim"], &rows));
+
+    if robot.joints().iter().any(|j| j.velocity_limit().is_some() || j.effort_limit().is_some()) {
+        let _ = writeln!(s, "\njoint limits (velocity rad/s or m/s, effort N·m or N; `none`: not given):");
+        let rows: Vec<Vec<String>> = robot
+            .joints()
+            .iter()
+            .enumerate()
+            .map(|(i, j)| {
+                let opt = |v: Option<f64>| v.map_or("none".to_string(), short);
+                vec![(i + 1).to_string(), opt(j.velocity_limit()), opt(j.effort_limit())]
+            })
+            .collect();
+        s.push_str(&table(&["j", "velocity", "effort"], &rows));
+    }
 
     let _ = writeln!(s, "\nlinks (kg, m, kg·m²; com in frame {{i}}, inertia about the com):");
     let rows: Vec<Vec<String>> = robot

@@ -1,6 +1,7 @@
 //! One module per subcommand; none uses another (what they share lives in `crate::args`,
 //! `crate::output`, `crate::figures` and `crate::plot`).
 
+pub mod convert;
 pub mod demo;
 pub mod dynamics;
 pub mod fk;

@@ -14,9 +14,7 @@ use fdyn_sim::{
 };
 use serde_json::json;
 
-use crate::args::{
-    joint_vector, joint_vector_or_zero, load_robot, parse_vector, positive, require_dense_size, robot_file,
-};
+use crate::args::{joint_vector, joint_vector_or_zero, parse_vector, positive, require_dense_size};
 use crate::cli::{IntegratorArg, SimulateArgs};
 use crate::error::CliError;
 use crate::figures::{trajectory_panels, write_figure};
@@ -290,12 +288,12 @@ fn step_count(duration: f64, dt: f64, opts: &SimOptions) -> Result<usize, CliErr
 /// diverges after its first step prints its last sample and exits with code 1; a value that
 /// is not finite at the first step means the inputs overflow (exit code 2, no file written).
 pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
-    let robot = load_robot(&args.robot)?;
+    let robot = args.robot.load()?;
     let outputs: Vec<(&'static str, &Path)> = [("csv", &args.csv), ("plot", &args.plot)]
         .into_iter()
         .filter_map(|(flag, p)| p.as_deref().map(|p| (flag, p)))
         .collect();
-    check_outputs(robot_file(&args.robot), &outputs)?;
+    check_outputs(args.robot.file(), &outputs)?;
     require_dense_size("simulate", &robot)?;
     let q0 = joint_vector_or_zero("q0", args.q0.as_deref(), &robot)?;
     let qd0 = joint_vector_or_zero("qd0", args.qd0.as_deref(), &robot)?;

@@ -1,7 +1,8 @@
 //! The `serialink` binary, run as a user runs it, one module per area: every command's happy
 //! path and `--json` against the reference data, user errors (exit code 2), output-path
 //! safety, results that overflow, crashes and hangs, exit codes and messages, the
-//! documentation's promises, PNG/GIF/SVG figures, and a property test over random argument vectors.
+//! documentation's promises, PNG/GIF/SVG figures, URDF robots and `convert`, and a property
+//! test over random argument vectors.
 
 mod crashes;
 mod docs;
@@ -11,6 +12,7 @@ mod fuzz;
 mod happy_paths;
 mod non_finite;
 mod output_paths;
+mod urdf;
 mod user_errors;
 
 use std::path::{Path, PathBuf};
