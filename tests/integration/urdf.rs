@@ -2,121 +2,55 @@
 //! DH extraction, every quantity, both conventions; round trips DH → URDF → DH and
 //! URDF → DH → URDF → DH; random URDF chains against a direct evaluation of the XML.
 
-use std::path::PathBuf;
-
-use dh_model::{Convention, Robot, RotorModel, UrdfOptions, load_reference, load_urdf};
+use dh_model::{Convention, ReferenceCase, Robot, RotorModel, UrdfOptions, load_reference};
 use fdyn_sim::{FdMethod, FdWorkspace, forward_dynamics};
 use kinematics::{KinematicsWorkspace, forward_kinematics, jacobian};
 use linalg::{DAffine3, DMat3, DVec3, affine_to_rows};
 use proptest::prelude::*;
 use proptest::test_runner::Config;
-use rnea_dynamics::{
-    DynamicsWorkspace, Motors, RneaOptions, coriolis_torques, crba, friction_torques, gravity_torques, kinetic_energy,
-    rnea,
-};
+use rnea_dynamics::{DynamicsWorkspace, Motors, RneaOptions, crba, friction_torques};
 use test_kit::max_rel_err as rel_diff;
+use test_kit::quantity::{Checked, Evaluator, Tol, ways};
 use test_kit::reference::reference_files;
+use test_kit::urdf::{URDF_QUANTITIES, UrdfReference, urdf_dir, urdf_references};
 use test_kit::{RandomRobotOptions, SplitMix64, random_configuration, random_robot, random_vector};
 
 const CONVENTIONS: [Convention; 2] = [Convention::Standard, Convention::Modified];
-
-fn urdf_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("data/urdf")
-}
 
 fn flat(m: linalg::MatRef<'_>) -> Vec<f64> {
     (0..m.nrows()).flat_map(|i| (0..m.ncols()).map(move |j| m[(i, j)])).collect()
 }
 
-/// One quantity by name, computed by the library crates (the reference data's keys).
-struct Eval<'r> {
-    robot: &'r Robot,
-    kin: KinematicsWorkspace,
-    dynamics: DynamicsWorkspace,
-    fd: FdWorkspace,
+/// The URDF reference file `r` loaded as the chain of its values.
+fn load(r: &UrdfReference, convention: Convention) -> Robot {
+    r.load(convention).unwrap_or_else(|e| panic!("{}: {e}", r.urdf.display())).robot
 }
 
-impl<'r> Eval<'r> {
-    fn new(robot: &'r Robot) -> Self {
-        Self {
-            robot,
-            kin: KinematicsWorkspace::new(robot),
-            dynamics: DynamicsWorkspace::new(robot),
-            fd: FdWorkspace::new(robot),
-        }
-    }
-
-    fn get(&mut self, key: &str, q: &[f64], qd: &[f64], qdd: &[f64], tau: &[f64]) -> Vec<f64> {
-        let r = self.robot;
-        match key {
-            "T" => affine_to_rows(forward_kinematics(r, &mut self.kin, q).unwrap()).concat(),
-            "J" => flat(jacobian(r, &mut self.kin, q).unwrap()),
-            "tau" => rnea(r, &mut self.dynamics, q, qd, qdd, RneaOptions::FULL).unwrap().to_vec(),
-            "tau_rigid" => rnea(r, &mut self.dynamics, q, qd, qdd, RneaOptions::RIGID).unwrap().to_vec(),
-            "M" => flat(crba(r, &mut self.dynamics, q, Motors::Model).unwrap()),
-            "M_rigid" => flat(crba(r, &mut self.dynamics, q, Motors::None).unwrap()),
-            "gravity_torque" => gravity_torques(r, &mut self.dynamics, q, Motors::Model).unwrap().to_vec(),
-            "coriolis_torque" => coriolis_torques(r, &mut self.dynamics, q, qd, Motors::Model).unwrap().to_vec(),
-            "kinetic_energy" => vec![kinetic_energy(r, &mut self.dynamics, q, qd, Motors::Model).unwrap()],
-            "qdd_fd" | "qdd_fd_rigid" => {
-                let opts = if key == "qdd_fd" { RneaOptions::FULL } else { RneaOptions::RIGID };
-                forward_dynamics(r, &mut self.fd, FdMethod::Auto, q, qd, tau, opts).unwrap().to_vec()
-            }
-            "friction" => {
-                let mut f = vec![0.0; r.dof()];
-                friction_torques(r, qd, &mut f).unwrap();
-                f
-            }
-            _ => panic!("no computation for {key}"),
-        }
-    }
-}
-
-/// The URDF reference quantities (README of `tests/data/urdf`).
-const URDF_QUANTITIES: &[&str] =
-    &["T", "J", "tau_rigid", "M_rigid", "gravity_torque", "coriolis_torque", "qdd_fd_rigid", "kinetic_energy"];
-
-fn numbers(v: &serde_json::Value) -> Vec<f64> {
-    match v {
-        serde_json::Value::Number(n) => vec![n.as_f64().unwrap()],
-        serde_json::Value::Array(a) => a.iter().flat_map(numbers).collect(),
-        _ => panic!("not numeric: {v}"),
-    }
-}
-
-fn urdf_references() -> Vec<(PathBuf, serde_json::Value)> {
-    let mut v: Vec<PathBuf> = std::fs::read_dir(urdf_dir())
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "json"))
-        .collect();
-    v.sort();
-    v.into_iter().map(|p| (p.clone(), serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap())).collect()
-}
-
-fn load(json: &serde_json::Value, convention: Convention) -> Robot {
-    let path = urdf_dir().join(json["urdf"].as_str().unwrap());
-    let opts = UrdfOptions::default().with_tip(json["tip"].as_str().unwrap()).with_convention(convention);
-    load_urdf(&path, &opts).unwrap().robot
+/// A case of the inputs only, for [`Evaluator::compute`].
+fn inputs(q: Vec<f64>, qd: Vec<f64>, qdd: Vec<f64>, tau_in: Vec<f64>) -> ReferenceCase {
+    ReferenceCase { q, qd, qdd, tau_in, values: Default::default() }
 }
 
 #[test]
 fn urdf_reference_files_every_quantity_in_both_conventions() {
     let mut worst = vec![0.0f64; URDF_QUANTITIES.len()];
     let mut checked = 0;
-    for (path, json) in urdf_references() {
+    for r in urdf_references() {
         for convention in CONVENTIONS {
-            let robot = load(&json, convention);
-            let mut eval = Eval::new(&robot);
-            for (k, c) in json["cases"].as_array().unwrap().iter().enumerate() {
-                let (q, qd, qdd, tau) =
-                    (numbers(&c["q"]), numbers(&c["qd"]), numbers(&c["qdd"]), numbers(&c["tau_in"]));
+            let robot = load(&r, convention);
+            let mut eval = Evaluator::new(&robot);
+            let label = format!("{} {convention:?}", r.name);
+            for case in r.cases(&label, &robot) {
                 for (w, key) in worst.iter_mut().zip(URDF_QUANTITIES) {
-                    let Some(want) = c.get(*key) else { continue };
-                    let e = rel_diff(&eval.get(key, &q, &qd, &qdd, &tau), &numbers(want));
-                    assert!(e < 1e-10, "{} {convention:?} case {k} {key}: {e:e}", path.display());
-                    *w = w.max(e);
-                    checked += 1;
+                    let via = ways(key)[0];
+                    match eval.check(&case, key, via, Tol::Rel(1e-10)) {
+                        Checked::Passed(got) => {
+                            *w = w.max(rel_diff(&got.values, &case.expected(key).unwrap().values));
+                            checked += 1;
+                        }
+                        Checked::Absent => {}
+                        Checked::Unsupported(why) => panic!("{}: {why}", case.at(key)),
+                    }
                 }
             }
         }
@@ -127,26 +61,21 @@ fn urdf_reference_files_every_quantity_in_both_conventions() {
     }
 }
 
-/// Every quantity, rotors and friction included.
-const ALL_QUANTITIES: &[&str] = &[
-    "T",
-    "J",
-    "tau",
-    "tau_rigid",
-    "M",
-    "M_rigid",
-    "gravity_torque",
-    "coriolis_torque",
-    "kinetic_energy",
-    "qdd_fd",
-    "friction",
-];
+/// Every quantity, rotors and friction included (friction itself is compared beside them).
+const ALL_QUANTITIES: &[&str] =
+    &["T", "J", "tau", "tau_rigid", "M", "M_rigid", "gravity_torque", "coriolis_torque", "kinetic_energy", "qdd_fd"];
+
+fn friction(robot: &Robot, qd: &[f64]) -> Vec<f64> {
+    let mut f = vec![0.0; robot.dof()];
+    friction_torques(robot, qd, &mut f).unwrap();
+    f
+}
 
 /// Largest rel. difference of every quantity between two robots at random states.
 fn compare(a: &Robot, b: &Robot, seed: u64) -> f64 {
     assert_eq!(a.dof(), b.dof());
     let n = a.dof();
-    let (mut ea, mut eb) = (Eval::new(a), Eval::new(b));
+    let (mut ea, mut eb) = (Evaluator::new(a), Evaluator::new(b));
     let mut rng = SplitMix64::new(seed);
     let mut worst = 0.0f64;
     for _ in 0..6 {
@@ -154,14 +83,21 @@ fn compare(a: &Robot, b: &Robot, seed: u64) -> f64 {
         let qd = random_vector(n, -2.0, 2.0, &mut rng);
         let qdd = random_vector(n, -2.0, 2.0, &mut rng);
         let tau = random_vector(n, -5.0, 5.0, &mut rng);
+        let case = inputs(q, qd, qdd, tau);
         for key in ALL_QUANTITIES {
             if key.starts_with("qdd_fd") && a.joints().iter().all(|j| j.link().mass == 0.0) {
                 continue;
             }
-            let e = rel_diff(&eb.get(key, &q, &qd, &qdd, &tau), &ea.get(key, &q, &qd, &qdd, &tau));
+            let value = |eval: &mut Evaluator<'_>| {
+                eval.compute(key, &case).unwrap_or_else(|e| panic!("{} {key}: {e}", eval.robot().name())).values
+            };
+            let e = rel_diff(&value(&mut eb), &value(&mut ea));
             assert!(e < 1e-10, "{} {key}: {e:e}", a.name());
             worst = worst.max(e);
         }
+        let e = rel_diff(&friction(b, &case.qd), &friction(a, &case.qd));
+        assert!(e < 1e-10, "{} friction: {e:e}", a.name());
+        worst = worst.max(e);
     }
     worst
 }
@@ -225,9 +161,9 @@ fn dh_to_urdf_to_dh_gives_identical_quantities_rotors_included() {
 #[test]
 fn urdf_to_dh_to_urdf_to_dh_gives_identical_quantities() {
     let mut worst = 0.0f64;
-    for (_, json) in urdf_references() {
+    for r in urdf_references() {
         for first in CONVENTIONS {
-            let a = load(&json, first);
+            let a = load(&r, first);
             for second in CONVENTIONS {
                 let b = Robot::from_urdf_str(&a.to_urdf(), &UrdfOptions::default().with_convention(second)).unwrap();
                 worst = worst.max(compare(&a, &b, 6));
