@@ -2,8 +2,10 @@
 //!
 //! # Loading
 //! [`Robot::from_urdf`] / [`Robot::from_urdf_str`] (or [`load_urdf_str`] for a report of what
-//! was merged and locked) parse with urdf-rs (comments, `<visual>` and `<collision>` are
-//! dropped from the text first: meshes are never opened), and take the chain
+//! was merged and locked) read the text into urdf-rs's types (comments, `<visual>` and
+//! `<collision>` are dropped from the text first: meshes are never opened; a one-pass
+//! quick-xml reader where it reads exactly what urdf-rs reads, urdf-rs itself otherwise), and
+//! take the chain
 //! root → tip of the kinematic tree ([`UrdfOptions`]: default root the tree's root, default tip
 //! the single leaf, otherwise an error listing the leaves). Revolute, continuous and prismatic
 //! joints on the chain become DH joints (q is the URDF joint variable: same zero, same sign);
@@ -98,6 +100,7 @@ mod extract;
 mod inertia;
 mod parse;
 mod pose;
+mod read;
 
 use std::path::Path;
 

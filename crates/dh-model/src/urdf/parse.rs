@@ -257,7 +257,7 @@ fn ignored_element(b: &[u8], i: usize) -> Option<&'static [u8]> {
 /// ignores (their meshes are never opened): urdf-rs's two XML passes then read a third less of
 /// a typical URDF. Everything else is kept byte for byte; at anything unusual (a DOCTYPE, an
 /// unterminated tag or comment) the text is returned unchanged, for the parser to judge.
-fn strip_ignored(text: &str) -> std::borrow::Cow<'_, str> {
+pub(crate) fn strip_ignored(text: &str) -> std::borrow::Cow<'_, str> {
     let b = text.as_bytes();
     let mut out = Vec::with_capacity(b.len());
     let (mut i, mut copied) = (0, 0);
@@ -339,10 +339,15 @@ fn element_end(b: &[u8], i: usize, name: &[u8]) -> Option<usize> {
     None
 }
 
-/// Parses URDF text with urdf-rs and checks it into a [`Tree`].
+/// Parses URDF text into urdf-rs's types and checks it into a [`Tree`]: in one pass by
+/// [`super::read`] where that reader is sure to read what urdf-rs reads, else by urdf-rs
+/// itself (which also words every error).
 pub(crate) fn parse(text: &str) -> Result<Tree, UrdfError> {
     let text = strip_ignored(text);
     let text = text.as_ref();
+    if let Some(robot) = super::read::read(text) {
+        return tree(&robot);
+    }
     // urdf-rs re-serialises the document through RustyXML, whose formatter `expect`s on
     // namespace prefixes it cannot find; a malformed document must be an error, not a panic
     let parsed = std::panic::catch_unwind(|| urdf_rs::read_from_string(text)).map_err(|_| UrdfError::Parse {
