@@ -1,5 +1,6 @@
-//! URDF text → a checked kinematic tree: urdf-rs parses, this module checks every number and
-//! every reference and indexes links and joints. Meshes (`<visual>`, `<collision>`) are never
+//! URDF text → a checked kinematic tree: [`super::read`] or urdf-rs reads the text into
+//! urdf-rs's types, this module checks every number and every reference and indexes links and
+//! joints. Meshes (`<visual>`, `<collision>`) are never
 //! looked at.
 
 use std::collections::HashMap;
