@@ -183,7 +183,10 @@ mod tests {
         let note = urdf_note(&puma);
         assert!(note.contains("joint `q1`: rotor inertia") && note.contains("gear ratio"), "{note}");
         assert!(note.contains("motor-side friction"), "{note}");
+        let plain = Robot::from_toml_str("name = \"plain\"\n[[joints]]\na = 1.0\nmass = 1.0\n").unwrap();
+        assert!(urdf_note(&plain).contains("read all of it"), "{}", urdf_note(&plain));
+        // planar3 moves in the x–y plane with gravity along −y: only the extension says so
         let planar = Robot::builtin("planar3").unwrap();
-        assert!(urdf_note(&planar).contains("read all of it"));
+        assert!(urdf_note(&planar).contains("<serialink:model>: gravity"), "{}", urdf_note(&planar));
     }
 }
