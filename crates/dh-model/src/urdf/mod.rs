@@ -2,8 +2,10 @@
 //!
 //! # Loading
 //! [`Robot::from_urdf`] / [`Robot::from_urdf_str`] (or [`load_urdf_str`] for a report of what
-//! was merged and locked) parse with urdf-rs (comments, `<visual>` and `<collision>` are
-//! dropped from the text first: meshes are never opened), and take the chain
+//! was merged and locked) read the text into urdf-rs's types (comments, `<visual>` and
+//! `<collision>` are dropped from the text first: meshes are never opened; a one-pass
+//! quick-xml reader where it reads exactly what urdf-rs reads, urdf-rs itself otherwise), and
+//! take the chain
 //! root → tip of the kinematic tree ([`UrdfOptions`]: default root the tree's root, default tip
 //! the single leaf, otherwise an error listing the leaves). Revolute, continuous and prismatic
 //! joints on the chain become DH joints (q is the URDF joint variable: same zero, same sign);
@@ -98,6 +100,7 @@ mod extract;
 mod inertia;
 mod parse;
 mod pose;
+mod read;
 
 use std::path::Path;
 
@@ -199,12 +202,25 @@ pub fn load_urdf_str(text: &str, opts: &UrdfOptions) -> Result<UrdfImport, UrdfE
 
 /// Loads the chain of `opts` from a URDF file, with a report of the load.
 ///
+/// The file is read as robot files are: only a regular file (a directory, a FIFO or a device
+/// is refused before it is opened, since reading it may block or never end) of at most
+/// 64 MiB, UTF-8 text.
+///
 /// # Errors
 /// [`UrdfError::Io`], then as [`load_urdf_str`].
 pub fn load_urdf(path: impl AsRef<Path>, opts: &UrdfOptions) -> Result<UrdfImport, UrdfError> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| UrdfError::Io { path: path.display().to_string(), message: e.to_string() })?;
+    let shown = path.display().to_string();
+    let text = crate::file::read_text(path).map_err(|e| match e {
+        crate::ModelError::Io { path, message } => UrdfError::Io { path, message },
+        crate::ModelError::NotRegularFile { kind, .. } => {
+            UrdfError::Io { path: shown.clone(), message: format!("not a regular file ({kind})") }
+        }
+        crate::ModelError::FileTooLarge { limit, .. } => {
+            UrdfError::Io { path: shown.clone(), message: format!("larger than the {} MiB limit", limit >> 20) }
+        }
+        other => UrdfError::Io { path: shown.clone(), message: other.to_string() },
+    })?;
     load_urdf_str(&text, opts)
 }
 
