@@ -9,6 +9,7 @@
 //! the repository's data gives no MISSING row.
 
 mod checks;
+mod derivatives;
 mod energy;
 mod reference;
 mod row;
@@ -21,6 +22,7 @@ pub use checks::{
     ik_fk_round_trip, jacobian_vs_finite_differences, kinetic_energy_vs_bodies, lagrangian_3link_vs_rnea,
     random_planar3, rk4_energy_conservation, rnea_fd_round_trip, run_checks, states,
 };
+pub use derivatives::{derivative_keys, validate_derivatives};
 pub use energy::{kinetic_energy_by_bodies, potential_energy};
 pub use reference::{REFERENCE_TOLERANCE, compare_file, quantity_keys, validate_file};
 pub use row::{ErrorStats, Row, Status, table};
@@ -125,6 +127,7 @@ pub fn validate(opts: &ValidateOptions) -> Result<Report, XtaskError> {
     for path in &files {
         rows.extend(validate_file(path));
     }
+    rows.extend(validate_derivatives(&opts.reference_dir.join("derivatives")));
     if opts.checks {
         rows.extend(run_checks());
     }

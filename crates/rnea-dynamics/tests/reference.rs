@@ -3,8 +3,10 @@
 //! 1e-10 on the reference data's relative measure.
 
 use rnea_dynamics::{RneaOptions, aba_supports};
-use test_kit::quantity::{Checked, Tol, Via, check_reference, for_each_case};
-use test_kit::reference::{CASES_PER_FILE, REFERENCE_FILE_COUNT};
+use test_kit::quantity::{Checked, Tol, Via, check_derivative_reference, check_reference, for_each_case, ways};
+use test_kit::reference::{
+    CASES_PER_FILE, DERIVATIVE_FILE_COUNT, DERIVATIVE_QUANTITIES, REFERENCE_FILE_COUNT, derivative_tolerance,
+};
 
 /// Checks each key, computed by its algorithm, in every case of every file.
 fn every_case(checks: &[(&str, Via)]) {
@@ -58,4 +60,21 @@ fn aba_matches_qdd_fd_and_qdd_fd_rigid() {
     });
     assert_eq!(passed + refused, 2 * REFERENCE_FILE_COUNT * CASES_PER_FILE);
     assert!(passed > 0 && refused > 0, "{passed} {refused}");
+}
+
+/// Every key of the derivative reference (`tests/data/reference/derivatives/`) through the
+/// test kit's map, relative to the matrix's largest entry; the full-model velocity
+/// derivatives are absent in the cases with some q̇_i = 0 (Coulomb friction's kink).
+#[test]
+fn every_derivative_key_through_the_test_kit() {
+    for key in DERIVATIVE_QUANTITIES {
+        let via = ways(key)[0];
+        let compared = check_derivative_reference(key, via, |r| Tol::RelToMax(derivative_tolerance(r, key)));
+        let all = DERIVATIVE_FILE_COUNT * CASES_PER_FILE;
+        if key.starts_with("dtau_dqd") || key.starts_with("dqdd_dqd") {
+            assert!(compared > all / 2 && compared <= all, "{key}: {compared}");
+        } else {
+            assert_eq!(compared, all, "{key}");
+        }
+    }
 }

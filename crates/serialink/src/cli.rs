@@ -105,6 +105,11 @@ pub struct DynamicsArgs {
     /// Applied joint torques/forces for forward dynamics (N·m or N): adds qdd_fd and qdd_fd_rigid.
     #[arg(long, value_name = "TAU", allow_hyphen_values = true)]
     pub tau: Option<String>,
+    /// Also print the analytic derivatives dtau_dq, dtau_dqd and, with --tau, dqdd_dq, dqdd_dqd,
+    /// dqdd_dtau (links and rotors, friction) and the same with _rigid (links only); row i =
+    /// output i, column j = input j.
+    #[arg(long)]
+    pub derivatives: bool,
     /// Print JSON with the reference-data key names.
     #[arg(long)]
     pub json: bool,

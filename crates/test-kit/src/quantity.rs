@@ -18,12 +18,12 @@ use fdyn_sim::{FdMethod, FdWorkspace, SimError, forward_dynamics};
 use kinematics::{KinematicsWorkspace, forward_kinematics, jacobian};
 use linalg::affine_to_rows;
 use rnea_dynamics::{
-    DynamicsError, DynamicsWorkspace, Motors, RneaOptions, aba, coriolis_torques, crba, gravity_torques,
-    kinetic_energy, mass_matrix_rnea, rnea,
+    DerivativesWorkspace, DynamicsError, DynamicsWorkspace, Motors, RneaOptions, aba, coriolis_torques, crba,
+    forward_dynamics_derivatives, gravity_torques, kinetic_energy, mass_matrix_rnea, rnea, rnea_derivatives,
 };
 
-use crate::reference::{Case, Values, reference_data};
-use crate::{max_abs_diff, max_rel_err};
+use crate::reference::{Case, Reference, Values, derivative_data, reference_data};
+use crate::{max_abs_diff, max_err_over_max, max_rel_err};
 
 /// An algorithm that computes a reference quantity.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -48,6 +48,12 @@ pub enum Via {
     Aba,
     /// `fdyn_sim::forward_dynamics` with this method (`qdd_fd`, `qdd_fd_rigid`).
     ForwardDynamics(FdMethod),
+    /// The analytic inverse-dynamics derivatives, `rnea_dynamics::rnea_derivatives` at
+    /// (q, q̇, q̈) (`dtau_dq`, `dtau_dqd` and their `_rigid` twins).
+    RneaDerivatives,
+    /// The forward-dynamics derivatives, `rnea_dynamics::forward_dynamics_derivatives` at
+    /// (q, q̇, tau_in) (`dqdd_dq`, `dqdd_dqd`, `dqdd_dtau` and their `_rigid` twins).
+    FdDerivatives,
 }
 
 impl fmt::Display for Via {
@@ -63,6 +69,8 @@ impl fmt::Display for Via {
             Via::KineticEnergy => f.write_str("kinetic_energy"),
             Via::Aba => f.write_str("aba"),
             Via::ForwardDynamics(m) => write!(f, "forward_dynamics({})", m.name()),
+            Via::RneaDerivatives => f.write_str("rnea_derivatives"),
+            Via::FdDerivatives => f.write_str("forward_dynamics_derivatives"),
         }
     }
 }
@@ -86,6 +94,10 @@ pub fn ways(key: &str) -> &'static [Via] {
         "coriolis_torque" => &[Via::CoriolisTorques],
         "kinetic_energy" => &[Via::KineticEnergy],
         "qdd_fd" | "qdd_fd_rigid" => FD,
+        "dtau_dq" | "dtau_dqd" | "dtau_dq_rigid" | "dtau_dqd_rigid" => &[Via::RneaDerivatives],
+        "dqdd_dq" | "dqdd_dqd" | "dqdd_dtau" | "dqdd_dq_rigid" | "dqdd_dqd_rigid" | "dqdd_dtau_rigid" => {
+            &[Via::FdDerivatives]
+        }
         _ => &[],
     }
 }
@@ -141,6 +153,7 @@ pub struct Evaluator<'r> {
     kin: KinematicsWorkspace,
     dynamics: DynamicsWorkspace,
     fd: FdWorkspace,
+    derivatives: DerivativesWorkspace,
 }
 
 impl<'r> Evaluator<'r> {
@@ -152,6 +165,7 @@ impl<'r> Evaluator<'r> {
             kin: KinematicsWorkspace::new(robot),
             dynamics: DynamicsWorkspace::new(robot),
             fd: FdWorkspace::new(robot),
+            derivatives: DerivativesWorkspace::new(robot),
         }
     }
 
@@ -219,6 +233,20 @@ impl<'r> Evaluator<'r> {
             ("qdd_fd" | "qdd_fd_rigid", Via::ForwardDynamics(method)) => Ok(Values::vector(
                 forward_dynamics(robot, &mut self.fd, method, q, qd, tau_in, rnea_options).map_err(sim_error)?,
             )),
+            (_, Via::RneaDerivatives) if ways(key) == [Via::RneaDerivatives] => {
+                let d =
+                    rnea_derivatives(robot, &mut self.derivatives, q, qd, qdd, rnea_options).map_err(dynamics_error)?;
+                Ok(Values::matrix(if key.starts_with("dtau_dqd") { d.dtau_dqd } else { d.dtau_dq }))
+            }
+            (_, Via::FdDerivatives) if ways(key) == [Via::FdDerivatives] => {
+                let d = forward_dynamics_derivatives(robot, &mut self.derivatives, q, qd, tau_in, rnea_options)
+                    .map_err(dynamics_error)?;
+                Ok(Values::matrix(match key.trim_end_matches("_rigid") {
+                    "dqdd_dq" => d.dqdd_dq,
+                    "dqdd_dqd" => d.dqdd_dqd,
+                    _ => d.dqdd_dtau,
+                }))
+            }
             _ if ways(key).is_empty() => Err(unknown()),
             _ => Err(NotComputed::Missing(format!("{via} does not compute {key}"))),
         }
@@ -243,6 +271,7 @@ impl<'r> Evaluator<'r> {
         let (measure, err) = match tol {
             Tol::Rel(_) => ("rel err", max_rel_err(&got.values, &want.values)),
             Tol::Abs(_) => ("abs err", max_abs_diff(&got.values, &want.values)),
+            Tol::RelToMax(_) => ("err / max|ref|", max_err_over_max(&got.values, &want.values)),
         };
         assert!(
             err < tol.value(),
@@ -263,6 +292,10 @@ pub enum Tol {
     Rel(f64),
     /// On the largest absolute difference, [`max_abs_diff`](crate::max_abs_diff).
     Abs(f64),
+    /// Relative to the largest entry of the reference value,
+    /// [`max_err_over_max`](crate::max_err_over_max): stricter than [`Tol::Rel`] for values
+    /// below 1 (the derivative reference tests).
+    RelToMax(f64),
 }
 
 impl Tol {
@@ -270,7 +303,7 @@ impl Tol {
     #[must_use]
     pub fn value(self) -> f64 {
         match self {
-            Tol::Rel(t) | Tol::Abs(t) => t,
+            Tol::Rel(t) | Tol::Abs(t) | Tol::RelToMax(t) => t,
         }
     }
 }
@@ -292,13 +325,44 @@ pub enum Checked {
 ///
 /// # Panics
 /// As [`reference_data`](crate::reference::reference_data).
-pub fn for_each_case(mut f: impl FnMut(&Case<'_>, &mut Evaluator<'_>)) {
-    for r in reference_data() {
+pub fn for_each_case(f: impl FnMut(&Case<'_>, &mut Evaluator<'_>)) {
+    each_case(&reference_data(), f);
+}
+
+/// Runs `f` on every case of every repository derivative reference file
+/// ([`derivative_data`](crate::reference::derivative_data): the inputs of the robot file's
+/// cases, the derivative matrices as values) with an [`Evaluator`] for the file's robot.
+///
+/// # Panics
+/// As [`derivative_data`](crate::reference::derivative_data).
+pub fn for_each_derivative_case(f: impl FnMut(&Case<'_>, &mut Evaluator<'_>)) {
+    each_case(&derivative_data(), f);
+}
+
+fn each_case(data: &[Reference], mut f: impl FnMut(&Case<'_>, &mut Evaluator<'_>)) {
+    for r in data {
         let mut eval = Evaluator::new(r.robot());
         for case in r.cases() {
             f(&case, &mut eval);
         }
     }
+}
+
+/// Checks the derivative quantity `key` computed by `via` against every case of every
+/// repository derivative file that has it, with `tol(robot)` as the tolerance; returns the
+/// number of cases compared.
+///
+/// # Panics
+/// As [`Evaluator::check`], and where the algorithm refuses a model.
+#[must_use]
+pub fn check_derivative_reference(key: &str, via: Via, tol: impl Fn(&Robot) -> Tol) -> usize {
+    let mut compared = 0;
+    for_each_derivative_case(|case, eval| match eval.check(case, key, via, tol(case.robot)) {
+        Checked::Passed(_) => compared += 1,
+        Checked::Absent => {}
+        Checked::Unsupported(why) => panic!("{}: {why}", case.at(&format!("{key} ({via})"))),
+    });
+    compared
 }
 
 /// Checks `key` computed by `via` against every case of every repository reference file
@@ -320,7 +384,7 @@ pub fn check_reference(key: &str, via: Via, tol: Tol) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::reference::KNOWN_QUANTITIES;
+    use crate::reference::{DERIVATIVE_QUANTITIES, KNOWN_QUANTITIES};
     use dh_model::RefValue;
 
     /// A case of `n` joints with every input `x` and no quantity.
@@ -333,7 +397,7 @@ mod tests {
         let robot = Robot::builtin("puma560").unwrap();
         let case = inputs(6, 0.3);
         let mut eval = Evaluator::new(&robot);
-        for key in KNOWN_QUANTITIES {
+        for key in KNOWN_QUANTITIES.iter().chain(DERIVATIVE_QUANTITIES) {
             assert!(!ways(key).is_empty(), "{key}");
             for &via in ways(key) {
                 let v = eval.compute_via(key, via, &case).unwrap_or_else(|e| panic!("{key} {via}: {e}"));
@@ -342,6 +406,10 @@ mod tests {
         }
         assert!(matches!(eval.compute_via("tau", Via::Crba, &case), Err(NotComputed::Missing(_))));
         assert!(matches!(eval.compute("jerk", &case), Err(NotComputed::Missing(_))));
+        assert!(matches!(eval.compute_via("dtau_dq", Via::FdDerivatives, &case), Err(NotComputed::Missing(_))));
+        assert!(matches!(eval.compute_via("dqdd_dtau", Via::RneaDerivatives, &case), Err(NotComputed::Missing(_))));
+        // ∂τ/∂q̈ is no key: the mass matrix is `M`
+        assert!(matches!(eval.compute("dtau_dqdd", &case), Err(NotComputed::Missing(_))));
     }
 
     #[test]

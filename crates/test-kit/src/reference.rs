@@ -205,6 +205,105 @@ pub fn flatten(v: &RefValue) -> Option<Values> {
     }
 }
 
+/// The derivative quantities of `tests/data/reference/derivatives/` (its `README.md`): of
+/// the full model (rotors and friction) and, with `_rigid`, of the links alone. Each is an
+/// n × n matrix, row i = output i, column j = input j.
+pub const DERIVATIVE_QUANTITIES: &[&str] = &[
+    "dtau_dq",
+    "dtau_dqd",
+    "dqdd_dq",
+    "dqdd_dqd",
+    "dqdd_dtau",
+    "dtau_dq_rigid",
+    "dtau_dqd_rigid",
+    "dqdd_dq_rigid",
+    "dqdd_dqd_rigid",
+    "dqdd_dtau_rigid",
+];
+
+/// Files in the repository's derivative reference data (`*.derivatives.json`).
+pub const DERIVATIVE_FILE_COUNT: usize = 8;
+
+/// Relative tolerance of a derivative reference quantity.
+pub const DERIVATIVE_TOLERANCE: f64 = 1e-10;
+
+/// Relative tolerance of the position and velocity derivatives of Siciliano's full rotor
+/// model: the reference comes from Pinocchio's augmented model and is noisier (up to 8.6e-10
+/// of the matrix's largest entry, where ours agree with exact differences of our own `rnea`
+/// to ~1e-13; `crates/rnea-dynamics/tests/derivatives.rs`).
+pub const DERIVATIVE_TOLERANCE_FULL_ROTOR: f64 = 1e-9;
+
+/// The tolerance of the derivative quantity `key` for `robot`:
+/// [`DERIVATIVE_TOLERANCE_FULL_ROTOR`] for the full-model position and velocity derivatives
+/// of a robot with Siciliano's full rotor model, [`DERIVATIVE_TOLERANCE`] otherwise (links
+/// alone, and ∂q̈/∂τ = M⁻¹, which Pinocchio computes from the model's mass matrix directly).
+#[must_use]
+pub fn derivative_tolerance(robot: &Robot, key: &str) -> f64 {
+    let augmented = !key.ends_with("_rigid") && !key.starts_with("dqdd_dtau");
+    if augmented && robot.rotor_model() == dh_model::RotorModel::Full {
+        DERIVATIVE_TOLERANCE_FULL_ROTOR
+    } else {
+        DERIVATIVE_TOLERANCE
+    }
+}
+
+/// The repository's derivative reference data directory, `tests/data/reference/derivatives`.
+#[must_use]
+pub fn derivatives_dir() -> PathBuf {
+    reference_dir().join("derivatives")
+}
+
+/// The `*.derivatives.json` files of `dir`, sorted by name.
+///
+/// # Errors
+/// The I/O error if `dir` cannot be listed.
+pub fn derivative_files(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
+    Ok(json_files(dir)?.into_iter().filter(|p| p.to_string_lossy().ends_with(".derivatives.json")).collect())
+}
+
+/// A derivative file as stored: the robot file it belongs to and one map of matrices per case.
+#[derive(serde::Deserialize)]
+struct DerivativeFile {
+    robot_file: String,
+    cases: Vec<std::collections::BTreeMap<String, RefValue>>,
+}
+
+/// Loads a derivative file (`NAME.derivatives.json`) with the reference file it names
+/// (`robot_file`, in the parent folder): a [`Reference`] named after the file's stem
+/// (`puma560_rotor.derivatives`) whose cases have the inputs of the reference file's cases
+/// (q, q̇, q̈, tau_in, same order) and the derivative matrices as their values.
+///
+/// # Errors
+/// A message naming the file: unreadable, not the derivative format, a robot file that does
+/// not load, or a case count that differs from the robot file's.
+pub fn load_derivatives(path: &Path) -> Result<Reference, String> {
+    let at = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    let text = std::fs::read_to_string(path).map_err(|e| at(&e))?;
+    let d: DerivativeFile = serde_json::from_str(&text).map_err(|e| at(&e))?;
+    let robot_path = path.parent().and_then(Path::parent).unwrap_or(Path::new(".")).join(&d.robot_file);
+    let mut file = load_reference(&robot_path).map_err(|e| at(&format!("robot file {}: {e}", robot_path.display())))?;
+    if file.cases.len() != d.cases.len() {
+        return Err(at(&format!("{} cases, {} in {}", d.cases.len(), file.cases.len(), d.robot_file)));
+    }
+    for (case, values) in file.cases.iter_mut().zip(d.cases) {
+        case.values = values;
+    }
+    Ok(Reference { name: file_label(path), file })
+}
+
+/// Every repository derivative file, loaded ([`load_derivatives`]), sorted by name.
+///
+/// # Panics
+/// If the directory cannot be listed, does not hold [`DERIVATIVE_FILE_COUNT`] files, or a
+/// file does not load (naming it).
+#[must_use]
+pub fn derivative_data() -> Vec<Reference> {
+    let dir = derivatives_dir();
+    let files = derivative_files(&dir).unwrap_or_else(|e| panic!("cannot list {}: {e}", dir.display()));
+    assert_eq!(files.len(), DERIVATIVE_FILE_COUNT, "derivative files in {}: {files:?}", dir.display());
+    files.iter().map(|p| load_derivatives(p).unwrap_or_else(|e| panic!("{e}"))).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -229,5 +328,39 @@ mod tests {
             visited += 1;
         });
         assert_eq!(visited, REFERENCE_FILE_COUNT * CASES_PER_FILE);
+    }
+
+    #[test]
+    fn derivative_files_carry_the_inputs_of_their_robot_files() {
+        let data = derivative_data();
+        let base = reference_data();
+        for d in &data {
+            let stem = d.name.strip_suffix(".derivatives").unwrap();
+            let b = base.iter().find(|b| b.name == stem).unwrap();
+            assert_eq!(d.file.cases.len(), CASES_PER_FILE, "{}", d.name);
+            for (c, bc) in d.file.cases.iter().zip(&b.file.cases) {
+                assert_eq!((&c.q, &c.qd, &c.qdd, &c.tau_in), (&bc.q, &bc.qd, &bc.qdd, &bc.tau_in));
+                assert!(c.values.keys().all(|k| DERIVATIVE_QUANTITIES.contains(&k.as_str())), "{}", d.name);
+                assert_eq!(flatten(&c.values["dtau_dq_rigid"]).unwrap().shape, (b.robot().dof(), b.robot().dof()));
+            }
+        }
+        let full = data.iter().find(|d| d.name == "pendulum3_rotor.derivatives").unwrap();
+        assert_eq!(derivative_tolerance(full.robot(), "dtau_dq"), DERIVATIVE_TOLERANCE_FULL_ROTOR);
+        assert_eq!(derivative_tolerance(full.robot(), "dqdd_dtau"), DERIVATIVE_TOLERANCE);
+        assert_eq!(derivative_tolerance(full.robot(), "dtau_dq_rigid"), DERIVATIVE_TOLERANCE);
+    }
+
+    #[test]
+    fn a_derivative_file_whose_case_count_differs_is_refused() {
+        let dir = std::env::temp_dir().join(format!("test-kit-deriv-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("derivatives")).unwrap();
+        std::fs::copy(reference_dir().join("planar3.json"), dir.join("planar3.json")).unwrap();
+        let path = dir.join("derivatives/planar3.derivatives.json");
+        std::fs::write(&path, r#"{"robot_file": "planar3.json", "cases": [{}]}"#).unwrap();
+        let e = load_derivatives(&path).unwrap_err();
+        assert!(e.contains("1 cases, 20 in planar3.json"), "{e}");
+        std::fs::write(&path, r#"{"robot_file": "nope.json", "cases": []}"#).unwrap();
+        assert!(load_derivatives(&path).unwrap_err().contains("nope.json"));
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -39,6 +39,14 @@ pub fn max_rel_err_mat(got: MatRef<'_>, want: MatRef<'_>) -> f64 {
     max_rel_err(&rows(got), &rows(want))
 }
 
+/// `max|got − want| / max|want|` (`max|got − want|` where `want` is all zero): relative to
+/// the reference's largest entry, with no floor; `f64::INFINITY` as [`max_abs_diff`].
+#[must_use]
+pub fn max_err_over_max(got: &[f64], want: &[f64]) -> f64 {
+    let (d, s) = (max_abs_diff(got, want), max_abs(want));
+    if s == 0.0 { d } else { d / s }
+}
+
 /// `max|got − want|`; `f64::INFINITY` if the lengths differ or a difference is NaN.
 #[must_use]
 pub fn max_abs_diff(got: &[f64], want: &[f64]) -> f64 {
@@ -88,6 +96,10 @@ mod tests {
         assert_eq!(max_rel_err(&[0.0], &[0.0, 0.0]), f64::INFINITY);
         let a = Mat::zeros(2, 3);
         assert_eq!(max_rel_err_mat(a.as_ref(), a.transpose()), f64::INFINITY);
+        // relative to the largest entry, no floor: strict for small values
+        assert_eq!(max_err_over_max(&[0.011, 0.0], &[0.01, 0.0]), (0.011f64 - 0.01).abs() / 0.01);
+        assert_eq!(max_err_over_max(&[1e-12, 0.0], &[0.0, 0.0]), 1e-12);
+        assert_eq!(max_err_over_max(&[f64::NAN], &[1.0]), f64::INFINITY);
     }
 
     #[test]

@@ -23,6 +23,8 @@ pub fn pinocchio_algo(group: &str) -> Option<&'static str> {
         "bias" => "nle",
         "fd_aba" => "aba",
         "fd_crba" => "fd_crba_chol",
+        "rnea_derivatives" => "rnea_derivatives",
+        "fd_derivatives" => "aba_derivatives",
         _ => return None,
     })
 }
@@ -119,6 +121,11 @@ mod tests {
         assert_eq!(a.for_group("mass_crba", "puma560"), Some(343.1));
         assert_eq!(a.for_group("mass_rnea_columns", "planar3"), Some(900.5));
         assert_eq!(a.for_group("ik_dls", "puma560"), None);
+        let text = r#"{"lib":"pinocchio-4.1.0","robot":"panda","dof":7,"algo":"aba_derivatives","ns_median":2100.0,"build":"O3-march-native"}
+{"lib":"pinocchio-4.1.0","robot":"panda","dof":7,"algo":"rnea_derivatives","ns_median":1500.0,"build":"O3-march-native"}"#;
+        let a = Anchor::parse(text, ANCHOR_BUILD, Path::new("x")).unwrap();
+        assert_eq!(a.for_group("fd_derivatives", "panda"), Some(2100.0));
+        assert_eq!(a.for_group("rnea_derivatives", "panda"), Some(1500.0));
         assert!(Anchor::parse("{oops", ANCHOR_BUILD, Path::new("x")).unwrap_err().to_string().contains("line 1"));
     }
 

@@ -150,6 +150,8 @@ pub const GROUP_ORDER: &[&str] = &[
     "fd_rnea_columns",
     "fd_crba",
     "fd_aba",
+    "rnea_derivatives",
+    "fd_derivatives",
     "ik_dls",
     "simulate_rk4_1s_1khz",
     "k_fk",

@@ -31,13 +31,24 @@ pub fn quantity_keys(file: &ReferenceFile) -> Vec<String> {
 /// Compares one loaded reference file: a row per quantity present.
 #[must_use]
 pub fn compare_file(label: &str, file: &ReferenceFile) -> Vec<Row> {
+    compare_keys(label, file, quantity_keys(file), |_| REFERENCE_TOLERANCE)
+}
+
+/// A row per key of `keys` over the cases of `file` that have it, with the tolerance
+/// `tolerance(key)`; the computation is the test kit's ([`Evaluator::compute`]).
+pub(super) fn compare_keys(
+    label: &str,
+    file: &ReferenceFile,
+    keys: Vec<String>,
+    tolerance: impl Fn(&str) -> f64,
+) -> Vec<Row> {
     if file.cases.is_empty() {
         return vec![Row::failed(label, "cases", "the file has no cases")];
     }
     let mut eval = Evaluator::new(&file.robot);
     let mut rows = Vec::new();
-    for key in quantity_keys(file) {
-        let mut stats = ErrorStats::new(REFERENCE_TOLERANCE);
+    for key in keys {
+        let mut stats = ErrorStats::new(tolerance(&key));
         let mut missing = None;
         for (index, case) in file.cases.iter().enumerate() {
             let Some(value) = case.values.get(&key) else { continue };

@@ -1,6 +1,7 @@
-//! `serialink dynamics ROBOT --q Q --qd QD --qdd QDD [--tau TAU] [--json]`: inverse dynamics,
-//! mass matrix, gravity and Coriolis torques, and forward dynamics, each with exactly the
-//! meaning of the reference data's key of the same name.
+//! `serialink dynamics ROBOT --q Q --qd QD --qdd QDD [--tau TAU] [--derivatives] [--json]`:
+//! inverse dynamics, mass matrix, gravity and Coriolis torques, forward dynamics and, with
+//! `--derivatives`, their analytic derivatives, each with exactly the meaning of the reference
+//! data's key of the same name (`tests/data/reference/README.md` and `derivatives/README.md`).
 
 use std::fmt::Write as _;
 
@@ -8,15 +9,15 @@ use dh_model::Robot;
 use fdyn_sim::{FdMethod, FdWorkspace, SimError, forward_dynamics};
 use linalg::LinalgError;
 use rnea_dynamics::{
-    DynamicsWorkspace, Motors, RneaOptions, coriolis_torques, crba, gravity_torques, kinetic_energy, potential_energy,
-    rnea,
+    DerivativesWorkspace, DynamicsError, DynamicsWorkspace, Motors, RneaOptions, coriolis_torques, crba,
+    forward_dynamics_derivatives, gravity_torques, kinetic_energy, potential_energy, rnea, rnea_derivatives,
 };
 use serde_json::json;
 
 use crate::args::{joint_vector, load_robot, require_dense_size};
 use crate::cli::DynamicsArgs;
 use crate::error::CliError;
-use crate::output::{check_finite, check_finite_rows, emit, fixed, json_text, matrix_rows, robot_line, section};
+use crate::output::{check_finite, check_finite_rows, diag, emit, fixed, json_text, matrix_rows, robot_line, section};
 
 /// What overflows when a dynamics quantity is not finite.
 const INPUTS: &str = "q, qd, qdd, tau or the robot's parameters";
@@ -49,6 +50,110 @@ pub struct DynamicsReport {
 fn dyn_err(e: impl std::fmt::Display) -> CliError {
     CliError::algorithm("dynamics", e)
 }
+
+/// The derivatives of one state, each n × n (row i = output i, column j = input j), named as
+/// in the derivative reference data (`tests/data/reference/derivatives/README.md`).
+#[derive(Debug, Clone)]
+pub struct DerivativesReport {
+    /// `(key, rows)`: `dtau_dq`, `dtau_dqd` and, with τ_in, `dqdd_dq`, `dqdd_dqd`,
+    /// `dqdd_dtau` of the full model (rotors, friction), then the same keys with `_rigid`
+    /// (links only).
+    pub matrices: Vec<(String, Vec<Vec<f64>>)>,
+    /// The joints (0-based) at a Coulomb kink: q̇_i = 0 with Coulomb friction, where τ_i jumps
+    /// and column i of `dtau_dqd` and `dqdd_dqd` holds the one-sided derivative.
+    pub coulomb_kinks: Vec<usize>,
+}
+
+impl DerivativesReport {
+    /// The matrix of `key`, if computed.
+    #[must_use]
+    pub fn get(&self, key: &str) -> Option<&[Vec<f64>]> {
+        self.matrices.iter().find(|(k, _)| k == key).map(|(_, m)| m.as_slice())
+    }
+}
+
+/// The derivative keys of the full model, in output order (one line each in the text output).
+const DERIVATIVE_TITLES: [(&str, &str); 5] = [
+    ("dtau_dq", "∂τ/∂q"),
+    ("dtau_dqd", "∂τ/∂qd"),
+    ("dqdd_dq", "∂qdd/∂q"),
+    ("dqdd_dqd", "∂qdd/∂qd"),
+    ("dqdd_dtau", "∂qdd/∂tau = M⁻¹"),
+];
+
+/// A singular mass matrix in the forward-dynamics derivatives, in the words of [`forward`].
+fn fd_derivatives_err(e: DynamicsError) -> CliError {
+    let message = match e {
+        DynamicsError::Linalg(LinalgError::NotPositiveDefinite { index, pivot }) => format!(
+            "the mass matrix is singular at joint {} (Cholesky pivot {pivot:e}): does every joint move some mass \
+             or rotor inertia?",
+            index + 1
+        ),
+        e => e.to_string(),
+    };
+    CliError::Algorithm { what: "forward dynamics derivatives", message }
+}
+
+/// The analytic derivatives at (q, q̇, q̈) and, with `tau_in`, of the forward dynamics at
+/// (q, q̇, τ_in): `rnea_dynamics::rnea_derivatives` and
+/// `rnea_dynamics::forward_dynamics_derivatives`, full model then rigid links. Every matrix is
+/// checked as it is computed: the first one that overflows is named.
+///
+/// # Errors
+/// [`CliError::Overflow`] for a non-finite entry, [`CliError::Algorithm`] for a singular mass
+/// matrix or an algorithm's error.
+pub fn derivatives(
+    robot: &Robot,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    tau_in: Option<&[f64]>,
+) -> Result<DerivativesReport, CliError> {
+    require_dense_size("dynamics", robot)?;
+    let mut ws = DerivativesWorkspace::new(robot);
+    let mut matrices = Vec::new();
+    let mut coulomb_kinks = Vec::new();
+    let mut push = |key: String, m: linalg::MatRef<'_>| {
+        let rows = matrix_rows(m);
+        check_finite_rows(&key, &rows, INPUTS)?;
+        matrices.push((key, rows));
+        Ok::<(), CliError>(())
+    };
+    for (suffix, opts) in [("", RneaOptions::FULL), ("_rigid", RneaOptions::RIGID)] {
+        let d = rnea_derivatives(robot, &mut ws, q, qd, qdd, opts).map_err(dyn_err)?;
+        if suffix.is_empty() {
+            coulomb_kinks = d.coulomb_kink.iter().enumerate().filter(|(_, k)| **k).map(|(i, _)| i).collect();
+        }
+        push(format!("dtau_dq{suffix}"), d.dtau_dq)?;
+        push(format!("dtau_dqd{suffix}"), d.dtau_dqd)?;
+        if let Some(t) = tau_in {
+            let f = forward_dynamics_derivatives(robot, &mut ws, q, qd, t, opts).map_err(fd_derivatives_err)?;
+            push(format!("dqdd_dq{suffix}"), f.dqdd_dq)?;
+            push(format!("dqdd_dqd{suffix}"), f.dqdd_dqd)?;
+            push(format!("dqdd_dtau{suffix}"), f.dqdd_dtau)?;
+        }
+    }
+    Ok(DerivativesReport { matrices, coulomb_kinks })
+}
+
+/// The stderr note on the joints at a Coulomb kink, if any.
+fn coulomb_note(kinks: &[usize], with_fd: bool) -> Option<String> {
+    if kinks.is_empty() {
+        return None;
+    }
+    let joints: Vec<String> = kinks.iter().map(|i| (i + 1).to_string()).collect();
+    let (s, cols) = if kinks.len() == 1 { ("", "column") } else { ("s", "columns") };
+    Some(format!(
+        "note: joint{s} {j}: qd = 0 with Coulomb friction, where the friction torque jumps and has no derivative; \
+         {cols} {j} of dtau_dqd{fd} hold the one-sided derivative (Coulomb part 0, viscous part only)",
+        j = joints.join(", "),
+        fd = if with_fd { " and dqdd_dqd" } else { "" },
+    ))
+}
+
+/// Said where the forward-dynamics derivatives are not computed.
+const NO_TAU: &str = "dqdd_dq, dqdd_dqd, dqdd_dtau (and _rigid): not computed without --tau (the forward dynamics \
+                      needs the applied torques)";
 
 /// Forward dynamics by fdyn-sim (CRBA + Cholesky, which covers every rotor model): the q̈ that
 /// solves `τ_in = M·q̈ + C·q̇ + g (+ friction)` with the terms of `opts`. A robot whose mass
@@ -124,6 +229,10 @@ pub fn run(args: &DynamicsArgs) -> Result<(), CliError> {
     let qdd = joint_vector("qdd", &args.qdd, &robot)?;
     let tau_in = args.tau.as_deref().map(|t| joint_vector("tau", t, &robot)).transpose()?;
     let r = compute(&robot, &q, &qd, &qdd, tau_in.as_deref())?;
+    let d = if args.derivatives { Some(derivatives(&robot, &q, &qd, &qdd, tau_in.as_deref())?) } else { None };
+    if let Some(note) = d.as_ref().and_then(|d| coulomb_note(&d.coulomb_kinks, tau_in.is_some())) {
+        diag(&note);
+    }
 
     if args.json {
         let mut v = json!({
@@ -138,6 +247,14 @@ pub fn run(args: &DynamicsArgs) -> Result<(), CliError> {
             v["tau_in"] = json!(t);
             v["qdd_fd"] = json!(a);
             v["qdd_fd_rigid"] = json!(b);
+        }
+        if let Some(d) = &d {
+            for (key, rows) in &d.matrices {
+                v[key.as_str()] = json!(rows);
+            }
+            if tau_in.is_none() {
+                diag(&format!("note: {NO_TAU}"));
+            }
         }
         return emit(&json_text(&v));
     }
@@ -160,6 +277,20 @@ pub fn run(args: &DynamicsArgs) -> Result<(), CliError> {
     if let (Some(a), Some(b)) = (&r.qdd_fd, &r.qdd_fd_rigid) {
         section(&mut s, "qdd_fd = M⁻¹·(tau − C·qd − g − friction)", &row(a), None);
         section(&mut s, "qdd_fd_rigid = M_rigid⁻¹·(tau − C_rigid·qd − g_rigid)", &row(b), None);
+    }
+    if let Some(d) = &d {
+        let _ = writeln!(s, "derivatives: row i = output i, column j = input j");
+        for (suffix, what) in [("", "links and rotors, friction"), ("_rigid", "rigid links only")] {
+            for (key, symbol) in DERIVATIVE_TITLES {
+                let key = format!("{key}{suffix}");
+                if let Some(m) = d.get(&key) {
+                    section(&mut s, &format!("{key} = {symbol} ({what})"), m, None);
+                }
+            }
+        }
+        if tau_in.is_none() {
+            let _ = writeln!(s, "{NO_TAU}");
+        }
     }
     emit(&s)
 }

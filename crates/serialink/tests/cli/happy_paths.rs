@@ -228,6 +228,20 @@ fn demo_writes_every_figure_csv_and_the_report() {
         assert!(out.join(target).exists(), "report links to missing {target}");
     }
     assert!(report.contains("| A | letter R |") && report.contains("| E | off |"), "{report}");
+    // the linearisation table: every real part ≤ 0 hanging down, one > 0 upright
+    assert!(report.contains("### Linearisation at rest and upright\n\n`rnea_dynamics::linearize` gives"), "{report}");
+    for name in ["pendulum1", "pendulum3"] {
+        for (point, stable) in [("at rest", true), ("upright", false)] {
+            let start = format!("| {name} | {point} |");
+            let row = report.lines().find(|l| l.starts_with(&start)).unwrap_or_else(|| panic!("no row {start}"));
+            let cells: Vec<&str> = row.split('|').map(str::trim).collect();
+            let max_re: f64 = cells[5].parse().unwrap_or_else(|e| panic!("{row}: {e}"));
+            assert_eq!(cells[6], if stable { "yes" } else { "no" }, "{row}");
+            assert!(if stable { max_re < 0.0 } else { max_re > 0.1 }, "{row}");
+            // 2n eigenvalues: n pairs hanging down (shown once each), 2n real ones upright for n = 1
+            assert!(cells[4].contains('i') == stable || name == "pendulum3", "{row}");
+        }
+    }
     // a folder that holds an earlier demo's output is rewritten without --force
     ok(&["demo", "--quick", "--out", out.to_str().unwrap()]);
     assert!(entries(&out).iter().all(|e| !e.contains("serialink-tmp")));

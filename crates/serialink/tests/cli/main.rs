@@ -4,6 +4,7 @@
 //! documentation's promises, PNG/GIF/SVG figures, and a property test over random argument vectors.
 
 mod crashes;
+mod derivatives;
 mod docs;
 mod exit_codes;
 mod figures;
