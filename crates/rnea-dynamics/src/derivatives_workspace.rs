@@ -64,6 +64,10 @@ pub struct DerivativesWorkspace {
     /// Forward dynamics: q̈, M⁻¹, ∂q̈/∂q, ∂q̈/∂q̇ (n × n column-major).
     pub(crate) qdd: Vec<f64>,
     pub(crate) minv: Vec<f64>,
+    /// Scratch of the inverse: the Cholesky factor L of M, then L⁻¹ (n × n column-major,
+    /// lower triangle), and 1 / L_ii.
+    pub(crate) chol: Vec<f64>,
+    pub(crate) chol_inv_diag: Vec<f64>,
     pub(crate) dqdd_dq: Vec<f64>,
     pub(crate) dqdd_dqd: Vec<f64>,
     /// Linearisation: A (2n × 2n) and B (2n × n), column-major.
@@ -98,6 +102,8 @@ impl DerivativesWorkspace {
             coulomb_kink: vec![false; n],
             qdd: vec![0.0; n],
             minv: vec![0.0; n * n],
+            chol: vec![0.0; n * n],
+            chol_inv_diag: vec![0.0; n],
             dqdd_dq: vec![0.0; n * n],
             dqdd_dqd: vec![0.0; n * n],
             lin_a: vec![0.0; 4 * n * n],

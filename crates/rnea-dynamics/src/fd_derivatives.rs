@@ -30,8 +30,8 @@ pub struct FdDerivatives<'w> {
 /// RNEA pass and a Cholesky solve (the workspace's [`linalg::AutoBackend`]); then, since
 /// `ID(q, q̇, FD(q, q̇, τ)) = τ`, `∂q̈/∂x = −M⁻¹·∂τ/∂x` at q̈ for x = q, q̇, with the analytic
 /// ∂τ/∂x of [`rnea_derivatives`](crate::rnea_derivatives) (Carpentier & Mansard, RSS 2018,
-/// §IV), and `∂q̈/∂τ = M⁻¹` (its n columns solved with the factor). O(n³) for the products
-/// with M⁻¹, O(n²) otherwise. At a Coulomb kink (q̇_i = 0) the q̇ derivatives are the one-sided
+/// §IV), and `∂q̈/∂τ = M⁻¹ = L⁻ᵀ·L⁻¹` from the Cholesky factor L (n³/2 multiply-adds). O(n³)
+/// for M⁻¹ and the products with it, O(n²) otherwise. At a Coulomb kink (q̇_i = 0) the q̇ derivatives are the one-sided
 /// values, flagged in [`FdDerivatives::coulomb_kink`].
 ///
 /// `q`, `qd`, `tau`: length `robot.dof()`. Afterwards [`DerivativesWorkspace::dtau_dq`] and
@@ -90,18 +90,13 @@ fn compute(
     let zeros = std::mem::take(&mut ws.dynamics.zeros);
     crate::rnea::pass(robot, &mut ws.dynamics, qd, &zeros, opts, None);
     ws.dynamics.zeros = zeros;
-    let DerivativesWorkspace { dynamics, backend, qdd, minv, .. } = ws;
+    let DerivativesWorkspace { dynamics, backend, qdd, minv, chol, chol_inv_diag, .. } = ws;
     backend.cholesky(dynamics.mass_matrix())?;
     for ((a, &t), &b) in qdd[..n].iter_mut().zip(&tau[..n]).zip(&dynamics.tau[..n]) {
         *a = t - b;
     }
     backend.cholesky_solve_in_place(&mut qdd[..n])?;
-    // M⁻¹ column by column
-    minv[..n * n].fill(0.0);
-    for (c, col) in minv[..n * n].chunks_exact_mut(n).enumerate() {
-        col[c] = 1.0;
-        backend.cholesky_solve_in_place(col)?;
-    }
+    spd_inverse(dynamics.mass_matrix(), &mut chol[..n * n], &mut chol_inv_diag[..n], &mut minv[..n * n], n)?;
     // ∂τ/∂q, ∂τ/∂q̇ at q̈ (same steps), then ∂q̈/∂x = −M⁻¹·∂τ/∂x
     let qdd = std::mem::take(&mut ws.qdd);
     derivatives_at_steps(robot, ws, qd, &qdd, opts);
@@ -114,6 +109,93 @@ fn compute(
         n,
     );
     Ok(())
+}
+
+/// M⁻¹ of the symmetric positive definite `m` (n × n) into `inv` (column-major), by
+/// M⁻¹ = L⁻ᵀ·L⁻¹: the Cholesky factor L (left-looking, into `l`), W = L⁻¹ column by column
+/// (forward substitution of e_j in AXPY form, from row j on: W is lower triangular), then the
+/// lower triangle of Wᵀ·W as dot products of W's columns (4 independent sums), mirrored.
+/// n³/2 multiply-adds without a dependency chain through the O(n³) loops, where n solves of
+/// L·Lᵀ·x = e_j take n³ with a serial sum in each back substitution.
+fn spd_inverse(
+    m: MatRef<'_>,
+    l: &mut [f64],
+    inv_diag: &mut [f64],
+    inv: &mut [f64],
+    n: usize,
+) -> Result<(), DynamicsError> {
+    // L, lower triangle of the column-major `l`
+    for c in 0..n {
+        for r in c..n {
+            l[c * n + r] = m[(r, c)];
+        }
+    }
+    for c in 0..n {
+        let (done, rest) = l.split_at_mut(c * n);
+        let col = &mut rest[c..n];
+        for p in 0..c {
+            let lp = &done[p * n + c..(p + 1) * n];
+            let f = lp[0];
+            for (x, &y) in col.iter_mut().zip(lp) {
+                *x -= f * y;
+            }
+        }
+        let pivot = col[0];
+        if !(pivot.is_finite() && pivot > 0.0) {
+            return Err(linalg::LinalgError::NotPositiveDefinite { index: c, pivot }.into());
+        }
+        let d = pivot.sqrt();
+        col[0] = d;
+        inv_diag[c] = 1.0 / d;
+        let inv_d = inv_diag[c];
+        for x in &mut col[1..] {
+            *x *= inv_d;
+        }
+    }
+    // W = L⁻¹ into `inv` (lower triangle; column j solves L·w = e_j from row j on)
+    for j in 0..n {
+        let w = &mut inv[j * n..(j + 1) * n];
+        w[..j].fill(0.0);
+        w[j] = 1.0;
+        w[j + 1..].fill(0.0);
+        for c in j..n {
+            let y = w[c] * inv_diag[c];
+            w[c] = y;
+            let col = &l[c * n + c + 1..(c + 1) * n];
+            for (wi, &li) in w[c + 1..].iter_mut().zip(col) {
+                *wi -= li * y;
+            }
+        }
+    }
+    // L is no longer needed: W moves there, M⁻¹ = Wᵀ·W lands in `inv`
+    l.copy_from_slice(&inv[..n * n]);
+    for j in 0..n {
+        for i in j..n {
+            // (Wᵀ·W)_ij = Σ_{k ≥ i} W_ki·W_kj (W_ki = 0 for k < i)
+            let v = dot4(&l[j * n + i..(j + 1) * n], &l[i * n + i..(i + 1) * n]);
+            inv[j * n + i] = v;
+            inv[i * n + j] = v;
+        }
+    }
+    Ok(())
+}
+
+/// `a·b` with four independent partial sums (the loop vectorises; no serial chain).
+#[inline(always)]
+fn dot4(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0f64; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for l in 0..4 {
+            acc[l] += x[l] * y[l];
+        }
+    }
+    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    for (x, y) in ra.iter().zip(rb) {
+        s += x * y;
+    }
+    s
 }
 
 /// `x = −a·b` and `y = −a·c`, all n × n column-major. Blocks of 4 rows of a column of x
