@@ -5,6 +5,7 @@
 //! test over random argument vectors.
 
 mod crashes;
+mod derivatives;
 mod docs;
 mod exit_codes;
 mod figures;
