@@ -1,0 +1,54 @@
+//! Joint-space mass matrices of many configurations (composite-rigid-body algorithm).
+
+use rnea_dynamics::{DynamicsWorkspace, Motors, crba};
+
+use crate::drive::drive1;
+use crate::model::check_len;
+use crate::{BatchError, BatchModel};
+
+/// Mass matrices M(q) of the **full model** (rotor inertias and masses, [`Motors::Model`]:
+/// the reference key `M`) by the CRBA (`rnea_dynamics::crba`, Featherstone 2008 ch. 6).
+///
+/// `q`: N × n; `mass`: N × n², each row the symmetric n × n matrix row-major.
+///
+/// # Errors
+/// [`BatchError::Shape`]/[`BatchError::Length`] for buffers of the wrong size,
+/// [`BatchError::Input`] naming the row for a NaN/∞.
+pub fn mass_matrix(m: &BatchModel, q: &[f64], mass: &mut [f64]) -> Result<(), BatchError> {
+    mass_matrix_with(m, q, mass, Motors::Model)
+}
+
+/// Mass matrices of the **rigid links alone** ([`Motors::None`]: the reference key
+/// `M_rigid`). Arguments as [`mass_matrix`].
+///
+/// # Errors
+/// As [`mass_matrix`].
+pub fn mass_matrix_rigid(m: &BatchModel, q: &[f64], mass: &mut [f64]) -> Result<(), BatchError> {
+    mass_matrix_with(m, q, mass, Motors::None)
+}
+
+fn mass_matrix_with(m: &BatchModel, q: &[f64], mass: &mut [f64], motors: Motors) -> Result<(), BatchError> {
+    let n = m.dof();
+    let rows = m.rows("q", q)?;
+    check_len("mass", mass, rows, n * n)?;
+    let robot = m.robot();
+    drive1(
+        rows,
+        mass,
+        n * n,
+        || DynamicsWorkspace::new(robot),
+        |ws, range, out| {
+            for (k, row) in range.enumerate() {
+                let mm =
+                    crba(robot, ws, &q[row * n..(row + 1) * n], motors).map_err(|e| BatchError::dynamics(row, e))?;
+                let dst = &mut out[k * n * n..(k + 1) * n * n];
+                for r in 0..n {
+                    for c in 0..n {
+                        dst[r * n + c] = mm[(r, c)];
+                    }
+                }
+            }
+            Ok(())
+        },
+    )
+}

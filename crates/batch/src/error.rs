@@ -1,0 +1,128 @@
+use thiserror::Error;
+
+/// What went wrong in one row's algorithm: the scalar kernel's own error.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum AlgorithmError {
+    /// A kinematics algorithm failed.
+    #[error(transparent)]
+    Kinematics(kinematics::KinematicsError),
+    /// A rigid-body algorithm failed (a joint without inertia in the ABA, `D_i ≤ 0`).
+    #[error(transparent)]
+    Dynamics(rnea_dynamics::DynamicsError),
+    /// Forward dynamics failed (a mass matrix that is not positive definite).
+    #[error(transparent)]
+    Simulation(fdyn_sim::SimError),
+}
+
+/// Errors of the batch entry points. Every error about one configuration names its row
+/// (0-based, counted from the start of the call or, for [`for_each_chunk`](crate::for_each_chunk),
+/// of the stream), e.g. ``row 1234: `q[2]` is not finite (NaN)``.
+///
+/// When a call returns an error, the content of its output buffers is unspecified (rows
+/// before and after the failing one may or may not have been written).
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum BatchError {
+    /// An entry of a row is NaN or infinite (`source` names the argument and the column).
+    #[error("row {row}: {source}")]
+    Input {
+        /// 0-based row (configuration) index.
+        row: usize,
+        /// The bad entry.
+        source: linalg::InputError,
+    },
+    /// An input buffer is not a whole number of rows.
+    #[error("`{what}` has {got} values, not a whole number of rows of {width}")]
+    Shape {
+        /// Which argument (`"q"`).
+        what: &'static str,
+        /// Values per row.
+        width: usize,
+        /// Values received.
+        got: usize,
+    },
+    /// A buffer's length does not match the number of rows of `q`.
+    #[error("`{what}` has {got} values, expected {expected} ({rows} rows of {width})")]
+    Length {
+        /// Which argument (`"qd"`, `"tau"`, `"poses"`, `"jac"` …).
+        what: &'static str,
+        /// Values expected.
+        expected: usize,
+        /// Values received.
+        got: usize,
+        /// Rows (configurations) of the call.
+        rows: usize,
+        /// Values per row.
+        width: usize,
+    },
+    /// The robot could not be loaded ([`BatchModel::builtin`](crate::BatchModel::builtin)).
+    #[error(transparent)]
+    Model(#[from] dh_model::ModelError),
+    /// The algorithm failed on one row's valid input.
+    #[error("row {row}: {source}")]
+    Algorithm {
+        /// 0-based row index.
+        row: usize,
+        /// The scalar kernel's error.
+        source: AlgorithmError,
+    },
+    /// One row's IK target is invalid (not finite, not a rotation, an empty mask).
+    #[error("row {row}: {source}")]
+    Target {
+        /// 0-based row index.
+        row: usize,
+        /// The solver's error.
+        source: ik_solver::IkError,
+    },
+    /// The IK options are invalid (out of range, or a trajectory recording requested: batch
+    /// solves do not record trajectories).
+    #[error("IK options: {0}")]
+    Options(ik_solver::IkError),
+}
+
+impl BatchError {
+    /// The row the error is about, if it is about one.
+    #[must_use]
+    pub fn row(&self) -> Option<usize> {
+        match self {
+            Self::Input { row, .. } | Self::Algorithm { row, .. } | Self::Target { row, .. } => Some(*row),
+            _ => None,
+        }
+    }
+
+    /// The same error with its row moved by `offset` (a chunk's first row in a stream).
+    #[must_use]
+    pub(crate) fn offset_row(mut self, offset: usize) -> Self {
+        if let Self::Input { row, .. } | Self::Algorithm { row, .. } | Self::Target { row, .. } = &mut self {
+            *row += offset;
+        }
+        self
+    }
+
+    /// A scalar dynamics error at `row`: bad input as [`BatchError::Input`], the rest as
+    /// [`BatchError::Algorithm`].
+    pub(crate) fn dynamics(row: usize, e: rnea_dynamics::DynamicsError) -> Self {
+        match e {
+            rnea_dynamics::DynamicsError::Input(source) => Self::Input { row, source },
+            e => Self::Algorithm { row, source: AlgorithmError::Dynamics(e) },
+        }
+    }
+
+    /// A forward-dynamics error at `row`, as [`BatchError::dynamics`].
+    pub(crate) fn simulation(row: usize, e: fdyn_sim::SimError) -> Self {
+        match e {
+            fdyn_sim::SimError::Input(source) => Self::Input { row, source },
+            fdyn_sim::SimError::Dynamics(d) => Self::dynamics(row, d),
+            e => Self::Algorithm { row, source: AlgorithmError::Simulation(e) },
+        }
+    }
+
+    /// A kinematics error at `row`.
+    pub(crate) fn kinematics(row: usize, e: kinematics::KinematicsError) -> Self {
+        match e {
+            kinematics::KinematicsError::Input(source) => Self::Input { row, source },
+            e => Self::Algorithm { row, source: AlgorithmError::Kinematics(e) },
+        }
+    }
+}

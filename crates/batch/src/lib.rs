@@ -1,0 +1,77 @@
+//! Batch evaluation of serial-robot kinematics and dynamics: many configurations per call,
+//! all cores.
+//!
+//! Users who generate data (learned dynamics models, reachability maps, IK over large target
+//! sets, Monte-Carlo identification) evaluate one robot at millions of states. The functions
+//! here take flat row-major buffers, one configuration per row (numpy's C order):
+//! q, q̇, q̈, τ are N × n, poses N × 16 (4 × 4 row-major), Jacobians N × 6n (6 × n row-major,
+//! world frame, rows `vx vy vz ωx ωy ωz`), mass matrices N × n²; N = `q.len() / n`.
+//!
+//! | function | computes | reference key |
+//! | --- | --- | --- |
+//! | [`fk`] | end-effector pose | `T` |
+//! | [`fk_jacobian`] | pose and geometric Jacobian | `T`, `J` |
+//! | [`rnea`] | τ, full model (gravity, friction, rotors) | `tau` |
+//! | [`rnea_rigid`] | τ, rigid links with gravity | `tau_rigid` |
+//! | [`gravity`] | g(q) with rotor masses | `gravity_torque` |
+//! | [`bias`] | C(q, q̇)·q̇ + g(q) + friction, full model | |
+//! | [`mass_matrix`] / [`mass_matrix_rigid`] | M(q) by the CRBA | `M` / `M_rigid` |
+//! | [`forward_dynamics`] / [`forward_dynamics_rigid`] | q̈(q, q̇, τ): ABA, or CRBA + Cholesky for the full rotor model | `qdd_fd` / `qdd_fd_rigid` |
+//! | [`ik`] | one independent IK solve per row | |
+//!
+//! [`for_each_chunk`] is the streaming form: the caller fills chunks of states and receives
+//! the results chunk by chunk, in memory independent of the stream's length.
+//!
+//! Model/Data: a [`BatchModel`] is built once from a robot; each call cuts its rows into
+//! chunks and, with the default feature `parallel`, runs them on rayon's global thread pool
+//! (its size is the caller's: `rayon::ThreadPoolBuilder::build_global`, or `install` in a
+//! local pool), one workspace per task, none per configuration. Every error about a row
+//! names it ([`BatchError`]). The results equal the scalar kernels' (`kinematics`,
+//! `rnea_dynamics`, `fdyn_sim`, `ik_solver`), which each row runs.
+//!
+//! # Example
+//! ```
+//! use batch::{BatchModel, fk, rnea};
+//!
+//! let m = BatchModel::builtin("puma560")?;
+//! let n = m.dof();
+//! let rows = 3;
+//! let q: Vec<f64> = (0..rows * n).map(|i| 0.1 * i as f64).collect();
+//! let qd = vec![0.5; rows * n];
+//! let qdd = vec![0.0; rows * n];
+//! let mut tau = vec![0.0; rows * n];
+//! rnea(&m, &q, &qd, &qdd, &mut tau)?;
+//! let mut poses = vec![0.0; rows * 16];
+//! fk(&m, &q, &mut poses)?;
+//! assert_eq!(&poses[12..16], &[0.0, 0.0, 0.0, 1.0]);
+//!
+//! // bad input names the row and the column
+//! let mut bad = q.clone();
+//! bad[n + 2] = f64::NAN;
+//! let err = rnea(&m, &bad, &qd, &qdd, &mut tau).unwrap_err();
+//! assert!(err.to_string().starts_with("row 1: `q[2]`"), "{err}");
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+#![warn(missing_docs)]
+
+mod crba;
+mod drive;
+mod error;
+mod fk;
+mod forward;
+mod ik;
+mod model;
+mod rnea;
+mod stream;
+
+pub use crba::{mass_matrix, mass_matrix_rigid};
+pub use error::{AlgorithmError, BatchError};
+pub use fk::{POSE_WIDTH, fk, fk_jacobian};
+pub use forward::{forward_dynamics, forward_dynamics_rigid};
+pub use ik::{IkRowStatus, ik};
+pub use model::BatchModel;
+pub use rnea::{bias, gravity, rnea, rnea_rigid, rnea_with};
+pub use stream::{ChunkResults, Quantities, StateChunk, StateRowMut, for_each_chunk};
+
+pub use ik_solver::{IkOptions, Target};
+pub use rnea_dynamics::RneaOptions;

@@ -1,0 +1,66 @@
+//! The batch model: the robot and what every batch kernel derives from it once.
+
+use dh_model::Robot;
+
+use crate::BatchError;
+
+/// The immutable model of the batch kernels, built once from a robot and shared by every
+/// call and thread: the robot itself and the per-robot decisions (which forward-dynamics
+/// method applies). Each call builds its own workspaces (one per rayon task, never one per
+/// configuration).
+#[derive(Debug, Clone)]
+pub struct BatchModel {
+    robot: Robot,
+}
+
+impl BatchModel {
+    /// The batch model of `robot` (a copy of it is kept).
+    ///
+    /// # Errors
+    /// None today for a valid [`Robot`] (every `Robot` is valid by construction); the
+    /// `Result` leaves room for models a future kernel cannot take.
+    pub fn new(robot: &Robot) -> Result<Self, BatchError> {
+        Ok(Self { robot: robot.clone() })
+    }
+
+    /// The batch model of a built-in robot (`puma560`, `panda`, `planar7` …).
+    ///
+    /// # Errors
+    /// [`BatchError::Model`] for an unknown name.
+    pub fn builtin(name: &str) -> Result<Self, BatchError> {
+        Self::new(&Robot::builtin(name)?)
+    }
+
+    /// The robot.
+    #[must_use]
+    pub fn robot(&self) -> &Robot {
+        &self.robot
+    }
+
+    /// Number of joints n: the width of a row of q, q̇, q̈, τ.
+    #[must_use]
+    pub fn dof(&self) -> usize {
+        self.robot.dof()
+    }
+
+    /// Rows of a joint-space buffer (`what`: its name in errors): `buf.len() / n`.
+    ///
+    /// # Errors
+    /// [`BatchError::Shape`] if `buf.len()` is not a multiple of n.
+    pub fn rows(&self, what: &'static str, buf: &[f64]) -> Result<usize, BatchError> {
+        let n = self.dof();
+        if buf.len() % n == 0 { Ok(buf.len() / n) } else { Err(BatchError::Shape { what, width: n, got: buf.len() }) }
+    }
+}
+
+/// Checks that `buf` holds `rows` rows of `width` values.
+pub(crate) fn check_len<T>(what: &'static str, buf: &[T], rows: usize, width: usize) -> Result<(), BatchError> {
+    // rows·width cannot overflow: rows comes from a slice of at least rows·n f64 values and
+    // width ≤ max(16, 6n, n²) is checked against a real slice length below.
+    let expected = rows.checked_mul(width);
+    if expected == Some(buf.len()) {
+        Ok(())
+    } else {
+        Err(BatchError::Length { what, expected: expected.unwrap_or(usize::MAX), got: buf.len(), rows, width })
+    }
+}

@@ -1,0 +1,7 @@
+//! The batch kernels against the scalar kernels, bad input, streaming and IK.
+
+mod errors;
+mod ik;
+mod scalar;
+mod stream;
+mod support;

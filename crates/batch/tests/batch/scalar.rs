@@ -1,0 +1,174 @@
+//! Every batch function equals its scalar kernel, row by row, on every reference robot and on
+//! random robots of every kind, for N = 0, 1, lane-width remainders and several chunks.
+
+use batch::BatchModel;
+use dh_model::Robot;
+use fdyn_sim::{FdMethod, FdWorkspace};
+use kinematics::KinematicsWorkspace;
+use rnea_dynamics::{DynamicsWorkspace, Motors, RneaOptions};
+
+use crate::support::{ROWS, States, assert_rows_close, robots, states};
+
+/// The scalar kernels' results for every row, concatenated; `Err(row)` at the first row the
+/// scalar kernel refuses.
+fn scalar_rows(
+    robot: &Robot,
+    s: &States,
+    width: usize,
+    mut f: impl FnMut(&[f64], &[f64], &[f64], &[f64], &mut Vec<f64>) -> bool,
+) -> Result<Vec<f64>, usize> {
+    let n = robot.dof();
+    let rows = s.q.len() / n;
+    let mut out = Vec::with_capacity(rows * width);
+    for row in 0..rows {
+        let r = row * n..(row + 1) * n;
+        if !f(&s.q[r.clone()], &s.qd[r.clone()], &s.qdd[r.clone()], &s.tau[r], &mut out) {
+            return Err(row);
+        }
+    }
+    Ok(out)
+}
+
+fn mat_rows(m: linalg::MatRef<'_>, out: &mut Vec<f64>) {
+    for r in 0..m.nrows() {
+        for c in 0..m.ncols() {
+            out.push(m[(r, c)]);
+        }
+    }
+}
+
+fn check(label: &str, robot: &Robot, rows: usize) {
+    let m = BatchModel::new(robot).unwrap();
+    let n = m.dof();
+    let s = states(robot, rows, 7 + rows as u64);
+    let at = |what: &str| format!("{label} N = {rows}: {what}");
+    let mut kin = KinematicsWorkspace::new(robot);
+    let mut dynw = DynamicsWorkspace::new(robot);
+    let mut fdw = FdWorkspace::new(robot);
+
+    // poses
+    let want_t = scalar_rows(robot, &s, 16, |q, _, _, _, out| {
+        let t = kinematics::forward_kinematics(robot, &mut kin, q).unwrap();
+        out.extend(linalg::affine_to_rows(t).concat());
+        true
+    })
+    .unwrap();
+    let mut t = vec![f64::NAN; rows * 16];
+    batch::fk(&m, &s.q, &mut t).unwrap();
+    assert_rows_close(&at("fk"), &t, &want_t, 16);
+
+    // Jacobians
+    let want_j = scalar_rows(robot, &s, 6 * n, |q, _, _, _, out| {
+        mat_rows(kinematics::jacobian(robot, &mut kin, q).unwrap(), out);
+        true
+    })
+    .unwrap();
+    let (mut t, mut j) = (vec![f64::NAN; rows * 16], vec![f64::NAN; rows * 6 * n]);
+    batch::fk_jacobian(&m, &s.q, &mut t, &mut j).unwrap();
+    assert_rows_close(&at("fk_jacobian poses"), &t, &want_t, 16);
+    assert_rows_close(&at("fk_jacobian"), &j, &want_j, 6 * n);
+
+    // torques: full and rigid, gravity, bias
+    for (name, opts) in [("rnea", RneaOptions::FULL), ("rnea_rigid", RneaOptions::RIGID)] {
+        let want = scalar_rows(robot, &s, n, |q, qd, qdd, _, out| {
+            out.extend(rnea_dynamics::rnea(robot, &mut dynw, q, qd, qdd, opts).unwrap());
+            true
+        })
+        .unwrap();
+        let mut tau = vec![f64::NAN; rows * n];
+        if opts == RneaOptions::FULL {
+            batch::rnea(&m, &s.q, &s.qd, &s.qdd, &mut tau).unwrap();
+        } else {
+            batch::rnea_rigid(&m, &s.q, &s.qd, &s.qdd, &mut tau).unwrap();
+        }
+        assert_rows_close(&at(name), &tau, &want, n);
+    }
+    let want_g = scalar_rows(robot, &s, n, |q, _, _, _, out| {
+        out.extend(rnea_dynamics::gravity_torques(robot, &mut dynw, q, Motors::Model).unwrap());
+        true
+    })
+    .unwrap();
+    let mut g = vec![f64::NAN; rows * n];
+    batch::gravity(&m, &s.q, &mut g).unwrap();
+    assert_rows_close(&at("gravity"), &g, &want_g, n);
+    let want_b = scalar_rows(robot, &s, n, |q, qd, _, _, out| {
+        out.extend(rnea_dynamics::bias_torques(robot, &mut dynw, q, qd, RneaOptions::FULL).unwrap());
+        true
+    })
+    .unwrap();
+    let mut b = vec![f64::NAN; rows * n];
+    batch::bias(&m, &s.q, &s.qd, &mut b).unwrap();
+    assert_rows_close(&at("bias"), &b, &want_b, n);
+
+    // mass matrices
+    for motors in [Motors::Model, Motors::None] {
+        let want = scalar_rows(robot, &s, n * n, |q, _, _, _, out| {
+            mat_rows(rnea_dynamics::crba(robot, &mut dynw, q, motors).unwrap(), out);
+            true
+        })
+        .unwrap();
+        let mut mm = vec![f64::NAN; rows * n * n];
+        if motors == Motors::Model {
+            batch::mass_matrix(&m, &s.q, &mut mm).unwrap();
+        } else {
+            batch::mass_matrix_rigid(&m, &s.q, &mut mm).unwrap();
+        }
+        assert_rows_close(&at(&format!("mass_matrix {motors:?}")), &mm, &want, n * n);
+    }
+
+    // forward dynamics; where the scalar kernel refuses a row, the batch names that row
+    for opts in [RneaOptions::FULL, RneaOptions::RIGID] {
+        let want = scalar_rows(robot, &s, n, |q, qd, _, tau, out| {
+            match fdyn_sim::forward_dynamics(robot, &mut fdw, FdMethod::Auto, q, qd, tau, opts) {
+                Ok(a) => {
+                    out.extend(a);
+                    true
+                }
+                Err(_) => false,
+            }
+        });
+        let mut qdd = vec![f64::NAN; rows * n];
+        let got = if opts == RneaOptions::FULL {
+            batch::forward_dynamics(&m, &s.q, &s.qd, &s.tau, &mut qdd)
+        } else {
+            batch::forward_dynamics_rigid(&m, &s.q, &s.qd, &s.tau, &mut qdd)
+        };
+        match want {
+            Ok(want) => {
+                got.unwrap();
+                assert_rows_close(&at(&format!("forward_dynamics {opts:?}")), &qdd, &want, n);
+            }
+            Err(row) => assert_eq!(got.unwrap_err().row(), Some(row), "{}", at("forward_dynamics refusal")),
+        }
+    }
+}
+
+#[test]
+fn every_function_equals_the_scalar_kernel_on_every_robot_and_row_count() {
+    for (label, robot) in robots() {
+        for &rows in ROWS {
+            check(&label, &robot, rows);
+        }
+    }
+}
+
+#[test]
+fn results_do_not_depend_on_the_thread_count() {
+    let robot = Robot::builtin("panda").unwrap();
+    let m = BatchModel::new(&robot).unwrap();
+    let n = m.dof();
+    let rows = 300;
+    let s = states(&robot, rows, 3);
+    let run = || {
+        let mut tau = vec![0.0; rows * n];
+        batch::rnea(&m, &s.q, &s.qd, &s.qdd, &mut tau).unwrap();
+        let mut mm = vec![0.0; rows * n * n];
+        batch::mass_matrix(&m, &s.q, &mut mm).unwrap();
+        (tau, mm)
+    };
+    let all = run();
+    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(run);
+    let three = rayon::ThreadPoolBuilder::new().num_threads(3).build().unwrap().install(run);
+    assert_eq!(all, one);
+    assert_eq!(all, three);
+}

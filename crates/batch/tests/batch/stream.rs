@@ -1,0 +1,96 @@
+//! The streaming form equals the batch functions on the whole buffers, with stream rows in
+//! its errors.
+
+use batch::{BatchError, BatchModel, Quantities, for_each_chunk};
+
+use crate::support::{assert_rows_close, states};
+
+fn all() -> Quantities {
+    Quantities { tau: true, mass: true, pose: true, jacobian: true, qdd: true }
+}
+
+#[test]
+fn chunks_equal_the_whole_batch() {
+    let m = BatchModel::builtin("panda").unwrap();
+    let n = m.dof();
+    let rows = 150;
+    let s = states(m.robot(), rows, 5);
+    let (mut tau, mut mm, mut t, mut j, mut qdd) = (
+        vec![0.0; rows * n],
+        vec![0.0; rows * n * n],
+        vec![0.0; rows * 16],
+        vec![0.0; rows * 6 * n],
+        vec![0.0; rows * n],
+    );
+    batch::rnea(&m, &s.q, &s.qd, &s.qdd, &mut tau).unwrap();
+    batch::mass_matrix(&m, &s.q, &mut mm).unwrap();
+    batch::fk_jacobian(&m, &s.q, &mut t, &mut j).unwrap();
+    batch::forward_dynamics(&m, &s.q, &s.qd, &s.tau, &mut qdd).unwrap();
+    for chunk in [1, 7, 64, 1000] {
+        let mut next = 0;
+        let mut got: [Vec<f64>; 5] = Default::default();
+        let mut firsts = Vec::new();
+        let streamed = for_each_chunk::<BatchError, _, _>(
+            &m,
+            all(),
+            chunk,
+            |c| {
+                while next < rows {
+                    let Some(r) = c.push() else { break };
+                    let i = next * n..(next + 1) * n;
+                    r.q.copy_from_slice(&s.q[i.clone()]);
+                    r.qd.copy_from_slice(&s.qd[i.clone()]);
+                    r.qdd.copy_from_slice(&s.qdd[i.clone()]);
+                    r.tau.copy_from_slice(&s.tau[i]);
+                    next += 1;
+                }
+                Ok(())
+            },
+            |res| {
+                firsts.push(res.first_row);
+                assert_eq!(res.states.len(), res.rows());
+                for (g, v) in got.iter_mut().zip([res.tau, res.mass, res.poses, res.jacobian, res.qdd]) {
+                    g.extend_from_slice(v);
+                }
+                Ok(())
+            },
+        )
+        .unwrap();
+        assert_eq!(streamed, rows);
+        assert_eq!(firsts, (0..rows).step_by(chunk).collect::<Vec<_>>());
+        for ((g, w), width) in got.iter().zip([&tau, &mm, &t, &j, &qdd]).zip([n, n * n, 16, 6 * n, n]) {
+            assert_rows_close(&format!("chunk {chunk}"), g, w, width);
+        }
+    }
+}
+
+#[test]
+fn only_the_quantities_asked_for_are_computed_and_errors_count_stream_rows() {
+    let m = BatchModel::builtin("puma560").unwrap();
+    let n = m.dof();
+    let mut next = 0usize;
+    let what = Quantities { pose: true, ..Quantities::default() };
+    let e = for_each_chunk::<BatchError, _, _>(
+        &m,
+        what,
+        10,
+        |c| {
+            while next < 100 {
+                let Some(r) = c.push() else { break };
+                r.q[1] = if next == 42 { f64::NAN } else { 0.1 };
+                // q̇ is not read for poses: a NaN there is no error
+                r.qd[0] = f64::NAN;
+                next += 1;
+            }
+            Ok(())
+        },
+        |res| {
+            assert!(res.tau.is_empty() && res.mass.is_empty() && res.jacobian.is_empty() && res.qdd.is_empty());
+            assert_eq!(res.poses.len(), res.rows() * 16);
+            Ok(())
+        },
+    )
+    .unwrap_err();
+    assert_eq!(e.to_string(), "row 42: `q[1]` is not finite (NaN)");
+    let _ = n;
+}
