@@ -3,6 +3,8 @@
 use kinematics::{KinematicsWorkspace, forward_kinematics, jacobian};
 
 use crate::drive::{drive, drive1};
+use crate::fk_lanes::FkLanes;
+use crate::lanes::Lanes;
 use crate::model::check_len;
 use crate::{BatchError, BatchModel};
 
@@ -23,6 +25,15 @@ pub fn fk(m: &BatchModel, q: &[f64], poses: &mut [f64]) -> Result<(), BatchError
     let rows = m.rows("q", q)?;
     check_len("poses", poses, rows, POSE_WIDTH)?;
     let robot = m.robot();
+    if m.lanes() != Lanes::PerRow {
+        return drive1(
+            rows,
+            poses,
+            POSE_WIDTH,
+            || FkLanes::new(robot),
+            |ws, range, out| ws.run(robot, m.lanes(), &q[range.start * n..range.end * n], range.start, out, None),
+        );
+    }
     drive1(
         rows,
         poses,
@@ -53,6 +64,19 @@ pub fn fk_jacobian(m: &BatchModel, q: &[f64], poses: &mut [f64], jac: &mut [f64]
     check_len("poses", poses, rows, POSE_WIDTH)?;
     check_len("jac", jac, rows, 6 * n)?;
     let robot = m.robot();
+    if m.lanes() != Lanes::PerRow {
+        return drive(
+            rows,
+            poses,
+            POSE_WIDTH,
+            jac,
+            6 * n,
+            || FkLanes::new(robot),
+            |ws, range, out_t, out_j| {
+                ws.run(robot, m.lanes(), &q[range.start * n..range.end * n], range.start, out_t, Some(out_j))
+            },
+        );
+    }
     drive(
         rows,
         poses,

@@ -3,6 +3,7 @@
 use dh_model::Robot;
 
 use crate::BatchError;
+use crate::lanes::Lanes;
 
 /// The immutable model of the batch kernels, built once from a robot and shared by every
 /// call and thread: the robot itself and the per-robot decisions (which forward-dynamics
@@ -11,6 +12,7 @@ use crate::BatchError;
 #[derive(Debug, Clone)]
 pub struct BatchModel {
     robot: Robot,
+    lanes: Lanes,
 }
 
 impl BatchModel {
@@ -20,7 +22,7 @@ impl BatchModel {
     /// None today for a valid [`Robot`] (every `Robot` is valid by construction); the
     /// `Result` leaves room for models a future kernel cannot take.
     pub fn new(robot: &Robot) -> Result<Self, BatchError> {
-        Ok(Self { robot: robot.clone() })
+        Ok(Self { robot: robot.clone(), lanes: Lanes::Auto })
     }
 
     /// The batch model of a built-in robot (`puma560`, `panda`, `planar7` …).
@@ -29,6 +31,20 @@ impl BatchModel {
     /// [`BatchError::Model`] for an unknown name.
     pub fn builtin(name: &str) -> Result<Self, BatchError> {
         Self::new(&Robot::builtin(name)?)
+    }
+
+    /// The same model with the kernels run at `lanes` ([`Lanes::Auto`] by default; the
+    /// others are for tests and comparisons).
+    #[must_use]
+    pub fn with_lanes(mut self, lanes: Lanes) -> Self {
+        self.lanes = lanes;
+        self
+    }
+
+    /// The lane setting.
+    #[must_use]
+    pub fn lanes(&self) -> Lanes {
+        self.lanes
     }
 
     /// The robot.

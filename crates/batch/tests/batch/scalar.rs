@@ -1,7 +1,7 @@
 //! Every batch function equals its scalar kernel, row by row, on every reference robot and on
 //! random robots of every kind, for N = 0, 1, lane-width remainders and several chunks.
 
-use batch::BatchModel;
+use batch::{BatchModel, Lanes};
 use dh_model::Robot;
 use fdyn_sim::{FdMethod, FdWorkspace};
 use kinematics::KinematicsWorkspace;
@@ -37,11 +37,11 @@ fn mat_rows(m: linalg::MatRef<'_>, out: &mut Vec<f64>) {
     }
 }
 
-fn check(label: &str, robot: &Robot, rows: usize) {
-    let m = BatchModel::new(robot).unwrap();
+fn check(label: &str, robot: &Robot, rows: usize, lanes: Lanes) {
+    let m = BatchModel::new(robot).unwrap().with_lanes(lanes);
     let n = m.dof();
     let s = states(robot, rows, 7 + rows as u64);
-    let at = |what: &str| format!("{label} N = {rows}: {what}");
+    let at = |what: &str| format!("{label} {lanes:?} N = {rows}: {what}");
     let mut kin = KinematicsWorkspace::new(robot);
     let mut dynw = DynamicsWorkspace::new(robot);
     let mut fdw = FdWorkspace::new(robot);
@@ -147,7 +147,9 @@ fn check(label: &str, robot: &Robot, rows: usize) {
 fn every_function_equals_the_scalar_kernel_on_every_robot_and_row_count() {
     for (label, robot) in robots() {
         for &rows in ROWS {
-            check(&label, &robot, rows);
+            for lanes in [Lanes::Auto, Lanes::One, Lanes::PerRow] {
+                check(&label, &robot, rows, lanes);
+            }
         }
     }
 }

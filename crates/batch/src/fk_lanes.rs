@@ -1,0 +1,190 @@
+//! The SIMD kernel of forward kinematics and the geometric Jacobian across configurations:
+//! `kinematics::forward_kinematics` and `kinematics::jacobian` (the DH composition applied to
+//! the parent's axes, both conventions, prismatic joints, base and tool), one lane per
+//! configuration. Covers every robot.
+
+use dh_model::{Convention, Robot};
+use linalg::DAffine3;
+use pulp::{Simd, WithSimd};
+
+use crate::drive::CHUNK_ROWS;
+use crate::lanes::{Lanes, M3, V, V3, check_rows, dispatch, padded};
+
+/// SoA values of a pose: rows 0–2 of the 4 × 4 transform, row-major (the last row is
+/// constant).
+const POSE_SOA: usize = 12;
+
+/// Per-chunk buffers of the FK/Jacobian kernel, built once per rayon task.
+#[derive(Debug)]
+pub(crate) struct FkLanes {
+    n: usize,
+    /// θ_i, then sin θ_i, cos θ_i, and d_i of the chunk's rows (n × CHUNK_ROWS each).
+    theta: Vec<f64>,
+    sin: Vec<f64>,
+    cos: Vec<f64>,
+    d: Vec<f64>,
+    /// Joint axis z and a point p on it per joint (6n × CHUNK_ROWS), for the Jacobian.
+    axes: Vec<f64>,
+    /// Results: 12 pose values, then 6n Jacobian values (row-major), × CHUNK_ROWS.
+    out: Vec<f64>,
+}
+
+impl FkLanes {
+    pub(crate) fn new(robot: &Robot) -> Self {
+        let n = robot.dof();
+        let z = |k: usize| vec![0.0; k * CHUNK_ROWS];
+        Self { n, theta: z(n), sin: z(n), cos: z(n), d: z(n), axes: z(6 * n), out: z(POSE_SOA + 6 * n) }
+    }
+
+    /// Poses (`poses`: rows × 16) and, when `jac` is given, Jacobians (rows × 6n) of the
+    /// chunk's `q` (rows × n, rows ≤ CHUNK_ROWS), `first_row` its first row in the call.
+    pub(crate) fn run(
+        &mut self,
+        robot: &Robot,
+        lanes: Lanes,
+        q: &[f64],
+        first_row: usize,
+        poses: &mut [f64],
+        jac: Option<&mut [f64]>,
+    ) -> Result<(), crate::BatchError> {
+        let n = self.n;
+        let rows = q.len() / n;
+        check_rows("q", q, n, first_row)?;
+        let want_jac = jac.is_some();
+        let lane_count = match lanes {
+            Lanes::One => 1,
+            _ => dispatch(lanes, LaneCount),
+        };
+        let groups = padded(rows, lane_count) / lane_count;
+        // DH variables, SoA, padded lanes at q = 0
+        for (i, joint) in robot.joints().iter().enumerate() {
+            for r in 0..groups * lane_count {
+                let qi = if r < rows { q[r * n + i] } else { 0.0 };
+                let (t, d) = joint.dh_variables(qi);
+                self.theta[i * CHUNK_ROWS + r] = t;
+                self.d[i * CHUNK_ROWS + r] = d;
+            }
+        }
+        linalg::fast_sin_cos_slice(&self.theta, &mut self.sin, &mut self.cos);
+        dispatch(lanes, FkOp { robot, ws: self, groups, want_jac });
+        let width = if want_jac { POSE_SOA + 6 * n } else { POSE_SOA };
+        for r in 0..rows {
+            let t = &mut poses[r * 16..(r + 1) * 16];
+            for k in 0..POSE_SOA {
+                t[k] = self.out[k * CHUNK_ROWS + r];
+            }
+            t[12..].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
+        }
+        if let Some(jac) = jac {
+            for r in 0..rows {
+                for k in POSE_SOA..width {
+                    jac[r * 6 * n + k - POSE_SOA] = self.out[k * CHUNK_ROWS + r];
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The lane count of the dispatched width.
+struct LaneCount;
+
+impl WithSimd for LaneCount {
+    type Output = usize;
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, _: S) -> usize {
+        V::<S>::LANES
+    }
+}
+
+struct FkOp<'a> {
+    robot: &'a Robot,
+    ws: &'a mut FkLanes,
+    groups: usize,
+    want_jac: bool,
+}
+
+impl WithSimd for FkOp<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, s: S) {
+        let Self { robot, ws, groups, want_jac } = self;
+        let standard = robot.convention() == Convention::Standard;
+        for g in 0..groups {
+            match (standard, want_jac) {
+                (true, true) => group::<S, true, true>(s, robot, ws, g),
+                (true, false) => group::<S, true, false>(s, robot, ws, g),
+                (false, true) => group::<S, false, true>(s, robot, ws, g),
+                (false, false) => group::<S, false, false>(s, robot, ws, g),
+            }
+        }
+    }
+}
+
+/// One lane group: `kinematics::dh_compose` joint by joint, the tool, the Jacobian columns.
+#[inline(always)]
+fn group<S: Simd, const STANDARD: bool, const JAC: bool>(s: S, robot: &Robot, ws: &mut FkLanes, g: usize) {
+    let n = ws.n;
+    let base = robot.base();
+    let mut r = M3::splat(s, &base.matrix3);
+    let mut p = V3::splat(s, base.translation);
+    for (i, joint) in robot.joints().iter().enumerate() {
+        let (st, ct, d) = (V::load(s, &ws.sin, i, g), V::load(s, &ws.cos, i, g), V::load(s, &ws.d, i, g));
+        let (a, sa, ca) = (V::splat(s, joint.a()), V::splat(s, joint.sin_alpha()), V::splat(s, joint.cos_alpha()));
+        let (x, y, z) = (r.x, r.y, r.z);
+        if STANDARD {
+            if JAC {
+                z.store(&mut ws.axes, 6 * i, g);
+                p.store(&mut ws.axes, 6 * i + 3, g);
+            }
+            let xn = x.scale(ct) + y.scale(st);
+            let y0 = y.scale(ct) - x.scale(st);
+            let yn = y0.scale(ca) + z.scale(sa);
+            let zn = z.scale(ca) - y0.scale(sa);
+            p = p + z.scale(d) + xn.scale(a);
+            r = M3 { x: xn, y: yn, z: zn };
+        } else {
+            let p1 = p + x.scale(a);
+            let y1 = y.scale(ca) + z.scale(sa);
+            let z1 = z.scale(ca) - y.scale(sa);
+            let xn = x.scale(ct) + y1.scale(st);
+            let yn = y1.scale(ct) - x.scale(st);
+            p = p1 + z1.scale(d);
+            r = M3 { x: xn, y: yn, z: z1 };
+            if JAC {
+                z1.store(&mut ws.axes, 6 * i, g);
+                p.store(&mut ws.axes, 6 * i + 3, g);
+            }
+        }
+    }
+    let tool = robot.tool();
+    if *tool != DAffine3::IDENTITY {
+        // glam's DAffine3 product: R·R_tool, R·p_tool + p
+        let rt = M3::splat(s, &tool.matrix3);
+        let pt = V3::splat(s, tool.translation);
+        p = r.mul(pt) + p;
+        r = M3 { x: r.mul(rt.x), y: r.mul(rt.y), z: r.mul(rt.z) };
+    }
+    // pose rows: T[row][col] = R col `col` component `row`, T[row][3] = p[row]
+    let out = &mut ws.out;
+    for (c, col) in [r.x, r.y, r.z, p].into_iter().enumerate() {
+        col.x.store(out, c, g);
+        col.y.store(out, 4 + c, g);
+        col.z.store(out, 8 + c, g);
+    }
+    if JAC {
+        let zero = V::splat(s, 0.0);
+        for (i, joint) in robot.joints().iter().enumerate() {
+            let z = V3::load(s, &ws.axes, 6 * i, g);
+            let (v, w) = if joint.is_revolute() {
+                let pi = V3::load(s, &ws.axes, 6 * i + 3, g);
+                (z.cross(p - pi), z)
+            } else {
+                (z, V3::new(zero, zero, zero))
+            };
+            for (k, x) in [v.x, v.y, v.z, w.x, w.y, w.z].into_iter().enumerate() {
+                x.store(&mut ws.out, POSE_SOA + k * n + i, g);
+            }
+        }
+    }
+}

@@ -1,0 +1,235 @@
+//! Structure-of-arrays lanes: one configuration per SIMD lane, one source for every lane
+//! width. `V<S>` wraps pulp's `S::f64s` (AVX-512: 8 lanes, AVX2 + FMA: 4, NEON: 2, pulp's
+//! `Scalar`: 1) with the arithmetic operators, so that a kernel is written once, generic over
+//! `S: pulp::Simd`, and runs at the width `pulp::Arch` detects at run time. The one-lane
+//! instantiation is the same code with `f64`.
+//!
+//! Buffers inside a kernel are SoA: quantity k of the chunk's rows at `buf[k·CHUNK_ROWS ..]`,
+//! lane group g (rows g·L .. g·L + L) the g-th vector of that slice. No `unsafe`: pulp's safe
+//! slice splitting (`as_simd_f64s`) does the loads and stores.
+//!
+//! Arithmetic is plain multiply and add (no fused multiply-add), in the scalar kernels' order,
+//! so the results match theirs to rounding (the tests allow 1e-14 relative).
+
+use std::ops::{Add, AddAssign, Mul, Neg, Sub};
+
+use pulp::Simd;
+
+use crate::drive::CHUNK_ROWS;
+
+/// One f64 per lane.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct V<S: Simd> {
+    s: S,
+    v: S::f64s,
+}
+
+impl<S: Simd> V<S> {
+    /// Lanes per vector.
+    pub(crate) const LANES: usize = S::F64_LANES;
+
+    #[inline(always)]
+    pub(crate) fn splat(s: S, x: f64) -> Self {
+        Self { s, v: s.splat_f64s(x) }
+    }
+
+    /// Lane group `g` of quantity `k` of an SoA buffer.
+    #[inline(always)]
+    pub(crate) fn load(s: S, buf: &[f64], k: usize, g: usize) -> Self {
+        Self { s, v: S::as_simd_f64s(&buf[k * CHUNK_ROWS..(k + 1) * CHUNK_ROWS]).0[g] }
+    }
+
+    /// Stores into lane group `g` of quantity `k` of an SoA buffer.
+    #[inline(always)]
+    pub(crate) fn store(self, buf: &mut [f64], k: usize, g: usize) {
+        S::as_mut_simd_f64s(&mut buf[k * CHUNK_ROWS..(k + 1) * CHUNK_ROWS]).0[g] = self.v;
+    }
+}
+
+impl<S: Simd> Add for V<S> {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        Self { s: self.s, v: self.s.add_f64s(self.v, o.v) }
+    }
+}
+
+impl<S: Simd> AddAssign for V<S> {
+    #[inline(always)]
+    fn add_assign(&mut self, o: Self) {
+        *self = *self + o;
+    }
+}
+
+impl<S: Simd> Sub for V<S> {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        Self { s: self.s, v: self.s.sub_f64s(self.v, o.v) }
+    }
+}
+
+impl<S: Simd> Mul for V<S> {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        Self { s: self.s, v: self.s.mul_f64s(self.v, o.v) }
+    }
+}
+
+impl<S: Simd> Neg for V<S> {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        Self { s: self.s, v: self.s.neg_f64s(self.v) }
+    }
+}
+
+/// A 3-vector per lane.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct V3<S: Simd> {
+    pub x: V<S>,
+    pub y: V<S>,
+    pub z: V<S>,
+}
+
+impl<S: Simd> V3<S> {
+    #[inline(always)]
+    pub(crate) fn new(x: V<S>, y: V<S>, z: V<S>) -> Self {
+        Self { x, y, z }
+    }
+
+    #[inline(always)]
+    pub(crate) fn splat(s: S, v: linalg::DVec3) -> Self {
+        Self::new(V::splat(s, v.x), V::splat(s, v.y), V::splat(s, v.z))
+    }
+
+    /// glam's `DVec3::cross`, lane-wise, in its operation order.
+    #[inline(always)]
+    pub(crate) fn cross(self, o: Self) -> Self {
+        Self::new(self.y * o.z - o.y * self.z, self.z * o.x - o.z * self.x, self.x * o.y - o.x * self.y)
+    }
+
+    /// `self · k` per lane.
+    #[inline(always)]
+    pub(crate) fn scale(self, k: V<S>) -> Self {
+        Self::new(self.x * k, self.y * k, self.z * k)
+    }
+
+    #[inline(always)]
+    pub(crate) fn load(s: S, buf: &[f64], k: usize, g: usize) -> Self {
+        Self::new(V::load(s, buf, k, g), V::load(s, buf, k + 1, g), V::load(s, buf, k + 2, g))
+    }
+
+    #[inline(always)]
+    pub(crate) fn store(self, buf: &mut [f64], k: usize, g: usize) {
+        self.x.store(buf, k, g);
+        self.y.store(buf, k + 1, g);
+        self.z.store(buf, k + 2, g);
+    }
+}
+
+impl<S: Simd> Add for V3<S> {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        Self::new(self.x + o.x, self.y + o.y, self.z + o.z)
+    }
+}
+
+impl<S: Simd> AddAssign for V3<S> {
+    #[inline(always)]
+    fn add_assign(&mut self, o: Self) {
+        *self = *self + o;
+    }
+}
+
+impl<S: Simd> Sub for V3<S> {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        Self::new(self.x - o.x, self.y - o.y, self.z - o.z)
+    }
+}
+
+/// A 3 × 3 matrix of per-joint constants (columns, as glam's `DMat3`), applied lane-wise.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct M3<S: Simd> {
+    pub x: V3<S>,
+    pub y: V3<S>,
+    pub z: V3<S>,
+}
+
+impl<S: Simd> M3<S> {
+    #[inline(always)]
+    pub(crate) fn splat(s: S, m: &linalg::DMat3) -> Self {
+        Self { x: V3::splat(s, m.x_axis), y: V3::splat(s, m.y_axis), z: V3::splat(s, m.z_axis) }
+    }
+
+    /// glam's `DMat3 * DVec3`: `x·v.x + y·v.y + z·v.z`, in that order.
+    #[inline(always)]
+    pub(crate) fn mul(&self, v: V3<S>) -> V3<S> {
+        self.x.scale(v.x) + self.y.scale(v.y) + self.z.scale(v.z)
+    }
+}
+
+/// Which lane width the kernels run at.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub enum Lanes {
+    /// The widest the CPU supports (pulp's run-time detection: AVX2 + FMA 4 lanes on x86-64,
+    /// NEON 2 lanes on aarch64, else one lane).
+    #[default]
+    Auto,
+    /// The same SIMD-kernel source at one lane (pulp's `Scalar`): for tests and comparisons.
+    One,
+    /// No SIMD kernel: every row through the scalar crates' kernels (the reference path).
+    PerRow,
+}
+
+/// Runs `op` at the width `lanes` selects.
+#[inline]
+pub(crate) fn dispatch<Op: pulp::WithSimd>(lanes: Lanes, op: Op) -> Op::Output {
+    match lanes {
+        Lanes::One => op.with_simd(pulp::Scalar::new()),
+        _ => pulp::Arch::new().dispatch(op),
+    }
+}
+
+/// `buf[k·CHUNK_ROWS + r] = aos[r·width + k]` for the `rows` rows of a chunk, padding the
+/// lanes past `rows` up to `padded` with `pad` (finite, so that padded lanes compute
+/// harmlessly).
+pub(crate) fn to_soa(aos: &[f64], width: usize, rows: usize, padded: usize, pad: f64, buf: &mut [f64]) {
+    for k in 0..width {
+        let col = &mut buf[k * CHUNK_ROWS..k * CHUNK_ROWS + padded];
+        for (r, x) in col.iter_mut().enumerate() {
+            *x = if r < rows { aos[r * width + k] } else { pad };
+        }
+    }
+}
+
+/// The inverse of [`to_soa`] for the first `rows` rows.
+pub(crate) fn from_soa(buf: &[f64], width: usize, rows: usize, aos: &mut [f64]) {
+    for r in 0..rows {
+        for k in 0..width {
+            aos[r * width + k] = buf[k * CHUNK_ROWS + r];
+        }
+    }
+}
+
+/// Rows rounded up to a whole number of lane groups of `lanes` (≤ CHUNK_ROWS).
+pub(crate) fn padded(rows: usize, lanes: usize) -> usize {
+    rows.div_ceil(lanes) * lanes
+}
+
+/// The first NaN/∞ of `rows` rows of `width` values, as a row error (`first_row` the chunk's
+/// first row in the call).
+pub(crate) fn check_rows(what: &'static str, aos: &[f64], width: usize, first_row: usize) -> Result<(), crate::BatchError> {
+    match aos.iter().position(|x| !x.is_finite()) {
+        None => Ok(()),
+        Some(i) => Err(crate::BatchError::Input {
+            row: first_row + i / width,
+            source: linalg::InputError::NonFinite { what, index: i % width, value: aos[i] },
+        }),
+    }
+}
