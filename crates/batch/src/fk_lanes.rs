@@ -87,7 +87,7 @@ impl FkLanes {
 }
 
 /// The lane count of the dispatched width.
-struct LaneCount;
+pub(crate) struct LaneCount;
 
 impl WithSimd for LaneCount {
     type Output = usize;

@@ -224,7 +224,12 @@ pub(crate) fn padded(rows: usize, lanes: usize) -> usize {
 
 /// The first NaN/∞ of `rows` rows of `width` values, as a row error (`first_row` the chunk's
 /// first row in the call).
-pub(crate) fn check_rows(what: &'static str, aos: &[f64], width: usize, first_row: usize) -> Result<(), crate::BatchError> {
+pub(crate) fn check_rows(
+    what: &'static str,
+    aos: &[f64],
+    width: usize,
+    first_row: usize,
+) -> Result<(), crate::BatchError> {
     match aos.iter().position(|x| !x.is_finite()) {
         None => Ok(()),
         Some(i) => Err(crate::BatchError::Input {

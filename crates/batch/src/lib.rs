@@ -64,6 +64,7 @@ mod ik;
 mod lanes;
 mod model;
 mod rnea;
+mod rnea_lanes;
 mod stream;
 
 pub use crba::{mass_matrix, mass_matrix_rigid};

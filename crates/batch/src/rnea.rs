@@ -3,7 +3,9 @@
 use rnea_dynamics::{DynamicsWorkspace, Motors, RneaOptions, bias_torques, gravity_torques};
 
 use crate::drive::drive1;
+use crate::lanes::Lanes;
 use crate::model::check_len;
+use crate::rnea_lanes::{RneaLanes, rnea_lanes_cover};
 use crate::{BatchError, BatchModel};
 
 /// Inverse dynamics τ = M(q)·q̈ + C(q, q̇)·q̇ + g(q) + τ_f(q̇) of the **full model**: gravity,
@@ -40,6 +42,16 @@ pub fn gravity(m: &BatchModel, q: &[f64], tau: &mut [f64]) -> Result<(), BatchEr
     let rows = m.rows("q", q)?;
     check_len("tau", tau, rows, n)?;
     let robot = m.robot();
+    if m.lanes() != Lanes::PerRow && rnea_lanes_cover(robot, Motors::Model) {
+        let opts = RneaOptions { gravity: true, friction: false, motors: Motors::Model };
+        return drive1(
+            rows,
+            tau,
+            n,
+            || RneaLanes::new(robot, opts),
+            |ws, range, out| ws.run(robot, m.lanes(), &q[range.start * n..range.end * n], None, None, range.start, out),
+        );
+    }
     drive1(
         rows,
         tau,
@@ -68,6 +80,18 @@ pub fn bias(m: &BatchModel, q: &[f64], qd: &[f64], tau: &mut [f64]) -> Result<()
     check_len("qd", qd, rows, n)?;
     check_len("tau", tau, rows, n)?;
     let robot = m.robot();
+    if m.lanes() != Lanes::PerRow && rnea_lanes_cover(robot, Motors::Model) {
+        return drive1(
+            rows,
+            tau,
+            n,
+            || RneaLanes::new(robot, RneaOptions::FULL),
+            |ws, range, out| {
+                let r = range.start * n..range.end * n;
+                ws.run(robot, m.lanes(), &q[r.clone()], Some(&qd[r]), None, range.start, out)
+            },
+        );
+    }
     drive1(
         rows,
         tau,
@@ -103,6 +127,18 @@ pub fn rnea_with(
     check_len("qdd", qdd, rows, n)?;
     check_len("tau", tau, rows, n)?;
     let robot = m.robot();
+    if m.lanes() != Lanes::PerRow && rnea_lanes_cover(robot, opts.motors) {
+        return drive1(
+            rows,
+            tau,
+            n,
+            || RneaLanes::new(robot, opts),
+            |ws, range, out| {
+                let r = range.start * n..range.end * n;
+                ws.run(robot, m.lanes(), &q[r.clone()], Some(&qd[r.clone()]), Some(&qdd[r]), range.start, out)
+            },
+        );
+    }
     drive1(
         rows,
         tau,

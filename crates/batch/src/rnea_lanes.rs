@@ -1,0 +1,284 @@
+//! The SIMD kernel of the recursive Newton–Euler algorithm across configurations: the
+//! recursion of `rnea_dynamics::rnea` (local DH link frames, Siciliano et al. 2009 §7.5) one
+//! lane per configuration, for both conventions, prismatic joints, gravity, link-side
+//! friction, reflected rotor inertia and rotor masses. Not covered (the scalar kernel per
+//! row instead): Siciliano's full rotor model with a coupled rotor (rotor spin terms).
+
+use dh_model::{Convention, Robot, RotorModel};
+use linalg::{DMat3, DVec3};
+use pulp::{Simd, WithSimd};
+use rnea_dynamics::{Motors, RneaOptions};
+
+use crate::drive::CHUNK_ROWS;
+use crate::lanes::{Lanes, M3, V, V3, check_rows, dispatch, padded, to_soa};
+
+/// Mass properties of link i about the origin of {i} (the scalar kernel's `Body`).
+#[derive(Debug, Clone, Copy)]
+struct Body {
+    m: f64,
+    h: DVec3,
+    i_o: DMat3,
+}
+
+impl Body {
+    fn from_com(m: f64, c: DVec3, i_c: DMat3) -> Self {
+        let outer = DMat3::from_cols(c * c.x, c * c.y, c * c.z);
+        Self { m, h: c * m, i_o: i_c + (DMat3::from_diagonal(DVec3::splat(c.dot(c))) - outer) * m }
+    }
+
+    fn add(&self, o: &Self) -> Self {
+        Self { m: self.m + o.m, h: self.h + o.h, i_o: self.i_o + o.i_o }
+    }
+}
+
+/// Whether the SIMD kernel covers `robot` with `motors`: everything but a coupled rotor of
+/// the full rotor model.
+pub(crate) fn rnea_lanes_cover(robot: &Robot, motors: Motors) -> bool {
+    motors == Motors::None
+        || robot.rotor_model() != RotorModel::Full
+        || robot.joints().iter().skip(1).all(|j| j.drive().motor_inertia == 0.0)
+}
+
+/// The bodies of the links: rigid, or with the rotor masses as point masses on link i−1
+/// (at the origin of {i−1} in standard DH, at (a_{i−1}, 0, 0) in modified DH).
+fn bodies(robot: &Robot, motors: Motors) -> Vec<Body> {
+    let modified = robot.convention() == Convention::Modified;
+    let mut b: Vec<Body> =
+        robot.joints().iter().map(|j| Body::from_com(j.link().mass, j.link().com, j.link().inertia)).collect();
+    if motors == Motors::Model {
+        for (i, j) in robot.joints().iter().enumerate().skip(1) {
+            let p = if modified { DVec3::new(j.a(), 0.0, 0.0) } else { DVec3::ZERO };
+            b[i - 1] = b[i - 1].add(&Body::from_com(j.drive().motor_mass, p, DMat3::ZERO));
+        }
+    }
+    b
+}
+
+/// Per-chunk buffers of the RNEA kernel, built once per rayon task.
+#[derive(Debug)]
+pub(crate) struct RneaLanes {
+    n: usize,
+    opts: RneaOptions,
+    bodies: Vec<Body>,
+    /// θ_i, sin θ_i, cos θ_i, d_i, q̇_i, q̈_i and the joint-local torque (reflected inertia,
+    /// friction) of the chunk's rows, n × CHUNK_ROWS each.
+    theta: Vec<f64>,
+    sin: Vec<f64>,
+    cos: Vec<f64>,
+    d: Vec<f64>,
+    qd: Vec<f64>,
+    qdd: Vec<f64>,
+    tau: Vec<f64>,
+    /// Link forces and moments of the forward pass, 6n × CHUNK_ROWS.
+    links: Vec<f64>,
+}
+
+impl RneaLanes {
+    /// Buffers for `robot` with `opts` (which must be covered: [`rnea_lanes_cover`]).
+    pub(crate) fn new(robot: &Robot, opts: RneaOptions) -> Self {
+        let n = robot.dof();
+        let z = |k: usize| vec![0.0; k * CHUNK_ROWS];
+        Self {
+            n,
+            opts,
+            bodies: bodies(robot, opts.motors),
+            theta: z(n),
+            sin: z(n),
+            cos: z(n),
+            d: z(n),
+            qd: z(n),
+            qdd: z(n),
+            tau: z(n),
+            links: z(6 * n),
+        }
+    }
+
+    /// τ (rows × n into `tau`) of the chunk's `q`, `qd`, `qdd` (rows × n; `None`: zero),
+    /// `first_row` its first row in the call.
+    pub(crate) fn run(
+        &mut self,
+        robot: &Robot,
+        lanes: Lanes,
+        q: &[f64],
+        qd: Option<&[f64]>,
+        qdd: Option<&[f64]>,
+        first_row: usize,
+        tau: &mut [f64],
+    ) -> Result<(), crate::BatchError> {
+        let n = self.n;
+        let rows = q.len() / n;
+        check_rows("q", q, n, first_row)?;
+        if let Some(v) = qd {
+            check_rows("qd", v, n, first_row)?;
+        }
+        if let Some(v) = qdd {
+            check_rows("qdd", v, n, first_row)?;
+        }
+        let lane_count = if lanes == Lanes::One { 1 } else { dispatch(lanes, crate::fk_lanes::LaneCount) };
+        let pad = padded(rows, lane_count);
+        let zero_rows = |buf: &mut [f64]| {
+            for i in 0..n {
+                buf[i * CHUNK_ROWS..i * CHUNK_ROWS + pad].fill(0.0);
+            }
+        };
+        match qd {
+            Some(v) => to_soa(v, n, rows, pad, 0.0, &mut self.qd),
+            None => zero_rows(&mut self.qd),
+        }
+        match qdd {
+            Some(v) => to_soa(v, n, rows, pad, 0.0, &mut self.qdd),
+            None => zero_rows(&mut self.qdd),
+        }
+        let (model, friction) = (self.opts.motors == Motors::Model, self.opts.friction);
+        for (i, j) in robot.joints().iter().enumerate() {
+            let (reflected, viscous, coulomb) = (j.reflected_inertia(), j.viscous_link_side(), j.coulomb_link_side());
+            for r in 0..pad {
+                let k = i * CHUNK_ROWS + r;
+                let qi = if r < rows { q[r * n + i] } else { 0.0 };
+                (self.theta[k], self.d[k]) = j.dh_variables(qi);
+                let (v, a) = (self.qd[k], self.qdd[k]);
+                // the scalar kernel's joint-local terms, in its order
+                self.tau[k] = match (model, friction) {
+                    (false, false) => 0.0,
+                    (true, false) => reflected * a,
+                    (m, true) => {
+                        let rr = if m { reflected * a } else { 0.0 };
+                        let c = f64::from(u8::from(v > 0.0)) * coulomb[0] + f64::from(u8::from(v < 0.0)) * coulomb[1];
+                        rr + (viscous * v + c)
+                    }
+                };
+            }
+        }
+        linalg::fast_sin_cos_slice(&self.theta, &mut self.sin, &mut self.cos);
+        dispatch(lanes, RneaOp { robot, ws: self, groups: pad / lane_count });
+        crate::lanes::from_soa(&self.tau, n, rows, tau);
+        Ok(())
+    }
+}
+
+struct RneaOp<'a> {
+    robot: &'a Robot,
+    ws: &'a mut RneaLanes,
+    groups: usize,
+}
+
+impl WithSimd for RneaOp<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, s: S) {
+        let Self { robot, ws, groups } = self;
+        let modified = robot.convention() == Convention::Modified;
+        for g in 0..groups {
+            if modified {
+                group::<S, true>(s, robot, ws, g);
+            } else {
+                group::<S, false>(s, robot, ws, g);
+            }
+        }
+    }
+}
+
+/// `R_iᵀ·v` (the scalar `Step::rot_t`).
+#[inline(always)]
+fn rot_t<S: Simd, const MODIFIED: bool>(st: V<S>, ct: V<S>, sa: V<S>, ca: V<S>, v: V3<S>) -> V3<S> {
+    if MODIFIED {
+        let (y, z) = (ca * v.y + sa * v.z, -sa * v.y + ca * v.z);
+        V3::new(ct * v.x + st * y, -st * v.x + ct * y, z)
+    } else {
+        let (x, y) = (ct * v.x + st * v.y, -st * v.x + ct * v.y);
+        V3::new(x, ca * y + sa * v.z, -sa * y + ca * v.z)
+    }
+}
+
+/// `R_i·v` (the scalar `Step::rot`).
+#[inline(always)]
+fn rot<S: Simd, const MODIFIED: bool>(st: V<S>, ct: V<S>, sa: V<S>, ca: V<S>, v: V3<S>) -> V3<S> {
+    if MODIFIED {
+        let (x, y) = (ct * v.x - st * v.y, st * v.x + ct * v.y);
+        V3::new(x, ca * y - sa * v.z, sa * y + ca * v.z)
+    } else {
+        let (y, z) = (ca * v.y - sa * v.z, sa * v.y + ca * v.z);
+        V3::new(ct * v.x - st * y, st * v.x + ct * y, z)
+    }
+}
+
+/// One lane group: the forward pass base → tip, then the backward pass tip → base.
+#[inline(always)]
+fn group<S: Simd, const MODIFIED: bool>(s: S, robot: &Robot, ws: &mut RneaLanes, g: usize) {
+    let n = ws.n;
+    let zero = V::splat(s, 0.0);
+    let two = V::splat(s, 2.0);
+    let z3 = V3::new(zero, zero, zero);
+    let mut w = z3;
+    let mut dw = z3;
+    let mut acc =
+        if ws.opts.gravity { V3::splat(s, -(robot.base().matrix3.transpose() * robot.gravity())) } else { z3 };
+    let joints = robot.joints();
+    for i in 0..n {
+        let j = &joints[i];
+        let b = &ws.bodies[i];
+        let (st, ct) = (V::load(s, &ws.sin, i, g), V::load(s, &ws.cos, i, g));
+        let (sa, ca) = (V::splat(s, j.sin_alpha()), V::splat(s, j.cos_alpha()));
+        let d = V::load(s, &ws.d, i, g);
+        let a_len = V::splat(s, j.a());
+        let r = if MODIFIED { V3::new(a_len, -(d * sa), d * ca) } else { V3::new(a_len, d * sa, d * ca) };
+        let (v, a) = (V::load(s, &ws.qd, i, g), V::load(s, &ws.qdd, i, g));
+        if MODIFIED {
+            let ap = acc + dw.cross(r) + w.cross(w.cross(r));
+            let wr = rot_t::<S, true>(st, ct, sa, ca, w);
+            dw = rot_t::<S, true>(st, ct, sa, ca, dw);
+            acc = rot_t::<S, true>(st, ct, sa, ca, ap);
+            if j.is_revolute() {
+                w = V3::new(wr.x, wr.y, wr.z + v);
+                dw += V3::new(wr.y * v, -wr.x * v, a);
+            } else {
+                w = wr;
+                let v2 = two * v;
+                acc = V3::new(acc.x + w.y * v2, acc.y - w.x * v2, acc.z + a);
+            }
+        } else if j.is_revolute() {
+            let wp = V3::new(w.x, w.y, w.z + v);
+            let dwp = V3::new(dw.x + w.y * v, dw.y - w.x * v, dw.z + a);
+            w = rot_t::<S, false>(st, ct, sa, ca, wp);
+            dw = rot_t::<S, false>(st, ct, sa, ca, dwp);
+            acc = rot_t::<S, false>(st, ct, sa, ca, acc) + dw.cross(r) + w.cross(w.cross(r));
+        } else {
+            w = rot_t::<S, false>(st, ct, sa, ca, w);
+            dw = rot_t::<S, false>(st, ct, sa, ca, dw);
+            let zi = V3::new(zero, sa, ca);
+            acc = rot_t::<S, false>(st, ct, sa, ca, V3::new(acc.x, acc.y, acc.z + a))
+                + dw.cross(r)
+                + w.cross(w.cross(r))
+                + w.cross(zi).scale(two * v);
+        }
+        // Newton–Euler of body i about the origin of {i}
+        let (m, h, i_o) = (V::splat(s, b.m), V3::splat(s, b.h), M3::splat(s, &b.i_o));
+        let wh = w.cross(h);
+        let nm = i_o.mul(dw) + w.cross(i_o.mul(w)) + h.cross(acc);
+        let f = acc.scale(m) + dw.cross(h) + w.cross(wh);
+        f.store(&mut ws.links, 6 * i, g);
+        nm.store(&mut ws.links, 6 * i + 3, g);
+    }
+    // backward pass: the wrench of subtree i across joint i
+    let (mut fc, mut nc) = (z3, z3);
+    for i in (0..n).rev() {
+        let j = &joints[i];
+        let (st, ct) = (V::load(s, &ws.sin, i, g), V::load(s, &ws.cos, i, g));
+        let (sa, ca) = (V::splat(s, j.sin_alpha()), V::splat(s, j.cos_alpha()));
+        let d = V::load(s, &ws.d, i, g);
+        let a_len = V::splat(s, j.a());
+        let r = if MODIFIED { V3::new(a_len, -(d * sa), d * ca) } else { V3::new(a_len, d * sa, d * ca) };
+        let f = V3::load(s, &ws.links, 6 * i, g) + fc;
+        let m = V3::load(s, &ws.links, 6 * i + 3, g) + nc;
+        let mut t = V::load(s, &ws.tau, i, g);
+        if MODIFIED {
+            t += if j.is_revolute() { m.z } else { f.z };
+            let fr = rot::<S, true>(st, ct, sa, ca, f);
+            (fc, nc) = (fr, rot::<S, true>(st, ct, sa, ca, m) + r.cross(fr));
+        } else {
+            (fc, nc) = (rot::<S, false>(st, ct, sa, ca, f), rot::<S, false>(st, ct, sa, ca, m + r.cross(f)));
+            t += if j.is_revolute() { nc.z } else { fc.z };
+        }
+        t.store(&mut ws.tau, i, g);
+    }
+}
