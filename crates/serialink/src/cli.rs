@@ -48,6 +48,54 @@ pub enum Command {
     Simulate(SimulateArgs),
     /// Reproduce every experiment of the seed report with figures, CSV data and report.md.
     Demo(DemoArgs),
+    /// Evaluate many states from a table (.csv with a header, or .npy) on all cores: tau, M, T, J, qdd.
+    Batch(BatchArgs),
+    /// Write a dataset of random states (q inside the joint limits) and what --compute asks for.
+    Sample(SampleArgs),
+}
+
+const COMPUTE_HELP: &str = "Comma-separated quantities: tau (inverse dynamics, full model), M (mass matrix), T \
+                            (end-effector pose), J (geometric Jacobian, world frame), qdd (forward dynamics, full \
+                            model). Output columns: the state columns, then tau1..taun, M1_1..Mn_n, T1_1..T4_4, \
+                            J1_1..J6_n, qdd_fd1..qdd_fdn";
+
+/// `serialink batch`.
+#[derive(Debug, Args)]
+#[command(after_help = EXIT_CODES)]
+pub struct BatchArgs {
+    #[arg(value_name = "ROBOT", help = ROBOT_HELP)]
+    pub robot: String,
+    /// The states: a .csv with a header naming the columns q1..qn and, as needed, qd1..qdn,
+    /// qdd1..qddn, tau_in1..tau_inn; or a .npy 2-D float64 array whose columns are q, then
+    /// optionally qd, qdd, tau_in (n, 2n or 3n columns; from 4n on the first 4n are q, qd,
+    /// qdd, tau_in and the rest is ignored, as in a table `sample` or `batch` wrote).
+    #[arg(long, value_name = "FILE")]
+    pub input: String,
+    #[arg(long, value_name = "KEYS", help = COMPUTE_HELP)]
+    pub compute: String,
+    /// Output table, .csv (with a header) or .npy (the same columns).
+    #[arg(long, value_name = "FILE")]
+    pub output: String,
+}
+
+/// `serialink sample`.
+#[derive(Debug, Args)]
+#[command(after_help = EXIT_CODES)]
+pub struct SampleArgs {
+    #[arg(value_name = "ROBOT", help = ROBOT_HELP)]
+    pub robot: String,
+    /// Number of states.
+    #[arg(long, value_name = "N")]
+    pub n: u64,
+    /// Seed of the random states (SplitMix64): q uniform inside the joint limits (revolute
+    /// without limits in [−π, π], prismatic in [0, 1] m), qd, qdd, tau_in uniform in [−1, 1].
+    #[arg(long, value_name = "S", default_value_t = 0)]
+    pub seed: u64,
+    #[arg(long, value_name = "KEYS", help = COMPUTE_HELP)]
+    pub compute: String,
+    /// Output table, .csv (with a header) or .npy (the same columns).
+    #[arg(long, value_name = "FILE")]
+    pub output: String,
 }
 
 /// `serialink info`.

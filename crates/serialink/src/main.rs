@@ -8,6 +8,8 @@
 //! serialink ik ROBOT (--position X,Y,Z [--rpy R,P,Y] | --planar X,Y,PHI | --target-q Q) [...]
 //! serialink simulate ROBOT --duration S --dt S [...] [--csv FILE] [--plot FILE.svg|FILE.png] [--json]
 //! serialink demo [--out DIR] [--force] [--format png|svg|both]
+//! serialink batch ROBOT --input FILE.csv|FILE.npy --compute tau,M,T,J,qdd --output FILE.csv|FILE.npy
+//! serialink sample ROBOT --n N [--seed S] --compute tau,M,T,J,qdd --output FILE.csv|FILE.npy
 //! ```
 //!
 //! # Arguments
@@ -49,6 +51,7 @@ mod outfile;
 mod output;
 mod plot;
 mod raster;
+mod table;
 
 use std::process::ExitCode;
 
@@ -79,6 +82,8 @@ fn main() -> ExitCode {
         Command::Ik(a) => cmd::ik::run(&a),
         Command::Simulate(a) => cmd::simulate::run(&a),
         Command::Demo(a) => cmd::demo::run(&a),
+        Command::Batch(a) => cmd::batch::run(&a),
+        Command::Sample(a) => cmd::sample::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

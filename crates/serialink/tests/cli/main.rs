@@ -3,6 +3,7 @@
 //! safety, results that overflow, crashes and hangs, exit codes and messages, the
 //! documentation's promises, PNG/GIF/SVG figures, and a property test over random argument vectors.
 
+mod batch;
 mod crashes;
 mod docs;
 mod exit_codes;

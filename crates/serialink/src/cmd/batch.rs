@@ -1,0 +1,228 @@
+//! `serialink batch`: the quantities `--compute` asks for at every state of a table, streamed
+//! chunk by chunk through the batch kernels (all cores, SIMD across states).
+
+use std::fs::File;
+use std::io::{BufRead, BufReader};
+use std::path::Path;
+
+use batch::{BatchModel, for_each_chunk};
+
+use crate::args::{load_robot, require_dense_size, robot_file};
+use crate::cli::BatchArgs;
+use crate::error::CliError;
+use crate::outfile::{AtomicFile, check_outputs};
+use crate::table::{
+    CHUNK_ROWS, Format, STATE_BLOCKS, Sink, column_names, format_of, needed_blocks, parse_compute, progress,
+    write_chunk,
+};
+
+/// An error about the input file.
+fn input_error(path: &Path, reason: impl Into<String>) -> CliError {
+    CliError::InvalidValue { flag: "input", value: path.display().to_string(), reason: reason.into() }
+}
+
+/// The rows of an input table, read chunk by chunk.
+enum Rows {
+    /// CSV: the data lines and, per state block, the column index of each joint.
+    Csv { lines: std::io::Lines<BufReader<File>>, columns: [Option<Vec<usize>>; 4], line: usize, width: usize },
+    /// `.npy`: the values, row-major, `width` per row.
+    Npy { values: npyz::NpyReader<f64, BufReader<File>>, width: usize },
+}
+
+/// Opens the input and finds its state blocks. Returns the rows, the blocks present and the
+/// number of rows.
+fn open(path: &Path, format: Format, n: usize) -> Result<(Rows, [bool; 4], u64), CliError> {
+    let io = |e: std::io::Error| input_error(path, format!("cannot be read ({e})"));
+    let file = File::open(path).map_err(io)?;
+    match format {
+        Format::Csv => {
+            // one pass to count the rows (a .npy output states its shape first)
+            let mut rows = 0u64;
+            let mut counted = BufReader::new(File::open(path).map_err(io)?).lines();
+            let header = counted.next().ok_or_else(|| input_error(path, "is empty (a header line is required)"))?;
+            let header = header.map_err(io)?;
+            for l in counted {
+                if !l.map_err(io)?.trim().is_empty() {
+                    rows += 1;
+                }
+            }
+            let names: Vec<&str> = header.trim().split(',').map(str::trim).collect();
+            let mut columns: [Option<Vec<usize>>; 4] = Default::default();
+            for (b, block) in STATE_BLOCKS.iter().enumerate() {
+                let idx: Vec<Option<usize>> =
+                    (1..=n).map(|i| names.iter().position(|c| *c == format!("{block}{i}"))).collect();
+                if idx.iter().all(Option::is_some) {
+                    columns[b] = Some(idx.into_iter().flatten().collect());
+                } else if let Some(i) = idx.iter().position(Option::is_some) {
+                    let missing = idx.iter().position(Option::is_none).map_or(0, |m| m + 1);
+                    return Err(input_error(
+                        path,
+                        format!(
+                            "has column `{block}{}` but not `{block}{missing}`: a block needs all {n} columns",
+                            i + 1
+                        ),
+                    ));
+                }
+            }
+            let blocks = columns.each_ref().map(Option::is_some);
+            let mut lines = BufReader::new(file).lines();
+            lines.next();
+            Ok((Rows::Csv { lines, columns, line: 1, width: names.len() }, blocks, rows))
+        }
+        Format::Npy => {
+            let npy = npyz::NpyFile::new(BufReader::new(file))
+                .map_err(|e| input_error(path, format!("is not a .npy file ({e})")))?;
+            let shape = npy.shape().to_vec();
+            if npy.order() != npyz::Order::C {
+                return Err(input_error(path, "is in Fortran order; write it in C order (numpy's default)"));
+            }
+            let [rows, width] = shape[..] else {
+                return Err(input_error(
+                    path,
+                    format!("has shape {shape:?}; a 2-D array (states × columns) is required"),
+                ));
+            };
+            // n, 2n, 3n or 4n columns: the first state blocks; more: q, qd, qdd, tau_in first
+            // (a table written by `sample` or `batch`), the rest ignored
+            let w = usize::try_from(width).unwrap_or(usize::MAX);
+            let blocks = match (w / n, w % n) {
+                (k @ 1..=3, 0) => [0, 1, 2, 3].map(|b| b < k),
+                (k, _) if k >= 4 => [true; 4],
+                _ => {
+                    return Err(input_error(
+                        path,
+                        format!(
+                            "has {width} columns; robot has {n} joints: the columns are q, then optionally qd, qdd, \
+                             tau_in ({n}, {}, {} or at least {} columns)",
+                            2 * n,
+                            3 * n,
+                            4 * n
+                        ),
+                    ));
+                }
+            };
+            let values = npy.data::<f64>().map_err(|e| input_error(path, format!("is not float64 ({e})")))?;
+            Ok((Rows::Npy { values, width: width as usize }, blocks, rows))
+        }
+    }
+}
+
+/// `serialink batch`.
+///
+/// # Errors
+/// Bad arguments, robot, input file or states (exit code 2, naming the row), a result that
+/// overflows, a write error.
+pub fn run(a: &BatchArgs) -> Result<(), CliError> {
+    let robot = load_robot(&a.robot)?;
+    let what = parse_compute(&a.compute)?;
+    if what.mass {
+        require_dense_size("batch --compute M", &robot)?;
+    }
+    let (input, output) = (Path::new(&a.input), Path::new(&a.output));
+    let (in_format, out_format) = (format_of("input", input)?, format_of("output", output)?);
+    check_outputs(robot_file(&a.robot), &[("output", output)])?;
+    if std::fs::canonicalize(input).ok().zip(crate::outfile::resolve(output).ok()).is_some_and(|(i, o)| i == o.path()) {
+        return Err(CliError::Usage(format!(
+            "`--output {}` would overwrite the input file; choose another output path",
+            output.display()
+        )));
+    }
+    let n = robot.dof();
+    let (mut rows, blocks, total) = open(input, in_format, n)?;
+    let needed = needed_blocks(what);
+    for (b, (&need, &have)) in needed.iter().zip(&blocks).enumerate() {
+        if need && !have {
+            return Err(input_error(
+                input,
+                format!("lacks the columns {0}1..{0}{n}, which --compute {1} reads", STATE_BLOCKS[b], a.compute),
+            ));
+        }
+    }
+    let names = column_names(n, blocks, what);
+    let model = BatchModel::new(&robot).map_err(|e| CliError::algorithm("batch", e))?;
+    let mut file = AtomicFile::create(output)?;
+    let shown = output.display().to_string();
+    let io_err = |e: std::io::Error| CliError::Write { path: shown.clone(), message: e.to_string() };
+    let bar = progress(total);
+    {
+        let mut sink = Sink::new(out_format, file.writer(), &names, total).map_err(io_err)?;
+        let mut row_buf = Vec::with_capacity(names.len());
+        let mut row_no = 0u64;
+        for_each_chunk::<CliError, _, _>(
+            &model,
+            what,
+            CHUNK_ROWS,
+            |chunk| fill(&mut rows, chunk, blocks, n, input, &mut row_no),
+            |res| {
+                write_chunk(&mut sink, res, n, blocks, &names, &mut row_buf, &io_err)?;
+                bar.inc(res.rows() as u64);
+                Ok(())
+            },
+        )?;
+        sink.finish().map_err(io_err)?;
+    }
+    bar.finish_and_clear();
+    file.commit()
+}
+
+/// Fills `chunk` from the input, up to its capacity.
+fn fill(
+    rows: &mut Rows,
+    chunk: &mut batch::StateChunk,
+    blocks: [bool; 4],
+    n: usize,
+    path: &Path,
+    row_no: &mut u64,
+) -> Result<(), CliError> {
+    while !chunk.is_full() {
+        match rows {
+            Rows::Csv { lines, columns, line, width } => {
+                let Some(text) = lines.next() else { return Ok(()) };
+                *line += 1;
+                let text = text.map_err(|e| input_error(path, format!("cannot be read ({e})")))?;
+                if text.trim().is_empty() {
+                    continue;
+                }
+                let fields: Vec<&str> = text.split(',').map(str::trim).collect();
+                if fields.len() != *width {
+                    return Err(input_error(
+                        path,
+                        format!("line {line}: {} fields, the header has {width}", fields.len()),
+                    ));
+                }
+                let Some(r) = chunk.push() else { return Ok(()) };
+                let slots = [r.q, r.qd, r.qdd, r.tau];
+                for ((slot, cols), block) in slots.into_iter().zip(columns.iter()).zip(STATE_BLOCKS) {
+                    let Some(cols) = cols else { continue };
+                    for (i, &c) in cols.iter().enumerate() {
+                        slot[i] = fields[c].parse::<f64>().map_err(|_| {
+                            input_error(
+                                path,
+                                format!("line {line}: `{block}{}` = `{}` is not a number", i + 1, fields[c]),
+                            )
+                        })?;
+                    }
+                }
+            }
+            Rows::Npy { values, width } => {
+                let mut vals = Vec::with_capacity(*width);
+                for _ in 0..*width {
+                    match values.next() {
+                        Some(v) => vals.push(v.map_err(|e| input_error(path, format!("cannot be read ({e})")))?),
+                        None if vals.is_empty() => return Ok(()),
+                        None => return Err(input_error(path, "ends inside a row")),
+                    }
+                }
+                let Some(r) = chunk.push() else { return Ok(()) };
+                let slots = [r.q, r.qd, r.qdd, r.tau];
+                for (b, slot) in slots.into_iter().enumerate() {
+                    if blocks[b] {
+                        slot.copy_from_slice(&vals[b * n..(b + 1) * n]);
+                    }
+                }
+            }
+        }
+        *row_no += 1;
+    }
+    Ok(())
+}

@@ -1,0 +1,248 @@
+//! Tables of states and results for `batch` and `sample`: the `--compute` keys, the column
+//! names, and the row sinks (CSV with a header, or `.npy`: a 2-D C-order float64 array of the
+//! same columns), with a progress bar on stderr when it is a terminal.
+//!
+//! Columns: the state blocks present, `q1..qn`, `qd1..qdn`, `qdd1..qddn`, `tau_in1..tau_inn`,
+//! then the computed ones named after the reference keys: `tau1..taun`, `M1_1..Mn_n`
+//! (row-major), `T1_1..T4_4`, `J1_1..J6_n`, `qdd_fd1..qdd_fdn`.
+
+use std::fs::File;
+use std::io::{BufWriter, IsTerminal, Write};
+use std::path::Path;
+
+use batch::{ChunkResults, Quantities};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use npyz::WriterBuilder;
+
+use crate::error::CliError;
+
+/// The state blocks, in column order.
+pub const STATE_BLOCKS: [&str; 4] = ["q", "qd", "qdd", "tau_in"];
+
+/// Rows per chunk of a stream.
+pub const CHUNK_ROWS: usize = 4096;
+
+/// Parses `--compute`: comma-separated keys `tau`, `M`, `T`, `J`, `qdd`.
+///
+/// # Errors
+/// [`CliError::InvalidValue`] for an unknown or repeated key or an empty list.
+pub fn parse_compute(text: &str) -> Result<Quantities, CliError> {
+    let bad = |reason: String| CliError::InvalidValue { flag: "compute", value: text.to_string(), reason };
+    let mut q = Quantities::default();
+    for key in text.split(',').map(str::trim) {
+        let slot = match key {
+            "tau" => &mut q.tau,
+            "M" => &mut q.mass,
+            "T" => &mut q.pose,
+            "J" => &mut q.jacobian,
+            "qdd" => &mut q.qdd,
+            "" => return Err(bad("an empty key; give one or more of tau, M, T, J, qdd separated by commas".into())),
+            k => return Err(bad(format!("unknown key `{k}`; the keys are tau, M, T, J, qdd"))),
+        };
+        if *slot {
+            return Err(bad(format!("`{key}` is given twice")));
+        }
+        *slot = true;
+    }
+    Ok(q)
+}
+
+/// The state blocks (q, q̇, q̈, τ_in) that computing `what` reads.
+#[must_use]
+pub fn needed_blocks(what: Quantities) -> [bool; 4] {
+    [true, what.needs_qd(), what.needs_qdd(), what.needs_tau_in()]
+}
+
+/// The column names of a table with the state blocks `blocks` and the results `what`, for a
+/// robot of `n` joints.
+#[must_use]
+pub fn column_names(n: usize, blocks: [bool; 4], what: Quantities) -> Vec<String> {
+    let mut names = Vec::new();
+    let vector = |names: &mut Vec<String>, prefix: &str| names.extend((1..=n).map(|i| format!("{prefix}{i}")));
+    for (b, on) in STATE_BLOCKS.iter().zip(blocks) {
+        if on {
+            vector(&mut names, b);
+        }
+    }
+    if what.tau {
+        vector(&mut names, "tau");
+    }
+    let matrix = |names: &mut Vec<String>, prefix: &str, rows: usize, cols: usize| {
+        for r in 1..=rows {
+            names.extend((1..=cols).map(|c| format!("{prefix}{r}_{c}")));
+        }
+    };
+    if what.mass {
+        matrix(&mut names, "M", n, n);
+    }
+    if what.pose {
+        matrix(&mut names, "T", 4, 4);
+    }
+    if what.jacobian {
+        matrix(&mut names, "J", 6, n);
+    }
+    if what.qdd {
+        vector(&mut names, "qdd_fd");
+    }
+    names
+}
+
+/// A table file format, from the path's extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// Comma-separated values with a header line.
+    Csv,
+    /// NumPy's `.npy`: a 2-D C-order float64 array.
+    Npy,
+}
+
+/// The format of `path` (`.csv` or `.npy`, any case); `flag` names the option in the error.
+///
+/// # Errors
+/// [`CliError::InvalidValue`] for another extension.
+pub fn format_of(flag: &'static str, path: &Path) -> Result<Format, CliError> {
+    match path.extension().map(|e| e.to_string_lossy().to_ascii_lowercase()).as_deref() {
+        Some("csv") => Ok(Format::Csv),
+        Some("npy") => Ok(Format::Npy),
+        _ => Err(CliError::InvalidValue {
+            flag,
+            value: path.display().to_string(),
+            reason: "the file must end in .csv or .npy".into(),
+        }),
+    }
+}
+
+/// Where the rows of a table go.
+pub enum Sink<'a> {
+    /// CSV rows (the header is written by [`Sink::new`]).
+    Csv(&'a mut BufWriter<File>),
+    /// `.npy` values, row after row.
+    Npy(npyz::NpyWriter<f64, &'a mut BufWriter<File>>),
+}
+
+impl std::fmt::Debug for Sink<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Sink::Csv(_) => "Sink::Csv",
+            Sink::Npy(_) => "Sink::Npy",
+        })
+    }
+}
+
+impl<'a> Sink<'a> {
+    /// A sink of `rows` rows with the columns `names` on `out` in `format`.
+    ///
+    /// # Errors
+    /// The write error.
+    pub fn new(format: Format, out: &'a mut BufWriter<File>, names: &[String], rows: u64) -> std::io::Result<Self> {
+        match format {
+            Format::Csv => {
+                writeln!(out, "{}", names.join(","))?;
+                Ok(Sink::Csv(out))
+            }
+            Format::Npy => {
+                let w = npyz::WriteOptions::<f64>::new()
+                    .default_dtype()
+                    .shape(&[rows, names.len() as u64])
+                    .writer(out)
+                    .begin_nd()?;
+                Ok(Sink::Npy(w))
+            }
+        }
+    }
+
+    /// Writes one row (Rust's shortest round-trip form of each number in CSV).
+    ///
+    /// # Errors
+    /// The write error.
+    pub fn row(&mut self, values: &[f64]) -> std::io::Result<()> {
+        match self {
+            Sink::Csv(out) => {
+                for (k, v) in values.iter().enumerate() {
+                    if k > 0 {
+                        out.write_all(b",")?;
+                    }
+                    write!(out, "{v:?}")?;
+                }
+                out.write_all(b"\n")
+            }
+            Sink::Npy(w) => w.extend(values.iter().copied()),
+        }
+    }
+
+    /// Finishes the table.
+    ///
+    /// # Errors
+    /// The write error.
+    pub fn finish(self) -> std::io::Result<()> {
+        match self {
+            Sink::Csv(out) => out.flush(),
+            Sink::Npy(w) => w.finish(),
+        }
+    }
+}
+
+/// Writes the rows of one computed chunk: the state blocks `blocks`, then the results, each
+/// checked finite (a non-finite result is an error naming the row and the column, never
+/// written).
+///
+/// # Errors
+/// [`CliError::Overflow`] for a non-finite result, [`CliError::Write`] (through `io_err`) for
+/// a write error.
+pub fn write_chunk(
+    sink: &mut Sink<'_>,
+    res: &ChunkResults<'_>,
+    n: usize,
+    blocks: [bool; 4],
+    names: &[String],
+    row_buf: &mut Vec<f64>,
+    io_err: &dyn Fn(std::io::Error) -> CliError,
+) -> Result<(), CliError> {
+    let states = [res.states.q(), res.states.qd(), res.states.qdd(), res.states.tau()];
+    let results: [(&[f64], usize); 5] =
+        [(res.tau, n), (res.mass, n * n), (res.poses, 16), (res.jacobian, 6 * n), (res.qdd, n)];
+    for r in 0..res.rows() {
+        row_buf.clear();
+        for (s, on) in states.iter().zip(blocks) {
+            if on {
+                row_buf.extend_from_slice(&s[r * n..(r + 1) * n]);
+            }
+        }
+        let first_result = row_buf.len();
+        for (v, w) in results {
+            if !v.is_empty() {
+                row_buf.extend_from_slice(&v[r * w..(r + 1) * w]);
+            }
+        }
+        if let Some(k) = row_buf[first_result..].iter().position(|x| !x.is_finite()) {
+            let k = first_result + k;
+            return Err(CliError::Overflow {
+                quantity: format!("row {}: {}", res.first_row + r, names[k]),
+                value: row_buf[k],
+                inputs: "the states are",
+            });
+        }
+        sink.row(row_buf).map_err(io_err)?;
+    }
+    Ok(())
+}
+
+impl From<batch::BatchError> for CliError {
+    /// A batch kernel's error, which names the row: `states: row 12: `q[2]` is not finite (NaN)`.
+    fn from(e: batch::BatchError) -> Self {
+        CliError::Algorithm { what: "states", message: e.to_string() }
+    }
+}
+
+/// A progress bar of `total` rows on stderr when stderr is a terminal, hidden otherwise.
+#[must_use]
+pub fn progress(total: u64) -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
+    if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} rows, {per_sec}, {eta} left") {
+        bar.set_style(style);
+    }
+    bar
+}

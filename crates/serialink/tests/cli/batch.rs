@@ -1,0 +1,157 @@
+//! `serialink batch` and `serialink sample` (issue 14): the columns, CSV and .npy, values
+//! equal to the scalar kernels, streaming across chunks, and bad input naming the row.
+
+use super::*;
+
+/// The header and the rows of a CSV table.
+fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(str::to_string).collect();
+    let rows = lines.map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect();
+    (header, rows)
+}
+
+fn read_npy(path: &Path) -> (Vec<u64>, Vec<f64>) {
+    let npy = npyz::NpyFile::new(std::fs::File::open(path).unwrap()).unwrap();
+    let shape = npy.shape().to_vec();
+    (shape, npy.into_vec::<f64>().unwrap())
+}
+
+fn names(prefix: &str, n: usize) -> Vec<String> {
+    (1..=n).map(|i| format!("{prefix}{i}")).collect()
+}
+
+fn matrix_names(prefix: &str, rows: usize, cols: usize) -> Vec<String> {
+    (1..=rows).flat_map(|r| (1..=cols).map(move |c| format!("{prefix}{r}_{c}"))).collect()
+}
+
+#[test]
+fn sample_writes_the_documented_columns_and_the_scalar_kernels_values() {
+    let dir = fresh_dir("batch_sample");
+    let out = dir.join("s.csv");
+    // 5000 rows: more than one chunk of the stream
+    ok(&["sample", "puma560", "--n", "5000", "--seed", "3", "--compute", "tau,M,T,J,qdd", "--output", s(&out)]);
+    let (header, rows) = read_csv(&out);
+    let n = 6;
+    let mut want: Vec<String> = Vec::new();
+    for p in ["q", "qd", "qdd", "tau_in", "tau"] {
+        want.extend(names(p, n));
+    }
+    want.extend(matrix_names("M", n, n));
+    want.extend(matrix_names("T", 4, 4));
+    want.extend(matrix_names("J", 6, n));
+    want.extend(names("qdd_fd", n));
+    assert_eq!(header, want);
+    assert_eq!(rows.len(), 5000);
+    let robot = dh_model::Robot::builtin("puma560").unwrap();
+    let mut ws = rnea_dynamics::DynamicsWorkspace::new(&robot);
+    let mut kin = kinematics::KinematicsWorkspace::new(&robot);
+    for row in rows.iter().step_by(499) {
+        let (q, qd, qdd, tau_in) = (&row[0..n], &row[n..2 * n], &row[2 * n..3 * n], &row[3 * n..4 * n]);
+        assert!(robot.within_limits(q));
+        assert!(qd.iter().chain(qdd).chain(tau_in).all(|x| (-1.0..=1.0).contains(x)));
+        let tau = rnea_dynamics::rnea(&robot, &mut ws, q, qd, qdd, rnea_dynamics::RneaOptions::FULL).unwrap();
+        assert!(rel_diff(&row[4 * n..5 * n], tau) < 1e-14);
+        let m = rnea_dynamics::crba(&robot, &mut ws, q, rnea_dynamics::Motors::Model).unwrap();
+        let m: Vec<f64> = (0..n).flat_map(|r| (0..n).map(move |c| (r, c))).map(|(r, c)| m[(r, c)]).collect();
+        assert!(rel_diff(&row[5 * n..5 * n + n * n], &m) < 1e-14);
+        let t = kinematics::forward_kinematics(&robot, &mut kin, q).unwrap();
+        let t = linalg::affine_to_rows(t).concat();
+        let k = 5 * n + n * n;
+        assert!(rel_diff(&row[k..k + 16], &t) < 1e-14);
+        let mut fd = fdyn_sim::FdWorkspace::new(&robot);
+        let qdd_fd = fdyn_sim::forward_dynamics(
+            &robot,
+            &mut fd,
+            fdyn_sim::FdMethod::Auto,
+            q,
+            qd,
+            tau_in,
+            rnea_dynamics::RneaOptions::FULL,
+        )
+        .unwrap();
+        assert!(rel_diff(&row[row.len() - n..], qdd_fd) < 1e-12);
+    }
+    // the same seed gives the same file; the states do not depend on what is computed
+    let again = dir.join("again.csv");
+    ok(&["sample", "puma560", "--n", "5000", "--seed", "3", "--compute", "tau,M,T,J,qdd", "--output", s(&again)]);
+    assert_eq!(std::fs::read(&out).unwrap(), std::fs::read(&again).unwrap());
+    let t_only = dir.join("t.csv");
+    ok(&["sample", "puma560", "--n", "5000", "--seed", "3", "--compute", "T", "--output", s(&t_only)]);
+    let (h, t_rows) = read_csv(&t_only);
+    assert_eq!(h.len(), n + 16, "q and T only: {h:?}");
+    assert_eq!(t_rows[4321][..n], rows[4321][..n]);
+}
+
+#[test]
+fn batch_recomputes_a_sampled_table_in_csv_and_npy() {
+    let dir = fresh_dir("batch_roundtrip");
+    let csv = dir.join("s.csv");
+    let npy = dir.join("s.npy");
+    let args = ["--n", "301", "--seed", "9", "--compute", "tau,J,qdd"];
+    ok(&[&["sample", "panda"][..], &args, &["--output", s(&csv)]].concat());
+    ok(&[&["sample", "panda"][..], &args, &["--output", s(&npy)]].concat());
+    let (header, rows) = read_csv(&csv);
+    let (shape, flat) = read_npy(&npy);
+    assert_eq!(shape, [301, header.len() as u64]);
+    assert_eq!(flat, rows.concat(), "the .npy holds the CSV's columns");
+    // batch over the CSV and the .npy, into both formats
+    for (input, output) in [(&csv, "b1.csv"), (&npy, "b2.npy"), (&csv, "b3.npy"), (&npy, "b4.csv")] {
+        let out = dir.join(output);
+        ok(&["batch", "panda", "--input", s(input), "--compute", "tau,J,qdd", "--output", s(&out)]);
+        let got = if output.ends_with(".csv") {
+            let (h, r) = read_csv(&out);
+            assert_eq!(h, header);
+            r.concat()
+        } else {
+            read_npy(&out).1
+        };
+        assert_eq!(got, flat, "{output}");
+    }
+    // fewer state columns in than the table holds: q only for T
+    let out = dir.join("t.csv");
+    ok(&["batch", "panda", "--input", s(&csv), "--compute", "T", "--output", s(&out)]);
+    let (h, r) = read_csv(&out);
+    assert_eq!(h.len(), 4 * 7 + 16, "every state column present in the input is kept");
+    assert_eq!(r.len(), 301);
+}
+
+#[test]
+fn bad_tables_are_user_errors_naming_the_row() {
+    let dir = fresh_dir("batch_errors");
+    let input = dir.join("in.csv");
+    let mut text = String::from("q1,q2,q3\n");
+    for k in 0..10 {
+        text += &if k == 7 { "0.1,nan,0.3\n".to_string() } else { format!("0.1,{k},0.3\n") };
+    }
+    std::fs::write(&input, &text).unwrap();
+    let out = dir.join("out.csv");
+    user_error(&["batch", "planar3", "--input", s(&input), "--compute", "T", "--output", s(&out)], &["row 7", "q[1]"]);
+    assert!(!out.exists(), "nothing written after an error");
+    user_error(&["batch", "planar3", "--input", s(&input), "--compute", "tau", "--output", s(&out)], &["qd1..qd3"]);
+    user_error(
+        &["batch", "planar3", "--input", s(&input), "--compute", "T,X", "--output", s(&out)],
+        &["unknown key `X`"],
+    );
+    user_error(
+        &["batch", "planar3", "--input", s(&input), "--compute", "T", "--output", s(&dir.join("o.txt"))],
+        &[".csv or .npy"],
+    );
+    user_error(&["batch", "planar3", "--input", s(&input), "--compute", "T", "--output", s(&input)], &["input file"]);
+    assert_eq!(std::fs::read_to_string(&input).unwrap(), text, "the input is untouched");
+    std::fs::write(&input, "q1,q2,q3\n0.1,abc,0.3\n").unwrap();
+    user_error(&["batch", "planar3", "--input", s(&input), "--compute", "T", "--output", s(&out)], &["line 2", "`q2`"]);
+    std::fs::write(&input, "q1,q2\n0.1,0.2\n").unwrap();
+    user_error(&["batch", "planar3", "--input", s(&input), "--compute", "T", "--output", s(&out)], &["q3"]);
+    user_error(
+        &["batch", "planar3", "--input", s(&dir.join("none.csv")), "--compute", "T", "--output", s(&out)],
+        &["cannot be read"],
+    );
+    // a state so large that the torques overflow: an error naming the row, nothing written
+    std::fs::write(&input, "q1,q2,q3,qd1,qd2,qd3,qdd1,qdd2,qdd3\n0,0,0,0,0,0,0,0,0\n0,0,0,1e300,1e300,0,0,0,0\n")
+        .unwrap();
+    user_error(&["batch", "planar3", "--input", s(&input), "--compute", "tau", "--output", s(&out)], &["row 1"]);
+    assert!(!out.exists());
+    assert_eq!(entries(&dir), ["in.csv"], "no temporary file left behind");
+}
