@@ -154,6 +154,22 @@ pub const GROUP_ORDER: &[&str] = &[
     "simulate_rk4_1s_1khz",
     "k_fk",
     "k_jacobian",
+    // batch kernels (per configuration, N = 4096): scalar loop, 1 thread, 2 threads
+    "batch/fk_scalar",
+    "batch/fk_t1",
+    "batch/fk_t2",
+    "batch/fk_jacobian_scalar",
+    "batch/fk_jacobian_t1",
+    "batch/fk_jacobian_t2",
+    "batch/rnea_scalar",
+    "batch/rnea_t1",
+    "batch/rnea_t2",
+    "batch/mass_matrix_scalar",
+    "batch/mass_matrix_t1",
+    "batch/mass_matrix_t2",
+    "batch/fd_scalar",
+    "batch/fd_t1",
+    "batch/fd_t2",
 ];
 
 fn group_rank(group: &str) -> usize {
