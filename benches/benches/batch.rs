@@ -107,7 +107,8 @@ fn bench(c: &mut Criterion) {
                                     "mass_matrix" => batch::mass_matrix(&m, &s.q, &mut out[..N * n * n]),
                                     _ => batch::forward_dynamics(&m, &s.q, &s.qd, &s.qdd, &mut out[..N * n]),
                                 };
-                                black_box(r.unwrap());
+                                black_box(r).unwrap();
+                                black_box(&out);
                             })
                         })
                     });

@@ -65,7 +65,6 @@ impl FkLanes {
                 self.d[i * CHUNK_ROWS + r] = d;
             }
         }
-        linalg::fast_sin_cos_slice(&self.theta, &mut self.sin, &mut self.cos);
         dispatch(lanes, FkOp { robot, ws: self, groups, want_jac });
         let width = if want_jac { POSE_SOA + 6 * n } else { POSE_SOA };
         for r in 0..rows {
@@ -109,6 +108,8 @@ impl WithSimd for FkOp<'_> {
     #[inline(always)]
     fn with_simd<S: Simd>(self, s: S) {
         let Self { robot, ws, groups, want_jac } = self;
+        // inside the dispatched target features: the fdlibm loop vectorises at this width
+        linalg::fast_sin_cos_slice(&ws.theta, &mut ws.sin, &mut ws.cos);
         let standard = robot.convention() == Convention::Standard;
         for g in 0..groups {
             match (standard, want_jac) {

@@ -149,7 +149,6 @@ impl RneaLanes {
                 };
             }
         }
-        linalg::fast_sin_cos_slice(&self.theta, &mut self.sin, &mut self.cos);
         dispatch(lanes, RneaOp { robot, ws: self, groups: pad / lane_count });
         crate::lanes::from_soa(&self.tau, n, rows, tau);
         Ok(())
@@ -167,6 +166,8 @@ impl WithSimd for RneaOp<'_> {
     #[inline(always)]
     fn with_simd<S: Simd>(self, s: S) {
         let Self { robot, ws, groups } = self;
+        // inside the dispatched target features: the fdlibm loop vectorises at this width
+        linalg::fast_sin_cos_slice(&ws.theta, &mut ws.sin, &mut ws.cos);
         let modified = robot.convention() == Convention::Modified;
         for g in 0..groups {
             if modified {
