@@ -1,0 +1,34 @@
+//! No batch call allocates per configuration: workspaces and SoA buffers are built once per
+//! rayon task (a binary of its own, with the counting allocator).
+
+#[global_allocator]
+static ALLOCATOR: test_kit::CountingAllocator = test_kit::CountingAllocator;
+
+use batch::{BatchModel, Lanes};
+use test_kit::{SplitMix64, random_configuration, random_vector};
+
+#[test]
+fn allocations_do_not_grow_with_the_number_of_configurations() {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    for lanes in [Lanes::Auto, Lanes::PerRow] {
+        let m = BatchModel::builtin("panda").unwrap().with_lanes(lanes);
+        let n = m.dof();
+        let rows = 4096;
+        let mut rng = SplitMix64::new(4);
+        let q: Vec<f64> = (0..rows).flat_map(|_| random_configuration(m.robot(), &mut rng)).collect();
+        let qd = random_vector(rows * n, -1.0, 1.0, &mut rng);
+        let mut out = vec![0.0; rows * n * n];
+        let mut poses = vec![0.0; rows * 16];
+        let mut jac = vec![0.0; rows * 6 * n];
+        let mut check = |name: &str, call: &mut (dyn FnMut() + Send)| {
+            let ((), a) = pool.install(|| test_kit::count_allocations(call));
+            // 64 chunks of 64 rows: a handful of workspaces, never one per configuration
+            assert!(a.this_thread < 200, "{name} {lanes:?}: {} allocations for {rows} rows", a.this_thread);
+        };
+        check("rnea", &mut || batch::rnea(&m, &q, &qd, &qd, &mut out[..rows * n]).unwrap());
+        check("gravity", &mut || batch::gravity(&m, &q, &mut out[..rows * n]).unwrap());
+        check("fk_jacobian", &mut || batch::fk_jacobian(&m, &q, &mut poses, &mut jac).unwrap());
+        check("mass_matrix", &mut || batch::mass_matrix(&m, &q, &mut out).unwrap());
+        check("forward_dynamics", &mut || batch::forward_dynamics(&m, &q, &qd, &qd, &mut out[..rows * n]).unwrap());
+    }
+}
