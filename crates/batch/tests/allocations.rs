@@ -20,7 +20,7 @@ fn allocations_do_not_grow_with_the_number_of_configurations() {
         let mut out = vec![0.0; rows * n * n];
         let mut poses = vec![0.0; rows * 16];
         let mut jac = vec![0.0; rows * 6 * n];
-        let mut check = |name: &str, call: &mut (dyn FnMut() + Send)| {
+        let check = |name: &str, call: &mut (dyn FnMut() + Send)| {
             let ((), a) = pool.install(|| test_kit::count_allocations(call));
             // 64 chunks of 64 rows: a handful of workspaces, never one per configuration
             assert!(a.this_thread < 200, "{name} {lanes:?}: {} allocations for {rows} rows", a.this_thread);
