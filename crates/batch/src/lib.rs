@@ -26,8 +26,18 @@
 //! chunks and, with the default feature `parallel`, runs them on rayon's global thread pool
 //! (its size is the caller's: `rayon::ThreadPoolBuilder::build_global`, or `install` in a
 //! local pool), one workspace per task, none per configuration. Every error about a row
-//! names it ([`BatchError`]). The results equal the scalar kernels' (`kinematics`,
-//! `rnea_dynamics`, `fdyn_sim`, `ik_solver`), which each row runs.
+//! names it ([`BatchError`]).
+//!
+//! # SIMD across configurations
+//! [`fk`], [`fk_jacobian`], [`rnea`], [`rnea_rigid`], [`gravity`] and [`bias`] run
+//! structure-of-arrays kernels, one configuration per SIMD lane, one source generic over
+//! pulp's lane type with run-time dispatch (AVX2 + FMA: 4 lanes; NEON: 2; otherwise 1), the
+//! joint angles' sines and cosines by linalg's fdlibm kernels vectorised at that width. Every
+//! robot is covered, except the RNEA of Siciliano's full rotor model with coupled rotors. That
+//! case and [`mass_matrix`], [`forward_dynamics`] and [`ik`] run the scalar kernels
+//! (`kinematics`, `rnea_dynamics`, `fdyn_sim`, `ik_solver`) row by row, still on all cores.
+//! Results agree with the scalar kernels to 1e-14 relative; [`BatchModel::with_lanes`] picks
+//! the one-lane instantiation or the scalar kernels instead, for comparisons.
 //!
 //! # Example
 //! ```
