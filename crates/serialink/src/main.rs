@@ -9,6 +9,8 @@
 //! serialink simulate ROBOT --duration S --dt S [...] [--csv FILE] [--plot FILE.svg|FILE.png] [--json]
 //! serialink demo [--out DIR] [--force] [--format png|svg|both]
 //! serialink convert IN OUT [--tip LINK] [--root LINK] [--convention standard|modified] [--force]
+//! serialink batch ROBOT --input FILE.csv|FILE.npy --compute tau,M,T,J,qdd --output FILE.csv|FILE.npy
+//! serialink sample ROBOT --n N [--seed S] --compute tau,M,T,J,qdd --output FILE.csv|FILE.npy
 //! ```
 //!
 //! Every command that takes ROBOT takes a `.urdf` file too, with `--tip LINK`, `--root LINK`
@@ -54,6 +56,7 @@ mod outfile;
 mod output;
 mod plot;
 mod raster;
+mod table;
 
 use std::process::ExitCode;
 
@@ -85,6 +88,8 @@ fn main() -> ExitCode {
         Command::Simulate(a) => cmd::simulate::run(&a),
         Command::Demo(a) => cmd::demo::run(&a),
         Command::Convert(a) => cmd::convert::run(&a),
+        Command::Batch(a) => cmd::batch::run(&a),
+        Command::Sample(a) => cmd::sample::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

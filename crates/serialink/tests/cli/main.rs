@@ -4,6 +4,7 @@
 //! documentation's promises, PNG/GIF/SVG figures, URDF robots and `convert`, and a property
 //! test over random argument vectors.
 
+mod batch;
 mod crashes;
 mod derivatives;
 mod docs;
