@@ -1,0 +1,142 @@
+"""Type stubs of the extension module (see the docstrings of the compiled module)."""
+
+from os import PathLike
+from typing import Literal, Optional, Sequence, Tuple, TypedDict, Union, overload
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+ArrayLike = npt.ArrayLike
+F64 = npt.NDArray[np.float64]
+Convention = Literal["standard", "modified"]
+
+class ModelError(ValueError):
+    """A robot file, URDF or built-in name that could not be read, parsed or validated."""
+
+def builtin_names() -> list[str]:
+    """The names Robot.load accepts without a file."""
+
+class InverseDerivatives(TypedDict):
+    tau: F64
+    dtau_dq: F64
+    dtau_dqd: F64
+    coulomb_kink: npt.NDArray[np.bool_]
+
+class ForwardDerivatives(TypedDict):
+    qdd: F64
+    dqdd_dq: F64
+    dqdd_dqd: F64
+    dqdd_dtau: F64
+    coulomb_kink: npt.NDArray[np.bool_]
+
+class Trajectory(TypedDict):
+    t: F64
+    q: F64
+    qd: F64
+    qdd: F64
+    tau: F64
+    kinetic: F64
+    potential: F64
+    dissipated: F64
+    actuator_work: F64
+
+class Robot:
+    """A serial robot arm (DH table, inertias, drives, gravity, base, tool); immutable.
+
+    Array methods take (n,) for one state or (N, n) for N states and return arrays of
+    matching leading shape; SI units (m, rad, s, kg, N, N*m).
+    """
+
+    @staticmethod
+    def load(
+        robot: Union[str, PathLike[str]],
+        *,
+        tip: Optional[str] = None,
+        root: Optional[str] = None,
+        convention: Optional[Convention] = None,
+    ) -> Robot:
+        """A built-in name or a .toml/.json/.urdf robot file (tip/root/convention: URDF only)."""
+    @staticmethod
+    def from_toml(text: str) -> Robot:
+        """A robot from TOML robot-file text."""
+    @staticmethod
+    def from_json(text: str) -> Robot:
+        """A robot from JSON robot-file text."""
+    @staticmethod
+    def from_urdf_string(
+        text: str,
+        *,
+        tip: Optional[str] = None,
+        root: Optional[str] = None,
+        convention: Optional[Convention] = None,
+    ) -> Robot:
+        """A robot from URDF text: the chain root -> tip as an exact DH table."""
+    def to_toml(self) -> str:
+        """The robot as TOML robot-file text."""
+    def to_json(self) -> str:
+        """The robot as JSON robot-file text."""
+    def to_urdf(self) -> str:
+        """The robot as URDF text."""
+    def __reduce__(self) -> Tuple[object, Tuple[str]]: ...
+    @property
+    def name(self) -> str:
+        """The robot's name."""
+    @property
+    def dof(self) -> int:
+        """The number of joints n."""
+    @property
+    def convention(self) -> Convention:
+        """The DH convention."""
+    @property
+    def joint_names(self) -> list[str]:
+        """The joint names, base to tip."""
+    @property
+    def gravity(self) -> F64:
+        """Gravitational acceleration in the base frame, m/s^2, shape (3,)."""
+    @property
+    def qlim(self) -> F64:
+        """Joint limits [min, max] per joint, shape (n, 2); -inf/inf where none."""
+    def fk(self, q: ArrayLike) -> F64:
+        """End-effector pose (4, 4) or (N, 4, 4) in the base frame."""
+    def jacobian(self, q: ArrayLike) -> F64:
+        """Geometric Jacobian (6, n) or (N, 6, n), rows vx vy vz wx wy wz, base frame."""
+    def rnea(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, *, rigid: bool = False) -> F64:
+        """Joint torques (n,) or (N, n) by recursive Newton-Euler."""
+    def gravity_torques(self, q: ArrayLike) -> F64:
+        """Gravity torques g(q), rotor masses included."""
+    def bias(self, q: ArrayLike, qd: ArrayLike, *, rigid: bool = False) -> F64:
+        """Bias torques tau(q, qd, 0) = C(q, qd) qd + g(q) (+ friction unless rigid)."""
+    def mass_matrix(self, q: ArrayLike, *, rigid: bool = False) -> F64:
+        """Joint-space inertia matrix (n, n) or (N, n, n)."""
+    def forward_dynamics(self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike, *, rigid: bool = False) -> F64:
+        """Joint accelerations (n,) or (N, n) with rnea(q, qd, qdd) = tau."""
+    def derivatives(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, *, rigid: bool = False) -> InverseDerivatives:
+        """Analytic d tau/dq and d tau/dqd at (q, qd, qdd)."""
+    def forward_dynamics_derivatives(
+        self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike, *, rigid: bool = False
+    ) -> ForwardDerivatives:
+        """Analytic d qdd/dq, d qdd/dqd, d qdd/dtau at (q, qd, tau)."""
+    def ik(
+        self,
+        targets: ArrayLike,
+        q0: Optional[ArrayLike] = None,
+        *,
+        preset: Literal["precise", "fast", "seed"] = "precise",
+    ) -> Tuple[F64, Union[bool, npt.NDArray[np.bool_]], Union[float, F64]]:
+        """Inverse kinematics of poses (4, 4) or (N, 4, 4): (q, converged, error)."""
+    def simulate(
+        self,
+        q0: ArrayLike,
+        qd0: Optional[ArrayLike] = None,
+        *,
+        duration: float,
+        dt: float = 1e-3,
+        integrator: Literal["rk4", "dopri5", "semi_implicit_euler", "euler"] = "rk4",
+        record_every: int = 1,
+        tau: Optional[ArrayLike] = None,
+        rigid: bool = False,
+        stick_slip: bool = True,
+    ) -> Trajectory:
+        """Simulates from (q0, qd0) under a constant torque; a dict of recorded arrays."""

@@ -1,0 +1,127 @@
+//! `Robot.derivatives` and `Robot.forward_dynamics_derivatives`: rnea-dynamics' analytic
+//! derivatives, one state per row.
+
+use dh_model::Robot;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rnea_dynamics::{DerivativesWorkspace, RneaOptions, forward_dynamics_derivatives, rnea_derivatives};
+
+use crate::arrays::{Input, Lead, common_lead, output};
+use crate::error::value_error;
+use crate::kernels::{check_finite, copy_rows};
+
+/// The flat outputs of one derivative call: vectors (n per state), matrices (n² per state),
+/// and the Coulomb-kink flags.
+struct Outputs {
+    vector: Vec<f64>,
+    matrices: [Vec<f64>; 3],
+    kink: Vec<bool>,
+}
+
+fn run<'py>(
+    py: Python<'py>,
+    robot: &Robot,
+    names: [&'static str; 3],
+    args: [&Bound<'py, PyAny>; 3],
+    matrices: usize,
+    f: impl Fn(&mut DerivativesWorkspace, [&[f64]; 3], &mut [f64], &mut [&mut [f64]; 3], &mut [bool]) -> Result<(), String> + Send + Sync,
+) -> PyResult<(Lead, Outputs)> {
+    let n = robot.dof();
+    let inputs = [Input::new(names[0], args[0])?, Input::new(names[1], args[1])?, Input::new(names[2], args[2])?];
+    let lead = common_lead(&inputs.iter().collect::<Vec<_>>(), n)?;
+    let rows = lead.rows();
+    let nn = n.checked_mul(n).and_then(|x| x.checked_mul(rows)).ok_or_else(|| value_error("too many states"))?;
+    let mut out = Outputs {
+        vector: vec![0.0; rows * n],
+        matrices: std::array::from_fn(|k| if k < matrices { vec![0.0; nn] } else { Vec::new() }),
+        kink: vec![false; rows * n],
+    };
+    let slices = [inputs[0].values(), inputs[1].values(), inputs[2].values()];
+    let batched = matches!(lead, Lead::Many(_));
+    py.detach(|| {
+        let mut ws = DerivativesWorkspace::new(robot);
+        for r in 0..rows {
+            let row = |k: usize| &slices[k][r * n..(r + 1) * n];
+            let at = |m: String| if batched { format!("row {r}: {m}") } else { m };
+            let [m0, m1, m2] = &mut out.matrices;
+            let mut mats = [part(m0, r, n * n), part(m1, r, n * n), part(m2, r, n * n)];
+            let v = &mut out.vector[r * n..(r + 1) * n];
+            f(&mut ws, [row(0), row(1), row(2)], v, &mut mats, &mut out.kink[r * n..(r + 1) * n])
+                .map_err(at)?;
+            check_finite(v, batched.then_some(r))?;
+            for m in &mats {
+                check_finite(m, batched.then_some(r))?;
+            }
+        }
+        Ok::<(), String>(())
+    })
+    .map_err(value_error)?;
+    Ok((lead, out))
+}
+
+/// Row `r` of a flat buffer of rows of `len` values; empty for an unused (empty) buffer.
+fn part(v: &mut [f64], r: usize, len: usize) -> &mut [f64] {
+    if v.is_empty() { v } else { &mut v[r * len..(r + 1) * len] }
+}
+
+fn kink_array<'py>(py: Python<'py>, kink: Vec<bool>, lead: Lead, n: usize) -> PyResult<Bound<'py, PyAny>> {
+    let flat = numpy::PyArray1::from_vec(py, kink);
+    let shape: Vec<usize> = match lead {
+        Lead::One => vec![n],
+        Lead::Many(rows) => vec![rows, n],
+    };
+    use numpy::PyArrayMethods;
+    Ok(flat.reshape(shape)?.into_any())
+}
+
+/// ∂τ/∂q, ∂τ/∂q̇ and τ at (q, q̇, q̈).
+pub(crate) fn inverse<'py>(
+    py: Python<'py>,
+    robot: &Robot,
+    args: [&Bound<'py, PyAny>; 3],
+    opts: RneaOptions,
+) -> PyResult<Bound<'py, PyDict>> {
+    let n = robot.dof();
+    let (lead, out) = run(py, robot, ["q", "qd", "qdd"], args, 2, |ws, [q, qd, qdd], v, m, kink| {
+        let d = rnea_derivatives(robot, ws, q, qd, qdd, opts).map_err(|e| e.to_string())?;
+        v.copy_from_slice(d.tau);
+        copy_rows(d.dtau_dq, m[0]);
+        copy_rows(d.dtau_dqd, m[1]);
+        kink.copy_from_slice(d.coulomb_kink);
+        Ok(())
+    })?;
+    let dict = PyDict::new(py);
+    let [dq, dqd, _] = out.matrices;
+    dict.set_item("tau", output(py, out.vector, lead, &[n])?)?;
+    dict.set_item("dtau_dq", output(py, dq, lead, &[n, n])?)?;
+    dict.set_item("dtau_dqd", output(py, dqd, lead, &[n, n])?)?;
+    dict.set_item("coulomb_kink", kink_array(py, out.kink, lead, n)?)?;
+    Ok(dict)
+}
+
+/// ∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ and q̈ at (q, q̇, τ).
+pub(crate) fn forward<'py>(
+    py: Python<'py>,
+    robot: &Robot,
+    args: [&Bound<'py, PyAny>; 3],
+    opts: RneaOptions,
+) -> PyResult<Bound<'py, PyDict>> {
+    let n = robot.dof();
+    let (lead, out) = run(py, robot, ["q", "qd", "tau"], args, 3, |ws, [q, qd, tau], v, m, kink| {
+        let d = forward_dynamics_derivatives(robot, ws, q, qd, tau, opts).map_err(|e| e.to_string())?;
+        v.copy_from_slice(d.qdd);
+        copy_rows(d.dqdd_dq, m[0]);
+        copy_rows(d.dqdd_dqd, m[1]);
+        copy_rows(d.dqdd_dtau, m[2]);
+        kink.copy_from_slice(d.coulomb_kink);
+        Ok(())
+    })?;
+    let dict = PyDict::new(py);
+    let [dq, dqd, dtau] = out.matrices;
+    dict.set_item("qdd", output(py, out.vector, lead, &[n])?)?;
+    dict.set_item("dqdd_dq", output(py, dq, lead, &[n, n])?)?;
+    dict.set_item("dqdd_dqd", output(py, dqd, lead, &[n, n])?)?;
+    dict.set_item("dqdd_dtau", output(py, dtau, lead, &[n, n])?)?;
+    dict.set_item("coulomb_kink", kink_array(py, out.kink, lead, n)?)?;
+    Ok(dict)
+}

@@ -1,0 +1,366 @@
+//! The `Robot` class: loading (built-in names, robot files, URDF, text), the robot as text
+//! (TOML, JSON, URDF; pickling through TOML) and the array methods.
+
+use std::path::PathBuf;
+
+use dh_model::{Convention, UrdfOptions};
+use numpy::PyArray1;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+
+use crate::arrays::{Input, common_lead, output};
+use crate::dispatch::Model;
+use crate::error::{model_error, value_error};
+use crate::kernels::{Quantity, options};
+use crate::{derivatives, ik, simulate};
+
+/// A serial robot arm: a Denavit–Hartenberg table with link inertias, drives (rotors, gear
+/// ratios, friction), gravity, base and tool. Immutable; safe to share between threads.
+///
+/// Array methods take one state as arrays of shape (n,) or many as (N, n) (one state per row)
+/// and return arrays whose leading dimension mirrors the input's. SI units: m, rad, s, kg,
+/// N, N·m. float64 C-contiguous arrays are read without a copy; anything else is converted
+/// once. Batches run with the GIL released.
+#[pyclass(frozen, module = "serialink", name = "Robot")]
+pub(crate) struct PyRobot {
+    model: Model,
+}
+
+/// Whether a ROBOT argument names a file (the command line's rule): a path separator, or a
+/// `.toml`/`.json`/`.urdf` extension in any case. Anything else is a built-in name.
+fn names_a_file(arg: &str) -> bool {
+    let lower = arg.to_ascii_lowercase();
+    arg.chars().any(std::path::is_separator) || [".toml", ".json", ".urdf"].iter().any(|e| lower.ends_with(e))
+}
+
+fn parse_convention(text: &str) -> PyResult<Convention> {
+    match text {
+        "standard" => Ok(Convention::Standard),
+        "modified" => Ok(Convention::Modified),
+        other => Err(value_error(format!("convention `{other}`: expected \"standard\" or \"modified\""))),
+    }
+}
+
+fn urdf_options(tip: Option<String>, root: Option<String>, convention: Option<&str>) -> PyResult<UrdfOptions> {
+    let mut o = UrdfOptions::default();
+    o.tip = tip;
+    o.root = root;
+    if let Some(c) = convention {
+        o.convention = parse_convention(c)?;
+    }
+    Ok(o)
+}
+
+impl PyRobot {
+    fn wrap(robot: dh_model::Robot) -> PyResult<Self> {
+        Ok(Self { model: Model::new(robot).map_err(value_error)? })
+    }
+
+    fn robot(&self) -> &dh_model::Robot {
+        self.model.robot()
+    }
+
+    /// `quantity` of the states in `args` (name, array-like; `dof` values per state).
+    fn compute<'py>(
+        &self,
+        py: Python<'py>,
+        quantity: Quantity,
+        args: &[(&'static str, &Bound<'py, PyAny>)],
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.robot().dof();
+        let inputs = args.iter().map(|(name, obj)| Input::new(name, obj)).collect::<PyResult<Vec<_>>>()?;
+        let lead = common_lead(&inputs.iter().collect::<Vec<_>>(), n)?;
+        let width = quantity.width(n);
+        let len = lead.rows().checked_mul(width).ok_or_else(|| value_error("too many states"))?;
+        let mut out = vec![0.0; len];
+        let slices: Vec<&[f64]> = inputs.iter().map(Input::values).collect();
+        let model = &self.model;
+        py.detach(|| model.eval(quantity, &slices, lead, &mut out)).map_err(value_error)?;
+        output(py, out, lead, &quantity.trailing(n))
+    }
+}
+
+#[pymethods]
+impl PyRobot {
+    /// Loads a robot: a built-in name (``"puma560"``, ``"panda"``, ``"stanford"``,
+    /// ``"planar<N>"``, ``"pendulum1"``, ``"pendulum3"``) or a robot file (``.toml``,
+    /// ``.json``, ``.urdf``). As on the command line, an argument with a path separator or one
+    /// of these extensions is a file, anything else a built-in name (write ``"./panda"`` for a
+    /// file named ``panda``). ``tip``, ``root`` (link names) and ``convention``
+    /// (``"modified"``, the default, or ``"standard"``) choose the chain and DH convention of a
+    /// URDF.
+    ///
+    /// Raises ``serialink.ModelError`` (a ``ValueError``) for a file that cannot be read,
+    /// parsed or validated and for an unknown name.
+    #[staticmethod]
+    #[pyo3(signature = (robot, *, tip=None, root=None, convention=None))]
+    fn load(
+        robot: PathBuf,
+        tip: Option<String>,
+        root: Option<String>,
+        convention: Option<String>,
+    ) -> PyResult<Self> {
+        let arg = robot.to_string_lossy().into_owned();
+        let urdf = arg.to_ascii_lowercase().ends_with(".urdf");
+        if names_a_file(&arg) && urdf {
+            let opts = urdf_options(tip, root, convention.as_deref())?;
+            return Self::wrap(dh_model::Robot::from_urdf(&robot, &opts).map_err(model_error)?);
+        }
+        if tip.is_some() || root.is_some() || convention.is_some() {
+            return Err(value_error(format!("tip, root and convention apply to URDF files only, not to `{arg}`")));
+        }
+        let r = if names_a_file(&arg) {
+            dh_model::Robot::from_file(&robot).map_err(|e| model_error(format!("{arg}: {e}")))?
+        } else {
+            dh_model::Robot::builtin(&arg).map_err(model_error)?
+        };
+        Self::wrap(r)
+    }
+
+    /// A robot from the text of a TOML robot file. Raises ``serialink.ModelError``.
+    #[staticmethod]
+    fn from_toml(text: &str) -> PyResult<Self> {
+        Self::wrap(dh_model::Robot::from_toml_str(text).map_err(model_error)?)
+    }
+
+    /// A robot from the text of a JSON robot file (the reference-data format included).
+    /// Raises ``serialink.ModelError``.
+    #[staticmethod]
+    fn from_json(text: &str) -> PyResult<Self> {
+        Self::wrap(dh_model::Robot::from_json_str(text).map_err(model_error)?)
+    }
+
+    /// A robot from URDF text: the chain ``root`` → ``tip`` (defaults: the tree's root, its
+    /// single leaf) as an exact DH table in ``convention`` (``"modified"`` by default).
+    /// Raises ``serialink.ModelError``.
+    #[staticmethod]
+    #[pyo3(signature = (text, *, tip=None, root=None, convention=None))]
+    fn from_urdf_string(
+        text: &str,
+        tip: Option<String>,
+        root: Option<String>,
+        convention: Option<String>,
+    ) -> PyResult<Self> {
+        let opts = urdf_options(tip, root, convention.as_deref())?;
+        Self::wrap(dh_model::Robot::from_urdf_str(text, &opts).map_err(model_error)?)
+    }
+
+    /// The robot as the text of a TOML robot file (``Robot.from_toml`` reads it back unchanged).
+    fn to_toml(&self) -> String {
+        self.robot().to_spec().to_toml_string()
+    }
+
+    /// The robot as the text of a JSON robot file.
+    fn to_json(&self) -> String {
+        self.robot().to_spec().to_json_string()
+    }
+
+    /// The robot as URDF text (``Robot.from_urdf_string`` reads it back with the same
+    /// kinematics and dynamics).
+    fn to_urdf(&self) -> String {
+        self.robot().to_urdf()
+    }
+
+    /// Pickling: a robot travels as its TOML text.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        let ctor = py.get_type::<PyRobot>().getattr("from_toml")?;
+        PyTuple::new(py, [ctor, PyTuple::new(py, [self.to_toml()])?.into_any()])
+    }
+
+    fn __repr__(&self) -> String {
+        let c = match self.robot().convention() {
+            Convention::Standard => "standard",
+            Convention::Modified => "modified",
+        };
+        format!("Robot({:?}, dof={}, convention={c:?})", self.robot().name(), self.robot().dof())
+    }
+
+    /// The robot's name.
+    #[getter]
+    fn name(&self) -> String {
+        self.robot().name().to_string()
+    }
+
+    /// The number of joints n.
+    #[getter]
+    fn dof(&self) -> usize {
+        self.robot().dof()
+    }
+
+    /// The DH convention: ``"standard"`` or ``"modified"``.
+    #[getter]
+    fn convention(&self) -> &'static str {
+        match self.robot().convention() {
+            Convention::Standard => "standard",
+            Convention::Modified => "modified",
+        }
+    }
+
+    /// The joint names, base to tip.
+    #[getter]
+    fn joint_names(&self) -> Vec<String> {
+        self.robot().joints().iter().map(|j| j.name().to_string()).collect()
+    }
+
+    /// Gravitational acceleration in the base frame (m/s², shape (3,)).
+    #[getter]
+    fn gravity<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_vec(py, self.robot().gravity().to_array().to_vec())
+    }
+
+    /// Joint limits, shape (n, 2): [min, max] of q per joint (rad or m), -inf/inf where a
+    /// joint has none.
+    #[getter]
+    fn qlim<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let v: Vec<f64> = self
+            .robot()
+            .joints()
+            .iter()
+            .flat_map(|j| j.qlim().unwrap_or([f64::NEG_INFINITY, f64::INFINITY]))
+            .collect();
+        output(py, v, crate::arrays::Lead::Many(self.robot().dof()), &[2])
+    }
+
+    /// End-effector (tool-frame) pose in the base frame: q (n,) or (N, n) → (4, 4) or
+    /// (N, 4, 4). Raises ``ValueError`` for a wrong shape or a NaN/inf.
+    fn fk<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        self.compute(py, Quantity::Fk, &[("q", q)])
+    }
+
+    /// Geometric Jacobian of the tool-frame origin in the base frame, rows vx vy vz wx wy wz:
+    /// q (n,) or (N, n) → (6, n) or (N, 6, n).
+    fn jacobian<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        self.compute(py, Quantity::Jacobian, &[("q", q)])
+    }
+
+    /// Inverse dynamics by recursive Newton–Euler: joint torques (N·m or N) for q (rad or m),
+    /// qd, qdd, each (n,) or (N, n). ``rigid=False``: everything the robot models (links,
+    /// rotors, friction; reference key ``tau``); ``rigid=True``: the links alone
+    /// (``tau_rigid``).
+    #[pyo3(signature = (q, qd, qdd, *, rigid=false))]
+    fn rnea<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        qdd: &Bound<'py, PyAny>,
+        rigid: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.compute(py, Quantity::Rnea(options(rigid)), &[("q", q), ("qd", qd), ("qdd", qdd)])
+    }
+
+    /// Gravity torques g(q) = tau(q, 0, 0) without friction, rotor masses included: q (n,)
+    /// or (N, n) → same shape.
+    fn gravity_torques<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        self.compute(py, Quantity::Gravity, &[("q", q)])
+    }
+
+    /// Bias torques tau(q, qd, 0) = C(q, qd)·qd + g(q) (+ friction unless ``rigid``): what
+    /// ``rnea`` gives with zero acceleration.
+    #[pyo3(signature = (q, qd, *, rigid=false))]
+    fn bias<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        rigid: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.compute(py, Quantity::Bias(options(rigid)), &[("q", q), ("qd", qd)])
+    }
+
+    /// Joint-space inertia matrix M(q) by the composite-rigid-body algorithm: q (n,) or
+    /// (N, n) → (n, n) or (N, n, n); rotors included unless ``rigid``.
+    #[pyo3(signature = (q, *, rigid=false))]
+    fn mass_matrix<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, rigid: bool) -> PyResult<Bound<'py, PyAny>> {
+        self.compute(py, Quantity::MassMatrix(options(rigid).motors), &[("q", q)])
+    }
+
+    /// Forward dynamics: the joint accelerations qdd with rnea(q, qd, qdd) = tau (ABA where
+    /// it applies, CRBA + Cholesky otherwise). q, qd, tau (n,) or (N, n); ``rigid`` as in
+    /// ``rnea``.
+    #[pyo3(signature = (q, qd, tau, *, rigid=false))]
+    fn forward_dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+        rigid: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.compute(py, Quantity::ForwardDynamics(options(rigid)), &[("q", q), ("qd", qd), ("tau", tau)])
+    }
+
+    /// Analytic derivatives of the inverse dynamics at (q, qd, qdd): a dict with ``tau``
+    /// (…, n), ``dtau_dq`` and ``dtau_dqd`` (…, n, n; row i = tau_i, column j = q_j) and
+    /// ``coulomb_kink`` (…, n) bool (joints at qd_i = 0 with Coulomb friction, where
+    /// ``dtau_dqd`` holds the one-sided value). ``rigid`` as in ``rnea``.
+    #[pyo3(signature = (q, qd, qdd, *, rigid=false))]
+    fn derivatives<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        qdd: &Bound<'py, PyAny>,
+        rigid: bool,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        derivatives::inverse(py, self.robot(), [q, qd, qdd], options(rigid))
+    }
+
+    /// Analytic derivatives of the forward dynamics at (q, qd, tau): a dict with ``qdd``
+    /// (…, n), ``dqdd_dq``, ``dqdd_dqd``, ``dqdd_dtau`` (= M⁻¹) (…, n, n) and ``coulomb_kink``.
+    #[pyo3(signature = (q, qd, tau, *, rigid=false))]
+    fn forward_dynamics_derivatives<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+        rigid: bool,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        derivatives::forward(py, self.robot(), [q, qd, tau], options(rigid))
+    }
+
+    /// Inverse kinematics of end-effector poses: ``targets`` (4, 4) or (N, 4, 4) homogeneous
+    /// transforms in the base frame, ``q0`` start configurations (n,) (used for every target)
+    /// or (N, n) (default: zeros). ``preset``: ``"precise"`` (Levenberg–Marquardt with joint
+    /// limits and random restarts, 1e-9 m / 1e-9 rad), ``"fast"`` (the same to 1e-6) or
+    /// ``"seed"`` (the seed's damped least squares). Returns ``(q, converged, error)``: the
+    /// solutions (…, n), whether each met the tolerance (bool), and each remaining task-error
+    /// norm (m and rad).
+    #[pyo3(signature = (targets, q0=None, *, preset="precise"))]
+    fn ik<'py>(
+        &self,
+        py: Python<'py>,
+        targets: &Bound<'py, PyAny>,
+        q0: Option<&Bound<'py, PyAny>>,
+        preset: &str,
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        ik::solve(py, &self.model, targets, q0, preset)
+    }
+
+    /// Simulates the arm from (q0, qd0) for ``duration`` seconds under a constant joint
+    /// torque ``tau`` (default zero): integrator ``"rk4"`` (default), ``"dopri5"``,
+    /// ``"semi_implicit_euler"`` or ``"euler"``, step ``dt`` (s), every ``record_every``-th
+    /// step recorded (the first and the last always). Friction with stick–slip unless
+    /// ``stick_slip=False``; ``rigid`` as in ``rnea``. Returns a dict of arrays: ``t`` (K,),
+    /// ``q``, ``qd``, ``qdd``, ``tau`` (K, n), and the energies ``kinetic``, ``potential``,
+    /// ``dissipated``, ``actuator_work`` (K,) in J. Raises ``RuntimeError`` if the state
+    /// becomes non-finite.
+    #[pyo3(signature = (q0, qd0=None, *, duration, dt=1e-3, integrator="rk4", record_every=1, tau=None, rigid=false, stick_slip=true))]
+    fn simulate<'py>(
+        &self,
+        py: Python<'py>,
+        q0: &Bound<'py, PyAny>,
+        qd0: Option<&Bound<'py, PyAny>>,
+        duration: f64,
+        dt: f64,
+        integrator: &str,
+        record_every: usize,
+        tau: Option<&Bound<'py, PyAny>>,
+        rigid: bool,
+        stick_slip: bool,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let run = simulate::Run { duration, dt, integrator, record_every, rigid, stick_slip };
+        simulate::simulate(py, self.robot(), q0, qd0, tau, &run)
+    }
+}
