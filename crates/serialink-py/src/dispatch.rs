@@ -1,39 +1,82 @@
-//! Where a call runs: one state on the scalar kernels, a batch on the batch kernels.
+//! Where a call runs: one state on the scalar kernels, a batch of states (shape (N, n)) on
+//! the batch kernels, across all cores.
 
+use batch::{BatchModel, IkOptions, RneaOptions, Target};
 use dh_model::Robot;
+use rnea_dynamics::Motors;
 
 use crate::arrays::Lead;
 use crate::kernels::{Quantity, eval_rows};
 
-/// The robot and what its batch kernels need, built once per `Robot` object.
+/// The robot and its batch model, built once per `Robot` object.
 pub(crate) struct Model {
-    robot: Robot,
+    batch: BatchModel,
+}
+
+/// The first non-finite entry of a batch's output (`width` values per row), as an error
+/// naming its row.
+fn check_finite_rows(out: &[f64], width: usize) -> Result<(), String> {
+    match out.iter().position(|x| !x.is_finite()) {
+        None => Ok(()),
+        Some(k) => Err(format!(
+            "row {}: the result is not finite (entry {} is {}): the inputs overflow",
+            k / width,
+            k % width,
+            out[k]
+        )),
+    }
 }
 
 impl Model {
     pub fn new(robot: Robot) -> Result<Self, String> {
-        Ok(Self { robot })
+        Ok(Self { batch: BatchModel::new(&robot).map_err(|e| e.to_string())? })
     }
 
     pub fn robot(&self) -> &Robot {
-        &self.robot
+        self.batch.robot()
     }
 
     /// `quantity` of `lead.rows()` states (flat row-major `inputs`) into `out`.
     pub fn eval(&self, quantity: Quantity, inputs: &[&[f64]], lead: Lead, out: &mut [f64]) -> Result<(), String> {
-        match lead {
-            Lead::One => eval_rows(&self.robot, quantity, inputs, 1, false, out),
-            Lead::Many(rows) => eval_rows(&self.robot, quantity, inputs, rows, true, out),
+        let robot = self.robot();
+        let Lead::Many(rows) = lead else {
+            return eval_rows(robot, quantity, inputs, 1, false, out);
+        };
+        let m = &self.batch;
+        let e = |e: batch::BatchError| e.to_string();
+        let n = robot.dof();
+        match quantity {
+            Quantity::Fk => batch::fk(m, inputs[0], out).map_err(e)?,
+            Quantity::Jacobian => {
+                let mut poses = vec![0.0; rows * batch::POSE_WIDTH];
+                batch::fk_jacobian(m, inputs[0], &mut poses, out).map_err(e)?;
+            }
+            Quantity::Rnea(opts) => batch::rnea_with(m, inputs[0], inputs[1], inputs[2], out, opts).map_err(e)?,
+            Quantity::Gravity => batch::gravity(m, inputs[0], out).map_err(e)?,
+            Quantity::Bias(opts) if opts == RneaOptions::FULL => batch::bias(m, inputs[0], inputs[1], out).map_err(e)?,
+            Quantity::Bias(opts) => {
+                // τ(q, q̇, 0) is the bias by definition (rnea_dynamics::bias_torques)
+                let zeros = vec![0.0; rows * n];
+                batch::rnea_with(m, inputs[0], inputs[1], &zeros, out, opts).map_err(e)?;
+            }
+            Quantity::MassMatrix(Motors::Model) => batch::mass_matrix(m, inputs[0], out).map_err(e)?,
+            Quantity::MassMatrix(Motors::None) => batch::mass_matrix_rigid(m, inputs[0], out).map_err(e)?,
+            Quantity::ForwardDynamics(opts) if opts == RneaOptions::FULL => {
+                batch::forward_dynamics(m, inputs[0], inputs[1], inputs[2], out).map_err(e)?;
+            }
+            Quantity::ForwardDynamics(opts) if opts == RneaOptions::RIGID => {
+                batch::forward_dynamics_rigid(m, inputs[0], inputs[1], inputs[2], out).map_err(e)?;
+            }
+            Quantity::ForwardDynamics(_) => return eval_rows(robot, quantity, inputs, rows, true, out),
         }
+        check_finite_rows(out, quantity.width(n))
     }
-}
 
-impl Model {
     /// One IK solve per row of `targets` (N × 16), from `q0` (one start of n values when
     /// `shared_start`, else N × n), into `q`, `converged` and `error`.
     pub fn ik(
         &self,
-        opts: &ik_solver::IkOptions,
+        opts: &IkOptions,
         targets: &[f64],
         q0: &[f64],
         shared_start: bool,
@@ -42,6 +85,25 @@ impl Model {
         error: &mut [f64],
         batched: bool,
     ) -> Result<(), String> {
-        crate::ik::solve_rows(&self.robot, opts, targets, q0, shared_start, q, converged, error, batched)
+        if !batched {
+            return crate::ik::solve_rows(self.robot(), opts, targets, q0, shared_start, q, converged, error, false);
+        }
+        let rows = converged.len();
+        let targets: Vec<Target> = (0..rows)
+            .map(|r| crate::ik::pose_target(&targets[16 * r..16 * (r + 1)]).map_err(|m| format!("row {r}: {m}")))
+            .collect::<Result<_, _>>()?;
+        let starts: Vec<f64>;
+        let q0 = if shared_start {
+            starts = q0.repeat(rows);
+            &starts
+        } else {
+            q0
+        };
+        let status = batch::ik(&self.batch, &targets, q0, opts, q).map_err(|e| e.to_string())?;
+        for (r, s) in status.iter().enumerate() {
+            converged[r] = s.converged();
+            error[r] = s.error.norm;
+        }
+        Ok(())
     }
 }
