@@ -36,6 +36,10 @@ impl Model {
         self.batch.robot()
     }
 
+    pub fn batch(&self) -> &BatchModel {
+        &self.batch
+    }
+
     /// `quantity` of `lead.rows()` states (flat row-major `inputs`) into `out`.
     pub fn eval(&self, quantity: Quantity, inputs: &[&[f64]], lead: Lead, out: &mut [f64]) -> Result<(), String> {
         let robot = self.robot();

@@ -27,6 +27,7 @@ mod ik;
 mod kernels;
 mod robot;
 mod simulate;
+mod timing;
 
 use pyo3::prelude::*;
 
@@ -43,6 +44,7 @@ fn _serialink(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<robot::PyRobot>()?;
     m.add("ModelError", m.py().get_type::<error::ModelError>())?;
     m.add_function(wrap_pyfunction!(builtin_names, m)?)?;
+    m.add_function(wrap_pyfunction!(timing::_time_batch_rnea, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -42,9 +42,7 @@ fn parse_convention(text: &str) -> PyResult<Convention> {
 }
 
 fn urdf_options(tip: Option<String>, root: Option<String>, convention: Option<&str>) -> PyResult<UrdfOptions> {
-    let mut o = UrdfOptions::default();
-    o.tip = tip;
-    o.root = root;
+    let mut o = UrdfOptions { tip, root, ..UrdfOptions::default() };
     if let Some(c) = convention {
         o.convention = parse_convention(c)?;
     }
@@ -58,6 +56,11 @@ impl PyRobot {
 
     fn robot(&self) -> &dh_model::Robot {
         self.model.robot()
+    }
+
+    /// The robot's model (robot and batch model).
+    pub(crate) fn model(&self) -> &Model {
+        &self.model
     }
 
     /// `quantity` of the states in `args` (name, array-like; `dof` values per state).

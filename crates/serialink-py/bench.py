@@ -1,0 +1,108 @@
+"""Inverse dynamics of N = 10^5 random states, side by side in one process, interleaved:
+
+- ``robot.rnea(Q, QD, QDD)``: the Python method on (N, n) arrays (batch kernels, GIL released),
+- the Rust batch kernel itself on the same arrays (``batch::rnea_with``, timed in Rust: no
+  argument conversion, output allocated once),
+- a Python loop over ``pinocchio.rnea`` (pip ``pin``), one state per call,
+- Pinocchio's own batch ``rneaInParallel`` where its bindings expose it.
+
+Run by hand (not in CI):
+
+    pip install pin                # Pinocchio's wheels; only this script uses them
+    python crates/serialink-py/bench.py [--states 100000] [--repeats 7] [--robots puma560 panda]
+
+Each method runs ``--repeats`` times, interleaved; the minimum is reported, per state. The
+Pinocchio model is built from ``robot.to_urdf()`` (the rigid links: URDF has no rotors or
+motor-side friction), so every method computes the rigid-link torques ``rnea(..., rigid=True)``;
+the script checks that serialink and Pinocchio agree to 1e-9 before timing. Goals (issue 15):
+the Python layer's overhead <= 10 % over the Rust kernel, >= 20x faster per state than the
+Python loop over Pinocchio.
+"""
+
+import argparse
+import os
+import time
+
+import numpy as np
+
+import serialink as sl
+from serialink import _serialink
+
+
+def states(robot, rows, rng):
+    lo, hi = robot.qlim[:, 0], robot.qlim[:, 1]
+    lo = np.where(np.isfinite(lo), lo, -np.pi)
+    hi = np.where(np.isfinite(hi), hi, np.pi)
+    q = rng.uniform(lo, hi, (rows, robot.dof))
+    return q, rng.uniform(-1, 1, q.shape), rng.uniform(-1, 1, q.shape)
+
+
+def timed(f):
+    t = time.perf_counter()
+    f()
+    return time.perf_counter() - t
+
+
+def main():
+    p = argparse.ArgumentParser(description="serialink vs Pinocchio: RNEA over N states")
+    p.add_argument("--states", type=int, default=100_000)
+    p.add_argument("--repeats", type=int, default=7)
+    p.add_argument("--robots", nargs="+", default=["puma560", "panda"])
+    a = p.parse_args()
+    try:
+        import pinocchio as pin
+    except ImportError:
+        pin = None
+        print("pinocchio not installed (pip install pin): its columns are left out")
+    rng = np.random.default_rng(0)
+    cpus = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    print(f"N = {a.states} states, {a.repeats} interleaved repeats (minimum), {cpus} CPUs, rigid-link RNEA")
+    header = f"{'robot':<9} {'python batch':>13} {'rust batch':>11} {'overhead':>9} {'pin loop':>10} {'pin batch':>10} {'vs loop':>8}"
+    print(header)
+    print("-" * len(header))
+    for name in a.robots:
+        robot = sl.Robot.load(name)
+        q, qd, qdd = states(robot, a.states, rng)
+        tau = robot.rnea(q, qd, qdd, rigid=True)
+        model = data = None
+        batch_pin = None
+        if pin is not None:
+            model = pin.buildModelFromXML(robot.to_urdf())
+            data = model.createData()
+            check = np.array([pin.rnea(model, data, q[i], qd[i], qdd[i]) for i in range(100)])
+            err = np.max(np.abs(check - tau[:100])) / (1 + np.max(np.abs(tau[:100])))
+            assert err < 1e-9, f"{name}: serialink and Pinocchio disagree ({err:e})"
+            if hasattr(pin, "rneaInParallel") and hasattr(pin, "ModelPool"):
+                pool = pin.ModelPool(model, cpus)
+                qT, vT, aT = (np.asfortranarray(x.T) for x in (q, qd, qdd))
+                out = np.zeros_like(qT, order="F")
+
+                def batch_pin():
+                    pin.rneaInParallel(cpus, pool, qT, vT, aT, out)
+
+        best = {"py": np.inf, "rust": np.inf, "loop": np.inf, "pbatch": np.inf}
+        for _ in range(a.repeats):
+            best["py"] = min(best["py"], timed(lambda: robot.rnea(q, qd, qdd, rigid=True)))
+            best["rust"] = min(best["rust"], min(_serialink._time_batch_rnea(robot, q, qd, qdd, rigid=True, repeats=1)))
+            if pin is not None:
+
+                def loop():
+                    for i in range(len(q)):
+                        pin.rnea(model, data, q[i], qd[i], qdd[i])
+
+                best["loop"] = min(best["loop"], timed(loop))
+                if batch_pin is not None:
+                    best["pbatch"] = min(best["pbatch"], timed(batch_pin))
+        per = {k: v / a.states * 1e9 for k, v in best.items()}  # ns per state
+        overhead = best["py"] / best["rust"] - 1.0
+        fmt = lambda x: f"{x:8.1f} ns" if np.isfinite(x) else "       --"
+        vs = f"{best['loop'] / best['py']:7.1f}x" if np.isfinite(best["loop"]) else "      --"
+        print(
+            f"{name:<9} {fmt(per['py']):>13} {fmt(per['rust']):>11} {overhead * 100:8.1f}% "
+            f"{fmt(per['loop']):>10} {fmt(per['pbatch']):>10} {vs:>8}"
+        )
+    print("per state; overhead = python batch / rust batch - 1; vs loop = pin loop / python batch")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,46 @@
+//! `_time_batch_rnea`, for `bench.py`: the Rust batch kernel timed on the same arrays the
+//! Python method receives, without the Python layer (no conversion, the output buffer
+//! allocated once), so that the layer's overhead can be measured side by side.
+
+use std::time::Instant;
+
+use pyo3::prelude::*;
+
+use crate::arrays::{Input, Lead, common_lead};
+use crate::error::value_error;
+use crate::kernels::options;
+use crate::robot::PyRobot;
+
+/// Seconds of each of `repeats` calls of `batch::rnea_with` on (q, qd, qdd), each (N, n)
+/// float64 C-contiguous, with the GIL released.
+#[pyfunction]
+#[pyo3(signature = (robot, q, qd, qdd, *, rigid=false, repeats=5))]
+pub(crate) fn _time_batch_rnea<'py>(
+    py: Python<'py>,
+    robot: &PyRobot,
+    q: &Bound<'py, PyAny>,
+    qd: &Bound<'py, PyAny>,
+    qdd: &Bound<'py, PyAny>,
+    rigid: bool,
+    repeats: usize,
+) -> PyResult<Vec<f64>> {
+    let model = robot.model();
+    let n = model.robot().dof();
+    let inputs = [Input::new("q", q)?, Input::new("qd", qd)?, Input::new("qdd", qdd)?];
+    let Lead::Many(rows) = common_lead(&inputs.iter().collect::<Vec<_>>(), n)? else {
+        return Err(value_error("_time_batch_rnea takes (N, n) arrays"));
+    };
+    let (q, qd, qdd) = (inputs[0].values(), inputs[1].values(), inputs[2].values());
+    let mut tau = vec![0.0; rows * n];
+    let opts = options(rigid);
+    py.detach(|| {
+        (0..repeats)
+            .map(|_| {
+                let t = Instant::now();
+                batch::rnea_with(model.batch(), q, qd, qdd, &mut tau, opts).map_err(|e| e.to_string())?;
+                Ok(t.elapsed().as_secs_f64())
+            })
+            .collect::<Result<Vec<f64>, String>>()
+    })
+    .map_err(value_error)
+}
