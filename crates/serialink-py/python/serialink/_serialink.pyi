@@ -18,6 +18,11 @@ class ModelError(ValueError):
 def builtin_names() -> list[str]:
     """The names Robot.load accepts without a file."""
 
+def _time_batch_rnea(
+    robot: Robot, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, *, rigid: bool = False, repeats: int = 5
+) -> list[float]:
+    """Seconds of each of `repeats` calls of the Rust batch kernel on (N, n) arrays (bench.py)."""
+
 class InverseDerivatives(TypedDict):
     tau: F64
     dtau_dq: F64
