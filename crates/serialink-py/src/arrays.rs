@@ -127,7 +127,12 @@ fn fmt_shape(shape: &[usize]) -> String {
 
 /// `data` (row-major, `lead.rows()` × prod(trailing) values) as a numpy array of shape
 /// `trailing` or `(N, *trailing)`, without a copy.
-pub(crate) fn output<'py>(py: Python<'py>, data: Vec<f64>, lead: Lead, trailing: &[usize]) -> PyResult<Bound<'py, PyAny>> {
+pub(crate) fn output<'py>(
+    py: Python<'py>,
+    data: Vec<f64>,
+    lead: Lead,
+    trailing: &[usize],
+) -> PyResult<Bound<'py, PyAny>> {
     let mut shape = Vec::with_capacity(trailing.len() + 1);
     if let Lead::Many(n) = lead {
         shape.push(n);

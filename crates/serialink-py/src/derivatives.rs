@@ -24,7 +24,9 @@ fn run<'py>(
     names: [&'static str; 3],
     args: [&Bound<'py, PyAny>; 3],
     matrices: usize,
-    f: impl Fn(&mut DerivativesWorkspace, [&[f64]; 3], &mut [f64], &mut [&mut [f64]; 3], &mut [bool]) -> Result<(), String> + Send + Sync,
+    f: impl Fn(&mut DerivativesWorkspace, [&[f64]; 3], &mut [f64], &mut [&mut [f64]; 3], &mut [bool]) -> Result<(), String>
+    + Send
+    + Sync,
 ) -> PyResult<(Lead, Outputs)> {
     let n = robot.dof();
     let inputs = [Input::new(names[0], args[0])?, Input::new(names[1], args[1])?, Input::new(names[2], args[2])?];
@@ -46,8 +48,7 @@ fn run<'py>(
             let [m0, m1, m2] = &mut out.matrices;
             let mut mats = [part(m0, r, n * n), part(m1, r, n * n), part(m2, r, n * n)];
             let v = &mut out.vector[r * n..(r + 1) * n];
-            f(&mut ws, [row(0), row(1), row(2)], v, &mut mats, &mut out.kink[r * n..(r + 1) * n])
-                .map_err(at)?;
+            f(&mut ws, [row(0), row(1), row(2)], v, &mut mats, &mut out.kink[r * n..(r + 1) * n]).map_err(at)?;
             check_finite(v, batched.then_some(r))?;
             for m in &mats {
                 check_finite(m, batched.then_some(r))?;

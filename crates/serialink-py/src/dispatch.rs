@@ -57,7 +57,9 @@ impl Model {
             }
             Quantity::Rnea(opts) => batch::rnea_with(m, inputs[0], inputs[1], inputs[2], out, opts).map_err(e)?,
             Quantity::Gravity => batch::gravity(m, inputs[0], out).map_err(e)?,
-            Quantity::Bias(opts) if opts == RneaOptions::FULL => batch::bias(m, inputs[0], inputs[1], out).map_err(e)?,
+            Quantity::Bias(opts) if opts == RneaOptions::FULL => {
+                batch::bias(m, inputs[0], inputs[1], out).map_err(e)?
+            }
             Quantity::Bias(opts) => {
                 // τ(q, q̇, 0) is the bias by definition (rnea_dynamics::bias_torques)
                 let zeros = vec![0.0; rows * n];

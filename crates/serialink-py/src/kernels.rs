@@ -78,7 +78,13 @@ impl Workspaces {
 
     /// `quantity` at one state (`inputs` in the order of [`Quantity`]'s docs) into `out`
     /// (length `quantity.width(n)`).
-    pub fn eval(&mut self, robot: &Robot, quantity: Quantity, inputs: &[&[f64]], out: &mut [f64]) -> Result<(), String> {
+    pub fn eval(
+        &mut self,
+        robot: &Robot,
+        quantity: Quantity,
+        inputs: &[&[f64]],
+        out: &mut [f64],
+    ) -> Result<(), String> {
         let e = |e: &dyn std::fmt::Display| e.to_string();
         match quantity {
             Quantity::Fk => {
@@ -139,8 +145,7 @@ pub(crate) fn eval_rows(
         row_inputs.extend(inputs.iter().map(|x| &x[r * n..(r + 1) * n]));
         let o = &mut out[r * width..(r + 1) * width];
         let at = batched.then_some(r);
-        ws.eval(robot, quantity, &row_inputs, o)
-            .map_err(|m| if batched { format!("row {r}: {m}") } else { m })?;
+        ws.eval(robot, quantity, &row_inputs, o).map_err(|m| if batched { format!("row {r}: {m}") } else { m })?;
         check_finite(o, at)?;
     }
     Ok(())

@@ -97,12 +97,7 @@ impl PyRobot {
     /// parsed or validated and for an unknown name.
     #[staticmethod]
     #[pyo3(signature = (robot, *, tip=None, root=None, convention=None))]
-    fn load(
-        robot: PathBuf,
-        tip: Option<String>,
-        root: Option<String>,
-        convention: Option<String>,
-    ) -> PyResult<Self> {
+    fn load(robot: PathBuf, tip: Option<String>, root: Option<String>, convention: Option<String>) -> PyResult<Self> {
         let arg = robot.to_string_lossy().into_owned();
         let urdf = arg.to_ascii_lowercase().ends_with(".urdf");
         if names_a_file(&arg) && urdf {
@@ -215,12 +210,8 @@ impl PyRobot {
     /// joint has none.
     #[getter]
     fn qlim<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let v: Vec<f64> = self
-            .robot()
-            .joints()
-            .iter()
-            .flat_map(|j| j.qlim().unwrap_or([f64::NEG_INFINITY, f64::INFINITY]))
-            .collect();
+        let v: Vec<f64> =
+            self.robot().joints().iter().flat_map(|j| j.qlim().unwrap_or([f64::NEG_INFINITY, f64::INFINITY])).collect();
         output(py, v, crate::arrays::Lead::Many(self.robot().dof()), &[2])
     }
 
