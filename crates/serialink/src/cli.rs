@@ -100,7 +100,6 @@ pub struct SampleArgs {
     pub output: String,
 }
 
-
 /// ROBOT, and for a `.urdf` ROBOT which chain to read and in which DH convention: flattened
 /// into every command that takes ROBOT.
 #[derive(Debug, Clone, Args)]
