@@ -10,11 +10,12 @@ use std::fs::File;
 use std::io::{BufWriter, IsTerminal, Write};
 use std::path::Path;
 
-use batch::{ChunkResults, Quantities};
+use batch::{BatchModel, ChunkResults, Quantities, StateChunk, for_each_chunk};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use npyz::WriterBuilder;
 
 use crate::error::CliError;
+use crate::outfile::AtomicFile;
 
 /// The state blocks, in column order.
 pub const STATE_BLOCKS: [&str; 4] = ["q", "qd", "qdd", "tau_in"];
@@ -225,6 +226,44 @@ pub fn write_chunk(
         sink.row(row_buf).map_err(io_err)?;
     }
     Ok(())
+}
+
+/// Streams states through the batch kernels into the table at `output` (columns `names`: the
+/// state blocks `blocks`, then what `what` computes): `fill` puts the next states into each
+/// chunk (as in [`batch::for_each_chunk`]), every result row is checked and written by
+/// [`write_chunk`], a progress bar counts `total` rows, and the file is committed atomically
+/// at the end (nothing is left at `output` on an error).
+///
+/// # Errors
+/// Those of `fill`, of the kernels (naming the row) and of [`write_chunk`]; a file that cannot
+/// be created or written.
+pub fn write_table(
+    model: &BatchModel,
+    what: Quantities,
+    output: &Path,
+    format: Format,
+    names: &[String],
+    blocks: [bool; 4],
+    total: u64,
+    fill: impl FnMut(&mut StateChunk) -> Result<(), CliError>,
+) -> Result<(), CliError> {
+    let n = model.dof();
+    let mut file = AtomicFile::create(output)?;
+    let shown = output.display().to_string();
+    let io_err = |e: std::io::Error| CliError::Write { path: shown.clone(), message: e.to_string() };
+    let bar = progress(total);
+    {
+        let mut sink = Sink::new(format, file.writer(), names, total).map_err(io_err)?;
+        let mut row_buf = Vec::with_capacity(names.len());
+        for_each_chunk::<CliError, _, _>(model, what, CHUNK_ROWS, fill, |res| {
+            write_chunk(&mut sink, res, n, blocks, names, &mut row_buf, &io_err)?;
+            bar.inc(res.rows() as u64);
+            Ok(())
+        })?;
+        sink.finish().map_err(io_err)?;
+    }
+    bar.finish_and_clear();
+    file.commit()
 }
 
 impl From<batch::BatchError> for CliError {

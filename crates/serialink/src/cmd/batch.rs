@@ -5,16 +5,13 @@ use std::fs::File;
 use std::io::{BufRead, BufReader};
 use std::path::Path;
 
-use batch::{BatchModel, for_each_chunk};
+use batch::BatchModel;
 
 use crate::args::require_dense_size;
 use crate::cli::BatchArgs;
 use crate::error::CliError;
-use crate::outfile::{AtomicFile, check_outputs};
-use crate::table::{
-    CHUNK_ROWS, Format, STATE_BLOCKS, Sink, column_names, format_of, needed_blocks, parse_compute, progress,
-    write_chunk,
-};
+use crate::outfile::check_outputs;
+use crate::table::{Format, STATE_BLOCKS, column_names, format_of, needed_blocks, parse_compute, write_table};
 
 /// An error about the input file.
 fn input_error(path: &Path, reason: impl Into<String>) -> CliError {
@@ -140,29 +137,10 @@ pub fn run(a: &BatchArgs) -> Result<(), CliError> {
     }
     let names = column_names(n, blocks, what);
     let model = BatchModel::new(&robot).map_err(|e| CliError::algorithm("batch", e))?;
-    let mut file = AtomicFile::create(output)?;
-    let shown = output.display().to_string();
-    let io_err = |e: std::io::Error| CliError::Write { path: shown.clone(), message: e.to_string() };
-    let bar = progress(total);
-    {
-        let mut sink = Sink::new(out_format, file.writer(), &names, total).map_err(io_err)?;
-        let mut row_buf = Vec::with_capacity(names.len());
-        let mut row_no = 0u64;
-        for_each_chunk::<CliError, _, _>(
-            &model,
-            what,
-            CHUNK_ROWS,
-            |chunk| fill(&mut rows, chunk, blocks, n, input, &mut row_no),
-            |res| {
-                write_chunk(&mut sink, res, n, blocks, &names, &mut row_buf, &io_err)?;
-                bar.inc(res.rows() as u64);
-                Ok(())
-            },
-        )?;
-        sink.finish().map_err(io_err)?;
-    }
-    bar.finish_and_clear();
-    file.commit()
+    let mut row_no = 0u64;
+    write_table(&model, what, output, out_format, &names, blocks, total, |chunk| {
+        fill(&mut rows, chunk, blocks, n, input, &mut row_no)
+    })
 }
 
 /// Fills `chunk` from the input, up to its capacity.

@@ -9,15 +9,15 @@
 
 use std::path::Path;
 
-use batch::{BatchModel, for_each_chunk};
+use batch::BatchModel;
 use dh_model::{JointType, Robot};
 use linalg::SplitMix64;
 
 use crate::args::require_dense_size;
 use crate::cli::SampleArgs;
 use crate::error::CliError;
-use crate::outfile::{AtomicFile, check_outputs};
-use crate::table::{CHUNK_ROWS, Sink, column_names, format_of, needed_blocks, parse_compute, progress, write_chunk};
+use crate::outfile::check_outputs;
+use crate::table::{column_names, format_of, needed_blocks, parse_compute, write_table};
 
 /// One random state: q inside the limits, q̇, q̈, τ_in in [−1, 1].
 fn draw(robot: &Robot, rng: &mut SplitMix64, r: batch::StateRowMut<'_>) {
@@ -52,35 +52,14 @@ pub fn run(a: &SampleArgs) -> Result<(), CliError> {
     let blocks = needed_blocks(what);
     let names = column_names(n, blocks, what);
     let model = BatchModel::new(&robot).map_err(|e| CliError::algorithm("sample", e))?;
-    let mut file = AtomicFile::create(output)?;
-    let shown = output.display().to_string();
-    let io_err = |e: std::io::Error| CliError::Write { path: shown.clone(), message: e.to_string() };
-    let bar = progress(a.n);
-    {
-        let mut sink = Sink::new(format, file.writer(), &names, a.n).map_err(io_err)?;
-        let mut rng = SplitMix64::new(a.seed);
-        let mut left = a.n;
-        let mut row_buf = Vec::with_capacity(names.len());
-        for_each_chunk::<CliError, _, _>(
-            &model,
-            what,
-            CHUNK_ROWS,
-            |chunk| {
-                while left > 0 {
-                    let Some(r) = chunk.push() else { break };
-                    draw(&robot, &mut rng, r);
-                    left -= 1;
-                }
-                Ok(())
-            },
-            |res| {
-                write_chunk(&mut sink, res, n, blocks, &names, &mut row_buf, &io_err)?;
-                bar.inc(res.rows() as u64);
-                Ok(())
-            },
-        )?;
-        sink.finish().map_err(io_err)?;
-    }
-    bar.finish_and_clear();
-    file.commit()
+    let mut rng = SplitMix64::new(a.seed);
+    let mut left = a.n;
+    write_table(&model, what, output, format, &names, blocks, a.n, |chunk| {
+        while left > 0 {
+            let Some(r) = chunk.push() else { break };
+            draw(&robot, &mut rng, r);
+            left -= 1;
+        }
+        Ok(())
+    })
 }
