@@ -1,5 +1,7 @@
 //! Inverse dynamics of many configurations: τ (full and rigid), gravity and bias torques.
 
+use std::ops::Range;
+
 use rnea_dynamics::{DynamicsWorkspace, Motors, RneaOptions, bias_torques, gravity_torques};
 
 use crate::drive::drive1;
@@ -42,30 +44,14 @@ pub fn gravity(m: &BatchModel, q: &[f64], tau: &mut [f64]) -> Result<(), BatchEr
     let rows = m.rows("q", q)?;
     check_len("tau", tau, rows, n)?;
     let robot = m.robot();
-    if m.lanes() != Lanes::PerRow && rnea_lanes_cover(robot, Motors::Model) {
-        let opts = RneaOptions { gravity: true, friction: false, motors: Motors::Model };
-        return drive1(
-            rows,
-            tau,
-            n,
-            || RneaLanes::new(robot, opts),
-            |ws, range, out| ws.run(robot, m.lanes(), &q[range.start * n..range.end * n], None, None, range.start, out),
+    let opts = RneaOptions { gravity: true, friction: false, motors: Motors::Model };
+    inverse_dynamics(m, rows, [q, &[], &[]], tau, opts, |ws, row, out| {
+        let r = row * n..(row + 1) * n;
+        out.copy_from_slice(
+            gravity_torques(robot, ws, &q[r], Motors::Model).map_err(|e| BatchError::dynamics(row, e))?,
         );
-    }
-    drive1(
-        rows,
-        tau,
-        n,
-        || DynamicsWorkspace::new(robot),
-        |ws, range, out| {
-            for (k, row) in range.enumerate() {
-                let t = gravity_torques(robot, ws, &q[row * n..(row + 1) * n], Motors::Model)
-                    .map_err(|e| BatchError::dynamics(row, e))?;
-                out[k * n..(k + 1) * n].copy_from_slice(t);
-            }
-            Ok(())
-        },
-    )
+        Ok(())
+    })
 }
 
 /// Bias torques τ′ = C(q, q̇)·q̇ + g(q) + τ_f(q̇) of the full model (rotors, friction:
@@ -80,33 +66,13 @@ pub fn bias(m: &BatchModel, q: &[f64], qd: &[f64], tau: &mut [f64]) -> Result<()
     check_len("qd", qd, rows, n)?;
     check_len("tau", tau, rows, n)?;
     let robot = m.robot();
-    if m.lanes() != Lanes::PerRow && rnea_lanes_cover(robot, Motors::Model) {
-        return drive1(
-            rows,
-            tau,
-            n,
-            || RneaLanes::new(robot, RneaOptions::FULL),
-            |ws, range, out| {
-                let r = range.start * n..range.end * n;
-                ws.run(robot, m.lanes(), &q[r.clone()], Some(&qd[r]), None, range.start, out)
-            },
-        );
-    }
-    drive1(
-        rows,
-        tau,
-        n,
-        || DynamicsWorkspace::new(robot),
-        |ws, range, out| {
-            for (k, row) in range.enumerate() {
-                let r = row * n..(row + 1) * n;
-                let t = bias_torques(robot, ws, &q[r.clone()], &qd[r], RneaOptions::FULL)
-                    .map_err(|e| BatchError::dynamics(row, e))?;
-                out[k * n..(k + 1) * n].copy_from_slice(t);
-            }
-            Ok(())
-        },
-    )
+    inverse_dynamics(m, rows, [q, qd, &[]], tau, RneaOptions::FULL, |ws, row, out| {
+        let r = row * n..(row + 1) * n;
+        let t = bias_torques(robot, ws, &q[r.clone()], &qd[r], RneaOptions::FULL)
+            .map_err(|e| BatchError::dynamics(row, e))?;
+        out.copy_from_slice(t);
+        Ok(())
+    })
 }
 
 /// [`rnea`] with explicit options (gravity, friction, rotors).
@@ -127,6 +93,33 @@ pub fn rnea_with(
     check_len("qdd", qdd, rows, n)?;
     check_len("tau", tau, rows, n)?;
     let robot = m.robot();
+    inverse_dynamics(m, rows, [q, qd, qdd], tau, opts, |ws, row, out| {
+        let r = row * n..(row + 1) * n;
+        let t = rnea_dynamics::rnea(robot, ws, &q[r.clone()], &qd[r.clone()], &qdd[r], opts)
+            .map_err(|e| BatchError::dynamics(row, e))?;
+        out.copy_from_slice(t);
+        Ok(())
+    })
+}
+
+/// Rows `r` of a state block, `None` for a block not given (empty).
+fn part(v: &[f64], r: Range<usize>) -> Option<&[f64]> {
+    (!v.is_empty()).then(|| &v[r])
+}
+
+/// The inverse-dynamics family over `rows` states `[q, qd, qdd]` (an empty `qd`/`qdd`: zero,
+/// not read), model `opts`: on the lane kernel where it covers the robot, otherwise row by row
+/// through `scalar(ws, row, out)`, which writes row `row`'s n torques into `out`.
+fn inverse_dynamics(
+    m: &BatchModel,
+    rows: usize,
+    [q, qd, qdd]: [&[f64]; 3],
+    tau: &mut [f64],
+    opts: RneaOptions,
+    scalar: impl Fn(&mut DynamicsWorkspace, usize, &mut [f64]) -> Result<(), BatchError> + Sync + Send,
+) -> Result<(), BatchError> {
+    let n = m.dof();
+    let robot = m.robot();
     if m.lanes() != Lanes::PerRow && rnea_lanes_cover(robot, opts.motors) {
         return drive1(
             rows,
@@ -135,7 +128,7 @@ pub fn rnea_with(
             || RneaLanes::new(robot, opts),
             |ws, range, out| {
                 let r = range.start * n..range.end * n;
-                ws.run(robot, m.lanes(), &q[r.clone()], Some(&qd[r.clone()]), Some(&qdd[r]), range.start, out)
+                ws.run(robot, m.lanes(), &q[r.clone()], part(qd, r.clone()), part(qdd, r.clone()), range.start, out)
             },
         );
     }
@@ -146,10 +139,7 @@ pub fn rnea_with(
         || DynamicsWorkspace::new(robot),
         |ws, range, out| {
             for (k, row) in range.enumerate() {
-                let r = row * n..(row + 1) * n;
-                let t = rnea_dynamics::rnea(robot, ws, &q[r.clone()], &qd[r.clone()], &qdd[r], opts)
-                    .map_err(|e| BatchError::dynamics(row, e))?;
-                out[k * n..(k + 1) * n].copy_from_slice(t);
+                scalar(ws, row, &mut out[k * n..(k + 1) * n])?;
             }
             Ok(())
         },
