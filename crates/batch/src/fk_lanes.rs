@@ -8,7 +8,7 @@ use linalg::DAffine3;
 use pulp::{Simd, WithSimd};
 
 use crate::drive::CHUNK_ROWS;
-use crate::lanes::{Lanes, M3, V, V3, check_rows, dispatch, padded};
+use crate::lanes::{Lanes, M3, V, V3, check_rows, dh_soa, dispatch, padded, sin_cos_soa};
 
 /// SoA values of a pose: rows 0–2 of the 4 × 4 transform, row-major (the last row is
 /// constant).
@@ -56,16 +56,7 @@ impl FkLanes {
             _ => dispatch(lanes, LaneCount),
         };
         let groups = padded(rows, lane_count) / lane_count;
-        // DH variables, SoA, padded lanes at q = 0
-        for (i, joint) in robot.joints().iter().enumerate() {
-            for r in 0..groups * lane_count {
-                let qi = if r < rows { q[r * n + i] } else { 0.0 };
-                let (t, d) = joint.dh_variables(qi);
-                self.theta[i * CHUNK_ROWS + r] = t;
-                self.d[i * CHUNK_ROWS + r] = d;
-            }
-        }
-        dispatch(lanes, FkOp { robot, ws: self, groups, want_jac });
+        dispatch(lanes, FkOp { robot, ws: self, q, rows, pad: groups * lane_count, groups, want_jac });
         let width = if want_jac { POSE_SOA + 6 * n } else { POSE_SOA };
         for r in 0..rows {
             let t = &mut poses[r * 16..(r + 1) * 16];
@@ -99,6 +90,9 @@ impl WithSimd for LaneCount {
 struct FkOp<'a> {
     robot: &'a Robot,
     ws: &'a mut FkLanes,
+    q: &'a [f64],
+    rows: usize,
+    pad: usize,
     groups: usize,
     want_jac: bool,
 }
@@ -107,9 +101,10 @@ impl WithSimd for FkOp<'_> {
     type Output = ();
     #[inline(always)]
     fn with_simd<S: Simd>(self, s: S) {
-        let Self { robot, ws, groups, want_jac } = self;
-        // inside the dispatched target features: the fdlibm loop vectorises at this width
-        linalg::fast_sin_cos_slice(&ws.theta, &mut ws.sin, &mut ws.cos);
+        let Self { robot, ws, q, rows, pad, groups, want_jac } = self;
+        // inside the dispatched target features: these loops vectorise at this width
+        dh_soa(robot, q, rows, pad, &mut ws.theta, &mut ws.d);
+        sin_cos_soa(ws.n, pad, &ws.theta, &mut ws.sin, &mut ws.cos);
         let standard = robot.convention() == Convention::Standard;
         for g in 0..groups {
             match (standard, want_jac) {
@@ -138,19 +133,19 @@ fn group<S: Simd, const STANDARD: bool, const JAC: bool>(s: S, robot: &Robot, ws
                 z.store(&mut ws.axes, 6 * i, g);
                 p.store(&mut ws.axes, 6 * i + 3, g);
             }
-            let xn = x.scale(ct) + y.scale(st);
-            let y0 = y.scale(ct) - x.scale(st);
-            let yn = y0.scale(ca) + z.scale(sa);
-            let zn = z.scale(ca) - y0.scale(sa);
-            p = p + z.scale(d) + xn.scale(a);
+            let xn = x.scale_add(ct, y.scale(st));
+            let y0 = y.scale_sub(ct, x.scale(st));
+            let yn = y0.scale_add(ca, z.scale(sa));
+            let zn = z.scale_sub(ca, y0.scale(sa));
+            p = xn.scale_add(a, z.scale_add(d, p));
             r = M3 { x: xn, y: yn, z: zn };
         } else {
-            let p1 = p + x.scale(a);
-            let y1 = y.scale(ca) + z.scale(sa);
-            let z1 = z.scale(ca) - y.scale(sa);
-            let xn = x.scale(ct) + y1.scale(st);
-            let yn = y1.scale(ct) - x.scale(st);
-            p = p1 + z1.scale(d);
+            let p1 = x.scale_add(a, p);
+            let y1 = y.scale_add(ca, z.scale(sa));
+            let z1 = z.scale_sub(ca, y.scale(sa));
+            let xn = x.scale_add(ct, y1.scale(st));
+            let yn = y1.scale_sub(ct, x.scale(st));
+            p = z1.scale_add(d, p1);
             r = M3 { x: xn, y: yn, z: z1 };
             if JAC {
                 z1.store(&mut ws.axes, 6 * i, g);

@@ -8,8 +8,10 @@
 //! lane group g (rows g·L .. g·L + L) the g-th vector of that slice. No `unsafe`: pulp's safe
 //! slice splitting (`as_simd_f64s`) does the loads and stores.
 //!
-//! Arithmetic is plain multiply and add (no fused multiply-add), in the scalar kernels' order,
-//! so the results match theirs to rounding (the tests allow 1e-14 relative).
+//! Arithmetic follows the scalar kernels' order, with `a·b + c` fused into one multiply-add
+//! where the CPU has it (pulp's `mul_add_e`: x86-64 v3/v4 and NEON fuse, the one-lane
+//! `Scalar` does not), so the results match the scalar kernels' to rounding, not bit for bit
+//! (the tests allow 1e-14 relative).
 
 use std::ops::{Add, AddAssign, Mul, Neg, Sub};
 
@@ -37,6 +39,18 @@ impl<S: Simd> V<S> {
     #[inline(always)]
     pub(crate) fn load(s: S, buf: &[f64], k: usize, g: usize) -> Self {
         Self { s, v: S::as_simd_f64s(&buf[k * CHUNK_ROWS..(k + 1) * CHUNK_ROWS]).0[g] }
+    }
+
+    /// `self·b + c`, fused where the CPU has a fused multiply-add.
+    #[inline(always)]
+    pub(crate) fn mul_add(self, b: Self, c: Self) -> Self {
+        Self { s: self.s, v: self.s.mul_add_e_f64s(self.v, b.v, c.v) }
+    }
+
+    /// `self·b − c`, fused where the CPU has a fused multiply-add.
+    #[inline(always)]
+    pub(crate) fn mul_sub(self, b: Self, c: Self) -> Self {
+        self.mul_add(b, -c)
     }
 
     /// Stores into lane group `g` of quantity `k` of an SoA buffer.
@@ -104,16 +118,32 @@ impl<S: Simd> V3<S> {
         Self::new(V::splat(s, v.x), V::splat(s, v.y), V::splat(s, v.z))
     }
 
-    /// glam's `DVec3::cross`, lane-wise, in its operation order.
+    /// glam's `DVec3::cross`, lane-wise, in its operation order (fused: `a·b − (c·d)`).
     #[inline(always)]
     pub(crate) fn cross(self, o: Self) -> Self {
-        Self::new(self.y * o.z - o.y * self.z, self.z * o.x - o.z * self.x, self.x * o.y - o.x * self.y)
+        Self::new(
+            self.y.mul_sub(o.z, o.y * self.z),
+            self.z.mul_sub(o.x, o.z * self.x),
+            self.x.mul_sub(o.y, o.x * self.y),
+        )
     }
 
     /// `self · k` per lane.
     #[inline(always)]
     pub(crate) fn scale(self, k: V<S>) -> Self {
         Self::new(self.x * k, self.y * k, self.z * k)
+    }
+
+    /// `self · k + o` per lane, fused.
+    #[inline(always)]
+    pub(crate) fn scale_add(self, k: V<S>, o: Self) -> Self {
+        Self::new(self.x.mul_add(k, o.x), self.y.mul_add(k, o.y), self.z.mul_add(k, o.z))
+    }
+
+    /// `self · k − o` per lane, fused.
+    #[inline(always)]
+    pub(crate) fn scale_sub(self, k: V<S>, o: Self) -> Self {
+        Self::new(self.x.mul_sub(k, o.x), self.y.mul_sub(k, o.y), self.z.mul_sub(k, o.z))
     }
 
     #[inline(always)]
@@ -166,10 +196,10 @@ impl<S: Simd> M3<S> {
         Self { x: V3::splat(s, m.x_axis), y: V3::splat(s, m.y_axis), z: V3::splat(s, m.z_axis) }
     }
 
-    /// glam's `DMat3 * DVec3`: `x·v.x + y·v.y + z·v.z`, in that order.
+    /// glam's `DMat3 * DVec3`: `x·v.x + y·v.y + z·v.z` (fused).
     #[inline(always)]
     pub(crate) fn mul(&self, v: V3<S>) -> V3<S> {
-        self.x.scale(v.x) + self.y.scale(v.y) + self.z.scale(v.z)
+        self.z.scale_add(v.z, self.y.scale_add(v.y, self.x.scale(v.x)))
     }
 }
 
@@ -177,8 +207,8 @@ impl<S: Simd> M3<S> {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[non_exhaustive]
 pub enum Lanes {
-    /// The widest the CPU supports (pulp's run-time detection: AVX2 + FMA 4 lanes on x86-64,
-    /// NEON 2 lanes on aarch64, else one lane).
+    /// The widest the CPU supports (pulp's run-time detection: AVX-512 8 lanes, else AVX2 +
+    /// FMA 4 lanes on x86-64; NEON 2 lanes on aarch64; else one lane).
     #[default]
     Auto,
     /// The same SIMD-kernel source at one lane (pulp's `Scalar`): for tests and comparisons.
@@ -199,6 +229,7 @@ pub(crate) fn dispatch<Op: pulp::WithSimd>(lanes: Lanes, op: Op) -> Op::Output {
 /// `buf[k·CHUNK_ROWS + r] = aos[r·width + k]` for the `rows` rows of a chunk, padding the
 /// lanes past `rows` up to `padded` with `pad` (finite, so that padded lanes compute
 /// harmlessly).
+#[inline(always)]
 pub(crate) fn to_soa(aos: &[f64], width: usize, rows: usize, padded: usize, pad: f64, buf: &mut [f64]) {
     for k in 0..width {
         let col = &mut buf[k * CHUNK_ROWS..k * CHUNK_ROWS + padded];
@@ -208,7 +239,36 @@ pub(crate) fn to_soa(aos: &[f64], width: usize, rows: usize, padded: usize, pad:
     }
 }
 
+/// θ_i and d_i (SoA, `Joint::dh_variables`) of the chunk's `rows` rows of `q` (rows × n),
+/// the lanes past `rows` up to `padded` at q = 0.
+#[inline(always)]
+pub(crate) fn dh_soa(robot: &dh_model::Robot, q: &[f64], rows: usize, padded: usize, theta: &mut [f64], d: &mut [f64]) {
+    let n = robot.dof();
+    for (i, j) in robot.joints().iter().enumerate() {
+        let col = i * CHUNK_ROWS..i * CHUNK_ROWS + padded;
+        let (t, dd) = (&mut theta[col.clone()], &mut d[col]);
+        let (var, fixed, value) = if j.is_revolute() { (t, dd, j.d()) } else { (dd, t, j.theta()) };
+        fixed.fill(value);
+        let offset = j.offset();
+        for (r, x) in var.iter_mut().enumerate() {
+            *x = if r < rows { q[r * n + i] } else { 0.0 } + offset;
+        }
+    }
+}
+
+/// `sin`, `cos` of the first `padded` lanes of the `n` quantities of the SoA buffer `theta`
+/// (`linalg::fast_sin_cos_slice`, inlined: called inside a dispatched kernel, its loop
+/// vectorises at the kernel's width).
+#[inline(always)]
+pub(crate) fn sin_cos_soa(n: usize, padded: usize, theta: &[f64], sin: &mut [f64], cos: &mut [f64]) {
+    for i in 0..n {
+        let col = i * CHUNK_ROWS..i * CHUNK_ROWS + padded;
+        linalg::fast_sin_cos_slice(&theta[col.clone()], &mut sin[col.clone()], &mut cos[col]);
+    }
+}
+
 /// The inverse of [`to_soa`] for the first `rows` rows.
+#[inline(always)]
 pub(crate) fn from_soa(buf: &[f64], width: usize, rows: usize, aos: &mut [f64]) {
     for r in 0..rows {
         for k in 0..width {

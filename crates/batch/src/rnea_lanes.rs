@@ -10,7 +10,7 @@ use pulp::{Simd, WithSimd};
 use rnea_dynamics::{Motors, RneaOptions};
 
 use crate::drive::CHUNK_ROWS;
-use crate::lanes::{Lanes, M3, V, V3, check_rows, dispatch, padded, to_soa};
+use crate::lanes::{Lanes, M3, V, V3, check_rows, dh_soa, dispatch, padded, to_soa};
 
 /// Mass properties of link i about the origin of {i} (the scalar kernel's `Body`).
 #[derive(Debug, Clone, Copy)]
@@ -116,58 +116,63 @@ impl RneaLanes {
         }
         let lane_count = if lanes == Lanes::One { 1 } else { dispatch(lanes, crate::fk_lanes::LaneCount) };
         let pad = padded(rows, lane_count);
-        let zero_rows = |buf: &mut [f64]| {
-            for i in 0..n {
-                buf[i * CHUNK_ROWS..i * CHUNK_ROWS + pad].fill(0.0);
+        dispatch(lanes, RneaOp { robot, ws: self, q, qd, qdd, rows, pad, lane_count });
+        crate::lanes::from_soa(&self.tau, n, rows, tau);
+        Ok(())
+    }
+
+    /// The chunk's inputs in SoA, and the joint-local torque (reflected inertia, friction),
+    /// in the scalar kernel's order.
+    #[inline(always)]
+    fn prepare(&mut self, robot: &Robot, q: &[f64], qd: Option<&[f64]>, qdd: Option<&[f64]>, rows: usize, pad: usize) {
+        let n = self.n;
+        dh_soa(robot, q, rows, pad, &mut self.theta, &mut self.d);
+        for (src, dst) in [(qd, &mut self.qd), (qdd, &mut self.qdd)] {
+            match src {
+                Some(v) => to_soa(v, n, rows, pad, 0.0, dst),
+                None => (0..n).for_each(|i| dst[i * CHUNK_ROWS..i * CHUNK_ROWS + pad].fill(0.0)),
             }
-        };
-        match qd {
-            Some(v) => to_soa(v, n, rows, pad, 0.0, &mut self.qd),
-            None => zero_rows(&mut self.qd),
-        }
-        match qdd {
-            Some(v) => to_soa(v, n, rows, pad, 0.0, &mut self.qdd),
-            None => zero_rows(&mut self.qdd),
         }
         let (model, friction) = (self.opts.motors == Motors::Model, self.opts.friction);
         for (i, j) in robot.joints().iter().enumerate() {
             let (reflected, viscous, coulomb) = (j.reflected_inertia(), j.viscous_link_side(), j.coulomb_link_side());
-            for r in 0..pad {
-                let k = i * CHUNK_ROWS + r;
-                let qi = if r < rows { q[r * n + i] } else { 0.0 };
-                (self.theta[k], self.d[k]) = j.dh_variables(qi);
-                let (v, a) = (self.qd[k], self.qdd[k]);
-                // the scalar kernel's joint-local terms, in its order
-                self.tau[k] = match (model, friction) {
-                    (false, false) => 0.0,
-                    (true, false) => reflected * a,
-                    (m, true) => {
+            let col = i * CHUNK_ROWS..i * CHUNK_ROWS + pad;
+            let (t, v, a) = (&mut self.tau[col.clone()], &self.qd[col.clone()], &self.qdd[col]);
+            match (model, friction) {
+                (false, false) => t.fill(0.0),
+                (true, false) => t.iter_mut().zip(a).for_each(|(t, a)| *t = reflected * a),
+                (m, true) => {
+                    for ((t, &v), &a) in t.iter_mut().zip(v).zip(a) {
                         let rr = if m { reflected * a } else { 0.0 };
                         let c = f64::from(u8::from(v > 0.0)) * coulomb[0] + f64::from(u8::from(v < 0.0)) * coulomb[1];
-                        rr + (viscous * v + c)
+                        *t = rr + (viscous * v + c);
                     }
-                };
+                }
             }
         }
-        dispatch(lanes, RneaOp { robot, ws: self, groups: pad / lane_count });
-        crate::lanes::from_soa(&self.tau, n, rows, tau);
-        Ok(())
     }
 }
 
 struct RneaOp<'a> {
     robot: &'a Robot,
     ws: &'a mut RneaLanes,
-    groups: usize,
+    q: &'a [f64],
+    qd: Option<&'a [f64]>,
+    qdd: Option<&'a [f64]>,
+    rows: usize,
+    pad: usize,
+    lane_count: usize,
 }
 
 impl WithSimd for RneaOp<'_> {
     type Output = ();
     #[inline(always)]
     fn with_simd<S: Simd>(self, s: S) {
-        let Self { robot, ws, groups } = self;
-        // inside the dispatched target features: the fdlibm loop vectorises at this width
-        linalg::fast_sin_cos_slice(&ws.theta, &mut ws.sin, &mut ws.cos);
+        let Self { robot, ws, q, qd, qdd, rows, pad, lane_count } = self;
+        // inside the dispatched target features: these loops vectorise at this width
+        ws.prepare(robot, q, qd, qdd, rows, pad);
+        crate::lanes::sin_cos_soa(ws.n, pad, &ws.theta, &mut ws.sin, &mut ws.cos);
+        let groups = pad / lane_count;
         let modified = robot.convention() == Convention::Modified;
         for g in 0..groups {
             if modified {
@@ -183,11 +188,11 @@ impl WithSimd for RneaOp<'_> {
 #[inline(always)]
 fn rot_t<S: Simd, const MODIFIED: bool>(st: V<S>, ct: V<S>, sa: V<S>, ca: V<S>, v: V3<S>) -> V3<S> {
     if MODIFIED {
-        let (y, z) = (ca * v.y + sa * v.z, -sa * v.y + ca * v.z);
-        V3::new(ct * v.x + st * y, -st * v.x + ct * y, z)
+        let (y, z) = (ca.mul_add(v.y, sa * v.z), ca.mul_sub(v.z, sa * v.y));
+        V3::new(ct.mul_add(v.x, st * y), ct.mul_sub(y, st * v.x), z)
     } else {
-        let (x, y) = (ct * v.x + st * v.y, -st * v.x + ct * v.y);
-        V3::new(x, ca * y + sa * v.z, -sa * y + ca * v.z)
+        let (x, y) = (ct.mul_add(v.x, st * v.y), ct.mul_sub(v.y, st * v.x));
+        V3::new(x, ca.mul_add(y, sa * v.z), ca.mul_sub(v.z, sa * y))
     }
 }
 
@@ -195,11 +200,11 @@ fn rot_t<S: Simd, const MODIFIED: bool>(st: V<S>, ct: V<S>, sa: V<S>, ca: V<S>, 
 #[inline(always)]
 fn rot<S: Simd, const MODIFIED: bool>(st: V<S>, ct: V<S>, sa: V<S>, ca: V<S>, v: V3<S>) -> V3<S> {
     if MODIFIED {
-        let (x, y) = (ct * v.x - st * v.y, st * v.x + ct * v.y);
-        V3::new(x, ca * y - sa * v.z, sa * y + ca * v.z)
+        let (x, y) = (ct.mul_sub(v.x, st * v.y), st.mul_add(v.x, ct * v.y));
+        V3::new(x, ca.mul_sub(y, sa * v.z), sa.mul_add(y, ca * v.z))
     } else {
-        let (y, z) = (ca * v.y - sa * v.z, sa * v.y + ca * v.z);
-        V3::new(ct * v.x - st * y, st * v.x + ct * y, z)
+        let (y, z) = (ca.mul_sub(v.y, sa * v.z), sa.mul_add(v.y, ca * v.z));
+        V3::new(ct.mul_sub(v.x, st * y), st.mul_add(v.x, ct * y), z)
     }
 }
 
@@ -231,15 +236,15 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, robot: &Robot, ws: &mut RneaLanes,
             acc = rot_t::<S, true>(st, ct, sa, ca, ap);
             if j.is_revolute() {
                 w = V3::new(wr.x, wr.y, wr.z + v);
-                dw += V3::new(wr.y * v, -wr.x * v, a);
+                dw = V3::new(wr.y.mul_add(v, dw.x), dw.y - wr.x * v, dw.z + a);
             } else {
                 w = wr;
                 let v2 = two * v;
-                acc = V3::new(acc.x + w.y * v2, acc.y - w.x * v2, acc.z + a);
+                acc = V3::new(w.y.mul_add(v2, acc.x), acc.y - w.x * v2, acc.z + a);
             }
         } else if j.is_revolute() {
             let wp = V3::new(w.x, w.y, w.z + v);
-            let dwp = V3::new(dw.x + w.y * v, dw.y - w.x * v, dw.z + a);
+            let dwp = V3::new(w.y.mul_add(v, dw.x), dw.y - w.x * v, dw.z + a);
             w = rot_t::<S, false>(st, ct, sa, ca, wp);
             dw = rot_t::<S, false>(st, ct, sa, ca, dwp);
             acc = rot_t::<S, false>(st, ct, sa, ca, acc) + dw.cross(r) + w.cross(w.cross(r));
@@ -256,7 +261,7 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, robot: &Robot, ws: &mut RneaLanes,
         let (m, h, i_o) = (V::splat(s, b.m), V3::splat(s, b.h), M3::splat(s, &b.i_o));
         let wh = w.cross(h);
         let nm = i_o.mul(dw) + w.cross(i_o.mul(w)) + h.cross(acc);
-        let f = acc.scale(m) + dw.cross(h) + w.cross(wh);
+        let f = acc.scale_add(m, dw.cross(h)) + w.cross(wh);
         f.store(&mut ws.links, 6 * i, g);
         nm.store(&mut ws.links, 6 * i + 3, g);
     }
