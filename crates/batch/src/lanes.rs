@@ -282,6 +282,22 @@ pub(crate) fn padded(rows: usize, lanes: usize) -> usize {
     rows.div_ceil(lanes) * lanes
 }
 
+/// Whether the first `padded` lanes of the `n` quantities of each SoA buffer are all finite:
+/// one fused multiply-add by zero per lane group (NaN/∞ · 0 is NaN), one reduction.
+#[inline(always)]
+pub(crate) fn all_finite<S: Simd>(s: S, n: usize, groups: usize, bufs: &[&[f64]]) -> bool {
+    let zero = V::splat(s, 0.0);
+    let mut acc = zero;
+    for buf in bufs {
+        for i in 0..n {
+            for g in 0..groups {
+                acc = V::load(s, buf, i, g).mul_add(zero, acc);
+            }
+        }
+    }
+    s.reduce_sum_f64s(acc.v).is_finite()
+}
+
 /// The first NaN/∞ of `rows` rows of `width` values, as a row error (`first_row` the chunk's
 /// first row in the call).
 pub(crate) fn check_rows(

@@ -10,7 +10,7 @@ use pulp::{Simd, WithSimd};
 use rnea_dynamics::{Motors, RneaOptions};
 
 use crate::drive::CHUNK_ROWS;
-use crate::lanes::{Lanes, M3, V, V3, check_rows, dh_soa, dispatch, padded, to_soa};
+use crate::lanes::{Lanes, M3, V, V3, all_finite, check_rows, dh_soa, dispatch, padded, to_soa};
 
 /// Mass properties of link i about the origin of {i} (the scalar kernel's `Body`).
 #[derive(Debug, Clone, Copy)]
@@ -107,16 +107,18 @@ impl RneaLanes {
     ) -> Result<(), crate::BatchError> {
         let n = self.n;
         let rows = q.len() / n;
-        check_rows("q", q, n, first_row)?;
-        if let Some(v) = qd {
-            check_rows("qd", v, n, first_row)?;
-        }
-        if let Some(v) = qdd {
-            check_rows("qdd", v, n, first_row)?;
-        }
         let lane_count = if lanes == Lanes::One { 1 } else { dispatch(lanes, crate::fk_lanes::LaneCount) };
         let pad = padded(rows, lane_count);
-        dispatch(lanes, RneaOp { robot, ws: self, q, qd, qdd, rows, pad, lane_count });
+        if !dispatch(lanes, RneaOp { robot, ws: self, q, qd, qdd, rows, pad, lane_count }) {
+            // a NaN/∞ in the inputs: name the first bad value's row (θ or d overflowing on
+            // finite inputs computes on, as the scalar kernel would)
+            check_rows("q", q, n, first_row)?;
+            for (what, v) in [("qd", qd), ("qdd", qdd)] {
+                if let Some(v) = v {
+                    check_rows(what, v, n, first_row)?;
+                }
+            }
+        }
         crate::lanes::from_soa(&self.tau, n, rows, tau);
         Ok(())
     }
@@ -165,14 +167,16 @@ struct RneaOp<'a> {
 }
 
 impl WithSimd for RneaOp<'_> {
-    type Output = ();
+    /// Whether the inputs were all finite.
+    type Output = bool;
     #[inline(always)]
-    fn with_simd<S: Simd>(self, s: S) {
+    fn with_simd<S: Simd>(self, s: S) -> bool {
         let Self { robot, ws, q, qd, qdd, rows, pad, lane_count } = self;
         // inside the dispatched target features: these loops vectorise at this width
         ws.prepare(robot, q, qd, qdd, rows, pad);
-        crate::lanes::sin_cos_soa(ws.n, pad, &ws.theta, &mut ws.sin, &mut ws.cos);
         let groups = pad / lane_count;
+        let finite = all_finite(s, ws.n, groups, &[&ws.theta, &ws.d, &ws.qd, &ws.qdd]);
+        crate::lanes::sin_cos_soa(ws.n, pad, &ws.theta, &mut ws.sin, &mut ws.cos);
         let modified = robot.convention() == Convention::Modified;
         for g in 0..groups {
             if modified {
@@ -181,6 +185,7 @@ impl WithSimd for RneaOp<'_> {
                 group::<S, false>(s, robot, ws, g);
             }
         }
+        finite
     }
 }
 
