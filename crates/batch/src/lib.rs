@@ -31,7 +31,7 @@
 //! # SIMD across configurations
 //! [`fk`], [`fk_jacobian`], [`rnea`], [`rnea_rigid`], [`gravity`] and [`bias`] run
 //! structure-of-arrays kernels, one configuration per SIMD lane, one source generic over
-//! pulp's lane type with run-time dispatch (AVX2 + FMA: 4 lanes; NEON: 2; otherwise 1), the
+//! pulp's lane type with run-time dispatch (AVX-512: 8 lanes; AVX2 + FMA: 4; NEON: 2; else 1), the
 //! joint angles' sines and cosines by linalg's fdlibm kernels vectorised at that width. Every
 //! robot is covered, except the RNEA of Siciliano's full rotor model with coupled rotors. That
 //! case and [`mass_matrix`], [`forward_dynamics`] and [`ik`] run the scalar kernels
