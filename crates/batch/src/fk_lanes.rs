@@ -8,7 +8,7 @@ use linalg::DAffine3;
 use pulp::{Simd, WithSimd};
 
 use crate::drive::CHUNK_ROWS;
-use crate::lanes::{Lanes, M3, V, V3, check_rows, dh_soa, dispatch, padded, sin_cos_soa};
+use crate::lanes::{Lanes, M3, V, V3, all_finite, check_rows, dh_soa, dispatch, padded, sin_cos_soa};
 
 /// SoA values of a pose: rows 0–2 of the 4 × 4 transform, row-major (the last row is
 /// constant).
@@ -49,14 +49,16 @@ impl FkLanes {
     ) -> Result<(), crate::BatchError> {
         let n = self.n;
         let rows = q.len() / n;
-        check_rows("q", q, n, first_row)?;
         let want_jac = jac.is_some();
         let lane_count = match lanes {
             Lanes::One => 1,
             _ => dispatch(lanes, LaneCount),
         };
         let groups = padded(rows, lane_count) / lane_count;
-        dispatch(lanes, FkOp { robot, ws: self, q, rows, pad: groups * lane_count, groups, want_jac });
+        if !dispatch(lanes, FkOp { robot, ws: self, q, rows, pad: groups * lane_count, groups, want_jac }) {
+            // a NaN/∞ in q: name the first bad value's row
+            check_rows("q", q, n, first_row)?;
+        }
         let width = if want_jac { POSE_SOA + 6 * n } else { POSE_SOA };
         for r in 0..rows {
             let t = &mut poses[r * 16..(r + 1) * 16];
@@ -98,12 +100,14 @@ struct FkOp<'a> {
 }
 
 impl WithSimd for FkOp<'_> {
-    type Output = ();
+    /// Whether q was all finite.
+    type Output = bool;
     #[inline(always)]
-    fn with_simd<S: Simd>(self, s: S) {
+    fn with_simd<S: Simd>(self, s: S) -> bool {
         let Self { robot, ws, q, rows, pad, groups, want_jac } = self;
         // inside the dispatched target features: these loops vectorise at this width
         dh_soa(robot, q, rows, pad, &mut ws.theta, &mut ws.d);
+        let finite = all_finite(s, ws.n, groups, &[&ws.theta, &ws.d]);
         sin_cos_soa(ws.n, pad, &ws.theta, &mut ws.sin, &mut ws.cos);
         let standard = robot.convention() == Convention::Standard;
         for g in 0..groups {
@@ -114,6 +118,7 @@ impl WithSimd for FkOp<'_> {
                 (false, false) => group::<S, false, false>(s, robot, ws, g),
             }
         }
+        finite
     }
 }
 
