@@ -33,9 +33,9 @@
 //! structure-of-arrays kernels, one configuration per SIMD lane, one source generic over
 //! pulp's lane type with run-time dispatch (AVX-512: 8 lanes; AVX2 + FMA: 4; NEON: 2; else 1), the
 //! joint angles' sines and cosines by linalg's fdlibm kernels vectorised at that width. Every
-//! robot is covered, except the RNEA of Siciliano's full rotor model with coupled rotors. That
-//! case and [`mass_matrix`], [`forward_dynamics`] and [`ik`] run the scalar kernels
-//! (`kinematics`, `rnea_dynamics`, `fdyn_sim`, `ik_solver`) row by row, still on all cores.
+//! robot and option is covered (both rotor models included). [`mass_matrix`],
+//! [`forward_dynamics`] and [`ik`] run the scalar kernels (`rnea_dynamics`, `fdyn_sim`,
+//! `ik_solver`) row by row, still on all cores.
 //! Results agree with the scalar kernels to 1e-14 relative; [`BatchModel::with_lanes`] picks
 //! the one-lane instantiation or the scalar kernels instead, for comparisons.
 //!

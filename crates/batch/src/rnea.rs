@@ -7,7 +7,7 @@ use rnea_dynamics::{DynamicsWorkspace, Motors, RneaOptions, bias_torques, gravit
 use crate::drive::drive1;
 use crate::lanes::Lanes;
 use crate::model::check_len;
-use crate::rnea_lanes::{RneaLanes, rnea_lanes_cover};
+use crate::rnea_lanes::RneaLanes;
 use crate::{BatchError, BatchModel};
 
 /// Inverse dynamics τ = M(q)·q̈ + C(q, q̇)·q̇ + g(q) + τ_f(q̇) of the **full model**: gravity,
@@ -108,8 +108,8 @@ fn part(v: &[f64], r: Range<usize>) -> Option<&[f64]> {
 }
 
 /// The inverse-dynamics family over `rows` states `[q, qd, qdd]` (an empty `qd`/`qdd`: zero,
-/// not read), model `opts`: on the lane kernel where it covers the robot, otherwise row by row
-/// through `scalar(ws, row, out)`, which writes row `row`'s n torques into `out`.
+/// not read), model `opts`: on the lane kernel, or (`Lanes::PerRow`) row by row through
+/// `scalar(ws, row, out)`, which writes row `row`'s n torques into `out`.
 fn inverse_dynamics(
     m: &BatchModel,
     rows: usize,
@@ -120,7 +120,7 @@ fn inverse_dynamics(
 ) -> Result<(), BatchError> {
     let n = m.dof();
     let robot = m.robot();
-    if m.lanes() != Lanes::PerRow && rnea_lanes_cover(robot, opts.motors) {
+    if m.lanes() != Lanes::PerRow {
         return drive1(
             rows,
             tau,

@@ -1,8 +1,8 @@
 //! The SIMD kernel of the recursive Newton–Euler algorithm across configurations: the
 //! recursion of `rnea_dynamics::rnea` (local DH link frames, Siciliano et al. 2009 §7.5) one
 //! lane per configuration, for both conventions, prismatic joints, gravity, link-side
-//! friction, reflected rotor inertia and rotor masses. Not covered (the scalar kernel per
-//! row instead): Siciliano's full rotor model with a coupled rotor (rotor spin terms).
+//! friction, reflected rotor inertia, rotor masses and the spin terms of Siciliano's full
+//! rotor model: every robot and every option of the scalar kernel.
 
 use dh_model::{Convention, Robot, RotorModel};
 use linalg::{DMat3, DVec3};
@@ -31,16 +31,31 @@ impl Body {
     }
 }
 
-/// Whether the SIMD kernel covers `robot` with `motors`: everything but a coupled rotor of
-/// the full rotor model.
-pub(crate) fn rnea_lanes_cover(robot: &Robot, motors: Motors) -> bool {
-    motors == Motors::None
-        || robot.rotor_model() != RotorModel::Full
-        || robot.joints().iter().skip(1).all(|j| j.drive().motor_inertia == 0.0)
+/// Rotor i of Siciliano's full rotor model, coupled to link i−1 (it has a rotor inertia):
+/// its axis in frame {i−1} and G_i·Jm_i.
+#[derive(Debug, Clone, Copy)]
+struct Spin {
+    axis: DVec3,
+    gj: f64,
 }
 
-/// The bodies of the links: rigid, or with the rotor masses as point masses on link i−1
-/// (at the origin of {i−1} in standard DH, at (a_{i−1}, 0, 0) in modified DH).
+/// The spin of rotor i (`None` for i = 0, another rotor model, no rotor inertia, or
+/// `Motors::None`), as `rnea_dynamics`' workspace defines it.
+fn spin(robot: &Robot, motors: Motors, i: usize) -> Option<Spin> {
+    let j = &robot.joints()[i];
+    let d = j.drive();
+    let coupled = motors == Motors::Model && robot.rotor_model() == RotorModel::Full && i > 0 && d.motor_inertia > 0.0;
+    let axis = if robot.convention() == Convention::Modified {
+        DVec3::new(0.0, -j.sin_alpha(), j.cos_alpha())
+    } else {
+        DVec3::Z
+    };
+    coupled.then_some(Spin { axis, gj: d.gear_ratio * d.motor_inertia })
+}
+
+/// The bodies of the links: rigid, or with the rotors as point masses on link i−1 (at the
+/// origin of {i−1} in standard DH, at (a_{i−1}, 0, 0) in modified DH), a coupled rotor also
+/// with its inertia Jm·z·zᵀ about its axis.
 fn bodies(robot: &Robot, motors: Motors) -> Vec<Body> {
     let modified = robot.convention() == Convention::Modified;
     let mut b: Vec<Body> =
@@ -48,7 +63,12 @@ fn bodies(robot: &Robot, motors: Motors) -> Vec<Body> {
     if motors == Motors::Model {
         for (i, j) in robot.joints().iter().enumerate().skip(1) {
             let p = if modified { DVec3::new(j.a(), 0.0, 0.0) } else { DVec3::ZERO };
-            b[i - 1] = b[i - 1].add(&Body::from_com(j.drive().motor_mass, p, DMat3::ZERO));
+            let mut rotor = Body::from_com(j.drive().motor_mass, p, DMat3::ZERO);
+            if let Some(sp) = spin(robot, motors, i) {
+                let z = sp.axis;
+                rotor.i_o += DMat3::from_cols(z * z.x, z * z.y, z * z.z) * j.drive().motor_inertia;
+            }
+            b[i - 1] = b[i - 1].add(&rotor);
         }
     }
     b
@@ -60,6 +80,8 @@ pub(crate) struct RneaLanes {
     n: usize,
     opts: RneaOptions,
     bodies: Vec<Body>,
+    /// `spins[i]`: the spin of rotor i + 1 on link i.
+    spins: Vec<Option<Spin>>,
     /// θ_i, sin θ_i, cos θ_i, d_i, q̇_i, q̈_i and the joint-local torque (reflected inertia,
     /// friction) of the chunk's rows, n × CHUNK_ROWS each.
     theta: Vec<f64>,
@@ -74,7 +96,7 @@ pub(crate) struct RneaLanes {
 }
 
 impl RneaLanes {
-    /// Buffers for `robot` with `opts` (which must be covered: [`rnea_lanes_cover`]).
+    /// Buffers for `robot` with `opts`.
     pub(crate) fn new(robot: &Robot, opts: RneaOptions) -> Self {
         let n = robot.dof();
         let z = |k: usize| vec![0.0; k * CHUNK_ROWS];
@@ -82,6 +104,7 @@ impl RneaLanes {
             n,
             opts,
             bodies: bodies(robot, opts.motors),
+            spins: (0..n).map(|i| if i + 1 < n { spin(robot, opts.motors, i + 1) } else { None }).collect(),
             theta: z(n),
             sin: z(n),
             cos: z(n),
@@ -265,8 +288,16 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, robot: &Robot, ws: &mut RneaLanes,
         // Newton–Euler of body i about the origin of {i}
         let (m, h, i_o) = (V::splat(s, b.m), V3::splat(s, b.h), M3::splat(s, &b.i_o));
         let wh = w.cross(h);
-        let nm = i_o.mul(dw) + w.cross(i_o.mul(w)) + h.cross(acc);
+        let mut nm = i_o.mul(dw) + w.cross(i_o.mul(w)) + h.cross(acc);
         let f = acc.scale_add(m, dw.cross(h)) + w.cross(wh);
+        if let Some(sp) = ws.spins[i] {
+            // rotor i+1 on link i: spin terms beyond its rigid inertia Jm·z·zᵀ (in body i)
+            let (z, gj) = (V3::splat(s, sp.axis), V::splat(s, sp.gj));
+            let (vn, an) = (V::load(s, &ws.qd, i + 1, g), V::load(s, &ws.qdd, i + 1, g));
+            nm += (z.scale(an) + w.cross(z).scale(vn)).scale(gj);
+            let zdw = z.x * dw.x + z.y * dw.y + z.z * dw.z;
+            (V::load(s, &ws.tau, i + 1, g) + gj * zdw).store(&mut ws.tau, i + 1, g);
+        }
         f.store(&mut ws.links, 6 * i, g);
         nm.store(&mut ws.links, 6 * i + 3, g);
     }
