@@ -6,12 +6,19 @@
 //! machine's cores here); `<algo>_scalar`: the scalar kernel of the crate below, one call per
 //! state in a loop, in the same run. Algorithms: `fk`, `fk_jacobian`, `rnea` (full model),
 //! `mass_matrix` (CRBA, full model), `fd` (forward dynamics, full model: ABA).
+//!
+//! Two sweeps, for the plots of `cargo xtask bench` (criterion ids `group/robot/N`, N the
+//! states per call, criterion's parameter):
+//! - `batch_states/<algo>_<t1|t2>/panda/<N>`: time per configuration against N
+//!   ([`SWEEP_STATES`]), fk and rnea;
+//! - `batch_dof/<algo>_<scalar|t1>/planar<n>/4096`: time per configuration against the
+//!   joint count n ([`SWEEP_DOF`]), fk and rnea, the scalar loop beside the batch kernel.
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use batch::BatchModel;
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use fdyn_sim::{FdMethod, FdWorkspace, forward_dynamics_unchecked};
 use kinematics::{KinematicsWorkspace, forward_kinematics_unchecked, jacobian_unchecked};
 use rnea_dynamics::{DynamicsWorkspace, Motors, RneaOptions, crba_unchecked, rnea_unchecked};
@@ -21,6 +28,14 @@ use test_kit::{SplitMix64, random_configuration, random_vector};
 /// States per call.
 const N: usize = 4096;
 const ROBOTS: &[&str] = &["puma560", "panda", "planar7", "planar20"];
+/// States per call of the `batch_states` sweep.
+const SWEEP_STATES: &[usize] = &[1, 8, 64, 512, 4096, 32768];
+/// The robot of the `batch_states` sweep.
+const SWEEP_STATES_ROBOT: &str = "panda";
+/// Joint counts of the `batch_dof` sweep (planar chains, N states per call).
+const SWEEP_DOF: &[usize] = &[2, 4, 7, 10, 14, 20];
+/// Algorithms of both sweeps.
+const SWEEP_ALGOS: &[&str] = &["fk", "rnea"];
 
 struct Flat {
     q: Vec<f64>,
@@ -28,20 +43,87 @@ struct Flat {
     qdd: Vec<f64>,
 }
 
-fn flat(r: &dh_model::Robot) -> Flat {
+/// `rows` random states of `r` (seed 1), flat row-major.
+fn flat(r: &dh_model::Robot, rows: usize) -> Flat {
     let mut rng = SplitMix64::new(1);
     let n = r.dof();
-    let q = (0..N).flat_map(|_| random_configuration(r, &mut rng)).collect();
-    Flat { q, qd: random_vector(N * n, -2.0, 2.0, &mut rng), qdd: random_vector(N * n, -2.0, 2.0, &mut rng) }
+    let q = (0..rows).flat_map(|_| random_configuration(r, &mut rng)).collect();
+    Flat { q, qd: random_vector(rows * n, -2.0, 2.0, &mut rng), qdd: random_vector(rows * n, -2.0, 2.0, &mut rng) }
 }
 
-/// Times `iters` calls of `f` (each N configurations), per configuration.
-fn per_config(iters: u64, mut f: impl FnMut()) -> Duration {
+/// Times `iters` calls of `f` (each `rows` configurations), per configuration.
+fn per_config(iters: u64, rows: usize, mut f: impl FnMut()) -> Duration {
     let start = Instant::now();
     for _ in 0..iters {
         f();
     }
-    start.elapsed() / u32::try_from(N).unwrap_or(u32::MAX)
+    start.elapsed() / u32::try_from(rows).unwrap_or(u32::MAX)
+}
+
+/// The scalar workspaces of one robot.
+struct Scalar {
+    kin: KinematicsWorkspace,
+    dynw: DynamicsWorkspace,
+    fdw: FdWorkspace,
+}
+
+impl Scalar {
+    fn new(r: &dh_model::Robot) -> Self {
+        Self { kin: KinematicsWorkspace::new(r), dynw: DynamicsWorkspace::new(r), fdw: FdWorkspace::new(r) }
+    }
+
+    /// `algo` on every state of `s` (`rows` of them), one scalar call per state.
+    fn run(&mut self, r: &dh_model::Robot, algo: &str, s: &Flat, rows: usize) {
+        let n = r.dof();
+        for k in 0..rows {
+            let i = k * n..(k + 1) * n;
+            let (q, qd, qdd) = (&s.q[i.clone()], &s.qd[i.clone()], &s.qdd[i]);
+            match algo {
+                "fk" => _ = black_box(forward_kinematics_unchecked(r, &mut self.kin, q)),
+                "fk_jacobian" => _ = black_box(jacobian_unchecked(r, &mut self.kin, q)),
+                "rnea" => _ = black_box(rnea_unchecked(r, &mut self.dynw, q, qd, qdd, RneaOptions::FULL)),
+                "mass_matrix" => _ = black_box(crba_unchecked(r, &mut self.dynw, q, Motors::Model)),
+                _ => {
+                    _ = black_box(forward_dynamics_unchecked(
+                        r,
+                        &mut self.fdw,
+                        FdMethod::Auto,
+                        q,
+                        qd,
+                        qdd,
+                        RneaOptions::FULL,
+                    ))
+                }
+            }
+        }
+    }
+}
+
+/// The output buffers of the batch kernels for `rows` states of `n` joints.
+struct Outputs {
+    out: Vec<f64>,
+    jac: Vec<f64>,
+}
+
+impl Outputs {
+    fn new(rows: usize, n: usize) -> Self {
+        Self { out: vec![0.0; rows * 16.max(6 * n).max(n * n)], jac: vec![0.0; rows * 6 * n] }
+    }
+
+    /// `algo` on the `rows` states of `s` by the batch kernel (threads: the caller's pool).
+    fn run(&mut self, m: &BatchModel, algo: &str, s: &Flat, rows: usize) {
+        let n = m.robot().dof();
+        let out = &mut self.out;
+        let r = match algo {
+            "fk" => batch::fk(m, &s.q, &mut out[..rows * 16]),
+            "fk_jacobian" => batch::fk_jacobian(m, &s.q, &mut out[..rows * 16], &mut self.jac),
+            "rnea" => batch::rnea(m, &s.q, &s.qd, &s.qdd, &mut out[..rows * n]),
+            "mass_matrix" => batch::mass_matrix(m, &s.q, &mut out[..rows * n * n]),
+            _ => batch::forward_dynamics(m, &s.q, &s.qd, &s.qdd, &mut out[..rows * n]),
+        };
+        black_box(r).unwrap();
+        black_box(&out);
+    }
 }
 
 fn bench(c: &mut Criterion) {
@@ -53,38 +135,9 @@ fn bench(c: &mut Criterion) {
         let mut g = c.benchmark_group(format!("batch/{algo}_scalar"));
         for name in ROBOTS {
             let r = robot(name);
-            let s = flat(&r);
-            let n = r.dof();
-            let mut kin = KinematicsWorkspace::new(&r);
-            let mut dynw = DynamicsWorkspace::new(&r);
-            let mut fdw = FdWorkspace::new(&r);
-            g.bench_function(*name, |b| {
-                b.iter_custom(|iters| {
-                    per_config(iters, || {
-                        for k in 0..N {
-                            let i = k * n..(k + 1) * n;
-                            let (q, qd, qdd) = (&s.q[i.clone()], &s.qd[i.clone()], &s.qdd[i]);
-                            match algo {
-                                "fk" => _ = black_box(forward_kinematics_unchecked(&r, &mut kin, q)),
-                                "fk_jacobian" => _ = black_box(jacobian_unchecked(&r, &mut kin, q)),
-                                "rnea" => _ = black_box(rnea_unchecked(&r, &mut dynw, q, qd, qdd, RneaOptions::FULL)),
-                                "mass_matrix" => _ = black_box(crba_unchecked(&r, &mut dynw, q, Motors::Model)),
-                                _ => {
-                                    _ = black_box(forward_dynamics_unchecked(
-                                        &r,
-                                        &mut fdw,
-                                        FdMethod::Auto,
-                                        q,
-                                        qd,
-                                        qdd,
-                                        RneaOptions::FULL,
-                                    ))
-                                }
-                            }
-                        }
-                    })
-                });
-            });
+            let s = flat(&r, N);
+            let mut ws = Scalar::new(&r);
+            g.bench_function(*name, |b| b.iter_custom(|iters| per_config(iters, N, || ws.run(&r, algo, &s, N))));
         }
         g.finish();
         for (threads, pool) in &pools {
@@ -92,30 +145,58 @@ fn bench(c: &mut Criterion) {
             for name in ROBOTS {
                 let r = robot(name);
                 let m = BatchModel::new(&r).unwrap();
-                let s = flat(&r);
-                let n = r.dof();
-                let mut out = vec![0.0; N * 16.max(6 * n).max(n * n)];
-                let mut jac = vec![0.0; N * 6 * n];
+                let s = flat(&r, N);
+                let mut o = Outputs::new(N, r.dof());
                 g.bench_function(*name, |b| {
-                    b.iter_custom(|iters| {
-                        pool.install(|| {
-                            per_config(iters, || {
-                                let r = match algo {
-                                    "fk" => batch::fk(&m, &s.q, &mut out[..N * 16]),
-                                    "fk_jacobian" => batch::fk_jacobian(&m, &s.q, &mut out[..N * 16], &mut jac),
-                                    "rnea" => batch::rnea(&m, &s.q, &s.qd, &s.qdd, &mut out[..N * n]),
-                                    "mass_matrix" => batch::mass_matrix(&m, &s.q, &mut out[..N * n * n]),
-                                    _ => batch::forward_dynamics(&m, &s.q, &s.qd, &s.qdd, &mut out[..N * n]),
-                                };
-                                black_box(r).unwrap();
-                                black_box(&out);
-                            })
-                        })
-                    });
+                    b.iter_custom(|iters| pool.install(|| per_config(iters, N, || o.run(&m, algo, &s, N))));
                 });
             }
             g.finish();
         }
+    }
+    sweeps(c, &pools);
+}
+
+/// The `batch_states` and `batch_dof` sweeps (see the file's doc).
+fn sweeps(c: &mut Criterion, pools: &[(&str, rayon::ThreadPool)]) {
+    for algo in SWEEP_ALGOS {
+        for (threads, pool) in pools {
+            let mut g = c.benchmark_group(format!("batch_states/{algo}_{threads}"));
+            let r = robot(SWEEP_STATES_ROBOT);
+            let m = BatchModel::new(&r).unwrap();
+            for &rows in SWEEP_STATES {
+                let s = flat(&r, rows);
+                let mut o = Outputs::new(rows, r.dof());
+                g.bench_function(BenchmarkId::new(SWEEP_STATES_ROBOT, rows), |b| {
+                    b.iter_custom(|iters| pool.install(|| per_config(iters, rows, || o.run(&m, algo, &s, rows))));
+                });
+            }
+            g.finish();
+        }
+        let mut g = c.benchmark_group(format!("batch_dof/{algo}_scalar"));
+        for &n in SWEEP_DOF {
+            let name = format!("planar{n}");
+            let r = robot(&name);
+            let s = flat(&r, N);
+            let mut ws = Scalar::new(&r);
+            g.bench_function(BenchmarkId::new(&name, N), |b| {
+                b.iter_custom(|iters| per_config(iters, N, || ws.run(&r, algo, &s, N)));
+            });
+        }
+        g.finish();
+        let (_, pool) = &pools[0];
+        let mut g = c.benchmark_group(format!("batch_dof/{algo}_t1"));
+        for &n in SWEEP_DOF {
+            let name = format!("planar{n}");
+            let r = robot(&name);
+            let m = BatchModel::new(&r).unwrap();
+            let s = flat(&r, N);
+            let mut o = Outputs::new(N, n);
+            g.bench_function(BenchmarkId::new(&name, N), |b| {
+                b.iter_custom(|iters| pool.install(|| per_config(iters, N, || o.run(&m, algo, &s, N))));
+            });
+        }
+        g.finish();
     }
 }
 

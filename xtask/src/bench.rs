@@ -6,7 +6,10 @@
 //!    estimate and its confidence bounds) becomes a row of `target/bench/report.json`.
 //! 3. `target/bench/report.md`: the table with the Pinocchio anchor
 //!    (`benches/anchors/pinocchio_results_cpp.jsonl`) and the ratio, the `k` peer table, and
-//!    the log-log plots `mass_matrix.svg` and `forward_dynamics.svg` of time against N.
+//!    the log-log plots `mass_matrix.svg` and `forward_dynamics.svg` of time against N; the
+//!    batch sweeps (`batch_states/…/<robot>/<N>`, `batch_dof/…/planar<n>/<N>`) in tables of
+//!    their own and the plots `batch_states.svg` (time per configuration against the states
+//!    per call N) and `batch_dof.svg` (against the joint count n).
 
 mod anchors;
 mod criterion;
@@ -19,7 +22,10 @@ use std::time::SystemTime;
 
 pub use anchors::{ANCHOR_BUILD, Anchor, default_anchor_path, pinocchio_algo};
 pub use criterion::{BenchRow, GROUP_ORDER, builtin_dof, collect, read_benchmark};
-pub use report::{FORWARD_DYNAMICS_SVG, MASS_MATRIX_SVG, Written, plots, to_json, to_markdown, write};
+pub use report::{
+    BATCH_DOF, BATCH_DOF_SVG, BATCH_STATES, BATCH_STATES_SVG, FORWARD_DYNAMICS_SVG, MASS_MATRIX_SVG, PLOTS, Written,
+    plots, to_json, to_markdown, write,
+};
 pub use svg::{Series, format_ns, loglog_svg};
 
 use crate::XtaskError;

@@ -4,7 +4,9 @@
 use std::path::{Path, PathBuf};
 
 use serde_json::{Value, json};
-use xtask::bench::{BenchPaths, FORWARD_DYNAMICS_SVG, MASS_MATRIX_SVG, default_anchor_path, report_from};
+use xtask::bench::{
+    BATCH_DOF_SVG, BATCH_STATES_SVG, BenchPaths, FORWARD_DYNAMICS_SVG, MASS_MATRIX_SVG, default_anchor_path, report_from,
+};
 
 fn scratch(name: &str) -> PathBuf {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("xtask-bench-{name}-{}", std::process::id()));
@@ -17,7 +19,18 @@ fn scratch(name: &str) -> PathBuf {
 
 /// What criterion 0.8 writes for one benchmark.
 fn criterion_result(dir: &Path, group: &str, robot: &str, median: f64) {
-    let new = dir.join(group).join(robot).join("new");
+    criterion_sweep_result(dir, group, robot, None, median);
+}
+
+/// What criterion 0.8 writes for one benchmark with a parameter (`BenchmarkId::new(robot, N)`):
+/// `<group with / as _>/<robot>/<N>/new`.
+fn criterion_sweep_result(dir: &Path, group: &str, robot: &str, states: Option<usize>, median: f64) {
+    let full = states.map_or_else(|| format!("{group}/{robot}"), |n| format!("{group}/{robot}/{n}"));
+    let mut new = dir.join(group.replace('/', "_")).join(robot);
+    if let Some(n) = states {
+        new = new.join(n.to_string());
+    }
+    let new = new.join("new");
     std::fs::create_dir_all(&new).unwrap();
     let estimate = |x: f64| {
         json!({"confidence_interval": {"confidence_level": 0.95, "lower_bound": x * 0.97, "upper_bound": x * 1.04},
@@ -26,9 +39,8 @@ fn criterion_result(dir: &Path, group: &str, robot: &str, median: f64) {
     let est = json!({"mean": estimate(median * 1.02), "median": estimate(median), "median_abs_dev": estimate(median * 0.05),
                      "slope": estimate(median), "std_dev": estimate(median * 0.1)});
     std::fs::write(new.join("estimates.json"), est.to_string()).unwrap();
-    let id = json!({"group_id": group, "function_id": robot, "value_str": null, "throughput": null,
-                    "full_id": format!("{group}/{robot}"), "directory_name": format!("{group}/{robot}"),
-                    "title": format!("{group}/{robot}")});
+    let id = json!({"group_id": group, "function_id": robot, "value_str": states.map(|n| n.to_string()),
+                    "throughput": null, "full_id": full, "directory_name": full, "title": full});
     std::fs::write(new.join("benchmark.json"), id.to_string()).unwrap();
 }
 
@@ -81,6 +93,50 @@ fn report_files_from_criterion_output() {
     let mass = std::fs::read_to_string(paths.out_dir.join(MASS_MATRIX_SVG)).unwrap();
     assert_eq!(mass.matches("<polyline").count(), 4);
     assert_eq!(mass.matches("stroke-dasharray").count(), 4, "two dashed lines and their legend entries");
+}
+
+#[test]
+fn batch_sweeps_in_the_report_and_plots() {
+    let root = scratch("batch");
+    let criterion = root.join("criterion");
+    for n in [1, 8, 64, 512, 4096, 32768] {
+        for (group, ns) in [("batch_states/fk_t1", 30.0), ("batch_states/fk_t2", 16.0), ("batch_states/rnea_t1", 60.0)] {
+            criterion_sweep_result(&criterion, group, "panda", Some(n), ns * (1.0 + 100.0 / n as f64));
+        }
+    }
+    for n in [2, 4, 7, 10, 14, 20] {
+        for (group, ns) in [("batch_dof/fk_scalar", 15.0), ("batch_dof/fk_t1", 4.0)] {
+            criterion_sweep_result(&criterion, group, &format!("planar{n}"), Some(4096), ns * n as f64);
+        }
+    }
+    criterion_result(&criterion, "batch/rnea_t1", "panda", 61.0);
+    let paths = BenchPaths { criterion_dir: criterion, out_dir: root.join("bench"), anchor: None };
+    let (rows, written) = report_from(&paths, None, None, false).unwrap();
+    assert_eq!(rows.len(), 18 + 12 + 1);
+    assert_eq!(written.plots, [paths.out_dir.join(BATCH_STATES_SVG), paths.out_dir.join(BATCH_DOF_SVG)]);
+
+    let json: Value = serde_json::from_str(&std::fs::read_to_string(&written.json).unwrap()).unwrap();
+    let at = |group: &str, robot: &str, n: u64| {
+        json.as_array().unwrap().iter().find(|r| r["group"] == group && r["robot"] == robot && r["states"] == n).cloned()
+    };
+    let r = at("batch_states/rnea_t1", "panda", 512).unwrap();
+    assert_eq!(r["dof"], 7);
+    assert!((r["ns_median"].as_f64().unwrap() - 60.0 * (1.0 + 100.0 / 512.0)).abs() < 1e-9);
+    assert_eq!(at("batch_dof/fk_t1", "planar14", 4096).unwrap()["dof"], 14);
+
+    let md = std::fs::read_to_string(&written.markdown).unwrap();
+    assert!(md.contains("## Batch kernels against the states per call N"), "{md}");
+    assert!(md.contains("| robot | N | fk_t1 | fk_t2 | rnea_t1 |"), "{md}");
+    assert!(md.contains("| panda | 4096 | 30.7 ns | 16.4 ns | 61.5 ns |"), "{md}");
+    assert!(md.contains("| planar10 | 10 | 4096 | 150 ns | 40 ns | 3.75 |"), "{md}");
+    assert!(md.contains("| batch/rnea_t1 | panda | 7 | 61 ns |"), "{md}");
+    assert!(md.contains(&format!("({BATCH_STATES_SVG})")) && md.contains(&format!("({BATCH_DOF_SVG})")));
+    let states = std::fs::read_to_string(paths.out_dir.join(BATCH_STATES_SVG)).unwrap();
+    assert_eq!(states.matches("<polyline").count(), 3);
+    assert_eq!(states.matches("<circle").count(), 18);
+    let dof = std::fs::read_to_string(paths.out_dir.join(BATCH_DOF_SVG)).unwrap();
+    assert_eq!(dof.matches("<polyline").count(), 2);
+    assert!(dof.contains("fk, scalar loop") && dof.contains("fk, 1 thread"), "{dof}");
 }
 
 #[test]

@@ -2,7 +2,10 @@
 //! when it already is one), shapes `(n,)` (one state) or `(N, n)` (N states, one per row) are
 //! checked, and results go back as arrays whose leading dimension mirrors the input's.
 
-use numpy::{PyArray1, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use numpy::{
+    BorrowError, PyArray1, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyReadwriteArrayDyn,
+    PyUntypedArrayMethods,
+};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -75,6 +78,47 @@ impl Lead {
             Lead::Many(n) => n,
         }
     }
+
+    /// The shape of a result whose one state has shape `trailing`: `trailing` or `(N, *trailing)`.
+    pub fn shape(self, trailing: &[usize]) -> Vec<usize> {
+        let mut shape = Vec::with_capacity(trailing.len() + 1);
+        if let Lead::Many(n) = self {
+            shape.push(n);
+        }
+        shape.extend_from_slice(trailing);
+        shape
+    }
+}
+
+/// A caller's `out=` array, borrowed for writing: a numpy array of dtype float64, C-contiguous,
+/// writeable, of exactly `shape`, sharing no memory with an argument still borrowed (the
+/// inputs: rust-numpy's borrow tracking sees overlapping views of one base array). Anything
+/// else is a `ValueError`; nothing is converted or allocated.
+pub(crate) fn out_array<'py>(obj: &Bound<'py, PyAny>, shape: &[usize]) -> PyResult<PyReadwriteArrayDyn<'py, f64>> {
+    let Ok(a) = obj.cast::<PyArrayDyn<f64>>() else {
+        let what = match obj.cast::<numpy::PyUntypedArray>() {
+            Ok(u) => format!("an array of dtype {}", u.dtype().str().map(|s| s.to_string()).unwrap_or_default()),
+            Err(_) => format!("a {}", obj.get_type().name().map(|s| s.to_string()).unwrap_or_default()),
+        };
+        return Err(value_error(format!("out: expected a numpy array of dtype float64, got {what}")));
+    };
+    if a.shape() != shape {
+        return Err(value_error(format!(
+            "out: shape {} does not fit: the result has shape {}",
+            fmt_shape(a.shape()),
+            fmt_shape(shape)
+        )));
+    }
+    if !a.is_c_contiguous() {
+        return Err(value_error("out: the array is not C-contiguous (use numpy.empty(shape) or numpy.ascontiguousarray)"));
+    }
+    a.try_readwrite().map_err(|e| match e {
+        BorrowError::NotWriteable => value_error("out: the array is read-only"),
+        BorrowError::AlreadyBorrowed => {
+            value_error("out: shares memory with an input argument (write the result to an array of its own)")
+        }
+        other => value_error(format!("out: {other}")),
+    })
 }
 
 /// The leading dimension of `input`, whose trailing dimensions must be `trailing`: shape
@@ -133,13 +177,8 @@ pub(crate) fn output<'py>(
     lead: Lead,
     trailing: &[usize],
 ) -> PyResult<Bound<'py, PyAny>> {
-    let mut shape = Vec::with_capacity(trailing.len() + 1);
-    if let Lead::Many(n) = lead {
-        shape.push(n);
-    }
-    shape.extend_from_slice(trailing);
     let flat = PyArray1::from_vec(py, data);
-    Ok(flat.reshape(shape)?.into_any())
+    Ok(flat.reshape(lead.shape(trailing))?.into_any())
 }
 
 /// `data` as a numpy array of bool of shape `()` (as a Python bool) or `(N,)`.

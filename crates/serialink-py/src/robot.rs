@@ -8,7 +8,7 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
-use crate::arrays::{Input, common_lead, output};
+use crate::arrays::{Input, common_lead, out_array, output};
 use crate::dispatch::Model;
 use crate::error::{model_error, value_error};
 use crate::kernels::{Quantity, options};
@@ -63,23 +63,32 @@ impl PyRobot {
         &self.model
     }
 
-    /// `quantity` of the states in `args` (name, array-like; `dof` values per state).
+    /// `quantity` of the states in `args` (name, array-like; `dof` values per state), into a
+    /// new array, or into the caller's `out` (see [`out_array`]), which is returned.
     fn compute<'py>(
         &self,
         py: Python<'py>,
         quantity: Quantity,
         args: &[(&'static str, &Bound<'py, PyAny>)],
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.robot().dof();
         let inputs = args.iter().map(|(name, obj)| Input::new(name, obj)).collect::<PyResult<Vec<_>>>()?;
         let lead = common_lead(&inputs.iter().collect::<Vec<_>>(), n)?;
-        let width = quantity.width(n);
-        let len = lead.rows().checked_mul(width).ok_or_else(|| value_error("too many states"))?;
-        let mut out = vec![0.0; len];
+        let trailing = quantity.trailing(n);
         let slices: Vec<&[f64]> = inputs.iter().map(Input::values).collect();
         let model = &self.model;
-        py.detach(|| model.eval(quantity, &slices, lead, &mut out)).map_err(value_error)?;
-        output(py, out, lead, &quantity.trailing(n))
+        if let Some(obj) = out {
+            // borrowed while the inputs are: an `out` that overlaps one of them is refused
+            let mut array = out_array(obj, &lead.shape(&trailing))?;
+            let dst = array.as_slice_mut().map_err(|e| value_error(format!("out: {e}")))?;
+            py.detach(|| model.eval(quantity, &slices, lead, dst)).map_err(value_error)?;
+            return Ok(obj.clone());
+        }
+        let len = lead.rows().checked_mul(quantity.width(n)).ok_or_else(|| value_error("too many states"))?;
+        let mut result = vec![0.0; len];
+        py.detach(|| model.eval(quantity, &slices, lead, &mut result)).map_err(value_error)?;
+        output(py, result, lead, &trailing)
     }
 }
 
@@ -217,21 +226,42 @@ impl PyRobot {
 
     /// End-effector (tool-frame) pose in the base frame: q (n,) or (N, n) → (4, 4) or
     /// (N, 4, 4). Raises ``ValueError`` for a wrong shape or a NaN/inf.
-    fn fk<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        self.compute(py, Quantity::Fk, &[("q", q)])
+    /// ``out``: an optional numpy array (float64, C-contiguous, writeable, of the result's
+    /// shape, sharing no memory with an input) filled in place and returned instead of a new
+    /// array; anything else is a ``ValueError`` (after an error its content is unspecified).
+    #[pyo3(signature = (q, *, out=None))]
+    fn fk<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.compute(py, Quantity::Fk, &[("q", q)], out)
     }
 
     /// Geometric Jacobian of the tool-frame origin in the base frame, rows vx vy vz wx wy wz:
     /// q (n,) or (N, n) → (6, n) or (N, 6, n).
-    fn jacobian<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        self.compute(py, Quantity::Jacobian, &[("q", q)])
+    /// ``out``: an optional numpy array (float64, C-contiguous, writeable, of the result's
+    /// shape, sharing no memory with an input) filled in place and returned instead of a new
+    /// array; anything else is a ``ValueError`` (after an error its content is unspecified).
+    #[pyo3(signature = (q, *, out=None))]
+    fn jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.compute(py, Quantity::Jacobian, &[("q", q)], out)
     }
 
     /// Inverse dynamics by recursive Newton–Euler: joint torques (N·m or N) for q (rad or m),
     /// qd, qdd, each (n,) or (N, n). ``rigid=False``: everything the robot models (links,
     /// rotors, friction; reference key ``tau``); ``rigid=True``: the links alone
     /// (``tau_rigid``).
-    #[pyo3(signature = (q, qd, qdd, *, rigid=false))]
+    /// ``out``: an optional numpy array (float64, C-contiguous, writeable, of the result's
+    /// shape, sharing no memory with an input) filled in place and returned instead of a new
+    /// array; anything else is a ``ValueError`` (after an error its content is unspecified).
+    #[pyo3(signature = (q, qd, qdd, *, rigid=false, out=None))]
     fn rnea<'py>(
         &self,
         py: Python<'py>,
@@ -239,40 +269,66 @@ impl PyRobot {
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
         rigid: bool,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.compute(py, Quantity::Rnea(options(rigid)), &[("q", q), ("qd", qd), ("qdd", qdd)])
+        self.compute(py, Quantity::Rnea(options(rigid)), &[("q", q), ("qd", qd), ("qdd", qdd)], out)
     }
 
     /// Gravity torques g(q) = tau(q, 0, 0) without friction, rotor masses included: q (n,)
     /// or (N, n) → same shape.
-    fn gravity_torques<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        self.compute(py, Quantity::Gravity, &[("q", q)])
+    /// ``out``: an optional numpy array (float64, C-contiguous, writeable, of the result's
+    /// shape, sharing no memory with an input) filled in place and returned instead of a new
+    /// array; anything else is a ``ValueError`` (after an error its content is unspecified).
+    #[pyo3(signature = (q, *, out=None))]
+    fn gravity_torques<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.compute(py, Quantity::Gravity, &[("q", q)], out)
     }
 
     /// Bias torques tau(q, qd, 0) = C(q, qd)·qd + g(q) (+ friction unless ``rigid``): what
     /// ``rnea`` gives with zero acceleration.
-    #[pyo3(signature = (q, qd, *, rigid=false))]
+    /// ``out``: an optional numpy array (float64, C-contiguous, writeable, of the result's
+    /// shape, sharing no memory with an input) filled in place and returned instead of a new
+    /// array; anything else is a ``ValueError`` (after an error its content is unspecified).
+    #[pyo3(signature = (q, qd, *, rigid=false, out=None))]
     fn bias<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
         rigid: bool,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.compute(py, Quantity::Bias(options(rigid)), &[("q", q), ("qd", qd)])
+        self.compute(py, Quantity::Bias(options(rigid)), &[("q", q), ("qd", qd)], out)
     }
 
     /// Joint-space inertia matrix M(q) by the composite-rigid-body algorithm: q (n,) or
     /// (N, n) → (n, n) or (N, n, n); rotors included unless ``rigid``.
-    #[pyo3(signature = (q, *, rigid=false))]
-    fn mass_matrix<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, rigid: bool) -> PyResult<Bound<'py, PyAny>> {
-        self.compute(py, Quantity::MassMatrix(options(rigid).motors), &[("q", q)])
+    /// ``out``: an optional numpy array (float64, C-contiguous, writeable, of the result's
+    /// shape, sharing no memory with an input) filled in place and returned instead of a new
+    /// array; anything else is a ``ValueError`` (after an error its content is unspecified).
+    #[pyo3(signature = (q, *, rigid=false, out=None))]
+    fn mass_matrix<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        rigid: bool,
+        out: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.compute(py, Quantity::MassMatrix(options(rigid).motors), &[("q", q)], out)
     }
 
     /// Forward dynamics: the joint accelerations qdd with rnea(q, qd, qdd) = tau (ABA where
     /// it applies, CRBA + Cholesky otherwise). q, qd, tau (n,) or (N, n); ``rigid`` as in
     /// ``rnea``.
-    #[pyo3(signature = (q, qd, tau, *, rigid=false))]
+    /// ``out``: an optional numpy array (float64, C-contiguous, writeable, of the result's
+    /// shape, sharing no memory with an input) filled in place and returned instead of a new
+    /// array; anything else is a ``ValueError`` (after an error its content is unspecified).
+    #[pyo3(signature = (q, qd, tau, *, rigid=false, out=None))]
     fn forward_dynamics<'py>(
         &self,
         py: Python<'py>,
@@ -280,8 +336,9 @@ impl PyRobot {
         qd: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
         rigid: bool,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.compute(py, Quantity::ForwardDynamics(options(rigid)), &[("q", q), ("qd", qd), ("tau", tau)])
+        self.compute(py, Quantity::ForwardDynamics(options(rigid)), &[("q", q), ("qd", qd), ("tau", tau)], out)
     }
 
     /// Analytic derivatives of the inverse dynamics at (q, qd, qdd): a dict with ``tau``

@@ -17,6 +17,9 @@ pub struct BenchRow {
     pub robot: String,
     /// Degrees of freedom of the robot, if it is a built-in one.
     pub dof: Option<usize>,
+    /// States per call N of a batch sweep (`batch_states/…`, `batch_dof/…`): criterion's
+    /// parameter, the third part of the id `group/robot/N`; `None` for ids without one.
+    pub states: Option<usize>,
     /// Median time per iteration (ns), criterion's point estimate.
     pub ns_median: f64,
     /// Lower bound of the median's 95 % confidence interval (ns).
@@ -46,6 +49,18 @@ struct Estimates {
 struct BenchmarkId {
     group_id: String,
     function_id: Option<String>,
+    value_str: Option<String>,
+}
+
+impl BenchRow {
+    /// The criterion id: `group/robot`, or `group/robot/N` for a batch sweep.
+    #[must_use]
+    pub fn id(&self) -> String {
+        match self.states {
+            Some(n) => format!("{}/{}/{n}", self.group, self.robot),
+            None => format!("{}/{}", self.group, self.robot),
+        }
+    }
 }
 
 fn read_json<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T, XtaskError> {
@@ -65,19 +80,22 @@ pub fn builtin_dof(robot: &str) -> Option<usize> {
 /// [`XtaskError::Io`] or [`XtaskError::Json`] if `estimates.json` is unreadable.
 pub fn read_benchmark(new_dir: &Path, criterion_dir: &Path) -> Result<BenchRow, XtaskError> {
     let est: Estimates = read_json(&new_dir.join("estimates.json"))?;
-    let (group, robot) = match read_json::<BenchmarkId>(&new_dir.join("benchmark.json")) {
-        Ok(BenchmarkId { group_id, function_id: Some(f) }) => (group_id, f),
-        Ok(BenchmarkId { group_id, function_id: None }) => (group_id, String::new()),
+    let (group, robot, states) = match read_json::<BenchmarkId>(&new_dir.join("benchmark.json")) {
+        Ok(BenchmarkId { group_id, function_id, value_str }) => {
+            let states = value_str.as_deref().and_then(|v| v.parse().ok());
+            (group_id, function_id.unwrap_or_default(), states)
+        }
         // no benchmark.json: the directory names relative to the criterion directory
         Err(_) => {
             let rel = new_dir.parent().and_then(|d| d.strip_prefix(criterion_dir).ok()).unwrap_or(new_dir);
             let mut parts = rel.iter().map(|p| p.to_string_lossy().into_owned());
             let group = parts.next().unwrap_or_default();
-            (group, parts.collect::<Vec<_>>().join("/"))
+            (group, parts.collect::<Vec<_>>().join("/"), None)
         }
     };
     Ok(BenchRow {
         dof: builtin_dof(&robot),
+        states,
         group,
         robot,
         ns_median: est.median.point_estimate,
@@ -102,8 +120,8 @@ fn find_new_dirs(dir: &Path, depth: usize, out: &mut Vec<PathBuf>) {
 }
 
 /// Every benchmark under `criterion_dir` whose `estimates.json` was written at or after
-/// `since` (all of them for `None`) and whose id `group/robot` contains `filter`, sorted by
-/// group then robot size.
+/// `since` (all of them for `None`) and whose id `group/robot[/N]` contains `filter`, sorted
+/// by group, robot size, robot, then N.
 ///
 /// # Errors
 /// [`XtaskError::Io`] or [`XtaskError::Json`] for an unreadable result file.
@@ -123,17 +141,18 @@ pub fn collect(
             }
         }
         let row = read_benchmark(&dir, criterion_dir)?;
-        if filter.is_some_and(|f| !format!("{}/{}", row.group, row.robot).contains(f)) {
+        if filter.is_some_and(|f| !row.id().contains(f)) {
             continue;
         }
         rows.push(row);
     }
     rows.sort_by(|a, b| {
-        (group_rank(&a.group), &a.group, a.dof.unwrap_or(usize::MAX), &a.robot).cmp(&(
+        (group_rank(&a.group), &a.group, a.dof.unwrap_or(usize::MAX), &a.robot, a.states).cmp(&(
             group_rank(&b.group),
             &b.group,
             b.dof.unwrap_or(usize::MAX),
             &b.robot,
+            b.states,
         ))
     });
     Ok(rows)
@@ -172,6 +191,15 @@ pub const GROUP_ORDER: &[&str] = &[
     "batch/fd_scalar",
     "batch/fd_t1",
     "batch/fd_t2",
+    // batch sweeps (per configuration): against N states per call on panda, against n joints
+    "batch_states/fk_t1",
+    "batch_states/fk_t2",
+    "batch_states/rnea_t1",
+    "batch_states/rnea_t2",
+    "batch_dof/fk_scalar",
+    "batch_dof/fk_t1",
+    "batch_dof/rnea_scalar",
+    "batch_dof/rnea_t1",
 ];
 
 fn group_rank(group: &str) -> usize {
@@ -183,15 +211,25 @@ mod tests {
     use super::*;
 
     fn write_result(dir: &Path, group: &str, robot: &str, median: f64) {
-        let new = dir.join(group).join(robot).join("new");
+        write_sweep_result(dir, group, robot, None, median);
+    }
+
+    /// As criterion writes it: `<group>/<robot>[/<N>]/new`, `/` in the group written `_`.
+    fn write_sweep_result(dir: &Path, group: &str, robot: &str, states: Option<usize>, median: f64) {
+        let mut new = dir.join(group.replace('/', "_")).join(robot);
+        if let Some(n) = states {
+            new = new.join(n.to_string());
+        }
+        let new = new.join("new");
         std::fs::create_dir_all(&new).unwrap();
         let est = serde_json::json!({
             "mean": {"confidence_interval": {"confidence_level": 0.95, "lower_bound": 1.0, "upper_bound": 2.0}, "point_estimate": 1.5, "standard_error": 0.1},
             "median": {"confidence_interval": {"confidence_level": 0.95, "lower_bound": median * 0.9, "upper_bound": median * 1.1}, "point_estimate": median, "standard_error": 0.1}
         });
         std::fs::write(new.join("estimates.json"), est.to_string()).unwrap();
-        let id = serde_json::json!({"group_id": group, "function_id": robot, "value_str": null, "throughput": null,
-            "full_id": format!("{group}/{robot}"), "directory_name": format!("{group}/{robot}"), "title": format!("{group}/{robot}")});
+        let full = states.map_or_else(|| format!("{group}/{robot}"), |n| format!("{group}/{robot}/{n}"));
+        let id = serde_json::json!({"group_id": group, "function_id": robot, "value_str": states.map(|n| n.to_string()),
+            "throughput": null, "full_id": full, "directory_name": full, "title": full});
         std::fs::write(new.join("benchmark.json"), id.to_string()).unwrap();
     }
 
@@ -219,6 +257,37 @@ mod tests {
         assert_eq!(only.len(), 1);
         let later = collect(&d, Some(SystemTime::now() + std::time::Duration::from_secs(3600)), None).unwrap();
         assert!(later.is_empty());
+    }
+
+    #[test]
+    fn batch_sweeps_carry_their_state_count() {
+        let d = scratch("sweep");
+        for (n, ns) in [(4096, 60.0), (1, 900.0), (512, 70.0)] {
+            write_sweep_result(&d, "batch_states/rnea_t1", "panda", Some(n), ns);
+        }
+        write_sweep_result(&d, "batch_dof/rnea_t1", "planar14", Some(4096), 200.0);
+        write_sweep_result(&d, "batch_dof/rnea_t1", "planar4", Some(4096), 50.0);
+        write_result(&d, "batch/rnea_t1", "panda", 61.0);
+        let rows = collect(&d, None, None).unwrap();
+        let ids: Vec<String> = rows.iter().map(BenchRow::id).collect();
+        assert_eq!(
+            ids,
+            [
+                "batch/rnea_t1/panda",
+                "batch_states/rnea_t1/panda/1",
+                "batch_states/rnea_t1/panda/512",
+                "batch_states/rnea_t1/panda/4096",
+                "batch_dof/rnea_t1/planar4/4096",
+                "batch_dof/rnea_t1/planar14/4096",
+            ]
+        );
+        assert_eq!(rows[0].states, None);
+        assert_eq!((rows[1].states, rows[1].dof, rows[1].ns_median), (Some(1), Some(7), 900.0));
+        assert_eq!((rows[5].states, rows[5].dof), (Some(4096), Some(14)));
+        // the filter sees the whole id, N included
+        let only = collect(&d, None, Some("panda/512")).unwrap();
+        assert_eq!(only.len(), 1);
+        assert_eq!(only[0].states, Some(512));
     }
 
     #[test]

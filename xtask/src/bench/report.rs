@@ -12,6 +12,26 @@ use crate::XtaskError;
 pub const MASS_MATRIX_SVG: &str = "mass_matrix.svg";
 /// The plot of forward-dynamics time against N.
 pub const FORWARD_DYNAMICS_SVG: &str = "forward_dynamics.svg";
+/// The plot of the batch kernels' time per configuration against the states per call N.
+pub const BATCH_STATES_SVG: &str = "batch_states.svg";
+/// The plot of the batch kernels' time per configuration against the joint count n.
+pub const BATCH_DOF_SVG: &str = "batch_dof.svg";
+/// Every plot, in the report's order, with its section title.
+pub const PLOTS: &[(&str, &str)] = &[
+    (MASS_MATRIX_SVG, "Mass matrix against N"),
+    (FORWARD_DYNAMICS_SVG, "Forward dynamics against N"),
+    (BATCH_STATES_SVG, "Batch kernels: time per configuration against N"),
+    (BATCH_DOF_SVG, "Batch kernels: time per configuration against n"),
+];
+
+/// Group prefix of the sweep over the states per call N (ids `batch_states/<algo>_<t1|t2>/<robot>/<N>`).
+pub const BATCH_STATES: &str = "batch_states/";
+/// Group prefix of the sweep over the joint count n (ids `batch_dof/<algo>_<scalar|t1>/planar<n>/<N>`).
+pub const BATCH_DOF: &str = "batch_dof/";
+
+/// Line colours of the batch plots, one per series in order.
+const PALETTE: &[&str] =
+    &["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"];
 
 /// What was written.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -60,11 +80,98 @@ fn theirs(anchor: Option<&Anchor>, algo: &str, label: &str, color: &'static str)
     Series { label: label.to_string(), points, color, dashed: true }
 }
 
-/// The two plots (SVG text), each `None` without data: mass matrix by RNEA columns and by
-/// CRBA, and forward dynamics by ABA and by CRBA + Cholesky, on the planar chains, with the
-/// Pinocchio anchor dashed.
+/// Whether a row belongs to one of the batch sweeps (reported in their own section).
+fn is_sweep(r: &BenchRow) -> bool {
+    r.group.starts_with(BATCH_STATES) || r.group.starts_with(BATCH_DOF)
+}
+
+/// The distinct values of `key` over `rows`, in the rows' order.
+fn distinct<T: PartialEq>(rows: &[&BenchRow], key: impl Fn(&BenchRow) -> T) -> Vec<T> {
+    rows.iter().fold(Vec::new(), |mut v, r| {
+        let k = key(r);
+        if !v.contains(&k) {
+            v.push(k);
+        }
+        v
+    })
+}
+
+/// `algo_mode` → "algo, 1 thread" / "algo, 2 threads" / "algo, scalar loop".
+fn mode_label(kernel: &str) -> String {
+    let (algo, mode) = kernel.rsplit_once('_').unwrap_or((kernel, ""));
+    match mode.strip_prefix('t').and_then(|k| k.parse::<usize>().ok()) {
+        Some(1) => format!("{algo}, 1 thread"),
+        Some(k) => format!("{algo}, {k} threads"),
+        None if mode == "scalar" => format!("{algo}, scalar loop"),
+        None => kernel.to_string(),
+    }
+}
+
+/// Time per configuration against the states per call N (log-log), one line per kernel and
+/// robot of the `batch_states` sweep; `None` without such rows.
+fn batch_states_plot(rows: &[BenchRow]) -> Option<String> {
+    let sweep: Vec<&BenchRow> = rows.iter().filter(|r| r.group.starts_with(BATCH_STATES) && r.states.is_some()).collect();
+    let lines = distinct(&sweep, |r| (r.group.clone(), r.robot.clone()));
+    let series: Vec<Series> = lines
+        .iter()
+        .enumerate()
+        .map(|(k, (group, robot))| Series {
+            label: format!("{} ({robot})", mode_label(&group[BATCH_STATES.len()..])),
+            points: sweep
+                .iter()
+                .filter(|r| &r.group == group && &r.robot == robot)
+                .filter_map(|r| Some((r.states? as f64, r.ns_median)))
+                .collect(),
+            color: PALETTE[k % PALETTE.len()],
+            dashed: false,
+        })
+        .collect();
+    loglog_svg(
+        "Batch kernels: time per configuration against the states per call",
+        "states per call N",
+        "time per configuration",
+        &series,
+    )
+}
+
+/// Time per configuration against the joint count n (log-log), one line per kernel of the
+/// `batch_dof` sweep (the scalar loop dashed); `None` without such rows.
+fn batch_dof_plot(rows: &[BenchRow]) -> Option<String> {
+    let sweep: Vec<&BenchRow> = rows.iter().filter(|r| r.group.starts_with(BATCH_DOF) && r.dof.is_some()).collect();
+    let groups = distinct(&sweep, |r| r.group.clone());
+    let states = distinct(&sweep, |r| r.states);
+    let title = match states.as_slice() {
+        [Some(n)] => format!("Batch kernels: time per configuration against n (planar chains, N = {n})"),
+        _ => "Batch kernels: time per configuration against n (planar chains)".to_string(),
+    };
+    let series: Vec<Series> = groups
+        .iter()
+        .enumerate()
+        .map(|(k, group)| Series {
+            label: mode_label(&group[BATCH_DOF.len()..]),
+            points: sweep.iter().filter(|r| &r.group == group).filter_map(|r| Some((r.dof? as f64, r.ns_median))).collect(),
+            color: PALETTE[k % PALETTE.len()],
+            dashed: group.ends_with("_scalar"),
+        })
+        .collect();
+    loglog_svg(&title, "joints n", "time per configuration", &series)
+}
+
+/// Every plot of [`PLOTS`] with its SVG text, `None` without data: mass matrix by RNEA
+/// columns and by CRBA, and forward dynamics by ABA and by CRBA + Cholesky, on the planar
+/// chains, with the Pinocchio anchor dashed; the batch kernels against N and against n.
 #[must_use]
-pub fn plots(rows: &[BenchRow], anchor: Option<&Anchor>) -> (Option<String>, Option<String>) {
+pub fn plots(rows: &[BenchRow], anchor: Option<&Anchor>) -> Vec<(&'static str, Option<String>)> {
+    let (mass, fd) = algorithm_plots(rows, anchor);
+    vec![
+        (MASS_MATRIX_SVG, mass),
+        (FORWARD_DYNAMICS_SVG, fd),
+        (BATCH_STATES_SVG, batch_states_plot(rows)),
+        (BATCH_DOF_SVG, batch_dof_plot(rows)),
+    ]
+}
+
+fn algorithm_plots(rows: &[BenchRow], anchor: Option<&Anchor>) -> (Option<String>, Option<String>) {
     let has = |g: &str| rows.iter().any(|r| r.group == g && planar_n(&r.robot).is_some());
     let mass = (has("mass_rnea_columns") || has("mass_crba")).then(|| {
         loglog_svg(
@@ -124,7 +231,7 @@ pub fn to_markdown(rows: &[BenchRow], anchor: Option<&Anchor>, plots: &[&str], q
     }
     let _ = writeln!(s, "\n| group | robot | dof | median | 95 % interval | Pinocchio | ratio |");
     let _ = writeln!(s, "|---|---|---:|---:|---:|---:|---:|");
-    for r in rows {
+    for r in rows.iter().filter(|r| !is_sweep(r)) {
         let pin = anchor.and_then(|a| a.for_group(&r.group, &r.robot));
         let _ = writeln!(
             s,
@@ -183,14 +290,80 @@ pub fn to_markdown(rows: &[BenchRow], anchor: Option<&Anchor>, plots: &[&str], q
         }
     }
 
-    for (file, title) in
-        [(MASS_MATRIX_SVG, "Mass matrix against N"), (FORWARD_DYNAMICS_SVG, "Forward dynamics against N")]
-    {
-        if plots.contains(&file) {
+    batch_sweep_tables(&mut s, rows);
+
+    for (file, title) in PLOTS {
+        if plots.contains(file) {
             let _ = writeln!(s, "\n## {title}\n\n![{title}]({file})");
         }
     }
     s
+}
+
+/// The tables of the batch sweeps: time per configuration, one row per N (per robot) and one
+/// row per joint count, a column per kernel, and the scalar loop / batch ratio per algorithm.
+fn batch_sweep_tables(s: &mut String, rows: &[BenchRow]) {
+    let t = |x: Option<f64>| x.map_or_else(|| "-".to_string(), format_ns);
+    let states: Vec<&BenchRow> = rows.iter().filter(|r| r.group.starts_with(BATCH_STATES)).collect();
+    if !states.is_empty() {
+        let groups = distinct(&states, |r| r.group.clone());
+        let _ = writeln!(s, "\n## Batch kernels against the states per call N\n");
+        let _ = writeln!(s, "Time per configuration (criterion median of one call over N states, divided by N).\n");
+        let names: Vec<&str> = groups.iter().map(|g| &g[BATCH_STATES.len()..]).collect();
+        let _ = writeln!(s, "| robot | N | {} |", names.join(" | "));
+        let _ = writeln!(s, "|---|---:|{}", "---:|".repeat(groups.len()));
+        for (robot, n) in distinct(&states, |r| (r.robot.clone(), r.states)) {
+            let cells: Vec<String> = groups
+                .iter()
+                .map(|g| {
+                    t(states
+                        .iter()
+                        .find(|r| &r.group == g && r.robot == robot && r.states == n)
+                        .map(|r| r.ns_median))
+                })
+                .collect();
+            let n = n.map_or_else(|| "-".to_string(), |n| n.to_string());
+            let _ = writeln!(s, "| {robot} | {n} | {} |", cells.join(" | "));
+        }
+    }
+    let dof: Vec<&BenchRow> = rows.iter().filter(|r| r.group.starts_with(BATCH_DOF)).collect();
+    if !dof.is_empty() {
+        let groups = distinct(&dof, |r| r.group.clone());
+        let names: Vec<&str> = groups.iter().map(|g| &g[BATCH_DOF.len()..]).collect();
+        // algorithms with both a scalar loop and a one-thread batch: their ratio
+        let speedups: Vec<&str> = names
+            .iter()
+            .filter_map(|k| k.strip_suffix("_scalar"))
+            .filter(|a| names.contains(&format!("{a}_t1").as_str()))
+            .collect();
+        let _ = writeln!(s, "\n## Batch kernels against the joint count n\n");
+        let _ = writeln!(
+            s,
+            "Time per configuration on planar chains; `<algo> scalar/t1` = scalar loop / one-thread batch \
+             (above 1: the batch kernel is faster).\n"
+        );
+        let extra: Vec<String> = speedups.iter().map(|a| format!("{a} scalar/t1")).collect();
+        let header: Vec<&str> = names.iter().copied().chain(extra.iter().map(String::as_str)).collect();
+        let _ = writeln!(s, "| robot | n | N | {} |", header.join(" | "));
+        let _ = writeln!(s, "|---|---:|---:|{}", "---:|".repeat(header.len()));
+        for (robot, joints, n) in distinct(&dof, |r| (r.robot.clone(), r.dof, r.states)) {
+            let at = |kernel: &str| {
+                dof.iter()
+                    .find(|r| r.group[BATCH_DOF.len()..] == *kernel && r.robot == robot && r.states == n)
+                    .map(|r| r.ns_median)
+            };
+            let mut cells: Vec<String> = names.iter().map(|k| t(at(k))).collect();
+            for a in &speedups {
+                cells.push(match (at(&format!("{a}_scalar")), at(&format!("{a}_t1"))) {
+                    (Some(x), Some(y)) if y > 0.0 => format!("{:.2}", x / y),
+                    _ => "-".into(),
+                });
+            }
+            let joints = joints.map_or_else(|| "-".to_string(), |d| d.to_string());
+            let n = n.map_or_else(|| "-".to_string(), |n| n.to_string());
+            let _ = writeln!(s, "| {robot} | {joints} | {n} | {} |", cells.join(" | "));
+        }
+    }
 }
 
 /// Writes `report.json`, `report.md` and the plots into `out_dir` (created if needed).
@@ -204,10 +377,9 @@ pub fn write(out_dir: &Path, rows: &[BenchRow], anchor: Option<&Anchor>, quick: 
         std::fs::write(&path, text).map_err(|e| XtaskError::io(&path, &e))?;
         Ok(path)
     };
-    let (mass, fd) = plots(rows, anchor);
     let mut plot_paths = Vec::new();
     let mut plot_names = Vec::new();
-    for (name, svg) in [(MASS_MATRIX_SVG, mass), (FORWARD_DYNAMICS_SVG, fd)] {
+    for (name, svg) in plots(rows, anchor) {
         let stale = out_dir.join(name);
         match svg {
             Some(svg) => {
@@ -233,6 +405,7 @@ mod tests {
             group: group.into(),
             robot: robot.into(),
             dof: super::super::criterion::builtin_dof(robot),
+            states: None,
             ns_median: ns,
             ns_low: ns * 0.95,
             ns_high: ns * 1.05,
@@ -253,8 +426,9 @@ mod tests {
         let o = v[0].as_object().unwrap();
         let mut keys: Vec<&str> = o.keys().map(String::as_str).collect();
         keys.sort_unstable();
-        assert_eq!(keys, ["dof", "group", "ns_high", "ns_low", "ns_median", "robot"]);
+        assert_eq!(keys, ["dof", "group", "ns_high", "ns_low", "ns_median", "robot", "states"]);
         assert_eq!(v[0]["dof"], 6);
+        assert!(v[0]["states"].is_null());
     }
 
     #[test]
@@ -269,9 +443,11 @@ mod tests {
             row("ik_dls", "puma560", 9000.0),
         ];
         let a = anchor();
-        let (mass, fd) = plots(&rows, Some(&a));
-        assert!(mass.unwrap().matches("<polyline").count() == 2, "serialink CRBA and Pinocchio CRBA");
-        assert!(fd.is_none());
+        let drawn = plots(&rows, Some(&a));
+        let svg = |name: &str| drawn.iter().find(|(n, _)| *n == name).and_then(|(_, s)| s.clone());
+        assert!(svg(MASS_MATRIX_SVG).unwrap().matches("<polyline").count() == 2, "serialink CRBA and Pinocchio CRBA");
+        assert!(svg(FORWARD_DYNAMICS_SVG).is_none());
+        assert!(svg(BATCH_STATES_SVG).is_none() && svg(BATCH_DOF_SVG).is_none(), "no batch sweep rows");
         let md = to_markdown(&rows, Some(&a), &[MASS_MATRIX_SVG], true);
         assert!(md.contains("| fk | puma560 | 6 | 150 ns | 142 ns – 158 ns | 200 ns | 0.75 |"), "{md}");
         assert!(md.contains("| mass_crba | planar3 | 3 | 100 ns |") && md.contains("| 2.00 |"), "{md}");
@@ -281,15 +457,71 @@ mod tests {
         assert!(md.contains("--quick"));
     }
 
+    fn sweep(group: &str, robot: &str, states: usize, ns: f64) -> BenchRow {
+        BenchRow { states: Some(states), ..row(group, robot, ns) }
+    }
+
+    /// The two batch sweeps as `cargo bench --bench batch` writes them (times in ns per
+    /// configuration), and one row of the fixed-N groups.
+    fn sweep_rows() -> Vec<BenchRow> {
+        let mut rows = vec![row("batch/rnea_t1", "panda", 61.0)];
+        for (k, n) in [1, 8, 64, 512, 4096, 32768].into_iter().enumerate() {
+            let ns = 50.0 + 1000.0 / (k as f64 + 1.0);
+            rows.push(sweep("batch_states/fk_t1", "panda", n, ns / 3.0));
+            rows.push(sweep("batch_states/rnea_t1", "panda", n, ns));
+            rows.push(sweep("batch_states/rnea_t2", "panda", n, ns / 1.9));
+        }
+        for n in [2, 4, 7, 10, 14, 20] {
+            let name = format!("planar{n}");
+            rows.push(sweep("batch_dof/rnea_scalar", &name, 4096, 40.0 * n as f64));
+            rows.push(sweep("batch_dof/rnea_t1", &name, 4096, 10.0 * n as f64));
+        }
+        rows
+    }
+
+    #[test]
+    fn batch_sweeps_have_their_tables_and_plots() {
+        let rows = sweep_rows();
+        let drawn = plots(&rows, None);
+        let svg = |name: &str| drawn.iter().find(|(n, _)| *n == name).and_then(|(_, s)| s.clone()).unwrap();
+        let states = svg(BATCH_STATES_SVG);
+        assert_eq!(states.matches("<polyline").count(), 3, "fk t1, rnea t1, rnea t2 on panda");
+        assert_eq!(states.matches("<circle").count(), 18, "six N each");
+        assert!(states.contains("rnea, 2 threads (panda)") && states.contains("states per call N"), "{states}");
+        assert!(states.contains(">10000<"), "the N axis reaches 32768: {states}");
+        let dof = svg(BATCH_DOF_SVG);
+        assert_eq!(dof.matches("<polyline").count(), 2);
+        assert_eq!(dof.matches("<circle").count(), 12);
+        assert!(dof.contains("rnea, scalar loop") && dof.contains("N = 4096") && dof.contains("joints n"), "{dof}");
+        assert_eq!(dof.matches("stroke-dasharray").count(), 2, "the scalar loop dashed, in the legend too");
+
+        let md = to_markdown(&rows, None, &[BATCH_STATES_SVG, BATCH_DOF_SVG], false);
+        // the fixed-N group stays in the main table, the sweeps move to their own tables
+        assert!(md.contains("| batch/rnea_t1 | panda | 7 | 61 ns |"), "{md}");
+        assert!(!md.contains("| batch_states/rnea_t1 |"), "{md}");
+        assert!(md.contains("| robot | N | fk_t1 | rnea_t1 | rnea_t2 |"), "{md}");
+        assert!(md.contains("| panda | 1 | 350 ns | 1.05 µs | 553 ns |"), "{md}");
+        assert!(md.contains("| panda | 32768 | 72.2 ns | 217 ns | 114 ns |"), "{md}");
+        assert!(md.contains("| robot | n | N | rnea_scalar | rnea_t1 | rnea scalar/t1 |"), "{md}");
+        assert!(md.contains("| planar14 | 14 | 4096 | 560 ns | 140 ns | 4.00 |"), "{md}");
+        assert!(md.contains("![Batch kernels: time per configuration against N](batch_states.svg)"));
+        assert!(md.contains("![Batch kernels: time per configuration against n](batch_dof.svg)"));
+    }
+
     #[test]
     fn write_creates_the_files_and_drops_stale_plots() {
         let dir = std::env::temp_dir().join(format!("xtask-report-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
         std::fs::write(dir.join(FORWARD_DYNAMICS_SVG), "old").unwrap();
+        std::fs::write(dir.join(BATCH_DOF_SVG), "old").unwrap();
         let w = write(&dir, &[row("mass_rnea_columns", "planar7", 700.0)], None, false).unwrap();
         assert!(w.json.is_file() && w.markdown.is_file());
         assert_eq!(w.plots, [dir.join(MASS_MATRIX_SVG)]);
-        assert!(!dir.join(FORWARD_DYNAMICS_SVG).exists());
+        assert!(!dir.join(FORWARD_DYNAMICS_SVG).exists() && !dir.join(BATCH_DOF_SVG).exists());
+        let w = write(&dir, &sweep_rows(), None, false).unwrap();
+        assert_eq!(w.plots, [dir.join(BATCH_STATES_SVG), dir.join(BATCH_DOF_SVG)]);
+        assert!(!dir.join(MASS_MATRIX_SVG).exists());
+        assert!(std::fs::read_to_string(dir.join(BATCH_DOF_SVG)).unwrap().starts_with("<svg"));
     }
 }

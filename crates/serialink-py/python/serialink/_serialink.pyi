@@ -103,20 +103,26 @@ class Robot:
     @property
     def qlim(self) -> F64:
         """Joint limits [min, max] per joint, shape (n, 2); -inf/inf where none."""
-    def fk(self, q: ArrayLike) -> F64:
-        """End-effector pose (4, 4) or (N, 4, 4) in the base frame."""
-    def jacobian(self, q: ArrayLike) -> F64:
-        """Geometric Jacobian (6, n) or (N, 6, n), rows vx vy vz wx wy wz, base frame."""
-    def rnea(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, *, rigid: bool = False) -> F64:
-        """Joint torques (n,) or (N, n) by recursive Newton-Euler."""
-    def gravity_torques(self, q: ArrayLike) -> F64:
-        """Gravity torques g(q), rotor masses included."""
-    def bias(self, q: ArrayLike, qd: ArrayLike, *, rigid: bool = False) -> F64:
-        """Bias torques tau(q, qd, 0) = C(q, qd) qd + g(q) (+ friction unless rigid)."""
-    def mass_matrix(self, q: ArrayLike, *, rigid: bool = False) -> F64:
-        """Joint-space inertia matrix (n, n) or (N, n, n)."""
-    def forward_dynamics(self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike, *, rigid: bool = False) -> F64:
-        """Joint accelerations (n,) or (N, n) with rnea(q, qd, qdd) = tau."""
+    # `out`: a float64 C-contiguous writeable array of the result's shape, sharing no memory
+    # with an input, filled in place and returned; anything else raises ValueError.
+    def fk(self, q: ArrayLike, *, out: Optional[F64] = None) -> F64:
+        """End-effector pose (4, 4) or (N, 4, 4) in the base frame (into `out` if given)."""
+    def jacobian(self, q: ArrayLike, *, out: Optional[F64] = None) -> F64:
+        """Geometric Jacobian (6, n) or (N, 6, n), rows vx vy vz wx wy wz, base frame (into `out` if given)."""
+    def rnea(
+        self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, *, rigid: bool = False, out: Optional[F64] = None
+    ) -> F64:
+        """Joint torques (n,) or (N, n) by recursive Newton-Euler (into `out` if given)."""
+    def gravity_torques(self, q: ArrayLike, *, out: Optional[F64] = None) -> F64:
+        """Gravity torques g(q), rotor masses included (into `out` if given)."""
+    def bias(self, q: ArrayLike, qd: ArrayLike, *, rigid: bool = False, out: Optional[F64] = None) -> F64:
+        """Bias torques tau(q, qd, 0) = C(q, qd) qd + g(q) (+ friction unless rigid) (into `out` if given)."""
+    def mass_matrix(self, q: ArrayLike, *, rigid: bool = False, out: Optional[F64] = None) -> F64:
+        """Joint-space inertia matrix (n, n) or (N, n, n) (into `out` if given)."""
+    def forward_dynamics(
+        self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike, *, rigid: bool = False, out: Optional[F64] = None
+    ) -> F64:
+        """Joint accelerations (n,) or (N, n) with rnea(q, qd, qdd) = tau (into `out` if given)."""
     def derivatives(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, *, rigid: bool = False) -> InverseDerivatives:
         """Analytic d tau/dq and d tau/dqd at (q, qd, qdd)."""
     def forward_dynamics_derivatives(
