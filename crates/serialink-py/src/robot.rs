@@ -9,7 +9,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
 use crate::arrays::{Input, common_lead, out_array, output};
-use crate::dispatch::Model;
+use crate::dispatch::{Model, zeroed};
 use crate::error::{model_error, value_error};
 use crate::kernels::{Quantity, options};
 use crate::{derivatives, ik, simulate};
@@ -86,8 +86,12 @@ impl PyRobot {
             return Ok(obj.clone());
         }
         let len = lead.rows().checked_mul(quantity.width(n)).ok_or_else(|| value_error("too many states"))?;
-        let mut result = vec![0.0; len];
-        py.detach(|| model.eval(quantity, &slices, lead, &mut result)).map_err(value_error)?;
+        let result = py
+            .detach(|| {
+                let mut result = zeroed(len);
+                model.eval(quantity, &slices, lead, &mut result).map(|()| result)
+            })
+            .map_err(value_error)?;
         output(py, result, lead, &trailing)
     }
 }

@@ -1,20 +1,23 @@
 //! `_time_batch_rnea`, for `bench.py`: the Rust batch kernel timed on the same arrays the
-//! Python method receives, without the Python layer (no conversion, the output buffer
-//! allocated once), so that the layer's overhead can be measured side by side.
+//! Python method receives, without the Python layer (no conversion, no finite check of the
+//! result), so that the layer's overhead can be measured side by side: into one output buffer
+//! allocated before the first call, or (`fresh`) into a new one per call, allocated, zeroed
+//! and dropped inside the timed region as `Robot.rnea` without `out=` does.
 
 use std::time::Instant;
 
 use pyo3::prelude::*;
 
 use crate::arrays::{Input, Lead, common_lead};
+use crate::dispatch::zeroed;
 use crate::error::value_error;
 use crate::kernels::options;
 use crate::robot::PyRobot;
 
 /// Seconds of each of `repeats` calls of `batch::rnea_with` on (q, qd, qdd), each (N, n)
-/// float64 C-contiguous, with the GIL released.
+/// float64 C-contiguous, with the GIL released; `fresh`: each call into a new output buffer.
 #[pyfunction]
-#[pyo3(signature = (robot, q, qd, qdd, *, rigid=false, repeats=5))]
+#[pyo3(signature = (robot, q, qd, qdd, *, rigid=false, repeats=5, fresh=false))]
 pub(crate) fn _time_batch_rnea<'py>(
     py: Python<'py>,
     robot: &PyRobot,
@@ -23,6 +26,7 @@ pub(crate) fn _time_batch_rnea<'py>(
     qdd: &Bound<'py, PyAny>,
     rigid: bool,
     repeats: usize,
+    fresh: bool,
 ) -> PyResult<Vec<f64>> {
     let model = robot.model();
     let n = model.robot().dof();
@@ -37,7 +41,13 @@ pub(crate) fn _time_batch_rnea<'py>(
         (0..repeats)
             .map(|_| {
                 let t = Instant::now();
-                batch::rnea_with(model.batch(), q, qd, qdd, &mut tau, opts).map_err(|e| e.to_string())?;
+                if fresh {
+                    let mut tau = zeroed(rows * n);
+                    batch::rnea_with(model.batch(), q, qd, qdd, &mut tau, opts).map_err(|e| e.to_string())?;
+                    drop(std::hint::black_box(tau));
+                } else {
+                    batch::rnea_with(model.batch(), q, qd, qdd, &mut tau, opts).map_err(|e| e.to_string())?;
+                }
                 Ok(t.elapsed().as_secs_f64())
             })
             .collect::<Result<Vec<f64>, String>>()

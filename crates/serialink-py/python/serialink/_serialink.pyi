@@ -19,9 +19,17 @@ def builtin_names() -> list[str]:
     """The names Robot.load accepts without a file."""
 
 def _time_batch_rnea(
-    robot: Robot, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, *, rigid: bool = False, repeats: int = 5
+    robot: Robot,
+    q: ArrayLike,
+    qd: ArrayLike,
+    qdd: ArrayLike,
+    *,
+    rigid: bool = False,
+    repeats: int = 5,
+    fresh: bool = False,
 ) -> list[float]:
-    """Seconds of each of `repeats` calls of the Rust batch kernel on (N, n) arrays (bench.py)."""
+    """Seconds of each of `repeats` calls of the Rust batch kernel on (N, n) arrays (bench.py);
+    `fresh`: a new output buffer per call, allocated and dropped inside the timing."""
 
 class InverseDerivatives(TypedDict):
     tau: F64
