@@ -5,7 +5,7 @@
 - ``robot.rnea(Q, QD, QDD, out=TAU)``: the same into a result array allocated once;
 - the Rust batch kernel itself on the same arrays (``batch::rnea_with``, timed in Rust: no
   argument conversion, no finite check of the result), into an output buffer allocated once
-  and reused (the minimum of 3 calls, so its pages are warm), and into a new buffer per call
+  and reused (the second of two calls, so its pages are warm), and into a new buffer per call
   (allocated, zeroed and freed inside the timing, as ``robot.rnea`` without ``out=`` does);
 - a Python loop over ``pinocchio.rnea`` (pip ``pin``), one state per call;
 - Pinocchio's own batch ``rneaInParallel`` where its bindings expose it (all CPUs).
@@ -13,9 +13,10 @@
 Run by hand (not in CI):
 
     pip install pin                # Pinocchio's wheels; only this script uses them
-    python crates/serialink-py/bench.py [--states 100000] [--repeats 7] [--robots puma560 panda]
+    python crates/serialink-py/bench.py [--states 100000] [--repeats 7] [--inner 8] [--robots puma560 panda]
 
-Each method runs ``--repeats`` times, interleaved; the minimum is reported, per state. The
+Each round runs every method, serialink's ``--inner`` times each (alternating), Pinocchio's
+once; the minimum over ``--repeats`` rounds is reported, per state. The
 Pinocchio model is built from ``robot.to_urdf()`` (the rigid links: URDF has no rotors or
 motor-side friction), so every method computes the rigid-link torques ``rnea(..., rigid=True)``;
 the script checks that serialink and Pinocchio agree to 1e-9 before timing. Goals (issue 15):
@@ -50,7 +51,8 @@ def timed(f):
 def main():
     p = argparse.ArgumentParser(description="serialink vs Pinocchio: RNEA over N states")
     p.add_argument("--states", type=int, default=100_000)
-    p.add_argument("--repeats", type=int, default=7)
+    p.add_argument("--repeats", type=int, default=7, help="rounds (each: every method)")
+    p.add_argument("--inner", type=int, default=8, help="serialink calls per method and round")
     p.add_argument("--robots", nargs="+", default=["puma560", "panda"])
     a = p.parse_args()
     try:
@@ -60,7 +62,10 @@ def main():
         print("pinocchio not installed (pip install pin): its columns are left out")
     rng = np.random.default_rng(0)
     cpus = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
-    print(f"N = {a.states} states, {a.repeats} interleaved repeats (minimum), {cpus} CPUs, rigid-link RNEA")
+    print(
+        f"N = {a.states} states, {a.repeats} interleaved rounds ({a.inner} serialink calls per method and round),"
+        f" minimum; {cpus} CPUs, rigid-link RNEA"
+    )
     header = (
         f"{'robot':<9} {'python':>11} {'rust new':>11} {'overhead':>9} {'py out=':>11} {'rust':>11} {'overhead':>9}"
         f" {'pin loop':>11} {'pin batch':>11}"
@@ -95,11 +100,15 @@ def main():
 
         best = {"py": np.inf, "out": np.inf, "rust": np.inf, "rust_new": np.inf, "loop": np.inf, "pbatch": np.inf}
         for _ in range(a.repeats):
-            best["py"] = min(best["py"], timed(lambda: robot.rnea(q, qd, qdd, rigid=True)))
-            best["out"] = min(best["out"], timed(lambda: robot.rnea(q, qd, qdd, rigid=True, out=out)))
-            best["rust"] = min(best["rust"], min(_serialink._time_batch_rnea(robot, q, qd, qdd, rigid=True, repeats=3)))
-            t = _serialink._time_batch_rnea(robot, q, qd, qdd, rigid=True, repeats=1, fresh=True)
-            best["rust_new"] = min(best["rust_new"], t[0])
+            # serialink's four variants alternate `--inner` times per round (each call takes
+            # milliseconds, so the minimum needs more samples than the slow Pinocchio loop)
+            for _ in range(a.inner):
+                best["py"] = min(best["py"], timed(lambda: robot.rnea(q, qd, qdd, rigid=True)))
+                t = _serialink._time_batch_rnea(robot, q, qd, qdd, rigid=True, repeats=1, fresh=True)
+                best["rust_new"] = min(best["rust_new"], t[0])
+                best["out"] = min(best["out"], timed(lambda: robot.rnea(q, qd, qdd, rigid=True, out=out)))
+                t = _serialink._time_batch_rnea(robot, q, qd, qdd, rigid=True, repeats=2)
+                best["rust"] = min(best["rust"], min(t))
             if pin is not None:
                 best["loop"] = min(best["loop"], timed(loop))
                 if batch_pin is not None:

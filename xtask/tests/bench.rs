@@ -5,7 +5,8 @@ use std::path::{Path, PathBuf};
 
 use serde_json::{Value, json};
 use xtask::bench::{
-    BATCH_DOF_SVG, BATCH_STATES_SVG, BenchPaths, FORWARD_DYNAMICS_SVG, MASS_MATRIX_SVG, default_anchor_path, report_from,
+    BATCH_DOF_SVG, BATCH_STATES_SVG, BenchPaths, FORWARD_DYNAMICS_SVG, MASS_MATRIX_SVG, default_anchor_path,
+    report_from,
 };
 
 fn scratch(name: &str) -> PathBuf {
@@ -100,7 +101,8 @@ fn batch_sweeps_in_the_report_and_plots() {
     let root = scratch("batch");
     let criterion = root.join("criterion");
     for n in [1, 8, 64, 512, 4096, 32768] {
-        for (group, ns) in [("batch_states/fk_t1", 30.0), ("batch_states/fk_t2", 16.0), ("batch_states/rnea_t1", 60.0)] {
+        for (group, ns) in [("batch_states/fk_t1", 30.0), ("batch_states/fk_t2", 16.0), ("batch_states/rnea_t1", 60.0)]
+        {
             criterion_sweep_result(&criterion, group, "panda", Some(n), ns * (1.0 + 100.0 / n as f64));
         }
     }
@@ -117,7 +119,11 @@ fn batch_sweeps_in_the_report_and_plots() {
 
     let json: Value = serde_json::from_str(&std::fs::read_to_string(&written.json).unwrap()).unwrap();
     let at = |group: &str, robot: &str, n: u64| {
-        json.as_array().unwrap().iter().find(|r| r["group"] == group && r["robot"] == robot && r["states"] == n).cloned()
+        json.as_array()
+            .unwrap()
+            .iter()
+            .find(|r| r["group"] == group && r["robot"] == robot && r["states"] == n)
+            .cloned()
     };
     let r = at("batch_states/rnea_t1", "panda", 512).unwrap();
     assert_eq!(r["dof"], 7);

@@ -110,7 +110,9 @@ pub(crate) fn out_array<'py>(obj: &Bound<'py, PyAny>, shape: &[usize]) -> PyResu
         )));
     }
     if !a.is_c_contiguous() {
-        return Err(value_error("out: the array is not C-contiguous (use numpy.empty(shape) or numpy.ascontiguousarray)"));
+        return Err(value_error(
+            "out: the array is not C-contiguous (use numpy.empty(shape) or numpy.ascontiguousarray)",
+        ));
     }
     a.try_readwrite().map_err(|e| match e {
         BorrowError::NotWriteable => value_error("out: the array is read-only"),

@@ -110,7 +110,8 @@ fn mode_label(kernel: &str) -> String {
 /// Time per configuration against the states per call N (log-log), one line per kernel and
 /// robot of the `batch_states` sweep; `None` without such rows.
 fn batch_states_plot(rows: &[BenchRow]) -> Option<String> {
-    let sweep: Vec<&BenchRow> = rows.iter().filter(|r| r.group.starts_with(BATCH_STATES) && r.states.is_some()).collect();
+    let sweep: Vec<&BenchRow> =
+        rows.iter().filter(|r| r.group.starts_with(BATCH_STATES) && r.states.is_some()).collect();
     let lines = distinct(&sweep, |r| (r.group.clone(), r.robot.clone()));
     let series: Vec<Series> = lines
         .iter()
@@ -149,7 +150,11 @@ fn batch_dof_plot(rows: &[BenchRow]) -> Option<String> {
         .enumerate()
         .map(|(k, group)| Series {
             label: mode_label(&group[BATCH_DOF.len()..]),
-            points: sweep.iter().filter(|r| &r.group == group).filter_map(|r| Some((r.dof? as f64, r.ns_median))).collect(),
+            points: sweep
+                .iter()
+                .filter(|r| &r.group == group)
+                .filter_map(|r| Some((r.dof? as f64, r.ns_median)))
+                .collect(),
             color: PALETTE[k % PALETTE.len()],
             dashed: group.ends_with("_scalar"),
         })
@@ -316,10 +321,7 @@ fn batch_sweep_tables(s: &mut String, rows: &[BenchRow]) {
             let cells: Vec<String> = groups
                 .iter()
                 .map(|g| {
-                    t(states
-                        .iter()
-                        .find(|r| &r.group == g && r.robot == robot && r.states == n)
-                        .map(|r| r.ns_median))
+                    t(states.iter().find(|r| &r.group == g && r.robot == robot && r.states == n).map(|r| r.ns_median))
                 })
                 .collect();
             let n = n.map_or_else(|| "-".to_string(), |n| n.to_string());
