@@ -4,8 +4,8 @@
   a new result array each call;
 - ``robot.rnea(Q, QD, QDD, out=TAU)``: the same into a result array allocated once;
 - the Rust batch kernel itself on the same arrays (``batch::rnea_with``, timed in Rust: no
-  argument conversion, no finite check of the result), into an output buffer allocated once
-  and reused (the second of two calls, so its pages are warm), and into a new buffer per call
+  argument conversion, no finite check of the result), into an output buffer whose pages were
+  written before the timed call (as an ``out=`` array's are), and into a new buffer per call
   (allocated, zeroed and freed inside the timing, as ``robot.rnea`` without ``out=`` does);
 - a Python loop over ``pinocchio.rnea`` (pip ``pin``), one state per call;
 - Pinocchio's own batch ``rneaInParallel`` where its bindings expose it (all CPUs).
@@ -107,8 +107,8 @@ def main():
                 t = _serialink._time_batch_rnea(robot, q, qd, qdd, rigid=True, repeats=1, fresh=True)
                 best["rust_new"] = min(best["rust_new"], t[0])
                 best["out"] = min(best["out"], timed(lambda: robot.rnea(q, qd, qdd, rigid=True, out=out)))
-                t = _serialink._time_batch_rnea(robot, q, qd, qdd, rigid=True, repeats=2)
-                best["rust"] = min(best["rust"], min(t))
+                t = _serialink._time_batch_rnea(robot, q, qd, qdd, rigid=True, repeats=1)
+                best["rust"] = min(best["rust"], t[0])
             if pin is not None:
                 best["loop"] = min(best["loop"], timed(loop))
                 if batch_pin is not None:
@@ -125,7 +125,8 @@ def main():
     print(
         "per state (minimum over the repeats). python: robot.rnea, a new array per call, against rust new:"
         " the kernel into a new buffer per call;\npy out=: robot.rnea(..., out=) against rust: the kernel"
-        " into one reused buffer. overhead = python / rust - 1"
+        " into a buffer written before. Every sample is one call, not the second of two back to back"
+        " (which would find the pool's threads still awake). overhead = python / rust - 1"
     )
     print()
 
@@ -140,11 +141,11 @@ def main():
         )
         r = b["out"] / b["rust"]
         print(
-            f"{name}: python out= / rust batch, reused buffer = {r:.3f}"
+            f"{name}: python out= / rust batch, written buffer = {r:.3f}"
             f" (overhead {(r - 1) * 100:.1f} %, goal <= 10 %: {verdict(r <= 1.10)})"
         )
         r = b["py"] / b["rust"]
-        print(f"{name}: python (new result) / rust batch (reused buffer) = {r:.3f}")
+        print(f"{name}: python (new result) / rust batch (written buffer) = {r:.3f}")
         if np.isfinite(b["loop"]):
             r = b["loop"] / b["py"]
             print(f"{name}: pinocchio loop / python = {r:.1f}x (goal >= 20x: {verdict(r >= 20)})")

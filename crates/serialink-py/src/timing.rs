@@ -1,8 +1,9 @@
 //! `_time_batch_rnea`, for `bench.py`: the Rust batch kernel timed on the same arrays the
 //! Python method receives, without the Python layer (no conversion, no finite check of the
 //! result), so that the layer's overhead can be measured side by side: into one output buffer
-//! allocated before the first call, or (`fresh`) into a new one per call, allocated, zeroed
-//! and dropped inside the timed region as `Robot.rnea` without `out=` does.
+//! allocated and written before the first call (its pages faulted in, as an `out=` array's
+//! are), or (`fresh`) into a new one per call, allocated, zeroed and dropped inside the timed
+//! region as `Robot.rnea` without `out=` does.
 
 use std::time::Instant;
 
@@ -35,7 +36,11 @@ pub(crate) fn _time_batch_rnea<'py>(
         return Err(value_error("_time_batch_rnea takes (N, n) arrays"));
     };
     let (q, qd, qdd) = (inputs[0].values(), inputs[1].values(), inputs[2].values());
+    // every page written once before the first timed call (on this thread, not the pool's), so
+    // that the reused buffer's first call pays no page faults
     let mut tau = vec![0.0; rows * n];
+    tau.fill(1.0);
+    std::hint::black_box(&mut tau);
     let opts = options(rigid);
     py.detach(|| {
         (0..repeats)
