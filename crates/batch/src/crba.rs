@@ -1,8 +1,12 @@
-//! Joint-space mass matrices of many configurations (composite-rigid-body algorithm).
+//! Joint-space mass matrices of many configurations (composite-rigid-body algorithm): the
+//! SIMD kernel of `crba_lanes.rs` where it covers the robot (chains shorter than
+//! `rnea_dynamics::BASE_FRAME_FROM`), else the scalar kernel per row.
 
 use rnea_dynamics::{DynamicsWorkspace, Motors, crba};
 
+use crate::crba_lanes::{CrbaLanes, crba_lanes_cover};
 use crate::drive::drive1;
+use crate::lanes::Lanes;
 use crate::model::check_len;
 use crate::{BatchError, BatchModel};
 
@@ -32,6 +36,15 @@ fn mass_matrix_with(m: &BatchModel, q: &[f64], mass: &mut [f64], motors: Motors)
     let rows = m.rows("q", q)?;
     check_len("mass", mass, rows, n * n)?;
     let robot = m.robot();
+    if m.lanes() != Lanes::PerRow && crba_lanes_cover(robot) {
+        return drive1(
+            rows,
+            mass,
+            n * n,
+            || CrbaLanes::new(robot, motors),
+            |ws, range, out| ws.run(robot, m.lanes(), &q[range.start * n..range.end * n], range.start, out),
+        );
+    }
     drive1(
         rows,
         mass,

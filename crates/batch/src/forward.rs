@@ -1,9 +1,12 @@
-//! Forward dynamics of many configurations.
+//! Forward dynamics of many configurations: the SIMD kernel of `aba_lanes.rs` where the ABA
+//! supports the model, else the scalar kernel (CRBA + Cholesky) per row.
 
 use fdyn_sim::{FdMethod, FdWorkspace, forward_dynamics as fd};
-use rnea_dynamics::RneaOptions;
+use rnea_dynamics::{RneaOptions, aba_supports};
 
+use crate::aba_lanes::AbaLanes;
 use crate::drive::drive1;
+use crate::lanes::Lanes;
 use crate::model::check_len;
 use crate::{BatchError, BatchModel};
 
@@ -50,6 +53,18 @@ fn forward_dynamics_with(
     check_len("tau", tau, rows, n)?;
     check_len("qdd", qdd, rows, n)?;
     let robot = m.robot();
+    if m.lanes() != Lanes::PerRow && aba_supports(robot, opts) {
+        return drive1(
+            rows,
+            qdd,
+            n,
+            || AbaLanes::new(robot, opts),
+            |ws, range, out| {
+                let r = range.start * n..range.end * n;
+                ws.run(robot, m.lanes(), &q[r.clone()], &qd[r.clone()], &tau[r], range.start, out)
+            },
+        );
+    }
     drive1(
         rows,
         qdd,

@@ -64,7 +64,9 @@
 //! ```
 #![warn(missing_docs)]
 
+mod aba_lanes;
 mod crba;
+mod crba_lanes;
 mod drive;
 mod error;
 mod fk;
@@ -75,6 +77,7 @@ mod lanes;
 mod model;
 mod rnea;
 mod rnea_lanes;
+mod spatial_lanes;
 mod stream;
 
 pub use crba::{mass_matrix, mass_matrix_rigid};

@@ -1,0 +1,356 @@
+//! The SIMD kernel of the articulated-body algorithm across configurations: the forward
+//! dynamics of `rnea_dynamics::aba` (Featherstone 2008, §7.3, Table 7.1, specialised to DH
+//! chains: every body in its joint frame B_i, steps of the modified-DH form
+//! `Tx(ā)·Rx(ᾱ)·Rz(θ)·Tz(d)`) one lane per configuration, in the scalar kernel's operation
+//! order: both conventions, prismatic joints, gravity, link-side friction, reflected rotor
+//! inertia and rotor masses. It covers what the scalar ABA covers
+//! (`rnea_dynamics::aba_supports`); Siciliano's full rotor model with coupled rotors runs the
+//! scalar CRBA + Cholesky per row instead (`forward.rs`).
+
+use dh_model::{Convention, Robot};
+use linalg::{DMat3, DVec3};
+use pulp::{Simd, WithSimd};
+use rnea_dynamics::{DynamicsError, Motors, RneaOptions};
+
+use crate::BatchError;
+use crate::drive::CHUNK_ROWS;
+use crate::lanes::{Lanes, M3, V, V3, check_rows, dispatch, from_soa, padded};
+use crate::spatial_lanes::{
+    Body, Consts, Step, Sym, SymBody, div, dot, link_bodies, m_add, m_mul, m_sub, m_t, outer, skew,
+};
+
+/// What the kernel needs of one joint and its link, computed once (the scalar `AbaJoint`).
+#[derive(Debug, Clone, Copy)]
+struct Joint {
+    revolute: bool,
+    /// ā_i, sin ᾱ_i, cos ᾱ_i of the constant part Tx(ā)·Rx(ᾱ) of the step into B_i.
+    a: f64,
+    sa: f64,
+    ca: f64,
+    /// Link i in B_i about its origin (with the next rotor's mass for [`Motors::Model`]).
+    body: Body,
+    /// The armature G²·Jm added to D_i for [`Motors::Model`].
+    reflected: Option<f64>,
+}
+
+/// Link i's body (frame {i}, about its origin) moved into B_i = {i}·(Tx(a_i)·Rx(α_i))⁻¹ of
+/// standard DH: the scalar kernel's `SymBody::moved_to_parent` at θ = 0, d = 0, evaluated by
+/// the one-lane instantiation of the same code.
+fn standard_body_in_joint_frame(b: &Body, a: f64, sa: f64, ca: f64) -> Body {
+    let s = pulp::Scalar::new();
+    let zero = V::splat(s, 0.0);
+    let step = Step::new(s, zero, V::splat(s, 1.0), sa, ca, V3::new(V::splat(s, a), zero, zero));
+    let moved = SymBody::sum(s, b, &SymBody::zero(s)).moved_to_parent::<false>(&Consts::new(s), &step);
+    let mut buf = vec![0.0; 10 * CHUNK_ROWS];
+    let Sym { xx, yy, zz, xy, xz, yz } = moved.i;
+    for (k, v) in [moved.m, moved.h.x, moved.h.y, moved.h.z, xx, yy, zz, xy, xz, yz].into_iter().enumerate() {
+        v.store(&mut buf, k, 0);
+    }
+    let e = |k: usize| buf[k * CHUNK_ROWS];
+    let i_o = DMat3::from_cols(DVec3::new(e(4), e(7), e(8)), DVec3::new(e(7), e(5), e(9)), DVec3::new(e(8), e(9), e(6)));
+    Body { m: e(0), h: DVec3::new(e(1), e(2), e(3)), i_o }
+}
+
+/// Per-chunk buffers of the ABA kernel, built once per rayon task.
+#[derive(Debug)]
+pub(crate) struct AbaLanes {
+    n: usize,
+    opts: RneaOptions,
+    joints: Vec<Joint>,
+    /// θ_i, sin θ_i, cos θ_i, d_i, q̇_i and τ_i minus friction of the chunk's rows,
+    /// n × CHUNK_ROWS each.
+    theta: Vec<f64>,
+    sin: Vec<f64>,
+    cos: Vec<f64>,
+    d: Vec<f64>,
+    qd: Vec<f64>,
+    tau: Vec<f64>,
+    /// Velocity-product accelerations c_i (angular, linear) and rigid bias forces p_i
+    /// (moment, force) of pass 1, 6n × CHUNK_ROWS each.
+    c: Vec<f64>,
+    p: Vec<f64>,
+    /// U_i = I^A_i·S_i (angular, linear), 6n × CHUNK_ROWS; D_i and u_i, n × CHUNK_ROWS.
+    u6: Vec<f64>,
+    dd: Vec<f64>,
+    u: Vec<f64>,
+    /// q̈, n × CHUNK_ROWS.
+    qdd: Vec<f64>,
+    /// The division's scratch (2·CHUNK_ROWS).
+    scratch: Vec<f64>,
+}
+
+impl AbaLanes {
+    /// Buffers for `robot` with `opts` (which the ABA must support:
+    /// `rnea_dynamics::aba_supports`).
+    pub(crate) fn new(robot: &Robot, opts: RneaOptions) -> Self {
+        let n = robot.dof();
+        let joints = robot.joints();
+        let modified = robot.convention() == Convention::Modified;
+        let motors = opts.motors == Motors::Model;
+        let rigid = link_bodies(robot, false);
+        let pre = |i: usize| match (modified, i) {
+            (true, _) => (joints[i].a(), joints[i].sin_alpha(), joints[i].cos_alpha()),
+            (false, 0) => (0.0, 0.0, 1.0),
+            (false, _) => (joints[i - 1].a(), joints[i - 1].sin_alpha(), joints[i - 1].cos_alpha()),
+        };
+        let consts = (0..n)
+            .map(|i| {
+                let (a, sa, ca) = pre(i);
+                let j = &joints[i];
+                let rigid = if modified {
+                    rigid[i]
+                } else {
+                    standard_body_in_joint_frame(&rigid[i], j.a(), j.sin_alpha(), j.cos_alpha())
+                };
+                // rotor i+1's mass sits on this link at (ā_{i+1}, 0, 0) of B_i
+                let body = if motors && i + 1 < n {
+                    rigid.add(&Body::point(joints[i + 1].drive().motor_mass, DVec3::new(pre(i + 1).0, 0.0, 0.0)))
+                } else {
+                    rigid
+                };
+                Joint { revolute: j.is_revolute(), a, sa, ca, body, reflected: motors.then(|| j.reflected_inertia()) }
+            })
+            .collect();
+        let z = |k: usize| vec![0.0; k * CHUNK_ROWS];
+        Self {
+            n,
+            opts,
+            joints: consts,
+            theta: z(n),
+            sin: z(n),
+            cos: z(n),
+            d: z(n),
+            qd: z(n),
+            tau: z(n),
+            c: z(6 * n),
+            p: z(6 * n),
+            u6: z(6 * n),
+            dd: z(n),
+            u: z(n),
+            qdd: z(n),
+            scratch: z(2),
+        }
+    }
+
+    /// q̈ (rows × n into `qdd`) of the chunk's `q`, `qd`, `tau` (rows × n, rows ≤
+    /// CHUNK_ROWS), `first_row` its first row in the call.
+    ///
+    /// # Errors
+    /// The lowest row's NaN/∞ (q before q̇ before τ within a row), else the lowest row where a
+    /// joint has no articulated inertia (D_i ≤ 0 or not finite, the joint nearest the tip, as
+    /// the scalar kernel reports it).
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn run(
+        &mut self,
+        robot: &Robot,
+        lanes: Lanes,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        first_row: usize,
+        qdd: &mut [f64],
+    ) -> Result<(), BatchError> {
+        let n = self.n;
+        let rows = q.len() / n;
+        first_bad_row([check_rows("q", q, n, first_row), check_rows("qd", qd, n, first_row), check_rows("tau", tau, n, first_row)])?;
+        let lane_count = if lanes == Lanes::One { 1 } else { dispatch(lanes, crate::fk_lanes::LaneCount) };
+        let pad = padded(rows, lane_count);
+        let friction = self.opts.friction;
+        for (i, j) in robot.joints().iter().enumerate() {
+            for r in 0..pad {
+                let k = i * CHUNK_ROWS + r;
+                let (qi, vi, ti) = if r < rows { (q[r * n + i], qd[r * n + i], tau[r * n + i]) } else { (0.0, 0.0, 0.0) };
+                (self.theta[k], self.d[k]) = j.dh_variables(qi);
+                self.qd[k] = vi;
+                self.tau[k] = if friction { ti - j.friction(vi) } else { ti };
+            }
+        }
+        let modified = robot.convention() == Convention::Modified;
+        let gravity = if self.opts.gravity { -(robot.base().matrix3.transpose() * robot.gravity()) } else { DVec3::ZERO };
+        dispatch(lanes, AbaOp { ws: self, groups: pad / lane_count, modified, gravity });
+        for r in 0..rows {
+            let bad = (0..n).rev().map(|i| (i, self.dd[i * CHUNK_ROWS + r])).find(|(_, d)| !d.is_finite() || *d <= 0.0);
+            if let Some((joint, pivot)) = bad {
+                return Err(BatchError::dynamics(first_row + r, DynamicsError::Singular { joint, pivot }));
+            }
+        }
+        from_soa(&self.qdd, n, rows, qdd);
+        Ok(())
+    }
+}
+
+/// The error of the lowest row among `checks` (the earlier argument on a tie), if any.
+fn first_bad_row<const K: usize>(checks: [Result<(), BatchError>; K]) -> Result<(), BatchError> {
+    let mut first: Option<BatchError> = None;
+    for e in checks.into_iter().filter_map(Result::err) {
+        if first.as_ref().is_none_or(|f| e.row() < f.row()) {
+            first = Some(e);
+        }
+    }
+    first.map_or(Ok(()), Err)
+}
+
+struct AbaOp<'a> {
+    ws: &'a mut AbaLanes,
+    groups: usize,
+    modified: bool,
+    /// The base's acceleration −g in frame {0}.
+    gravity: DVec3,
+}
+
+impl WithSimd for AbaOp<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, s: S) {
+        let Self { ws, groups, modified, gravity } = self;
+        // inside the dispatched target features: the fdlibm loop vectorises at this width
+        linalg::fast_sin_cos_slice(&ws.theta, &mut ws.sin, &mut ws.cos);
+        for g in 0..groups {
+            if modified {
+                group::<S, true>(s, ws, g, gravity);
+            } else {
+                group::<S, false>(s, ws, g, gravity);
+            }
+        }
+    }
+}
+
+/// Joint i's step into B_i in lane group g: `Tx(ā)·Rx(ᾱ)·Rz(θ)·Tz(d)`, origin
+/// `r = (ā, −sin ᾱ·d, cos ᾱ·d)`.
+#[inline(always)]
+fn step<S: Simd>(s: S, ws: &AbaLanes, i: usize, g: usize) -> Step<S> {
+    let j = &ws.joints[i];
+    let (st, ct, d) = (V::load(s, &ws.sin, i, g), V::load(s, &ws.cos, i, g), V::load(s, &ws.d, i, g));
+    let r = V3::new(V::splat(s, j.a), V::splat(s, -j.sa) * d, V::splat(s, j.ca) * d);
+    Step::new(s, st, ct, j.sa, j.ca, r)
+}
+
+/// Parent coordinates → B_i: `Rz(−θ)·Rx(−ᾱ)·x`, `Rx` skipped where ᾱ = 0.
+#[inline(always)]
+fn to_child<S: Simd>(st: &Step<S>, x: V3<S>) -> V3<S> {
+    if st.planar { st.rot_z_t(x) } else { st.rot_t::<true>(x) }
+}
+
+/// One lane group: the scalar `aba_unchecked`'s three passes.
+#[inline(always)]
+fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut AbaLanes, g: usize, gravity: DVec3) {
+    let n = ws.n;
+    let k = Consts::new(s);
+    let zero = k.zero;
+    let z3 = V3::new(zero, zero, zero);
+
+    // Pass 1, base to tip: velocities, velocity-product accelerations, rigid bias forces.
+    let (mut w_par, mut v_par) = (z3, z3);
+    for i in 0..n {
+        let j = ws.joints[i];
+        let st = step(s, ws, i, g);
+        let mut w = to_child(&st, w_par);
+        let mut v = to_child(&st, v_par + w_par.cross(st.r));
+        let qdi = V::load(s, &ws.qd, i, g);
+        let (c_ang, c_lin) = if j.revolute {
+            w = V3::new(w.x, w.y, w.z + qdi);
+            (V3::new(w.y * qdi, -w.x * qdi, zero), V3::new(v.y * qdi, -v.x * qdi, zero))
+        } else {
+            v = V3::new(v.x, v.y, v.z + qdi);
+            (z3, V3::new(w.y * qdi, -w.x * qdi, zero))
+        };
+        let (m, h, io) = (V::splat(s, j.body.m), V3::splat(s, j.body.h), M3::splat(s, &j.body.i_o));
+        let n_lin = io.mul(w) + h.cross(v);
+        let f_lin = v.scale(m) - h.cross(w);
+        let pa_n = w.cross(n_lin) + v.cross(f_lin);
+        let pa_f = w.cross(f_lin);
+        c_ang.store(&mut ws.c, 6 * i, g);
+        c_lin.store(&mut ws.c, 6 * i + 3, g);
+        pa_n.store(&mut ws.p, 6 * i, g);
+        pa_f.store(&mut ws.p, 6 * i + 3, g);
+        w_par = w;
+        v_par = v;
+    }
+
+    // Pass 2, tip to base: articulated inertias `[[A, B], [Bᵀ, C]]` and bias forces; what
+    // joint i + 1 passes to its parent is added to link i's own, as the scalar `+=`.
+    let one = V::splat(s, 1.0);
+    let mut from_child: Option<(M3<S>, M3<S>, M3<S>, V3<S>, V3<S>)> = None;
+    for i in (0..n).rev() {
+        let j = ws.joints[i];
+        let (m, h, io) = (V::splat(s, j.body.m), V3::splat(s, j.body.h), M3::splat(s, &j.body.i_o));
+        let (mut a, mut b, mut c) = (io, skew(zero, h), M3 { x: V3::new(m, zero, zero), y: V3::new(zero, m, zero), z: V3::new(zero, zero, m) });
+        let (mut pa_n, mut pa_f) = (V3::load(s, &ws.p, 6 * i, g), V3::load(s, &ws.p, 6 * i + 3, g));
+        if let Some((a_par, b_par, c_par, pn_par, pf_par)) = from_child {
+            a = m_add(&a, &a_par);
+            b = m_add(&b, &b_par);
+            c = m_add(&c, &c_par);
+            pa_n += pn_par;
+            pa_f += pf_par;
+        }
+        let tau_i = V::load(s, &ws.tau, i, g);
+        let (ut, ub, mut di, ui) = if j.revolute {
+            (a.z, V3::new(b.x.z, b.y.z, b.z.z), a.z.z, tau_i - pa_n.z)
+        } else {
+            (b.z, c.z, c.z.z, tau_i - pa_f.z)
+        };
+        if let Some(reflected) = j.reflected {
+            di += V::splat(s, reflected);
+        }
+        ut.store(&mut ws.u6, 6 * i, g);
+        ub.store(&mut ws.u6, 6 * i + 3, g);
+        di.store(&mut ws.dd, i, g);
+        ui.store(&mut ws.u, i, g);
+        if i == 0 {
+            break;
+        }
+        let dinv = div(s, one, di, &mut ws.scratch);
+        let ut_s = ut.scale(dinv);
+        let ub_s = ub.scale(dinv);
+        let a = m_sub(&a, &outer(ut, ut_s));
+        let b = m_sub(&b, &outer(ut, ub_s));
+        let c = m_sub(&c, &outer(ub, ub_s));
+        // p^a = p^A + I^a·c + U·u/D
+        let (ca, cl) = (V3::load(s, &ws.c, 6 * i, g), V3::load(s, &ws.c, 6 * i + 3, g));
+        let pn = pa_n + a.mul(ca) + b.mul(cl) + ut_s.scale(ui);
+        let pf = pa_f + m_t(&b).mul(ca) + c.mul(cl) + ub_s.scale(ui);
+        // to the parent's axes: R·X·Rᵀ with R = Rx(ᾱ)·Rz(θ), as plane rotations
+        let st = step(s, ws, i, g);
+        let (a, b, c, pn, pf) = if st.planar {
+            (st.conj_z_sym(&k, &a), st.conj_z(&b), st.conj_z_sym(&k, &c), st.rot_z(pn), st.rot_z(pf))
+        } else {
+            (
+                st.conj_zx_sym(&k, &a),
+                st.conj_x(&st.conj_z(&b)),
+                st.conj_zx_sym(&k, &c),
+                st.rot::<true>(pn),
+                st.rot::<true>(pf),
+            )
+        };
+        // then move the origin from r to the parent's origin
+        let pos = st.r;
+        let px = skew(zero, pos);
+        let bpx = m_mul(&b, &px);
+        let cpx = m_mul(&c, &px);
+        let a_par = m_sub(&m_sub(&m_sub(&a, &bpx), &m_t(&bpx)), &m_mul(&px, &cpx));
+        let b_par = m_sub(&b, &m_t(&cpx));
+        let pn_par = pn + pos.cross(pf);
+        from_child = Some((a_par, b_par, c, pn_par, pf));
+    }
+
+    // Pass 3, base to tip: accelerations, the base at −g.
+    let mut a_ang = z3;
+    let mut a_lin = V3::splat(s, gravity);
+    for i in 0..n {
+        let j = ws.joints[i];
+        let st = step(s, ws, i, g);
+        let mut w = to_child(&st, a_ang) + V3::load(s, &ws.c, 6 * i, g);
+        let mut l = to_child(&st, a_lin + a_ang.cross(st.r)) + V3::load(s, &ws.c, 6 * i + 3, g);
+        let (ut, ub) = (V3::load(s, &ws.u6, 6 * i, g), V3::load(s, &ws.u6, 6 * i + 3, g));
+        let num = V::load(s, &ws.u, i, g) - dot(ut, w) - dot(ub, l);
+        let qdd_i = div(s, num, V::load(s, &ws.dd, i, g), &mut ws.scratch);
+        if j.revolute {
+            w = V3::new(w.x, w.y, w.z + qdd_i);
+        } else {
+            l = V3::new(l.x, l.y, l.z + qdd_i);
+        }
+        qdd_i.store(&mut ws.qdd, i, g);
+        a_ang = w;
+        a_lin = l;
+    }
+}
