@@ -2,6 +2,7 @@
 
 mod errors;
 mod ik;
+mod lanes;
 mod scalar;
 mod stream;
 mod support;
