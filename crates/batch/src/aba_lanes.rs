@@ -47,7 +47,8 @@ fn standard_body_in_joint_frame(b: &Body, a: f64, sa: f64, ca: f64) -> Body {
         v.store(&mut buf, k, 0);
     }
     let e = |k: usize| buf[k * CHUNK_ROWS];
-    let i_o = DMat3::from_cols(DVec3::new(e(4), e(7), e(8)), DVec3::new(e(7), e(5), e(9)), DVec3::new(e(8), e(9), e(6)));
+    let i_o =
+        DMat3::from_cols(DVec3::new(e(4), e(7), e(8)), DVec3::new(e(7), e(5), e(9)), DVec3::new(e(8), e(9), e(6)));
     Body { m: e(0), h: DVec3::new(e(1), e(2), e(3)), i_o }
 }
 
@@ -139,7 +140,6 @@ impl AbaLanes {
     /// The lowest row's NaN/∞ (q before q̇ before τ within a row), else the lowest row where a
     /// joint has no articulated inertia (D_i ≤ 0 or not finite, the joint nearest the tip, as
     /// the scalar kernel reports it).
-    #[allow(clippy::too_many_arguments)]
     pub(crate) fn run(
         &mut self,
         robot: &Robot,
@@ -152,21 +152,27 @@ impl AbaLanes {
     ) -> Result<(), BatchError> {
         let n = self.n;
         let rows = q.len() / n;
-        first_bad_row([check_rows("q", q, n, first_row), check_rows("qd", qd, n, first_row), check_rows("tau", tau, n, first_row)])?;
+        first_bad_row([
+            check_rows("q", q, n, first_row),
+            check_rows("qd", qd, n, first_row),
+            check_rows("tau", tau, n, first_row),
+        ])?;
         let lane_count = if lanes == Lanes::One { 1 } else { dispatch(lanes, crate::fk_lanes::LaneCount) };
         let pad = padded(rows, lane_count);
         let friction = self.opts.friction;
         for (i, j) in robot.joints().iter().enumerate() {
             for r in 0..pad {
                 let k = i * CHUNK_ROWS + r;
-                let (qi, vi, ti) = if r < rows { (q[r * n + i], qd[r * n + i], tau[r * n + i]) } else { (0.0, 0.0, 0.0) };
+                let (qi, vi, ti) =
+                    if r < rows { (q[r * n + i], qd[r * n + i], tau[r * n + i]) } else { (0.0, 0.0, 0.0) };
                 (self.theta[k], self.d[k]) = j.dh_variables(qi);
                 self.qd[k] = vi;
                 self.tau[k] = if friction { ti - j.friction(vi) } else { ti };
             }
         }
         let modified = robot.convention() == Convention::Modified;
-        let gravity = if self.opts.gravity { -(robot.base().matrix3.transpose() * robot.gravity()) } else { DVec3::ZERO };
+        let gravity =
+            if self.opts.gravity { -(robot.base().matrix3.transpose() * robot.gravity()) } else { DVec3::ZERO };
         dispatch(lanes, AbaOp { ws: self, groups: pad / lane_count, modified, gravity });
         for r in 0..rows {
             let bad = (0..n).rev().map(|i| (i, self.dd[i * CHUNK_ROWS + r])).find(|(_, d)| !d.is_finite() || *d <= 0.0);
@@ -231,6 +237,17 @@ fn to_child<S: Simd>(st: &Step<S>, x: V3<S>) -> V3<S> {
     if st.planar { st.rot_z_t(x) } else { st.rot_t::<true>(x) }
 }
 
+/// What joint i passes to its parent's articulated inertia `[[A, B], [Bᵀ, C]]` and bias force
+/// (moment, force), in the parent's frame about its origin.
+#[derive(Clone, Copy)]
+struct ToParent<S: Simd> {
+    a: M3<S>,
+    b: M3<S>,
+    c: M3<S>,
+    pn: V3<S>,
+    pf: V3<S>,
+}
+
 /// One lane group: the scalar `aba_unchecked`'s three passes.
 #[inline(always)]
 fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut AbaLanes, g: usize, gravity: DVec3) {
@@ -270,13 +287,14 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut AbaLanes, g: usize, gravi
     // Pass 2, tip to base: articulated inertias `[[A, B], [Bᵀ, C]]` and bias forces; what
     // joint i + 1 passes to its parent is added to link i's own, as the scalar `+=`.
     let one = V::splat(s, 1.0);
-    let mut from_child: Option<(M3<S>, M3<S>, M3<S>, V3<S>, V3<S>)> = None;
+    let mut from_child: Option<ToParent<S>> = None;
     for i in (0..n).rev() {
         let j = ws.joints[i];
         let (m, h, io) = (V::splat(s, j.body.m), V3::splat(s, j.body.h), M3::splat(s, &j.body.i_o));
-        let (mut a, mut b, mut c) = (io, skew(zero, h), M3 { x: V3::new(m, zero, zero), y: V3::new(zero, m, zero), z: V3::new(zero, zero, m) });
+        let (mut a, mut b, mut c) =
+            (io, skew(zero, h), M3 { x: V3::new(m, zero, zero), y: V3::new(zero, m, zero), z: V3::new(zero, zero, m) });
         let (mut pa_n, mut pa_f) = (V3::load(s, &ws.p, 6 * i, g), V3::load(s, &ws.p, 6 * i + 3, g));
-        if let Some((a_par, b_par, c_par, pn_par, pf_par)) = from_child {
+        if let Some(ToParent { a: a_par, b: b_par, c: c_par, pn: pn_par, pf: pf_par }) = from_child {
             a = m_add(&a, &a_par);
             b = m_add(&b, &b_par);
             c = m_add(&c, &c_par);
@@ -330,7 +348,7 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut AbaLanes, g: usize, gravi
         let a_par = m_sub(&m_sub(&m_sub(&a, &bpx), &m_t(&bpx)), &m_mul(&px, &cpx));
         let b_par = m_sub(&b, &m_t(&cpx));
         let pn_par = pn + pos.cross(pf);
-        from_child = Some((a_par, b_par, c, pn_par, pf));
+        from_child = Some(ToParent { a: a_par, b: b_par, c, pn: pn_par, pf });
     }
 
     // Pass 3, base to tip: accelerations, the base at −g.

@@ -29,13 +29,15 @@
 //! names it ([`BatchError`]).
 //!
 //! # SIMD across configurations
-//! [`fk`], [`fk_jacobian`], [`rnea`], [`rnea_rigid`], [`gravity`] and [`bias`] run
-//! structure-of-arrays kernels, one configuration per SIMD lane, one source generic over
-//! pulp's lane type with run-time dispatch (AVX2 + FMA: 4 lanes; NEON: 2; otherwise 1), the
-//! joint angles' sines and cosines by linalg's fdlibm kernels vectorised at that width. Every
-//! robot is covered, except the RNEA of Siciliano's full rotor model with coupled rotors. That
-//! case and [`mass_matrix`], [`forward_dynamics`] and [`ik`] run the scalar kernels
-//! (`kinematics`, `rnea_dynamics`, `fdyn_sim`, `ik_solver`) row by row, still on all cores.
+//! [`fk`], [`fk_jacobian`], [`rnea`], [`rnea_rigid`], [`gravity`], [`bias`],
+//! [`mass_matrix`], [`mass_matrix_rigid`] (CRBA), [`forward_dynamics`] and
+//! [`forward_dynamics_rigid`] (ABA) run structure-of-arrays kernels, one configuration per SIMD
+//! lane, one source generic over pulp's lane type with run-time dispatch (AVX2 + FMA: 4 lanes;
+//! NEON: 2; otherwise 1), the joint angles' sines and cosines by linalg's fdlibm kernels
+//! vectorised at that width. Not covered, and run by the scalar kernels (`kinematics`,
+//! `rnea_dynamics`, `fdyn_sim`, `ik_solver`) row by row, still on all cores: the RNEA and the
+//! forward dynamics (CRBA + Cholesky) of Siciliano's full rotor model with coupled rotors, the
+//! mass matrix of chains of `rnea_dynamics::BASE_FRAME_FROM` joints or more, and [`ik`].
 //! Results agree with the scalar kernels to 1e-14 relative; [`BatchModel::with_lanes`] picks
 //! the one-lane instantiation or the scalar kernels instead, for comparisons.
 //!

@@ -113,11 +113,7 @@ pub(crate) fn m_sub<S: Simd>(a: &M3<S>, b: &M3<S>) -> M3<S> {
 /// The transpose.
 #[inline(always)]
 pub(crate) fn m_t<S: Simd>(a: &M3<S>) -> M3<S> {
-    M3 {
-        x: V3::new(a.x.x, a.y.x, a.z.x),
-        y: V3::new(a.x.y, a.y.y, a.z.y),
-        z: V3::new(a.x.z, a.y.z, a.z.z),
-    }
+    M3 { x: V3::new(a.x.x, a.y.x, a.z.x), y: V3::new(a.x.y, a.y.y, a.z.y), z: V3::new(a.x.z, a.y.z, a.z.z) }
 }
 
 /// glam's `DMat3 * DMat3`: every column of `b` through `a`.
