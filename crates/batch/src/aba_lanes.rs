@@ -161,13 +161,21 @@ impl AbaLanes {
         let pad = padded(rows, lane_count);
         let friction = self.opts.friction;
         for (i, j) in robot.joints().iter().enumerate() {
+            let (viscous, coulomb) = (j.viscous_link_side(), j.coulomb_link_side());
             for r in 0..pad {
                 let k = i * CHUNK_ROWS + r;
                 let (qi, vi, ti) =
                     if r < rows { (q[r * n + i], qd[r * n + i], tau[r * n + i]) } else { (0.0, 0.0, 0.0) };
                 (self.theta[k], self.d[k]) = j.dh_variables(qi);
                 self.qd[k] = vi;
-                self.tau[k] = if friction { ti - j.friction(vi) } else { ti };
+                self.tau[k] = if friction {
+                    // `Joint::friction` branch-free (random signs would defeat the branch
+                    // predictor): the same value, up to the sign of a zero Coulomb term
+                    let c = f64::from(u8::from(vi > 0.0)) * coulomb[0] + f64::from(u8::from(vi < 0.0)) * coulomb[1];
+                    ti - (viscous * vi + c)
+                } else {
+                    ti
+                };
             }
         }
         let modified = robot.convention() == Convention::Modified;

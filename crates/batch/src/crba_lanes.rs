@@ -15,7 +15,7 @@ use pulp::{Simd, WithSimd};
 use rnea_dynamics::{BASE_FRAME_FROM, Motors};
 
 use crate::drive::CHUNK_ROWS;
-use crate::lanes::{Lanes, V, V3, check_rows, dispatch, from_soa, padded};
+use crate::lanes::{Lanes, V, V3, check_rows, dispatch, padded};
 use crate::spatial_lanes::{Body, Consts, Step, SymBody, link_bodies, rotor_axis, rotor_coupled};
 
 /// Whether the SIMD kernel covers `robot`: chains shorter than [`BASE_FRAME_FROM`].
@@ -51,7 +51,7 @@ pub(crate) struct CrbaLanes {
     d: Vec<f64>,
     /// Each column's wrench (force, moment) on its way to the base, 6n × CHUNK_ROWS.
     wrench: Vec<f64>,
-    /// M, row-major n² × CHUNK_ROWS.
+    /// M, row-major n² × CHUNK_ROWS (the upper triangle and the diagonal written).
     mass: Vec<f64>,
 }
 
@@ -104,8 +104,25 @@ impl CrbaLanes {
         }
         let modified = robot.convention() == Convention::Modified;
         dispatch(lanes, CrbaOp { ws: self, groups: pad / lane_count, modified });
-        from_soa(&self.mass, n * n, rows, mass);
+        upper_to_rows(&self.mass, n, rows, mass);
         Ok(())
+    }
+}
+
+/// The upper triangles of the SoA mass matrices (entry (i, c), i ≤ c, at quantity i·n + c)
+/// into `rows` row-major n × n matrices, mirrored: one strided read per entry of the triangle
+/// (the kernel stores each entry once; M is symmetric by construction).
+fn upper_to_rows(buf: &[f64], n: usize, rows: usize, out: &mut [f64]) {
+    let nn = n * n;
+    for i in 0..n {
+        for c in i..n {
+            let col = &buf[(i * n + c) * CHUNK_ROWS..][..rows];
+            let (upper, lower) = (i * n + c, c * n + i);
+            for (x, row) in col.iter().zip(out.chunks_exact_mut(nn)) {
+                row[upper] = *x;
+                row[lower] = *x;
+            }
+        }
     }
 }
 
@@ -173,7 +190,6 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut CrbaLanes, g: usize) {
                             v += V::splat(s, spin.z);
                         }
                     }
-                    v.store(&mut ws.mass, c * n, g);
                     v.store(&mut ws.mass, c, g);
                 }
             } else {
@@ -187,7 +203,6 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut CrbaLanes, g: usize) {
                         }
                     }
                     let v = if j.revolute { m.z } else { f.z };
-                    v.store(&mut ws.mass, c * n + i, g);
                     v.store(&mut ws.mass, i * n + c, g);
                     f.store(&mut ws.wrench, 6 * c, g);
                     m.store(&mut ws.wrench, 6 * c + 3, g);
