@@ -185,7 +185,10 @@ fn sin_cos_one_piece(x: f64) -> (f64, f64, bool) {
 /// linalg::fast_sin_cos_slice(&x, &mut s, &mut c);
 /// assert_eq!((s[1], c[1]), linalg::fast_sin_cos(-2.0));
 /// ```
-#[inline]
+// always inlined: the SIMD kernels of the batch crate call it inside pulp's dispatched
+// target-feature region, where the loop then vectorises at that width (AVX2: 4 lanes) instead
+// of the baseline SSE2 width of an out-of-line copy
+#[inline(always)]
 pub fn fast_sin_cos_slice(x: &[f64], sin: &mut [f64], cos: &mut [f64]) {
     let n = x.len().min(sin.len()).min(cos.len());
     let (x, sin, cos) = (&x[..n], &mut sin[..n], &mut cos[..n]);
