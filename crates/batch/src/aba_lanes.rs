@@ -16,7 +16,7 @@ use crate::BatchError;
 use crate::drive::CHUNK_ROWS;
 use crate::lanes::{Lanes, M3, V, V3, check_rows, dispatch, from_soa, padded};
 use crate::spatial_lanes::{
-    Body, Consts, Step, Sym, SymBody, div, dot, link_bodies, m_add, m_mul, m_sub, m_t, outer, skew,
+    Body, Consts, Step, Sym, SymBody, div, dot, link_bodies, m_add, m_mul_skew, m_sub, m_t, outer, skew, skew_mul,
 };
 
 /// What the kernel needs of one joint and its link, computed once (the scalar `AbaJoint`).
@@ -350,10 +350,9 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut AbaLanes, g: usize, gravi
         };
         // then move the origin from r to the parent's origin
         let pos = st.r;
-        let px = skew(zero, pos);
-        let bpx = m_mul(&b, &px);
-        let cpx = m_mul(&c, &px);
-        let a_par = m_sub(&m_sub(&m_sub(&a, &bpx), &m_t(&bpx)), &m_mul(&px, &cpx));
+        let bpx = m_mul_skew(&b, pos);
+        let cpx = m_mul_skew(&c, pos);
+        let a_par = m_sub(&m_sub(&m_sub(&a, &bpx), &m_t(&bpx)), &skew_mul(pos, &cpx));
         let b_par = m_sub(&b, &m_t(&cpx));
         let pn_par = pn + pos.cross(pf);
         from_child = Some(ToParent { a: a_par, b: b_par, c, pn: pn_par, pf });

@@ -116,16 +116,24 @@ pub(crate) fn m_t<S: Simd>(a: &M3<S>) -> M3<S> {
     M3 { x: V3::new(a.x.x, a.y.x, a.z.x), y: V3::new(a.x.y, a.y.y, a.z.y), z: V3::new(a.x.z, a.y.z, a.z.z) }
 }
 
-/// glam's `DMat3 * DMat3`: every column of `b` through `a`.
-#[inline(always)]
-pub(crate) fn m_mul<S: Simd>(a: &M3<S>, b: &M3<S>) -> M3<S> {
-    M3 { x: a.mul(b.x), y: a.mul(b.y), z: a.mul(b.z) }
-}
-
 /// `a·bᵀ`.
 #[inline(always)]
 pub(crate) fn outer<S: Simd>(a: V3<S>, b: V3<S>) -> M3<S> {
     M3 { x: a.scale(b.x), y: a.scale(b.y), z: a.scale(b.z) }
+}
+
+/// `b·[p]×`: glam's `DMat3 * DMat3` (every column of `[p]×` through `b`) with the zero entries of `[p]×` left out (the same values: a
+/// product with an exact zero adds nothing but, at most, the sign of a zero).
+#[inline(always)]
+pub(crate) fn m_mul_skew<S: Simd>(b: &M3<S>, p: V3<S>) -> M3<S> {
+    M3 { x: b.y.scale(p.z) + b.z.scale(-p.y), y: b.x.scale(-p.z) + b.z.scale(p.x), z: b.x.scale(p.y) + b.y.scale(-p.x) }
+}
+
+/// `[p]×·m`, as [`m_mul_skew`] without the products with zeros.
+#[inline(always)]
+pub(crate) fn skew_mul<S: Simd>(p: V3<S>, m: &M3<S>) -> M3<S> {
+    let col = |v: V3<S>| V3::new(-p.z * v.y + p.y * v.z, p.z * v.x + -p.x * v.z, -p.y * v.x + p.x * v.y);
+    M3 { x: col(m.x), y: col(m.y), z: col(m.z) }
 }
 
 /// The cross-product matrix `[p]×`.
