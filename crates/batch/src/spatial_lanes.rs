@@ -132,8 +132,14 @@ pub(crate) fn m_mul_skew<S: Simd>(b: &M3<S>, p: V3<S>) -> M3<S> {
 /// `[p]×·m`, as [`m_mul_skew`] without the products with zeros.
 #[inline(always)]
 pub(crate) fn skew_mul<S: Simd>(p: V3<S>, m: &M3<S>) -> M3<S> {
-    let col = |v: V3<S>| V3::new(-p.z * v.y + p.y * v.z, p.z * v.x + -p.x * v.z, -p.y * v.x + p.x * v.y);
-    M3 { x: col(m.x), y: col(m.y), z: col(m.z) }
+    M3 { x: skew_mul_col(p, m.x), y: skew_mul_col(p, m.y), z: skew_mul_col(p, m.z) }
+}
+
+/// `[p]×·v` of one column (a function, not a closure: a closure is not inlined into pulp's
+/// target-feature region and would call its intrinsics out of line).
+#[inline(always)]
+fn skew_mul_col<S: Simd>(p: V3<S>, v: V3<S>) -> V3<S> {
+    V3::new(-p.z * v.y + p.y * v.z, p.z * v.x + -p.x * v.z, -p.y * v.x + p.x * v.y)
 }
 
 /// The cross-product matrix `[p]×`.
@@ -241,17 +247,17 @@ impl<S: Simd> SymBody<S> {
     pub(crate) fn sum(s: S, b: &Body, o: &Self) -> Self {
         let i = &b.i_o;
         let j = &o.i;
-        let k = |x: f64| V::splat(s, x);
+        // V::splat written out: a closure would not be inlined into the target-feature region
         Self {
-            m: k(b.m) + o.m,
+            m: V::splat(s, b.m) + o.m,
             h: V3::splat(s, b.h) + o.h,
             i: Sym {
-                xx: k(i.x_axis.x) + j.xx,
-                yy: k(i.y_axis.y) + j.yy,
-                zz: k(i.z_axis.z) + j.zz,
-                xy: k(i.y_axis.x) + j.xy,
-                xz: k(i.z_axis.x) + j.xz,
-                yz: k(i.z_axis.y) + j.yz,
+                xx: V::splat(s, i.x_axis.x) + j.xx,
+                yy: V::splat(s, i.y_axis.y) + j.yy,
+                zz: V::splat(s, i.z_axis.z) + j.zz,
+                xy: V::splat(s, i.y_axis.x) + j.xy,
+                xz: V::splat(s, i.z_axis.x) + j.xz,
+                yz: V::splat(s, i.z_axis.y) + j.yz,
             },
         }
     }
