@@ -314,3 +314,16 @@ pub(crate) fn check_rows(
         }),
     }
 }
+
+/// The error of the lowest row among `checks` (the earlier argument on a tie), if any.
+pub(crate) fn first_bad_row<const K: usize>(
+    checks: [Result<(), crate::BatchError>; K],
+) -> Result<(), crate::BatchError> {
+    let mut first: Option<crate::BatchError> = None;
+    for e in checks.into_iter().filter_map(Result::err) {
+        if first.as_ref().is_none_or(|f| e.row() < f.row()) {
+            first = Some(e);
+        }
+    }
+    first.map_or(Ok(()), Err)
+}

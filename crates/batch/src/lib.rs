@@ -29,13 +29,16 @@
 //! names it ([`BatchError`]).
 //!
 //! # SIMD across configurations
-//! [`fk`], [`fk_jacobian`], [`rnea`], [`rnea_rigid`], [`gravity`] and [`bias`] run
-//! structure-of-arrays kernels, one configuration per SIMD lane, one source generic over
-//! pulp's lane type with run-time dispatch (AVX-512: 8 lanes; AVX2 + FMA: 4; NEON: 2; else 1), the
-//! joint angles' sines and cosines by linalg's fdlibm kernels vectorised at that width. Every
-//! robot and option is covered (both rotor models included). [`mass_matrix`],
-//! [`forward_dynamics`] and [`ik`] run the scalar kernels (`rnea_dynamics`, `fdyn_sim`,
-//! `ik_solver`) row by row, still on all cores.
+//! [`fk`], [`fk_jacobian`], [`rnea`], [`rnea_rigid`], [`gravity`], [`bias`],
+//! [`mass_matrix`], [`mass_matrix_rigid`] (CRBA), [`forward_dynamics`] and
+//! [`forward_dynamics_rigid`] (ABA) run structure-of-arrays kernels, one configuration per SIMD
+//! lane, one source generic over pulp's lane type with run-time dispatch (AVX-512: 8 lanes;
+//! AVX2 + FMA: 4; NEON: 2; otherwise 1), the joint angles' sines and cosines by linalg's fdlibm
+//! kernels vectorised at that width. The RNEA family covers every robot and option (both rotor
+//! models). Not covered, and run by the scalar kernels (`rnea_dynamics`, `fdyn_sim`,
+//! `ik_solver`) row by row, still on all cores: the forward dynamics (CRBA + Cholesky) of
+//! Siciliano's full rotor model with coupled rotors, the mass matrix of chains of
+//! `rnea_dynamics::BASE_FRAME_FROM` joints or more, and [`ik`].
 //! Results agree with the scalar kernels to 1e-14 relative; [`BatchModel::with_lanes`] picks
 //! the one-lane instantiation or the scalar kernels instead, for comparisons.
 //!
@@ -64,7 +67,9 @@
 //! ```
 #![warn(missing_docs)]
 
+mod aba_lanes;
 mod crba;
+mod crba_lanes;
 mod drive;
 mod error;
 mod fk;
@@ -75,6 +80,7 @@ mod lanes;
 mod model;
 mod rnea;
 mod rnea_lanes;
+mod spatial_lanes;
 mod stream;
 
 pub use crba::{mass_matrix, mass_matrix_rigid};

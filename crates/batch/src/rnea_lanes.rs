@@ -10,7 +10,7 @@ use pulp::{Simd, WithSimd};
 use rnea_dynamics::{Motors, RneaOptions};
 
 use crate::drive::CHUNK_ROWS;
-use crate::lanes::{Lanes, M3, V, V3, all_finite, check_rows, dh_soa, dispatch, padded, to_soa};
+use crate::lanes::{Lanes, M3, V, V3, all_finite, check_rows, dh_soa, dispatch, first_bad_row, padded, to_soa};
 
 /// Mass properties of link i about the origin of {i} (the scalar kernel's `Body`).
 #[derive(Debug, Clone, Copy)]
@@ -135,12 +135,8 @@ impl RneaLanes {
         if !dispatch(lanes, RneaOp { robot, ws: self, q, qd, qdd, rows, pad, lane_count }) {
             // a NaN/∞ in the inputs: name the first bad value's row (θ or d overflowing on
             // finite inputs computes on, as the scalar kernel would)
-            check_rows("q", q, n, first_row)?;
-            for (what, v) in [("qd", qd), ("qdd", qdd)] {
-                if let Some(v) = v {
-                    check_rows(what, v, n, first_row)?;
-                }
-            }
+            let check = |what, v: Option<&[f64]>| v.map_or(Ok(()), |v| check_rows(what, v, n, first_row));
+            first_bad_row([check("q", Some(q)), check("qd", qd), check("qdd", qdd)])?;
         }
         crate::lanes::from_soa(&self.tau, n, rows, tau);
         Ok(())
