@@ -15,7 +15,7 @@ use pulp::{Simd, WithSimd};
 use rnea_dynamics::{BASE_FRAME_FROM, Motors};
 
 use crate::drive::CHUNK_ROWS;
-use crate::lanes::{Lanes, V, V3, check_rows, dispatch, padded};
+use crate::lanes::{Lanes, V, V3, all_finite, check_rows, dh_soa, dispatch, padded, sin_cos_soa};
 use crate::spatial_lanes::{Body, Consts, Step, SymBody, link_bodies, rotor_axis, rotor_coupled};
 
 /// Whether the SIMD kernel covers `robot`: chains shorter than [`BASE_FRAME_FROM`].
@@ -92,18 +92,13 @@ impl CrbaLanes {
     ) -> Result<(), crate::BatchError> {
         let n = self.n;
         let rows = q.len() / n;
-        check_rows("q", q, n, first_row)?;
         let lane_count = if lanes == Lanes::One { 1 } else { dispatch(lanes, crate::fk_lanes::LaneCount) };
         let pad = padded(rows, lane_count);
-        for (i, j) in robot.joints().iter().enumerate() {
-            for r in 0..pad {
-                let qi = if r < rows { q[r * n + i] } else { 0.0 };
-                let k = i * CHUNK_ROWS + r;
-                (self.theta[k], self.d[k]) = j.dh_variables(qi);
-            }
-        }
         let modified = robot.convention() == Convention::Modified;
-        dispatch(lanes, CrbaOp { ws: self, groups: pad / lane_count, modified });
+        if !dispatch(lanes, CrbaOp { robot, ws: self, q, rows, pad, groups: pad / lane_count, modified }) {
+            // a NaN/∞ in q: name the first bad value's row
+            check_rows("q", q, n, first_row)?;
+        }
         upper_to_rows(&self.mass, n, rows, mass);
         Ok(())
     }
@@ -127,18 +122,25 @@ fn upper_to_rows(buf: &[f64], n: usize, rows: usize, out: &mut [f64]) {
 }
 
 struct CrbaOp<'a> {
+    robot: &'a Robot,
     ws: &'a mut CrbaLanes,
+    q: &'a [f64],
+    rows: usize,
+    pad: usize,
     groups: usize,
     modified: bool,
 }
 
 impl WithSimd for CrbaOp<'_> {
-    type Output = ();
+    /// Whether q was all finite.
+    type Output = bool;
     #[inline(always)]
-    fn with_simd<S: Simd>(self, s: S) {
-        let Self { ws, groups, modified } = self;
-        // inside the dispatched target features: the fdlibm loop vectorises at this width
-        linalg::fast_sin_cos_slice(&ws.theta, &mut ws.sin, &mut ws.cos);
+    fn with_simd<S: Simd>(self, s: S) -> bool {
+        let Self { robot, ws, q, rows, pad, groups, modified } = self;
+        // inside the dispatched target features: these loops vectorise at this width
+        dh_soa(robot, q, rows, pad, &mut ws.theta, &mut ws.d);
+        let finite = all_finite(s, ws.n, groups, &[&ws.theta, &ws.d]);
+        sin_cos_soa(ws.n, pad, &ws.theta, &mut ws.sin, &mut ws.cos);
         for g in 0..groups {
             if modified {
                 group::<S, true>(s, ws, g);
@@ -146,6 +148,7 @@ impl WithSimd for CrbaOp<'_> {
                 group::<S, false>(s, ws, g);
             }
         }
+        finite
     }
 }
 
