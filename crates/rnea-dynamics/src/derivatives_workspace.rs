@@ -3,7 +3,7 @@
 //! [`linearize`](crate::linearize)).
 
 use dh_model::Robot;
-use linalg::{AutoBackend, DMat3, DVec3, DenseBackend, MatRef};
+use linalg::{DMat3, DVec3, MatRef};
 
 use crate::rnea_derivatives::{Composite, Force};
 use crate::spatial::SymBody;
@@ -13,13 +13,12 @@ use crate::{DynamicsError, DynamicsWorkspace};
 /// [`DerivativesWorkspace::new`]; no derivative algorithm allocates afterwards.
 ///
 /// It holds a [`DynamicsWorkspace`] (the per-link data of the robot, the DH steps, and the
-/// mass matrix and bias torques that forward dynamics needs), a dense backend for the
-/// Cholesky factor of M, and every per-joint buffer of the derivative recursion. Use it with
+/// mass matrix and bias torques that forward dynamics needs), the Cholesky factor and inverse
+/// of M, and every per-joint buffer of the derivative recursion. Use it with
 /// the robot it was built from.
 #[derive(Debug)]
 pub struct DerivativesWorkspace {
     pub(crate) dynamics: DynamicsWorkspace,
-    pub(crate) backend: AutoBackend,
     // ---- per body, local frame {i} about its origin (forward pass → backward pass)
     /// Spatial momentum I_i·v_i.
     pub(crate) momentum: Vec<Force>,
@@ -68,6 +67,8 @@ pub struct DerivativesWorkspace {
     /// lower triangle), and 1 / L_ii.
     pub(crate) chol: Vec<f64>,
     pub(crate) chol_inv_diag: Vec<f64>,
+    /// M⁻¹ with its columns padded to the SIMD width, for the products with it.
+    pub(crate) minv_pad: Vec<f64>,
     pub(crate) dqdd_dq: Vec<f64>,
     pub(crate) dqdd_dqd: Vec<f64>,
     /// Linearisation: A (2n × 2n) and B (2n × n), column-major.
@@ -82,7 +83,6 @@ impl DerivativesWorkspace {
         let n = robot.dof();
         Self {
             dynamics: DynamicsWorkspace::new(robot),
-            backend: AutoBackend::with_capacity(n),
             momentum: vec![Force::ZERO; n],
             body_force: vec![Force::ZERO; n],
             inertia_rate: vec![SymBody::ZERO; n],
@@ -104,6 +104,7 @@ impl DerivativesWorkspace {
             minv: vec![0.0; n * n],
             chol: vec![0.0; n * n],
             chol_inv_diag: vec![0.0; n],
+            minv_pad: vec![0.0; crate::neg_product::pad_len(n)],
             dqdd_dq: vec![0.0; n * n],
             dqdd_dqd: vec![0.0; n * n],
             lin_a: vec![0.0; 4 * n * n],

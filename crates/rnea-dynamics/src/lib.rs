@@ -83,10 +83,12 @@ mod fd_derivatives;
 mod friction;
 mod lagrange3;
 mod mass_rnea;
+mod neg_product;
 mod options;
 mod rnea;
 mod rnea_derivatives;
 mod spatial;
+mod spd_inverse;
 mod workspace;
 
 pub use aba::{aba, aba_supports, aba_unchecked};

@@ -1,0 +1,127 @@
+//! `X = −A·B` for the small dense products of
+//! [`forward_dynamics_derivatives`](crate::forward_dynamics_derivatives) (∂q̈/∂x = −M⁻¹·∂τ/∂x):
+//! a register-blocked kernel with fused multiply-adds at the SIMD width pulp detects at run
+//! time.
+
+use pulp::{Simd, WithSimd};
+
+/// `x = −a·b` and `y = −a·c` for column-major n × n `a`, `b`, `c`, `x`, `y` (leading dimension
+/// n), through `a_pad`, a copy of `a` with its columns padded with zeros to a multiple of the
+/// SIMD width (at least [`pad_len`]`(n)` long).
+///
+/// Blocks of 2 SIMD vectors of rows × 4 columns of the result are accumulated in 8 registers
+/// over the columns of `a` (per step: 2 loads of a's column, 4 broadcasts of b's entries, 8
+/// fused multiply-adds), then stored negated; the last rows by a masked store. 2n³
+/// multiply-adds in all.
+pub(crate) fn neg_products(a: &[f64], a_pad: &mut [f64], [b, c]: [&[f64]; 2], [x, y]: [&mut [f64]; 2], n: usize) {
+    pulp::Arch::new().dispatch(NegProducts { a, a_pad, b, c, x, y, n });
+}
+
+/// Length of the padded copy of an n × n matrix that [`neg_products`] needs.
+pub(crate) const fn pad_len(n: usize) -> usize {
+    n.div_ceil(MAX_LANES) * MAX_LANES * n
+}
+
+/// Widest SIMD vector of f64 that pulp dispatches to (AVX-512).
+const MAX_LANES: usize = 8;
+
+struct NegProducts<'a> {
+    a: &'a [f64],
+    a_pad: &'a mut [f64],
+    b: &'a [f64],
+    c: &'a [f64],
+    x: &'a mut [f64],
+    y: &'a mut [f64],
+    n: usize,
+}
+
+impl WithSimd for NegProducts<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, s: S) {
+        let Self { a, a_pad, b, c, x, y, n } = self;
+        let lanes = S::F64_LANES;
+        // padded leading dimension
+        let p = n.div_ceil(lanes) * lanes;
+        let a_pad = &mut a_pad[..p * n];
+        for k in 0..n {
+            let col = &mut a_pad[k * p..(k + 1) * p];
+            col[..n].copy_from_slice(&a[k * n..(k + 1) * n]);
+            col[n..].fill(0.0);
+        }
+        product(s, a_pad, p, b, x, n);
+        product(s, a_pad, p, c, y, n);
+    }
+}
+
+/// `x = −a·b`, `a` with leading dimension `p` (a multiple of the lane count, zero rows past n).
+#[inline(always)]
+fn product<S: Simd>(s: S, a: &[f64], p: usize, b: &[f64], x: &mut [f64], n: usize) {
+    let mut j0 = 0;
+    while j0 + 4 <= n {
+        columns::<S, 4>(s, a, p, b, x, n, j0);
+        j0 += 4;
+    }
+    match n - j0 {
+        3 => columns::<S, 3>(s, a, p, b, x, n, j0),
+        2 => columns::<S, 2>(s, a, p, b, x, n, j0),
+        1 => columns::<S, 1>(s, a, p, b, x, n, j0),
+        _ => {}
+    }
+}
+
+/// Columns j0 .. j0 + NC of `x = −a·b`.
+#[inline(always)]
+fn columns<S: Simd, const NC: usize>(s: S, a: &[f64], p: usize, b: &[f64], x: &mut [f64], n: usize, j0: usize) {
+    let lanes = S::F64_LANES;
+    let b_cols: [&[f64]; NC] = std::array::from_fn(|c| &b[(j0 + c) * n..(j0 + c + 1) * n]);
+    let mut r0 = 0;
+    while r0 + 2 * lanes <= p {
+        let mut acc = [[s.splat_f64s(0.0); 2]; NC];
+        for k in 0..n {
+            let (col, _) = S::as_simd_f64s(&a[k * p + r0..k * p + r0 + 2 * lanes]);
+            let (a0, a1) = (col[0], col[1]);
+            for c in 0..NC {
+                let bk = s.splat_f64s(b_cols[c][k]);
+                acc[c][0] = s.mul_add_f64s(a0, bk, acc[c][0]);
+                acc[c][1] = s.mul_add_f64s(a1, bk, acc[c][1]);
+            }
+        }
+        for c in 0..NC {
+            let out = &mut x[(j0 + c) * n..(j0 + c + 1) * n];
+            store(s, out, r0, lanes, acc[c][0]);
+            store(s, out, r0 + lanes, lanes, acc[c][1]);
+        }
+        r0 += 2 * lanes;
+    }
+    if r0 < p {
+        // one vector of rows left (p − r0 = lanes)
+        let mut acc = [s.splat_f64s(0.0); NC];
+        for k in 0..n {
+            let (col, _) = S::as_simd_f64s(&a[k * p + r0..k * p + r0 + lanes]);
+            let a0 = col[0];
+            for c in 0..NC {
+                acc[c] = s.mul_add_f64s(a0, s.splat_f64s(b_cols[c][k]), acc[c]);
+            }
+        }
+        for c in 0..NC {
+            let out = &mut x[(j0 + c) * n..(j0 + c + 1) * n];
+            store(s, out, r0, lanes, acc[c]);
+        }
+    }
+}
+
+/// Stores −v into rows r0 .. r0 + lanes of the column `out`, those below its end dropped.
+#[inline(always)]
+fn store<S: Simd>(s: S, out: &mut [f64], r0: usize, lanes: usize, v: S::f64s) {
+    if r0 >= out.len() {
+        return;
+    }
+    let v = s.neg_f64s(v);
+    if r0 + lanes <= out.len() {
+        S::as_mut_simd_f64s(&mut out[r0..r0 + lanes]).0[0] = v;
+    } else {
+        s.partial_store_f64s(&mut out[r0..], v);
+    }
+}
