@@ -7,14 +7,14 @@ use linalg::{DMat3, DVec3, MatRef};
 
 use crate::rnea_derivatives::{Composite, Force};
 use crate::spatial::SymBody;
+use crate::spd_inverse::SpdInverse;
 use crate::{DynamicsError, DynamicsWorkspace};
 
 /// Reusable buffers of the derivative algorithms for one robot, built once by
 /// [`DerivativesWorkspace::new`]; no derivative algorithm allocates afterwards.
 ///
 /// It holds a [`DynamicsWorkspace`] (the per-link data of the robot, the DH steps, and the
-/// mass matrix and bias torques that forward dynamics needs), the Cholesky factor and inverse
-/// of M, and every per-joint buffer of the derivative recursion. Use it with
+/// mass matrix and bias torques that forward dynamics needs), the inverse of M, and every per-joint buffer of the derivative recursion. Use it with
 /// the robot it was built from.
 #[derive(Debug)]
 pub struct DerivativesWorkspace {
@@ -63,12 +63,8 @@ pub struct DerivativesWorkspace {
     /// Forward dynamics: q̈, M⁻¹, ∂q̈/∂q, ∂q̈/∂q̇ (n × n column-major).
     pub(crate) qdd: Vec<f64>,
     pub(crate) minv: Vec<f64>,
-    /// Scratch of the inverse: the Cholesky factor L of M, then L⁻¹ (n × n column-major,
-    /// lower triangle), and 1 / L_ii.
-    pub(crate) chol: Vec<f64>,
-    pub(crate) chol_inv_diag: Vec<f64>,
-    /// M⁻¹ with its columns padded to the SIMD width, for the products with it.
-    pub(crate) minv_pad: Vec<f64>,
+    /// The sweep that gives M⁻¹ and q̈, and −M⁻¹ padded for the products with it.
+    pub(crate) inverse: SpdInverse,
     pub(crate) dqdd_dq: Vec<f64>,
     pub(crate) dqdd_dqd: Vec<f64>,
     /// Linearisation: A (2n × 2n) and B (2n × n), column-major.
@@ -102,9 +98,7 @@ impl DerivativesWorkspace {
             coulomb_kink: vec![false; n],
             qdd: vec![0.0; n],
             minv: vec![0.0; n * n],
-            chol: vec![0.0; n * n],
-            chol_inv_diag: vec![0.0; n],
-            minv_pad: vec![0.0; crate::neg_product::pad_len(n)],
+            inverse: SpdInverse::new(n),
             dqdd_dq: vec![0.0; n * n],
             dqdd_dqd: vec![0.0; n * n],
             lin_a: vec![0.0; 4 * n * n],

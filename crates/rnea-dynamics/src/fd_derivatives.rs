@@ -4,9 +4,8 @@
 use dh_model::Robot;
 use linalg::MatRef;
 
-use crate::neg_product::neg_products;
+use crate::matmul::matmul2;
 use crate::rnea_derivatives::derivatives_at_steps;
-use crate::spd_inverse::spd_inverse_solve;
 use crate::{DerivativesWorkspace, DynamicsError, RneaOptions, crba_unchecked};
 
 /// The result of [`forward_dynamics_derivatives`]: borrows into the [`DerivativesWorkspace`].
@@ -29,14 +28,14 @@ pub struct FdDerivatives<'w> {
 /// with respect to q, q̇ and τ, for the model `opts` selects (as [`rnea`](crate::rnea)).
 ///
 /// q̈ comes from the mass matrix by the CRBA ([`crba`](crate::crba)), the bias torques by one
-/// RNEA pass and the Cholesky factor L of M (computed once: it also gives
-/// `∂q̈/∂τ = M⁻¹ = L⁻ᵀ·L⁻¹`, n³/2 multiply-adds); then, since `ID(q, q̇, FD(q, q̇, τ)) = τ`,
-/// `∂q̈/∂x = −M⁻¹·∂τ/∂x` at q̈ for x = q, q̇, with the analytic ∂τ/∂x of
-/// [`rnea_derivatives`](crate::rnea_derivatives) (Carpentier & Mansard, RSS 2018, §IV), the
-/// two products by a register-blocked SIMD kernel (fused multiply-adds at the width the CPU
-/// has, chosen at run time). O(n³) for M⁻¹ and the products with it, O(n²) otherwise. At a
-/// Coulomb kink (q̇_i = 0) the q̇ derivatives are the one-sided values, flagged in
-/// [`FdDerivatives::coulomb_kink`].
+/// RNEA pass and one sweep of the bordered matrix `[M  τ − τ′]` (Goodnight's sweep operator:
+/// `∂q̈/∂τ = M⁻¹` and q̈ together, n³ multiply-adds over whole SIMD columns); then, since
+/// `ID(q, q̇, FD(q, q̇, τ)) = τ`, `∂q̈/∂x = −M⁻¹·∂τ/∂x` at q̈ for x = q, q̇, with the analytic
+/// ∂τ/∂x of [`rnea_derivatives`](crate::rnea_derivatives) (Carpentier & Mansard, RSS 2018,
+/// §IV), the two products by a register-blocked kernel. The dense kernels run at the SIMD
+/// width of the CPU (AVX2 with fused multiply-adds on x86-64, chosen at run time). O(n³) for
+/// M⁻¹ and the products with it, O(n²) otherwise. At a Coulomb kink (q̇_i = 0) the q̇
+/// derivatives are the one-sided values, flagged in [`FdDerivatives::coulomb_kink`].
 ///
 /// `q`, `qd`, `tau`: length `robot.dof()`. Afterwards [`DerivativesWorkspace::dtau_dq`] and
 /// [`DerivativesWorkspace::dtau_dqd`] hold the inverse-dynamics derivatives at q̈, and the
@@ -44,7 +43,8 @@ pub struct FdDerivatives<'w> {
 ///
 /// # Errors
 /// [`DynamicsError::Input`] (wrong lengths, NaN/∞, a workspace of another robot size) as
-/// [`rnea`](crate::rnea); [`DynamicsError::Linalg`] if M(q) is not positive definite.
+/// [`rnea`](crate::rnea); [`DynamicsError::Linalg`] ([`linalg::LinalgError::NotPositiveDefinite`]) if a pivot of
+/// M(q) is not positive.
 pub fn forward_dynamics_derivatives<'w>(
     robot: &Robot,
     ws: &'w mut DerivativesWorkspace,
@@ -60,7 +60,8 @@ pub fn forward_dynamics_derivatives<'w>(
 /// [`forward_dynamics_derivatives`] without the input checks.
 ///
 /// # Errors
-/// [`DynamicsError::Linalg`] if M(q) is not positive definite.
+/// [`DynamicsError::Linalg`] ([`linalg::LinalgError::NotPositiveDefinite`]) if a pivot of
+/// M(q) is not positive.
 pub fn forward_dynamics_derivatives_unchecked<'w>(
     robot: &Robot,
     ws: &'w mut DerivativesWorkspace,
@@ -94,20 +95,21 @@ fn compute(
     let zeros = std::mem::take(&mut ws.dynamics.zeros);
     crate::rnea::pass(robot, &mut ws.dynamics, qd, &zeros, opts, None);
     ws.dynamics.zeros = zeros;
-    let DerivativesWorkspace { dynamics, qdd, minv, chol, chol_inv_diag, .. } = ws;
+    let DerivativesWorkspace { dynamics, qdd, minv, inverse, .. } = ws;
     for ((a, &t), &b) in qdd[..n].iter_mut().zip(&tau[..n]).zip(&dynamics.tau[..n]) {
         *a = t - b;
     }
-    // M⁻¹ and q̈ = M⁻¹·(τ − τ′) from one Cholesky factor
-    spd_inverse_solve(dynamics.mass_matrix(), chol, chol_inv_diag, minv, qdd, n)?;
+    // M⁻¹ and q̈ = M⁻¹·(τ − τ′) in one sweep
+    inverse.sweep(&dynamics.mass[..n * n], &mut minv[..n * n], &mut qdd[..n])?;
     // ∂τ/∂q, ∂τ/∂q̇ at q̈ (same steps), then ∂q̈/∂x = −M⁻¹·∂τ/∂x
     let qdd = std::mem::take(&mut ws.qdd);
     derivatives_at_steps(robot, ws, qd, &qdd, opts);
     ws.qdd = qdd;
-    let DerivativesWorkspace { minv, minv_pad, dtau_dq, dtau_dqd, dqdd_dq, dqdd_dqd, .. } = ws;
-    neg_products(
-        &minv[..n * n],
-        minv_pad,
+    let DerivativesWorkspace { inverse, dtau_dq, dtau_dqd, dqdd_dq, dqdd_dqd, .. } = ws;
+    let (neg_minv, ld) = inverse.neg_inverse();
+    matmul2(
+        neg_minv,
+        ld,
         [&dtau_dq[..n * n], &dtau_dqd[..n * n]],
         [&mut dqdd_dq[..n * n], &mut dqdd_dqd[..n * n]],
         n,

@@ -1,33 +1,24 @@
-//! `X = −A·B` for the small dense products of
+//! `X = A·B` for the small dense products of
 //! [`forward_dynamics_derivatives`](crate::forward_dynamics_derivatives) (∂q̈/∂x = −M⁻¹·∂τ/∂x):
 //! a register-blocked kernel with fused multiply-adds at the SIMD width pulp detects at run
 //! time.
 
 use pulp::{Simd, WithSimd};
 
-/// `x = −a·b` and `y = −a·c` for column-major n × n `a`, `b`, `c`, `x`, `y` (leading dimension
-/// n), through `a_pad`, a copy of `a` with its columns padded with zeros to a multiple of the
-/// SIMD width (at least [`pad_len`]`(n)` long).
+/// `x = a·b` and `y = a·c`: `a` n × n column-major with leading dimension `ld` (a multiple of
+/// the SIMD width that [`SpdInverse::sweep`](crate::spd_inverse::SpdInverse::sweep) ran at,
+/// rows from n to `ld` zero), `b`, `c`, `x`, `y` n × n column-major.
 ///
 /// Blocks of 2 SIMD vectors of rows × 4 columns of the result are accumulated in 8 registers
 /// over the columns of `a` (per step: 2 loads of a's column, 4 broadcasts of b's entries, 8
-/// fused multiply-adds), then stored negated; the last rows by a masked store. 2n³
-/// multiply-adds in all.
-pub(crate) fn neg_products(a: &[f64], a_pad: &mut [f64], [b, c]: [&[f64]; 2], [x, y]: [&mut [f64]; 2], n: usize) {
-    pulp::Arch::new().dispatch(NegProducts { a, a_pad, b, c, x, y, n });
+/// fused multiply-adds), then stored; the last rows by a masked store. 2n³ multiply-adds.
+pub(crate) fn matmul2(a: &[f64], ld: usize, [b, c]: [&[f64]; 2], [x, y]: [&mut [f64]; 2], n: usize) {
+    pulp::Arch::new().dispatch(Matmul2 { a, ld, b, c, x, y, n });
 }
 
-/// Length of the padded copy of an n × n matrix that [`neg_products`] needs.
-pub(crate) const fn pad_len(n: usize) -> usize {
-    n.div_ceil(MAX_LANES) * MAX_LANES * n
-}
-
-/// Widest SIMD vector of f64 that pulp dispatches to (AVX-512).
-const MAX_LANES: usize = 8;
-
-struct NegProducts<'a> {
+struct Matmul2<'a> {
     a: &'a [f64],
-    a_pad: &'a mut [f64],
+    ld: usize,
     b: &'a [f64],
     c: &'a [f64],
     x: &'a mut [f64],
@@ -35,29 +26,21 @@ struct NegProducts<'a> {
     n: usize,
 }
 
-impl WithSimd for NegProducts<'_> {
+impl WithSimd for Matmul2<'_> {
     type Output = ();
 
     #[inline(always)]
     fn with_simd<S: Simd>(self, s: S) {
-        let Self { a, a_pad, b, c, x, y, n } = self;
-        let lanes = S::F64_LANES;
-        // padded leading dimension
-        let p = n.div_ceil(lanes) * lanes;
-        let a_pad = &mut a_pad[..p * n];
-        for k in 0..n {
-            let col = &mut a_pad[k * p..(k + 1) * p];
-            col[..n].copy_from_slice(&a[k * n..(k + 1) * n]);
-            col[n..].fill(0.0);
-        }
-        product(s, a_pad, p, b, x, n);
-        product(s, a_pad, p, c, y, n);
+        let Self { a, ld, b, c, x, y, n } = self;
+        debug_assert!(ld % S::F64_LANES == 0 && ld >= n);
+        matmul(s, &a[..ld * n], ld, b, x, n);
+        matmul(s, &a[..ld * n], ld, c, y, n);
     }
 }
 
-/// `x = −a·b`, `a` with leading dimension `p` (a multiple of the lane count, zero rows past n).
+/// `x = a·b`, `a` with leading dimension `p` (a multiple of the lane count, zero rows past n).
 #[inline(always)]
-fn product<S: Simd>(s: S, a: &[f64], p: usize, b: &[f64], x: &mut [f64], n: usize) {
+pub(crate) fn matmul<S: Simd>(s: S, a: &[f64], p: usize, b: &[f64], x: &mut [f64], n: usize) {
     let mut j0 = 0;
     while j0 + 4 <= n {
         columns::<S, 4>(s, a, p, b, x, n, j0);
@@ -71,7 +54,7 @@ fn product<S: Simd>(s: S, a: &[f64], p: usize, b: &[f64], x: &mut [f64], n: usiz
     }
 }
 
-/// Columns j0 .. j0 + NC of `x = −a·b`.
+/// Columns j0 .. j0 + NC of `x = a·b`.
 #[inline(always)]
 fn columns<S: Simd, const NC: usize>(s: S, a: &[f64], p: usize, b: &[f64], x: &mut [f64], n: usize, j0: usize) {
     let lanes = S::F64_LANES;
@@ -112,13 +95,12 @@ fn columns<S: Simd, const NC: usize>(s: S, a: &[f64], p: usize, b: &[f64], x: &m
     }
 }
 
-/// Stores −v into rows r0 .. r0 + lanes of the column `out`, those below its end dropped.
+/// Stores v into rows r0 .. r0 + lanes of the column `out`, those below its end dropped.
 #[inline(always)]
 fn store<S: Simd>(s: S, out: &mut [f64], r0: usize, lanes: usize, v: S::f64s) {
     if r0 >= out.len() {
         return;
     }
-    let v = s.neg_f64s(v);
     if r0 + lanes <= out.len() {
         S::as_mut_simd_f64s(&mut out[r0..r0 + lanes]).0[0] = v;
     } else {
