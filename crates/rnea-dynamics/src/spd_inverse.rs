@@ -75,7 +75,6 @@ impl WithSimd for Sweep<'_> {
         let p = n.div_ceil(S::F64_LANES) * S::F64_LANES;
         this.ld = p;
         let a = &mut this.swept[..p * (n + 1)];
-        let ck = &mut this.pivot_col[..p];
         // [M rhs], M mirrored from its lower triangle, padded with zero rows
         for c in 0..n {
             let col = &mut a[c * p..(c + 1) * p];
@@ -87,29 +86,16 @@ impl WithSimd for Sweep<'_> {
         }
         a[n * p..n * p + n].copy_from_slice(&rhs[..n]);
         a[n * p + n..].fill(0.0);
-        for k in 0..n {
-            let pivot = a[k * p + k];
-            if !(pivot.is_finite() && pivot > 0.0) {
-                return Err(linalg::LinalgError::NotPositiveDefinite { index: k, pivot }.into());
-            }
-            let d = 1.0 / pivot;
-            ck.copy_from_slice(&a[k * p..(k + 1) * p]);
-            let (ckv, _) = S::as_simd_f64s(ck);
-            for j in (0..=n).filter(|&j| j != k) {
-                let col = &mut a[j * p..(j + 1) * p];
-                let f = col[k] * d;
-                let nf = s.splat_f64s(-f);
-                let (cv, _) = S::as_mut_simd_f64s(col);
-                for (x, &y) in cv.iter_mut().zip(ckv) {
-                    *x = s.mul_add_f64s(y, nf, *x);
-                }
-                col[k] = f;
-            }
-            let col = &mut a[k * p..(k + 1) * p];
-            for (x, &y) in col.iter_mut().zip(ck.iter()) {
-                *x = y * d;
-            }
-            col[k] = -d;
+        match p / S::F64_LANES {
+            1 => steps::<S, 1>(s, a, p, n)?,
+            2 => steps::<S, 2>(s, a, p, n)?,
+            3 => steps::<S, 3>(s, a, p, n)?,
+            4 => steps::<S, 4>(s, a, p, n)?,
+            5 => steps::<S, 5>(s, a, p, n)?,
+            6 => steps::<S, 6>(s, a, p, n)?,
+            7 => steps::<S, 7>(s, a, p, n)?,
+            8 => steps::<S, 8>(s, a, p, n)?,
+            _ => steps_long(s, a, &mut this.pivot_col[..p], p, n)?,
         }
         // M⁻¹ from the lower triangle of −M⁻¹, mirrored (also in the padded copy)
         for c in 0..n {
@@ -123,4 +109,69 @@ impl WithSimd for Sweep<'_> {
         rhs[..n].copy_from_slice(&a[n * p..n * p + n]);
         Ok(())
     }
+}
+
+/// Checks the pivot of step k and returns 1 / pivot.
+#[inline(always)]
+fn pivot_inverse(a: &[f64], p: usize, k: usize) -> Result<f64, DynamicsError> {
+    let pivot = a[k * p + k];
+    if !(pivot.is_finite() && pivot > 0.0) {
+        return Err(linalg::LinalgError::NotPositiveDefinite { index: k, pivot }.into());
+    }
+    Ok(1.0 / pivot)
+}
+
+/// The n sweep steps on the n + 1 columns of `a` (leading dimension p = NV vectors): the
+/// pivot column held in NV registers, each other column updated by NV fused multiply-adds.
+#[inline(always)]
+fn steps<S: Simd, const NV: usize>(s: S, a: &mut [f64], p: usize, n: usize) -> Result<(), DynamicsError> {
+    for k in 0..n {
+        let d = pivot_inverse(a, p, k)?;
+        let mut ck = [s.splat_f64s(0.0); NV];
+        ck.copy_from_slice(&S::as_simd_f64s(&a[k * p..(k + 1) * p]).0[..NV]);
+        for j in (0..=n).filter(|&j| j != k) {
+            let col = &mut a[j * p..(j + 1) * p];
+            let f = col[k] * d;
+            let nf = s.splat_f64s(-f);
+            let cv = &mut S::as_mut_simd_f64s(col).0[..NV];
+            for i in 0..NV {
+                cv[i] = s.mul_add_f64s(ck[i], nf, cv[i]);
+            }
+            col[k] = f;
+        }
+        let dv = s.splat_f64s(d);
+        let col = &mut a[k * p..(k + 1) * p];
+        let (cv, _) = S::as_mut_simd_f64s(col);
+        for i in 0..NV {
+            cv[i] = s.mul_f64s(ck[i], dv);
+        }
+        col[k] = -d;
+    }
+    Ok(())
+}
+
+/// [`steps`] for columns longer than 8 vectors: the pivot column copied to `ck`.
+#[inline(always)]
+fn steps_long<S: Simd>(s: S, a: &mut [f64], ck: &mut [f64], p: usize, n: usize) -> Result<(), DynamicsError> {
+    for k in 0..n {
+        let d = pivot_inverse(a, p, k)?;
+        ck.copy_from_slice(&a[k * p..(k + 1) * p]);
+        let (ckv, _) = S::as_simd_f64s(ck);
+        for j in (0..=n).filter(|&j| j != k) {
+            let col = &mut a[j * p..(j + 1) * p];
+            let f = col[k] * d;
+            let nf = s.splat_f64s(-f);
+            let (cv, _) = S::as_mut_simd_f64s(col);
+            for (x, &y) in cv.iter_mut().zip(ckv) {
+                *x = s.mul_add_f64s(y, nf, *x);
+            }
+            col[k] = f;
+        }
+        let col = &mut a[k * p..(k + 1) * p];
+        for (x, &y) in col.iter_mut().zip(ck.iter()) {
+            *x = y * d;
+        }
+        col[k] = -d;
+    }
+    Ok(())
 }
