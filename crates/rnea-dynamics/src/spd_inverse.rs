@@ -121,33 +121,87 @@ fn pivot_inverse(a: &[f64], p: usize, k: usize) -> Result<f64, DynamicsError> {
     Ok(1.0 / pivot)
 }
 
-/// The n sweep steps on the n + 1 columns of `a` (leading dimension p = NV vectors): the
-/// pivot column held in NV registers, each other column updated by NV fused multiply-adds.
+/// The n sweep steps on the n + 1 columns of `a` (leading dimension p = NV vectors), two at
+/// a time: the two pivot columns held in registers, every other column loaded once per pair,
+/// updated by 2·NV fused multiply-adds (its entries k and k + 1 by scalar operations, in the
+/// order of two single steps) and stored once.
 #[inline(always)]
 fn steps<S: Simd, const NV: usize>(s: S, a: &mut [f64], p: usize, n: usize) -> Result<(), DynamicsError> {
-    for k in 0..n {
-        let d = pivot_inverse(a, p, k)?;
-        let mut ck = [s.splat_f64s(0.0); NV];
-        ck.copy_from_slice(&S::as_simd_f64s(&a[k * p..(k + 1) * p]).0[..NV]);
-        for j in (0..=n).filter(|&j| j != k) {
+    let mut k = 0;
+    while k + 1 < n {
+        let k1 = k + 1;
+        // step k on column k + 1 alone gives the second pivot column
+        let d0 = pivot_inverse(a, p, k)?;
+        let c0 = load::<S, NV>(s, a, p, k);
+        let c0_k1 = a[k * p + k1];
+        single::<S, NV>(s, a, p, k1, &c0, d0, k);
+        let d1 = pivot_inverse(a, p, k1)?;
+        let c1 = load::<S, NV>(s, a, p, k1);
+        let c1_k = a[k1 * p + k];
+        // column k: the end of step k, then step k + 1
+        finish::<S, NV>(s, a, p, k, &c0, d0);
+        single::<S, NV>(s, a, p, k, &c1, d1, k1);
+        // column k + 1: the end of step k + 1
+        finish::<S, NV>(s, a, p, k1, &c1, d1);
+        // the other columns: both steps at once
+        for j in (0..=n).filter(|&j| j != k && j != k1) {
             let col = &mut a[j * p..(j + 1) * p];
-            let f = col[k] * d;
-            let nf = s.splat_f64s(-f);
+            let f0 = col[k] * d0;
+            let g = c0_k1.mul_add(-f0, col[k1]);
+            let f1 = g * d1;
+            let row_k = c1_k.mul_add(-f1, f0);
+            let (nf0, nf1) = (s.splat_f64s(-f0), s.splat_f64s(-f1));
             let cv = &mut S::as_mut_simd_f64s(col).0[..NV];
             for i in 0..NV {
-                cv[i] = s.mul_add_f64s(ck[i], nf, cv[i]);
+                cv[i] = s.mul_add_f64s(c1[i], nf1, s.mul_add_f64s(c0[i], nf0, cv[i]));
             }
-            col[k] = f;
+            col[k] = row_k;
+            col[k1] = f1;
         }
-        let dv = s.splat_f64s(d);
-        let col = &mut a[k * p..(k + 1) * p];
-        let (cv, _) = S::as_mut_simd_f64s(col);
-        for i in 0..NV {
-            cv[i] = s.mul_f64s(ck[i], dv);
+        k += 2;
+    }
+    if k < n {
+        let d = pivot_inverse(a, p, k)?;
+        let c = load::<S, NV>(s, a, p, k);
+        for j in (0..=n).filter(|&j| j != k) {
+            single::<S, NV>(s, a, p, j, &c, d, k);
         }
-        col[k] = -d;
+        finish::<S, NV>(s, a, p, k, &c, d);
     }
     Ok(())
+}
+
+/// Column k of `a` as NV vectors.
+#[inline(always)]
+fn load<S: Simd, const NV: usize>(s: S, a: &[f64], p: usize, k: usize) -> [S::f64s; NV] {
+    let mut c = [s.splat_f64s(0.0); NV];
+    c.copy_from_slice(&S::as_simd_f64s(&a[k * p..(k + 1) * p]).0[..NV]);
+    c
+}
+
+/// Step k (pivot column `c`, 1 / pivot `d`) on column j ≠ k.
+#[inline(always)]
+fn single<S: Simd, const NV: usize>(s: S, a: &mut [f64], p: usize, j: usize, c: &[S::f64s; NV], d: f64, k: usize) {
+    let col = &mut a[j * p..(j + 1) * p];
+    let f = col[k] * d;
+    let nf = s.splat_f64s(-f);
+    let cv = &mut S::as_mut_simd_f64s(col).0[..NV];
+    for i in 0..NV {
+        cv[i] = s.mul_add_f64s(c[i], nf, cv[i]);
+    }
+    col[k] = f;
+}
+
+/// Step k on its own column: `a_k ← c / a_kk`, entry k `−1 / a_kk`.
+#[inline(always)]
+fn finish<S: Simd, const NV: usize>(s: S, a: &mut [f64], p: usize, k: usize, c: &[S::f64s; NV], d: f64) {
+    let dv = s.splat_f64s(d);
+    let col = &mut a[k * p..(k + 1) * p];
+    let cv = &mut S::as_mut_simd_f64s(col).0[..NV];
+    for i in 0..NV {
+        cv[i] = s.mul_f64s(c[i], dv);
+    }
+    col[k] = -d;
 }
 
 /// [`steps`] for columns longer than 8 vectors: the pivot column copied to `ck`.
