@@ -107,13 +107,7 @@ fn compute(
     ws.qdd = qdd;
     let DerivativesWorkspace { inverse, dtau_dq, dtau_dqd, dqdd_dq, dqdd_dqd, .. } = ws;
     let (neg_minv, ld) = inverse.neg_inverse();
-    matmul2(
-        neg_minv,
-        ld,
-        [&dtau_dq[..n * n], &dtau_dqd[..n * n]],
-        [&mut dqdd_dq[..n * n], &mut dqdd_dqd[..n * n]],
-        n,
-    );
+    matmul2(neg_minv, ld, [&dtau_dq[..n * n], &dtau_dqd[..n * n]], [&mut dqdd_dq[..n * n], &mut dqdd_dqd[..n * n]], n);
     Ok(())
 }
 

@@ -107,3 +107,48 @@ fn store<S: Simd>(s: S, out: &mut [f64], r0: usize, lanes: usize, v: S::f64s) {
         s.partial_store_f64s(&mut out[r0..], v);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use linalg::SplitMix64;
+
+    /// Every column tail (n mod 4) and row tail (n mod the width), at the dispatched width and
+    /// at one lane, against the plain triple loop.
+    #[test]
+    fn products_match_the_triple_loop() {
+        let mut rng = SplitMix64::new(5);
+        for n in 1usize..=19 {
+            let ld = n.div_ceil(8) * 8;
+            let mut a = vec![0.0; ld * n];
+            for c in 0..n {
+                for r in 0..n {
+                    a[c * ld + r] = rng.uniform(-1.0, 1.0);
+                }
+            }
+            let b: Vec<f64> = (0..n * n).map(|_| rng.uniform(-1.0, 1.0)).collect();
+            let c: Vec<f64> = (0..n * n).map(|_| rng.uniform(-1.0, 1.0)).collect();
+            for arch in [true, false] {
+                let (mut x, mut y) = (vec![f64::NAN; n * n], vec![f64::NAN; n * n]);
+                let op = Matmul2 { a: &a, ld, b: &b, c: &c, x: &mut x, y: &mut y, n };
+                if arch {
+                    pulp::Arch::new().dispatch(op);
+                } else {
+                    op.with_simd(pulp::Scalar::new());
+                }
+                for (rhs, out) in [(&b, &x), (&c, &y)] {
+                    for j in 0..n {
+                        for i in 0..n {
+                            let want: f64 = (0..n).map(|k| a[k * ld + i] * rhs[j * n + k]).sum();
+                            let got = out[j * n + i];
+                            assert!(
+                                (got - want).abs() < 1e-13 * n as f64,
+                                "n = {n}, arch {arch}: [{i},{j}] {got} vs {want}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+}

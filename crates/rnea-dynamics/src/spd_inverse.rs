@@ -229,3 +229,110 @@ fn steps_long<S: Simd>(s: S, a: &mut [f64], ck: &mut [f64], p: usize, n: usize) 
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use linalg::{DenseBackend, LinalgError, MatRef, NativeBackend, SplitMix64};
+
+    /// A random SPD n × n matrix (column-major) with condition number up to ~1e3.
+    fn spd(n: usize, rng: &mut SplitMix64) -> Vec<f64> {
+        let g: Vec<f64> = (0..n * n).map(|_| rng.uniform(-1.0, 1.0)).collect();
+        let mut m = vec![0.0; n * n];
+        for c in 0..n {
+            for r in 0..n {
+                m[c * n + r] = (0..n).map(|k| g[k * n + r] * g[k * n + c]).sum::<f64>();
+            }
+            m[c * n + c] += 0.01 + rng.unit();
+        }
+        m
+    }
+
+    fn run(
+        s: impl FnOnce(Sweep<'_>) -> Result<(), DynamicsError>,
+        m: &[f64],
+        n: usize,
+    ) -> (Vec<f64>, Vec<f64>, SpdInverse) {
+        let mut inv = vec![f64::NAN; n * n];
+        let mut x: Vec<f64> = (0..n).map(|i| 1.0 + i as f64).collect();
+        let mut this = SpdInverse::new(n);
+        s(Sweep { this: &mut this, m, inv: &mut inv, rhs: &mut x }).expect("SPD");
+        (inv, x, this)
+    }
+
+    /// Every column length (1 to 8 SIMD vectors, the long path past 32 rows), odd and even
+    /// n (the last single step), at the dispatched width and at one lane: M⁻¹·M = I,
+    /// exactly symmetric, the border is the Cholesky solve, the padded copy is −M⁻¹.
+    #[test]
+    fn inverse_and_solve_at_every_size_and_width() {
+        let mut rng = SplitMix64::new(13);
+        for n in 1..=41 {
+            let m = spd(n, &mut rng);
+            let arch = run(|op| pulp::Arch::new().dispatch(op), &m, n);
+            let one = run(|op| op.with_simd(pulp::Scalar::new()), &m, n);
+            for (inv, x, this) in [&arch, &one] {
+                for c in 0..n {
+                    for r in 0..n {
+                        let e: f64 = (0..n).map(|k| inv[k * n + r] * m[c * n + k]).sum();
+                        let want = if r == c { 1.0 } else { 0.0 };
+                        assert!((e - want).abs() < 1e-11, "n = {n}: (M⁻¹·M)[{r},{c}] = {e}");
+                        assert_eq!(inv[c * n + r], inv[r * n + c], "n = {n}: symmetric");
+                    }
+                }
+                let mut b: Vec<f64> = (0..n).map(|i| 1.0 + i as f64).collect();
+                let mut chol = NativeBackend::with_capacity(n);
+                chol.cholesky(MatRef::from_column_major_slice(&m, n, n)).unwrap();
+                chol.cholesky_solve_in_place(&mut b).unwrap();
+                let scale = b.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                for i in 0..n {
+                    assert!((x[i] - b[i]).abs() < 1e-11 * scale, "n = {n}: x[{i}] {} vs {}", x[i], b[i]);
+                }
+                let (neg, ld) = this.neg_inverse();
+                assert!(ld >= n);
+                for c in 0..n {
+                    for r in 0..ld {
+                        let want = if r < n { -inv[c * n + r] } else { 0.0 };
+                        assert_eq!(neg[c * ld + r], want, "n = {n}: padded −M⁻¹[{r},{c}]");
+                    }
+                }
+            }
+            // both widths agree to rounding
+            for (a, b) in arch.0.iter().zip(&one.0) {
+                assert!((a - b).abs() < 1e-12 * (1.0 + b.abs()), "n = {n}: widths {a} vs {b}");
+            }
+        }
+    }
+
+    /// A matrix that is not positive definite fails at the pivot and with the value the
+    /// Cholesky factorisation reports; NaN fails too.
+    #[test]
+    fn not_positive_definite_is_the_cholesky_pivot() {
+        let mut rng = SplitMix64::new(7);
+        for n in [3, 6, 11, 20] {
+            for bad in [0, n / 2, n - 1] {
+                let mut m = spd(n, &mut rng);
+                // a pivot of the Schur complement goes negative at `bad`
+                m[bad * n + bad] -= 1e3;
+                let mut chol = NativeBackend::with_capacity(n);
+                let want = chol.cholesky(MatRef::from_column_major_slice(&m, n, n)).unwrap_err();
+                let mut this = SpdInverse::new(n);
+                let (mut inv, mut x) = (vec![0.0; n * n], vec![0.0; n]);
+                let got = this.sweep(&m, &mut inv, &mut x).unwrap_err();
+                let (
+                    DynamicsError::Linalg(LinalgError::NotPositiveDefinite { index: i, pivot: p }),
+                    LinalgError::NotPositiveDefinite { index: wi, pivot: wp },
+                ) = (&got, &want)
+                else {
+                    panic!("n = {n}: {got:?} vs {want:?}");
+                };
+                assert_eq!(i, wi, "n = {n}, bad = {bad}");
+                assert!((p - wp).abs() < 1e-9 * wp.abs(), "n = {n}: pivot {p} vs {wp}");
+            }
+            let mut m = spd(n, &mut rng);
+            m[n + 1] = f64::NAN;
+            let mut this = SpdInverse::new(n);
+            let (mut inv, mut x) = (vec![0.0; n * n], vec![0.0; n]);
+            assert!(this.sweep(&m, &mut inv, &mut x).is_err(), "n = {n}: NaN");
+        }
+    }
+}
