@@ -266,6 +266,50 @@ fn forward_dynamics_derivatives_are_central_differences_of_forward_dynamics() {
     }
 }
 
+/// The dense part of the forward derivatives (the sweep for M⁻¹ and q̈, the SIMD products)
+/// against the textbook path to 1e-12: M⁻¹ column by column from Cholesky solves of e_j
+/// (faer / the native backend), q̈ by a Cholesky solve, −M⁻¹·∂τ/∂x by plain sums, with the
+/// workspace's own ∂τ/∂x at that q̈. The Pinocchio comparison robots (planar20: the
+/// products' row and column tails at n = 20) and the random robots.
+#[test]
+fn forward_dynamics_derivatives_equal_cholesky_solves_and_plain_products() {
+    let mut robots: Vec<(Robot, String)> = ["puma560", "panda", "planar20"]
+        .iter()
+        .map(|name| (Robot::builtin(name).unwrap(), (*name).to_string()))
+        .collect();
+    robots.extend(random_robots());
+    for (k, (r, label)) in robots.iter().enumerate() {
+        let n = r.dof();
+        let (q, qd, tau) = state(r, 300 + k as u64);
+        let mut ws = DerivativesWorkspace::new(r);
+        let mut dw = DynamicsWorkspace::new(r);
+        for opts in OPTIONS {
+            let d = forward_dynamics_derivatives(r, &mut ws, &q, &qd, &tau, opts).unwrap();
+            let (dq, dqd, dtau, qdd) = (owned(d.dqdd_dq), owned(d.dqdd_dqd), owned(d.dqdd_dtau), d.qdd.to_vec());
+            let (tq, tqd) = (owned(ws.dtau_dq()), owned(ws.dtau_dqd()));
+            let mut chol = AutoBackend::with_capacity(n);
+            chol.cholesky(crba(r, &mut dw, &q, opts.motors).unwrap()).unwrap();
+            let mut minv = Mat::zeros(n, n);
+            for j in 0..n {
+                let mut e: Vec<f64> = (0..n).map(|i| f64::from(u8::from(i == j))).collect();
+                chol.cholesky_solve_in_place(&mut e).unwrap();
+                for i in 0..n {
+                    minv[(i, j)] = e[i];
+                }
+            }
+            assert!(rel_max(&dtau, &minv) < 1e-12, "{label} {opts:?}: M⁻¹ {:e}", rel_max(&dtau, &minv));
+            let want = fd(r, &q, &qd, &tau, opts);
+            let scale = want.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+            let e = qdd.iter().zip(&want).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            assert!(e < 1e-12 * scale, "{label} {opts:?}: qdd {e:e}");
+            for (got, t, what) in [(&dq, &tq, "dqdd/dq"), (&dqd, &tqd, "dqdd/dqd")] {
+                let want = Mat::from_fn(n, n, |i, j| -(0..n).map(|l| minv[(i, l)] * t[(l, j)]).sum::<f64>());
+                assert!(rel_max(got, &want) < 1e-12, "{label} {opts:?}: {what} {:e}", rel_max(got, &want));
+            }
+        }
+    }
+}
+
 #[test]
 fn without_friction_the_velocity_derivative_vanishes_at_rest() {
     for (k, (r, label)) in random_robots().iter().enumerate() {
