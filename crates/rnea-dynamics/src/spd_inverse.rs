@@ -17,7 +17,7 @@ pub(crate) struct SpdInverse {
     /// Padded leading dimension of `swept` after the last sweep (a multiple of the SIMD width
     /// it ran at, ≥ n).
     ld: usize,
-    /// −M⁻¹ (columns 0..n) and M⁻¹·b (column n), column-major with leading dimension `ld`, the
+    /// −M⁻¹ (columns 0..n, symmetric to rounding) and M⁻¹·b (column n), column-major with leading dimension `ld`, the
     /// rows from n to `ld` zero.
     swept: Vec<f64>,
     /// Column k before step k.
@@ -31,8 +31,9 @@ impl SpdInverse {
         Self { n, ld: n, swept: vec![0.0; ld * (n + 1)], pivot_col: vec![0.0; ld] }
     }
 
-    /// M⁻¹ of the symmetric positive definite `m` (n × n column-major, lower triangle read)
-    /// into `inv` (n × n column-major, exactly symmetric), and `rhs ← M⁻¹·rhs` (length n).
+    /// M⁻¹ of the symmetric positive definite `m` (n × n column-major, both triangles, as the
+    /// CRBA writes them) into `inv` (n × n column-major, its lower triangle mirrored: exactly
+    /// symmetric), and `rhs ← M⁻¹·rhs` (length n).
     ///
     /// The sweep operator (Goodnight 1979, *The American Statistician* 33(3)) on the bordered
     /// matrix `[M rhs]`: step k replaces column j ≠ k by `a_j − a_k·(a_kj / a_kk)` with entry k
@@ -41,8 +42,8 @@ impl SpdInverse {
     /// pivot of the Cholesky factorisation (L_kk²), so M is positive definite exactly when
     /// every pivot is positive. n³ multiply-adds, each step n + 1 independent updates of whole
     /// padded columns: no short loops, no dependency chain, fused multiply-adds at the SIMD
-    /// width of pulp's run-time dispatch (AVX2 on x86-64). −M⁻¹ stays in the workspace, padded,
-    /// for [`matmul`](crate::matmul::matmul).
+    /// width of pulp's run-time dispatch (AVX2 on x86-64). −M⁻¹ as swept (symmetric to
+    /// rounding) stays in the workspace, padded, for [`matmul`](crate::matmul::matmul).
     ///
     /// # Errors
     /// [`DynamicsError::Linalg`] ([`linalg::LinalgError::NotPositiveDefinite`]) at the first
@@ -75,13 +76,10 @@ impl WithSimd for Sweep<'_> {
         let p = n.div_ceil(S::F64_LANES) * S::F64_LANES;
         this.ld = p;
         let a = &mut this.swept[..p * (n + 1)];
-        // [M rhs], M mirrored from its lower triangle, padded with zero rows
+        // [M rhs], padded with zero rows
         for c in 0..n {
             let col = &mut a[c * p..(c + 1) * p];
-            for r in 0..c {
-                col[r] = m[r * n + c];
-            }
-            col[c..n].copy_from_slice(&m[c * n + c..(c + 1) * n]);
+            col[..n].copy_from_slice(&m[c * n..(c + 1) * n]);
             col[n..].fill(0.0);
         }
         a[n * p..n * p + n].copy_from_slice(&rhs[..n]);
@@ -97,13 +95,12 @@ impl WithSimd for Sweep<'_> {
             8 => steps::<S, 8>(s, a, p, n)?,
             _ => steps_long(s, a, &mut this.pivot_col[..p], p, n)?,
         }
-        // M⁻¹ from the lower triangle of −M⁻¹, mirrored (also in the padded copy)
+        // M⁻¹ from the lower triangle of −M⁻¹, mirrored
         for c in 0..n {
             for r in c..n {
-                let v = a[c * p + r];
-                a[r * p + c] = v;
-                inv[c * n + r] = -v;
-                inv[r * n + c] = -v;
+                let v = -a[c * p + r];
+                inv[c * n + r] = v;
+                inv[r * n + c] = v;
             }
         }
         rhs[..n].copy_from_slice(&a[n * p..n * p + n]);
@@ -144,7 +141,7 @@ fn steps<S: Simd, const NV: usize>(s: S, a: &mut [f64], p: usize, n: usize) -> R
         // column k + 1: the end of step k + 1
         finish::<S, NV>(s, a, p, k1, &c1, d1);
         // the other columns: both steps at once
-        for j in (0..=n).filter(|&j| j != k && j != k1) {
+        for j in (0..k).chain(k + 2..=n) {
             let col = &mut a[j * p..(j + 1) * p];
             let f0 = col[k] * d0;
             let g = c0_k1.mul_add(-f0, col[k1]);
@@ -289,10 +286,15 @@ mod tests {
                 }
                 let (neg, ld) = this.neg_inverse();
                 assert!(ld >= n);
+                let big = inv.iter().fold(0.0f64, |a, v| a.max(v.abs()));
                 for c in 0..n {
                     for r in 0..ld {
-                        let want = if r < n { -inv[c * n + r] } else { 0.0 };
-                        assert_eq!(neg[c * ld + r], want, "n = {n}: padded −M⁻¹[{r},{c}]");
+                        let (got, want) = (neg[c * ld + r], if r < n { -inv[c * n + r] } else { 0.0 });
+                        if r >= n || r >= c {
+                            assert_eq!(got, want, "n = {n}: padded −M⁻¹[{r},{c}]");
+                        } else {
+                            assert!((got - want).abs() < 1e-13 * big, "n = {n}: padded −M⁻¹[{r},{c}]");
+                        }
                     }
                 }
             }
