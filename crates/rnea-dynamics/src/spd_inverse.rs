@@ -42,7 +42,7 @@ impl SpdInverse {
     /// pivot of the Cholesky factorisation (L_kk²), so M is positive definite exactly when
     /// every pivot is positive. n³ multiply-adds, each step n + 1 independent updates of whole
     /// padded columns: no short loops, no dependency chain, fused multiply-adds at the SIMD
-    /// width of pulp's run-time dispatch (AVX2 on x86-64). −M⁻¹ as swept (symmetric to
+    /// width of pulp's run-time dispatch (AVX-512 or AVX2 + FMA on x86-64). −M⁻¹ as swept (symmetric to
     /// rounding) stays in the workspace, padded, for [`matmul`](crate::matmul::matmul).
     ///
     /// # Errors
