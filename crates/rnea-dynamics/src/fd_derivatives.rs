@@ -33,7 +33,7 @@ pub struct FdDerivatives<'w> {
 /// `ID(q, q̇, FD(q, q̇, τ)) = τ`, `∂q̈/∂x = −M⁻¹·∂τ/∂x` at q̈ for x = q, q̇, with the analytic
 /// ∂τ/∂x of [`rnea_derivatives`](crate::rnea_derivatives) (Carpentier & Mansard, RSS 2018,
 /// §IV), the two products by a register-blocked kernel. The dense kernels run at the SIMD
-/// width of the CPU (AVX2 with fused multiply-adds on x86-64, chosen at run time). O(n³) for
+/// width of the CPU (AVX-512 or AVX2 with fused multiply-adds on x86-64, chosen at run time). O(n³) for
 /// M⁻¹ and the products with it, O(n²) otherwise. At a Coulomb kink (q̇_i = 0) the q̇
 /// derivatives are the one-sided values, flagged in [`FdDerivatives::coulomb_kink`].
 ///
