@@ -67,6 +67,17 @@ pub enum BatchError {
         /// The scalar kernel's error.
         source: AlgorithmError,
     },
+    /// One row's result is not finite although its inputs are (they overflow the arithmetic,
+    /// e.g. q̇ = 1e200): a NaN/∞ is never handed back as a result.
+    #[error("row {row}: the result is not finite (entry {index} is {value}): the inputs overflow")]
+    NonFinite {
+        /// 0-based row index.
+        row: usize,
+        /// The entry within the row's result.
+        index: usize,
+        /// Its value (NaN or ±∞).
+        value: f64,
+    },
     /// One row's IK target is invalid (not finite, not a rotation, an empty mask).
     #[error("row {row}: {source}")]
     Target {
@@ -86,7 +97,10 @@ impl BatchError {
     #[must_use]
     pub fn row(&self) -> Option<usize> {
         match self {
-            Self::Input { row, .. } | Self::Algorithm { row, .. } | Self::Target { row, .. } => Some(*row),
+            Self::Input { row, .. }
+            | Self::Algorithm { row, .. }
+            | Self::Target { row, .. }
+            | Self::NonFinite { row, .. } => Some(*row),
             _ => None,
         }
     }
@@ -94,7 +108,11 @@ impl BatchError {
     /// The same error with its row moved by `offset` (a chunk's first row in a stream).
     #[must_use]
     pub(crate) fn offset_row(mut self, offset: usize) -> Self {
-        if let Self::Input { row, .. } | Self::Algorithm { row, .. } | Self::Target { row, .. } = &mut self {
+        if let Self::Input { row, .. }
+        | Self::Algorithm { row, .. }
+        | Self::Target { row, .. }
+        | Self::NonFinite { row, .. } = &mut self
+        {
             *row += offset;
         }
         self

@@ -26,7 +26,8 @@
 //! chunks and, with the default feature `parallel`, runs them on rayon's global thread pool
 //! (its size is the caller's: `rayon::ThreadPoolBuilder::build_global`, or `install` in a
 //! local pool), one workspace per task, none per configuration. Every error about a row
-//! names it ([`BatchError`]).
+//! names it ([`BatchError`]); so does a result that is not finite although its inputs are
+//! (they overflow: [`BatchError::NonFinite`]), checked while the chunk is in cache.
 //!
 //! # SIMD across configurations
 //! [`fk`], [`fk_jacobian`], [`rnea`], [`rnea_rigid`], [`gravity`], [`bias`],

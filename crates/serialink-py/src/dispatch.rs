@@ -13,7 +13,7 @@ pub(crate) struct Model {
     batch: BatchModel,
 }
 
-/// Values per task of the parallel passes over an output (zero fill, finite check): 32 Ki
+/// Values per task of the parallel zero fill of an output: 32 Ki
 /// values, 256 KiB, large enough that a task costs far more than its scheduling.
 const PAR_CHUNK: usize = 1 << 15;
 
@@ -28,31 +28,6 @@ pub(crate) fn zeroed(len: usize) -> Vec<f64> {
     let mut v = Vec::with_capacity(len);
     rayon::iter::repeat_n(0.0, len).with_min_len(PAR_CHUNK).collect_into_vec(&mut v);
     v
-}
-
-/// Whether every value of `chunk` is finite, without an early exit, so that it vectorises.
-fn all_finite(chunk: &[f64]) -> bool {
-    chunk.iter().fold(true, |ok, x| ok & x.is_finite())
-}
-
-/// The first non-finite entry of a batch's output (`width` values per row), as an error
-/// naming its row. The scan runs in parallel chunks of [`PAR_CHUNK`] values; only a failing
-/// output is searched for its first entry.
-fn check_finite_rows(out: &[f64], width: usize) -> Result<(), String> {
-    use rayon::prelude::*;
-    let ok = if out.len() < PAR_CHUNK { all_finite(out) } else { out.par_chunks(PAR_CHUNK).all(all_finite) };
-    if ok {
-        return Ok(());
-    }
-    match out.iter().position(|x| !x.is_finite()) {
-        None => Ok(()),
-        Some(k) => Err(format!(
-            "row {}: the result is not finite (entry {} is {}): the inputs overflow",
-            k / width,
-            k % width,
-            out[k]
-        )),
-    }
 }
 
 impl Model {
@@ -103,7 +78,8 @@ impl Model {
             }
             Quantity::ForwardDynamics(_) => return eval_rows(robot, quantity, inputs, rows, true, out),
         }
-        check_finite_rows(out, quantity.width(n))
+        // the batch kernels check every result they write (`BatchError::NonFinite`)
+        Ok(())
     }
 
     /// One IK solve per row of `targets` (N × 16), from `q0` (one start of n values when

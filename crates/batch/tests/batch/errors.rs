@@ -80,3 +80,23 @@ fn wrong_sizes_are_typed_errors() {
     assert!(matches!(e, BatchError::Length { what: "mass", expected: 144, .. }), "{e:?}");
     assert!(BatchModel::builtin("no-such-robot").is_err());
 }
+
+#[test]
+fn a_result_that_overflows_is_an_error_naming_its_row() {
+    // finite inputs whose torques overflow: q̇ = 1e200 squares past f64::MAX
+    for lanes in [batch::Lanes::Auto, batch::Lanes::One, batch::Lanes::PerRow] {
+        let m = puma().with_lanes(lanes);
+        let n = m.dof();
+        let rows = 150;
+        let mut s = states(m.robot(), rows, 2);
+        s.qd[(rows - 11) * n + 1] = 1e200;
+        s.qd[(rows - 3) * n + 1] = 1e200;
+        let mut out = vec![0.0; rows * n];
+        let e = batch::rnea(&m, &s.q, &s.qd, &s.qdd, &mut out).unwrap_err();
+        assert!(matches!(e, BatchError::NonFinite { row, .. } if row == rows - 11), "{lanes:?}: {e:?}");
+        assert!(e.to_string().starts_with(&format!("row {}: the result is not finite (entry ", rows - 11)), "{e}");
+        assert!(e.to_string().ends_with("): the inputs overflow"), "{e}");
+        let e = batch::forward_dynamics(&m, &s.q, &s.qd, &s.tau, &mut out).unwrap_err();
+        assert_eq!(e.row(), Some(rows - 11), "{lanes:?}: {e}");
+    }
+}
