@@ -14,9 +14,9 @@ use rnea_dynamics::{DynamicsError, Motors, RneaOptions};
 
 use crate::BatchError;
 use crate::drive::CHUNK_ROWS;
-use crate::lanes::{Lanes, M3, V, V3, check_rows, dispatch, first_bad_row, from_soa, padded};
+use crate::lanes::{Lanes, M3, V, V3, check_rows, dh_soa, dispatch, first_bad_row, from_soa, lane_count, padded};
 use crate::spatial_lanes::{
-    Body, Consts, Step, Sym, SymBody, div, dot, link_bodies, m_add, m_mul_skew, m_sub, m_t, outer, skew, skew_mul,
+    Body, Consts, Step, Sym, SymBody, dot, link_bodies, m_add, m_mul_skew, m_sub, m_t, outer, skew, skew_mul,
 };
 
 /// What the kernel needs of one joint and its link, computed once (the scalar `AbaJoint`).
@@ -76,8 +76,6 @@ pub(crate) struct AbaLanes {
     u: Vec<f64>,
     /// q̈, n × CHUNK_ROWS.
     qdd: Vec<f64>,
-    /// The division's scratch (2·CHUNK_ROWS).
-    scratch: Vec<f64>,
 }
 
 impl AbaLanes {
@@ -129,7 +127,6 @@ impl AbaLanes {
             dd: z(n),
             u: z(n),
             qdd: z(n),
-            scratch: z(2),
         }
     }
 
@@ -157,16 +154,15 @@ impl AbaLanes {
             check_rows("qd", qd, n, first_row),
             check_rows("tau", tau, n, first_row),
         ])?;
-        let lane_count = if lanes == Lanes::One { 1 } else { dispatch(lanes, crate::fk_lanes::LaneCount) };
+        let lane_count = lane_count(lanes);
         let pad = padded(rows, lane_count);
         let friction = self.opts.friction;
+        dh_soa(robot, q, rows, pad, &mut self.theta, &mut self.d);
         for (i, j) in robot.joints().iter().enumerate() {
             let (viscous, coulomb) = (j.viscous_link_side(), j.coulomb_link_side());
             for r in 0..pad {
                 let k = i * CHUNK_ROWS + r;
-                let (qi, vi, ti) =
-                    if r < rows { (q[r * n + i], qd[r * n + i], tau[r * n + i]) } else { (0.0, 0.0, 0.0) };
-                (self.theta[k], self.d[k]) = j.dh_variables(qi);
+                let (vi, ti) = if r < rows { (qd[r * n + i], tau[r * n + i]) } else { (0.0, 0.0) };
                 self.qd[k] = vi;
                 self.tau[k] = if friction {
                     // `Joint::friction` branch-free (random signs would defeat the branch
@@ -314,7 +310,7 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut AbaLanes, g: usize, gravi
         if i == 0 {
             break;
         }
-        let dinv = div(s, one, di, &mut ws.scratch);
+        let dinv = one / di;
         let ut_s = ut.scale(dinv);
         let ub_s = ub.scale(dinv);
         let a = m_sub(&a, &outer(ut, ut_s));
@@ -357,7 +353,7 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut AbaLanes, g: usize, gravi
         let mut l = to_child(&st, a_lin + a_ang.cross(st.r)) + V3::load(s, &ws.c, 6 * i + 3, g);
         let (ut, ub) = (V3::load(s, &ws.u6, 6 * i, g), V3::load(s, &ws.u6, 6 * i + 3, g));
         let num = V::load(s, &ws.u, i, g) - dot(ut, w) - dot(ub, l);
-        let qdd_i = div(s, num, V::load(s, &ws.dd, i, g), &mut ws.scratch);
+        let qdd_i = num / V::load(s, &ws.dd, i, g);
         if j.revolute {
             w = V3::new(w.x, w.y, w.z + qdd_i);
         } else {

@@ -15,7 +15,7 @@ use pulp::{Simd, WithSimd};
 use rnea_dynamics::{BASE_FRAME_FROM, Motors};
 
 use crate::drive::CHUNK_ROWS;
-use crate::lanes::{Lanes, V, V3, all_finite, check_rows, dh_soa, dispatch, padded, sin_cos_soa};
+use crate::lanes::{Lanes, V, V3, all_finite, check_rows, dh_soa, dispatch, lane_count, padded, sin_cos_soa};
 use crate::spatial_lanes::{Body, Consts, Step, SymBody, link_bodies, rotor_axis, rotor_coupled};
 
 /// Whether the SIMD kernel covers `robot`: chains shorter than [`BASE_FRAME_FROM`].
@@ -92,7 +92,7 @@ impl CrbaLanes {
     ) -> Result<(), crate::BatchError> {
         let n = self.n;
         let rows = q.len() / n;
-        let lane_count = if lanes == Lanes::One { 1 } else { dispatch(lanes, crate::fk_lanes::LaneCount) };
+        let lane_count = lane_count(lanes);
         let pad = padded(rows, lane_count);
         let modified = robot.convention() == Convention::Modified;
         if !dispatch(lanes, CrbaOp { robot, ws: self, q, rows, pad, groups: pad / lane_count, modified }) {

@@ -8,7 +8,7 @@ use linalg::DAffine3;
 use pulp::{Simd, WithSimd};
 
 use crate::drive::CHUNK_ROWS;
-use crate::lanes::{Lanes, M3, V, V3, all_finite, check_rows, dh_soa, dispatch, padded, sin_cos_soa};
+use crate::lanes::{Lanes, M3, V, V3, all_finite, check_rows, dh_soa, dispatch, lane_count, padded, sin_cos_soa};
 
 /// SoA values of a pose: rows 0–2 of the 4 × 4 transform, row-major (the last row is
 /// constant).
@@ -50,10 +50,7 @@ impl FkLanes {
         let n = self.n;
         let rows = q.len() / n;
         let want_jac = jac.is_some();
-        let lane_count = match lanes {
-            Lanes::One => 1,
-            _ => dispatch(lanes, LaneCount),
-        };
+        let lane_count = lane_count(lanes);
         let groups = padded(rows, lane_count) / lane_count;
         if !dispatch(lanes, FkOp { robot, ws: self, q, rows, pad: groups * lane_count, groups, want_jac }) {
             // a NaN/∞ in q: name the first bad value's row
@@ -75,17 +72,6 @@ impl FkLanes {
             }
         }
         Ok(())
-    }
-}
-
-/// The lane count of the dispatched width.
-pub(crate) struct LaneCount;
-
-impl WithSimd for LaneCount {
-    type Output = usize;
-    #[inline(always)]
-    fn with_simd<S: Simd>(self, _: S) -> usize {
-        V::<S>::LANES
     }
 }
 

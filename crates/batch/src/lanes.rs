@@ -13,7 +13,7 @@
 //! `Scalar` does not), so the results match the scalar kernels' to rounding, not bit for bit
 //! (the tests allow 1e-14 relative).
 
-use std::ops::{Add, AddAssign, Mul, Neg, Sub};
+use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub};
 
 use pulp::Simd;
 
@@ -88,6 +88,14 @@ impl<S: Simd> Mul for V<S> {
     #[inline(always)]
     fn mul(self, o: Self) -> Self {
         Self { s: self.s, v: self.s.mul_f64s(self.v, o.v) }
+    }
+}
+
+impl<S: Simd> Div for V<S> {
+    type Output = Self;
+    #[inline(always)]
+    fn div(self, o: Self) -> Self {
+        Self { s: self.s, v: self.s.div_f64s(self.v, o.v) }
     }
 }
 
@@ -215,6 +223,19 @@ pub enum Lanes {
     One,
     /// No SIMD kernel: every row through the scalar crates' kernels (the reference path).
     PerRow,
+}
+
+/// The lane count of the width `lanes` selects.
+pub(crate) fn lane_count(lanes: Lanes) -> usize {
+    struct Count;
+    impl pulp::WithSimd for Count {
+        type Output = usize;
+        #[inline(always)]
+        fn with_simd<S: Simd>(self, _: S) -> usize {
+            V::<S>::LANES
+        }
+    }
+    dispatch(lanes, Count)
 }
 
 /// Runs `op` at the width `lanes` selects.

@@ -4,74 +4,23 @@
 //! friction, reflected rotor inertia, rotor masses and the spin terms of Siciliano's full
 //! rotor model: every robot and every option of the scalar kernel.
 
-use dh_model::{Convention, Robot, RotorModel};
-use linalg::{DMat3, DVec3};
+use dh_model::{Convention, Robot};
+use linalg::DVec3;
 use pulp::{Simd, WithSimd};
 use rnea_dynamics::{Motors, RneaOptions};
 
 use crate::drive::CHUNK_ROWS;
-use crate::lanes::{Lanes, M3, V, V3, all_finite, check_rows, dh_soa, dispatch, first_bad_row, padded, to_soa};
+use crate::lanes::{
+    Lanes, M3, V, V3, all_finite, check_rows, dh_soa, dispatch, first_bad_row, lane_count, padded, to_soa,
+};
+use crate::spatial_lanes::{Body, dot, link_bodies, rotor_axis, rotor_coupled};
 
-/// Mass properties of link i about the origin of {i} (the scalar kernel's `Body`).
-#[derive(Debug, Clone, Copy)]
-struct Body {
-    m: f64,
-    h: DVec3,
-    i_o: DMat3,
-}
-
-impl Body {
-    fn from_com(m: f64, c: DVec3, i_c: DMat3) -> Self {
-        let outer = DMat3::from_cols(c * c.x, c * c.y, c * c.z);
-        Self { m, h: c * m, i_o: i_c + (DMat3::from_diagonal(DVec3::splat(c.dot(c))) - outer) * m }
-    }
-
-    fn add(&self, o: &Self) -> Self {
-        Self { m: self.m + o.m, h: self.h + o.h, i_o: self.i_o + o.i_o }
-    }
-}
-
-/// Rotor i of Siciliano's full rotor model, coupled to link i−1 (it has a rotor inertia):
-/// its axis in frame {i−1} and G_i·Jm_i.
+/// Rotor i + 1 of Siciliano's full rotor model on link i ([`rotor_coupled`]): its axis in
+/// frame {i} and G·Jm.
 #[derive(Debug, Clone, Copy)]
 struct Spin {
     axis: DVec3,
     gj: f64,
-}
-
-/// The spin of rotor i (`None` for i = 0, another rotor model, no rotor inertia, or
-/// `Motors::None`), as `rnea_dynamics`' workspace defines it.
-fn spin(robot: &Robot, motors: Motors, i: usize) -> Option<Spin> {
-    let j = &robot.joints()[i];
-    let d = j.drive();
-    let coupled = motors == Motors::Model && robot.rotor_model() == RotorModel::Full && i > 0 && d.motor_inertia > 0.0;
-    let axis = if robot.convention() == Convention::Modified {
-        DVec3::new(0.0, -j.sin_alpha(), j.cos_alpha())
-    } else {
-        DVec3::Z
-    };
-    coupled.then_some(Spin { axis, gj: d.gear_ratio * d.motor_inertia })
-}
-
-/// The bodies of the links: rigid, or with the rotors as point masses on link i−1 (at the
-/// origin of {i−1} in standard DH, at (a_{i−1}, 0, 0) in modified DH), a coupled rotor also
-/// with its inertia Jm·z·zᵀ about its axis.
-fn bodies(robot: &Robot, motors: Motors) -> Vec<Body> {
-    let modified = robot.convention() == Convention::Modified;
-    let mut b: Vec<Body> =
-        robot.joints().iter().map(|j| Body::from_com(j.link().mass, j.link().com, j.link().inertia)).collect();
-    if motors == Motors::Model {
-        for (i, j) in robot.joints().iter().enumerate().skip(1) {
-            let p = if modified { DVec3::new(j.a(), 0.0, 0.0) } else { DVec3::ZERO };
-            let mut rotor = Body::from_com(j.drive().motor_mass, p, DMat3::ZERO);
-            if let Some(sp) = spin(robot, motors, i) {
-                let z = sp.axis;
-                rotor.i_o += DMat3::from_cols(z * z.x, z * z.y, z * z.z) * j.drive().motor_inertia;
-            }
-            b[i - 1] = b[i - 1].add(&rotor);
-        }
-    }
-    b
 }
 
 /// Per-chunk buffers of the RNEA kernel, built once per rayon task.
@@ -103,8 +52,16 @@ impl RneaLanes {
         Self {
             n,
             opts,
-            bodies: bodies(robot, opts.motors),
-            spins: (0..n).map(|i| if i + 1 < n { spin(robot, opts.motors, i + 1) } else { None }).collect(),
+            bodies: link_bodies(robot, opts.motors == Motors::Model),
+            spins: (0..n)
+                .map(|i| {
+                    let next = i + 1;
+                    (opts.motors == Motors::Model && next < n && rotor_coupled(robot, next)).then(|| {
+                        let d = robot.joints()[next].drive();
+                        Spin { axis: rotor_axis(robot, next), gj: d.gear_ratio * d.motor_inertia }
+                    })
+                })
+                .collect(),
             theta: z(n),
             sin: z(n),
             cos: z(n),
@@ -130,7 +87,7 @@ impl RneaLanes {
     ) -> Result<(), crate::BatchError> {
         let n = self.n;
         let rows = q.len() / n;
-        let lane_count = if lanes == Lanes::One { 1 } else { dispatch(lanes, crate::fk_lanes::LaneCount) };
+        let lane_count = lane_count(lanes);
         let pad = padded(rows, lane_count);
         if !dispatch(lanes, RneaOp { robot, ws: self, q, qd, qdd, rows, pad, lane_count }) {
             // a NaN/∞ in the inputs: name the first bad value's row (θ or d overflowing on
@@ -291,8 +248,7 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, robot: &Robot, ws: &mut RneaLanes,
             let (z, gj) = (V3::splat(s, sp.axis), V::splat(s, sp.gj));
             let (vn, an) = (V::load(s, &ws.qd, i + 1, g), V::load(s, &ws.qdd, i + 1, g));
             nm += (z.scale(an) + w.cross(z).scale(vn)).scale(gj);
-            let zdw = z.x * dw.x + z.y * dw.y + z.z * dw.z;
-            (V::load(s, &ws.tau, i + 1, g) + gj * zdw).store(&mut ws.tau, i + 1, g);
+            (V::load(s, &ws.tau, i + 1, g) + gj * dot(z, dw)).store(&mut ws.tau, i + 1, g);
         }
         f.store(&mut ws.links, 6 * i, g);
         nm.store(&mut ws.links, 6 * i + 3, g);

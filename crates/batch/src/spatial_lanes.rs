@@ -12,7 +12,6 @@ use dh_model::{Convention, Robot, RotorModel};
 use linalg::{DMat3, DVec3};
 use pulp::Simd;
 
-use crate::drive::CHUNK_ROWS;
 use crate::lanes::{M3, V, V3};
 
 /// Mass properties of a body about the origin of the frame they are given in (the scalar
@@ -78,18 +77,6 @@ pub(crate) fn link_bodies(robot: &Robot, with_rotors: bool) -> Vec<Body> {
         }
     }
     b
-}
-
-/// `a / b` per lane (`lanes.rs` has no division): through `scratch` (2·CHUNK_ROWS values), as
-/// full-width stores and loads at one address, which the store buffer forwards.
-#[inline(always)]
-pub(crate) fn div<S: Simd>(s: S, a: V<S>, b: V<S>, scratch: &mut [f64]) -> V<S> {
-    a.store(scratch, 0, 0);
-    b.store(scratch, 1, 0);
-    let (num, den) = scratch.split_at_mut(CHUNK_ROWS);
-    let q = s.div_f64s(S::as_simd_f64s(num).0[0], S::as_simd_f64s(&den[..CHUNK_ROWS]).0[0]);
-    S::as_mut_simd_f64s(num).0[0] = q;
-    V::load(s, scratch, 0, 0)
 }
 
 /// glam's `DVec3::dot`, lane-wise: `(x·x′ + y·y′) + z·z′`.
