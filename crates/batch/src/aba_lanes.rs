@@ -269,10 +269,10 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut AbaLanes, g: usize, gravi
         let f_lin = v.scale(m) - h.cross(w);
         let pa_n = w.cross(n_lin) + v.cross(f_lin);
         let pa_f = w.cross(f_lin);
-        c_ang.store(&mut ws.c, 6 * i, g);
-        c_lin.store(&mut ws.c, 6 * i + 3, g);
-        pa_n.store(&mut ws.p, 6 * i, g);
-        pa_f.store(&mut ws.p, 6 * i + 3, g);
+        c_ang.store_scratch(&mut ws.c, 6 * i);
+        c_lin.store_scratch(&mut ws.c, 6 * i + 3);
+        pa_n.store_scratch(&mut ws.p, 6 * i);
+        pa_f.store_scratch(&mut ws.p, 6 * i + 3);
         w_par = w;
         v_par = v;
     }
@@ -286,7 +286,7 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut AbaLanes, g: usize, gravi
         let (m, h, io) = (V::splat(s, j.body.m), V3::splat(s, j.body.h), M3::splat(s, &j.body.i_o));
         let (mut a, mut b, mut c) =
             (io, skew(zero, h), M3 { x: V3::new(m, zero, zero), y: V3::new(zero, m, zero), z: V3::new(zero, zero, m) });
-        let (mut pa_n, mut pa_f) = (V3::load(s, &ws.p, 6 * i, g), V3::load(s, &ws.p, 6 * i + 3, g));
+        let (mut pa_n, mut pa_f) = (V3::load_scratch(s, &ws.p, 6 * i), V3::load_scratch(s, &ws.p, 6 * i + 3));
         if let Some(ToParent { a: a_par, b: b_par, c: c_par, pn: pn_par, pf: pf_par }) = from_child {
             a = m_add(&a, &a_par);
             b = m_add(&b, &b_par);
@@ -303,10 +303,10 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut AbaLanes, g: usize, gravi
         if let Some(reflected) = j.reflected {
             di += V::splat(s, reflected);
         }
-        ut.store(&mut ws.u6, 6 * i, g);
-        ub.store(&mut ws.u6, 6 * i + 3, g);
+        ut.store_scratch(&mut ws.u6, 6 * i);
+        ub.store_scratch(&mut ws.u6, 6 * i + 3);
         di.store(&mut ws.dd, i, g);
-        ui.store(&mut ws.u, i, g);
+        ui.store_scratch(&mut ws.u, i);
         if i == 0 {
             break;
         }
@@ -317,7 +317,7 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut AbaLanes, g: usize, gravi
         let b = m_sub(&b, &outer(ut, ub_s));
         let c = m_sub(&c, &outer(ub, ub_s));
         // p^a = p^A + I^a·c + U·u/D
-        let (ca, cl) = (V3::load(s, &ws.c, 6 * i, g), V3::load(s, &ws.c, 6 * i + 3, g));
+        let (ca, cl) = (V3::load_scratch(s, &ws.c, 6 * i), V3::load_scratch(s, &ws.c, 6 * i + 3));
         let pn = pa_n + a.mul(ca) + b.mul(cl) + ut_s.scale(ui);
         let pf = pa_f + m_t(&b).mul(ca) + c.mul(cl) + ub_s.scale(ui);
         // to the parent's axes: R·X·Rᵀ with R = Rx(ᾱ)·Rz(θ), as plane rotations
@@ -349,10 +349,10 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut AbaLanes, g: usize, gravi
     for i in 0..n {
         let j = ws.joints[i];
         let st = step(s, ws, i, g);
-        let mut w = to_child(&st, a_ang) + V3::load(s, &ws.c, 6 * i, g);
-        let mut l = to_child(&st, a_lin + a_ang.cross(st.r)) + V3::load(s, &ws.c, 6 * i + 3, g);
-        let (ut, ub) = (V3::load(s, &ws.u6, 6 * i, g), V3::load(s, &ws.u6, 6 * i + 3, g));
-        let num = V::load(s, &ws.u, i, g) - dot(ut, w) - dot(ub, l);
+        let mut w = to_child(&st, a_ang) + V3::load_scratch(s, &ws.c, 6 * i);
+        let mut l = to_child(&st, a_lin + a_ang.cross(st.r)) + V3::load_scratch(s, &ws.c, 6 * i + 3);
+        let (ut, ub) = (V3::load_scratch(s, &ws.u6, 6 * i), V3::load_scratch(s, &ws.u6, 6 * i + 3));
+        let num = V::load_scratch(s, &ws.u, i) - dot(ut, w) - dot(ub, l);
         let qdd_i = num / V::load(s, &ws.dd, i, g);
         if j.revolute {
             w = V3::new(w.x, w.y, w.z + qdd_i);

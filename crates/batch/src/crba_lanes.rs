@@ -186,7 +186,7 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut CrbaLanes, g: usize) {
             if i == 0 {
                 // the last step: only the projection on joint 1's axis is needed
                 for c in 1..n {
-                    let (f, m) = (V3::load(s, &ws.wrench, 6 * c, g), V3::load(s, &ws.wrench, 6 * c + 3, g));
+                    let (f, m) = (V3::load_scratch(s, &ws.wrench, 6 * c), V3::load_scratch(s, &ws.wrench, 6 * c + 3));
                     let mut v = st.projected_to_parent::<MODIFIED>(f, m, j.revolute);
                     if MODIFIED && c == 1 && j.revolute {
                         if let Some(spin) = ws.joints[1].spin {
@@ -197,7 +197,7 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut CrbaLanes, g: usize) {
                 }
             } else {
                 for c in i + 1..n {
-                    let (f, m) = (V3::load(s, &ws.wrench, 6 * c, g), V3::load(s, &ws.wrench, 6 * c + 3, g));
+                    let (f, m) = (V3::load_scratch(s, &ws.wrench, 6 * c), V3::load_scratch(s, &ws.wrench, 6 * c + 3));
                     let (f, mut m) = st.wrench_to_parent::<MODIFIED>(f, m);
                     if MODIFIED && c == i + 1 {
                         if let Some(spin) = ws.joints[c].spin {
@@ -207,8 +207,8 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut CrbaLanes, g: usize) {
                     }
                     let v = if j.revolute { m.z } else { f.z };
                     v.store(&mut ws.mass, i * n + c, g);
-                    f.store(&mut ws.wrench, 6 * c, g);
-                    m.store(&mut ws.wrench, 6 * c + 3, g);
+                    f.store_scratch(&mut ws.wrench, 6 * c);
+                    m.store_scratch(&mut ws.wrench, 6 * c + 3);
                 }
             }
         }
@@ -237,7 +237,7 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut CrbaLanes, g: usize) {
                 m += V3::splat(s, spin);
             }
         }
-        f.store(&mut ws.wrench, 6 * i, g);
-        m.store(&mut ws.wrench, 6 * i + 3, g);
+        f.store_scratch(&mut ws.wrench, 6 * i);
+        m.store_scratch(&mut ws.wrench, 6 * i + 3);
     }
 }

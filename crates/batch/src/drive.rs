@@ -9,9 +9,11 @@ use std::ops::Range;
 
 use crate::BatchError;
 
-/// Configurations per chunk: large enough to amortise a task, small enough that a chunk's
-/// transposed inputs and outputs stay in L1/L2 and that N = 4096 gives every thread work.
-pub(crate) const CHUNK_ROWS: usize = 64;
+/// Configurations per chunk: large enough to amortise a task and the per-chunk set-up, small
+/// enough that a chunk's SoA inputs and outputs stay in L1 (48 KiB here: with 64 rows the
+/// Jacobian, CRBA and ABA kernels spilled to L2 and ran 5–20 % slower; 16 rows gave the same
+/// times as 32) and that N = 4096 gives every thread work.
+pub(crate) const CHUNK_ROWS: usize = 32;
 
 /// An output value of a batch kernel, checked by the driver once its chunk is computed.
 pub(crate) trait Output: Send + Sized {
@@ -22,11 +24,11 @@ pub(crate) trait Output: Send + Sized {
 }
 
 impl Output for f64 {
-    /// The first NaN/∞: one pass without an early exit (it vectorises), a search only when it
-    /// finds one.
+    /// The first NaN/∞: one vectorised pass without an early exit
+    /// ([`crate::lanes::slice_finite`]), a search only when it finds one.
     #[inline]
     fn first_bad(chunk: &[f64]) -> Option<(usize, f64)> {
-        if chunk.iter().fold(true, |ok, x| ok & x.is_finite()) {
+        if crate::lanes::slice_finite(chunk) {
             return None;
         }
         chunk.iter().position(|x| !x.is_finite()).map(|i| (i, chunk[i]))

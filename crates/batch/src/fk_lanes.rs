@@ -121,8 +121,8 @@ fn group<S: Simd, const STANDARD: bool, const JAC: bool>(s: S, robot: &Robot, ws
         let (x, y, z) = (r.x, r.y, r.z);
         if STANDARD {
             if JAC {
-                z.store(&mut ws.axes, 6 * i, g);
-                p.store(&mut ws.axes, 6 * i + 3, g);
+                z.store_scratch(&mut ws.axes, 6 * i);
+                p.store_scratch(&mut ws.axes, 6 * i + 3);
             }
             let xn = x.scale_add(ct, y.scale(st));
             let y0 = y.scale_sub(ct, x.scale(st));
@@ -139,8 +139,8 @@ fn group<S: Simd, const STANDARD: bool, const JAC: bool>(s: S, robot: &Robot, ws
             p = z1.scale_add(d, p1);
             r = M3 { x: xn, y: yn, z: z1 };
             if JAC {
-                z1.store(&mut ws.axes, 6 * i, g);
-                p.store(&mut ws.axes, 6 * i + 3, g);
+                z1.store_scratch(&mut ws.axes, 6 * i);
+                p.store_scratch(&mut ws.axes, 6 * i + 3);
             }
         }
     }
@@ -162,9 +162,9 @@ fn group<S: Simd, const STANDARD: bool, const JAC: bool>(s: S, robot: &Robot, ws
     if JAC {
         let zero = V::splat(s, 0.0);
         for (i, joint) in robot.joints().iter().enumerate() {
-            let z = V3::load(s, &ws.axes, 6 * i, g);
+            let z = V3::load_scratch(s, &ws.axes, 6 * i);
             let (v, w) = if joint.is_revolute() {
-                let pi = V3::load(s, &ws.axes, 6 * i + 3, g);
+                let pi = V3::load_scratch(s, &ws.axes, 6 * i + 3);
                 (z.cross(p - pi), z)
             } else {
                 (z, V3::new(zero, zero, zero))

@@ -38,7 +38,9 @@ impl<S: Simd> V<S> {
     /// Lane group `g` of quantity `k` of an SoA buffer.
     #[inline(always)]
     pub(crate) fn load(s: S, buf: &[f64], k: usize, g: usize) -> Self {
-        Self { s, v: S::as_simd_f64s(&buf[k * CHUNK_ROWS..(k + 1) * CHUNK_ROWS]).0[g] }
+        // one range check: the split of a slice of exactly one vector folds away
+        let at = k * CHUNK_ROWS + g * Self::LANES;
+        Self { s, v: S::as_simd_f64s(&buf[at..at + Self::LANES]).0[0] }
     }
 
     /// `self·b + c`, fused where the CPU has a fused multiply-add.
@@ -53,10 +55,26 @@ impl<S: Simd> V<S> {
         self.mul_add(b, -c)
     }
 
+    /// Quantity `k` of a group-local scratch buffer (one vector per quantity, packed, so
+    /// that a group's scratch stays in a few cache lines of L1).
+    #[inline(always)]
+    pub(crate) fn load_scratch(s: S, buf: &[f64], k: usize) -> Self {
+        let at = k * Self::LANES;
+        Self { s, v: S::as_simd_f64s(&buf[at..at + Self::LANES]).0[0] }
+    }
+
+    /// Stores into quantity `k` of a group-local scratch buffer ([`V::load_scratch`]).
+    #[inline(always)]
+    pub(crate) fn store_scratch(self, buf: &mut [f64], k: usize) {
+        let at = k * Self::LANES;
+        S::as_mut_simd_f64s(&mut buf[at..at + Self::LANES]).0[0] = self.v;
+    }
+
     /// Stores into lane group `g` of quantity `k` of an SoA buffer.
     #[inline(always)]
     pub(crate) fn store(self, buf: &mut [f64], k: usize, g: usize) {
-        S::as_mut_simd_f64s(&mut buf[k * CHUNK_ROWS..(k + 1) * CHUNK_ROWS]).0[g] = self.v;
+        let at = k * CHUNK_ROWS + g * Self::LANES;
+        S::as_mut_simd_f64s(&mut buf[at..at + Self::LANES]).0[0] = self.v;
     }
 }
 
@@ -157,6 +175,20 @@ impl<S: Simd> V3<S> {
     #[inline(always)]
     pub(crate) fn load(s: S, buf: &[f64], k: usize, g: usize) -> Self {
         Self::new(V::load(s, buf, k, g), V::load(s, buf, k + 1, g), V::load(s, buf, k + 2, g))
+    }
+
+    /// Quantities `k..k + 3` of a group-local scratch buffer ([`V::load_scratch`]).
+    #[inline(always)]
+    pub(crate) fn load_scratch(s: S, buf: &[f64], k: usize) -> Self {
+        Self::new(V::load_scratch(s, buf, k), V::load_scratch(s, buf, k + 1), V::load_scratch(s, buf, k + 2))
+    }
+
+    /// Stores into quantities `k..k + 3` of a group-local scratch buffer.
+    #[inline(always)]
+    pub(crate) fn store_scratch(self, buf: &mut [f64], k: usize) {
+        self.x.store_scratch(buf, k);
+        self.y.store_scratch(buf, k + 1);
+        self.z.store_scratch(buf, k + 2);
     }
 
     #[inline(always)]
@@ -317,6 +349,35 @@ pub(crate) fn all_finite<S: Simd>(s: S, n: usize, groups: usize, bufs: &[&[f64]]
         }
     }
     s.reduce_sum_f64s(acc.v).is_finite()
+}
+
+/// Whether every value of `xs` is finite, at the widest width the CPU has (pulp's run-time
+/// dispatch; the answer does not depend on the width): four independent accumulators of
+/// `x·0 + acc` (NaN/∞ · 0 is NaN), so the pass runs at load throughput, not at the latency
+/// of one dependency chain.
+pub(crate) fn slice_finite(xs: &[f64]) -> bool {
+    struct Finite<'a>(&'a [f64]);
+    impl pulp::WithSimd for Finite<'_> {
+        type Output = bool;
+        #[inline(always)]
+        fn with_simd<S: Simd>(self, s: S) -> bool {
+            let (head, tail) = S::as_simd_f64s(self.0);
+            let zero = s.splat_f64s(0.0);
+            let mut acc = [zero; 4];
+            let mut quads = head.chunks_exact(4);
+            for quad in &mut quads {
+                for (a, &x) in acc.iter_mut().zip(quad) {
+                    *a = s.mul_add_e_f64s(x, zero, *a);
+                }
+            }
+            for &x in quads.remainder() {
+                acc[0] = s.mul_add_e_f64s(x, zero, acc[0]);
+            }
+            let sum = s.add_f64s(s.add_f64s(acc[0], acc[1]), s.add_f64s(acc[2], acc[3]));
+            s.reduce_sum_f64s(sum).is_finite() && tail.iter().all(|x| x.is_finite())
+        }
+    }
+    pulp::Arch::new().dispatch(Finite(xs))
 }
 
 /// The first NaN/∞ of `rows` rows of `width` values, as a row error (`first_row` the chunk's

@@ -250,8 +250,8 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, robot: &Robot, ws: &mut RneaLanes,
             nm += (z.scale(an) + w.cross(z).scale(vn)).scale(gj);
             (V::load(s, &ws.tau, i + 1, g) + gj * dot(z, dw)).store(&mut ws.tau, i + 1, g);
         }
-        f.store(&mut ws.links, 6 * i, g);
-        nm.store(&mut ws.links, 6 * i + 3, g);
+        f.store_scratch(&mut ws.links, 6 * i);
+        nm.store_scratch(&mut ws.links, 6 * i + 3);
     }
     // backward pass: the wrench of subtree i across joint i
     let (mut fc, mut nc) = (z3, z3);
@@ -262,8 +262,8 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, robot: &Robot, ws: &mut RneaLanes,
         let d = V::load(s, &ws.d, i, g);
         let a_len = V::splat(s, j.a());
         let r = if MODIFIED { V3::new(a_len, -(d * sa), d * ca) } else { V3::new(a_len, d * sa, d * ca) };
-        let f = V3::load(s, &ws.links, 6 * i, g) + fc;
-        let m = V3::load(s, &ws.links, 6 * i + 3, g) + nc;
+        let f = V3::load_scratch(s, &ws.links, 6 * i) + fc;
+        let m = V3::load_scratch(s, &ws.links, 6 * i + 3) + nc;
         let mut t = V::load(s, &ws.tau, i, g);
         if MODIFIED {
             t += if j.is_revolute() { m.z } else { f.z };

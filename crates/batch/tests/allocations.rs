@@ -22,7 +22,7 @@ fn allocations_do_not_grow_with_the_number_of_configurations() {
         let mut jac = vec![0.0; rows * 6 * n];
         let check = |name: &str, call: &mut (dyn FnMut() + Send)| {
             let ((), a) = pool.install(|| test_kit::count_allocations(call));
-            // 64 chunks of 64 rows: a handful of workspaces, never one per configuration
+            // 128 chunks of 32 rows: a handful of workspaces, never one per configuration
             assert!(a.this_thread < 200, "{name} {lanes:?}: {} allocations for {rows} rows", a.this_thread);
         };
         check("rnea", &mut || batch::rnea(&m, &q, &qd, &qd, &mut out[..rows * n]).unwrap());

@@ -54,7 +54,7 @@ pub fn states(robot: &Robot, rows: usize, seed: u64) -> States {
 }
 
 /// Row counts: none, one, not a multiple of any lane width (2, 4, 8), and more than one
-/// chunk of 64 rows, so that several threads share the work.
+/// chunk of rows (`CHUNK_ROWS` = 32), so that several threads share the work.
 pub const ROWS: &[usize] = &[0, 1, 2, 3, 5, 9, 13, 17, 203];
 
 /// The batch result equals the scalar one: relative error (floor 1) at most 1e-14 per row.
