@@ -172,11 +172,6 @@ impl<S: Simd> V3<S> {
         Self::new(self.x.mul_sub(k, o.x), self.y.mul_sub(k, o.y), self.z.mul_sub(k, o.z))
     }
 
-    #[inline(always)]
-    pub(crate) fn load(s: S, buf: &[f64], k: usize, g: usize) -> Self {
-        Self::new(V::load(s, buf, k, g), V::load(s, buf, k + 1, g), V::load(s, buf, k + 2, g))
-    }
-
     /// Quantities `k..k + 3` of a group-local scratch buffer ([`V::load_scratch`]).
     #[inline(always)]
     pub(crate) fn load_scratch(s: S, buf: &[f64], k: usize) -> Self {
@@ -189,13 +184,6 @@ impl<S: Simd> V3<S> {
         self.x.store_scratch(buf, k);
         self.y.store_scratch(buf, k + 1);
         self.z.store_scratch(buf, k + 2);
-    }
-
-    #[inline(always)]
-    pub(crate) fn store(self, buf: &mut [f64], k: usize, g: usize) {
-        self.x.store(buf, k, g);
-        self.y.store(buf, k + 1, g);
-        self.z.store(buf, k + 2, g);
     }
 }
 
