@@ -231,6 +231,140 @@ impl<S: Simd> M3<S> {
     }
 }
 
+/// A joint's twist α as the kernels apply `Rx(α)`, decided once per joint: where sin α or
+/// cos α is within [`Twist::TINY`] of zero (α = 0, ±π/2, π, whose cosine or sine rounds to
+/// about 6e-17 in f64, not 0) it is taken as an exact zero, and `Rx(α)` becomes the identity
+/// or a swap with a sign change instead of four multiplications. This changes a result by at
+/// most about 1e-16 of its scale: the scalar kernels multiply by the 6e-17.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Twist {
+    /// α = 0: `Rx` is the identity.
+    Zero,
+    /// α = π: (y, z) ↦ (−y, −z).
+    Pi,
+    /// α = π/2: `Rx·(y, z) = (−z, y)`.
+    Plus,
+    /// α = −π/2: `Rx·(y, z) = (z, −y)`.
+    Minus,
+    /// Any other α.
+    General,
+}
+
+impl Twist {
+    /// What counts as a zero sine or cosine of α.
+    pub(crate) const TINY: f64 = 1e-15;
+
+    /// The twist of sin α = `sa`, cos α = `ca`.
+    pub(crate) fn of(sa: f64, ca: f64) -> Self {
+        if sa.abs() <= Self::TINY {
+            if ca > 0.0 { Self::Zero } else { Self::Pi }
+        } else if ca.abs() <= Self::TINY {
+            if sa > 0.0 { Self::Plus } else { Self::Minus }
+        } else {
+            Self::General
+        }
+    }
+
+    /// The (sin α, cos α) the kernels compute with: exact where the twist is special.
+    pub(crate) fn sin_cos(self, sa: f64, ca: f64) -> (f64, f64) {
+        match self {
+            Self::Zero => (0.0, 1.0),
+            Self::Pi => (0.0, -1.0),
+            Self::Plus => (1.0, 0.0),
+            Self::Minus => (-1.0, 0.0),
+            Self::General => (sa, ca),
+        }
+    }
+
+    /// `Rx(α)·(y, z)` = (ca·y − sa·z, sa·y + ca·z) on the y and z components.
+    #[inline(always)]
+    pub(crate) fn rx<S: Simd>(self, sa: V<S>, ca: V<S>, y: V<S>, z: V<S>) -> (V<S>, V<S>) {
+        match self {
+            Self::Zero => (y, z),
+            Self::Pi => (-y, -z),
+            Self::Plus => (-z, y),
+            Self::Minus => (z, -y),
+            Self::General => (ca.mul_sub(y, sa * z), sa.mul_add(y, ca * z)),
+        }
+    }
+
+    /// `Rx(α)ᵀ·(y, z)` = (ca·y + sa·z, ca·z − sa·y).
+    #[inline(always)]
+    pub(crate) fn rx_t<S: Simd>(self, sa: V<S>, ca: V<S>, y: V<S>, z: V<S>) -> (V<S>, V<S>) {
+        match self {
+            Self::Zero => (y, z),
+            Self::Pi => (-y, -z),
+            Self::Plus => (z, -y),
+            Self::Minus => (-z, y),
+            Self::General => (ca.mul_add(y, sa * z), ca.mul_sub(z, sa * y)),
+        }
+    }
+}
+
+/// A per-lane value that may be known to be exactly zero for the whole lane group (a DH
+/// offset a = 0, the d·sin α of α = 0 …), carried with its negation so that the products of a
+/// cross product with it take one operation each, none where it is zero.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum K<S: Simd> {
+    Zero,
+    Val { v: V<S>, neg: V<S> },
+}
+
+impl<S: Simd> K<S> {
+    /// The constant `x` in every lane (`Zero` where x = 0).
+    #[inline(always)]
+    pub(crate) fn splat(s: S, x: f64) -> Self {
+        if x == 0.0 { Self::Zero } else { Self::Val { v: V::splat(s, x), neg: V::splat(s, -x) } }
+    }
+
+    /// The lanes `v`.
+    #[inline(always)]
+    pub(crate) fn lanes(v: V<S>) -> Self {
+        Self::Val { v, neg: -v }
+    }
+
+    /// `a·ka − b·kb`.
+    #[inline(always)]
+    fn prod_diff(a: V<S>, ka: Self, b: V<S>, kb: Self, zero: V<S>) -> V<S> {
+        match (ka, kb) {
+            (Self::Val { v: x, .. }, Self::Val { v: y, .. }) => a.mul_sub(x, b * y),
+            (Self::Val { v: x, .. }, Self::Zero) => a * x,
+            (Self::Zero, Self::Val { neg: y, .. }) => b * y,
+            (Self::Zero, Self::Zero) => zero,
+        }
+    }
+}
+
+/// A 3-vector of [`K`] components: a joint offset with its structural zeros.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct KV3<S: Simd> {
+    pub x: K<S>,
+    pub y: K<S>,
+    pub z: K<S>,
+}
+
+impl<S: Simd> KV3<S> {
+    /// `u × self`, the products with known zeros left out.
+    #[inline(always)]
+    pub(crate) fn rcross(&self, u: V3<S>, zero: V<S>) -> V3<S> {
+        V3::new(
+            K::prod_diff(u.y, self.z, u.z, self.y, zero),
+            K::prod_diff(u.z, self.x, u.x, self.z, zero),
+            K::prod_diff(u.x, self.y, u.y, self.x, zero),
+        )
+    }
+
+    /// `self × u` = −(u × self): (ry·uz − rz·uy, rz·ux − rx·uz, rx·uy − ry·ux).
+    #[inline(always)]
+    pub(crate) fn cross(&self, u: V3<S>, zero: V<S>) -> V3<S> {
+        V3::new(
+            K::prod_diff(u.z, self.y, u.y, self.z, zero),
+            K::prod_diff(u.x, self.z, u.z, self.x, zero),
+            K::prod_diff(u.y, self.x, u.x, self.y, zero),
+        )
+    }
+}
+
 /// Which lane width the kernels run at.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[non_exhaustive]
@@ -270,12 +404,52 @@ pub(crate) fn dispatch<Op: pulp::WithSimd>(lanes: Lanes, op: Op) -> Op::Output {
 /// `buf[k·CHUNK_ROWS + r] = aos[r·width + k]` for the `rows` rows of a chunk, padding the
 /// lanes past `rows` up to `padded` with `pad` (finite, so that padded lanes compute
 /// harmlessly).
+///
+/// Row by row (contiguous reads), with the row length a compile-time constant for the widths
+/// of real arms (1 to 8 joints), so that a row is a fixed-size array and its values go to their
+/// columns without a loop: about 0.8 cycles per value, against 3.6 for the column-by-column
+/// strided reads this replaced.
 #[inline(always)]
 pub(crate) fn to_soa(aos: &[f64], width: usize, rows: usize, padded: usize, pad: f64, buf: &mut [f64]) {
-    for k in 0..width {
-        let col = &mut buf[k * CHUNK_ROWS..k * CHUNK_ROWS + padded];
-        for (r, x) in col.iter_mut().enumerate() {
-            *x = if r < rows { aos[r * width + k] } else { pad };
+    match width {
+        1 => to_soa_n::<1>(aos, rows, padded, pad, buf),
+        2 => to_soa_n::<2>(aos, rows, padded, pad, buf),
+        3 => to_soa_n::<3>(aos, rows, padded, pad, buf),
+        4 => to_soa_n::<4>(aos, rows, padded, pad, buf),
+        5 => to_soa_n::<5>(aos, rows, padded, pad, buf),
+        6 => to_soa_n::<6>(aos, rows, padded, pad, buf),
+        7 => to_soa_n::<7>(aos, rows, padded, pad, buf),
+        8 => to_soa_n::<8>(aos, rows, padded, pad, buf),
+        _ => {
+            for (r, row) in aos[..rows * width].chunks_exact(width).enumerate() {
+                for (k, &x) in row.iter().enumerate() {
+                    buf[k * CHUNK_ROWS + r] = x;
+                }
+            }
+            pad_columns(width, rows, padded, pad, buf);
+        }
+    }
+}
+
+/// [`to_soa`] of rows of `N` values.
+#[inline(always)]
+fn to_soa_n<const N: usize>(aos: &[f64], rows: usize, padded: usize, pad: f64, buf: &mut [f64]) {
+    let (cols, _) = buf[..N * CHUNK_ROWS].as_chunks_mut::<CHUNK_ROWS>();
+    let (src, _) = aos[..rows * N].as_chunks::<N>();
+    for (r, row) in src.iter().enumerate() {
+        for k in 0..N {
+            cols[k][r] = row[k];
+        }
+    }
+    pad_columns(N, rows, padded, pad, buf);
+}
+
+/// Lanes `rows..padded` of the first `width` columns set to `pad`.
+#[inline(always)]
+fn pad_columns(width: usize, rows: usize, padded: usize, pad: f64, buf: &mut [f64]) {
+    if rows < padded {
+        for k in 0..width {
+            buf[k * CHUNK_ROWS + rows..k * CHUNK_ROWS + padded].fill(pad);
         }
     }
 }
@@ -284,15 +458,18 @@ pub(crate) fn to_soa(aos: &[f64], width: usize, rows: usize, padded: usize, pad:
 /// the lanes past `rows` up to `padded` at q = 0.
 #[inline(always)]
 pub(crate) fn dh_soa(robot: &dh_model::Robot, q: &[f64], rows: usize, padded: usize, theta: &mut [f64], d: &mut [f64]) {
-    let n = robot.dof();
+    // q_i into θ's columns ([`to_soa`]), then moved to d_i for the prismatic joints
+    to_soa(q, robot.dof(), rows, padded, 0.0, theta);
     for (i, j) in robot.joints().iter().enumerate() {
         let col = i * CHUNK_ROWS..i * CHUNK_ROWS + padded;
         let (t, dd) = (&mut theta[col.clone()], &mut d[col]);
-        let (var, fixed, value) = if j.is_revolute() { (t, dd, j.d()) } else { (dd, t, j.theta()) };
-        fixed.fill(value);
         let offset = j.offset();
-        for (r, x) in var.iter_mut().enumerate() {
-            *x = if r < rows { q[r * n + i] } else { 0.0 } + offset;
+        if j.is_revolute() {
+            t.iter_mut().for_each(|x| *x += offset);
+            dd.fill(j.d());
+        } else {
+            dd.iter_mut().zip(t.iter()).for_each(|(x, &v)| *x = v + offset);
+            t.fill(j.theta());
         }
     }
 }
@@ -308,12 +485,37 @@ pub(crate) fn sin_cos_soa(n: usize, padded: usize, theta: &[f64], sin: &mut [f64
     }
 }
 
-/// The inverse of [`to_soa`] for the first `rows` rows.
+/// The inverse of [`to_soa`] for the first `rows` rows, row by row (contiguous writes), the
+/// row a fixed-size array for 1 to 8 values.
 #[inline(always)]
 pub(crate) fn from_soa(buf: &[f64], width: usize, rows: usize, aos: &mut [f64]) {
-    for r in 0..rows {
-        for k in 0..width {
-            aos[r * width + k] = buf[k * CHUNK_ROWS + r];
+    match width {
+        1 => from_soa_n::<1>(buf, rows, aos),
+        2 => from_soa_n::<2>(buf, rows, aos),
+        3 => from_soa_n::<3>(buf, rows, aos),
+        4 => from_soa_n::<4>(buf, rows, aos),
+        5 => from_soa_n::<5>(buf, rows, aos),
+        6 => from_soa_n::<6>(buf, rows, aos),
+        7 => from_soa_n::<7>(buf, rows, aos),
+        8 => from_soa_n::<8>(buf, rows, aos),
+        _ => {
+            for (r, row) in aos[..rows * width].chunks_exact_mut(width).enumerate() {
+                for (k, x) in row.iter_mut().enumerate() {
+                    *x = buf[k * CHUNK_ROWS + r];
+                }
+            }
+        }
+    }
+}
+
+/// [`from_soa`] of rows of `N` values.
+#[inline(always)]
+fn from_soa_n<const N: usize>(buf: &[f64], rows: usize, aos: &mut [f64]) {
+    let (cols, _) = buf[..N * CHUNK_ROWS].as_chunks::<CHUNK_ROWS>();
+    let (dst, _) = aos[..rows * N].as_chunks_mut::<N>();
+    for (r, row) in dst.iter_mut().enumerate() {
+        for k in 0..N {
+            row[k] = cols[k][r];
         }
     }
 }
@@ -323,20 +525,25 @@ pub(crate) fn padded(rows: usize, lanes: usize) -> usize {
     rows.div_ceil(lanes) * lanes
 }
 
-/// Whether the first `padded` lanes of the `n` quantities of each SoA buffer are all finite:
-/// one fused multiply-add by zero per lane group (NaN/∞ · 0 is NaN), one reduction.
+/// Whether the first `groups` lane groups of the `n` quantities of each SoA buffer are all
+/// finite: one fused multiply-add by zero per lane group (NaN/∞ · 0 is NaN), the quantities
+/// in turn into four independent accumulators (one chain would run at the latency of a
+/// multiply-add), one reduction.
 #[inline(always)]
 pub(crate) fn all_finite<S: Simd>(s: S, n: usize, groups: usize, bufs: &[&[f64]]) -> bool {
     let zero = V::splat(s, 0.0);
-    let mut acc = zero;
+    let [mut a, mut b, mut c, mut d] = [zero; 4];
     for buf in bufs {
         for i in 0..n {
             for g in 0..groups {
-                acc = V::load(s, buf, i, g).mul_add(zero, acc);
+                a = V::load(s, buf, i, g).mul_add(zero, a);
             }
+            // the next quantity into the next accumulator
+            (a, b, c, d) = (b, c, d, a);
         }
     }
-    s.reduce_sum_f64s(acc.v).is_finite()
+    let sum = (a + b) + (c + d);
+    s.reduce_sum_f64s(sum.v).is_finite()
 }
 
 /// Whether every value of `xs` is finite, at the widest width the CPU has (pulp's run-time

@@ -65,7 +65,11 @@ impl BatchModel {
     /// [`BatchError::Shape`] if `buf.len()` is not a multiple of n.
     pub fn rows(&self, what: &'static str, buf: &[f64]) -> Result<usize, BatchError> {
         let n = self.dof();
-        if buf.len() % n == 0 { Ok(buf.len() / n) } else { Err(BatchError::Shape { what, width: n, got: buf.len() }) }
+        if buf.len().is_multiple_of(n) {
+            Ok(buf.len() / n)
+        } else {
+            Err(BatchError::Shape { what, width: n, got: buf.len() })
+        }
     }
 }
 

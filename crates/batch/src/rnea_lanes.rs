@@ -11,7 +11,8 @@ use rnea_dynamics::{Motors, RneaOptions};
 
 use crate::drive::CHUNK_ROWS;
 use crate::lanes::{
-    Lanes, M3, V, V3, all_finite, check_rows, dh_soa, dispatch, first_bad_row, lane_count, padded, to_soa,
+    K, KV3, Lanes, M3, Twist, V, V3, all_finite, check_rows, dh_soa, dispatch, first_bad_row, lane_count, padded,
+    to_soa,
 };
 use crate::spatial_lanes::{Body, dot, link_bodies, rotor_axis, rotor_coupled};
 
@@ -23,11 +24,25 @@ struct Spin {
     gj: f64,
 }
 
+/// A joint's DH constants as the kernel applies them: the twist with its structural zeros
+/// ([`Twist`]), sin α and cos α (exact where the twist is special), and for a revolute joint
+/// the constant origin offset r of its frame (modified: (a, −d·sin α, d·cos α), standard:
+/// (a, d·sin α, d·cos α)).
+#[derive(Debug, Clone, Copy)]
+struct JointConsts {
+    twist: Twist,
+    sa: f64,
+    ca: f64,
+    a: f64,
+    r: DVec3,
+}
+
 /// Per-chunk buffers of the RNEA kernel, built once per rayon task.
 #[derive(Debug)]
 pub(crate) struct RneaLanes {
     n: usize,
     opts: RneaOptions,
+    joints: Vec<JointConsts>,
     bodies: Vec<Body>,
     /// `spins[i]`: the spin of rotor i + 1 on link i.
     spins: Vec<Option<Spin>>,
@@ -49,9 +64,22 @@ impl RneaLanes {
     pub(crate) fn new(robot: &Robot, opts: RneaOptions) -> Self {
         let n = robot.dof();
         let z = |k: usize| vec![0.0; k * CHUNK_ROWS];
+        let modified = robot.convention() == Convention::Modified;
+        let joints = robot
+            .joints()
+            .iter()
+            .map(|j| {
+                let twist = Twist::of(j.sin_alpha(), j.cos_alpha());
+                let (sa, ca) = twist.sin_cos(j.sin_alpha(), j.cos_alpha());
+                let d = j.d();
+                let r = if modified { DVec3::new(j.a(), -(d * sa), d * ca) } else { DVec3::new(j.a(), d * sa, d * ca) };
+                JointConsts { twist, sa, ca, a: j.a(), r }
+            })
+            .collect();
         Self {
             n,
             opts,
+            joints,
             bodies: link_bodies(robot, opts.motors == Motors::Model),
             spins: (0..n)
                 .map(|i| {
@@ -165,28 +193,51 @@ impl WithSimd for RneaOp<'_> {
     }
 }
 
-/// `R_iᵀ·v` (the scalar `Step::rot_t`).
+/// `R_iᵀ·v` (the scalar `Step::rot_t`), `Rx(α)` by its twist.
 #[inline(always)]
-fn rot_t<S: Simd, const MODIFIED: bool>(st: V<S>, ct: V<S>, sa: V<S>, ca: V<S>, v: V3<S>) -> V3<S> {
+fn rot_t<S: Simd, const MODIFIED: bool>(tw: Twist, st: V<S>, ct: V<S>, sa: V<S>, ca: V<S>, v: V3<S>) -> V3<S> {
     if MODIFIED {
-        let (y, z) = (ca.mul_add(v.y, sa * v.z), ca.mul_sub(v.z, sa * v.y));
+        let (y, z) = tw.rx_t(sa, ca, v.y, v.z);
         V3::new(ct.mul_add(v.x, st * y), ct.mul_sub(y, st * v.x), z)
     } else {
         let (x, y) = (ct.mul_add(v.x, st * v.y), ct.mul_sub(v.y, st * v.x));
-        V3::new(x, ca.mul_add(y, sa * v.z), ca.mul_sub(v.z, sa * y))
+        let (y, z) = tw.rx_t(sa, ca, y, v.z);
+        V3::new(x, y, z)
     }
 }
 
-/// `R_i·v` (the scalar `Step::rot`).
+/// `R_i·v` (the scalar `Step::rot`), `Rx(α)` by its twist.
 #[inline(always)]
-fn rot<S: Simd, const MODIFIED: bool>(st: V<S>, ct: V<S>, sa: V<S>, ca: V<S>, v: V3<S>) -> V3<S> {
+fn rot<S: Simd, const MODIFIED: bool>(tw: Twist, st: V<S>, ct: V<S>, sa: V<S>, ca: V<S>, v: V3<S>) -> V3<S> {
     if MODIFIED {
         let (x, y) = (ct.mul_sub(v.x, st * v.y), st.mul_add(v.x, ct * v.y));
-        V3::new(x, ca.mul_sub(y, sa * v.z), sa.mul_add(y, ca * v.z))
+        let (y, z) = tw.rx(sa, ca, y, v.z);
+        V3::new(x, y, z)
     } else {
-        let (y, z) = (ca.mul_sub(v.y, sa * v.z), sa.mul_add(v.y, ca * v.z));
+        let (y, z) = tw.rx(sa, ca, v.y, v.z);
         V3::new(ct.mul_sub(v.x, st * y), st.mul_add(v.x, ct * y), z)
     }
+}
+
+/// Joint i's origin offset r with its structural zeros: the constant of a revolute joint,
+/// or from the lanes' d of a prismatic one.
+#[inline(always)]
+fn offset<S: Simd, const MODIFIED: bool>(s: S, jc: &JointConsts, revolute: bool, d: V<S>) -> KV3<S> {
+    if revolute {
+        return KV3 { x: K::splat(s, jc.r.x), y: K::splat(s, jc.r.y), z: K::splat(s, jc.r.z) };
+    }
+    let (sa, ca) = (V::splat(s, jc.sa), V::splat(s, jc.ca));
+    // modified: r.y = −d·sin α, standard: r.y = d·sin α; r.z = d·cos α
+    let (y, z) = match jc.twist {
+        Twist::Zero => (K::Zero, K::Val { v: d, neg: -d }),
+        Twist::Pi => (K::Zero, K::Val { v: -d, neg: d }),
+        Twist::Plus | Twist::Minus => {
+            let up = (jc.twist == Twist::Plus) != MODIFIED;
+            (if up { K::Val { v: d, neg: -d } } else { K::Val { v: -d, neg: d } }, K::Zero)
+        }
+        Twist::General => (K::lanes(if MODIFIED { -(d * sa) } else { d * sa }), K::lanes(d * ca)),
+    };
+    KV3 { x: K::splat(s, jc.a), y, z }
 }
 
 /// One lane group: the forward pass base → tip, then the backward pass tip → base.
@@ -202,19 +253,17 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, robot: &Robot, ws: &mut RneaLanes,
         if ws.opts.gravity { V3::splat(s, -(robot.base().matrix3.transpose() * robot.gravity())) } else { z3 };
     let joints = robot.joints();
     for i in 0..n {
-        let j = &joints[i];
+        let (j, jc) = (&joints[i], ws.joints[i]);
         let b = &ws.bodies[i];
         let (st, ct) = (V::load(s, &ws.sin, i, g), V::load(s, &ws.cos, i, g));
-        let (sa, ca) = (V::splat(s, j.sin_alpha()), V::splat(s, j.cos_alpha()));
-        let d = V::load(s, &ws.d, i, g);
-        let a_len = V::splat(s, j.a());
-        let r = if MODIFIED { V3::new(a_len, -(d * sa), d * ca) } else { V3::new(a_len, d * sa, d * ca) };
+        let (tw, sa, ca) = (jc.twist, V::splat(s, jc.sa), V::splat(s, jc.ca));
+        let r = offset::<S, MODIFIED>(s, &jc, j.is_revolute(), V::load(s, &ws.d, i, g));
         let (v, a) = (V::load(s, &ws.qd, i, g), V::load(s, &ws.qdd, i, g));
         if MODIFIED {
-            let ap = acc + dw.cross(r) + w.cross(w.cross(r));
-            let wr = rot_t::<S, true>(st, ct, sa, ca, w);
-            dw = rot_t::<S, true>(st, ct, sa, ca, dw);
-            acc = rot_t::<S, true>(st, ct, sa, ca, ap);
+            let ap = acc + r.rcross(dw, zero) + w.cross(r.rcross(w, zero));
+            let wr = rot_t::<S, true>(tw, st, ct, sa, ca, w);
+            dw = rot_t::<S, true>(tw, st, ct, sa, ca, dw);
+            acc = rot_t::<S, true>(tw, st, ct, sa, ca, ap);
             if j.is_revolute() {
                 w = V3::new(wr.x, wr.y, wr.z + v);
                 dw = V3::new(wr.y.mul_add(v, dw.x), dw.y - wr.x * v, dw.z + a);
@@ -226,16 +275,16 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, robot: &Robot, ws: &mut RneaLanes,
         } else if j.is_revolute() {
             let wp = V3::new(w.x, w.y, w.z + v);
             let dwp = V3::new(w.y.mul_add(v, dw.x), dw.y - w.x * v, dw.z + a);
-            w = rot_t::<S, false>(st, ct, sa, ca, wp);
-            dw = rot_t::<S, false>(st, ct, sa, ca, dwp);
-            acc = rot_t::<S, false>(st, ct, sa, ca, acc) + dw.cross(r) + w.cross(w.cross(r));
+            w = rot_t::<S, false>(tw, st, ct, sa, ca, wp);
+            dw = rot_t::<S, false>(tw, st, ct, sa, ca, dwp);
+            acc = rot_t::<S, false>(tw, st, ct, sa, ca, acc) + r.rcross(dw, zero) + w.cross(r.rcross(w, zero));
         } else {
-            w = rot_t::<S, false>(st, ct, sa, ca, w);
-            dw = rot_t::<S, false>(st, ct, sa, ca, dw);
+            w = rot_t::<S, false>(tw, st, ct, sa, ca, w);
+            dw = rot_t::<S, false>(tw, st, ct, sa, ca, dw);
             let zi = V3::new(zero, sa, ca);
-            acc = rot_t::<S, false>(st, ct, sa, ca, V3::new(acc.x, acc.y, acc.z + a))
-                + dw.cross(r)
-                + w.cross(w.cross(r))
+            acc = rot_t::<S, false>(tw, st, ct, sa, ca, V3::new(acc.x, acc.y, acc.z + a))
+                + r.rcross(dw, zero)
+                + w.cross(r.rcross(w, zero))
                 + w.cross(zi).scale(two * v);
         }
         // Newton–Euler of body i about the origin of {i}
@@ -256,21 +305,20 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, robot: &Robot, ws: &mut RneaLanes,
     // backward pass: the wrench of subtree i across joint i
     let (mut fc, mut nc) = (z3, z3);
     for i in (0..n).rev() {
-        let j = &joints[i];
+        let (j, jc) = (&joints[i], ws.joints[i]);
         let (st, ct) = (V::load(s, &ws.sin, i, g), V::load(s, &ws.cos, i, g));
-        let (sa, ca) = (V::splat(s, j.sin_alpha()), V::splat(s, j.cos_alpha()));
-        let d = V::load(s, &ws.d, i, g);
-        let a_len = V::splat(s, j.a());
-        let r = if MODIFIED { V3::new(a_len, -(d * sa), d * ca) } else { V3::new(a_len, d * sa, d * ca) };
+        let (tw, sa, ca) = (jc.twist, V::splat(s, jc.sa), V::splat(s, jc.ca));
+        let r = offset::<S, MODIFIED>(s, &jc, j.is_revolute(), V::load(s, &ws.d, i, g));
         let f = V3::load_scratch(s, &ws.links, 6 * i) + fc;
         let m = V3::load_scratch(s, &ws.links, 6 * i + 3) + nc;
         let mut t = V::load(s, &ws.tau, i, g);
         if MODIFIED {
             t += if j.is_revolute() { m.z } else { f.z };
-            let fr = rot::<S, true>(st, ct, sa, ca, f);
-            (fc, nc) = (fr, rot::<S, true>(st, ct, sa, ca, m) + r.cross(fr));
+            let fr = rot::<S, true>(tw, st, ct, sa, ca, f);
+            (fc, nc) = (fr, rot::<S, true>(tw, st, ct, sa, ca, m) + r.cross(fr, zero));
         } else {
-            (fc, nc) = (rot::<S, false>(st, ct, sa, ca, f), rot::<S, false>(st, ct, sa, ca, m + r.cross(f)));
+            let mr = m + r.cross(f, zero);
+            (fc, nc) = (rot::<S, false>(tw, st, ct, sa, ca, f), rot::<S, false>(tw, st, ct, sa, ca, mr));
             t += if j.is_revolute() { nc.z } else { fc.z };
         }
         t.store(&mut ws.tau, i, g);

@@ -103,10 +103,10 @@ fn inertia(at: Location, spec: &InertiaSpec, warnings: &mut Vec<ModelWarning>) -
     if ev[0] < -tol {
         return Err(ModelError::InertiaNotPositiveSemidefinite { at, eigenvalue: ev[0] });
     }
-    if ev[2] > ev[0] + ev[1] + tol {
-        if let Location::Joint(joint) = at {
-            warnings.push(ModelWarning::TriangleInequality { joint, principal_moments: ev });
-        }
+    if ev[2] > ev[0] + ev[1] + tol
+        && let Location::Joint(joint) = at
+    {
+        warnings.push(ModelWarning::TriangleInequality { joint, principal_moments: ev });
     }
     Ok(m)
 }

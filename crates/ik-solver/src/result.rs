@@ -97,7 +97,7 @@ pub struct Trajectory {
 
 impl Trajectory {
     pub(crate) fn from_rows(dof: usize, data: Vec<f64>) -> Self {
-        debug_assert!(dof > 0 && data.len() % dof == 0);
+        debug_assert!(dof > 0 && data.len().is_multiple_of(dof));
         Self { dof, data }
     }
 

@@ -283,12 +283,12 @@ pub fn wrapped_panel(traj: &Trajectory, name: &str) -> Panel {
         let mut first = true;
         for &k in &ks {
             let v = wrap_angle(traj.q(k)[i]);
-            if let Some(&(_, prev)) = piece.last() {
-                if (v - prev).abs() > std::f64::consts::PI {
-                    let label = if first { format!("q{}", i + 1) } else { String::new() };
-                    series.push(Series::new(label, std::mem::take(&mut piece), color(i)));
-                    first = false;
-                }
+            if let Some(&(_, prev)) = piece.last()
+                && (v - prev).abs() > std::f64::consts::PI
+            {
+                let label = if first { format!("q{}", i + 1) } else { String::new() };
+                series.push(Series::new(label, std::mem::take(&mut piece), color(i)));
+                first = false;
             }
             piece.push((traj.time(k), v));
         }

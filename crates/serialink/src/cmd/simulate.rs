@@ -132,10 +132,10 @@ impl Recording {
             self.first.set(s);
         }
         self.last.set(s);
-        if let Some((traj, stride)) = &mut self.plot {
-            if self.count % *stride == 0 {
-                traj.push_sample(s);
-            }
+        if let Some((traj, stride)) = &mut self.plot
+            && self.count.is_multiple_of(*stride)
+        {
+            traj.push_sample(s);
         }
         if let Some(file) = &mut self.csv {
             s.write_csv_row(file.writer()).map_err(|e| SimError::Io(e.to_string()))?;
@@ -362,7 +362,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         file.commit()?;
     }
     if let (Some(path), Some((mut traj, stride))) = (&args.plot, rec.plot.take()) {
-        if (rec.count - 1) % stride != 0 {
+        if !(rec.count - 1).is_multiple_of(stride) {
             traj.push_sample(&last.sample());
         }
         let title = format!("{}: {} with {}, Δt = {} s", robot.name(), law, opts.integrator.name(), g(dt));
