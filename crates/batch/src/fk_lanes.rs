@@ -8,7 +8,9 @@ use linalg::DAffine3;
 use pulp::{Simd, WithSimd};
 
 use crate::drive::CHUNK_ROWS;
-use crate::lanes::{Lanes, M3, V, V3, all_finite, check_rows, dh_soa, dispatch, lane_count, padded, sin_cos_soa};
+use crate::lanes::{
+    K, Lanes, M3, Twist, V, V3, all_finite, check_rows, dh_soa, dispatch, lane_count, padded, sin_cos_soa,
+};
 
 /// SoA values of a pose: rows 0–2 of the 4 × 4 transform, row-major (the last row is
 /// constant).
@@ -23,7 +25,10 @@ pub(crate) struct FkLanes {
     sin: Vec<f64>,
     cos: Vec<f64>,
     d: Vec<f64>,
-    /// Joint axis z and a point p on it per joint (6n × CHUNK_ROWS), for the Jacobian.
+    /// Each joint's twist with the sin α, cos α the kernel applies ([`Twist::sin_cos`]).
+    twists: Vec<(Twist, f64, f64)>,
+    /// Joint axis z and a point p on it per joint (6n vectors of the current lane group), for
+    /// the Jacobian.
     axes: Vec<f64>,
     /// Results: 12 pose values, then 6n Jacobian values (row-major), × CHUNK_ROWS.
     out: Vec<f64>,
@@ -33,7 +38,16 @@ impl FkLanes {
     pub(crate) fn new(robot: &Robot) -> Self {
         let n = robot.dof();
         let z = |k: usize| vec![0.0; k * CHUNK_ROWS];
-        Self { n, theta: z(n), sin: z(n), cos: z(n), d: z(n), axes: z(6 * n), out: z(POSE_SOA + 6 * n) }
+        let twists = robot
+            .joints()
+            .iter()
+            .map(|j| {
+                let tw = Twist::of(j.sin_alpha(), j.cos_alpha());
+                let (sa, ca) = tw.sin_cos(j.sin_alpha(), j.cos_alpha());
+                (tw, sa, ca)
+            })
+            .collect();
+        Self { n, theta: z(n), sin: z(n), cos: z(n), d: z(n), twists, axes: z(6 * n), out: z(POSE_SOA + 6 * n) }
     }
 
     /// Poses (`poses`: rows × 16) and, when `jac` is given, Jacobians (rows × 6n) of the
@@ -108,6 +122,31 @@ impl WithSimd for FkOp<'_> {
     }
 }
 
+/// `Rx(α)ᵀ` applied to the (y, z) components of two frame axes: `(y·ca + z·sa, z·ca − y·sa)`
+/// component by component, by the joint's [`Twist`].
+#[inline(always)]
+fn rx_t3<S: Simd>(tw: Twist, sa: V<S>, ca: V<S>, y: V3<S>, z: V3<S>) -> (V3<S>, V3<S>) {
+    let (yx, zx) = tw.rx_t(sa, ca, y.x, z.x);
+    let (yy, zy) = tw.rx_t(sa, ca, y.y, z.y);
+    let (yz, zz) = tw.rx_t(sa, ca, y.z, z.z);
+    (V3::new(yx, yy, yz), V3::new(zx, zy, zz))
+}
+
+/// `p + axis·len`, `p` itself where the constant `len` is zero.
+#[inline(always)]
+fn along<S: Simd>(s: S, p: V3<S>, axis: V3<S>, len: f64) -> V3<S> {
+    if len == 0.0 { p } else { axis.scale_add(V::splat(s, len), p) }
+}
+
+/// `p + axis·len` of a per-lane offset, `p` where it is a known zero.
+#[inline(always)]
+fn along_k<S: Simd>(len: K<S>, p: V3<S>, axis: V3<S>) -> V3<S> {
+    match len {
+        K::Zero => p,
+        K::Val { v, .. } => axis.scale_add(v, p),
+    }
+}
+
 /// One lane group: `kinematics::dh_compose` joint by joint, the tool, the Jacobian columns.
 #[inline(always)]
 fn group<S: Simd, const STANDARD: bool, const JAC: bool>(s: S, robot: &Robot, ws: &mut FkLanes, g: usize) {
@@ -116,8 +155,12 @@ fn group<S: Simd, const STANDARD: bool, const JAC: bool>(s: S, robot: &Robot, ws
     let mut r = M3::splat(s, &base.matrix3);
     let mut p = V3::splat(s, base.translation);
     for (i, joint) in robot.joints().iter().enumerate() {
-        let (st, ct, d) = (V::load(s, &ws.sin, i, g), V::load(s, &ws.cos, i, g), V::load(s, &ws.d, i, g));
-        let (a, sa, ca) = (V::splat(s, joint.a()), V::splat(s, joint.sin_alpha()), V::splat(s, joint.cos_alpha()));
+        let (st, ct) = (V::load(s, &ws.sin, i, g), V::load(s, &ws.cos, i, g));
+        let (tw, sa, ca) = ws.twists[i];
+        let (sa, ca) = (V::splat(s, sa), V::splat(s, ca));
+        // the offsets along x (a) and z (d) of the step, left out where they are zero
+        let a = joint.a();
+        let d = if joint.is_revolute() { K::splat(s, joint.d()) } else { K::lanes(V::load(s, &ws.d, i, g)) };
         let (x, y, z) = (r.x, r.y, r.z);
         if STANDARD {
             if JAC {
@@ -126,17 +169,15 @@ fn group<S: Simd, const STANDARD: bool, const JAC: bool>(s: S, robot: &Robot, ws
             }
             let xn = x.scale_add(ct, y.scale(st));
             let y0 = y.scale_sub(ct, x.scale(st));
-            let yn = y0.scale_add(ca, z.scale(sa));
-            let zn = z.scale_sub(ca, y0.scale(sa));
-            p = xn.scale_add(a, z.scale_add(d, p));
+            let (yn, zn) = rx_t3(tw, sa, ca, y0, z);
+            p = along(s, along_k(d, p, z), xn, a);
             r = M3 { x: xn, y: yn, z: zn };
         } else {
-            let p1 = x.scale_add(a, p);
-            let y1 = y.scale_add(ca, z.scale(sa));
-            let z1 = z.scale_sub(ca, y.scale(sa));
+            let p1 = along(s, p, x, a);
+            let (y1, z1) = rx_t3(tw, sa, ca, y, z);
             let xn = x.scale_add(ct, y1.scale(st));
             let yn = y1.scale_sub(ct, x.scale(st));
-            p = z1.scale_add(d, p1);
+            p = along_k(d, p1, z1);
             r = M3 { x: xn, y: yn, z: z1 };
             if JAC {
                 z1.store_scratch(&mut ws.axes, 6 * i);

@@ -604,3 +604,68 @@ pub(crate) fn first_bad_row<const K: usize>(
     }
     first.map_or(Ok(()), Err)
 }
+
+#[cfg(test)]
+mod tests {
+    use linalg::DVec3;
+
+    use super::*;
+
+    fn v(x: f64) -> V<pulp::Scalar> {
+        V::splat(pulp::Scalar::new(), x)
+    }
+
+    fn x(v: V<pulp::Scalar>) -> f64 {
+        v.v
+    }
+
+    /// Every twist's `Rx(α)` and `Rx(α)ᵀ` against the general formula with the f64 sine and
+    /// cosine of α: the same to 1e-15, and inverse to each other.
+    #[test]
+    fn twists_rotate_as_the_general_formula() {
+        use std::f64::consts::{FRAC_PI_2, PI};
+        let cases = [
+            (0.0, Twist::Zero),
+            (PI, Twist::Pi),
+            (FRAC_PI_2, Twist::Plus),
+            (-FRAC_PI_2, Twist::Minus),
+            (0.3, Twist::General),
+            (-2.0, Twist::General),
+        ];
+        for (alpha, kind) in cases {
+            let (sa0, ca0) = (f64::sin(alpha), f64::cos(alpha));
+            let tw = Twist::of(sa0, ca0);
+            assert_eq!(tw, kind, "alpha {alpha}");
+            let (sa, ca) = tw.sin_cos(sa0, ca0);
+            assert!((sa - sa0).abs() <= 1e-15 && (ca - ca0).abs() <= 1e-15, "alpha {alpha}");
+            for (y, z) in [(0.7, -1.3), (-2.5, 0.25), (1.0, 0.0)] {
+                let (ry, rz) = tw.rx(v(sa), v(ca), v(y), v(z));
+                assert!((x(ry) - (ca0 * y - sa0 * z)).abs() <= 1e-15 && (x(rz) - (sa0 * y + ca0 * z)).abs() <= 1e-15);
+                let (ty, tz) = tw.rx_t(v(sa), v(ca), ry, rz);
+                assert!(
+                    (x(ty) - y).abs() <= 1e-15 && (x(tz) - z).abs() <= 1e-15,
+                    "alpha {alpha}: rx_t is not rx's inverse"
+                );
+            }
+        }
+    }
+
+    /// The cross products of [`KV3`] equal `V3::cross` for every pattern of zero components.
+    #[test]
+    fn sparse_cross_products_equal_the_full_ones() {
+        let s = pulp::Scalar::new();
+        let zero = v(0.0);
+        let u = V3::new(v(0.3), v(-1.7), v(2.9));
+        for mask in 0..8u8 {
+            let c = |bit: u8, val: f64| if mask & bit != 0 { val } else { 0.0 };
+            let r = DVec3::new(c(1, 1.25), c(2, -0.5), c(4, 0.75));
+            let k = KV3 { x: K::splat(s, r.x), y: K::splat(s, r.y), z: K::splat(s, r.z) };
+            let rv = V3::splat(s, r);
+            for (got, want) in [(k.rcross(u, zero), u.cross(rv)), (k.cross(u, zero), rv.cross(u))] {
+                for (g, w) in [(got.x, want.x), (got.y, want.y), (got.z, want.z)] {
+                    assert_eq!(x(g), x(w), "r {r:?}");
+                }
+            }
+        }
+    }
+}
