@@ -70,18 +70,21 @@ impl FkLanes {
             // a NaN/∞ in q: name the first bad value's row
             check_rows("q", q, n, first_row)?;
         }
-        let width = if want_jac { POSE_SOA + 6 * n } else { POSE_SOA };
-        for r in 0..rows {
-            let t = &mut poses[r * 16..(r + 1) * 16];
+        // the poses row by row, each row a fixed-size array (see `lanes::to_soa`)
+        let (cols, jac_cols) = self.out.split_at(POSE_SOA * CHUNK_ROWS);
+        let (cols, _) = cols.as_chunks::<CHUNK_ROWS>();
+        let (dst, _) = poses[..rows * 16].as_chunks_mut::<16>();
+        for (r, t) in dst.iter_mut().enumerate() {
             for k in 0..POSE_SOA {
-                t[k] = self.out[k * CHUNK_ROWS + r];
+                t[k] = cols[k][r];
             }
             t[12..].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
         }
         if let Some(jac) = jac {
-            for r in 0..rows {
-                for k in POSE_SOA..width {
-                    jac[r * 6 * n + k - POSE_SOA] = self.out[k * CHUNK_ROWS + r];
+            let (jac_cols, _) = jac_cols.as_chunks::<CHUNK_ROWS>();
+            for (r, row) in jac[..rows * 6 * n].chunks_exact_mut(6 * n).enumerate() {
+                for (x, col) in row.iter_mut().zip(jac_cols) {
+                    *x = col[r];
                 }
             }
         }

@@ -421,9 +421,10 @@ pub(crate) fn to_soa(aos: &[f64], width: usize, rows: usize, padded: usize, pad:
         7 => to_soa_n::<7>(aos, rows, padded, pad, buf),
         8 => to_soa_n::<8>(aos, rows, padded, pad, buf),
         _ => {
+            let (cols, _) = buf[..width * CHUNK_ROWS].as_chunks_mut::<CHUNK_ROWS>();
             for (r, row) in aos[..rows * width].chunks_exact(width).enumerate() {
-                for (k, &x) in row.iter().enumerate() {
-                    buf[k * CHUNK_ROWS + r] = x;
+                for (&x, col) in row.iter().zip(cols.iter_mut()) {
+                    col[r] = x;
                 }
             }
             pad_columns(width, rows, padded, pad, buf);
@@ -499,9 +500,10 @@ pub(crate) fn from_soa(buf: &[f64], width: usize, rows: usize, aos: &mut [f64]) 
         7 => from_soa_n::<7>(buf, rows, aos),
         8 => from_soa_n::<8>(buf, rows, aos),
         _ => {
+            let (cols, _) = buf[..width * CHUNK_ROWS].as_chunks::<CHUNK_ROWS>();
             for (r, row) in aos[..rows * width].chunks_exact_mut(width).enumerate() {
-                for (k, x) in row.iter_mut().enumerate() {
-                    *x = buf[k * CHUNK_ROWS + r];
+                for (x, col) in row.iter_mut().zip(cols) {
+                    *x = col[r];
                 }
             }
         }

@@ -13,7 +13,8 @@ pub fn robots() -> Vec<(String, Robot)> {
         for (drives, rotor_model) in
             [(false, RotorModel::Reflected), (true, RotorModel::Reflected), (true, RotorModel::Full)]
         {
-            for n in [1, 3, 7] {
+            // 10 joints: rows wider than the fixed-size transpositions of 1–8
+            for n in [1, 3, 7, 10] {
                 seed += 1;
                 let opts = RandomRobotOptions {
                     convention,
