@@ -8,9 +8,7 @@ use linalg::DAffine3;
 use pulp::{Simd, WithSimd};
 
 use crate::drive::CHUNK_ROWS;
-use crate::lanes::{
-    K, Lanes, M3, Twist, V, V3, all_finite, check_rows, dh_soa, dispatch, lane_count, padded, sin_cos_soa,
-};
+use crate::lanes::{K, Lanes, M3, Twist, V, V3, check_rows, dh_soa, dispatch, lane_count, padded, sin_cos_soa};
 
 /// SoA values of a pose: rows 0–2 of the 4 × 4 transform, row-major (the last row is
 /// constant).
@@ -66,10 +64,9 @@ impl FkLanes {
         let want_jac = jac.is_some();
         let lane_count = lane_count(lanes);
         let groups = padded(rows, lane_count) / lane_count;
-        if !dispatch(lanes, FkOp { robot, ws: self, q, rows, pad: groups * lane_count, groups, want_jac }) {
-            // a NaN/∞ in q: name the first bad value's row
-            check_rows("q", q, n, first_row)?;
-        }
+        // a NaN/∞ in q: the first bad value's row
+        check_rows("q", q, n, first_row)?;
+        dispatch(lanes, FkOp { robot, ws: self, q, rows, pad: groups * lane_count, groups, want_jac });
         // the poses row by row, each row a fixed-size array (see `lanes::to_soa`)
         let (cols, jac_cols) = self.out.split_at(POSE_SOA * CHUNK_ROWS);
         let (cols, _) = cols.as_chunks::<CHUNK_ROWS>();
@@ -103,14 +100,12 @@ struct FkOp<'a> {
 }
 
 impl WithSimd for FkOp<'_> {
-    /// Whether q was all finite.
-    type Output = bool;
+    type Output = ();
     #[inline(always)]
-    fn with_simd<S: Simd>(self, s: S) -> bool {
+    fn with_simd<S: Simd>(self, s: S) {
         let Self { robot, ws, q, rows, pad, groups, want_jac } = self;
         // inside the dispatched target features: these loops vectorise at this width
         dh_soa(robot, q, rows, pad, &mut ws.theta, &mut ws.d);
-        let finite = all_finite(s, ws.n, groups, &[&ws.theta, &ws.d]);
         sin_cos_soa(ws.n, pad, &ws.theta, &mut ws.sin, &mut ws.cos);
         let standard = robot.convention() == Convention::Standard;
         for g in 0..groups {
@@ -121,7 +116,6 @@ impl WithSimd for FkOp<'_> {
                 (false, false) => group::<S, false, false>(s, robot, ws, g),
             }
         }
-        finite
     }
 }
 

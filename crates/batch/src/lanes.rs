@@ -578,13 +578,17 @@ pub(crate) fn slice_finite(xs: &[f64]) -> bool {
 }
 
 /// The first NaN/∞ of `rows` rows of `width` values, as a row error (`first_row` the chunk's
-/// first row in the call).
+/// first row in the call): one vectorised pass ([`slice_finite`]), the search only when it
+/// finds one.
 pub(crate) fn check_rows(
     what: &'static str,
     aos: &[f64],
     width: usize,
     first_row: usize,
 ) -> Result<(), crate::BatchError> {
+    if slice_finite(aos) {
+        return Ok(());
+    }
     match aos.iter().position(|x| !x.is_finite()) {
         None => Ok(()),
         Some(i) => Err(crate::BatchError::Input {

@@ -11,8 +11,7 @@ use rnea_dynamics::{Motors, RneaOptions};
 
 use crate::drive::CHUNK_ROWS;
 use crate::lanes::{
-    K, KV3, Lanes, M3, Twist, V, V3, all_finite, check_rows, dh_soa, dispatch, first_bad_row, lane_count, padded,
-    to_soa,
+    K, KV3, Lanes, M3, Twist, V, V3, check_rows, dh_soa, dispatch, first_bad_row, lane_count, padded, to_soa,
 };
 use crate::spatial_lanes::{Body, dot, link_bodies, rotor_axis, rotor_coupled};
 
@@ -117,12 +116,11 @@ impl RneaLanes {
         let rows = q.len() / n;
         let lane_count = lane_count(lanes);
         let pad = padded(rows, lane_count);
-        if !dispatch(lanes, RneaOp { robot, ws: self, q, qd, qdd, rows, pad, lane_count }) {
-            // a NaN/∞ in the inputs: name the first bad value's row (θ or d overflowing on
-            // finite inputs computes on, as the scalar kernel would)
-            let check = |what, v: Option<&[f64]>| v.map_or(Ok(()), |v| check_rows(what, v, n, first_row));
-            first_bad_row([check("q", Some(q)), check("qd", qd), check("qdd", qdd)])?;
-        }
+        // a NaN/∞ in the inputs: the first bad value's row (θ or d overflowing on finite
+        // inputs computes on, as the scalar kernel would)
+        let check = |what, v: Option<&[f64]>| v.map_or(Ok(()), |v| check_rows(what, v, n, first_row));
+        first_bad_row([check("q", Some(q)), check("qd", qd), check("qdd", qdd)])?;
+        dispatch(lanes, RneaOp { robot, ws: self, q, qd, qdd, rows, pad, lane_count });
         crate::lanes::from_soa(&self.tau, n, rows, tau);
         Ok(())
     }
@@ -171,15 +169,13 @@ struct RneaOp<'a> {
 }
 
 impl WithSimd for RneaOp<'_> {
-    /// Whether the inputs were all finite.
-    type Output = bool;
+    type Output = ();
     #[inline(always)]
-    fn with_simd<S: Simd>(self, s: S) -> bool {
+    fn with_simd<S: Simd>(self, s: S) {
         let Self { robot, ws, q, qd, qdd, rows, pad, lane_count } = self;
         // inside the dispatched target features: these loops vectorise at this width
         ws.prepare(robot, q, qd, qdd, rows, pad);
         let groups = pad / lane_count;
-        let finite = all_finite(s, ws.n, groups, &[&ws.theta, &ws.d, &ws.qd, &ws.qdd]);
         crate::lanes::sin_cos_soa(ws.n, pad, &ws.theta, &mut ws.sin, &mut ws.cos);
         let modified = robot.convention() == Convention::Modified;
         for g in 0..groups {
@@ -189,7 +185,6 @@ impl WithSimd for RneaOp<'_> {
                 group::<S, false>(s, robot, ws, g);
             }
         }
-        finite
     }
 }
 
