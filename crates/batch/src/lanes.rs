@@ -476,13 +476,14 @@ pub(crate) fn dh_soa(robot: &dh_model::Robot, q: &[f64], rows: usize, padded: us
 }
 
 /// `sin`, `cos` of the first `padded` lanes of the `n` quantities of the SoA buffer `theta`
-/// (`linalg::fast_sin_cos_slice`, inlined: called inside a dispatched kernel, its loop
-/// vectorises at the kernel's width).
+/// (`linalg::fast_sin_cos_slice_fused`, inlined: called inside a dispatched kernel, its loop
+/// vectorises at the kernel's width with fused multiply-adds; within 2 ulp of `f64::sin_cos`
+/// as the scalar kernels' unfused form).
 #[inline(always)]
 pub(crate) fn sin_cos_soa(n: usize, padded: usize, theta: &[f64], sin: &mut [f64], cos: &mut [f64]) {
     for i in 0..n {
         let col = i * CHUNK_ROWS..i * CHUNK_ROWS + padded;
-        linalg::fast_sin_cos_slice(&theta[col.clone()], &mut sin[col.clone()], &mut cos[col]);
+        linalg::fast_sin_cos_slice_fused(&theta[col.clone()], &mut sin[col.clone()], &mut cos[col]);
     }
 }
 

@@ -63,7 +63,7 @@ pub use input::{InputError, check_finite, check_len, check_vector, check_workspa
 pub use native::NativeBackend;
 pub use rng::SplitMix64;
 pub use so3::{so3_exp, so3_log};
-pub use trig::{FAST_SIN_COS_LIMIT, fast_sin_cos, fast_sin_cos_slice};
+pub use trig::{FAST_SIN_COS_LIMIT, fast_sin_cos, fast_sin_cos_slice, fast_sin_cos_slice_fused};
 
 /// Owned dense matrix (faer, column-major).
 pub type Mat = faer::Mat<f64>;

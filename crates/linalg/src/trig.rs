@@ -92,24 +92,41 @@ fn rem_pio2(x: f64) -> (i64, f64, f64) {
     (k, y0, y1)
 }
 
-/// sin(x + y) for |x| ≤ π/4, |y| ≤ ulp(x)/2 (fdlibm `__kernel_sin` with iy = 1).
+/// sin(x + y) for |x| ≤ π/4, |y| ≤ ulp(x)/2 (fdlibm `__kernel_sin` with iy = 1). `FUSED`:
+/// the polynomial and the tail with fused multiply-adds (fewer roundings, fewer operations
+/// where the CPU has FMA; a libm call per `mul_add` where it does not).
 #[inline(always)]
-fn kernel_sin(x: f64, y: f64) -> f64 {
+fn kernel_sin<const FUSED: bool>(x: f64, y: f64) -> f64 {
     let z = x * x;
     let v = z * x;
-    let r = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
-    x - ((z * (0.5 * y - v * r) - y) - v * S1)
+    if FUSED {
+        let r = z.mul_add(z.mul_add(z.mul_add(z.mul_add(S6, S5), S4), S3), S2);
+        let nv = -v;
+        x - nv.mul_add(S1, z.mul_add(nv.mul_add(r, 0.5 * y), -y))
+    } else {
+        let r = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
+        x - ((z * (0.5 * y - v * r) - y) - v * S1)
+    }
 }
 
-/// cos(x + y) for |x| ≤ π/4, |y| ≤ ulp(x)/2 (fdlibm/musl `__cos`).
+/// cos(x + y) for |x| ≤ π/4, |y| ≤ ulp(x)/2 (fdlibm/musl `__cos`), `FUSED` as
+/// [`kernel_sin`].
 #[inline(always)]
-fn kernel_cos(x: f64, y: f64) -> f64 {
+fn kernel_cos<const FUSED: bool>(x: f64, y: f64) -> f64 {
     let z = x * x;
     let w = z * z;
-    let r = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+    // z·r − x·y with r the polynomial
+    let zr_xy = if FUSED {
+        let lo = z.mul_add(z.mul_add(C3, C2), C1);
+        let hi = z.mul_add(z.mul_add(C6, C5), C4);
+        z.mul_add((w * w).mul_add(hi, z * lo), -(x * y))
+    } else {
+        let r = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+        z * r - x * y
+    };
     let hz = 0.5 * z;
     let w = 1.0 - hz;
-    w + (((1.0 - w) - hz) + (z * r - x * y))
+    w + (((1.0 - w) - hz) + zr_xy)
 }
 
 /// `(sin x, cos x)`, as `f64::sin_cos` but faster (and faster still in the slice form,
@@ -132,7 +149,7 @@ fn kernel_cos(x: f64, y: f64) -> f64 {
 pub fn fast_sin_cos(x: f64) -> (f64, f64) {
     if x.abs() <= FAST_SIN_COS_LIMIT {
         let (k, y0, y1) = rem_pio2(x);
-        quadrant(k as u64, kernel_sin(y0, y1), kernel_cos(y0, y1))
+        quadrant(k as u64, kernel_sin::<false>(y0, y1), kernel_cos::<false>(y0, y1))
     } else {
         // beyond the limit, NaN, ±∞
         x.sin_cos()
@@ -157,7 +174,7 @@ fn quadrant(k: u64, s: f64, c: f64) -> (f64, f64) {
 /// Returns `(sin, cos, exact)`; where `exact` is false (x near a multiple of π/2, |x| beyond
 /// the limit, NaN, ∞) the values are to be recomputed by [`fast_sin_cos`].
 #[inline(always)]
-fn sin_cos_one_piece(x: f64) -> (f64, f64, bool) {
+fn sin_cos_one_piece<const FUSED: bool>(x: f64) -> (f64, f64, bool) {
     let t = x * INV_PIO2 + TOINT;
     let f = t - TOINT;
     // k mod 4 is in the low bits of t's significand (two's complement)
@@ -168,7 +185,7 @@ fn sin_cos_one_piece(x: f64) -> (f64, f64, bool) {
     let y1 = (r - y0) - w;
     // |y0| ≥ 2⁻¹⁶·|x| implies an exponent difference ≤ 16: the one-piece reduction of fdlibm
     let exact = x.abs() <= FAST_SIN_COS_LIMIT && y0.abs() >= x.abs() * (1.0 / 65536.0);
-    let (s, c) = quadrant(k, kernel_sin(y0, y1), kernel_cos(y0, y1));
+    let (s, c) = quadrant(k, kernel_sin::<FUSED>(y0, y1), kernel_cos::<FUSED>(y0, y1));
     (s, c, exact)
 }
 
@@ -190,18 +207,40 @@ fn sin_cos_one_piece(x: f64) -> (f64, f64, bool) {
 // instead of the baseline SSE2 width of an out-of-line copy
 #[inline(always)]
 pub fn fast_sin_cos_slice(x: &[f64], sin: &mut [f64], cos: &mut [f64]) {
+    sin_cos_slice::<false>(x, sin, cos);
+}
+
+/// [`fast_sin_cos_slice`] with the polynomials evaluated by fused multiply-adds: within 2 ulp
+/// of `f64::sin_cos` like [`fast_sin_cos`] (not bit for bit equal to it), with about a sixth
+/// fewer operations. For callers that run where the CPU has FMA (inside a SIMD kernel's
+/// target-feature region: the batch crate's lane kernels); elsewhere each multiply-add is a
+/// libm call, correct but slow. The points near multiples of π/2, beyond the limit, NaN and
+/// ∞ are those of [`fast_sin_cos`].
+///
+/// ```
+/// let (mut s, mut c) = ([0.0; 2], [0.0; 2]);
+/// linalg::fast_sin_cos_slice_fused(&[0.5, -2.0], &mut s, &mut c);
+/// assert!((s[1] - (-2.0f64).sin()).abs() <= 2.0 * f64::EPSILON);
+/// ```
+#[inline(always)]
+pub fn fast_sin_cos_slice_fused(x: &[f64], sin: &mut [f64], cos: &mut [f64]) {
+    sin_cos_slice::<true>(x, sin, cos);
+}
+
+#[inline(always)]
+fn sin_cos_slice<const FUSED: bool>(x: &[f64], sin: &mut [f64], cos: &mut [f64]) {
     let n = x.len().min(sin.len()).min(cos.len());
     let (x, sin, cos) = (&x[..n], &mut sin[..n], &mut cos[..n]);
     let mut all_exact = true;
     for i in 0..n {
-        let (s, c, exact) = sin_cos_one_piece(x[i]);
+        let (s, c, exact) = sin_cos_one_piece::<FUSED>(x[i]);
         sin[i] = s;
         cos[i] = c;
         all_exact &= exact;
     }
     if !all_exact {
         for i in 0..n {
-            if !sin_cos_one_piece(x[i]).2 {
+            if !sin_cos_one_piece::<FUSED>(x[i]).2 {
                 (sin[i], cos[i]) = fast_sin_cos(x[i]);
             }
         }
@@ -306,6 +345,34 @@ mod tests {
         fast_sin_cos_slice(&[0.5, 1.0, 2.0], &mut s, &mut c);
         assert_eq!(c[2], 9.0);
         assert_eq!((s[1], c[1]), fast_sin_cos(1.0));
+    }
+
+    /// The fused slice form: within 2 ulp of the platform's `sin_cos` on the points of
+    /// [`slice_version_is_bitwise_equal`] and on 200 000 joint angles, at most 1 ulp from
+    /// [`fast_sin_cos`], the special points (NaN, ∞, beyond the limit) exactly its values.
+    #[test]
+    fn fused_slice_version_is_within_two_ulp() {
+        let mut rng = StdRng::seed_from_u64(12);
+        let mut x: Vec<f64> = (0..200_000).map(|_| rng.random_range(-2.0 * PI..2.0 * PI)).collect();
+        x.extend((0..20_000).map(|i| match i % 4 {
+            0 => rng.random_range(-1e4..1e4),
+            1 => step(rng.random_range(-40i32..40) as f64 * FRAC_PI_2, rng.random_range(-3..=3)),
+            2 => f64::from_bits(rng.random::<u64>()),
+            _ => 10f64.powf(rng.random_range(-300.0..6.0)),
+        }));
+        x.extend([0.0, -0.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, PI, -PI, FRAC_PI_2, 1e5, 1.000001e5]);
+        let (mut s, mut c) = (vec![7.0; x.len()], vec![7.0; x.len()]);
+        fast_sin_cos_slice_fused(&x, &mut s, &mut c);
+        for (i, &xi) in x.iter().enumerate() {
+            let (s1, c1) = fast_sin_cos(xi);
+            if !xi.is_finite() || xi.abs() > FAST_SIN_COS_LIMIT {
+                assert_eq!((s[i].to_bits(), c[i].to_bits()), (s1.to_bits(), c1.to_bits()), "x = {xi:e}");
+                continue;
+            }
+            let (s0, c0) = xi.sin_cos();
+            assert!(ulps(s[i], s0).max(ulps(c[i], c0)) <= 2, "x = {xi:e}: {} {} vs {s0} {c0}", s[i], c[i]);
+            assert!(ulps(s[i], s1).max(ulps(c[i], c1)) <= 1, "x = {xi:e}: {} {} vs fast {s1} {c1}", s[i], c[i]);
+        }
     }
 
     #[test]
