@@ -36,15 +36,7 @@ impl FkLanes {
     pub(crate) fn new(robot: &Robot) -> Self {
         let n = robot.dof();
         let z = |k: usize| vec![0.0; k * CHUNK_ROWS];
-        let twists = robot
-            .joints()
-            .iter()
-            .map(|j| {
-                let tw = Twist::of(j.sin_alpha(), j.cos_alpha());
-                let (sa, ca) = tw.sin_cos(j.sin_alpha(), j.cos_alpha());
-                (tw, sa, ca)
-            })
-            .collect();
+        let twists = robot.joints().iter().map(Twist::of_joint).collect();
         Self { n, theta: z(n), sin: z(n), cos: z(n), d: z(n), twists, axes: z(6 * n), out: z(POSE_SOA + 6 * n) }
     }
 

@@ -265,6 +265,13 @@ impl Twist {
         }
     }
 
+    /// The twist of `joint` with the (sin α, cos α) the kernels compute with.
+    pub(crate) fn of_joint(joint: &dh_model::Joint) -> (Self, f64, f64) {
+        let tw = Self::of(joint.sin_alpha(), joint.cos_alpha());
+        let (sa, ca) = tw.sin_cos(joint.sin_alpha(), joint.cos_alpha());
+        (tw, sa, ca)
+    }
+
     /// The (sin α, cos α) the kernels compute with: exact where the twist is special.
     pub(crate) fn sin_cos(self, sa: f64, ca: f64) -> (f64, f64) {
         match self {

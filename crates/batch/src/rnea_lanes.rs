@@ -68,8 +68,7 @@ impl RneaLanes {
             .joints()
             .iter()
             .map(|j| {
-                let twist = Twist::of(j.sin_alpha(), j.cos_alpha());
-                let (sa, ca) = twist.sin_cos(j.sin_alpha(), j.cos_alpha());
+                let (twist, sa, ca) = Twist::of_joint(j);
                 let d = j.d();
                 let r = if modified { DVec3::new(j.a(), -(d * sa), d * ca) } else { DVec3::new(j.a(), d * sa, d * ca) };
                 JointConsts { twist, sa, ca, a: j.a(), r }
