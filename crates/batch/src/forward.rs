@@ -1,18 +1,23 @@
 //! Forward dynamics of many configurations: the SIMD kernel of `aba_lanes.rs` where the ABA
-//! supports the model, else the scalar kernel (CRBA + Cholesky) per row.
+//! supports the model, else CRBA + Cholesky on SIMD lanes (`fd_crba_lanes.rs`, chains the
+//! CRBA lane kernel covers), else the scalar kernel per row.
 
 use fdyn_sim::{FdMethod, FdWorkspace, forward_dynamics as fd};
 use rnea_dynamics::{RneaOptions, aba_supports};
 
 use crate::aba_lanes::AbaLanes;
+use crate::crba_lanes::crba_lanes_cover;
 use crate::drive::drive1;
+use crate::fd_crba_lanes::FdCrbaLanes;
 use crate::lanes::Lanes;
 use crate::model::check_len;
 use crate::{BatchError, BatchModel};
 
 /// Forward dynamics q̈(q, q̇, τ) of the **full model** (gravity, friction, rotors: the
 /// reference key `qdd_fd`, as `fdyn_sim::forward_dynamics` with [`FdMethod::Auto`]): the ABA
-/// where it supports the model, CRBA + Cholesky otherwise (Siciliano's full rotor model).
+/// where it supports the model, CRBA + Cholesky otherwise (Siciliano's full rotor model),
+/// both on SIMD lanes (CRBA + Cholesky for chains of fewer than
+/// `rnea_dynamics::BASE_FRAME_FROM` joints; longer ones row by row).
 ///
 /// `q`, `qd`, `tau`: N × n (τ link side, N·m or N); `qdd`: N × n (rad/s² or m/s²).
 ///
@@ -59,6 +64,18 @@ fn forward_dynamics_with(
             qdd,
             n,
             || AbaLanes::new(robot, opts),
+            |ws, range, out| {
+                let r = range.start * n..range.end * n;
+                ws.run(robot, m.lanes(), &q[r.clone()], &qd[r.clone()], &tau[r], range.start, out)
+            },
+        );
+    }
+    if m.lanes() != Lanes::PerRow && crba_lanes_cover(robot) {
+        return drive1(
+            rows,
+            qdd,
+            n,
+            || FdCrbaLanes::new(robot, opts),
             |ws, range, out| {
                 let r = range.start * n..range.end * n;
                 ws.run(robot, m.lanes(), &q[r.clone()], &qd[r.clone()], &tau[r], range.start, out)

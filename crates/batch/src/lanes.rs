@@ -43,6 +43,12 @@ impl<S: Simd> V<S> {
         Self { s, v: S::as_simd_f64s(&buf[at..at + Self::LANES]).0[0] }
     }
 
+    /// The square root (correctly rounded, as `f64::sqrt`).
+    #[inline(always)]
+    pub(crate) fn sqrt(self) -> Self {
+        Self { s: self.s, v: self.s.sqrt_f64s(self.v) }
+    }
+
     /// `self·b + c`, fused where the CPU has a fused multiply-add.
     #[inline(always)]
     pub(crate) fn mul_add(self, b: Self, c: Self) -> Self {

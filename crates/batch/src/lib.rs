@@ -32,14 +32,15 @@
 //! # SIMD across configurations
 //! [`fk`], [`fk_jacobian`], [`rnea`], [`rnea_rigid`], [`gravity`], [`bias`],
 //! [`mass_matrix`], [`mass_matrix_rigid`] (CRBA), [`forward_dynamics`] and
-//! [`forward_dynamics_rigid`] (ABA) run structure-of-arrays kernels, one configuration per SIMD
-//! lane, one source generic over pulp's lane type with run-time dispatch (AVX-512: 8 lanes;
-//! AVX2 + FMA: 4; NEON: 2; otherwise 1), the joint angles' sines and cosines by linalg's fdlibm
-//! kernels vectorised at that width. The RNEA family covers every robot and option (both rotor
+//! [`forward_dynamics_rigid`] (ABA, or CRBA + Cholesky for Siciliano's full rotor model with
+//! coupled rotors) run structure-of-arrays kernels, one configuration per SIMD lane, one source
+//! generic over pulp's lane type with run-time dispatch (AVX-512: 8 lanes; AVX2 + FMA: 4;
+//! NEON: 2; otherwise 1), the joint angles' sines and cosines by linalg's fdlibm kernels
+//! vectorised at that width. The RNEA family covers every robot and option (both rotor
 //! models). Not covered, and run by the scalar kernels (`rnea_dynamics`, `fdyn_sim`,
-//! `ik_solver`) row by row, still on all cores: the forward dynamics (CRBA + Cholesky) of
-//! Siciliano's full rotor model with coupled rotors, the mass matrix of chains of
-//! `rnea_dynamics::BASE_FRAME_FROM` joints or more, and [`ik`].
+//! `ik_solver`) row by row, still on all cores: the mass matrix, and with it the full rotor
+//! model's forward dynamics, of chains of `rnea_dynamics::BASE_FRAME_FROM` joints or more, and
+//! [`ik`].
 //! Results agree with the scalar kernels to 1e-14 relative; [`BatchModel::with_lanes`] picks
 //! the one-lane instantiation or the scalar kernels instead, for comparisons.
 //!
@@ -73,6 +74,7 @@ mod crba;
 mod crba_lanes;
 mod drive;
 mod error;
+mod fd_crba_lanes;
 mod fk;
 mod fk_lanes;
 mod forward;
