@@ -62,7 +62,8 @@ impl FdCrbaLanes {
     ///
     /// # Errors
     /// The lowest row's NaN/∞ (q before q̇ before τ within a row), else the lowest row whose
-    /// M is not positive definite (the scalar kernel's error for that row).
+    /// M is not positive definite (the scalar kernel's error for that row, which also gives
+    /// the q̈ of a row whose factorisation failed on the lanes alone).
     pub(crate) fn run(
         &mut self,
         robot: &Robot,
@@ -95,28 +96,37 @@ impl FdCrbaLanes {
             self.l[(i * n + i) * CHUNK_ROWS + rows..(i * n + i) * CHUNK_ROWS + pad].fill(1.0);
         }
         dispatch(lanes, CholeskyOp { n, ws: self, groups: pad / lane_count });
+        from_soa(&self.b, n, rows, qdd);
+        self.settle_failed_rows(robot, q, qd, tau, first_row, qdd)
+    }
+
+    /// The rows whose M did not factor on the lanes (a pivot ≤ 0 or not finite) decided by
+    /// the scalar kernel: its q̈ into `qdd`, or its error (the lowest such row's).
+    fn settle_failed_rows(
+        &mut self,
+        robot: &Robot,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        first_row: usize,
+        qdd: &mut [f64],
+    ) -> Result<(), BatchError> {
+        let n = self.n;
         let bad = |p: f64| !p.is_finite() || p <= 0.0;
-        if let Some(r) = (0..rows).find(|&r| (0..n).any(|c| bad(self.pivots[c * CHUNK_ROWS + r]))) {
-            // M of row r is not positive definite: the scalar kernel says how
-            let row = first_row + r;
+        for r in (0..q.len() / n).filter(|&r| (0..n).any(|c| bad(self.pivots[c * CHUNK_ROWS + r]))) {
             let at = r * n..(r + 1) * n;
-            let e = fdyn_sim::forward_dynamics(
+            let a = fdyn_sim::forward_dynamics(
                 robot,
                 &mut self.scalar,
                 FdMethod::Crba,
                 &q[at.clone()],
                 &qd[at.clone()],
-                &tau[at],
+                &tau[at.clone()],
                 self.opts,
             )
-            .err()
-            .map_or_else(
-                || BatchError::NonFinite { row, index: 0, value: f64::NAN },
-                |e| BatchError::simulation(row, e),
-            );
-            return Err(e);
+            .map_err(|e| BatchError::simulation(first_row + r, e))?;
+            qdd[at].copy_from_slice(a);
         }
-        from_soa(&self.b, n, rows, qdd);
         Ok(())
     }
 }
@@ -169,5 +179,47 @@ impl WithSimd for CholeskyOp<'_> {
                 (acc * V::load(s, &ws.inv, c, g)).store(&mut ws.b, c, g);
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A row whose factorisation failed on the lanes gets the scalar kernel's q̈, the others
+    /// keep the lanes' values.
+    #[test]
+    fn a_row_that_fails_on_the_lanes_is_settled_by_the_scalar_kernel() {
+        let robot = Robot::builtin("puma560").unwrap();
+        let n = robot.dof();
+        let rows = 5;
+        let mut rng = test_kit::SplitMix64::new(3);
+        let q: Vec<f64> = (0..rows).flat_map(|_| test_kit::random_configuration(&robot, &mut rng)).collect();
+        let qd = test_kit::random_vector(rows * n, -2.0, 2.0, &mut rng);
+        let tau = test_kit::random_vector(rows * n, -2.0, 2.0, &mut rng);
+        let mut ws = FdCrbaLanes::new(&robot, RneaOptions::FULL);
+        let mut qdd = vec![0.0; rows * n];
+        ws.run(&robot, Lanes::Auto, &q, &qd, &tau, 0, &mut qdd).unwrap();
+        let lanes = qdd.clone();
+        qdd[2 * n..3 * n].fill(f64::NAN);
+        ws.pivots[CHUNK_ROWS + 2] = -1.0;
+        ws.settle_failed_rows(&robot, &q, &qd, &tau, 0, &mut qdd).unwrap();
+        let mut fdw = FdWorkspace::new(&robot);
+        let at = 2 * n..3 * n;
+        let want = fdyn_sim::forward_dynamics(
+            &robot,
+            &mut fdw,
+            FdMethod::Crba,
+            &q[at.clone()],
+            &qd[at.clone()],
+            &tau[at],
+            RneaOptions::FULL,
+        )
+        .unwrap()
+        .to_vec();
+        assert_eq!(&qdd[2 * n..3 * n], &want[..]);
+        assert_eq!(&qdd[..2 * n], &lanes[..2 * n]);
+        assert_eq!(&qdd[3 * n..], &lanes[3 * n..]);
+        assert!(test_kit::max_rel_err(&want, &lanes[2 * n..3 * n]) <= 1e-14);
     }
 }
