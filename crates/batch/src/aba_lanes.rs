@@ -15,9 +15,7 @@ use rnea_dynamics::{DynamicsError, Motors, RneaOptions};
 use crate::BatchError;
 use crate::drive::CHUNK_ROWS;
 use crate::lanes::{Lanes, M3, V, V3, check_rows, dh_soa, dispatch, first_bad_row, from_soa, lane_count, padded};
-use crate::spatial_lanes::{
-    Body, Consts, Step, Sym, SymBody, dot, link_bodies, m_add, m_mul_skew, m_sub, m_t, outer, skew, skew_mul,
-};
+use crate::spatial_lanes::{Body, Consts, Step, Sym, SymBody, link_bodies, m_mul_skew, m_sub, m_sub_outer, m_t, skew};
 
 /// What the kernel needs of one joint and its link, computed once (the scalar `AbaJoint`).
 #[derive(Debug, Clone, Copy)]
@@ -224,19 +222,25 @@ fn step<S: Simd>(s: S, ws: &AbaLanes, i: usize, g: usize) -> Step<S> {
     Step::new(s, st, ct, j.sa, j.ca, r)
 }
 
-/// Parent coordinates → B_i: `Rz(−θ)·Rx(−ᾱ)·x`, `Rx` skipped where ᾱ = 0.
+/// Parent coordinates → B_i: `Rz(−θ)·Rx(−ᾱ)·x`, `Rx` skipped where ᾱ = 0. Not fused, in the
+/// scalar kernel's rounding (as [`dot_unfused`]): passes 1 and 3 carry the base's
+/// acceleration (gravity) to the tip, and a rounding difference there reaches q̈ of a light
+/// end link multiplied by 1/D (stanford's rigid model: 3·10⁻¹⁴ relative with these fused,
+/// against 10⁻¹⁴ allowed; the fused passes 2 leave it as it was).
 #[inline(always)]
-fn to_child<S: Simd>(st: &Step<S>, x: V3<S>) -> V3<S> {
-    if st.planar { st.rot_z_t(x) } else { st.rot_t::<true>(x) }
+fn to_child<S: Simd>(st: &Step<S>, v: V3<S>) -> V3<S> {
+    let (st, ct, sa, ca, planar) = (st.st, st.ct, st.sa, st.ca, st.planar);
+    let (y, z) = if planar { (v.y, v.z) } else { (ca * v.y + sa * v.z, -sa * v.y + ca * v.z) };
+    V3::new(ct * v.x + st * y, -st * v.x + ct * y, z)
 }
 
 /// What joint i passes to its parent's articulated inertia `[[A, B], [Bᵀ, C]]` and bias force
 /// (moment, force), in the parent's frame about its origin.
 #[derive(Clone, Copy)]
 struct ToParent<S: Simd> {
-    a: M3<S>,
+    a: Sym<S>,
     b: M3<S>,
-    c: M3<S>,
+    c: Sym<S>,
     pn: V3<S>,
     pf: V3<S>,
 }
@@ -266,7 +270,7 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut AbaLanes, g: usize, gravi
         };
         let (m, h, io) = (V::splat(s, j.body.m), V3::splat(s, j.body.h), M3::splat(s, &j.body.i_o));
         let n_lin = io.mul(w) + h.cross(v);
-        let f_lin = v.scale(m) - h.cross(w);
+        let f_lin = v.scale_sub(m, h.cross(w));
         let pa_n = w.cross(n_lin) + v.cross(f_lin);
         let pa_f = w.cross(f_lin);
         c_ang.store_scratch(&mut ws.c, 6 * i);
@@ -283,22 +287,22 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut AbaLanes, g: usize, gravi
     let mut from_child: Option<ToParent<S>> = None;
     for i in (0..n).rev() {
         let j = ws.joints[i];
-        let (m, h, io) = (V::splat(s, j.body.m), V3::splat(s, j.body.h), M3::splat(s, &j.body.i_o));
-        let (mut a, mut b, mut c) =
-            (io, skew(zero, h), M3 { x: V3::new(m, zero, zero), y: V3::new(zero, m, zero), z: V3::new(zero, zero, m) });
+        let (m, h, io) = (V::splat(s, j.body.m), V3::splat(s, j.body.h), Sym::splat(s, &j.body.i_o));
         let (mut pa_n, mut pa_f) = (V3::load_scratch(s, &ws.p, 6 * i), V3::load_scratch(s, &ws.p, 6 * i + 3));
-        if let Some(ToParent { a: a_par, b: b_par, c: c_par, pn: pn_par, pf: pf_par }) = from_child {
-            a = m_add(&a, &a_par);
-            b = m_add(&b, &b_par);
-            c = m_add(&c, &c_par);
+        // link i's own inertia `[[I, [h]×], [[h]×ᵀ, m·1]]`, plus what joint i + 1 passes
+        let (a, b, c) = if let Some(ToParent { a: a_par, b: b_par, c: c_par, pn: pn_par, pf: pf_par }) = from_child {
             pa_n += pn_par;
             pa_f += pf_par;
-        }
+            (io.add(&a_par), add_skew(&b_par, h), c_par.add_diag(m))
+        } else {
+            let c = Sym { xx: m, yy: m, zz: m, xy: zero, xz: zero, yz: zero };
+            (io, skew(zero, h), c)
+        };
         let tau_i = V::load(s, &ws.tau, i, g);
         let (ut, ub, mut di, ui) = if j.revolute {
-            (a.z, V3::new(b.x.z, b.y.z, b.z.z), a.z.z, tau_i - pa_n.z)
+            (a.z(), V3::new(b.x.z, b.y.z, b.z.z), a.zz, tau_i - pa_n.z)
         } else {
-            (b.z, c.z, c.z.z, tau_i - pa_f.z)
+            (b.z, c.z(), c.zz, tau_i - pa_f.z)
         };
         if let Some(reflected) = j.reflected {
             di += V::splat(s, reflected);
@@ -313,22 +317,22 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut AbaLanes, g: usize, gravi
         let dinv = one / di;
         let ut_s = ut.scale(dinv);
         let ub_s = ub.scale(dinv);
-        let a = m_sub(&a, &outer(ut, ut_s));
-        let b = m_sub(&b, &outer(ut, ub_s));
-        let c = m_sub(&c, &outer(ub, ub_s));
+        let a = a.sub_outer(ut, ut_s);
+        let b = m_sub_outer(&b, ut, ub_s);
+        let c = c.sub_outer(ub, ub_s);
         // p^a = p^A + I^a·c + U·u/D
         let (ca, cl) = (V3::load_scratch(s, &ws.c, 6 * i), V3::load_scratch(s, &ws.c, 6 * i + 3));
-        let pn = pa_n + a.mul(ca) + b.mul(cl) + ut_s.scale(ui);
-        let pf = pa_f + m_t(&b).mul(ca) + c.mul(cl) + ub_s.scale(ui);
+        let pn = ut_s.scale_add(ui, pa_n + a.mul(ca) + b.mul(cl));
+        let pf = ub_s.scale_add(ui, pa_f + m_t(&b).mul(ca) + c.mul(cl));
         // to the parent's axes: R·X·Rᵀ with R = Rx(ᾱ)·Rz(θ), as plane rotations
         let st = step(s, ws, i, g);
         let (a, b, c, pn, pf) = if st.planar {
-            (st.conj_z_sym(&k, &a), st.conj_z(&b), st.conj_z_sym(&k, &c), st.rot_z(pn), st.rot_z(pf))
+            (a.rot_z(st.ct, st.st), st.conj_z(&b), c.rot_z(st.ct, st.st), st.rot_z(pn), st.rot_z(pf))
         } else {
             (
-                st.conj_zx_sym(&k, &a),
+                a.rot_z(st.ct, st.st).rot_x(&st.alpha),
                 st.conj_x(&st.conj_z(&b)),
-                st.conj_zx_sym(&k, &c),
+                c.rot_z(st.ct, st.st).rot_x(&st.alpha),
                 st.rot::<true>(pn),
                 st.rot::<true>(pf),
             )
@@ -336,8 +340,8 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut AbaLanes, g: usize, gravi
         // then move the origin from r to the parent's origin
         let pos = st.r;
         let bpx = m_mul_skew(&b, pos);
-        let cpx = m_mul_skew(&c, pos);
-        let a_par = m_sub(&m_sub(&m_sub(&a, &bpx), &m_t(&bpx)), &skew_mul(pos, &cpx));
+        let cpx = m_mul_skew(&c.to_m3(), pos);
+        let a_par = a.shifted(&bpx, &cpx, pos);
         let b_par = m_sub(&b, &m_t(&cpx));
         let pn_par = pn + pos.cross(pf);
         from_child = Some(ToParent { a: a_par, b: b_par, c, pn: pn_par, pf });
@@ -352,7 +356,7 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut AbaLanes, g: usize, gravi
         let mut w = to_child(&st, a_ang) + V3::load_scratch(s, &ws.c, 6 * i);
         let mut l = to_child(&st, a_lin + a_ang.cross(st.r)) + V3::load_scratch(s, &ws.c, 6 * i + 3);
         let (ut, ub) = (V3::load_scratch(s, &ws.u6, 6 * i), V3::load_scratch(s, &ws.u6, 6 * i + 3));
-        let num = V::load_scratch(s, &ws.u, i) - dot(ut, w) - dot(ub, l);
+        let num = V::load_scratch(s, &ws.u, i) - dot_unfused(ut, w) - dot_unfused(ub, l);
         let qdd_i = num / V::load(s, &ws.dd, i, g);
         if j.revolute {
             w = V3::new(w.x, w.y, w.z + qdd_i);
@@ -363,4 +367,20 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut AbaLanes, g: usize, gravi
         a_ang = w;
         a_lin = l;
     }
+}
+
+/// `b + [h]×` (the diagonal of `[h]×` left out: zero).
+#[inline(always)]
+fn add_skew<S: Simd>(b: &M3<S>, h: V3<S>) -> M3<S> {
+    M3 {
+        x: V3::new(b.x.x, b.x.y + h.z, b.x.z - h.y),
+        y: V3::new(b.y.x - h.z, b.y.y, b.y.z + h.x),
+        z: V3::new(b.z.x + h.y, b.z.y - h.x, b.z.z),
+    }
+}
+
+/// glam's `DVec3::dot` not fused, in the scalar kernel's rounding (see [`to_child`]).
+#[inline(always)]
+fn dot_unfused<S: Simd>(a: V3<S>, b: V3<S>) -> V<S> {
+    a.x * b.x + a.y * b.y + a.z * b.z
 }

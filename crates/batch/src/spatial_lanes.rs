@@ -79,16 +79,32 @@ pub(crate) fn link_bodies(robot: &Robot, with_rotors: bool) -> Vec<Body> {
     b
 }
 
-/// glam's `DVec3::dot`, lane-wise: `(x·x′ + y·y′) + z·z′`.
+/// glam's `DVec3::dot`, lane-wise: `(x·x′ + y·y′) + z·z′` (fused: `z·z′ + (y·y′ + x·x′)`).
 #[inline(always)]
 pub(crate) fn dot<S: Simd>(a: V3<S>, b: V3<S>) -> V<S> {
-    a.x * b.x + a.y * b.y + a.z * b.z
+    a.z.mul_add(b.z, a.y.mul_add(b.y, a.x * b.x))
 }
 
-/// glam's `DMat3 + DMat3`.
+/// `acc + a × b`, fused: `acc.x + (a.y·b.z − a.z·b.y)` as `a.y·b.z + (acc.x − a.z·b.y)`.
 #[inline(always)]
-pub(crate) fn m_add<S: Simd>(a: &M3<S>, b: &M3<S>) -> M3<S> {
-    M3 { x: a.x + b.x, y: a.y + b.y, z: a.z + b.z }
+pub(crate) fn cross_add<S: Simd>(a: V3<S>, b: V3<S>, acc: V3<S>) -> V3<S> {
+    V3::new(
+        a.y.mul_add(b.z, (-a.z).mul_add(b.y, acc.x)),
+        a.z.mul_add(b.x, (-a.x).mul_add(b.z, acc.y)),
+        a.x.mul_add(b.y, (-a.y).mul_add(b.x, acc.z)),
+    )
+}
+
+/// `acc − a·b` per component, fused.
+#[inline(always)]
+pub(crate) fn sub_mul<S: Simd>(a: V3<S>, b: V<S>, acc: V3<S>) -> V3<S> {
+    V3::new((-a.x).mul_add(b, acc.x), (-a.y).mul_add(b, acc.y), (-a.z).mul_add(b, acc.z))
+}
+
+/// `m − u·vᵀ`, fused.
+#[inline(always)]
+pub(crate) fn m_sub_outer<S: Simd>(m: &M3<S>, u: V3<S>, v: V3<S>) -> M3<S> {
+    M3 { x: sub_mul(u, v.x, m.x), y: sub_mul(u, v.y, m.y), z: sub_mul(u, v.z, m.z) }
 }
 
 /// glam's `DMat3 − DMat3`.
@@ -103,30 +119,15 @@ pub(crate) fn m_t<S: Simd>(a: &M3<S>) -> M3<S> {
     M3 { x: V3::new(a.x.x, a.y.x, a.z.x), y: V3::new(a.x.y, a.y.y, a.z.y), z: V3::new(a.x.z, a.y.z, a.z.z) }
 }
 
-/// `a·bᵀ`.
-#[inline(always)]
-pub(crate) fn outer<S: Simd>(a: V3<S>, b: V3<S>) -> M3<S> {
-    M3 { x: a.scale(b.x), y: a.scale(b.y), z: a.scale(b.z) }
-}
-
 /// `b·[p]×`: glam's `DMat3 * DMat3` (every column of `[p]×` through `b`) with the zero entries of `[p]×` left out (the same values: a
 /// product with an exact zero adds nothing but, at most, the sign of a zero).
 #[inline(always)]
 pub(crate) fn m_mul_skew<S: Simd>(b: &M3<S>, p: V3<S>) -> M3<S> {
-    M3 { x: b.y.scale(p.z) + b.z.scale(-p.y), y: b.x.scale(-p.z) + b.z.scale(p.x), z: b.x.scale(p.y) + b.y.scale(-p.x) }
-}
-
-/// `[p]×·m`, as [`m_mul_skew`] without the products with zeros.
-#[inline(always)]
-pub(crate) fn skew_mul<S: Simd>(p: V3<S>, m: &M3<S>) -> M3<S> {
-    M3 { x: skew_mul_col(p, m.x), y: skew_mul_col(p, m.y), z: skew_mul_col(p, m.z) }
-}
-
-/// `[p]×·v` of one column (a function, not a closure: a closure is not inlined into pulp's
-/// target-feature region and would call its intrinsics out of line).
-#[inline(always)]
-fn skew_mul_col<S: Simd>(p: V3<S>, v: V3<S>) -> V3<S> {
-    V3::new(-p.z * v.y + p.y * v.z, p.z * v.x + -p.x * v.z, -p.y * v.x + p.x * v.y)
+    M3 {
+        x: b.y.scale_sub(p.z, b.z.scale(p.y)),
+        y: b.z.scale_sub(p.x, b.x.scale(p.z)),
+        z: b.x.scale_sub(p.y, b.y.scale(p.x)),
+    }
 }
 
 /// The cross-product matrix `[p]×`.
@@ -147,10 +148,84 @@ pub(crate) struct Sym<S: Simd> {
 }
 
 impl<S: Simd> Sym<S> {
-    /// The upper triangle of `m`.
+    /// A constant symmetric matrix's upper triangle.
     #[inline(always)]
-    pub(crate) fn from_m3(m: &M3<S>) -> Self {
-        Self { xx: m.x.x, yy: m.y.y, zz: m.z.z, xy: m.y.x, xz: m.z.x, yz: m.z.y }
+    pub(crate) fn splat(s: S, m: &DMat3) -> Self {
+        Self {
+            xx: V::splat(s, m.x_axis.x),
+            yy: V::splat(s, m.y_axis.y),
+            zz: V::splat(s, m.z_axis.z),
+            xy: V::splat(s, m.y_axis.x),
+            xz: V::splat(s, m.z_axis.x),
+            yz: V::splat(s, m.z_axis.y),
+        }
+    }
+
+    /// `self + o`.
+    #[inline(always)]
+    pub(crate) fn add(&self, o: &Self) -> Self {
+        Self {
+            xx: self.xx + o.xx,
+            yy: self.yy + o.yy,
+            zz: self.zz + o.zz,
+            xy: self.xy + o.xy,
+            xz: self.xz + o.xz,
+            yz: self.yz + o.yz,
+        }
+    }
+
+    /// `self + m·1`.
+    #[inline(always)]
+    pub(crate) fn add_diag(&self, m: V<S>) -> Self {
+        Self { xx: self.xx + m, yy: self.yy + m, zz: self.zz + m, ..*self }
+    }
+
+    /// The third column `S·e_z`.
+    #[inline(always)]
+    pub(crate) fn z(&self) -> V3<S> {
+        V3::new(self.xz, self.yz, self.zz)
+    }
+
+    /// `S − u·vᵀ` (its upper triangle: `u·vᵀ` symmetric, as `u·(u/D)ᵀ`), fused.
+    #[inline(always)]
+    pub(crate) fn sub_outer(&self, u: V3<S>, v: V3<S>) -> Self {
+        Self {
+            xx: (-u.x).mul_add(v.x, self.xx),
+            yy: (-u.y).mul_add(v.y, self.yy),
+            zz: (-u.z).mul_add(v.z, self.zz),
+            xy: (-u.x).mul_add(v.y, self.xy),
+            xz: (-u.x).mul_add(v.z, self.xz),
+            yz: (-u.y).mul_add(v.z, self.yz),
+        }
+    }
+
+    /// `S·v` (glam's `DMat3 * DVec3` of the mirrored matrix, fused).
+    #[inline(always)]
+    pub(crate) fn mul(&self, v: V3<S>) -> V3<S> {
+        let Self { xx, yy, zz, xy, xz, yz } = *self;
+        V3::new(
+            xz.mul_add(v.z, xy.mul_add(v.y, xx * v.x)),
+            yz.mul_add(v.z, yy.mul_add(v.y, xy * v.x)),
+            zz.mul_add(v.z, yz.mul_add(v.y, xz * v.x)),
+        )
+    }
+
+    /// The ABA's shift of an articulated inertia's angular block to the parent's origin:
+    /// `A − B·[p]× − (B·[p]×)ᵀ − [p]×·C·[p]×` with `bpx = B·[p]×`, `cpx = C·[p]×` (the upper
+    /// triangle, fused).
+    #[inline(always)]
+    pub(crate) fn shifted(&self, bpx: &M3<S>, cpx: &M3<S>, p: V3<S>) -> Self {
+        let a = self;
+        // entry (i, j): ((a − B·[p]×) − (B·[p]×)ᵀ) − (p × cpx_j)_i, as the scalar order
+        let (x, y, z) = (p.cross(cpx.x), p.cross(cpx.y), p.cross(cpx.z));
+        Self {
+            xx: a.xx - bpx.x.x - bpx.x.x - x.x,
+            yy: a.yy - bpx.y.y - bpx.y.y - y.y,
+            zz: a.zz - bpx.z.z - bpx.z.z - z.z,
+            xy: a.xy - bpx.y.x - bpx.x.y - y.x,
+            xz: a.xz - bpx.z.x - bpx.x.z - z.x,
+            yz: a.yz - bpx.z.y - bpx.y.z - z.y,
+        }
     }
 
     /// The full (mirrored) matrix.
@@ -160,14 +235,23 @@ impl<S: Simd> Sym<S> {
         M3 { x: V3::new(xx, xy, xz), y: V3::new(xy, yy, yz), z: V3::new(xz, yz, zz) }
     }
 
-    /// `Rz(θ)·S·Rz(θ)ᵀ`, (c, s) = (cos θ, sin θ) (the scalar `Sym::rot_z`).
+    /// `Rz(θ)·S·Rz(θ)ᵀ`, (c, s) = (cos θ, sin θ) (the scalar `Sym::rot_z`, fused; `c·s` is
+    /// the scalar's `0.5·(2·c·s)` exactly, `cs + cs` its `2·c·s`).
     #[inline(always)]
-    pub(crate) fn rot_z(&self, two: V<S>, half: V<S>, c: V<S>, s: V<S>) -> Self {
+    pub(crate) fn rot_z(&self, c: V<S>, s: V<S>) -> Self {
         let Self { xx, yy, zz, xy, xz, yz } = *self;
-        let (c2, s2) = (c * c - s * s, two * c * s);
+        let (ss, cs) = (s * s, c * s);
+        let (c2, s2) = (c.mul_sub(c, ss), cs + cs);
         let diff = xx - yy;
-        let d = s * s * diff + s2 * xy;
-        Self { xx: xx - d, yy: yy + d, zz, xy: half * s2 * diff + c2 * xy, xz: c * xz - s * yz, yz: s * xz + c * yz }
+        let d = ss.mul_add(diff, s2 * xy);
+        Self {
+            xx: xx - d,
+            yy: yy + d,
+            zz,
+            xy: cs.mul_add(diff, c2 * xy),
+            xz: c.mul_sub(xz, s * yz),
+            yz: s.mul_add(xz, c * yz),
+        }
     }
 
     /// `Rx(α)·S·Rx(α)ᵀ` (the scalar `Sym::rot_x`) with the per-joint constants of α:
@@ -176,14 +260,14 @@ impl<S: Simd> Sym<S> {
     pub(crate) fn rot_x(&self, k: &AlphaConsts<S>) -> Self {
         let Self { xx, yy, zz, xy, xz, yz } = *self;
         let diff = yy - zz;
-        let d = k.ss * diff + k.s2 * yz;
+        let d = k.ss.mul_add(diff, k.s2 * yz);
         Self {
             xx,
             yy: yy - d,
             zz: zz + d,
-            xy: k.c * xy - k.s * xz,
-            xz: k.s * xy + k.c * xz,
-            yz: k.hs2 * diff + k.c2 * yz,
+            xy: k.c.mul_sub(xy, k.s * xz),
+            xz: k.s.mul_add(xy, k.c * xz),
+            yz: k.hs2.mul_add(diff, k.c2 * yz),
         }
     }
 }
@@ -259,18 +343,21 @@ impl<S: Simd> SymBody<S> {
     #[inline(always)]
     fn shift(&self, two: V<S>, r: V3<S>) -> Self {
         let (m, h, i) = (self.m, self.h, &self.i);
-        let s = m * dot(r, r) + two * dot(r, h);
-        let hr = h + r.scale(m);
+        let s = m.mul_add(dot(r, r), two * dot(r, h));
+        let hr = r.scale_add(m, h);
+        // `c − a·b` as `(−a)·b + c`: one negated multiply-add
+        let nr = V3::new(-r.x, -r.y, -r.z);
+        let nhr = V3::new(-hr.x, -hr.y, -hr.z);
         Self {
             m,
             h: hr,
             i: Sym {
-                xx: i.xx - hr.x * r.x - r.x * h.x + s,
-                yy: i.yy - hr.y * r.y - r.y * h.y + s,
-                zz: i.zz - hr.z * r.z - r.z * h.z + s,
-                xy: i.xy - hr.x * r.y - r.x * h.y,
-                xz: i.xz - hr.x * r.z - r.x * h.z,
-                yz: i.yz - hr.y * r.z - r.y * h.z,
+                xx: nr.x.mul_add(h.x, nhr.x.mul_add(r.x, i.xx)) + s,
+                yy: nr.y.mul_add(h.y, nhr.y.mul_add(r.y, i.yy)) + s,
+                zz: nr.z.mul_add(h.z, nhr.z.mul_add(r.z, i.zz)) + s,
+                xy: nr.x.mul_add(h.y, nhr.x.mul_add(r.y, i.xy)),
+                xz: nr.x.mul_add(h.z, nhr.x.mul_add(r.z, i.xz)),
+                yz: nr.y.mul_add(h.z, nhr.y.mul_add(r.z, i.yz)),
             },
         }
     }
@@ -281,17 +368,17 @@ impl<S: Simd> SymBody<S> {
     pub(crate) fn moved_to_parent<const MODIFIED: bool>(&self, k: &Consts<S>, step: &Step<S>) -> Self {
         if MODIFIED {
             let (h, i) = if step.planar {
-                (step.rot_z(self.h), self.i.rot_z(k.two, k.half, step.ct, step.st))
+                (step.rot_z(self.h), self.i.rot_z(step.ct, step.st))
             } else {
-                (step.rot::<MODIFIED>(self.h), self.i.rot_z(k.two, k.half, step.ct, step.st).rot_x(&step.alpha))
+                (step.rot::<MODIFIED>(self.h), self.i.rot_z(step.ct, step.st).rot_x(&step.alpha))
             };
             Self { m: self.m, h, i }.shift(k.two, step.r)
         } else {
             let s = self.shift(k.two, step.r);
             let (h, i) = if step.planar {
-                (step.rot_z(s.h), s.i.rot_z(k.two, k.half, step.ct, step.st))
+                (step.rot_z(s.h), s.i.rot_z(step.ct, step.st))
             } else {
-                (step.rot::<MODIFIED>(s.h), s.i.rot_x(&step.alpha).rot_z(k.two, k.half, step.ct, step.st))
+                (step.rot::<MODIFIED>(s.h), s.i.rot_x(&step.alpha).rot_z(step.ct, step.st))
             };
             Self { m: s.m, h, i }
         }
@@ -303,13 +390,12 @@ impl<S: Simd> SymBody<S> {
 pub(crate) struct Consts<S: Simd> {
     pub zero: V<S>,
     pub two: V<S>,
-    pub half: V<S>,
 }
 
 impl<S: Simd> Consts<S> {
     #[inline(always)]
     pub(crate) fn new(s: S) -> Self {
-        Self { zero: V::splat(s, 0.0), two: V::splat(s, 2.0), half: V::splat(s, 0.5) }
+        Self { zero: V::splat(s, 0.0), two: V::splat(s, 2.0) }
     }
 }
 
@@ -347,24 +433,11 @@ impl<S: Simd> Step<S> {
     pub(crate) fn rot<const MODIFIED: bool>(&self, v: V3<S>) -> V3<S> {
         let (st, ct, sa, ca) = (self.st, self.ct, self.sa, self.ca);
         if MODIFIED {
-            let (x, y) = (ct * v.x - st * v.y, st * v.x + ct * v.y);
-            V3::new(x, ca * y - sa * v.z, sa * y + ca * v.z)
+            let (x, y) = (ct.mul_sub(v.x, st * v.y), st.mul_add(v.x, ct * v.y));
+            V3::new(x, ca.mul_sub(y, sa * v.z), sa.mul_add(y, ca * v.z))
         } else {
-            let (y, z) = (ca * v.y - sa * v.z, sa * v.y + ca * v.z);
-            V3::new(ct * v.x - st * y, st * v.x + ct * y, z)
-        }
-    }
-
-    /// `R_iᵀ·v`.
-    #[inline(always)]
-    pub(crate) fn rot_t<const MODIFIED: bool>(&self, v: V3<S>) -> V3<S> {
-        let (st, ct, sa, ca) = (self.st, self.ct, self.sa, self.ca);
-        if MODIFIED {
-            let (y, z) = (ca * v.y + sa * v.z, -sa * v.y + ca * v.z);
-            V3::new(ct * v.x + st * y, -st * v.x + ct * y, z)
-        } else {
-            let (x, y) = (ct * v.x + st * v.y, -st * v.x + ct * v.y);
-            V3::new(x, ca * y + sa * v.z, -sa * y + ca * v.z)
+            let (y, z) = (ca.mul_sub(v.y, sa * v.z), sa.mul_add(v.y, ca * v.z));
+            V3::new(ct.mul_sub(v.x, st * y), st.mul_add(v.x, ct * y), z)
         }
     }
 
@@ -372,21 +445,14 @@ impl<S: Simd> Step<S> {
     #[inline(always)]
     pub(crate) fn rot_z(&self, v: V3<S>) -> V3<S> {
         let (st, ct) = (self.st, self.ct);
-        V3::new(ct * v.x - st * v.y, st * v.x + ct * v.y, v.z)
-    }
-
-    /// `Rz(θ)ᵀ·v`.
-    #[inline(always)]
-    pub(crate) fn rot_z_t(&self, v: V3<S>) -> V3<S> {
-        let (st, ct) = (self.st, self.ct);
-        V3::new(ct * v.x + st * v.y, -st * v.x + ct * v.y, v.z)
+        V3::new(ct.mul_sub(v.x, st * v.y), st.mul_add(v.x, ct * v.y), v.z)
     }
 
     /// `Rx(α)·v`.
     #[inline(always)]
     pub(crate) fn rot_x(&self, v: V3<S>) -> V3<S> {
         let (sa, ca) = (self.sa, self.ca);
-        V3::new(v.x, ca * v.y - sa * v.z, sa * v.y + ca * v.z)
+        V3::new(v.x, ca.mul_sub(v.y, sa * v.z), sa.mul_add(v.y, ca * v.z))
     }
 
     /// A wrench (force, moment about the origin of {i}) in {i} → {i−1} about its origin (the
@@ -396,15 +462,15 @@ impl<S: Simd> Step<S> {
         if self.planar {
             if MODIFIED {
                 let fr = self.rot_z(f);
-                (fr, self.rot_z(n) + self.r.cross(fr))
+                (fr, cross_add(self.r, fr, self.rot_z(n)))
             } else {
-                (self.rot_z(f), self.rot_z(n + self.r.cross(f)))
+                (self.rot_z(f), self.rot_z(cross_add(self.r, f, n)))
             }
         } else if MODIFIED {
             let fr = self.rot::<MODIFIED>(f);
-            (fr, self.rot::<MODIFIED>(n) + self.r.cross(fr))
+            (fr, cross_add(self.r, fr, self.rot::<MODIFIED>(n)))
         } else {
-            (self.rot::<MODIFIED>(f), self.rot::<MODIFIED>(n + self.r.cross(f)))
+            (self.rot::<MODIFIED>(f), self.rot::<MODIFIED>(cross_add(self.r, f, n)))
         }
     }
 
@@ -415,18 +481,19 @@ impl<S: Simd> Step<S> {
         let (st, ct, sa, ca, r) = (self.st, self.ct, self.sa, self.ca, self.r);
         if MODIFIED {
             if revolute {
-                let (fx, fy) = (ct * f.x - st * f.y, st * f.x + ct * f.y);
-                let fy = ca * fy - sa * f.z;
-                sa * (st * n.x + ct * n.y) + ca * n.z + r.x * fy - r.y * fx
+                let (fx, fy) = (ct.mul_sub(f.x, st * f.y), st.mul_add(f.x, ct * f.y));
+                let fy = ca.mul_sub(fy, sa * f.z);
+                let t = r.x.mul_add(fy, sa.mul_add(st.mul_add(n.x, ct * n.y), ca * n.z));
+                (-r.y).mul_add(fx, t)
             } else {
-                sa * (st * f.x + ct * f.y) + ca * f.z
+                sa.mul_add(st.mul_add(f.x, ct * f.y), ca * f.z)
             }
         } else if revolute {
-            let uy = n.y + r.z * f.x - r.x * f.z;
-            let uz = n.z + r.x * f.y - r.y * f.x;
-            sa * uy + ca * uz
+            let uy = (-r.x).mul_add(f.z, r.z.mul_add(f.x, n.y));
+            let uz = (-r.y).mul_add(f.x, r.x.mul_add(f.y, n.z));
+            sa.mul_add(uy, ca * uz)
         } else {
-            sa * f.y + ca * f.z
+            sa.mul_add(f.y, ca * f.z)
         }
     }
 
@@ -435,7 +502,7 @@ impl<S: Simd> Step<S> {
     pub(crate) fn conj_z(&self, m: &M3<S>) -> M3<S> {
         let (st, ct) = (self.st, self.ct);
         let (c0, c1, c2) = (self.rot_z(m.x), self.rot_z(m.y), self.rot_z(m.z));
-        M3 { x: c0.scale(ct) - c1.scale(st), y: c0.scale(st) + c1.scale(ct), z: c2 }
+        M3 { x: c0.scale_sub(ct, c1.scale(st)), y: c0.scale_add(st, c1.scale(ct)), z: c2 }
     }
 
     /// `Rx(α)·M·Rx(α)ᵀ` of a general matrix (the scalar `conj_x`).
@@ -443,18 +510,6 @@ impl<S: Simd> Step<S> {
     pub(crate) fn conj_x(&self, m: &M3<S>) -> M3<S> {
         let (sa, ca) = (self.sa, self.ca);
         let (c0, c1, c2) = (self.rot_x(m.x), self.rot_x(m.y), self.rot_x(m.z));
-        M3 { x: c0, y: c1.scale(ca) - c2.scale(sa), z: c1.scale(sa) + c2.scale(ca) }
-    }
-
-    /// `Rz(θ)·S·Rz(θ)ᵀ` of a symmetric matrix given in full (upper triangle read).
-    #[inline(always)]
-    pub(crate) fn conj_z_sym(&self, k: &Consts<S>, m: &M3<S>) -> M3<S> {
-        Sym::from_m3(m).rot_z(k.two, k.half, self.ct, self.st).to_m3()
-    }
-
-    /// `Rx(α)·Rz(θ)·S·Rz(θ)ᵀ·Rx(α)ᵀ` of a symmetric matrix given in full.
-    #[inline(always)]
-    pub(crate) fn conj_zx_sym(&self, k: &Consts<S>, m: &M3<S>) -> M3<S> {
-        Sym::from_m3(m).rot_z(k.two, k.half, self.ct, self.st).rot_x(&self.alpha).to_m3()
+        M3 { x: c0, y: c1.scale_sub(ca, c2.scale(sa)), z: c1.scale_add(sa, c2.scale(ca)) }
     }
 }
