@@ -15,7 +15,9 @@ use rnea_dynamics::{DynamicsError, Motors, RneaOptions};
 use crate::BatchError;
 use crate::drive::CHUNK_ROWS;
 use crate::lanes::{Lanes, M3, V, V3, check_rows, dh_soa, dispatch, first_bad_row, from_soa, lane_count, padded};
-use crate::spatial_lanes::{Body, Consts, Step, Sym, SymBody, link_bodies, m_mul_skew, m_sub, m_sub_outer, m_t, skew};
+use crate::spatial_lanes::{
+    AlphaForm, Body, Consts, Step, Sym, SymBody, link_bodies, m_mul_skew, m_sub, m_sub_outer, m_t, skew,
+};
 
 /// What the kernel needs of one joint and its link, computed once (the scalar `AbaJoint`).
 #[derive(Debug, Clone, Copy)]
@@ -25,6 +27,7 @@ struct Joint {
     a: f64,
     sa: f64,
     ca: f64,
+    form: AlphaForm,
     /// Link i in B_i about its origin (with the next rotor's mass for [`Motors::Model`]).
     body: Body,
     /// The armature G²·Jm added to D_i for [`Motors::Model`].
@@ -37,7 +40,7 @@ struct Joint {
 fn standard_body_in_joint_frame(b: &Body, a: f64, sa: f64, ca: f64) -> Body {
     let s = pulp::Scalar::new();
     let zero = V::splat(s, 0.0);
-    let step = Step::new(s, zero, V::splat(s, 1.0), sa, ca, V3::new(V::splat(s, a), zero, zero));
+    let step = Step::new(s, zero, V::splat(s, 1.0), sa, ca, AlphaForm::of(sa, ca), V3::new(V::splat(s, a), zero, zero));
     let moved = SymBody::sum(s, b, &SymBody::zero(s)).moved_to_parent::<false>(&Consts::new(s), &step);
     let mut buf = vec![0.0; 10 * CHUNK_ROWS];
     let Sym { xx, yy, zz, xy, xz, yz } = moved.i;
@@ -105,7 +108,15 @@ impl AbaLanes {
                 } else {
                     rigid
                 };
-                Joint { revolute: j.is_revolute(), a, sa, ca, body, reflected: motors.then(|| j.reflected_inertia()) }
+                Joint {
+                    revolute: j.is_revolute(),
+                    a,
+                    sa,
+                    ca,
+                    form: AlphaForm::of(sa, ca),
+                    body,
+                    reflected: motors.then(|| j.reflected_inertia()),
+                }
             })
             .collect();
         let z = |k: usize| vec![0.0; k * CHUNK_ROWS];
@@ -219,18 +230,25 @@ fn step<S: Simd>(s: S, ws: &AbaLanes, i: usize, g: usize) -> Step<S> {
     let j = &ws.joints[i];
     let (st, ct, d) = (V::load(s, &ws.sin, i, g), V::load(s, &ws.cos, i, g), V::load(s, &ws.d, i, g));
     let r = V3::new(V::splat(s, j.a), V::splat(s, -j.sa) * d, V::splat(s, j.ca) * d);
-    Step::new(s, st, ct, j.sa, j.ca, r)
+    Step::new(s, st, ct, j.sa, j.ca, j.form, r)
 }
 
-/// Parent coordinates → B_i: `Rz(−θ)·Rx(−ᾱ)·x`, `Rx` skipped where ᾱ = 0. Not fused, in the
-/// scalar kernel's rounding (as [`dot_unfused`]): passes 1 and 3 carry the base's
-/// acceleration (gravity) to the tip, and a rounding difference there reaches q̈ of a light
-/// end link multiplied by 1/D (stanford's rigid model: 3·10⁻¹⁴ relative with these fused,
-/// against 10⁻¹⁴ allowed; the fused passes 2 leave it as it was).
+/// Parent coordinates → B_i: `Rz(−θ)·Rx(−ᾱ)·x`, `Rx` skipped where ᾱ = 0. Neither fused nor
+/// with ±π/2 taken as exact ([`AlphaForm`]), in the scalar kernel's rounding (as
+/// [`dot_unfused`]): passes 1 and 3 carry the base's acceleration (gravity) to the tip, and a
+/// rounding difference there reaches q̈ of a light end link multiplied by 1/D (stanford's
+/// rigid model, 2000 random states: 3·10⁻¹⁴ relative with these fused, 2.3·10⁻¹⁴ with ±π/2
+/// exact, against 10⁻¹⁴ allowed; pass 2 fused and with ±π/2 exact leaves it as it was).
 #[inline(always)]
 fn to_child<S: Simd>(st: &Step<S>, v: V3<S>) -> V3<S> {
-    let (st, ct, sa, ca, planar) = (st.st, st.ct, st.sa, st.ca, st.planar);
-    let (y, z) = if planar { (v.y, v.z) } else { (ca * v.y + sa * v.z, -sa * v.y + ca * v.z) };
+    let (y, z) = match st.form {
+        AlphaForm::Zero => (v.y, v.z),
+        _ => {
+            let (sa, ca) = (st.sa, st.ca);
+            (ca * v.y + sa * v.z, -sa * v.y + ca * v.z)
+        }
+    };
+    let (st, ct) = (st.st, st.ct);
     V3::new(ct * v.x + st * y, -st * v.x + ct * y, z)
 }
 
@@ -326,17 +344,13 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut AbaLanes, g: usize, gravi
         let pf = ub_s.scale_add(ui, pa_f + m_t(&b).mul(ca) + c.mul(cl));
         // to the parent's axes: R·X·Rᵀ with R = Rx(ᾱ)·Rz(θ), as plane rotations
         let st = step(s, ws, i, g);
-        let (a, b, c, pn, pf) = if st.planar {
-            (a.rot_z(st.ct, st.st), st.conj_z(&b), c.rot_z(st.ct, st.st), st.rot_z(pn), st.rot_z(pf))
-        } else {
-            (
-                a.rot_z(st.ct, st.st).rot_x(&st.alpha),
-                st.conj_x(&st.conj_z(&b)),
-                c.rot_z(st.ct, st.st).rot_x(&st.alpha),
-                st.rot::<true>(pn),
-                st.rot::<true>(pf),
-            )
-        };
+        let (a, b, c, pn, pf) = (
+            st.sym_rot_x(&a.rot_z(st.ct, st.st)),
+            st.conj_x(&st.conj_z(&b)),
+            st.sym_rot_x(&c.rot_z(st.ct, st.st)),
+            st.rot::<true>(pn),
+            st.rot::<true>(pf),
+        );
         // then move the origin from r to the parent's origin
         let pos = st.r;
         let bpx = m_mul_skew(&b, pos);

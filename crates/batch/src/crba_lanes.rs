@@ -16,7 +16,7 @@ use rnea_dynamics::{BASE_FRAME_FROM, Motors};
 
 use crate::drive::CHUNK_ROWS;
 use crate::lanes::{Lanes, V, V3, all_finite, check_rows, dh_soa, dispatch, lane_count, padded, sin_cos_soa};
-use crate::spatial_lanes::{Body, Consts, Step, SymBody, link_bodies, rotor_axis, rotor_coupled};
+use crate::spatial_lanes::{AlphaForm, Body, Consts, Step, SymBody, link_bodies, rotor_axis, rotor_coupled};
 
 /// Whether the SIMD kernel covers `robot`: chains shorter than [`BASE_FRAME_FROM`].
 pub(crate) fn crba_lanes_cover(robot: &Robot) -> bool {
@@ -30,6 +30,7 @@ struct Joint {
     a: f64,
     sa: f64,
     ca: f64,
+    form: AlphaForm,
     /// Link i in frame {i} about its origin, with its rotors for [`Motors::Model`].
     body: Body,
     /// G²·Jm for [`Motors::Model`], else 0.
@@ -70,6 +71,7 @@ impl CrbaLanes {
                 a: j.a(),
                 sa: j.sin_alpha(),
                 ca: j.cos_alpha(),
+                form: AlphaForm::of(j.sin_alpha(), j.cos_alpha()),
                 body: bodies[i],
                 reflected: if model { j.reflected_inertia() } else { 0.0 },
                 spin: (model && rotor_coupled(robot, i))
@@ -160,7 +162,7 @@ fn step<S: Simd, const MODIFIED: bool>(s: S, ws: &CrbaLanes, i: usize, g: usize)
     let (sa, ca) = (V::splat(s, j.sa), V::splat(s, j.ca));
     let a = V::splat(s, j.a);
     let r = if MODIFIED { V3::new(a, -(d * sa), d * ca) } else { V3::new(a, d * sa, d * ca) };
-    Step::new(s, st, ct, j.sa, j.ca, r)
+    Step::new(s, st, ct, j.sa, j.ca, j.form, r)
 }
 
 /// Wrench a composite needs for a unit acceleration of a joint along/about its z axis, at rest.

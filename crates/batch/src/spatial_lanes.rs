@@ -367,19 +367,11 @@ impl<S: Simd> SymBody<S> {
     #[inline(always)]
     pub(crate) fn moved_to_parent<const MODIFIED: bool>(&self, k: &Consts<S>, step: &Step<S>) -> Self {
         if MODIFIED {
-            let (h, i) = if step.planar {
-                (step.rot_z(self.h), self.i.rot_z(step.ct, step.st))
-            } else {
-                (step.rot::<MODIFIED>(self.h), self.i.rot_z(step.ct, step.st).rot_x(&step.alpha))
-            };
+            let (h, i) = (step.rot::<MODIFIED>(self.h), step.sym_rot_x(&self.i.rot_z(step.ct, step.st)));
             Self { m: self.m, h, i }.shift(k.two, step.r)
         } else {
             let s = self.shift(k.two, step.r);
-            let (h, i) = if step.planar {
-                (step.rot_z(s.h), s.i.rot_z(step.ct, step.st))
-            } else {
-                (step.rot::<MODIFIED>(s.h), s.i.rot_x(&step.alpha).rot_z(step.ct, step.st))
-            };
+            let (h, i) = (step.rot::<MODIFIED>(s.h), step.sym_rot_x(&s.i).rot_z(step.ct, step.st));
             Self { m: s.m, h, i }
         }
     }
@@ -399,6 +391,35 @@ impl<S: Simd> Consts<S> {
     }
 }
 
+/// The form `Rx(α)` takes, decided once per joint (the same branch for every lane group, so
+/// that it predicts perfectly): most arms have α ∈ {0, ±π/2}, where cos α is 6·10⁻¹⁷, not 0,
+/// in f64; taking it as 0 (and sin α as ±1) turns `Rx(α)` into a swap of y and z with one
+/// sign change, a change of at most 10⁻¹⁵ relative to the scalar kernels' product.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum AlphaForm {
+    /// sin α = 0 exactly: `Rx(α)` is the identity and skipped, as in the scalar kernels.
+    Zero,
+    /// |cos α| ≤ 10⁻¹⁵, sin α > 0 (α = π/2): `Rx(α)·(x, y, z) = (x, −z, y)`.
+    Plus,
+    /// |cos α| ≤ 10⁻¹⁵, sin α < 0 (α = −π/2): `Rx(α)·(x, y, z) = (x, z, −y)`.
+    Minus,
+    /// Any other α: two plane-rotation products per pair.
+    General,
+}
+
+impl AlphaForm {
+    /// The form of α = (sin `sa`, cos `ca`).
+    pub(crate) fn of(sa: f64, ca: f64) -> Self {
+        if sa == 0.0 {
+            Self::Zero
+        } else if ca.abs() <= 1e-15 {
+            if sa > 0.0 { Self::Plus } else { Self::Minus }
+        } else {
+            Self::General
+        }
+    }
+}
+
 /// One joint's DH step per lane (the scalar `Step`): sin/cos θ per lane, α per joint, the
 /// offset `r` (standard: origin of {i} from {i−1} in {i}; modified: in {i−1}).
 #[derive(Debug, Clone, Copy)]
@@ -409,36 +430,22 @@ pub(crate) struct Step<S: Simd> {
     pub ca: V<S>,
     pub alpha: AlphaConsts<S>,
     pub r: V3<S>,
-    /// sin α = 0 exactly: `Rx(α)` is the identity and skipped, as in the scalar kernels.
-    pub planar: bool,
+    /// Which form `Rx(α)` takes.
+    pub form: AlphaForm,
 }
 
 impl<S: Simd> Step<S> {
-    /// The step of α = (sin `sa`, cos `ca`) at sin/cos θ `st`, `ct`, offset `r`.
+    /// The step of α = (sin `sa`, cos `ca`, of the form `form`) at sin/cos θ `st`, `ct`,
+    /// offset `r`.
     #[inline(always)]
-    pub(crate) fn new(s: S, st: V<S>, ct: V<S>, sa: f64, ca: f64, r: V3<S>) -> Self {
-        Self {
-            st,
-            ct,
-            sa: V::splat(s, sa),
-            ca: V::splat(s, ca),
-            alpha: AlphaConsts::new(s, ca, sa),
-            r,
-            planar: sa == 0.0,
-        }
+    pub(crate) fn new(s: S, st: V<S>, ct: V<S>, sa: f64, ca: f64, form: AlphaForm, r: V3<S>) -> Self {
+        Self { st, ct, sa: V::splat(s, sa), ca: V::splat(s, ca), alpha: AlphaConsts::new(s, ca, sa), r, form }
     }
 
     /// `R_i·v`.
     #[inline(always)]
     pub(crate) fn rot<const MODIFIED: bool>(&self, v: V3<S>) -> V3<S> {
-        let (st, ct, sa, ca) = (self.st, self.ct, self.sa, self.ca);
-        if MODIFIED {
-            let (x, y) = (ct.mul_sub(v.x, st * v.y), st.mul_add(v.x, ct * v.y));
-            V3::new(x, ca.mul_sub(y, sa * v.z), sa.mul_add(y, ca * v.z))
-        } else {
-            let (y, z) = (ca.mul_sub(v.y, sa * v.z), sa.mul_add(v.y, ca * v.z));
-            V3::new(ct.mul_sub(v.x, st * y), st.mul_add(v.x, ct * y), z)
-        }
+        if MODIFIED { self.rot_x(self.rot_z(v)) } else { self.rot_z(self.rot_x(v)) }
     }
 
     /// `Rz(θ)·v`.
@@ -451,22 +458,34 @@ impl<S: Simd> Step<S> {
     /// `Rx(α)·v`.
     #[inline(always)]
     pub(crate) fn rot_x(&self, v: V3<S>) -> V3<S> {
-        let (sa, ca) = (self.sa, self.ca);
-        V3::new(v.x, ca.mul_sub(v.y, sa * v.z), sa.mul_add(v.y, ca * v.z))
+        match self.form {
+            AlphaForm::Zero => v,
+            AlphaForm::Plus => V3::new(v.x, -v.z, v.y),
+            AlphaForm::Minus => V3::new(v.x, v.z, -v.y),
+            AlphaForm::General => {
+                let (sa, ca) = (self.sa, self.ca);
+                V3::new(v.x, ca.mul_sub(v.y, sa * v.z), sa.mul_add(v.y, ca * v.z))
+            }
+        }
+    }
+
+    /// `Rx(α)·S·Rx(α)ᵀ` of a symmetric matrix ([`Sym::rot_x`] where α is general).
+    #[inline(always)]
+    pub(crate) fn sym_rot_x(&self, m: &Sym<S>) -> Sym<S> {
+        let Sym { xx, yy, zz, xy, xz, yz } = *m;
+        match self.form {
+            AlphaForm::Zero => *m,
+            AlphaForm::Plus => Sym { xx, yy: zz, zz: yy, xy: -xz, xz: xy, yz: -yz },
+            AlphaForm::Minus => Sym { xx, yy: zz, zz: yy, xy: xz, xz: -xy, yz: -yz },
+            AlphaForm::General => m.rot_x(&self.alpha),
+        }
     }
 
     /// A wrench (force, moment about the origin of {i}) in {i} → {i−1} about its origin (the
     /// scalar `wrench_to_parent`, and `wrench_to_parent_planar` where α = 0).
     #[inline(always)]
     pub(crate) fn wrench_to_parent<const MODIFIED: bool>(&self, f: V3<S>, n: V3<S>) -> (V3<S>, V3<S>) {
-        if self.planar {
-            if MODIFIED {
-                let fr = self.rot_z(f);
-                (fr, cross_add(self.r, fr, self.rot_z(n)))
-            } else {
-                (self.rot_z(f), self.rot_z(cross_add(self.r, f, n)))
-            }
-        } else if MODIFIED {
+        if MODIFIED {
             let fr = self.rot::<MODIFIED>(f);
             (fr, cross_add(self.r, fr, self.rot::<MODIFIED>(n)))
         } else {
@@ -475,26 +494,11 @@ impl<S: Simd> Step<S> {
     }
 
     /// The z component of [`wrench_to_parent`](Self::wrench_to_parent)'s moment (`revolute`)
-    /// or force (the scalar `projected_to_parent`).
+    /// or force (the scalar `projected_to_parent`): the components not needed are not
+    /// computed (the kernels inline it whole).
     #[inline(always)]
     pub(crate) fn projected_to_parent<const MODIFIED: bool>(&self, f: V3<S>, n: V3<S>, revolute: bool) -> V<S> {
-        let (st, ct, sa, ca, r) = (self.st, self.ct, self.sa, self.ca, self.r);
-        if MODIFIED {
-            if revolute {
-                let (fx, fy) = (ct.mul_sub(f.x, st * f.y), st.mul_add(f.x, ct * f.y));
-                let fy = ca.mul_sub(fy, sa * f.z);
-                let t = r.x.mul_add(fy, sa.mul_add(st.mul_add(n.x, ct * n.y), ca * n.z));
-                (-r.y).mul_add(fx, t)
-            } else {
-                sa.mul_add(st.mul_add(f.x, ct * f.y), ca * f.z)
-            }
-        } else if revolute {
-            let uy = (-r.x).mul_add(f.z, r.z.mul_add(f.x, n.y));
-            let uz = (-r.y).mul_add(f.x, r.x.mul_add(f.y, n.z));
-            sa.mul_add(uy, ca * uz)
-        } else {
-            sa.mul_add(f.y, ca * f.z)
-        }
+        if revolute { self.wrench_to_parent::<MODIFIED>(f, n).1.z } else { self.rot::<MODIFIED>(f).z }
     }
 
     /// `Rz(θ)·M·Rz(θ)ᵀ` of a general matrix (the scalar `conj_z`).
@@ -508,8 +512,21 @@ impl<S: Simd> Step<S> {
     /// `Rx(α)·M·Rx(α)ᵀ` of a general matrix (the scalar `conj_x`).
     #[inline(always)]
     pub(crate) fn conj_x(&self, m: &M3<S>) -> M3<S> {
-        let (sa, ca) = (self.sa, self.ca);
         let (c0, c1, c2) = (self.rot_x(m.x), self.rot_x(m.y), self.rot_x(m.z));
-        M3 { x: c0, y: c1.scale_sub(ca, c2.scale(sa)), z: c1.scale_add(sa, c2.scale(ca)) }
+        match self.form {
+            AlphaForm::Zero => *m,
+            AlphaForm::Plus => M3 { x: c0, y: neg3(c2), z: c1 },
+            AlphaForm::Minus => M3 { x: c0, y: c2, z: neg3(c1) },
+            AlphaForm::General => {
+                let (sa, ca) = (self.sa, self.ca);
+                M3 { x: c0, y: c1.scale_sub(ca, c2.scale(sa)), z: c1.scale_add(sa, c2.scale(ca)) }
+            }
+        }
     }
+}
+
+/// `−v` (a function, not a closure, as [`m_mul_skew`]'s helpers).
+#[inline(always)]
+fn neg3<S: Simd>(v: V3<S>) -> V3<S> {
+    V3::new(-v.x, -v.y, -v.z)
 }
