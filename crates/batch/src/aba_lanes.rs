@@ -14,7 +14,10 @@ use rnea_dynamics::{DynamicsError, Motors, RneaOptions};
 
 use crate::BatchError;
 use crate::drive::CHUNK_ROWS;
-use crate::lanes::{Lanes, M3, V, V3, check_rows, dh_soa, dispatch, first_bad_row, from_soa, lane_count, padded};
+use crate::lanes::{
+    Lanes, M3, V, V3, check_rows, dh_soa, dispatch, first_bad_row, from_soa, lane_count, padded, sin_cos_soa,
+    slice_finite,
+};
 use crate::spatial_lanes::{
     AlphaForm, Body, Consts, Step, Sym, SymBody, link_bodies, m_mul_skew, m_sub, m_sub_outer, m_t, skew,
 };
@@ -158,13 +161,36 @@ impl AbaLanes {
     ) -> Result<(), BatchError> {
         let n = self.n;
         let rows = q.len() / n;
-        first_bad_row([
-            check_rows("q", q, n, first_row),
-            check_rows("qd", qd, n, first_row),
-            check_rows("tau", tau, n, first_row),
-        ])?;
+        if !(slice_finite(q) && slice_finite(qd) && slice_finite(tau)) {
+            first_bad_row([
+                check_rows("q", q, n, first_row),
+                check_rows("qd", qd, n, first_row),
+                check_rows("tau", tau, n, first_row),
+            ])?;
+        }
         let lane_count = lane_count(lanes);
         let pad = padded(rows, lane_count);
+        let modified = robot.convention() == Convention::Modified;
+        let gravity =
+            if self.opts.gravity { -(robot.base().matrix3.transpose() * robot.gravity()) } else { DVec3::ZERO };
+        let op = AbaOp { robot, ws: self, q, qd, tau, rows, pad, groups: pad / lane_count, modified, gravity };
+        if !dispatch(lanes, op) {
+            for r in 0..rows {
+                let bad =
+                    (0..n).rev().map(|i| (i, self.dd[i * CHUNK_ROWS + r])).find(|(_, d)| !d.is_finite() || *d <= 0.0);
+                if let Some((joint, pivot)) = bad {
+                    return Err(BatchError::dynamics(first_row + r, DynamicsError::Singular { joint, pivot }));
+                }
+            }
+        }
+        from_soa(&self.qdd, n, rows, qdd);
+        Ok(())
+    }
+
+    /// The chunk's inputs in SoA: θ, d, q̇ and τ minus friction (`Joint::friction`).
+    #[inline(always)]
+    fn prepare(&mut self, robot: &Robot, q: &[f64], qd: &[f64], tau: &[f64], rows: usize, pad: usize) {
+        let n = self.n;
         let friction = self.opts.friction;
         dh_soa(robot, q, rows, pad, &mut self.theta, &mut self.d);
         for (i, j) in robot.joints().iter().enumerate() {
@@ -183,23 +209,17 @@ impl AbaLanes {
                 };
             }
         }
-        let modified = robot.convention() == Convention::Modified;
-        let gravity =
-            if self.opts.gravity { -(robot.base().matrix3.transpose() * robot.gravity()) } else { DVec3::ZERO };
-        dispatch(lanes, AbaOp { ws: self, groups: pad / lane_count, modified, gravity });
-        for r in 0..rows {
-            let bad = (0..n).rev().map(|i| (i, self.dd[i * CHUNK_ROWS + r])).find(|(_, d)| !d.is_finite() || *d <= 0.0);
-            if let Some((joint, pivot)) = bad {
-                return Err(BatchError::dynamics(first_row + r, DynamicsError::Singular { joint, pivot }));
-            }
-        }
-        from_soa(&self.qdd, n, rows, qdd);
-        Ok(())
     }
 }
 
 struct AbaOp<'a> {
+    robot: &'a Robot,
     ws: &'a mut AbaLanes,
+    q: &'a [f64],
+    qd: &'a [f64],
+    tau: &'a [f64],
+    rows: usize,
+    pad: usize,
     groups: usize,
     modified: bool,
     /// The base's acceleration −g in frame {0}.
@@ -207,12 +227,14 @@ struct AbaOp<'a> {
 }
 
 impl WithSimd for AbaOp<'_> {
-    type Output = ();
+    /// Whether every row's D_i is positive and finite.
+    type Output = bool;
     #[inline(always)]
-    fn with_simd<S: Simd>(self, s: S) {
-        let Self { ws, groups, modified, gravity } = self;
-        // inside the dispatched target features: the fdlibm loop vectorises at this width
-        linalg::fast_sin_cos_slice(&ws.theta, &mut ws.sin, &mut ws.cos);
+    fn with_simd<S: Simd>(self, s: S) -> bool {
+        let Self { robot, ws, q, qd, tau, rows, pad, groups, modified, gravity } = self;
+        // inside the dispatched target features: these loops vectorise at this width
+        ws.prepare(robot, q, qd, tau, rows, pad);
+        sin_cos_soa(ws.n, pad, &ws.theta, &mut ws.sin, &mut ws.cos);
         for g in 0..groups {
             if modified {
                 group::<S, true>(s, ws, g, gravity);
@@ -220,6 +242,9 @@ impl WithSimd for AbaOp<'_> {
                 group::<S, false>(s, ws, g, gravity);
             }
         }
+        // 0 < D ≤ f64::MAX (false for NaN), without a branch per value
+        let dd = &ws.dd;
+        (0..ws.n).all(|i| dd[i * CHUNK_ROWS..][..rows].iter().fold(true, |ok, &d| ok & (d > 0.0) & (d <= f64::MAX)))
     }
 }
 

@@ -115,9 +115,15 @@ fn upper_to_rows(buf: &[f64], n: usize, rows: usize, out: &mut [f64]) {
         for c in i..n {
             let col = &buf[(i * n + c) * CHUNK_ROWS..][..rows];
             let (upper, lower) = (i * n + c, c * n + i);
-            for (x, row) in col.iter().zip(out.chunks_exact_mut(nn)) {
-                row[upper] = *x;
-                row[lower] = *x;
+            if i == c {
+                for (x, row) in col.iter().zip(out.chunks_exact_mut(nn)) {
+                    row[upper] = *x;
+                }
+            } else {
+                for (x, row) in col.iter().zip(out.chunks_exact_mut(nn)) {
+                    row[upper] = *x;
+                    row[lower] = *x;
+                }
             }
         }
     }
