@@ -16,7 +16,7 @@ use crate::BatchError;
 use crate::drive::CHUNK_ROWS;
 use crate::lanes::{
     Lanes, M3, V, V3, check_rows, dh_soa, dispatch, first_bad_row, from_soa, lane_count, padded, sin_cos_soa,
-    slice_finite,
+    slice_finite, to_soa,
 };
 use crate::spatial_lanes::{
     AlphaForm, Body, Consts, Step, Sym, SymBody, link_bodies, m_mul_skew, m_sub, m_sub_outer, m_t, skew,
@@ -191,22 +191,19 @@ impl AbaLanes {
     #[inline(always)]
     fn prepare(&mut self, robot: &Robot, q: &[f64], qd: &[f64], tau: &[f64], rows: usize, pad: usize) {
         let n = self.n;
-        let friction = self.opts.friction;
         dh_soa(robot, q, rows, pad, &mut self.theta, &mut self.d);
-        for (i, j) in robot.joints().iter().enumerate() {
-            let (viscous, coulomb) = (j.viscous_link_side(), j.coulomb_link_side());
-            for r in 0..pad {
-                let k = i * CHUNK_ROWS + r;
-                let (vi, ti) = if r < rows { (qd[r * n + i], tau[r * n + i]) } else { (0.0, 0.0) };
-                self.qd[k] = vi;
-                self.tau[k] = if friction {
+        to_soa(qd, n, rows, pad, 0.0, &mut self.qd);
+        to_soa(tau, n, rows, pad, 0.0, &mut self.tau);
+        if self.opts.friction {
+            for (i, j) in robot.joints().iter().enumerate() {
+                let (viscous, coulomb) = (j.viscous_link_side(), j.coulomb_link_side());
+                let col = i * CHUNK_ROWS..i * CHUNK_ROWS + pad;
+                for (t, &v) in self.tau[col.clone()].iter_mut().zip(&self.qd[col]) {
                     // `Joint::friction` branch-free (random signs would defeat the branch
                     // predictor): the same value, up to the sign of a zero Coulomb term
-                    let c = f64::from(u8::from(vi > 0.0)) * coulomb[0] + f64::from(u8::from(vi < 0.0)) * coulomb[1];
-                    ti - (viscous * vi + c)
-                } else {
-                    ti
-                };
+                    let c = f64::from(u8::from(v > 0.0)) * coulomb[0] + f64::from(u8::from(v < 0.0)) * coulomb[1];
+                    *t -= viscous * v + c;
+                }
             }
         }
     }
