@@ -15,8 +15,7 @@ use rnea_dynamics::{DynamicsError, Motors, RneaOptions};
 use crate::BatchError;
 use crate::drive::CHUNK_ROWS;
 use crate::lanes::{
-    Lanes, M3, V, V3, check_rows, dh_soa, dispatch, first_bad_row, from_soa, lane_count, padded, sin_cos_soa,
-    slice_finite, to_soa,
+    Lanes, M3, V, V3, check_rows, dh_soa, dispatch, first_bad_row, from_soa, lane_count, padded, slice_finite, to_soa,
 };
 use crate::spatial_lanes::{
     AlphaForm, Body, Consts, Step, Sym, SymBody, link_bodies, m_mul_skew, m_sub, m_sub_outer, m_t, skew,
@@ -231,7 +230,12 @@ impl WithSimd for AbaOp<'_> {
         let Self { robot, ws, q, qd, tau, rows, pad, groups, modified, gravity } = self;
         // inside the dispatched target features: these loops vectorise at this width
         ws.prepare(robot, q, qd, tau, rows, pad);
-        sin_cos_soa(ws.n, pad, &ws.theta, &mut ws.sin, &mut ws.cos);
+        // linalg's unfused fdlibm kernel, the scalar kernels' sines and cosines bit for bit
+        // (stanford's rigid q̈ amplifies their rounding: see `to_child`)
+        for i in 0..ws.n {
+            let col = i * CHUNK_ROWS..i * CHUNK_ROWS + pad;
+            linalg::fast_sin_cos_slice(&ws.theta[col.clone()], &mut ws.sin[col.clone()], &mut ws.cos[col]);
+        }
         for g in 0..groups {
             if modified {
                 group::<S, true>(s, ws, g, gravity);
