@@ -314,7 +314,9 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut AbaLanes, g: usize, gravi
         };
         let (m, h, io) = (V::splat(s, j.body.m), V3::splat(s, j.body.h), M3::splat(s, &j.body.i_o));
         let n_lin = io.mul(w) + h.cross(v);
-        let f_lin = v.scale_sub(m, h.cross(w));
+        // not fused, as the scalar: the bias forces carry pass 1's rounding into q̈ as
+        // `to_child`'s (a random 10-joint arm: 1.4·10⁻¹⁴ relative fused, 1.0·10⁻¹⁴ not)
+        let f_lin = v.scale(m) - h.cross(w);
         let pa_n = w.cross(n_lin) + v.cross(f_lin);
         let pa_f = w.cross(f_lin);
         c_ang.store_scratch(&mut ws.c, 6 * i);
