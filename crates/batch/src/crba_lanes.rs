@@ -196,10 +196,12 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut CrbaLanes, g: usize) {
                 for c in 1..n {
                     let (f, m) = (V3::load_scratch(s, &ws.wrench, 6 * c), V3::load_scratch(s, &ws.wrench, 6 * c + 3));
                     let mut v = st.projected_to_parent::<MODIFIED>(f, m, j.revolute);
-                    if MODIFIED && c == 1 && j.revolute {
-                        if let Some(spin) = ws.joints[1].spin {
-                            v += V::splat(s, spin.z);
-                        }
+                    if MODIFIED
+                        && c == 1
+                        && j.revolute
+                        && let Some(spin) = ws.joints[1].spin
+                    {
+                        v += V::splat(s, spin.z);
                     }
                     v.store(&mut ws.mass, c, g);
                 }
@@ -207,11 +209,12 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut CrbaLanes, g: usize) {
                 for c in i + 1..n {
                     let (f, m) = (V3::load_scratch(s, &ws.wrench, 6 * c), V3::load_scratch(s, &ws.wrench, 6 * c + 3));
                     let (f, mut m) = st.wrench_to_parent::<MODIFIED>(f, m);
-                    if MODIFIED && c == i + 1 {
-                        if let Some(spin) = ws.joints[c].spin {
-                            // rotor c spins up on link c − 1 = i: its reaction in frame {i}
-                            m += V3::splat(s, spin);
-                        }
+                    if MODIFIED
+                        && c == i + 1
+                        && let Some(spin) = ws.joints[c].spin
+                    {
+                        // rotor c spins up on link c − 1 = i: its reaction in frame {i}
+                        m += V3::splat(s, spin);
                     }
                     let v = if j.revolute { m.z } else { f.z };
                     v.store(&mut ws.mass, i * n + c, g);
@@ -239,11 +242,9 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut CrbaLanes, g: usize) {
         let (f, mut m) = unit_motion_wrench(k.zero, &comp, j.revolute);
         let diag = if j.revolute { m.z } else { f.z };
         (diag + V::splat(s, j.reflected)).store(&mut ws.mass, i * n + i, g);
-        if !MODIFIED {
-            if let Some(spin) = j.spin {
-                // rotor i on link i − 1, whose frame is joint i's frame here
-                m += V3::splat(s, spin);
-            }
+        if !MODIFIED && let Some(spin) = j.spin {
+            // rotor i on link i − 1, whose frame is joint i's frame here
+            m += V3::splat(s, spin);
         }
         f.store_scratch(&mut ws.wrench, 6 * i);
         m.store_scratch(&mut ws.wrench, 6 * i + 3);
