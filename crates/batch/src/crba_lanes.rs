@@ -52,7 +52,7 @@ pub(crate) struct CrbaLanes {
     d: Vec<f64>,
     /// Each column's wrench (force, moment) on its way to the base, 6n × CHUNK_ROWS.
     wrench: Vec<f64>,
-    /// M, row-major n² × CHUNK_ROWS (the upper triangle and the diagonal written).
+    /// M, row-major n² × CHUNK_ROWS (both triangles, each pair from one value).
     mass: Vec<f64>,
 }
 
@@ -101,30 +101,18 @@ impl CrbaLanes {
             // a NaN/∞ in q: name the first bad value's row
             check_rows("q", q, n, first_row)?;
         }
-        upper_to_rows(&self.mass, n, rows, mass);
+        to_rows(&self.mass, n * n, rows, mass);
         Ok(())
     }
 }
 
-/// The upper triangles of the SoA mass matrices (entry (i, c), i ≤ c, at quantity i·n + c)
-/// into `rows` row-major n × n matrices, mirrored: one strided read per entry of the triangle
-/// (the kernel stores each entry once; M is symmetric by construction).
-fn upper_to_rows(buf: &[f64], n: usize, rows: usize, out: &mut [f64]) {
-    let nn = n * n;
-    for i in 0..n {
-        for c in i..n {
-            let col = &buf[(i * n + c) * CHUNK_ROWS..][..rows];
-            let (upper, lower) = (i * n + c, c * n + i);
-            if i == c {
-                for (x, row) in col.iter().zip(out.chunks_exact_mut(nn)) {
-                    row[upper] = *x;
-                }
-            } else {
-                for (x, row) in col.iter().zip(out.chunks_exact_mut(nn)) {
-                    row[upper] = *x;
-                    row[lower] = *x;
-                }
-            }
+/// The SoA mass matrices (entry (i, c) at quantity i·n + c, both triangles stored by the
+/// kernel from the same value: M is symmetric by construction) into `rows` row-major n × n
+/// matrices, row by row (each matrix written in order).
+fn to_rows(buf: &[f64], nn: usize, rows: usize, out: &mut [f64]) {
+    for (r, m) in out.chunks_exact_mut(nn).take(rows).enumerate() {
+        for (x, col) in m.iter_mut().zip(buf.chunks_exact(CHUNK_ROWS)) {
+            *x = col[r];
         }
     }
 }
@@ -204,6 +192,7 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut CrbaLanes, g: usize) {
                         v += V::splat(s, spin.z);
                     }
                     v.store(&mut ws.mass, c, g);
+                    v.store(&mut ws.mass, c * n, g);
                 }
             } else {
                 for c in i + 1..n {
@@ -218,6 +207,7 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut CrbaLanes, g: usize) {
                     }
                     let v = if j.revolute { m.z } else { f.z };
                     v.store(&mut ws.mass, i * n + c, g);
+                    v.store(&mut ws.mass, c * n + i, g);
                     f.store_scratch(&mut ws.wrench, 6 * c);
                     m.store_scratch(&mut ws.wrench, 6 * c + 3);
                 }
