@@ -1,9 +1,12 @@
 //! Lane-wise rigid-body bookkeeping of the CRBA and ABA kernels (`crba_lanes.rs`,
 //! `aba_lanes.rs`): `rnea_dynamics`'s spatial layer one configuration per lane, in the scalar
-//! code's operation order: DH steps applied to vectors and 3 × 3 matrices as plane rotations,
-//! symmetric inertias as six entries, the parallel-axis shift, and the per-joint constants
-//! (link bodies with their rotors) built as `rnea_dynamics::DynamicsWorkspace::new` builds
-//! them, so that the kernels reproduce the scalar kernels' results to rounding.
+//! code's operation order with `a·b ± c` fused into one multiply-add (`V::mul_add`; the
+//! one-lane `Scalar` does not fuse, so there the order alone differs): DH steps applied to
+//! vectors and 3 × 3 matrices as plane rotations, `Rx(α)` of α = 0, ±π/2 as a swap
+//! ([`AlphaForm`]), symmetric inertias as six entries, the parallel-axis shift, and the
+//! per-joint constants (link bodies with their rotors) built as
+//! `rnea_dynamics::DynamicsWorkspace::new` builds them, so that the kernels reproduce the
+//! scalar kernels' results to rounding (1e-14 relative).
 //!
 //! Notation as in `rnea_dynamics`' `spatial.rs`: `R_i` is the rotation of frame {i} relative
 //! to {i−1} (standard: `Rz(θ)·Rx(α)`, modified: `Rx(α)·Rz(θ)`), `rot` maps {i} → {i−1}.
