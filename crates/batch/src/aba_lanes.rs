@@ -14,9 +14,11 @@ use rnea_dynamics::{DynamicsError, Motors, RneaOptions};
 
 use crate::BatchError;
 use crate::drive::CHUNK_ROWS;
-use crate::lanes::{Lanes, M3, V, V3, check_rows, dh_soa, dispatch, first_bad_row, from_soa, lane_count, padded};
+use crate::lanes::{
+    Lanes, M3, V, V3, check_rows, dh_soa, dispatch, first_bad_row, from_soa, lane_count, padded, slice_finite, to_soa,
+};
 use crate::spatial_lanes::{
-    Body, Consts, Step, Sym, SymBody, dot, link_bodies, m_add, m_mul_skew, m_sub, m_t, outer, skew, skew_mul,
+    AlphaForm, Body, Consts, Step, Sym, SymBody, link_bodies, m_mul_skew, m_sub, m_sub_outer, m_t, skew,
 };
 
 /// What the kernel needs of one joint and its link, computed once (the scalar `AbaJoint`).
@@ -27,6 +29,7 @@ struct Joint {
     a: f64,
     sa: f64,
     ca: f64,
+    form: AlphaForm,
     /// Link i in B_i about its origin (with the next rotor's mass for [`Motors::Model`]).
     body: Body,
     /// The armature G²·Jm added to D_i for [`Motors::Model`].
@@ -39,7 +42,7 @@ struct Joint {
 fn standard_body_in_joint_frame(b: &Body, a: f64, sa: f64, ca: f64) -> Body {
     let s = pulp::Scalar::new();
     let zero = V::splat(s, 0.0);
-    let step = Step::new(s, zero, V::splat(s, 1.0), sa, ca, V3::new(V::splat(s, a), zero, zero));
+    let step = Step::new(s, zero, V::splat(s, 1.0), sa, ca, AlphaForm::of(sa, ca), V3::new(V::splat(s, a), zero, zero));
     let moved = SymBody::sum(s, b, &SymBody::zero(s)).moved_to_parent::<false>(&Consts::new(s), &step);
     let mut buf = vec![0.0; 10 * CHUNK_ROWS];
     let Sym { xx, yy, zz, xy, xz, yz } = moved.i;
@@ -107,7 +110,15 @@ impl AbaLanes {
                 } else {
                     rigid
                 };
-                Joint { revolute: j.is_revolute(), a, sa, ca, body, reflected: motors.then(|| j.reflected_inertia()) }
+                Joint {
+                    revolute: j.is_revolute(),
+                    a,
+                    sa,
+                    ca,
+                    form: AlphaForm::of(sa, ca),
+                    body,
+                    reflected: motors.then(|| j.reflected_inertia()),
+                }
             })
             .collect();
         let z = |k: usize| vec![0.0; k * CHUNK_ROWS];
@@ -149,48 +160,62 @@ impl AbaLanes {
     ) -> Result<(), BatchError> {
         let n = self.n;
         let rows = q.len() / n;
-        first_bad_row([
-            check_rows("q", q, n, first_row),
-            check_rows("qd", qd, n, first_row),
-            check_rows("tau", tau, n, first_row),
-        ])?;
+        if !(slice_finite(q) && slice_finite(qd) && slice_finite(tau)) {
+            first_bad_row([
+                check_rows("q", q, n, first_row),
+                check_rows("qd", qd, n, first_row),
+                check_rows("tau", tau, n, first_row),
+            ])?;
+        }
         let lane_count = lane_count(lanes);
         let pad = padded(rows, lane_count);
-        let friction = self.opts.friction;
-        dh_soa(robot, q, rows, pad, &mut self.theta, &mut self.d);
-        for (i, j) in robot.joints().iter().enumerate() {
-            let (viscous, coulomb) = (j.viscous_link_side(), j.coulomb_link_side());
-            for r in 0..pad {
-                let k = i * CHUNK_ROWS + r;
-                let (vi, ti) = if r < rows { (qd[r * n + i], tau[r * n + i]) } else { (0.0, 0.0) };
-                self.qd[k] = vi;
-                self.tau[k] = if friction {
-                    // `Joint::friction` branch-free (random signs would defeat the branch
-                    // predictor): the same value, up to the sign of a zero Coulomb term
-                    let c = f64::from(u8::from(vi > 0.0)) * coulomb[0] + f64::from(u8::from(vi < 0.0)) * coulomb[1];
-                    ti - (viscous * vi + c)
-                } else {
-                    ti
-                };
-            }
-        }
         let modified = robot.convention() == Convention::Modified;
         let gravity =
             if self.opts.gravity { -(robot.base().matrix3.transpose() * robot.gravity()) } else { DVec3::ZERO };
-        dispatch(lanes, AbaOp { ws: self, groups: pad / lane_count, modified, gravity });
-        for r in 0..rows {
-            let bad = (0..n).rev().map(|i| (i, self.dd[i * CHUNK_ROWS + r])).find(|(_, d)| !d.is_finite() || *d <= 0.0);
-            if let Some((joint, pivot)) = bad {
-                return Err(BatchError::dynamics(first_row + r, DynamicsError::Singular { joint, pivot }));
+        let op = AbaOp { robot, ws: self, q, qd, tau, rows, pad, groups: pad / lane_count, modified, gravity };
+        if !dispatch(lanes, op) {
+            for r in 0..rows {
+                let bad =
+                    (0..n).rev().map(|i| (i, self.dd[i * CHUNK_ROWS + r])).find(|(_, d)| !d.is_finite() || *d <= 0.0);
+                if let Some((joint, pivot)) = bad {
+                    return Err(BatchError::dynamics(first_row + r, DynamicsError::Singular { joint, pivot }));
+                }
             }
         }
         from_soa(&self.qdd, n, rows, qdd);
         Ok(())
     }
+
+    /// The chunk's inputs in SoA: θ, d, q̇ and τ minus friction (`Joint::friction`).
+    #[inline(always)]
+    fn prepare(&mut self, robot: &Robot, q: &[f64], qd: &[f64], tau: &[f64], rows: usize, pad: usize) {
+        let n = self.n;
+        dh_soa(robot, q, rows, pad, &mut self.theta, &mut self.d);
+        to_soa(qd, n, rows, pad, 0.0, &mut self.qd);
+        to_soa(tau, n, rows, pad, 0.0, &mut self.tau);
+        if self.opts.friction {
+            for (i, j) in robot.joints().iter().enumerate() {
+                let (viscous, coulomb) = (j.viscous_link_side(), j.coulomb_link_side());
+                let col = i * CHUNK_ROWS..i * CHUNK_ROWS + pad;
+                for (t, &v) in self.tau[col.clone()].iter_mut().zip(&self.qd[col]) {
+                    // `Joint::friction` branch-free (random signs would defeat the branch
+                    // predictor): the same value, up to the sign of a zero Coulomb term
+                    let c = f64::from(u8::from(v > 0.0)) * coulomb[0] + f64::from(u8::from(v < 0.0)) * coulomb[1];
+                    *t -= viscous * v + c;
+                }
+            }
+        }
+    }
 }
 
 struct AbaOp<'a> {
+    robot: &'a Robot,
     ws: &'a mut AbaLanes,
+    q: &'a [f64],
+    qd: &'a [f64],
+    tau: &'a [f64],
+    rows: usize,
+    pad: usize,
     groups: usize,
     modified: bool,
     /// The base's acceleration −g in frame {0}.
@@ -198,12 +223,19 @@ struct AbaOp<'a> {
 }
 
 impl WithSimd for AbaOp<'_> {
-    type Output = ();
+    /// Whether every row's D_i is positive and finite.
+    type Output = bool;
     #[inline(always)]
-    fn with_simd<S: Simd>(self, s: S) {
-        let Self { ws, groups, modified, gravity } = self;
-        // inside the dispatched target features: the fdlibm loop vectorises at this width
-        linalg::fast_sin_cos_slice(&ws.theta, &mut ws.sin, &mut ws.cos);
+    fn with_simd<S: Simd>(self, s: S) -> bool {
+        let Self { robot, ws, q, qd, tau, rows, pad, groups, modified, gravity } = self;
+        // inside the dispatched target features: these loops vectorise at this width
+        ws.prepare(robot, q, qd, tau, rows, pad);
+        // linalg's unfused fdlibm kernel, the scalar kernels' sines and cosines bit for bit
+        // (stanford's rigid q̈ amplifies their rounding: see `to_child`)
+        for i in 0..ws.n {
+            let col = i * CHUNK_ROWS..i * CHUNK_ROWS + pad;
+            linalg::fast_sin_cos_slice(&ws.theta[col.clone()], &mut ws.sin[col.clone()], &mut ws.cos[col]);
+        }
         for g in 0..groups {
             if modified {
                 group::<S, true>(s, ws, g, gravity);
@@ -211,6 +243,9 @@ impl WithSimd for AbaOp<'_> {
                 group::<S, false>(s, ws, g, gravity);
             }
         }
+        // 0 < D ≤ f64::MAX (false for NaN), without a branch per value
+        let dd = &ws.dd;
+        (0..ws.n).all(|i| dd[i * CHUNK_ROWS..][..rows].iter().fold(true, |ok, &d| ok & (d > 0.0) & (d <= f64::MAX)))
     }
 }
 
@@ -221,22 +256,35 @@ fn step<S: Simd>(s: S, ws: &AbaLanes, i: usize, g: usize) -> Step<S> {
     let j = &ws.joints[i];
     let (st, ct, d) = (V::load(s, &ws.sin, i, g), V::load(s, &ws.cos, i, g), V::load(s, &ws.d, i, g));
     let r = V3::new(V::splat(s, j.a), V::splat(s, -j.sa) * d, V::splat(s, j.ca) * d);
-    Step::new(s, st, ct, j.sa, j.ca, r)
+    Step::new(s, st, ct, j.sa, j.ca, j.form, r)
 }
 
-/// Parent coordinates → B_i: `Rz(−θ)·Rx(−ᾱ)·x`, `Rx` skipped where ᾱ = 0.
+/// Parent coordinates → B_i: `Rz(−θ)·Rx(−ᾱ)·x`, `Rx` skipped where ᾱ = 0. Neither fused nor
+/// with ±π/2 taken as exact ([`AlphaForm`]), in the scalar kernel's rounding (as
+/// [`dot_unfused`]): passes 1 and 3 carry the base's acceleration (gravity) to the tip, and a
+/// rounding difference there reaches q̈ of a light end link multiplied by 1/D (stanford's
+/// rigid model, 2000 random states: 3·10⁻¹⁴ relative with these fused, 2.3·10⁻¹⁴ with ±π/2
+/// exact, against 10⁻¹⁴ allowed; pass 2 fused and with ±π/2 exact leaves it as it was).
 #[inline(always)]
-fn to_child<S: Simd>(st: &Step<S>, x: V3<S>) -> V3<S> {
-    if st.planar { st.rot_z_t(x) } else { st.rot_t::<true>(x) }
+fn to_child<S: Simd>(st: &Step<S>, v: V3<S>) -> V3<S> {
+    let (y, z) = match st.form {
+        AlphaForm::Zero => (v.y, v.z),
+        _ => {
+            let (sa, ca) = (st.sa, st.ca);
+            (ca * v.y + sa * v.z, -sa * v.y + ca * v.z)
+        }
+    };
+    let (st, ct) = (st.st, st.ct);
+    V3::new(ct * v.x + st * y, -st * v.x + ct * y, z)
 }
 
 /// What joint i passes to its parent's articulated inertia `[[A, B], [Bᵀ, C]]` and bias force
 /// (moment, force), in the parent's frame about its origin.
 #[derive(Clone, Copy)]
 struct ToParent<S: Simd> {
-    a: M3<S>,
+    a: Sym<S>,
     b: M3<S>,
-    c: M3<S>,
+    c: Sym<S>,
     pn: V3<S>,
     pf: V3<S>,
 }
@@ -266,6 +314,8 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut AbaLanes, g: usize, gravi
         };
         let (m, h, io) = (V::splat(s, j.body.m), V3::splat(s, j.body.h), M3::splat(s, &j.body.i_o));
         let n_lin = io.mul(w) + h.cross(v);
+        // not fused, as the scalar: the bias forces carry pass 1's rounding into q̈ as
+        // `to_child`'s (a random 10-joint arm: 1.4·10⁻¹⁴ relative fused, 1.0·10⁻¹⁴ not)
         let f_lin = v.scale(m) - h.cross(w);
         let pa_n = w.cross(n_lin) + v.cross(f_lin);
         let pa_f = w.cross(f_lin);
@@ -283,22 +333,22 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut AbaLanes, g: usize, gravi
     let mut from_child: Option<ToParent<S>> = None;
     for i in (0..n).rev() {
         let j = ws.joints[i];
-        let (m, h, io) = (V::splat(s, j.body.m), V3::splat(s, j.body.h), M3::splat(s, &j.body.i_o));
-        let (mut a, mut b, mut c) =
-            (io, skew(zero, h), M3 { x: V3::new(m, zero, zero), y: V3::new(zero, m, zero), z: V3::new(zero, zero, m) });
+        let (m, h, io) = (V::splat(s, j.body.m), V3::splat(s, j.body.h), Sym::splat(s, &j.body.i_o));
         let (mut pa_n, mut pa_f) = (V3::load_scratch(s, &ws.p, 6 * i), V3::load_scratch(s, &ws.p, 6 * i + 3));
-        if let Some(ToParent { a: a_par, b: b_par, c: c_par, pn: pn_par, pf: pf_par }) = from_child {
-            a = m_add(&a, &a_par);
-            b = m_add(&b, &b_par);
-            c = m_add(&c, &c_par);
+        // link i's own inertia `[[I, [h]×], [[h]×ᵀ, m·1]]`, plus what joint i + 1 passes
+        let (a, b, c) = if let Some(ToParent { a: a_par, b: b_par, c: c_par, pn: pn_par, pf: pf_par }) = from_child {
             pa_n += pn_par;
             pa_f += pf_par;
-        }
+            (io.add(&a_par), add_skew(&b_par, h), c_par.add_diag(m))
+        } else {
+            let c = Sym { xx: m, yy: m, zz: m, xy: zero, xz: zero, yz: zero };
+            (io, skew(zero, h), c)
+        };
         let tau_i = V::load(s, &ws.tau, i, g);
         let (ut, ub, mut di, ui) = if j.revolute {
-            (a.z, V3::new(b.x.z, b.y.z, b.z.z), a.z.z, tau_i - pa_n.z)
+            (a.z(), V3::new(b.x.z, b.y.z, b.z.z), a.zz, tau_i - pa_n.z)
         } else {
-            (b.z, c.z, c.z.z, tau_i - pa_f.z)
+            (b.z, c.z(), c.zz, tau_i - pa_f.z)
         };
         if let Some(reflected) = j.reflected {
             di += V::splat(s, reflected);
@@ -313,31 +363,27 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut AbaLanes, g: usize, gravi
         let dinv = one / di;
         let ut_s = ut.scale(dinv);
         let ub_s = ub.scale(dinv);
-        let a = m_sub(&a, &outer(ut, ut_s));
-        let b = m_sub(&b, &outer(ut, ub_s));
-        let c = m_sub(&c, &outer(ub, ub_s));
+        let a = a.sub_outer(ut, ut_s);
+        let b = m_sub_outer(&b, ut, ub_s);
+        let c = c.sub_outer(ub, ub_s);
         // p^a = p^A + I^a·c + U·u/D
         let (ca, cl) = (V3::load_scratch(s, &ws.c, 6 * i), V3::load_scratch(s, &ws.c, 6 * i + 3));
-        let pn = pa_n + a.mul(ca) + b.mul(cl) + ut_s.scale(ui);
-        let pf = pa_f + m_t(&b).mul(ca) + c.mul(cl) + ub_s.scale(ui);
+        let pn = ut_s.scale_add(ui, pa_n + a.mul(ca) + b.mul(cl));
+        let pf = ub_s.scale_add(ui, pa_f + m_t(&b).mul(ca) + c.mul(cl));
         // to the parent's axes: R·X·Rᵀ with R = Rx(ᾱ)·Rz(θ), as plane rotations
         let st = step(s, ws, i, g);
-        let (a, b, c, pn, pf) = if st.planar {
-            (st.conj_z_sym(&k, &a), st.conj_z(&b), st.conj_z_sym(&k, &c), st.rot_z(pn), st.rot_z(pf))
-        } else {
-            (
-                st.conj_zx_sym(&k, &a),
-                st.conj_x(&st.conj_z(&b)),
-                st.conj_zx_sym(&k, &c),
-                st.rot::<true>(pn),
-                st.rot::<true>(pf),
-            )
-        };
+        let (a, b, c, pn, pf) = (
+            st.sym_rot_x(&a.rot_z(st.ct, st.st)),
+            st.conj_x(&st.conj_z(&b)),
+            st.sym_rot_x(&c.rot_z(st.ct, st.st)),
+            st.rot::<true>(pn),
+            st.rot::<true>(pf),
+        );
         // then move the origin from r to the parent's origin
         let pos = st.r;
         let bpx = m_mul_skew(&b, pos);
-        let cpx = m_mul_skew(&c, pos);
-        let a_par = m_sub(&m_sub(&m_sub(&a, &bpx), &m_t(&bpx)), &skew_mul(pos, &cpx));
+        let cpx = m_mul_skew(&c.to_m3(), pos);
+        let a_par = a.shifted(&bpx, &cpx, pos);
         let b_par = m_sub(&b, &m_t(&cpx));
         let pn_par = pn + pos.cross(pf);
         from_child = Some(ToParent { a: a_par, b: b_par, c, pn: pn_par, pf });
@@ -352,7 +398,7 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut AbaLanes, g: usize, gravi
         let mut w = to_child(&st, a_ang) + V3::load_scratch(s, &ws.c, 6 * i);
         let mut l = to_child(&st, a_lin + a_ang.cross(st.r)) + V3::load_scratch(s, &ws.c, 6 * i + 3);
         let (ut, ub) = (V3::load_scratch(s, &ws.u6, 6 * i), V3::load_scratch(s, &ws.u6, 6 * i + 3));
-        let num = V::load_scratch(s, &ws.u, i) - dot(ut, w) - dot(ub, l);
+        let num = V::load_scratch(s, &ws.u, i) - dot_unfused(ut, w) - dot_unfused(ub, l);
         let qdd_i = num / V::load(s, &ws.dd, i, g);
         if j.revolute {
             w = V3::new(w.x, w.y, w.z + qdd_i);
@@ -363,4 +409,20 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut AbaLanes, g: usize, gravi
         a_ang = w;
         a_lin = l;
     }
+}
+
+/// `b + [h]×` (the diagonal of `[h]×` left out: zero).
+#[inline(always)]
+fn add_skew<S: Simd>(b: &M3<S>, h: V3<S>) -> M3<S> {
+    M3 {
+        x: V3::new(b.x.x, b.x.y + h.z, b.x.z - h.y),
+        y: V3::new(b.y.x - h.z, b.y.y, b.y.z + h.x),
+        z: V3::new(b.z.x + h.y, b.z.y - h.x, b.z.z),
+    }
+}
+
+/// glam's `DVec3::dot` not fused, in the scalar kernel's rounding (see [`to_child`]).
+#[inline(always)]
+fn dot_unfused<S: Simd>(a: V3<S>, b: V3<S>) -> V<S> {
+    a.x * b.x + a.y * b.y + a.z * b.z
 }

@@ -16,7 +16,7 @@ use rnea_dynamics::{BASE_FRAME_FROM, Motors};
 
 use crate::drive::CHUNK_ROWS;
 use crate::lanes::{Lanes, V, V3, all_finite, check_rows, dh_soa, dispatch, lane_count, padded, sin_cos_soa};
-use crate::spatial_lanes::{Body, Consts, Step, SymBody, link_bodies, rotor_axis, rotor_coupled};
+use crate::spatial_lanes::{AlphaForm, Body, Consts, Step, SymBody, link_bodies, rotor_axis, rotor_coupled};
 
 /// Whether the SIMD kernel covers `robot`: chains shorter than [`BASE_FRAME_FROM`].
 pub(crate) fn crba_lanes_cover(robot: &Robot) -> bool {
@@ -30,6 +30,7 @@ struct Joint {
     a: f64,
     sa: f64,
     ca: f64,
+    form: AlphaForm,
     /// Link i in frame {i} about its origin, with its rotors for [`Motors::Model`].
     body: Body,
     /// G²·Jm for [`Motors::Model`], else 0.
@@ -51,7 +52,7 @@ pub(crate) struct CrbaLanes {
     d: Vec<f64>,
     /// Each column's wrench (force, moment) on its way to the base, 6n × CHUNK_ROWS.
     wrench: Vec<f64>,
-    /// M, row-major n² × CHUNK_ROWS (the upper triangle and the diagonal written).
+    /// M, row-major n² × CHUNK_ROWS (both triangles, each pair from one value).
     mass: Vec<f64>,
 }
 
@@ -70,6 +71,7 @@ impl CrbaLanes {
                 a: j.a(),
                 sa: j.sin_alpha(),
                 ca: j.cos_alpha(),
+                form: AlphaForm::of(j.sin_alpha(), j.cos_alpha()),
                 body: bodies[i],
                 reflected: if model { j.reflected_inertia() } else { 0.0 },
                 spin: (model && rotor_coupled(robot, i))
@@ -99,24 +101,18 @@ impl CrbaLanes {
             // a NaN/∞ in q: name the first bad value's row
             check_rows("q", q, n, first_row)?;
         }
-        upper_to_rows(&self.mass, n, rows, mass);
+        to_rows(&self.mass, n * n, rows, mass);
         Ok(())
     }
 }
 
-/// The upper triangles of the SoA mass matrices (entry (i, c), i ≤ c, at quantity i·n + c)
-/// into `rows` row-major n × n matrices, mirrored: one strided read per entry of the triangle
-/// (the kernel stores each entry once; M is symmetric by construction).
-fn upper_to_rows(buf: &[f64], n: usize, rows: usize, out: &mut [f64]) {
-    let nn = n * n;
-    for i in 0..n {
-        for c in i..n {
-            let col = &buf[(i * n + c) * CHUNK_ROWS..][..rows];
-            let (upper, lower) = (i * n + c, c * n + i);
-            for (x, row) in col.iter().zip(out.chunks_exact_mut(nn)) {
-                row[upper] = *x;
-                row[lower] = *x;
-            }
+/// The SoA mass matrices (entry (i, c) at quantity i·n + c, both triangles stored by the
+/// kernel from the same value: M is symmetric by construction) into `rows` row-major n × n
+/// matrices, row by row (each matrix written in order).
+fn to_rows(buf: &[f64], nn: usize, rows: usize, out: &mut [f64]) {
+    for (r, m) in out.chunks_exact_mut(nn).take(rows).enumerate() {
+        for (x, col) in m.iter_mut().zip(buf.chunks_exact(CHUNK_ROWS)) {
+            *x = col[r];
         }
     }
 }
@@ -160,7 +156,7 @@ fn step<S: Simd, const MODIFIED: bool>(s: S, ws: &CrbaLanes, i: usize, g: usize)
     let (sa, ca) = (V::splat(s, j.sa), V::splat(s, j.ca));
     let a = V::splat(s, j.a);
     let r = if MODIFIED { V3::new(a, -(d * sa), d * ca) } else { V3::new(a, d * sa, d * ca) };
-    Step::new(s, st, ct, j.sa, j.ca, r)
+    Step::new(s, st, ct, j.sa, j.ca, j.form, r)
 }
 
 /// Wrench a composite needs for a unit acceleration of a joint along/about its z axis, at rest.
@@ -188,25 +184,30 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut CrbaLanes, g: usize) {
                 for c in 1..n {
                     let (f, m) = (V3::load_scratch(s, &ws.wrench, 6 * c), V3::load_scratch(s, &ws.wrench, 6 * c + 3));
                     let mut v = st.projected_to_parent::<MODIFIED>(f, m, j.revolute);
-                    if MODIFIED && c == 1 && j.revolute {
-                        if let Some(spin) = ws.joints[1].spin {
-                            v += V::splat(s, spin.z);
-                        }
+                    if MODIFIED
+                        && c == 1
+                        && j.revolute
+                        && let Some(spin) = ws.joints[1].spin
+                    {
+                        v += V::splat(s, spin.z);
                     }
                     v.store(&mut ws.mass, c, g);
+                    v.store(&mut ws.mass, c * n, g);
                 }
             } else {
                 for c in i + 1..n {
                     let (f, m) = (V3::load_scratch(s, &ws.wrench, 6 * c), V3::load_scratch(s, &ws.wrench, 6 * c + 3));
                     let (f, mut m) = st.wrench_to_parent::<MODIFIED>(f, m);
-                    if MODIFIED && c == i + 1 {
-                        if let Some(spin) = ws.joints[c].spin {
-                            // rotor c spins up on link c − 1 = i: its reaction in frame {i}
-                            m += V3::splat(s, spin);
-                        }
+                    if MODIFIED
+                        && c == i + 1
+                        && let Some(spin) = ws.joints[c].spin
+                    {
+                        // rotor c spins up on link c − 1 = i: its reaction in frame {i}
+                        m += V3::splat(s, spin);
                     }
                     let v = if j.revolute { m.z } else { f.z };
                     v.store(&mut ws.mass, i * n + c, g);
+                    v.store(&mut ws.mass, c * n + i, g);
                     f.store_scratch(&mut ws.wrench, 6 * c);
                     m.store_scratch(&mut ws.wrench, 6 * c + 3);
                 }
@@ -231,11 +232,9 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut CrbaLanes, g: usize) {
         let (f, mut m) = unit_motion_wrench(k.zero, &comp, j.revolute);
         let diag = if j.revolute { m.z } else { f.z };
         (diag + V::splat(s, j.reflected)).store(&mut ws.mass, i * n + i, g);
-        if !MODIFIED {
-            if let Some(spin) = j.spin {
-                // rotor i on link i − 1, whose frame is joint i's frame here
-                m += V3::splat(s, spin);
-            }
+        if !MODIFIED && let Some(spin) = j.spin {
+            // rotor i on link i − 1, whose frame is joint i's frame here
+            m += V3::splat(s, spin);
         }
         f.store_scratch(&mut ws.wrench, 6 * i);
         m.store_scratch(&mut ws.wrench, 6 * i + 3);

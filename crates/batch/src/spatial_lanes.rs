@@ -1,9 +1,12 @@
 //! Lane-wise rigid-body bookkeeping of the CRBA and ABA kernels (`crba_lanes.rs`,
 //! `aba_lanes.rs`): `rnea_dynamics`'s spatial layer one configuration per lane, in the scalar
-//! code's operation order: DH steps applied to vectors and 3 × 3 matrices as plane rotations,
-//! symmetric inertias as six entries, the parallel-axis shift, and the per-joint constants
-//! (link bodies with their rotors) built as `rnea_dynamics::DynamicsWorkspace::new` builds
-//! them, so that the kernels reproduce the scalar kernels' results to rounding.
+//! code's operation order with `a·b ± c` fused into one multiply-add (`V::mul_add`; the
+//! one-lane `Scalar` does not fuse, so there the order alone differs): DH steps applied to
+//! vectors and 3 × 3 matrices as plane rotations, `Rx(α)` of α = 0, ±π/2 as a swap
+//! ([`AlphaForm`]), symmetric inertias as six entries, the parallel-axis shift, and the
+//! per-joint constants (link bodies with their rotors) built as
+//! `rnea_dynamics::DynamicsWorkspace::new` builds them, so that the kernels reproduce the
+//! scalar kernels' results to rounding (1e-14 relative).
 //!
 //! Notation as in `rnea_dynamics`' `spatial.rs`: `R_i` is the rotation of frame {i} relative
 //! to {i−1} (standard: `Rz(θ)·Rx(α)`, modified: `Rx(α)·Rz(θ)`), `rot` maps {i} → {i−1}.
@@ -79,16 +82,32 @@ pub(crate) fn link_bodies(robot: &Robot, with_rotors: bool) -> Vec<Body> {
     b
 }
 
-/// glam's `DVec3::dot`, lane-wise: `(x·x′ + y·y′) + z·z′`.
+/// glam's `DVec3::dot`, lane-wise: `(x·x′ + y·y′) + z·z′` (fused: `z·z′ + (y·y′ + x·x′)`).
 #[inline(always)]
 pub(crate) fn dot<S: Simd>(a: V3<S>, b: V3<S>) -> V<S> {
-    a.x * b.x + a.y * b.y + a.z * b.z
+    a.z.mul_add(b.z, a.y.mul_add(b.y, a.x * b.x))
 }
 
-/// glam's `DMat3 + DMat3`.
+/// `acc + a × b`, fused: `acc.x + (a.y·b.z − a.z·b.y)` as `a.y·b.z + (acc.x − a.z·b.y)`.
 #[inline(always)]
-pub(crate) fn m_add<S: Simd>(a: &M3<S>, b: &M3<S>) -> M3<S> {
-    M3 { x: a.x + b.x, y: a.y + b.y, z: a.z + b.z }
+pub(crate) fn cross_add<S: Simd>(a: V3<S>, b: V3<S>, acc: V3<S>) -> V3<S> {
+    V3::new(
+        a.y.mul_add(b.z, (-a.z).mul_add(b.y, acc.x)),
+        a.z.mul_add(b.x, (-a.x).mul_add(b.z, acc.y)),
+        a.x.mul_add(b.y, (-a.y).mul_add(b.x, acc.z)),
+    )
+}
+
+/// `acc − a·b` per component, fused.
+#[inline(always)]
+pub(crate) fn sub_mul<S: Simd>(a: V3<S>, b: V<S>, acc: V3<S>) -> V3<S> {
+    V3::new((-a.x).mul_add(b, acc.x), (-a.y).mul_add(b, acc.y), (-a.z).mul_add(b, acc.z))
+}
+
+/// `m − u·vᵀ`, fused.
+#[inline(always)]
+pub(crate) fn m_sub_outer<S: Simd>(m: &M3<S>, u: V3<S>, v: V3<S>) -> M3<S> {
+    M3 { x: sub_mul(u, v.x, m.x), y: sub_mul(u, v.y, m.y), z: sub_mul(u, v.z, m.z) }
 }
 
 /// glam's `DMat3 − DMat3`.
@@ -103,30 +122,15 @@ pub(crate) fn m_t<S: Simd>(a: &M3<S>) -> M3<S> {
     M3 { x: V3::new(a.x.x, a.y.x, a.z.x), y: V3::new(a.x.y, a.y.y, a.z.y), z: V3::new(a.x.z, a.y.z, a.z.z) }
 }
 
-/// `a·bᵀ`.
-#[inline(always)]
-pub(crate) fn outer<S: Simd>(a: V3<S>, b: V3<S>) -> M3<S> {
-    M3 { x: a.scale(b.x), y: a.scale(b.y), z: a.scale(b.z) }
-}
-
 /// `b·[p]×`: glam's `DMat3 * DMat3` (every column of `[p]×` through `b`) with the zero entries of `[p]×` left out (the same values: a
 /// product with an exact zero adds nothing but, at most, the sign of a zero).
 #[inline(always)]
 pub(crate) fn m_mul_skew<S: Simd>(b: &M3<S>, p: V3<S>) -> M3<S> {
-    M3 { x: b.y.scale(p.z) + b.z.scale(-p.y), y: b.x.scale(-p.z) + b.z.scale(p.x), z: b.x.scale(p.y) + b.y.scale(-p.x) }
-}
-
-/// `[p]×·m`, as [`m_mul_skew`] without the products with zeros.
-#[inline(always)]
-pub(crate) fn skew_mul<S: Simd>(p: V3<S>, m: &M3<S>) -> M3<S> {
-    M3 { x: skew_mul_col(p, m.x), y: skew_mul_col(p, m.y), z: skew_mul_col(p, m.z) }
-}
-
-/// `[p]×·v` of one column (a function, not a closure: a closure is not inlined into pulp's
-/// target-feature region and would call its intrinsics out of line).
-#[inline(always)]
-fn skew_mul_col<S: Simd>(p: V3<S>, v: V3<S>) -> V3<S> {
-    V3::new(-p.z * v.y + p.y * v.z, p.z * v.x + -p.x * v.z, -p.y * v.x + p.x * v.y)
+    M3 {
+        x: b.y.scale_sub(p.z, b.z.scale(p.y)),
+        y: b.z.scale_sub(p.x, b.x.scale(p.z)),
+        z: b.x.scale_sub(p.y, b.y.scale(p.x)),
+    }
 }
 
 /// The cross-product matrix `[p]×`.
@@ -147,10 +151,84 @@ pub(crate) struct Sym<S: Simd> {
 }
 
 impl<S: Simd> Sym<S> {
-    /// The upper triangle of `m`.
+    /// A constant symmetric matrix's upper triangle.
     #[inline(always)]
-    pub(crate) fn from_m3(m: &M3<S>) -> Self {
-        Self { xx: m.x.x, yy: m.y.y, zz: m.z.z, xy: m.y.x, xz: m.z.x, yz: m.z.y }
+    pub(crate) fn splat(s: S, m: &DMat3) -> Self {
+        Self {
+            xx: V::splat(s, m.x_axis.x),
+            yy: V::splat(s, m.y_axis.y),
+            zz: V::splat(s, m.z_axis.z),
+            xy: V::splat(s, m.y_axis.x),
+            xz: V::splat(s, m.z_axis.x),
+            yz: V::splat(s, m.z_axis.y),
+        }
+    }
+
+    /// `self + o`.
+    #[inline(always)]
+    pub(crate) fn add(&self, o: &Self) -> Self {
+        Self {
+            xx: self.xx + o.xx,
+            yy: self.yy + o.yy,
+            zz: self.zz + o.zz,
+            xy: self.xy + o.xy,
+            xz: self.xz + o.xz,
+            yz: self.yz + o.yz,
+        }
+    }
+
+    /// `self + m·1`.
+    #[inline(always)]
+    pub(crate) fn add_diag(&self, m: V<S>) -> Self {
+        Self { xx: self.xx + m, yy: self.yy + m, zz: self.zz + m, ..*self }
+    }
+
+    /// The third column `S·e_z`.
+    #[inline(always)]
+    pub(crate) fn z(&self) -> V3<S> {
+        V3::new(self.xz, self.yz, self.zz)
+    }
+
+    /// `S − u·vᵀ` (its upper triangle: `u·vᵀ` symmetric, as `u·(u/D)ᵀ`), fused.
+    #[inline(always)]
+    pub(crate) fn sub_outer(&self, u: V3<S>, v: V3<S>) -> Self {
+        Self {
+            xx: (-u.x).mul_add(v.x, self.xx),
+            yy: (-u.y).mul_add(v.y, self.yy),
+            zz: (-u.z).mul_add(v.z, self.zz),
+            xy: (-u.x).mul_add(v.y, self.xy),
+            xz: (-u.x).mul_add(v.z, self.xz),
+            yz: (-u.y).mul_add(v.z, self.yz),
+        }
+    }
+
+    /// `S·v` (glam's `DMat3 * DVec3` of the mirrored matrix, fused).
+    #[inline(always)]
+    pub(crate) fn mul(&self, v: V3<S>) -> V3<S> {
+        let Self { xx, yy, zz, xy, xz, yz } = *self;
+        V3::new(
+            xz.mul_add(v.z, xy.mul_add(v.y, xx * v.x)),
+            yz.mul_add(v.z, yy.mul_add(v.y, xy * v.x)),
+            zz.mul_add(v.z, yz.mul_add(v.y, xz * v.x)),
+        )
+    }
+
+    /// The ABA's shift of an articulated inertia's angular block to the parent's origin:
+    /// `A − B·[p]× − (B·[p]×)ᵀ − [p]×·C·[p]×` with `bpx = B·[p]×`, `cpx = C·[p]×` (the upper
+    /// triangle, fused).
+    #[inline(always)]
+    pub(crate) fn shifted(&self, bpx: &M3<S>, cpx: &M3<S>, p: V3<S>) -> Self {
+        let a = self;
+        // entry (i, j): ((a − B·[p]×) − (B·[p]×)ᵀ) − (p × cpx_j)_i, as the scalar order
+        let (x, y, z) = (p.cross(cpx.x), p.cross(cpx.y), p.cross(cpx.z));
+        Self {
+            xx: a.xx - bpx.x.x - bpx.x.x - x.x,
+            yy: a.yy - bpx.y.y - bpx.y.y - y.y,
+            zz: a.zz - bpx.z.z - bpx.z.z - z.z,
+            xy: a.xy - bpx.y.x - bpx.x.y - y.x,
+            xz: a.xz - bpx.z.x - bpx.x.z - z.x,
+            yz: a.yz - bpx.z.y - bpx.y.z - z.y,
+        }
     }
 
     /// The full (mirrored) matrix.
@@ -160,14 +238,23 @@ impl<S: Simd> Sym<S> {
         M3 { x: V3::new(xx, xy, xz), y: V3::new(xy, yy, yz), z: V3::new(xz, yz, zz) }
     }
 
-    /// `Rz(θ)·S·Rz(θ)ᵀ`, (c, s) = (cos θ, sin θ) (the scalar `Sym::rot_z`).
+    /// `Rz(θ)·S·Rz(θ)ᵀ`, (c, s) = (cos θ, sin θ) (the scalar `Sym::rot_z`, fused; `c·s` is
+    /// the scalar's `0.5·(2·c·s)` exactly, `cs + cs` its `2·c·s`).
     #[inline(always)]
-    pub(crate) fn rot_z(&self, two: V<S>, half: V<S>, c: V<S>, s: V<S>) -> Self {
+    pub(crate) fn rot_z(&self, c: V<S>, s: V<S>) -> Self {
         let Self { xx, yy, zz, xy, xz, yz } = *self;
-        let (c2, s2) = (c * c - s * s, two * c * s);
+        let (ss, cs) = (s * s, c * s);
+        let (c2, s2) = (c.mul_sub(c, ss), cs + cs);
         let diff = xx - yy;
-        let d = s * s * diff + s2 * xy;
-        Self { xx: xx - d, yy: yy + d, zz, xy: half * s2 * diff + c2 * xy, xz: c * xz - s * yz, yz: s * xz + c * yz }
+        let d = ss.mul_add(diff, s2 * xy);
+        Self {
+            xx: xx - d,
+            yy: yy + d,
+            zz,
+            xy: cs.mul_add(diff, c2 * xy),
+            xz: c.mul_sub(xz, s * yz),
+            yz: s.mul_add(xz, c * yz),
+        }
     }
 
     /// `Rx(α)·S·Rx(α)ᵀ` (the scalar `Sym::rot_x`) with the per-joint constants of α:
@@ -176,14 +263,14 @@ impl<S: Simd> Sym<S> {
     pub(crate) fn rot_x(&self, k: &AlphaConsts<S>) -> Self {
         let Self { xx, yy, zz, xy, xz, yz } = *self;
         let diff = yy - zz;
-        let d = k.ss * diff + k.s2 * yz;
+        let d = k.ss.mul_add(diff, k.s2 * yz);
         Self {
             xx,
             yy: yy - d,
             zz: zz + d,
-            xy: k.c * xy - k.s * xz,
-            xz: k.s * xy + k.c * xz,
-            yz: k.hs2 * diff + k.c2 * yz,
+            xy: k.c.mul_sub(xy, k.s * xz),
+            xz: k.s.mul_add(xy, k.c * xz),
+            yz: k.hs2.mul_add(diff, k.c2 * yz),
         }
     }
 }
@@ -259,18 +346,21 @@ impl<S: Simd> SymBody<S> {
     #[inline(always)]
     fn shift(&self, two: V<S>, r: V3<S>) -> Self {
         let (m, h, i) = (self.m, self.h, &self.i);
-        let s = m * dot(r, r) + two * dot(r, h);
-        let hr = h + r.scale(m);
+        let s = m.mul_add(dot(r, r), two * dot(r, h));
+        let hr = r.scale_add(m, h);
+        // `c − a·b` as `(−a)·b + c`: one negated multiply-add
+        let nr = V3::new(-r.x, -r.y, -r.z);
+        let nhr = V3::new(-hr.x, -hr.y, -hr.z);
         Self {
             m,
             h: hr,
             i: Sym {
-                xx: i.xx - hr.x * r.x - r.x * h.x + s,
-                yy: i.yy - hr.y * r.y - r.y * h.y + s,
-                zz: i.zz - hr.z * r.z - r.z * h.z + s,
-                xy: i.xy - hr.x * r.y - r.x * h.y,
-                xz: i.xz - hr.x * r.z - r.x * h.z,
-                yz: i.yz - hr.y * r.z - r.y * h.z,
+                xx: nr.x.mul_add(h.x, nhr.x.mul_add(r.x, i.xx)) + s,
+                yy: nr.y.mul_add(h.y, nhr.y.mul_add(r.y, i.yy)) + s,
+                zz: nr.z.mul_add(h.z, nhr.z.mul_add(r.z, i.zz)) + s,
+                xy: nr.x.mul_add(h.y, nhr.x.mul_add(r.y, i.xy)),
+                xz: nr.x.mul_add(h.z, nhr.x.mul_add(r.z, i.xz)),
+                yz: nr.y.mul_add(h.z, nhr.y.mul_add(r.z, i.yz)),
             },
         }
     }
@@ -280,19 +370,11 @@ impl<S: Simd> SymBody<S> {
     #[inline(always)]
     pub(crate) fn moved_to_parent<const MODIFIED: bool>(&self, k: &Consts<S>, step: &Step<S>) -> Self {
         if MODIFIED {
-            let (h, i) = if step.planar {
-                (step.rot_z(self.h), self.i.rot_z(k.two, k.half, step.ct, step.st))
-            } else {
-                (step.rot::<MODIFIED>(self.h), self.i.rot_z(k.two, k.half, step.ct, step.st).rot_x(&step.alpha))
-            };
+            let (h, i) = (step.rot::<MODIFIED>(self.h), step.sym_rot_x(&self.i.rot_z(step.ct, step.st)));
             Self { m: self.m, h, i }.shift(k.two, step.r)
         } else {
             let s = self.shift(k.two, step.r);
-            let (h, i) = if step.planar {
-                (step.rot_z(s.h), s.i.rot_z(k.two, k.half, step.ct, step.st))
-            } else {
-                (step.rot::<MODIFIED>(s.h), s.i.rot_x(&step.alpha).rot_z(k.two, k.half, step.ct, step.st))
-            };
+            let (h, i) = (step.rot::<MODIFIED>(s.h), step.sym_rot_x(&s.i).rot_z(step.ct, step.st));
             Self { m: s.m, h, i }
         }
     }
@@ -303,13 +385,41 @@ impl<S: Simd> SymBody<S> {
 pub(crate) struct Consts<S: Simd> {
     pub zero: V<S>,
     pub two: V<S>,
-    pub half: V<S>,
 }
 
 impl<S: Simd> Consts<S> {
     #[inline(always)]
     pub(crate) fn new(s: S) -> Self {
-        Self { zero: V::splat(s, 0.0), two: V::splat(s, 2.0), half: V::splat(s, 0.5) }
+        Self { zero: V::splat(s, 0.0), two: V::splat(s, 2.0) }
+    }
+}
+
+/// The form `Rx(α)` takes, decided once per joint (the same branch for every lane group, so
+/// that it predicts perfectly): most arms have α ∈ {0, ±π/2}, where cos α is 6·10⁻¹⁷, not 0,
+/// in f64; taking it as 0 (and sin α as ±1) turns `Rx(α)` into a swap of y and z with one
+/// sign change, a change of at most 10⁻¹⁵ relative to the scalar kernels' product.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum AlphaForm {
+    /// sin α = 0 exactly: `Rx(α)` is the identity and skipped, as in the scalar kernels.
+    Zero,
+    /// |cos α| ≤ 10⁻¹⁵, sin α > 0 (α = π/2): `Rx(α)·(x, y, z) = (x, −z, y)`.
+    Plus,
+    /// |cos α| ≤ 10⁻¹⁵, sin α < 0 (α = −π/2): `Rx(α)·(x, y, z) = (x, z, −y)`.
+    Minus,
+    /// Any other α: two plane-rotation products per pair.
+    General,
+}
+
+impl AlphaForm {
+    /// The form of α = (sin `sa`, cos `ca`).
+    pub(crate) fn of(sa: f64, ca: f64) -> Self {
+        if sa == 0.0 {
+            Self::Zero
+        } else if ca.abs() <= 1e-15 {
+            if sa > 0.0 { Self::Plus } else { Self::Minus }
+        } else {
+            Self::General
+        }
     }
 }
 
@@ -323,111 +433,75 @@ pub(crate) struct Step<S: Simd> {
     pub ca: V<S>,
     pub alpha: AlphaConsts<S>,
     pub r: V3<S>,
-    /// sin α = 0 exactly: `Rx(α)` is the identity and skipped, as in the scalar kernels.
-    pub planar: bool,
+    /// Which form `Rx(α)` takes.
+    pub form: AlphaForm,
 }
 
 impl<S: Simd> Step<S> {
-    /// The step of α = (sin `sa`, cos `ca`) at sin/cos θ `st`, `ct`, offset `r`.
+    /// The step of α = (sin `sa`, cos `ca`, of the form `form`) at sin/cos θ `st`, `ct`,
+    /// offset `r`.
     #[inline(always)]
-    pub(crate) fn new(s: S, st: V<S>, ct: V<S>, sa: f64, ca: f64, r: V3<S>) -> Self {
-        Self {
-            st,
-            ct,
-            sa: V::splat(s, sa),
-            ca: V::splat(s, ca),
-            alpha: AlphaConsts::new(s, ca, sa),
-            r,
-            planar: sa == 0.0,
-        }
+    pub(crate) fn new(s: S, st: V<S>, ct: V<S>, sa: f64, ca: f64, form: AlphaForm, r: V3<S>) -> Self {
+        Self { st, ct, sa: V::splat(s, sa), ca: V::splat(s, ca), alpha: AlphaConsts::new(s, ca, sa), r, form }
     }
 
     /// `R_i·v`.
     #[inline(always)]
     pub(crate) fn rot<const MODIFIED: bool>(&self, v: V3<S>) -> V3<S> {
-        let (st, ct, sa, ca) = (self.st, self.ct, self.sa, self.ca);
-        if MODIFIED {
-            let (x, y) = (ct * v.x - st * v.y, st * v.x + ct * v.y);
-            V3::new(x, ca * y - sa * v.z, sa * y + ca * v.z)
-        } else {
-            let (y, z) = (ca * v.y - sa * v.z, sa * v.y + ca * v.z);
-            V3::new(ct * v.x - st * y, st * v.x + ct * y, z)
-        }
-    }
-
-    /// `R_iᵀ·v`.
-    #[inline(always)]
-    pub(crate) fn rot_t<const MODIFIED: bool>(&self, v: V3<S>) -> V3<S> {
-        let (st, ct, sa, ca) = (self.st, self.ct, self.sa, self.ca);
-        if MODIFIED {
-            let (y, z) = (ca * v.y + sa * v.z, -sa * v.y + ca * v.z);
-            V3::new(ct * v.x + st * y, -st * v.x + ct * y, z)
-        } else {
-            let (x, y) = (ct * v.x + st * v.y, -st * v.x + ct * v.y);
-            V3::new(x, ca * y + sa * v.z, -sa * y + ca * v.z)
-        }
+        if MODIFIED { self.rot_x(self.rot_z(v)) } else { self.rot_z(self.rot_x(v)) }
     }
 
     /// `Rz(θ)·v`.
     #[inline(always)]
     pub(crate) fn rot_z(&self, v: V3<S>) -> V3<S> {
         let (st, ct) = (self.st, self.ct);
-        V3::new(ct * v.x - st * v.y, st * v.x + ct * v.y, v.z)
-    }
-
-    /// `Rz(θ)ᵀ·v`.
-    #[inline(always)]
-    pub(crate) fn rot_z_t(&self, v: V3<S>) -> V3<S> {
-        let (st, ct) = (self.st, self.ct);
-        V3::new(ct * v.x + st * v.y, -st * v.x + ct * v.y, v.z)
+        V3::new(ct.mul_sub(v.x, st * v.y), st.mul_add(v.x, ct * v.y), v.z)
     }
 
     /// `Rx(α)·v`.
     #[inline(always)]
     pub(crate) fn rot_x(&self, v: V3<S>) -> V3<S> {
-        let (sa, ca) = (self.sa, self.ca);
-        V3::new(v.x, ca * v.y - sa * v.z, sa * v.y + ca * v.z)
+        match self.form {
+            AlphaForm::Zero => v,
+            AlphaForm::Plus => V3::new(v.x, -v.z, v.y),
+            AlphaForm::Minus => V3::new(v.x, v.z, -v.y),
+            AlphaForm::General => {
+                let (sa, ca) = (self.sa, self.ca);
+                V3::new(v.x, ca.mul_sub(v.y, sa * v.z), sa.mul_add(v.y, ca * v.z))
+            }
+        }
+    }
+
+    /// `Rx(α)·S·Rx(α)ᵀ` of a symmetric matrix ([`Sym::rot_x`] where α is general).
+    #[inline(always)]
+    pub(crate) fn sym_rot_x(&self, m: &Sym<S>) -> Sym<S> {
+        let Sym { xx, yy, zz, xy, xz, yz } = *m;
+        match self.form {
+            AlphaForm::Zero => *m,
+            AlphaForm::Plus => Sym { xx, yy: zz, zz: yy, xy: -xz, xz: xy, yz: -yz },
+            AlphaForm::Minus => Sym { xx, yy: zz, zz: yy, xy: xz, xz: -xy, yz: -yz },
+            AlphaForm::General => m.rot_x(&self.alpha),
+        }
     }
 
     /// A wrench (force, moment about the origin of {i}) in {i} → {i−1} about its origin (the
     /// scalar `wrench_to_parent`, and `wrench_to_parent_planar` where α = 0).
     #[inline(always)]
     pub(crate) fn wrench_to_parent<const MODIFIED: bool>(&self, f: V3<S>, n: V3<S>) -> (V3<S>, V3<S>) {
-        if self.planar {
-            if MODIFIED {
-                let fr = self.rot_z(f);
-                (fr, self.rot_z(n) + self.r.cross(fr))
-            } else {
-                (self.rot_z(f), self.rot_z(n + self.r.cross(f)))
-            }
-        } else if MODIFIED {
+        if MODIFIED {
             let fr = self.rot::<MODIFIED>(f);
-            (fr, self.rot::<MODIFIED>(n) + self.r.cross(fr))
+            (fr, cross_add(self.r, fr, self.rot::<MODIFIED>(n)))
         } else {
-            (self.rot::<MODIFIED>(f), self.rot::<MODIFIED>(n + self.r.cross(f)))
+            (self.rot::<MODIFIED>(f), self.rot::<MODIFIED>(cross_add(self.r, f, n)))
         }
     }
 
     /// The z component of [`wrench_to_parent`](Self::wrench_to_parent)'s moment (`revolute`)
-    /// or force (the scalar `projected_to_parent`).
+    /// or force (the scalar `projected_to_parent`): the components not needed are not
+    /// computed (the kernels inline it whole).
     #[inline(always)]
     pub(crate) fn projected_to_parent<const MODIFIED: bool>(&self, f: V3<S>, n: V3<S>, revolute: bool) -> V<S> {
-        let (st, ct, sa, ca, r) = (self.st, self.ct, self.sa, self.ca, self.r);
-        if MODIFIED {
-            if revolute {
-                let (fx, fy) = (ct * f.x - st * f.y, st * f.x + ct * f.y);
-                let fy = ca * fy - sa * f.z;
-                sa * (st * n.x + ct * n.y) + ca * n.z + r.x * fy - r.y * fx
-            } else {
-                sa * (st * f.x + ct * f.y) + ca * f.z
-            }
-        } else if revolute {
-            let uy = n.y + r.z * f.x - r.x * f.z;
-            let uz = n.z + r.x * f.y - r.y * f.x;
-            sa * uy + ca * uz
-        } else {
-            sa * f.y + ca * f.z
-        }
+        if revolute { self.wrench_to_parent::<MODIFIED>(f, n).1.z } else { self.rot::<MODIFIED>(f).z }
     }
 
     /// `Rz(θ)·M·Rz(θ)ᵀ` of a general matrix (the scalar `conj_z`).
@@ -435,26 +509,27 @@ impl<S: Simd> Step<S> {
     pub(crate) fn conj_z(&self, m: &M3<S>) -> M3<S> {
         let (st, ct) = (self.st, self.ct);
         let (c0, c1, c2) = (self.rot_z(m.x), self.rot_z(m.y), self.rot_z(m.z));
-        M3 { x: c0.scale(ct) - c1.scale(st), y: c0.scale(st) + c1.scale(ct), z: c2 }
+        M3 { x: c0.scale_sub(ct, c1.scale(st)), y: c0.scale_add(st, c1.scale(ct)), z: c2 }
     }
 
     /// `Rx(α)·M·Rx(α)ᵀ` of a general matrix (the scalar `conj_x`).
     #[inline(always)]
     pub(crate) fn conj_x(&self, m: &M3<S>) -> M3<S> {
-        let (sa, ca) = (self.sa, self.ca);
         let (c0, c1, c2) = (self.rot_x(m.x), self.rot_x(m.y), self.rot_x(m.z));
-        M3 { x: c0, y: c1.scale(ca) - c2.scale(sa), z: c1.scale(sa) + c2.scale(ca) }
+        match self.form {
+            AlphaForm::Zero => *m,
+            AlphaForm::Plus => M3 { x: c0, y: neg3(c2), z: c1 },
+            AlphaForm::Minus => M3 { x: c0, y: c2, z: neg3(c1) },
+            AlphaForm::General => {
+                let (sa, ca) = (self.sa, self.ca);
+                M3 { x: c0, y: c1.scale_sub(ca, c2.scale(sa)), z: c1.scale_add(sa, c2.scale(ca)) }
+            }
+        }
     }
+}
 
-    /// `Rz(θ)·S·Rz(θ)ᵀ` of a symmetric matrix given in full (upper triangle read).
-    #[inline(always)]
-    pub(crate) fn conj_z_sym(&self, k: &Consts<S>, m: &M3<S>) -> M3<S> {
-        Sym::from_m3(m).rot_z(k.two, k.half, self.ct, self.st).to_m3()
-    }
-
-    /// `Rx(α)·Rz(θ)·S·Rz(θ)ᵀ·Rx(α)ᵀ` of a symmetric matrix given in full.
-    #[inline(always)]
-    pub(crate) fn conj_zx_sym(&self, k: &Consts<S>, m: &M3<S>) -> M3<S> {
-        Sym::from_m3(m).rot_z(k.two, k.half, self.ct, self.st).rot_x(&self.alpha).to_m3()
-    }
+/// `−v` (a function, not a closure, as [`m_mul_skew`]'s helpers).
+#[inline(always)]
+fn neg3<S: Simd>(v: V3<S>) -> V3<S> {
+    V3::new(-v.x, -v.y, -v.z)
 }
