@@ -14,9 +14,7 @@ use rnea_dynamics::{DynamicsError, Motors, RneaOptions};
 
 use crate::BatchError;
 use crate::drive::CHUNK_ROWS;
-use crate::lanes::{
-    Lanes, M3, V, V3, check_rows, dh_soa, dispatch, first_bad_row, from_soa, lane_count, padded, slice_finite, to_soa,
-};
+use crate::lanes::{Lanes, M3, V, V3, check_states, dh_soa, dispatch, from_soa, lane_count, padded, to_soa};
 use crate::spatial_lanes::{
     AlphaForm, Body, Consts, Step, Sym, SymBody, link_bodies, m_mul_skew, m_sub, m_sub_outer, m_t, skew,
 };
@@ -160,13 +158,7 @@ impl AbaLanes {
     ) -> Result<(), BatchError> {
         let n = self.n;
         let rows = q.len() / n;
-        if !(slice_finite(q) && slice_finite(qd) && slice_finite(tau)) {
-            first_bad_row([
-                check_rows("q", q, n, first_row),
-                check_rows("qd", qd, n, first_row),
-                check_rows("tau", tau, n, first_row),
-            ])?;
-        }
+        check_states(q, qd, tau, n, first_row)?;
         let lane_count = lane_count(lanes);
         let pad = padded(rows, lane_count);
         let modified = robot.convention() == Convention::Modified;

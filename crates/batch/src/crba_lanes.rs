@@ -15,7 +15,7 @@ use pulp::{Simd, WithSimd};
 use rnea_dynamics::{BASE_FRAME_FROM, Motors};
 
 use crate::drive::CHUNK_ROWS;
-use crate::lanes::{Lanes, V, V3, all_finite, check_rows, dh_soa, dispatch, lane_count, padded, sin_cos_soa};
+use crate::lanes::{Lanes, V, V3, check_rows, dh_soa, dispatch, lane_count, padded, sin_cos_soa};
 use crate::spatial_lanes::{AlphaForm, Body, Consts, Step, SymBody, link_bodies, rotor_axis, rotor_coupled};
 
 /// Whether the SIMD kernel covers `robot`: chains shorter than [`BASE_FRAME_FROM`].
@@ -97,10 +97,9 @@ impl CrbaLanes {
         let lane_count = lane_count(lanes);
         let pad = padded(rows, lane_count);
         let modified = robot.convention() == Convention::Modified;
-        if !dispatch(lanes, CrbaOp { robot, ws: self, q, rows, pad, groups: pad / lane_count, modified }) {
-            // a NaN/∞ in q: name the first bad value's row
-            check_rows("q", q, n, first_row)?;
-        }
+        // a NaN/∞ in q: the first bad value's row
+        check_rows("q", q, n, first_row)?;
+        dispatch(lanes, CrbaOp { robot, ws: self, q, rows, pad, groups: pad / lane_count, modified });
         to_rows(&self.mass, n * n, rows, mass);
         Ok(())
     }
@@ -128,14 +127,12 @@ struct CrbaOp<'a> {
 }
 
 impl WithSimd for CrbaOp<'_> {
-    /// Whether q was all finite.
-    type Output = bool;
+    type Output = ();
     #[inline(always)]
-    fn with_simd<S: Simd>(self, s: S) -> bool {
+    fn with_simd<S: Simd>(self, s: S) {
         let Self { robot, ws, q, rows, pad, groups, modified } = self;
         // inside the dispatched target features: these loops vectorise at this width
         dh_soa(robot, q, rows, pad, &mut ws.theta, &mut ws.d);
-        let finite = all_finite(s, ws.n, groups, &[&ws.theta, &ws.d]);
         sin_cos_soa(ws.n, pad, &ws.theta, &mut ws.sin, &mut ws.cos);
         for g in 0..groups {
             if modified {
@@ -144,7 +141,6 @@ impl WithSimd for CrbaOp<'_> {
                 group::<S, false>(s, ws, g);
             }
         }
-        finite
     }
 }
 

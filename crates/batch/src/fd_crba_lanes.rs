@@ -13,7 +13,7 @@ use rnea_dynamics::RneaOptions;
 use crate::BatchError;
 use crate::crba_lanes::CrbaLanes;
 use crate::drive::CHUNK_ROWS;
-use crate::lanes::{Lanes, V, check_rows, dispatch, first_bad_row, from_soa, lane_count, padded, to_soa};
+use crate::lanes::{Lanes, V, check_states, dispatch, from_soa, lane_count, padded, to_soa};
 use crate::rnea_lanes::RneaLanes;
 
 /// Per-chunk buffers of the CRBA + Cholesky forward dynamics, built once per rayon task.
@@ -76,11 +76,7 @@ impl FdCrbaLanes {
     ) -> Result<(), BatchError> {
         let n = self.n;
         let rows = q.len() / n;
-        first_bad_row([
-            check_rows("q", q, n, first_row),
-            check_rows("qd", qd, n, first_row),
-            check_rows("tau", tau, n, first_row),
-        ])?;
+        check_states(q, qd, tau, n, first_row)?;
         self.crba.run(robot, lanes, q, first_row, &mut self.mass[..rows * n * n])?;
         self.rnea.run(robot, lanes, q, Some(qd), None, first_row, &mut self.bias[..rows * n])?;
         // τ − τ′ in the scalar order, then both into SoA

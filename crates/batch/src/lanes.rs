@@ -541,27 +541,6 @@ pub(crate) fn padded(rows: usize, lanes: usize) -> usize {
     rows.div_ceil(lanes) * lanes
 }
 
-/// Whether the first `groups` lane groups of the `n` quantities of each SoA buffer are all
-/// finite: one fused multiply-add by zero per lane group (NaN/∞ · 0 is NaN), the quantities
-/// in turn into four independent accumulators (one chain would run at the latency of a
-/// multiply-add), one reduction.
-#[inline(always)]
-pub(crate) fn all_finite<S: Simd>(s: S, n: usize, groups: usize, bufs: &[&[f64]]) -> bool {
-    let zero = V::splat(s, 0.0);
-    let [mut a, mut b, mut c, mut d] = [zero; 4];
-    for buf in bufs {
-        for i in 0..n {
-            for g in 0..groups {
-                a = V::load(s, buf, i, g).mul_add(zero, a);
-            }
-            // the next quantity into the next accumulator
-            (a, b, c, d) = (b, c, d, a);
-        }
-    }
-    let sum = (a + b) + (c + d);
-    s.reduce_sum_f64s(sum.v).is_finite()
-}
-
 /// Whether every value of `xs` is finite, at the widest width the CPU has (pulp's run-time
 /// dispatch; the answer does not depend on the width): four independent accumulators of
 /// `x·0 + acc` (NaN/∞ · 0 is NaN), so the pass runs at load throughput, not at the latency
@@ -610,6 +589,25 @@ pub(crate) fn check_rows(
             source: linalg::InputError::NonFinite { what, index: i % width, value: aos[i] },
         }),
     }
+}
+
+/// The first NaN/∞ of a forward-dynamics chunk's `q`, `qd`, `tau` (rows × n each): the
+/// lowest row's, q before q̇ before τ within a row.
+pub(crate) fn check_states(
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    n: usize,
+    first_row: usize,
+) -> Result<(), crate::BatchError> {
+    if slice_finite(q) && slice_finite(qd) && slice_finite(tau) {
+        return Ok(());
+    }
+    first_bad_row([
+        check_rows("q", q, n, first_row),
+        check_rows("qd", qd, n, first_row),
+        check_rows("tau", tau, n, first_row),
+    ])
 }
 
 /// The error of the lowest row among `checks` (the earlier argument on a tie), if any.
