@@ -14,10 +14,8 @@ use rnea_dynamics::{DynamicsError, Motors, RneaOptions};
 
 use crate::BatchError;
 use crate::drive::CHUNK_ROWS;
-use crate::lanes::{Lanes, M3, V, V3, check_states, dh_soa, dispatch, from_soa, lane_count, padded, to_soa};
-use crate::spatial_lanes::{
-    AlphaForm, Body, Consts, Step, Sym, SymBody, link_bodies, m_mul_skew, m_sub, m_sub_outer, m_t, skew,
-};
+use crate::lanes::{Lanes, M3, Twist, V, V3, check_states, dh_soa, dispatch, from_soa, lane_count, padded, to_soa};
+use crate::spatial_lanes::{Body, Consts, Step, Sym, SymBody, link_bodies, m_mul_skew, m_sub, m_sub_outer, m_t, skew};
 
 /// What the kernel needs of one joint and its link, computed once (the scalar `AbaJoint`).
 #[derive(Debug, Clone, Copy)]
@@ -27,7 +25,7 @@ struct Joint {
     a: f64,
     sa: f64,
     ca: f64,
-    form: AlphaForm,
+    form: Twist,
     /// Link i in B_i about its origin (with the next rotor's mass for [`Motors::Model`]).
     body: Body,
     /// The armature G²·Jm added to D_i for [`Motors::Model`].
@@ -40,7 +38,7 @@ struct Joint {
 fn standard_body_in_joint_frame(b: &Body, a: f64, sa: f64, ca: f64) -> Body {
     let s = pulp::Scalar::new();
     let zero = V::splat(s, 0.0);
-    let step = Step::new(s, zero, V::splat(s, 1.0), sa, ca, AlphaForm::of(sa, ca), V3::new(V::splat(s, a), zero, zero));
+    let step = Step::new(s, zero, V::splat(s, 1.0), sa, ca, Twist::of(sa, ca), V3::new(V::splat(s, a), zero, zero));
     let moved = SymBody::sum(s, b, &SymBody::zero(s)).moved_to_parent::<false>(&Consts::new(s), &step);
     let mut buf = vec![0.0; 10 * CHUNK_ROWS];
     let Sym { xx, yy, zz, xy, xz, yz } = moved.i;
@@ -113,7 +111,7 @@ impl AbaLanes {
                     a,
                     sa,
                     ca,
-                    form: AlphaForm::of(sa, ca),
+                    form: Twist::of(sa, ca),
                     body,
                     reflected: motors.then(|| j.reflected_inertia()),
                 }
@@ -252,7 +250,7 @@ fn step<S: Simd>(s: S, ws: &AbaLanes, i: usize, g: usize) -> Step<S> {
 }
 
 /// Parent coordinates → B_i: `Rz(−θ)·Rx(−ᾱ)·x`, `Rx` skipped where ᾱ = 0. Neither fused nor
-/// with ±π/2 taken as exact ([`AlphaForm`]), in the scalar kernel's rounding (as
+/// with ±π/2 taken as exact ([`Twist`]), in the scalar kernel's rounding (as
 /// [`dot_unfused`]): passes 1 and 3 carry the base's acceleration (gravity) to the tip, and a
 /// rounding difference there reaches q̈ of a light end link multiplied by 1/D (stanford's
 /// rigid model, 2000 random states: 3·10⁻¹⁴ relative with these fused, 2.3·10⁻¹⁴ with ±π/2
@@ -260,7 +258,7 @@ fn step<S: Simd>(s: S, ws: &AbaLanes, i: usize, g: usize) -> Step<S> {
 #[inline(always)]
 fn to_child<S: Simd>(st: &Step<S>, v: V3<S>) -> V3<S> {
     let (y, z) = match st.form {
-        AlphaForm::Zero => (v.y, v.z),
+        Twist::Zero => (v.y, v.z),
         _ => {
             let (sa, ca) = (st.sa, st.ca);
             (ca * v.y + sa * v.z, -sa * v.y + ca * v.z)

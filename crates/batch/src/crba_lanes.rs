@@ -15,8 +15,8 @@ use pulp::{Simd, WithSimd};
 use rnea_dynamics::{BASE_FRAME_FROM, Motors};
 
 use crate::drive::CHUNK_ROWS;
-use crate::lanes::{Lanes, V, V3, check_rows, dh_soa, dispatch, lane_count, padded, sin_cos_soa};
-use crate::spatial_lanes::{AlphaForm, Body, Consts, Step, SymBody, link_bodies, rotor_axis, rotor_coupled};
+use crate::lanes::{Lanes, Twist, V, V3, check_rows, dh_soa, dispatch, lane_count, padded, sin_cos_soa};
+use crate::spatial_lanes::{Body, Consts, Step, SymBody, link_bodies, rotor_axis, rotor_coupled};
 
 /// Whether the SIMD kernel covers `robot`: chains shorter than [`BASE_FRAME_FROM`].
 pub(crate) fn crba_lanes_cover(robot: &Robot) -> bool {
@@ -30,7 +30,7 @@ struct Joint {
     a: f64,
     sa: f64,
     ca: f64,
-    form: AlphaForm,
+    form: Twist,
     /// Link i in frame {i} about its origin, with its rotors for [`Motors::Model`].
     body: Body,
     /// G²·Jm for [`Motors::Model`], else 0.
@@ -71,7 +71,7 @@ impl CrbaLanes {
                 a: j.a(),
                 sa: j.sin_alpha(),
                 ca: j.cos_alpha(),
-                form: AlphaForm::of(j.sin_alpha(), j.cos_alpha()),
+                form: Twist::of(j.sin_alpha(), j.cos_alpha()),
                 body: bodies[i],
                 reflected: if model { j.reflected_inertia() } else { 0.0 },
                 spin: (model && rotor_coupled(robot, i))

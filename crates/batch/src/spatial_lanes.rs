@@ -3,7 +3,7 @@
 //! code's operation order with `a·b ± c` fused into one multiply-add (`V::mul_add`; the
 //! one-lane `Scalar` does not fuse, so there the order alone differs): DH steps applied to
 //! vectors and 3 × 3 matrices as plane rotations, `Rx(α)` of α = 0, ±π/2 as a swap
-//! ([`AlphaForm`]), symmetric inertias as six entries, the parallel-axis shift, and the
+//! ([`Twist`]), symmetric inertias as six entries, the parallel-axis shift, and the
 //! per-joint constants (link bodies with their rotors) built as
 //! `rnea_dynamics::DynamicsWorkspace::new` builds them, so that the kernels reproduce the
 //! scalar kernels' results to rounding (1e-14 relative).
@@ -15,7 +15,7 @@ use dh_model::{Convention, Robot, RotorModel};
 use linalg::{DMat3, DVec3};
 use pulp::Simd;
 
-use crate::lanes::{M3, V, V3};
+use crate::lanes::{M3, Twist, V, V3};
 
 /// Mass properties of a body about the origin of the frame they are given in (the scalar
 /// kernels' `Body`): mass m (kg), first moment h = m·c (kg·m), inertia about the origin
@@ -394,35 +394,6 @@ impl<S: Simd> Consts<S> {
     }
 }
 
-/// The form `Rx(α)` takes, decided once per joint (the same branch for every lane group, so
-/// that it predicts perfectly): most arms have α ∈ {0, ±π/2}, where cos α is 6·10⁻¹⁷, not 0,
-/// in f64; taking it as 0 (and sin α as ±1) turns `Rx(α)` into a swap of y and z with one
-/// sign change, a change of at most 10⁻¹⁵ relative to the scalar kernels' product.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum AlphaForm {
-    /// sin α = 0 exactly: `Rx(α)` is the identity and skipped, as in the scalar kernels.
-    Zero,
-    /// |cos α| ≤ 10⁻¹⁵, sin α > 0 (α = π/2): `Rx(α)·(x, y, z) = (x, −z, y)`.
-    Plus,
-    /// |cos α| ≤ 10⁻¹⁵, sin α < 0 (α = −π/2): `Rx(α)·(x, y, z) = (x, z, −y)`.
-    Minus,
-    /// Any other α: two plane-rotation products per pair.
-    General,
-}
-
-impl AlphaForm {
-    /// The form of α = (sin `sa`, cos `ca`).
-    pub(crate) fn of(sa: f64, ca: f64) -> Self {
-        if sa == 0.0 {
-            Self::Zero
-        } else if ca.abs() <= 1e-15 {
-            if sa > 0.0 { Self::Plus } else { Self::Minus }
-        } else {
-            Self::General
-        }
-    }
-}
-
 /// One joint's DH step per lane (the scalar `Step`): sin/cos θ per lane, α per joint, the
 /// offset `r` (standard: origin of {i} from {i−1} in {i}; modified: in {i−1}).
 #[derive(Debug, Clone, Copy)]
@@ -434,14 +405,14 @@ pub(crate) struct Step<S: Simd> {
     pub alpha: AlphaConsts<S>,
     pub r: V3<S>,
     /// Which form `Rx(α)` takes.
-    pub form: AlphaForm,
+    pub form: Twist,
 }
 
 impl<S: Simd> Step<S> {
     /// The step of α = (sin `sa`, cos `ca`, of the form `form`) at sin/cos θ `st`, `ct`,
     /// offset `r`.
     #[inline(always)]
-    pub(crate) fn new(s: S, st: V<S>, ct: V<S>, sa: f64, ca: f64, form: AlphaForm, r: V3<S>) -> Self {
+    pub(crate) fn new(s: S, st: V<S>, ct: V<S>, sa: f64, ca: f64, form: Twist, r: V3<S>) -> Self {
         Self { st, ct, sa: V::splat(s, sa), ca: V::splat(s, ca), alpha: AlphaConsts::new(s, ca, sa), r, form }
     }
 
@@ -462,10 +433,10 @@ impl<S: Simd> Step<S> {
     #[inline(always)]
     pub(crate) fn rot_x(&self, v: V3<S>) -> V3<S> {
         match self.form {
-            AlphaForm::Zero => v,
-            AlphaForm::Plus => V3::new(v.x, -v.z, v.y),
-            AlphaForm::Minus => V3::new(v.x, v.z, -v.y),
-            AlphaForm::General => {
+            Twist::Zero => v,
+            Twist::Plus => V3::new(v.x, -v.z, v.y),
+            Twist::Minus => V3::new(v.x, v.z, -v.y),
+            Twist::Pi | Twist::General => {
                 let (sa, ca) = (self.sa, self.ca);
                 V3::new(v.x, ca.mul_sub(v.y, sa * v.z), sa.mul_add(v.y, ca * v.z))
             }
@@ -477,10 +448,10 @@ impl<S: Simd> Step<S> {
     pub(crate) fn sym_rot_x(&self, m: &Sym<S>) -> Sym<S> {
         let Sym { xx, yy, zz, xy, xz, yz } = *m;
         match self.form {
-            AlphaForm::Zero => *m,
-            AlphaForm::Plus => Sym { xx, yy: zz, zz: yy, xy: -xz, xz: xy, yz: -yz },
-            AlphaForm::Minus => Sym { xx, yy: zz, zz: yy, xy: xz, xz: -xy, yz: -yz },
-            AlphaForm::General => m.rot_x(&self.alpha),
+            Twist::Zero => *m,
+            Twist::Plus => Sym { xx, yy: zz, zz: yy, xy: -xz, xz: xy, yz: -yz },
+            Twist::Minus => Sym { xx, yy: zz, zz: yy, xy: xz, xz: -xy, yz: -yz },
+            Twist::Pi | Twist::General => m.rot_x(&self.alpha),
         }
     }
 
@@ -517,10 +488,10 @@ impl<S: Simd> Step<S> {
     pub(crate) fn conj_x(&self, m: &M3<S>) -> M3<S> {
         let (c0, c1, c2) = (self.rot_x(m.x), self.rot_x(m.y), self.rot_x(m.z));
         match self.form {
-            AlphaForm::Zero => *m,
-            AlphaForm::Plus => M3 { x: c0, y: neg3(c2), z: c1 },
-            AlphaForm::Minus => M3 { x: c0, y: c2, z: neg3(c1) },
-            AlphaForm::General => {
+            Twist::Zero => *m,
+            Twist::Plus => M3 { x: c0, y: neg3(c2), z: c1 },
+            Twist::Minus => M3 { x: c0, y: c2, z: neg3(c1) },
+            Twist::Pi | Twist::General => {
                 let (sa, ca) = (self.sa, self.ca);
                 M3 { x: c0, y: c1.scale_sub(ca, c2.scale(sa)), z: c1.scale_add(sa, c2.scale(ca)) }
             }
