@@ -5,7 +5,9 @@
 //! `<algo>_t1`: one thread (a local rayon pool of 1); `<algo>_t2`: a local pool of 2 (the
 //! machine's cores here); `<algo>_scalar`: the scalar kernel of the crate below, one call per
 //! state in a loop, in the same run. Algorithms: `fk`, `fk_jacobian`, `rnea` (full model),
-//! `mass_matrix` (CRBA, full model), `fd` (forward dynamics, full model: ABA).
+//! `mass_matrix` (CRBA, full model), `fd` (forward dynamics, full model: ABA; also on
+//! `puma560_rotor`, the reference Puma with Siciliano's full rotor model, whose forward
+//! dynamics is CRBA + Cholesky).
 //!
 //! Two sweeps, for the plots of `cargo xtask bench` (criterion ids `group/robot/N`, N the
 //! states per call, criterion's parameter):
@@ -28,6 +30,17 @@ use test_kit::{SplitMix64, random_configuration, random_vector};
 /// States per call.
 const N: usize = 4096;
 const ROBOTS: &[&str] = &["puma560", "panda", "planar7", "planar20"];
+/// The extra robot of the `fd` groups: Siciliano's full rotor model (CRBA + Cholesky).
+const FULL_ROTOR: &str = "puma560_rotor";
+
+/// A built-in robot, or [`FULL_ROTOR`] from the reference data.
+fn bench_robot(name: &str) -> dh_model::Robot {
+    if name == FULL_ROTOR {
+        let r = test_kit::reference::reference_data().into_iter().find(|r| r.name == FULL_ROTOR);
+        return r.unwrap_or_else(|| panic!("no reference robot {FULL_ROTOR}")).robot().clone();
+    }
+    robot(name)
+}
 /// States per call of the `batch_states` sweep.
 const SWEEP_STATES: &[usize] = &[1, 8, 64, 512, 4096, 32768];
 /// The robot of the `batch_states` sweep.
@@ -132,9 +145,10 @@ fn bench(c: &mut Criterion) {
         .map(|(name, k)| (name, rayon::ThreadPoolBuilder::new().num_threads(k).build().unwrap()))
         .collect();
     for algo in ["fk", "fk_jacobian", "rnea", "mass_matrix", "fd"] {
+        let robots: Vec<&str> = ROBOTS.iter().copied().chain((algo == "fd").then_some(FULL_ROTOR)).collect();
         let mut g = c.benchmark_group(format!("batch/{algo}_scalar"));
-        for name in ROBOTS {
-            let r = robot(name);
+        for name in &robots {
+            let r = bench_robot(name);
             let s = flat(&r, N);
             let mut ws = Scalar::new(&r);
             g.bench_function(*name, |b| b.iter_custom(|iters| per_config(iters, N, || ws.run(&r, algo, &s, N))));
@@ -142,8 +156,8 @@ fn bench(c: &mut Criterion) {
         g.finish();
         for (threads, pool) in &pools {
             let mut g = c.benchmark_group(format!("batch/{algo}_{threads}"));
-            for name in ROBOTS {
-                let r = robot(name);
+            for name in &robots {
+                let r = bench_robot(name);
                 let m = BatchModel::new(&r).unwrap();
                 let s = flat(&r, N);
                 let mut o = Outputs::new(N, r.dof());

@@ -33,8 +33,8 @@ pub(crate) struct FdCrbaLanes {
     b: Vec<f64>,
     pivots: Vec<f64>,
     inv: Vec<f64>,
-    /// A scalar workspace for a chunk where a pivot fails: the scalar kernel names the error.
-    scalar: FdWorkspace,
+    /// A scalar workspace for a row whose pivot fails on the lanes, built when one does.
+    scalar: Option<FdWorkspace>,
 }
 
 impl FdCrbaLanes {
@@ -53,7 +53,7 @@ impl FdCrbaLanes {
             b: z(n),
             pivots: z(n),
             inv: z(n),
-            scalar: FdWorkspace::new(robot),
+            scalar: None,
         }
     }
 
@@ -111,9 +111,10 @@ impl FdCrbaLanes {
         let bad = |p: f64| !p.is_finite() || p <= 0.0;
         for r in (0..q.len() / n).filter(|&r| (0..n).any(|c| bad(self.pivots[c * CHUNK_ROWS + r]))) {
             let at = r * n..(r + 1) * n;
+            let scalar = self.scalar.get_or_insert_with(|| FdWorkspace::new(robot));
             let a = fdyn_sim::forward_dynamics(
                 robot,
-                &mut self.scalar,
+                scalar,
                 FdMethod::Crba,
                 &q[at.clone()],
                 &qd[at.clone()],
