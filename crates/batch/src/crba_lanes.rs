@@ -93,6 +93,22 @@ impl CrbaLanes {
         mass: &mut [f64],
     ) -> Result<(), crate::BatchError> {
         let n = self.n;
+        let m = self.run_soa(robot, lanes, q, first_row)?;
+        to_rows(m, n * n, q.len() / n, mass);
+        Ok(())
+    }
+
+    /// M(q) of the chunk's `q` left in SoA form: entry (r, c) at quantity r·n + c (both
+    /// triangles), n² × CHUNK_ROWS, every lane up to the lane padding computed (padded lanes
+    /// at q = 0, a valid M). For the CRBA + Cholesky kernel.
+    pub(crate) fn run_soa(
+        &mut self,
+        robot: &Robot,
+        lanes: Lanes,
+        q: &[f64],
+        first_row: usize,
+    ) -> Result<&[f64], crate::BatchError> {
+        let n = self.n;
         let rows = q.len() / n;
         let lane_count = lane_count(lanes);
         let pad = padded(rows, lane_count);
@@ -100,8 +116,7 @@ impl CrbaLanes {
         // a NaN/∞ in q: the first bad value's row
         check_rows("q", q, n, first_row)?;
         dispatch(lanes, CrbaOp { robot, ws: self, q, rows, pad, groups: pad / lane_count, modified });
-        to_rows(&self.mass, n * n, rows, mass);
-        Ok(())
+        Ok(&self.mass)
     }
 }
 

@@ -23,10 +23,10 @@ pub(crate) struct FdCrbaLanes {
     opts: RneaOptions,
     crba: CrbaLanes,
     rnea: RneaLanes,
-    /// The chunk's M (rows × n², row-major) and τ′ (rows × n) from the lane kernels.
-    mass: Vec<f64>,
+    /// The chunk's τ′ (rows × n) from the RNEA lane kernel.
     bias: Vec<f64>,
-    /// M, then L in its lower triangle (entry (r, c) at quantity r·n + c), n² × CHUNK_ROWS.
+    /// M as the CRBA lane kernel leaves it in SoA form, then L in its lower triangle (entry
+    /// (r, c) at quantity r·n + c), n² × CHUNK_ROWS.
     l: Vec<f64>,
     /// τ − τ′, then q̈; the pivots of the factorisation and the inverses of L's diagonal
     /// (as the scalar backend keeps them); n × CHUNK_ROWS each.
@@ -47,7 +47,6 @@ impl FdCrbaLanes {
             opts,
             crba: CrbaLanes::new(robot, opts.motors),
             rnea: RneaLanes::new(robot, opts),
-            mass: z(n * n),
             bias: z(n),
             l: z(n * n),
             b: z(n),
@@ -77,20 +76,16 @@ impl FdCrbaLanes {
         let n = self.n;
         let rows = q.len() / n;
         check_states(q, qd, tau, n, first_row)?;
-        self.crba.run(robot, lanes, q, first_row, &mut self.mass[..rows * n * n])?;
+        // M stays in SoA form (its padded lanes are M at q = 0, which factors harmlessly)
+        self.l.copy_from_slice(self.crba.run_soa(robot, lanes, q, first_row)?);
         self.rnea.run(robot, lanes, q, Some(qd), None, first_row, &mut self.bias[..rows * n])?;
-        // τ − τ′ in the scalar order, then both into SoA
+        // τ − τ′ in the scalar order, then into SoA
         for (b, &t) in self.bias[..rows * n].iter_mut().zip(tau) {
             *b = t - *b;
         }
         let lane_count = lane_count(lanes);
         let pad = padded(rows, lane_count);
-        to_soa(&self.mass, n * n, rows, pad, 0.0, &mut self.l);
         to_soa(&self.bias, n, rows, pad, 0.0, &mut self.b);
-        // padded lanes: M = 1, so that they factor harmlessly
-        for i in 0..n {
-            self.l[(i * n + i) * CHUNK_ROWS + rows..(i * n + i) * CHUNK_ROWS + pad].fill(1.0);
-        }
         dispatch(lanes, CholeskyOp { n, ws: self, groups: pad / lane_count });
         from_soa(&self.b, n, rows, qdd);
         self.settle_failed_rows(robot, q, qd, tau, first_row, qdd)
