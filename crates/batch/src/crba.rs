@@ -1,6 +1,6 @@
 //! Joint-space mass matrices of many configurations (composite-rigid-body algorithm): the
-//! SIMD kernel of `crba_lanes.rs` where it covers the robot (chains shorter than
-//! `rnea_dynamics::BASE_FRAME_FROM`), else the scalar kernel per row.
+//! SIMD kernel of `crba_lanes.rs` where it covers the robot (chains of up to 32 joints, both
+//! of the scalar kernel's variants), else the scalar kernel per row.
 
 use rnea_dynamics::{DynamicsWorkspace, Motors, crba};
 
@@ -41,7 +41,7 @@ fn mass_matrix_with(m: &BatchModel, q: &[f64], mass: &mut [f64], motors: Motors)
             rows,
             mass,
             n * n,
-            || CrbaLanes::new(robot, motors),
+            || CrbaLanes::new(robot, motors, false),
             |ws, range, out| ws.run(robot, m.lanes(), &q[range.start * n..range.end * n], range.start, out),
         );
     }

@@ -4,23 +4,29 @@
 //! ([`Motors::None`]) and the full model ([`Motors::Model`]: rotor masses, reflected inertia
 //! and Siciliano's full rotor model with its spin inertia and coupling terms).
 //!
-//! It follows the scalar kernel's variant for short chains (each column's wrench carried joint
-//! frame by joint frame towards the base, in its operation order). Not covered (the scalar
-//! kernel per row instead): chains of [`BASE_FRAME_FROM`] joints or more, where the scalar
-//! kernel projects in the base frame with a different rounding.
+//! It follows the scalar kernel's two variants in their operation order: for short chains each
+//! column's wrench carried joint frame by joint frame towards the base, from
+//! [`BASE_FRAME_FROM`] joints on every column's wrench and every joint axis moved once to frame
+//! {0} and M_ic their dot product. Not covered (the scalar kernel per row instead): chains of
+//! more than [`MAX_LANE_DOF`] joints.
 
 use dh_model::{Convention, Robot};
-use linalg::DVec3;
+use linalg::{DMat3, DVec3};
 use pulp::{Simd, WithSimd};
 use rnea_dynamics::{BASE_FRAME_FROM, Motors};
 
 use crate::drive::CHUNK_ROWS;
-use crate::lanes::{Lanes, Twist, V, V3, check_rows, dh_soa, dispatch, lane_count, padded, sin_cos_soa};
-use crate::spatial_lanes::{Body, Consts, Step, SymBody, link_bodies, rotor_axis, rotor_coupled};
+use crate::lanes::MAX_LANES;
+use crate::lanes::{Lanes, M3, Twist, V, V3, check_rows, dh_soa, dispatch, lane_count, padded, sin_cos_soa};
+use crate::spatial_lanes::{Body, Consts, Step, SymBody, dot, link_bodies, rotor_axis, rotor_coupled};
 
-/// Whether the SIMD kernel covers `robot`: chains shorter than [`BASE_FRAME_FROM`].
+/// The longest chain the SIMD kernel takes: its M buffer (n² values of [`CHUNK_ROWS`] rows) is
+/// 256 KiB at 32 joints; longer chains run the scalar kernel per row.
+pub(crate) const MAX_LANE_DOF: usize = 32;
+
+/// Whether the SIMD kernel covers `robot`: chains of up to [`MAX_LANE_DOF`] joints.
 pub(crate) fn crba_lanes_cover(robot: &Robot) -> bool {
-    robot.dof() < BASE_FRAME_FROM
+    robot.dof() <= MAX_LANE_DOF
 }
 
 /// What the kernel needs of one joint, taken from the robot once.
@@ -50,15 +56,25 @@ pub(crate) struct CrbaLanes {
     sin: Vec<f64>,
     cos: Vec<f64>,
     d: Vec<f64>,
-    /// Each column's wrench (force, moment) on its way to the base, 6n × CHUNK_ROWS.
+    /// Each column's wrench (force, moment) on its way to the base, 6n vectors of the current
+    /// lane group.
     wrench: Vec<f64>,
-    /// M, row-major n² × CHUNK_ROWS (both triangles, each pair from one value).
+    /// Long chains: each joint axis as a Plücker line (angular, linear part) in frame {0}, 6n
+    /// vectors of the current lane group (empty for short chains).
+    lines: Vec<f64>,
+    /// M of the current lane group, entry (r, c) at quantity r·n + c (both triangles, each
+    /// pair from one value): n² vectors, contiguous, so that the group's M stays in L1 (in
+    /// SoA form, with its stride of CHUNK_ROWS values, the n² quantities' lines share a
+    /// sixteenth of L1's sets: a chain of 20 joints spent as long copying M out as computing it).
+    group_mass: Vec<f64>,
+    /// M of the whole chunk in SoA form, for [`CrbaLanes::run_soa`] (empty otherwise).
     mass: Vec<f64>,
 }
 
 impl CrbaLanes {
-    /// Buffers for `robot` (which must be covered: [`crba_lanes_cover`]) with `motors`.
-    pub(crate) fn new(robot: &Robot, motors: Motors) -> Self {
+    /// Buffers for `robot` (which must be covered: [`crba_lanes_cover`]) with `motors`; `soa`:
+    /// for [`CrbaLanes::run_soa`].
+    pub(crate) fn new(robot: &Robot, motors: Motors, soa: bool) -> Self {
         let n = robot.dof();
         let model = motors == Motors::Model;
         let bodies = link_bodies(robot, model);
@@ -79,7 +95,20 @@ impl CrbaLanes {
             })
             .collect();
         let z = |k: usize| vec![0.0; k * CHUNK_ROWS];
-        Self { n, joints, theta: z(n), sin: z(n), cos: z(n), d: z(n), wrench: z(6 * n), mass: z(n * n) }
+        let lines = if n >= BASE_FRAME_FROM { z(6 * n) } else { Vec::new() };
+        let mass = if soa { z(n * n) } else { Vec::new() };
+        Self {
+            n,
+            joints,
+            theta: z(n),
+            sin: z(n),
+            cos: z(n),
+            d: z(n),
+            wrench: z(6 * n),
+            lines,
+            group_mass: vec![0.0; n * n * MAX_LANES],
+            mass,
+        }
     }
 
     /// M(q) (rows × n², row-major) of the chunk's `q` (rows × n, rows ≤ CHUNK_ROWS) into
@@ -92,10 +121,7 @@ impl CrbaLanes {
         first_row: usize,
         mass: &mut [f64],
     ) -> Result<(), crate::BatchError> {
-        let n = self.n;
-        let m = self.run_soa(robot, lanes, q, first_row)?;
-        to_rows(m, n * n, q.len() / n, mass);
-        Ok(())
+        self.kernel(robot, lanes, q, first_row, Some(mass))
     }
 
     /// M(q) of the chunk's `q` left in SoA form: entry (r, c) at quantity r·n + c (both
@@ -108,6 +134,20 @@ impl CrbaLanes {
         q: &[f64],
         first_row: usize,
     ) -> Result<&[f64], crate::BatchError> {
+        self.kernel(robot, lanes, q, first_row, None)?;
+        Ok(&self.mass)
+    }
+
+    /// The kernel, each lane group's M copied out to `out` (rows × n², row-major) while it is
+    /// in L1 where given.
+    fn kernel(
+        &mut self,
+        robot: &Robot,
+        lanes: Lanes,
+        q: &[f64],
+        first_row: usize,
+        out: Option<&mut [f64]>,
+    ) -> Result<(), crate::BatchError> {
         let n = self.n;
         let rows = q.len() / n;
         let lane_count = lane_count(lanes);
@@ -115,18 +155,20 @@ impl CrbaLanes {
         let modified = robot.convention() == Convention::Modified;
         // a NaN/∞ in q: the first bad value's row
         check_rows("q", q, n, first_row)?;
-        dispatch(lanes, CrbaOp { robot, ws: self, q, rows, pad, groups: pad / lane_count, modified });
-        Ok(&self.mass)
+        dispatch(lanes, CrbaOp { robot, ws: self, q, rows, pad, groups: pad / lane_count, modified, out });
+        Ok(())
     }
 }
 
-/// The SoA mass matrices (entry (i, c) at quantity i·n + c, both triangles stored by the
-/// kernel from the same value: M is symmetric by construction) into `rows` row-major n × n
-/// matrices, row by row (each matrix written in order).
-fn to_rows(buf: &[f64], nn: usize, rows: usize, out: &mut [f64]) {
-    for (r, m) in out.chunks_exact_mut(nn).take(rows).enumerate() {
-        for (x, col) in m.iter_mut().zip(buf.chunks_exact(CHUNK_ROWS)) {
-            *x = col[r];
+/// The lane group's M (entry (i, c) at quantity i·n + c of `group`, both triangles stored by
+/// the kernel from the same value: M is symmetric by construction) into its `rows` of `out`,
+/// row-major n × n matrices, each written in order.
+#[inline(always)]
+fn to_rows(group: &[f64], lanes: usize, nn: usize, rows: std::ops::Range<usize>, out: &mut [f64]) {
+    let first = rows.start;
+    for (l, m) in out[first * nn..rows.end * nn].chunks_exact_mut(nn).enumerate() {
+        for (x, v) in m.iter_mut().zip(group.chunks_exact(lanes)) {
+            *x = v[l];
         }
     }
 }
@@ -139,21 +181,29 @@ struct CrbaOp<'a> {
     pad: usize,
     groups: usize,
     modified: bool,
+    out: Option<&'a mut [f64]>,
 }
 
 impl WithSimd for CrbaOp<'_> {
     type Output = ();
     #[inline(always)]
     fn with_simd<S: Simd>(self, s: S) {
-        let Self { robot, ws, q, rows, pad, groups, modified } = self;
+        let Self { robot, ws, q, rows, pad, groups, modified, mut out } = self;
         // inside the dispatched target features: these loops vectorise at this width
         dh_soa(robot, q, rows, pad, &mut ws.theta, &mut ws.d);
         sin_cos_soa(ws.n, pad, &ws.theta, &mut ws.sin, &mut ws.cos);
+        let long = ws.n >= BASE_FRAME_FROM;
         for g in 0..groups {
-            if modified {
-                group::<S, true>(s, ws, g);
-            } else {
-                group::<S, false>(s, ws, g);
+            match (modified, long) {
+                (true, false) => group::<S, true>(s, ws, g),
+                (false, false) => group::<S, false>(s, ws, g),
+                (true, true) => group_long::<S, true>(s, ws, g),
+                (false, true) => group_long::<S, false>(s, ws, g),
+            }
+            let (nn, lanes) = (ws.n * ws.n, S::F64_LANES);
+            match out.as_deref_mut() {
+                Some(out) => to_rows(&ws.group_mass, lanes, nn, g * lanes..((g + 1) * lanes).min(rows), out),
+                None => (0..nn).for_each(|k| V::load_scratch(s, &ws.group_mass, k).store(&mut ws.mass, k, g)),
             }
         }
     }
@@ -177,8 +227,9 @@ fn unit_motion_wrench<S: Simd>(zero: V<S>, c: &SymBody<S>, revolute: bool) -> (V
     if revolute { (V3::new(-h.y, h.x, zero), c.i_z()) } else { (V3::new(zero, zero, c.m), V3::new(h.y, -h.x, zero)) }
 }
 
-/// One lane group: composites tip → base, the diagonal, each column's wrench carried into
-/// every ancestor's joint frame and projected on its axis (the scalar `crba_conv`).
+/// One lane group of a short chain: composites tip → base, the diagonal, each column's wrench
+/// carried into every ancestor's joint frame and projected on its axis (the scalar
+/// `crba_conv`).
 #[inline(always)]
 fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut CrbaLanes, g: usize) {
     let n = ws.n;
@@ -202,8 +253,8 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut CrbaLanes, g: usize) {
                     {
                         v += V::splat(s, spin.z);
                     }
-                    v.store(&mut ws.mass, c, g);
-                    v.store(&mut ws.mass, c * n, g);
+                    v.store_scratch(&mut ws.group_mass, c);
+                    v.store_scratch(&mut ws.group_mass, c * n);
                 }
             } else {
                 for c in i + 1..n {
@@ -217,37 +268,103 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut CrbaLanes, g: usize) {
                         m += V3::splat(s, spin);
                     }
                     let v = if j.revolute { m.z } else { f.z };
-                    v.store(&mut ws.mass, i * n + c, g);
-                    v.store(&mut ws.mass, c * n + i, g);
+                    v.store_scratch(&mut ws.group_mass, i * n + c);
+                    v.store_scratch(&mut ws.group_mass, c * n + i);
                     f.store_scratch(&mut ws.wrench, 6 * c);
                     m.store_scratch(&mut ws.wrench, 6 * c + 3);
                 }
             }
         }
-        let sub = SymBody::sum(s, &j.body, &child); // subtree i, frame {i}
-        // the composite in joint i's frame: {i−1} (standard) or {i} (modified)
-        let comp = if MODIFIED {
-            sub
+        composite::<S, MODIFIED>(s, &k, ws, i, g, &mut child);
+    }
+}
+
+/// One lane group of a long chain ([`BASE_FRAME_FROM`] joints or more, the scalar
+/// `crba_base_frame`): composites and diagonal as in [`group`], then every column's wrench and
+/// every joint axis (as a Plücker line) in frame {0} once, and `M_ic` as their dot product.
+#[inline(always)]
+fn group_long<S: Simd, const MODIFIED: bool>(s: S, ws: &mut CrbaLanes, g: usize) {
+    let n = ws.n;
+    let k = Consts::new(s);
+    let mut child = SymBody::zero(s);
+    for i in (0..n).rev() {
+        composite::<S, MODIFIED>(s, &k, ws, i, g, &mut child);
+    }
+    // base → tip: the frames' poses in frame {0}, the columns and the axes there
+    let (mut rot, mut org) = (M3::splat(s, &DMat3::IDENTITY), V3::splat(s, DVec3::ZERO)); // frame {i−1}
+    for i in 0..n {
+        let j = ws.joints[i];
+        let st = step::<S, MODIFIED>(s, ws, i, g);
+        let (rot_prev, org_prev) = (rot, org);
+        (rot, org) = st.pose::<MODIFIED>(s, &rot_prev, org_prev);
+        // joint i's frame: {i−1} (standard) or {i} (modified)
+        let (jr, jo) = if MODIFIED { (rot, org) } else { (rot_prev, org_prev) };
+        let (wf, wm) = (V3::load_scratch(s, &ws.wrench, 6 * i), V3::load_scratch(s, &ws.wrench, 6 * i + 3));
+        let (ang, lin, f) = if j.revolute {
+            // a revolute joint's unit-motion force has no z component
+            (jr.z, jo.cross(jr.z), jr.y.scale_add(wf.y, jr.x.scale(wf.x)))
         } else {
-            let st = step::<S, false>(s, ws, i, g);
-            sub.moved_to_parent::<false>(&k, &st)
+            (V3::splat(s, DVec3::ZERO), jr.z, jr.mul(wf))
         };
-        if i > 0 {
-            child = if MODIFIED {
-                let st = step::<S, true>(s, ws, i, g);
-                sub.moved_to_parent::<true>(&k, &st)
-            } else {
-                comp
-            };
-        }
-        let (f, mut m) = unit_motion_wrench(k.zero, &comp, j.revolute);
-        let diag = if j.revolute { m.z } else { f.z };
-        (diag + V::splat(s, j.reflected)).store(&mut ws.mass, i * n + i, g);
-        if !MODIFIED && let Some(spin) = j.spin {
-            // rotor i on link i − 1, whose frame is joint i's frame here
-            m += V3::splat(s, spin);
+        let mut m = jr.mul(wm) + jo.cross(f);
+        if MODIFIED && let Some(spin) = j.spin {
+            // rotor i on link i − 1: its reaction G·Jm·z_m, z_m given in frame {i−1}
+            m += rot_prev.mul(V3::splat(s, spin));
         }
         f.store_scratch(&mut ws.wrench, 6 * i);
         m.store_scratch(&mut ws.wrench, 6 * i + 3);
+        ang.store_scratch(&mut ws.lines, 6 * i);
+        lin.store_scratch(&mut ws.lines, 6 * i + 3);
     }
+    // M_ic = a_i·m_c + l_i·f_c, i < c, both triangles from the one value
+    for c in 1..n {
+        let (f, m) = (V3::load_scratch(s, &ws.wrench, 6 * c), V3::load_scratch(s, &ws.wrench, 6 * c + 3));
+        for i in 0..c {
+            let (a, l) = (V3::load_scratch(s, &ws.lines, 6 * i), V3::load_scratch(s, &ws.lines, 6 * i + 3));
+            let v = dot(a, m) + dot(l, f);
+            v.store_scratch(&mut ws.group_mass, i * n + c);
+            v.store_scratch(&mut ws.group_mass, c * n + i);
+        }
+    }
+}
+
+/// Step i of the composites tip → base (the scalar `composites`): subtree i's composite from
+/// `child` (subtree i + 1 in frame {i}), M_ii, column i's unit-motion wrench in joint i's
+/// frame into the wrench scratch, and `child` moved on to subtree i in frame {i−1}.
+#[inline(always)]
+fn composite<S: Simd, const MODIFIED: bool>(
+    s: S,
+    k: &Consts<S>,
+    ws: &mut CrbaLanes,
+    i: usize,
+    g: usize,
+    child: &mut SymBody<S>,
+) {
+    let n = ws.n;
+    let j = ws.joints[i];
+    let sub = SymBody::sum(s, &j.body, child); // subtree i, frame {i}
+    // the composite in joint i's frame: {i−1} (standard) or {i} (modified)
+    let comp = if MODIFIED {
+        sub
+    } else {
+        let st = step::<S, false>(s, ws, i, g);
+        sub.moved_to_parent::<false>(k, &st)
+    };
+    if i > 0 {
+        *child = if MODIFIED {
+            let st = step::<S, true>(s, ws, i, g);
+            sub.moved_to_parent::<true>(k, &st)
+        } else {
+            comp
+        };
+    }
+    let (f, mut m) = unit_motion_wrench(k.zero, &comp, j.revolute);
+    let diag = if j.revolute { m.z } else { f.z };
+    (diag + V::splat(s, j.reflected)).store_scratch(&mut ws.group_mass, i * n + i);
+    if !MODIFIED && let Some(spin) = j.spin {
+        // rotor i on link i − 1, whose frame is joint i's frame here
+        m += V3::splat(s, spin);
+    }
+    f.store_scratch(&mut ws.wrench, 6 * i);
+    m.store_scratch(&mut ws.wrench, 6 * i + 3);
 }

@@ -11,10 +11,19 @@ use pulp::{Simd, WithSimd};
 use rnea_dynamics::RneaOptions;
 
 use crate::BatchError;
-use crate::crba_lanes::CrbaLanes;
+use crate::crba_lanes::{CrbaLanes, crba_lanes_cover};
 use crate::drive::CHUNK_ROWS;
 use crate::lanes::{Lanes, V, check_states, dispatch, from_soa, lane_count, padded, to_soa};
 use crate::rnea_lanes::RneaLanes;
+
+/// Whether the kernel covers `robot`: chains shorter than `rnea_dynamics::BASE_FRAME_FROM`.
+/// Longer ones run the scalar kernel per row: the solve multiplies the rounding differences
+/// of the lanes' M and τ′ (fused multiply-adds, ≤ 1.1e-15 of M's scale) by M's condition
+/// number, and on random chains of 10 and 14 joints with the full rotor model that reached
+/// 1.3e-14 and 4.9e-14 relative in q̈, past the 1e-14 the batch kernels keep to.
+pub(crate) fn fd_crba_lanes_cover(robot: &Robot) -> bool {
+    crba_lanes_cover(robot) && robot.dof() < rnea_dynamics::BASE_FRAME_FROM
+}
 
 /// Per-chunk buffers of the CRBA + Cholesky forward dynamics, built once per rayon task.
 #[derive(Debug)]
@@ -45,7 +54,7 @@ impl FdCrbaLanes {
         Self {
             n,
             opts,
-            crba: CrbaLanes::new(robot, opts.motors),
+            crba: CrbaLanes::new(robot, opts.motors, true),
             rnea: RneaLanes::new(robot, opts),
             bias: z(n),
             l: z(n * n),

@@ -1,14 +1,13 @@
 //! Forward dynamics of many configurations: the SIMD kernel of `aba_lanes.rs` where the ABA
-//! supports the model, else CRBA + Cholesky on SIMD lanes (`fd_crba_lanes.rs`, chains the
-//! CRBA lane kernel covers), else the scalar kernel per row.
+//! supports the model, else CRBA + Cholesky on SIMD lanes (`fd_crba_lanes.rs`, chains shorter
+//! than `rnea_dynamics::BASE_FRAME_FROM`), else the scalar kernel per row.
 
 use fdyn_sim::{FdMethod, FdWorkspace, forward_dynamics as fd};
 use rnea_dynamics::{RneaOptions, aba_supports};
 
 use crate::aba_lanes::AbaLanes;
-use crate::crba_lanes::crba_lanes_cover;
 use crate::drive::drive1;
-use crate::fd_crba_lanes::FdCrbaLanes;
+use crate::fd_crba_lanes::{FdCrbaLanes, fd_crba_lanes_cover};
 use crate::lanes::Lanes;
 use crate::model::check_len;
 use crate::{BatchError, BatchModel};
@@ -70,7 +69,7 @@ fn forward_dynamics_with(
             },
         );
     }
-    if m.lanes() != Lanes::PerRow && crba_lanes_cover(robot) {
+    if m.lanes() != Lanes::PerRow && fd_crba_lanes_cover(robot) {
         return drive1(
             rows,
             qdd,

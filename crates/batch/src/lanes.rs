@@ -19,6 +19,10 @@ use pulp::Simd;
 
 use crate::drive::CHUNK_ROWS;
 
+/// The most f64 lanes of any of pulp's vector types (AVX-512's 8), the size of a group-local
+/// scratch quantity.
+pub(crate) const MAX_LANES: usize = 8;
+
 /// One f64 per lane.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct V<S: Simd> {

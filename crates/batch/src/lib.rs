@@ -38,9 +38,9 @@
 //! NEON: 2; otherwise 1), the joint angles' sines and cosines by linalg's fdlibm kernels
 //! vectorised at that width. The RNEA family covers every robot and option (both rotor
 //! models). Not covered, and run by the scalar kernels (`rnea_dynamics`, `fdyn_sim`,
-//! `ik_solver`) row by row, still on all cores: the mass matrix, and with it the full rotor
-//! model's forward dynamics, of chains of `rnea_dynamics::BASE_FRAME_FROM` joints or more, and
-//! [`ik`].
+//! `ik_solver`) row by row, still on all cores: the mass matrix of chains of more than 32
+//! joints, the full rotor model's forward dynamics of chains of
+//! `rnea_dynamics::BASE_FRAME_FROM` joints or more, and [`ik`].
 //! Results agree with the scalar kernels to 1e-14 relative; [`BatchModel::with_lanes`] picks
 //! the one-lane instantiation or the scalar kernels instead, for comparisons.
 //!

@@ -475,6 +475,25 @@ impl<S: Simd> Step<S> {
         if revolute { self.wrench_to_parent::<MODIFIED>(f, n).1.z } else { self.rot::<MODIFIED>(f).z }
     }
 
+    /// The pose of frame {i} from that of {i−1} (`rot_prev`, `org_prev`, in a common frame:
+    /// the scalar `Step::pose`): `R_{i−1}·R_i` (where α = 0 the product with Rz(θ) written
+    /// out), the origin moved by `r`.
+    #[inline(always)]
+    pub(crate) fn pose<const MODIFIED: bool>(&self, s: S, rot_prev: &M3<S>, org_prev: V3<S>) -> (M3<S>, V3<S>) {
+        let rot = if self.form == Twist::Zero {
+            let (x, y) = (rot_prev.x, rot_prev.y);
+            M3 { x: x.scale_add(self.ct, y.scale(self.st)), y: y.scale_sub(self.ct, x.scale(self.st)), z: rot_prev.z }
+        } else {
+            let unit = |k: usize| {
+                let e = |j: usize| V::splat(s, if j == k { 1.0 } else { 0.0 });
+                rot_prev.mul(self.rot::<MODIFIED>(V3::new(e(0), e(1), e(2))))
+            };
+            M3 { x: unit(0), y: unit(1), z: unit(2) }
+        };
+        let org = if MODIFIED { org_prev + rot_prev.mul(self.r) } else { org_prev + rot.mul(self.r) };
+        (rot, org)
+    }
+
     /// `Rz(θ)·M·Rz(θ)ᵀ` of a general matrix (the scalar `conj_z`).
     #[inline(always)]
     pub(crate) fn conj_z(&self, m: &M3<S>) -> M3<S> {

@@ -163,28 +163,39 @@ fn the_lane_widths_agree() {
 
 #[test]
 fn long_chains_equal_the_scalar_kernel() {
-    // from rnea_dynamics::BASE_FRAME_FROM joints on, mass_matrix runs the scalar kernel
-    for convention in [Convention::Standard, Convention::Modified] {
-        let opts = RandomRobotOptions { convention, drives: true, rotor_model: RotorModel::Full, ..Default::default() };
-        let robot = random_robot(77, rnea_dynamics::BASE_FRAME_FROM + 2, opts);
-        let n = robot.dof();
-        let rows = 13;
-        let s = states(&robot, rows, 11);
-        let mut ws = DynamicsWorkspace::new(&robot);
-        let mut want = Vec::new();
-        for q in s.q.chunks(n) {
-            let mm = rnea_dynamics::crba(&robot, &mut ws, q, Motors::Model).unwrap();
-            for r in 0..n {
-                for c in 0..n {
-                    want.push(mm[(r, c)]);
+    // from rnea_dynamics::BASE_FRAME_FROM joints on, the lane kernel's base-frame variant (as
+    // the scalar kernel's); past 32 joints the scalar kernel per row
+    let mut seed = 76;
+    for n in [rnea_dynamics::BASE_FRAME_FROM + 2, 32, 33] {
+        for convention in [Convention::Standard, Convention::Modified] {
+            seed += 1;
+            let opts =
+                RandomRobotOptions { convention, drives: true, rotor_model: RotorModel::Full, ..Default::default() };
+            let robot = random_robot(seed, n, opts);
+            let rows = 13;
+            let s = states(&robot, rows, 11);
+            let mut ws = DynamicsWorkspace::new(&robot);
+            for motors in [Motors::Model, Motors::None] {
+                let mut want = Vec::new();
+                for q in s.q.chunks(n) {
+                    let mm = rnea_dynamics::crba(&robot, &mut ws, q, motors).unwrap();
+                    for r in 0..n {
+                        for c in 0..n {
+                            want.push(mm[(r, c)]);
+                        }
+                    }
+                }
+                for lanes in LANES {
+                    let m = BatchModel::new(&robot).unwrap().with_lanes(lanes);
+                    let mut mm = vec![0.0; rows * n * n];
+                    if motors == Motors::Model {
+                        batch::mass_matrix(&m, &s.q, &mut mm).unwrap();
+                    } else {
+                        batch::mass_matrix_rigid(&m, &s.q, &mut mm).unwrap();
+                    }
+                    assert_rows_close(&format!("n = {n} {convention:?} {motors:?} {lanes:?}"), &mm, &want, n * n);
                 }
             }
-        }
-        for lanes in LANES {
-            let m = BatchModel::new(&robot).unwrap().with_lanes(lanes);
-            let mut mm = vec![0.0; rows * n * n];
-            batch::mass_matrix(&m, &s.q, &mut mm).unwrap();
-            assert_rows_close(&format!("{convention:?} {lanes:?}"), &mm, &want, n * n);
         }
     }
 }
