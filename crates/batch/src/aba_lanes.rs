@@ -293,7 +293,7 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut AbaLanes, g: usize, gravi
         let j = ws.joints[i];
         let st = step(s, ws, i, g);
         let mut w = to_child(&st, w_par);
-        let mut v = to_child(&st, v_par + w_par.cross(st.r));
+        let mut v = to_child(&st, v_par + cross_unfused(w_par, st.r));
         let qdi = V::load(s, &ws.qd, i, g);
         let (c_ang, c_lin) = if j.revolute {
             w = V3::new(w.x, w.y, w.z + qdi);
@@ -303,12 +303,14 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut AbaLanes, g: usize, gravi
             (z3, V3::new(w.y * qdi, -w.x * qdi, zero))
         };
         let (m, h, io) = (V::splat(s, j.body.m), V3::splat(s, j.body.h), M3::splat(s, &j.body.i_o));
-        let n_lin = io.mul(w) + h.cross(v);
         // not fused, as the scalar: the bias forces carry pass 1's rounding into q̈ as
-        // `to_child`'s (a random 10-joint arm: 1.4·10⁻¹⁴ relative fused, 1.0·10⁻¹⁴ not)
-        let f_lin = v.scale(m) - h.cross(w);
-        let pa_n = w.cross(n_lin) + v.cross(f_lin);
-        let pa_f = w.cross(f_lin);
+        // `to_child`'s (a random 10-joint arm: 1.4·10⁻¹⁴ relative fused, 1.0·10⁻¹⁴ not;
+        // stanford's rigid model, 2000 random states: 2.4·10⁻¹³ with the cross products and
+        // I·ω fused, 1.8·10⁻¹⁶ not)
+        let n_lin = mat_vec_unfused(&io, w) + cross_unfused(h, v);
+        let f_lin = v.scale(m) - cross_unfused(h, w);
+        let pa_n = cross_unfused(w, n_lin) + cross_unfused(v, f_lin);
+        let pa_f = cross_unfused(w, f_lin);
         c_ang.store_scratch(&mut ws.c, 6 * i);
         c_lin.store_scratch(&mut ws.c, 6 * i + 3);
         pa_n.store_scratch(&mut ws.p, 6 * i);
@@ -386,7 +388,7 @@ fn group<S: Simd, const MODIFIED: bool>(s: S, ws: &mut AbaLanes, g: usize, gravi
         let j = ws.joints[i];
         let st = step(s, ws, i, g);
         let mut w = to_child(&st, a_ang) + V3::load_scratch(s, &ws.c, 6 * i);
-        let mut l = to_child(&st, a_lin + a_ang.cross(st.r)) + V3::load_scratch(s, &ws.c, 6 * i + 3);
+        let mut l = to_child(&st, a_lin + cross_unfused(a_ang, st.r)) + V3::load_scratch(s, &ws.c, 6 * i + 3);
         let (ut, ub) = (V3::load_scratch(s, &ws.u6, 6 * i), V3::load_scratch(s, &ws.u6, 6 * i + 3));
         let num = V::load_scratch(s, &ws.u, i) - dot_unfused(ut, w) - dot_unfused(ub, l);
         let qdd_i = num / V::load(s, &ws.dd, i, g);
@@ -415,4 +417,16 @@ fn add_skew<S: Simd>(b: &M3<S>, h: V3<S>) -> M3<S> {
 #[inline(always)]
 fn dot_unfused<S: Simd>(a: V3<S>, b: V3<S>) -> V<S> {
     a.x * b.x + a.y * b.y + a.z * b.z
+}
+
+/// glam's `DVec3::cross` not fused, in the scalar kernel's rounding (see [`to_child`]).
+#[inline(always)]
+fn cross_unfused<S: Simd>(a: V3<S>, b: V3<S>) -> V3<S> {
+    V3::new(a.y * b.z - b.y * a.z, a.z * b.x - b.z * a.x, a.x * b.y - b.x * a.y)
+}
+
+/// glam's `DMat3 * DVec3` not fused: `x·v.x + y·v.y + z·v.z` (see [`to_child`]).
+#[inline(always)]
+fn mat_vec_unfused<S: Simd>(m: &M3<S>, v: V3<S>) -> V3<S> {
+    m.x.scale(v.x) + m.y.scale(v.y) + m.z.scale(v.z)
 }
