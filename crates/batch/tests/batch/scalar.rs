@@ -174,3 +174,33 @@ fn results_do_not_depend_on_the_thread_count() {
     assert_eq!(all, one);
     assert_eq!(all, three);
 }
+
+#[test]
+fn forward_dynamics_agrees_on_many_states_of_every_reference_robot() {
+    // q̈ is where rounding differences grow (by 1/D of a light end link in the ABA, by M's
+    // condition number in a Cholesky solve): 2000 random states per reference robot, not the
+    // few rows of the test above (stanford's rigid model at state 1116 of these was 2.4e-13
+    // off while the ABA lanes fused their first pass's cross products)
+    let rows = 2000;
+    for r in test_kit::reference::reference_data() {
+        let robot = r.robot();
+        let n = robot.dof();
+        let m = BatchModel::new(robot).unwrap();
+        let s = states(robot, rows, 11);
+        let mut fdw = FdWorkspace::new(robot);
+        for opts in [RneaOptions::FULL, RneaOptions::RIGID] {
+            let want = scalar_rows(robot, &s, n, |q, qd, _, tau, out| {
+                out.extend(fdyn_sim::forward_dynamics(robot, &mut fdw, FdMethod::Auto, q, qd, tau, opts).unwrap());
+                true
+            })
+            .unwrap();
+            let mut qdd = vec![f64::NAN; rows * n];
+            if opts == RneaOptions::FULL {
+                batch::forward_dynamics(&m, &s.q, &s.qd, &s.tau, &mut qdd).unwrap();
+            } else {
+                batch::forward_dynamics_rigid(&m, &s.q, &s.qd, &s.tau, &mut qdd).unwrap();
+            }
+            assert_rows_close(&format!("{} {opts:?}", r.name), &qdd, &want, n);
+        }
+    }
+}
