@@ -14,7 +14,8 @@
 //! - `batch_states/<algo>_<t1|t2>/panda/<N>`: time per configuration against N
 //!   ([`SWEEP_STATES`]), fk and rnea;
 //! - `batch_dof/<algo>_<scalar|t1>/planar<n>/4096`: time per configuration against the
-//!   joint count n ([`SWEEP_DOF`]), fk and rnea, the scalar loop beside the batch kernel.
+//!   joint count n ([`SWEEP_DOF`]), fk, rnea and mass_matrix, the scalar loop beside the
+//!   batch kernel.
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -49,6 +50,9 @@ const SWEEP_STATES_ROBOT: &str = "panda";
 const SWEEP_DOF: &[usize] = &[2, 4, 7, 10, 14, 20];
 /// Algorithms of both sweeps.
 const SWEEP_ALGOS: &[&str] = &["fk", "rnea"];
+/// Algorithms of the `batch_dof` sweep alone: the mass matrix's two lane variants (joint frame
+/// by joint frame below 10 joints, base-frame projections from 10 on).
+const SWEEP_DOF_ALGOS: &[&str] = &["fk", "rnea", "mass_matrix"];
 
 struct Flat {
     q: Vec<f64>,
@@ -187,6 +191,8 @@ fn sweeps(c: &mut Criterion, pools: &[(&str, rayon::ThreadPool)]) {
             }
             g.finish();
         }
+    }
+    for algo in SWEEP_DOF_ALGOS {
         let mut g = c.benchmark_group(format!("batch_dof/{algo}_scalar"));
         for &n in SWEEP_DOF {
             let name = format!("planar{n}");

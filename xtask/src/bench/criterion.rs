@@ -200,6 +200,8 @@ pub const GROUP_ORDER: &[&str] = &[
     "batch_dof/fk_t1",
     "batch_dof/rnea_scalar",
     "batch_dof/rnea_t1",
+    "batch_dof/mass_matrix_scalar",
+    "batch_dof/mass_matrix_t1",
 ];
 
 fn group_rank(group: &str) -> usize {
