@@ -8,6 +8,7 @@ use crate::crba_lanes::{CrbaLanes, crba_lanes_cover};
 use crate::drive::drive1;
 use crate::lanes::Lanes;
 use crate::model::check_len;
+use crate::workspaces::motors_variant;
 use crate::{BatchError, BatchModel};
 
 /// Mass matrices M(q) of the **full model** (rotor inertias and masses, [`Motors::Model`]:
@@ -41,7 +42,7 @@ fn mass_matrix_with(m: &BatchModel, q: &[f64], mass: &mut [f64], motors: Motors)
             rows,
             mass,
             n * n,
-            || CrbaLanes::new(robot, motors, false),
+            || m.workspaces().lease(motors_variant(motors), || CrbaLanes::new(robot, motors, false)),
             |ws, range, out| ws.run(robot, m.lanes(), &q[range.start * n..range.end * n], range.start, out),
         );
     }
@@ -49,7 +50,7 @@ fn mass_matrix_with(m: &BatchModel, q: &[f64], mass: &mut [f64], motors: Motors)
         rows,
         mass,
         n * n,
-        || DynamicsWorkspace::new(robot),
+        || m.workspaces().lease(0, || DynamicsWorkspace::new(robot)),
         |ws, range, out| {
             for (k, row) in range.enumerate() {
                 let mm =

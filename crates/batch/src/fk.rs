@@ -30,7 +30,7 @@ pub fn fk(m: &BatchModel, q: &[f64], poses: &mut [f64]) -> Result<(), BatchError
             rows,
             poses,
             POSE_WIDTH,
-            || FkLanes::new(robot),
+            || m.workspaces().lease(0, || FkLanes::new(robot)),
             |ws, range, out| ws.run(robot, m.lanes(), &q[range.start * n..range.end * n], range.start, out, None),
         );
     }
@@ -38,7 +38,7 @@ pub fn fk(m: &BatchModel, q: &[f64], poses: &mut [f64]) -> Result<(), BatchError
         rows,
         poses,
         POSE_WIDTH,
-        || KinematicsWorkspace::new(robot),
+        || m.workspaces().lease(0, || KinematicsWorkspace::new(robot)),
         |ws, range, out| {
             for (k, row) in range.enumerate() {
                 let t = forward_kinematics(robot, ws, &q[row * n..(row + 1) * n])
@@ -71,7 +71,7 @@ pub fn fk_jacobian(m: &BatchModel, q: &[f64], poses: &mut [f64], jac: &mut [f64]
             POSE_WIDTH,
             jac,
             6 * n,
-            || FkLanes::new(robot),
+            || m.workspaces().lease(0, || FkLanes::new(robot)),
             |ws, range, out_t, out_j| {
                 ws.run(robot, m.lanes(), &q[range.start * n..range.end * n], range.start, out_t, Some(out_j))
             },
@@ -83,7 +83,7 @@ pub fn fk_jacobian(m: &BatchModel, q: &[f64], poses: &mut [f64], jac: &mut [f64]
         POSE_WIDTH,
         jac,
         6 * n,
-        || KinematicsWorkspace::new(robot),
+        || m.workspaces().lease(0, || KinematicsWorkspace::new(robot)),
         |ws, range, out_t, out_j| {
             for (k, row) in range.enumerate() {
                 let qr = &q[row * n..(row + 1) * n];

@@ -10,6 +10,7 @@ use crate::drive::drive1;
 use crate::fd_crba_lanes::{FdCrbaLanes, fd_crba_lanes_cover};
 use crate::lanes::Lanes;
 use crate::model::check_len;
+use crate::workspaces::variant;
 use crate::{BatchError, BatchModel};
 
 /// Forward dynamics q̈(q, q̇, τ) of the **full model** (gravity, friction, rotors: the
@@ -62,7 +63,7 @@ fn forward_dynamics_with(
             rows,
             qdd,
             n,
-            || AbaLanes::new(robot, opts),
+            || m.workspaces().lease(variant(opts), || AbaLanes::new(robot, opts)),
             |ws, range, out| {
                 let r = range.start * n..range.end * n;
                 ws.run(robot, m.lanes(), &q[r.clone()], &qd[r.clone()], &tau[r], range.start, out)
@@ -74,7 +75,7 @@ fn forward_dynamics_with(
             rows,
             qdd,
             n,
-            || FdCrbaLanes::new(robot, opts),
+            || m.workspaces().lease(variant(opts), || FdCrbaLanes::new(robot, opts)),
             |ws, range, out| {
                 let r = range.start * n..range.end * n;
                 ws.run(robot, m.lanes(), &q[r.clone()], &qd[r.clone()], &tau[r], range.start, out)
@@ -85,7 +86,7 @@ fn forward_dynamics_with(
         rows,
         qdd,
         n,
-        || FdWorkspace::new(robot),
+        || m.workspaces().lease(0, || FdWorkspace::new(robot)),
         |ws, range, out| {
             for (k, row) in range.enumerate() {
                 let r = row * n..(row + 1) * n;

@@ -25,7 +25,8 @@
 //! Model/Data: a [`BatchModel`] is built once from a robot; each call cuts its rows into
 //! chunks and, with the default feature `parallel`, runs them on rayon's global thread pool
 //! (its size is the caller's: `rayon::ThreadPoolBuilder::build_global`, or `install` in a
-//! local pool), one workspace per task, none per configuration. Every error about a row
+//! local pool), one workspace per task, none per configuration; the model keeps the
+//! workspaces between calls, so a repeated call allocates nothing. Every error about a row
 //! names it ([`BatchError`]); so does a result that is not finite although its inputs are
 //! (they overflow: [`BatchError::NonFinite`]), checked while the chunk is in cache.
 //!
@@ -85,6 +86,7 @@ mod rnea;
 mod rnea_lanes;
 mod spatial_lanes;
 mod stream;
+mod workspaces;
 
 pub use crba::{mass_matrix, mass_matrix_rigid};
 pub use error::{AlgorithmError, BatchError};

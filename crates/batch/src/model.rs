@@ -4,15 +4,24 @@ use dh_model::Robot;
 
 use crate::BatchError;
 use crate::lanes::Lanes;
+use crate::workspaces::Workspaces;
 
-/// The immutable model of the batch kernels, built once from a robot and shared by every
-/// call and thread: the robot itself and the per-robot decisions (which forward-dynamics
-/// method applies). Each call builds its own workspaces (one per rayon task, never one per
-/// configuration).
-#[derive(Debug, Clone)]
+/// The model of the batch kernels, built once from a robot and shared by every call and
+/// thread: the robot itself and the lane setting, immutable, and the kernels' workspaces,
+/// which the calls' rayon tasks take at their start and give back at their end (one per task
+/// running at a time, never one per configuration; built on first use and kept, so that calls
+/// after the first build none). A clone starts with none kept.
+#[derive(Debug)]
 pub struct BatchModel {
     robot: Robot,
     lanes: Lanes,
+    workspaces: Workspaces,
+}
+
+impl Clone for BatchModel {
+    fn clone(&self) -> Self {
+        Self { robot: self.robot.clone(), lanes: self.lanes, workspaces: Workspaces::default() }
+    }
 }
 
 impl BatchModel {
@@ -22,7 +31,7 @@ impl BatchModel {
     /// None today for a valid [`Robot`] (every `Robot` is valid by construction); the
     /// `Result` leaves room for models a future kernel cannot take.
     pub fn new(robot: &Robot) -> Result<Self, BatchError> {
-        Ok(Self { robot: robot.clone(), lanes: Lanes::Auto })
+        Ok(Self { robot: robot.clone(), lanes: Lanes::Auto, workspaces: Workspaces::default() })
     }
 
     /// The batch model of a built-in robot (`puma560`, `panda`, `planar7` …).
@@ -51,6 +60,11 @@ impl BatchModel {
     #[must_use]
     pub fn robot(&self) -> &Robot {
         &self.robot
+    }
+
+    /// The workspaces the kernels keep between calls.
+    pub(crate) fn workspaces(&self) -> &Workspaces {
+        &self.workspaces
     }
 
     /// Number of joints n: the width of a row of q, q̇, q̈, τ.

@@ -8,6 +8,7 @@ use crate::drive::drive1;
 use crate::lanes::Lanes;
 use crate::model::check_len;
 use crate::rnea_lanes::RneaLanes;
+use crate::workspaces::variant;
 use crate::{BatchError, BatchModel};
 
 /// Inverse dynamics τ = M(q)·q̈ + C(q, q̇)·q̇ + g(q) + τ_f(q̇) of the **full model**: gravity,
@@ -125,7 +126,7 @@ fn inverse_dynamics(
             rows,
             tau,
             n,
-            || RneaLanes::new(robot, opts),
+            || m.workspaces().lease(variant(opts), || RneaLanes::new(robot, opts)),
             |ws, range, out| {
                 let r = range.start * n..range.end * n;
                 ws.run(robot, m.lanes(), &q[r.clone()], part(qd, r.clone()), part(qdd, r.clone()), range.start, out)
@@ -136,7 +137,7 @@ fn inverse_dynamics(
         rows,
         tau,
         n,
-        || DynamicsWorkspace::new(robot),
+        || m.workspaces().lease(0, || DynamicsWorkspace::new(robot)),
         |ws, range, out| {
             for (k, row) in range.enumerate() {
                 scalar(ws, row, &mut out[k * n..(k + 1) * n])?;

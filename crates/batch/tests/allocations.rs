@@ -1,5 +1,6 @@
 //! No batch call allocates per configuration: workspaces and SoA buffers are built once per
-//! rayon task (a binary of its own, with the counting allocator).
+//! rayon task running at a time and kept by the model, so a repeated call allocates nothing
+//! (a binary of its own, with the counting allocator).
 
 #[global_allocator]
 static ALLOCATOR: test_kit::CountingAllocator = test_kit::CountingAllocator;
@@ -21,9 +22,12 @@ fn allocations_do_not_grow_with_the_number_of_configurations() {
         let mut poses = vec![0.0; rows * 16];
         let mut jac = vec![0.0; rows * 6 * n];
         let check = |name: &str, call: &mut (dyn FnMut() + Send)| {
-            let ((), a) = pool.install(|| test_kit::count_allocations(call));
+            let ((), a) = pool.install(|| test_kit::count_allocations(&mut *call));
             // 128 chunks of 32 rows: a handful of workspaces, never one per configuration
             assert!(a.this_thread < 200, "{name} {lanes:?}: {} allocations for {rows} rows", a.this_thread);
+            // the model keeps its workspaces: the same call again builds none
+            let ((), a) = pool.install(|| test_kit::count_allocations(call));
+            assert_eq!(a.this_thread, 0, "{name} {lanes:?}: allocations on the second call");
         };
         check("rnea", &mut || batch::rnea(&m, &q, &qd, &qd, &mut out[..rows * n]).unwrap());
         check("gravity", &mut || batch::gravity(&m, &q, &mut out[..rows * n]).unwrap());

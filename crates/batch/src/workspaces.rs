@@ -1,0 +1,145 @@
+//! Workspaces kept between calls. A rayon task of a batch call takes its kernel's workspace
+//! from the model's store at its start and gives it back at its end, so that once a model has
+//! served as many tasks at a time as its calls run, a call builds no workspace at all. Building
+//! one per task (rayon splits a call of 4096 states into about 10 tasks on two threads) cost
+//! an allocation and the zeroing of its buffers each time, and its first use ran on lines
+//! not in cache.
+
+use std::any::{Any, TypeId};
+use std::fmt;
+use std::ops::{Deref, DerefMut};
+use std::sync::{Mutex, PoisonError};
+
+use rnea_dynamics::{Motors, RneaOptions};
+
+/// Most workspaces a model keeps (what tasks beyond that give back is dropped).
+const KEPT: usize = 64;
+
+/// A workspace's kind: its type, and which options it was built for (`variant`).
+type Key = (TypeId, u32);
+
+/// The workspaces a [`BatchModel`](crate::BatchModel) keeps between calls.
+#[derive(Default)]
+pub(crate) struct Workspaces {
+    free: Mutex<Vec<(Key, Box<dyn Any + Send>)>>,
+}
+
+impl Workspaces {
+    /// A workspace of type `W` built for `variant` (see [`variant`]): one given back earlier,
+    /// else `init()`'s.
+    pub(crate) fn lease<W: Any + Send>(&self, variant: u32, init: impl FnOnce() -> W) -> Lease<'_, W> {
+        let key = (TypeId::of::<W>(), variant);
+        let kept = {
+            let mut free = self.free.lock().unwrap_or_else(PoisonError::into_inner);
+            free.iter().rposition(|(k, _)| *k == key).map(|i| free.swap_remove(i).1)
+        };
+        let w = kept.and_then(|b| b.downcast::<W>().ok()).unwrap_or_else(|| Box::new(init()));
+        Lease { w: Some(w), key, home: self }
+    }
+
+    /// How many workspaces are kept now.
+    fn len(&self) -> usize {
+        self.free.lock().unwrap_or_else(PoisonError::into_inner).len()
+    }
+}
+
+impl fmt::Debug for Workspaces {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "Workspaces({} kept)", self.len())
+    }
+}
+
+/// The variant key of a workspace built for `opts`.
+pub(crate) fn variant(opts: RneaOptions) -> u32 {
+    let motors = match opts.motors {
+        Motors::Model => 0,
+        Motors::None => 1,
+    };
+    u32::from(opts.gravity) | u32::from(opts.friction) << 1 | motors << 2
+}
+
+/// The variant key of a workspace built for `motors` alone (the CRBA's).
+pub(crate) fn motors_variant(motors: Motors) -> u32 {
+    variant(RneaOptions { gravity: false, friction: false, motors })
+}
+
+/// A workspace taken from [`Workspaces`], given back when dropped.
+pub(crate) struct Lease<'a, W: Any + Send> {
+    w: Option<Box<W>>,
+    key: Key,
+    home: &'a Workspaces,
+}
+
+impl<W: Any + Send> Deref for Lease<'_, W> {
+    type Target = W;
+    fn deref(&self) -> &W {
+        // `w` is `Some` until the lease is dropped
+        self.w.as_deref().unwrap_or_else(|| unreachable!())
+    }
+}
+
+impl<W: Any + Send> DerefMut for Lease<'_, W> {
+    fn deref_mut(&mut self) -> &mut W {
+        self.w.as_deref_mut().unwrap_or_else(|| unreachable!())
+    }
+}
+
+impl<W: Any + Send> Drop for Lease<'_, W> {
+    fn drop(&mut self) {
+        if let Some(w) = self.w.take() {
+            let mut free = self.home.free.lock().unwrap_or_else(PoisonError::into_inner);
+            if free.len() < KEPT {
+                free.push((self.key, w));
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_workspace_given_back_is_taken_again_by_its_kind_only() {
+        let home = Workspaces::default();
+        {
+            let mut a = home.lease(0, || vec![1.0_f64; 3]);
+            a[0] = 7.0;
+        }
+        assert_eq!(home.len(), 1);
+        // another variant, another type: built anew
+        assert_eq!(home.lease(1, || vec![2.0_f64; 3])[0], 2.0);
+        assert_eq!(home.lease(0, || vec![0_u8; 3])[0], 0);
+        // the same kind: the one given back, as it was left
+        assert_eq!(home.lease(0, || vec![0.0_f64; 3])[0], 7.0);
+        // two at once: one kept, one built
+        let (x, y) = (home.lease(0, || vec![0.0_f64; 3]), home.lease(0, || vec![0.0_f64; 3]));
+        assert_eq!((x[0], y[0]), (7.0, 0.0));
+    }
+
+    #[test]
+    fn no_more_than_kept_are_kept() {
+        let home = Workspaces::default();
+        let leases: Vec<_> = (0..KEPT + 5).map(|_| home.lease(0, || 0_u32)).collect();
+        drop(leases);
+        assert_eq!(home.len(), KEPT);
+    }
+
+    #[test]
+    fn variants_tell_the_options_apart() {
+        let all: Vec<u32> = [true, false]
+            .into_iter()
+            .flat_map(|gravity| {
+                [true, false].into_iter().flat_map(move |friction| {
+                    [Motors::Model, Motors::None]
+                        .into_iter()
+                        .map(move |motors| variant(RneaOptions { gravity, friction, motors }))
+                })
+            })
+            .collect();
+        let mut unique = all.clone();
+        unique.sort_unstable();
+        unique.dedup();
+        assert_eq!(unique.len(), all.len());
+    }
+}
