@@ -42,8 +42,11 @@
 //! `ik_solver`) row by row, still on all cores: the mass matrix of chains of more than 32
 //! joints, the full rotor model's forward dynamics of chains of
 //! `rnea_dynamics::BASE_FRAME_FROM` joints or more, and [`ik`].
-//! Results agree with the scalar kernels to 1e-14 relative; [`BatchModel::with_lanes`] picks
-//! the one-lane instantiation or the scalar kernels instead, for comparisons.
+//! Results agree with the scalar kernels to 1e-14 relative to a row's largest entry (floor 1;
+//! the lanes use fused multiply-adds, so the last bits may differ); a torque whose rigid-link
+//! part and rotor and friction terms cancel agrees to 1e-14 of the larger part.
+//! [`BatchModel::with_lanes`] picks the one-lane instantiation or the scalar kernels instead,
+//! for comparisons.
 //!
 //! # Example
 //! ```

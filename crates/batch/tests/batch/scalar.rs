@@ -204,3 +204,75 @@ fn forward_dynamics_agrees_on_many_states_of_every_reference_robot() {
         }
     }
 }
+
+#[test]
+fn kinematics_torques_and_mass_matrices_agree_on_many_states_of_every_reference_robot() {
+    // 2000 random states per reference robot, where the test above has a few rows: the lanes'
+    // fused multiply-adds round differently from the scalar kernels, so agreement is
+    // measured against the size of the terms a result sums. A torque with rotors is the rigid
+    // links' torque plus the rotor and friction terms, which can cancel (pendulum1_rotor at
+    // state 1404: τ = −0.0033 from a rigid part of 28.8 and a reflected inertia term of
+    // −27.9, 1.4e-14 apart = 4 ulps of 28.8): its scale is the largest of τ, τ_rigid and
+    // τ − τ_rigid.
+    let rows = 2000;
+    for r in test_kit::reference::reference_data() {
+        let robot = r.robot();
+        let n = robot.dof();
+        let m = BatchModel::new(robot).unwrap();
+        let s = states(robot, rows, 11);
+        let mut kin = KinematicsWorkspace::new(robot);
+        let mut dynw = DynamicsWorkspace::new(robot);
+        let at = |what: &str| format!("{} N = {rows}: {what}", r.name);
+
+        let want_t = scalar_rows(robot, &s, 16, |q, _, _, _, out| {
+            out.extend(linalg::affine_to_rows(kinematics::forward_kinematics(robot, &mut kin, q).unwrap()).concat());
+            true
+        })
+        .unwrap();
+        let want_j = scalar_rows(robot, &s, 6 * n, |q, _, _, _, out| {
+            mat_rows(kinematics::jacobian(robot, &mut kin, q).unwrap(), out);
+            true
+        })
+        .unwrap();
+        let (mut t, mut j) = (vec![f64::NAN; rows * 16], vec![f64::NAN; rows * 6 * n]);
+        batch::fk_jacobian(&m, &s.q, &mut t, &mut j).unwrap();
+        assert_rows_close(&at("fk_jacobian poses"), &t, &want_t, 16);
+        assert_rows_close(&at("fk_jacobian"), &j, &want_j, 6 * n);
+        batch::fk(&m, &s.q, &mut t).unwrap();
+        assert_rows_close(&at("fk"), &t, &want_t, 16);
+
+        let mut torques = |opts| {
+            scalar_rows(robot, &s, n, |q, qd, qdd, _, out| {
+                out.extend(rnea_dynamics::rnea(robot, &mut dynw, q, qd, qdd, opts).unwrap());
+                true
+            })
+            .unwrap()
+        };
+        let (want, want_rigid) = (torques(RneaOptions::FULL), torques(RneaOptions::RIGID));
+        let mut tau = vec![f64::NAN; rows * n];
+        batch::rnea_rigid(&m, &s.q, &s.qd, &s.qdd, &mut tau).unwrap();
+        assert_rows_close(&at("rnea_rigid"), &tau, &want_rigid, n);
+        batch::rnea(&m, &s.q, &s.qd, &s.qdd, &mut tau).unwrap();
+        for (row, ((g, w), wr)) in tau.chunks(n).zip(want.chunks(n)).zip(want_rigid.chunks(n)).enumerate() {
+            let parts = w.iter().zip(wr).map(|(a, b)| a.abs().max(b.abs()).max((a - b).abs()));
+            let scale = 1.0 + parts.fold(0.0, f64::max);
+            let e = test_kit::max_abs_diff(g, w) / scale;
+            assert!(e <= 1e-14, "{}: row {row} differs by {e:e} of {scale}\n got {g:?}\nwant {w:?}", at("rnea"));
+        }
+
+        for motors in [Motors::Model, Motors::None] {
+            let want = scalar_rows(robot, &s, n * n, |q, _, _, _, out| {
+                mat_rows(rnea_dynamics::crba(robot, &mut dynw, q, motors).unwrap(), out);
+                true
+            })
+            .unwrap();
+            let mut mm = vec![f64::NAN; rows * n * n];
+            if motors == Motors::Model {
+                batch::mass_matrix(&m, &s.q, &mut mm).unwrap();
+            } else {
+                batch::mass_matrix_rigid(&m, &s.q, &mut mm).unwrap();
+            }
+            assert_rows_close(&at(&format!("mass_matrix {motors:?}")), &mm, &want, n * n);
+        }
+    }
+}
