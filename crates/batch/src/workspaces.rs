@@ -3,7 +3,9 @@
 //! served as many tasks at a time as its calls run, a call builds no workspace at all. Building
 //! one per task (rayon splits a call of 4096 states into about 10 tasks on two threads) cost
 //! an allocation and the zeroing of its buffers each time, and its first use ran on lines
-//! not in cache.
+//! not in cache. The store keeps one shelf per pool thread (by rayon's thread index, each on
+//! its own cache line): a task takes from its thread's shelf first, so that a workspace goes
+//! back to the core whose cache holds its buffers, and two threads do not contend for one lock.
 
 use std::any::{Any, TypeId};
 use std::fmt;
@@ -12,34 +14,61 @@ use std::sync::{Mutex, PoisonError};
 
 use rnea_dynamics::{Motors, RneaOptions};
 
-/// Most workspaces a model keeps (what tasks beyond that give back is dropped).
-const KEPT: usize = 64;
+/// Shelves: threads of index i and i + SHELVES share one.
+const SHELVES: usize = 8;
+
+/// Most workspaces a shelf keeps (what tasks beyond that give back is dropped).
+const KEPT: usize = 8;
 
 /// A workspace's kind: its type, and which options it was built for (`variant`).
 type Key = (TypeId, u32);
 
+/// The workspaces of one shelf, on a cache line of its own.
+#[derive(Default)]
+#[repr(align(128))]
+struct Shelf(Mutex<Vec<(Key, Box<dyn Any + Send>)>>);
+
+impl Shelf {
+    /// The kept workspace of kind `key` last given back to this shelf, if any.
+    fn take(&self, key: Key) -> Option<Box<dyn Any + Send>> {
+        let mut free = self.0.lock().unwrap_or_else(PoisonError::into_inner);
+        free.iter().rposition(|(k, _)| *k == key).map(|i| free.swap_remove(i).1)
+    }
+
+    fn len(&self) -> usize {
+        self.0.lock().unwrap_or_else(PoisonError::into_inner).len()
+    }
+}
+
+/// The shelf of the calling thread: its index in the rayon pool it runs in (0 outside one).
+fn own_shelf() -> usize {
+    #[cfg(feature = "parallel")]
+    let index = rayon::current_thread_index().unwrap_or(0);
+    #[cfg(not(feature = "parallel"))]
+    let index = 0;
+    index % SHELVES
+}
+
 /// The workspaces a [`BatchModel`](crate::BatchModel) keeps between calls.
 #[derive(Default)]
 pub(crate) struct Workspaces {
-    free: Mutex<Vec<(Key, Box<dyn Any + Send>)>>,
+    shelves: [Shelf; SHELVES],
 }
 
 impl Workspaces {
     /// A workspace of type `W` built for `variant` (see [`variant`]): one given back earlier,
-    /// else `init()`'s.
+    /// to this thread's shelf first, else to another's, else `init()`'s.
     pub(crate) fn lease<W: Any + Send>(&self, variant: u32, init: impl FnOnce() -> W) -> Lease<'_, W> {
         let key = (TypeId::of::<W>(), variant);
-        let kept = {
-            let mut free = self.free.lock().unwrap_or_else(PoisonError::into_inner);
-            free.iter().rposition(|(k, _)| *k == key).map(|i| free.swap_remove(i).1)
-        };
+        let own = own_shelf();
+        let kept = (0..SHELVES).find_map(|i| self.shelves[(own + i) % SHELVES].take(key));
         let w = kept.and_then(|b| b.downcast::<W>().ok()).unwrap_or_else(|| Box::new(init()));
         Lease { w: Some(w), key, home: self }
     }
 
     /// How many workspaces are kept now.
     fn len(&self) -> usize {
-        self.free.lock().unwrap_or_else(PoisonError::into_inner).len()
+        self.shelves.iter().map(Shelf::len).sum()
     }
 }
 
@@ -87,7 +116,8 @@ impl<W: Any + Send> DerefMut for Lease<'_, W> {
 impl<W: Any + Send> Drop for Lease<'_, W> {
     fn drop(&mut self) {
         if let Some(w) = self.w.take() {
-            let mut free = self.home.free.lock().unwrap_or_else(PoisonError::into_inner);
+            let shelf = &self.home.shelves[own_shelf()];
+            let mut free = shelf.0.lock().unwrap_or_else(PoisonError::into_inner);
             if free.len() < KEPT {
                 free.push((self.key, w));
             }
@@ -119,10 +149,32 @@ mod tests {
 
     #[test]
     fn no_more_than_kept_are_kept() {
+        // outside a rayon pool every lease goes back to shelf 0
         let home = Workspaces::default();
         let leases: Vec<_> = (0..KEPT + 5).map(|_| home.lease(0, || 0_u32)).collect();
         drop(leases);
         assert_eq!(home.len(), KEPT);
+        assert_eq!(home.shelves[0].len(), KEPT);
+    }
+
+    #[cfg(feature = "parallel")]
+    #[test]
+    fn a_thread_takes_back_what_it_gave_and_else_another_shelfs() {
+        let home = Workspaces::default();
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+        // shelf i holds one marked i
+        let key = (TypeId::of::<usize>(), 0);
+        for i in 0..2 {
+            home.shelves[i].0.lock().unwrap().push((key, Box::new(i)));
+        }
+        // each thread its own, even with both at it at once
+        let mine = pool.broadcast(|c| (c.index(), *home.lease(0, || 99_usize)));
+        assert_eq!(mine, [(0, 0), (1, 1)]);
+        // shelf 1 emptied: thread 1 takes shelf 0's rather than building one
+        drop(home.shelves[1].take(key));
+        let got = pool.broadcast(|c| (c.index() == 1).then(|| *home.lease(0, || 99_usize)));
+        assert_eq!(got, [None, Some(0)]);
+        assert_eq!((home.shelves[0].len(), home.shelves[1].len()), (0, 1));
     }
 
     #[test]
