@@ -29,6 +29,72 @@ fn scalar_rows(
     Ok(out)
 }
 
+/// The poses (by `fk` and `fk_jacobian`) and Jacobians of every row of `s` equal the scalar
+/// kernels'.
+fn assert_kinematics(
+    at: &dyn Fn(&str) -> String,
+    robot: &Robot,
+    m: &BatchModel,
+    s: &States,
+    kin: &mut KinematicsWorkspace,
+) {
+    let n = robot.dof();
+    let want_t = scalar_rows(robot, s, 16, |q, _, _, _, out| {
+        out.extend(linalg::affine_to_rows(kinematics::forward_kinematics(robot, kin, q).unwrap()).concat());
+        true
+    })
+    .unwrap();
+    let mut t = vec![f64::NAN; want_t.len()];
+    batch::fk(m, &s.q, &mut t).unwrap();
+    assert_rows_close(&at("fk"), &t, &want_t, 16);
+    let want_j = scalar_rows(robot, s, 6 * n, |q, _, _, _, out| {
+        mat_rows(kinematics::jacobian(robot, kin, q).unwrap(), out);
+        true
+    })
+    .unwrap();
+    let (mut t, mut j) = (vec![f64::NAN; want_t.len()], vec![f64::NAN; want_j.len()]);
+    batch::fk_jacobian(m, &s.q, &mut t, &mut j).unwrap();
+    assert_rows_close(&at("fk_jacobian poses"), &t, &want_t, 16);
+    assert_rows_close(&at("fk_jacobian"), &j, &want_j, 6 * n);
+}
+
+/// The mass matrices (with and without rotors) of every row of `s` equal the scalar CRBA's.
+fn assert_mass_matrices(
+    at: &dyn Fn(&str) -> String,
+    robot: &Robot,
+    m: &BatchModel,
+    s: &States,
+    dynw: &mut DynamicsWorkspace,
+) {
+    let n = robot.dof();
+    for motors in [Motors::Model, Motors::None] {
+        let want = scalar_rows(robot, s, n * n, |q, _, _, _, out| {
+            mat_rows(rnea_dynamics::crba(robot, dynw, q, motors).unwrap(), out);
+            true
+        })
+        .unwrap();
+        let mut mm = vec![f64::NAN; want.len()];
+        if motors == Motors::Model {
+            batch::mass_matrix(m, &s.q, &mut mm).unwrap();
+        } else {
+            batch::mass_matrix_rigid(m, &s.q, &mut mm).unwrap();
+        }
+        assert_rows_close(&at(&format!("mass_matrix {motors:?}")), &mm, &want, n * n);
+    }
+}
+
+/// Runs `f` on every reference robot (name, robot, its batch model) with [`MANY`] random
+/// states.
+fn on_many_states(mut f: impl FnMut(&str, &Robot, &BatchModel, &States)) {
+    for r in test_kit::reference::reference_data() {
+        let robot = r.robot();
+        f(&r.name, robot, &BatchModel::new(robot).unwrap(), &states(robot, MANY, 11));
+    }
+}
+
+/// States per reference robot of the `…_on_many_states_…` tests.
+const MANY: usize = 2000;
+
 fn mat_rows(m: linalg::MatRef<'_>, out: &mut Vec<f64>) {
     for r in 0..m.nrows() {
         for c in 0..m.ncols() {
@@ -46,27 +112,7 @@ fn check(label: &str, robot: &Robot, rows: usize, lanes: Lanes) {
     let mut dynw = DynamicsWorkspace::new(robot);
     let mut fdw = FdWorkspace::new(robot);
 
-    // poses
-    let want_t = scalar_rows(robot, &s, 16, |q, _, _, _, out| {
-        let t = kinematics::forward_kinematics(robot, &mut kin, q).unwrap();
-        out.extend(linalg::affine_to_rows(t).concat());
-        true
-    })
-    .unwrap();
-    let mut t = vec![f64::NAN; rows * 16];
-    batch::fk(&m, &s.q, &mut t).unwrap();
-    assert_rows_close(&at("fk"), &t, &want_t, 16);
-
-    // Jacobians
-    let want_j = scalar_rows(robot, &s, 6 * n, |q, _, _, _, out| {
-        mat_rows(kinematics::jacobian(robot, &mut kin, q).unwrap(), out);
-        true
-    })
-    .unwrap();
-    let (mut t, mut j) = (vec![f64::NAN; rows * 16], vec![f64::NAN; rows * 6 * n]);
-    batch::fk_jacobian(&m, &s.q, &mut t, &mut j).unwrap();
-    assert_rows_close(&at("fk_jacobian poses"), &t, &want_t, 16);
-    assert_rows_close(&at("fk_jacobian"), &j, &want_j, 6 * n);
+    assert_kinematics(&at, robot, &m, &s, &mut kin);
 
     // torques: full and rigid, gravity, bias
     for (name, opts) in [("rnea", RneaOptions::FULL), ("rnea_rigid", RneaOptions::RIGID)] {
@@ -100,21 +146,7 @@ fn check(label: &str, robot: &Robot, rows: usize, lanes: Lanes) {
     batch::bias(&m, &s.q, &s.qd, &mut b).unwrap();
     assert_rows_close(&at("bias"), &b, &want_b, n);
 
-    // mass matrices
-    for motors in [Motors::Model, Motors::None] {
-        let want = scalar_rows(robot, &s, n * n, |q, _, _, _, out| {
-            mat_rows(rnea_dynamics::crba(robot, &mut dynw, q, motors).unwrap(), out);
-            true
-        })
-        .unwrap();
-        let mut mm = vec![f64::NAN; rows * n * n];
-        if motors == Motors::Model {
-            batch::mass_matrix(&m, &s.q, &mut mm).unwrap();
-        } else {
-            batch::mass_matrix_rigid(&m, &s.q, &mut mm).unwrap();
-        }
-        assert_rows_close(&at(&format!("mass_matrix {motors:?}")), &mm, &want, n * n);
-    }
+    assert_mass_matrices(&at, robot, &m, &s, &mut dynw);
 
     // forward dynamics; where the scalar kernel refuses a row, the batch names that row
     for opts in [RneaOptions::FULL, RneaOptions::RIGID] {
@@ -181,28 +213,24 @@ fn forward_dynamics_agrees_on_many_states_of_every_reference_robot() {
     // condition number in a Cholesky solve): 2000 random states per reference robot, not the
     // few rows of the test above (stanford's rigid model at state 1116 of these was 2.4e-13
     // off while the ABA lanes fused their first pass's cross products)
-    let rows = 2000;
-    for r in test_kit::reference::reference_data() {
-        let robot = r.robot();
+    on_many_states(|name, robot, m, s| {
         let n = robot.dof();
-        let m = BatchModel::new(robot).unwrap();
-        let s = states(robot, rows, 11);
         let mut fdw = FdWorkspace::new(robot);
         for opts in [RneaOptions::FULL, RneaOptions::RIGID] {
-            let want = scalar_rows(robot, &s, n, |q, qd, _, tau, out| {
+            let want = scalar_rows(robot, s, n, |q, qd, _, tau, out| {
                 out.extend(fdyn_sim::forward_dynamics(robot, &mut fdw, FdMethod::Auto, q, qd, tau, opts).unwrap());
                 true
             })
             .unwrap();
-            let mut qdd = vec![f64::NAN; rows * n];
+            let mut qdd = vec![f64::NAN; want.len()];
             if opts == RneaOptions::FULL {
-                batch::forward_dynamics(&m, &s.q, &s.qd, &s.tau, &mut qdd).unwrap();
+                batch::forward_dynamics(m, &s.q, &s.qd, &s.tau, &mut qdd).unwrap();
             } else {
-                batch::forward_dynamics_rigid(&m, &s.q, &s.qd, &s.tau, &mut qdd).unwrap();
+                batch::forward_dynamics_rigid(m, &s.q, &s.qd, &s.tau, &mut qdd).unwrap();
             }
-            assert_rows_close(&format!("{} {opts:?}", r.name), &qdd, &want, n);
+            assert_rows_close(&format!("{name} {opts:?}"), &qdd, &want, n);
         }
-    }
+    });
 }
 
 #[test]
@@ -214,35 +242,17 @@ fn kinematics_torques_and_mass_matrices_agree_on_many_states_of_every_reference_
     // state 1404: τ = −0.0033 from a rigid part of 28.8 and a reflected inertia term of
     // −27.9, 1.4e-14 apart = 4 ulps of 28.8): its scale is the largest of τ, τ_rigid and
     // τ − τ_rigid.
-    let rows = 2000;
-    for r in test_kit::reference::reference_data() {
-        let robot = r.robot();
+    on_many_states(|name, robot, m, s| {
         let n = robot.dof();
-        let m = BatchModel::new(robot).unwrap();
-        let s = states(robot, rows, 11);
+        let rows = MANY;
         let mut kin = KinematicsWorkspace::new(robot);
         let mut dynw = DynamicsWorkspace::new(robot);
-        let at = |what: &str| format!("{} N = {rows}: {what}", r.name);
+        let at = |what: &str| format!("{name} N = {rows}: {what}");
 
-        let want_t = scalar_rows(robot, &s, 16, |q, _, _, _, out| {
-            out.extend(linalg::affine_to_rows(kinematics::forward_kinematics(robot, &mut kin, q).unwrap()).concat());
-            true
-        })
-        .unwrap();
-        let want_j = scalar_rows(robot, &s, 6 * n, |q, _, _, _, out| {
-            mat_rows(kinematics::jacobian(robot, &mut kin, q).unwrap(), out);
-            true
-        })
-        .unwrap();
-        let (mut t, mut j) = (vec![f64::NAN; rows * 16], vec![f64::NAN; rows * 6 * n]);
-        batch::fk_jacobian(&m, &s.q, &mut t, &mut j).unwrap();
-        assert_rows_close(&at("fk_jacobian poses"), &t, &want_t, 16);
-        assert_rows_close(&at("fk_jacobian"), &j, &want_j, 6 * n);
-        batch::fk(&m, &s.q, &mut t).unwrap();
-        assert_rows_close(&at("fk"), &t, &want_t, 16);
+        assert_kinematics(&at, robot, m, s, &mut kin);
 
         let mut torques = |opts| {
-            scalar_rows(robot, &s, n, |q, qd, qdd, _, out| {
+            scalar_rows(robot, s, n, |q, qd, qdd, _, out| {
                 out.extend(rnea_dynamics::rnea(robot, &mut dynw, q, qd, qdd, opts).unwrap());
                 true
             })
@@ -250,9 +260,9 @@ fn kinematics_torques_and_mass_matrices_agree_on_many_states_of_every_reference_
         };
         let (want, want_rigid) = (torques(RneaOptions::FULL), torques(RneaOptions::RIGID));
         let mut tau = vec![f64::NAN; rows * n];
-        batch::rnea_rigid(&m, &s.q, &s.qd, &s.qdd, &mut tau).unwrap();
+        batch::rnea_rigid(m, &s.q, &s.qd, &s.qdd, &mut tau).unwrap();
         assert_rows_close(&at("rnea_rigid"), &tau, &want_rigid, n);
-        batch::rnea(&m, &s.q, &s.qd, &s.qdd, &mut tau).unwrap();
+        batch::rnea(m, &s.q, &s.qd, &s.qdd, &mut tau).unwrap();
         for (row, ((g, w), wr)) in tau.chunks(n).zip(want.chunks(n)).zip(want_rigid.chunks(n)).enumerate() {
             let parts = w.iter().zip(wr).map(|(a, b)| a.abs().max(b.abs()).max((a - b).abs()));
             let scale = 1.0 + parts.fold(0.0, f64::max);
@@ -260,19 +270,6 @@ fn kinematics_torques_and_mass_matrices_agree_on_many_states_of_every_reference_
             assert!(e <= 1e-14, "{}: row {row} differs by {e:e} of {scale}\n got {g:?}\nwant {w:?}", at("rnea"));
         }
 
-        for motors in [Motors::Model, Motors::None] {
-            let want = scalar_rows(robot, &s, n * n, |q, _, _, _, out| {
-                mat_rows(rnea_dynamics::crba(robot, &mut dynw, q, motors).unwrap(), out);
-                true
-            })
-            .unwrap();
-            let mut mm = vec![f64::NAN; rows * n * n];
-            if motors == Motors::Model {
-                batch::mass_matrix(&m, &s.q, &mut mm).unwrap();
-            } else {
-                batch::mass_matrix_rigid(&m, &s.q, &mut mm).unwrap();
-            }
-            assert_rows_close(&at(&format!("mass_matrix {motors:?}")), &mm, &want, n * n);
-        }
-    }
+        assert_mass_matrices(&at, robot, m, s, &mut dynw);
+    });
 }
