@@ -3,8 +3,9 @@
 //! N, so the reported estimate is ns per configuration, like Pinocchio's `*_batch_t*`).
 //!
 //! `<algo>_t1`: one thread (a local rayon pool of 1); `<algo>_t2`: a local pool of 2 (the
-//! machine's cores here); `<algo>_scalar`: the scalar kernel of the crate below, one call per
-//! state in a loop, in the same run. Algorithms: `fk`, `fk_jacobian`, `rnea` (full model),
+//! machine's cores here); `<algo>_one_lane`: one thread, the same SIMD-kernel source at one
+//! lane (`Lanes::One`: what the lane width gives, on puma560 and panda); `<algo>_scalar`: the
+//! scalar kernel of the crate below, one call per state in a loop, in the same run. Algorithms: `fk`, `fk_jacobian`, `rnea` (full model),
 //! `mass_matrix` (CRBA, full model), `fd` (forward dynamics, full model: ABA; also on
 //! `puma560_rotor`, the reference Puma with Siciliano's full rotor model, whose forward
 //! dynamics is CRBA + Cholesky).
@@ -20,7 +21,7 @@
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-use batch::BatchModel;
+use batch::{BatchModel, Lanes};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use fdyn_sim::{FdMethod, FdWorkspace, forward_dynamics_unchecked};
 use kinematics::{KinematicsWorkspace, forward_kinematics_unchecked, jacobian_unchecked};
@@ -31,6 +32,8 @@ use test_kit::{SplitMix64, random_configuration, random_vector};
 /// States per call.
 const N: usize = 4096;
 const ROBOTS: &[&str] = &["puma560", "panda", "planar7", "planar20"];
+/// The robots of the `<algo>_one_lane` groups.
+const LANE_ROBOTS: &[&str] = &["puma560", "panda"];
 /// The extra robot of the `fd` groups: Siciliano's full rotor model (CRBA + Cholesky).
 const FULL_ROTOR: &str = "puma560_rotor";
 
@@ -171,6 +174,18 @@ fn bench(c: &mut Criterion) {
             }
             g.finish();
         }
+        let mut g = c.benchmark_group(format!("batch/{algo}_one_lane"));
+        for name in LANE_ROBOTS {
+            let r = bench_robot(name);
+            let m = BatchModel::new(&r).unwrap().with_lanes(Lanes::One);
+            let s = flat(&r, N);
+            let mut o = Outputs::new(N, r.dof());
+            let (_, pool) = &pools[0];
+            g.bench_function(*name, |b| {
+                b.iter_custom(|iters| pool.install(|| per_config(iters, N, || o.run(&m, algo, &s, N))));
+            });
+        }
+        g.finish();
     }
     sweeps(c, &pools);
 }

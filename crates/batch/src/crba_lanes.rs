@@ -191,7 +191,7 @@ impl WithSimd for CrbaOp<'_> {
         let Self { robot, ws, q, rows, pad, groups, modified, mut out } = self;
         // inside the dispatched target features: these loops vectorise at this width
         dh_soa(robot, q, rows, pad, &mut ws.theta, &mut ws.d);
-        sin_cos_soa(ws.n, pad, &ws.theta, &mut ws.sin, &mut ws.cos);
+        sin_cos_soa::<S>(ws.n, pad, &ws.theta, &mut ws.sin, &mut ws.cos);
         let long = ws.n >= BASE_FRAME_FROM;
         for g in 0..groups {
             match (modified, long) {
