@@ -5,7 +5,7 @@
 use rnea_dynamics::{DynamicsWorkspace, Motors, crba};
 
 use crate::crba_lanes::{CrbaLanes, crba_lanes_cover};
-use crate::drive::drive1;
+use crate::drive::{RowCost, drive1};
 use crate::lanes::Lanes;
 use crate::model::check_len;
 use crate::workspaces::motors_variant;
@@ -40,6 +40,7 @@ fn mass_matrix_with(m: &BatchModel, q: &[f64], mass: &mut [f64], motors: Motors)
     if m.lanes() != Lanes::PerRow && crba_lanes_cover(robot) {
         return drive1(
             rows,
+            RowCost::crba(n),
             mass,
             n * n,
             || m.workspaces().lease(motors_variant(motors), || CrbaLanes::new(robot, motors, false)),
@@ -48,6 +49,7 @@ fn mass_matrix_with(m: &BatchModel, q: &[f64], mass: &mut [f64], motors: Motors)
     }
     drive1(
         rows,
+        RowCost::PER_ROW,
         mass,
         n * n,
         || m.workspaces().lease(0, || DynamicsWorkspace::new(robot)),

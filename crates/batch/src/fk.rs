@@ -2,7 +2,7 @@
 
 use kinematics::{KinematicsWorkspace, forward_kinematics, jacobian};
 
-use crate::drive::{drive, drive1};
+use crate::drive::{RowCost, drive, drive1};
 use crate::fk_lanes::FkLanes;
 use crate::lanes::Lanes;
 use crate::model::check_len;
@@ -28,6 +28,7 @@ pub fn fk(m: &BatchModel, q: &[f64], poses: &mut [f64]) -> Result<(), BatchError
     if m.lanes() != Lanes::PerRow {
         return drive1(
             rows,
+            RowCost::fk(n),
             poses,
             POSE_WIDTH,
             || m.workspaces().lease(0, || FkLanes::new(robot)),
@@ -36,6 +37,7 @@ pub fn fk(m: &BatchModel, q: &[f64], poses: &mut [f64]) -> Result<(), BatchError
     }
     drive1(
         rows,
+        RowCost::PER_ROW,
         poses,
         POSE_WIDTH,
         || m.workspaces().lease(0, || KinematicsWorkspace::new(robot)),
@@ -67,6 +69,7 @@ pub fn fk_jacobian(m: &BatchModel, q: &[f64], poses: &mut [f64], jac: &mut [f64]
     if m.lanes() != Lanes::PerRow {
         return drive(
             rows,
+            RowCost::fk_jacobian(n),
             poses,
             POSE_WIDTH,
             jac,
@@ -79,6 +82,7 @@ pub fn fk_jacobian(m: &BatchModel, q: &[f64], poses: &mut [f64], jac: &mut [f64]
     }
     drive(
         rows,
+        RowCost::PER_ROW,
         poses,
         POSE_WIDTH,
         jac,

@@ -6,7 +6,7 @@ use fdyn_sim::{FdMethod, FdWorkspace, forward_dynamics as fd};
 use rnea_dynamics::{RneaOptions, aba_supports};
 
 use crate::aba_lanes::AbaLanes;
-use crate::drive::drive1;
+use crate::drive::{RowCost, drive1};
 use crate::fd_crba_lanes::{FdCrbaLanes, fd_crba_lanes_cover};
 use crate::lanes::Lanes;
 use crate::model::check_len;
@@ -61,6 +61,7 @@ fn forward_dynamics_with(
     if m.lanes() != Lanes::PerRow && aba_supports(robot, opts) {
         return drive1(
             rows,
+            RowCost::aba(n),
             qdd,
             n,
             || m.workspaces().lease(variant(opts), || AbaLanes::new(robot, opts)),
@@ -73,6 +74,7 @@ fn forward_dynamics_with(
     if m.lanes() != Lanes::PerRow && fd_crba_lanes_cover(robot) {
         return drive1(
             rows,
+            RowCost::crba_cholesky(n),
             qdd,
             n,
             || m.workspaces().lease(variant(opts), || FdCrbaLanes::new(robot, opts)),
@@ -84,6 +86,7 @@ fn forward_dynamics_with(
     }
     drive1(
         rows,
+        RowCost::PER_ROW,
         qdd,
         n,
         || m.workspaces().lease(0, || FdWorkspace::new(robot)),

@@ -2,7 +2,7 @@
 
 use ik_solver::{IkError, IkOptions, IkOutcome, IkSolver, Target};
 
-use crate::drive::drive;
+use crate::drive::{RowCost, drive};
 use crate::model::check_len;
 use crate::{BatchError, BatchModel};
 
@@ -46,6 +46,7 @@ pub fn ik(
     let opts = *opts;
     drive(
         rows,
+        RowCost::PER_ROW,
         q_out,
         n,
         &mut status,

@@ -25,7 +25,8 @@
 //! Model/Data: a [`BatchModel`] is built once from a robot; each call cuts its rows into
 //! chunks and, with the default feature `parallel`, runs them on rayon's global thread pool
 //! (its size is the caller's: `rayon::ThreadPoolBuilder::build_global`, or `install` in a
-//! local pool), one workspace per task, none per configuration; the model keeps the
+//! local pool; a task gets at least about 2 µs of work, so that a call of a few dozen states
+//! stays on one thread), one workspace per task, none per configuration; the model keeps the
 //! workspaces between calls, so a repeated call allocates nothing. Every error about a row
 //! names it ([`BatchError`]); so does a result that is not finite although its inputs are
 //! (they overflow: [`BatchError::NonFinite`]), checked while the chunk is in cache.

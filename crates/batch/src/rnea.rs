@@ -4,7 +4,7 @@ use std::ops::Range;
 
 use rnea_dynamics::{DynamicsWorkspace, Motors, RneaOptions, bias_torques, gravity_torques};
 
-use crate::drive::drive1;
+use crate::drive::{RowCost, drive1};
 use crate::lanes::Lanes;
 use crate::model::check_len;
 use crate::rnea_lanes::RneaLanes;
@@ -124,6 +124,7 @@ fn inverse_dynamics(
     if m.lanes() != Lanes::PerRow {
         return drive1(
             rows,
+            RowCost::rnea(n),
             tau,
             n,
             || m.workspaces().lease(variant(opts), || RneaLanes::new(robot, opts)),
@@ -135,6 +136,7 @@ fn inverse_dynamics(
     }
     drive1(
         rows,
+        RowCost::PER_ROW,
         tau,
         n,
         || m.workspaces().lease(0, || DynamicsWorkspace::new(robot)),
