@@ -14,7 +14,9 @@ use rnea_dynamics::{DynamicsError, Motors, RneaOptions};
 
 use crate::BatchError;
 use crate::drive::CHUNK_ROWS;
-use crate::lanes::{Lanes, M3, Twist, V, V3, check_states, dh_soa, dispatch, from_soa, lane_count, padded, to_soa};
+use crate::lanes::{
+    Lanes, M3, Twist, V, V3, check_states, dh_soa, dispatch, from_soa, lane_count, padded, sin_cos_soa, to_soa,
+};
 use crate::spatial_lanes::{Body, Consts, Step, Sym, SymBody, link_bodies, m_mul_skew, m_sub, m_sub_outer, m_t, skew};
 
 /// What the kernel needs of one joint and its link, computed once (the scalar `AbaJoint`).
@@ -222,10 +224,7 @@ impl WithSimd for AbaOp<'_> {
         ws.prepare(robot, q, qd, tau, rows, pad);
         // linalg's unfused fdlibm kernel, the scalar kernels' sines and cosines bit for bit
         // (stanford's rigid q̈ amplifies their rounding: see `to_child`)
-        for i in 0..ws.n {
-            let col = i * CHUNK_ROWS..i * CHUNK_ROWS + pad;
-            linalg::fast_sin_cos_slice(&ws.theta[col.clone()], &mut ws.sin[col.clone()], &mut ws.cos[col]);
-        }
+        sin_cos_soa::<S>(ws.n, pad, false, &ws.theta, &mut ws.sin, &mut ws.cos);
         for g in 0..groups {
             if modified {
                 group::<S, true>(s, ws, g, gravity);

@@ -43,7 +43,7 @@ fn mass_matrix_with(m: &BatchModel, q: &[f64], mass: &mut [f64], motors: Motors)
             RowCost::crba(n),
             mass,
             n * n,
-            || m.workspaces().lease(motors_variant(motors), || CrbaLanes::new(robot, motors, false)),
+            || m.workspaces().lease(motors_variant(motors), || CrbaLanes::new(robot, motors)),
             |ws, range, out| ws.run(robot, m.lanes(), &q[range.start * n..range.end * n], range.start, out),
         );
     }

@@ -67,14 +67,19 @@ pub(crate) struct CrbaLanes {
     /// SoA form, with its stride of CHUNK_ROWS values, the n² quantities' lines share a
     /// sixteenth of L1's sets: a chain of 20 joints spent as long copying M out as computing it).
     group_mass: Vec<f64>,
-    /// M of the whole chunk in SoA form, for [`CrbaLanes::run_soa`] (empty otherwise).
-    mass: Vec<f64>,
+}
+
+/// Where the kernel puts each lane group's M.
+enum MassOut<'a> {
+    /// The chunk's rows, row-major n × n matrices.
+    Rows(&'a mut [f64]),
+    /// SoA form, n² × CHUNK_ROWS ([`CrbaLanes::run_soa`]).
+    Soa(&'a mut [f64]),
 }
 
 impl CrbaLanes {
-    /// Buffers for `robot` (which must be covered: [`crba_lanes_cover`]) with `motors`; `soa`:
-    /// for [`CrbaLanes::run_soa`].
-    pub(crate) fn new(robot: &Robot, motors: Motors, soa: bool) -> Self {
+    /// Buffers for `robot` (which must be covered: [`crba_lanes_cover`]) with `motors`.
+    pub(crate) fn new(robot: &Robot, motors: Motors) -> Self {
         let n = robot.dof();
         let model = motors == Motors::Model;
         let bodies = link_bodies(robot, model);
@@ -96,7 +101,6 @@ impl CrbaLanes {
             .collect();
         let z = |k: usize| vec![0.0; k * CHUNK_ROWS];
         let lines = if n >= BASE_FRAME_FROM { z(6 * n) } else { Vec::new() };
-        let mass = if soa { z(n * n) } else { Vec::new() };
         Self {
             n,
             joints,
@@ -107,7 +111,6 @@ impl CrbaLanes {
             wrench: z(6 * n),
             lines,
             group_mass: vec![0.0; n * n * MAX_LANES],
-            mass,
         }
     }
 
@@ -121,32 +124,31 @@ impl CrbaLanes {
         first_row: usize,
         mass: &mut [f64],
     ) -> Result<(), crate::BatchError> {
-        self.kernel(robot, lanes, q, first_row, Some(mass))
+        self.kernel(robot, lanes, q, first_row, MassOut::Rows(mass))
     }
 
-    /// M(q) of the chunk's `q` left in SoA form: entry (r, c) at quantity r·n + c (both
-    /// triangles), n² × CHUNK_ROWS, every lane up to the lane padding computed (padded lanes
-    /// at q = 0, a valid M). For the CRBA + Cholesky kernel.
+    /// M(q) of the chunk's `q` into `mass` in SoA form: entry (r, c) at quantity r·n + c
+    /// (both triangles), n² × CHUNK_ROWS, every lane up to the lane padding computed (padded
+    /// lanes at q = 0, a valid M). For the CRBA + Cholesky kernel, which factors it in place.
     pub(crate) fn run_soa(
         &mut self,
         robot: &Robot,
         lanes: Lanes,
         q: &[f64],
         first_row: usize,
-    ) -> Result<&[f64], crate::BatchError> {
-        self.kernel(robot, lanes, q, first_row, None)?;
-        Ok(&self.mass)
+        mass: &mut [f64],
+    ) -> Result<(), crate::BatchError> {
+        self.kernel(robot, lanes, q, first_row, MassOut::Soa(mass))
     }
 
-    /// The kernel, each lane group's M copied out to `out` (rows × n², row-major) while it is
-    /// in L1 where given.
+    /// The kernel, each lane group's M copied out to `out` while it is in L1.
     fn kernel(
         &mut self,
         robot: &Robot,
         lanes: Lanes,
         q: &[f64],
         first_row: usize,
-        out: Option<&mut [f64]>,
+        out: MassOut<'_>,
     ) -> Result<(), crate::BatchError> {
         let n = self.n;
         let rows = q.len() / n;
@@ -181,7 +183,7 @@ struct CrbaOp<'a> {
     pad: usize,
     groups: usize,
     modified: bool,
-    out: Option<&'a mut [f64]>,
+    out: MassOut<'a>,
 }
 
 impl WithSimd for CrbaOp<'_> {
@@ -191,7 +193,7 @@ impl WithSimd for CrbaOp<'_> {
         let Self { robot, ws, q, rows, pad, groups, modified, mut out } = self;
         // inside the dispatched target features: these loops vectorise at this width
         dh_soa(robot, q, rows, pad, &mut ws.theta, &mut ws.d);
-        sin_cos_soa::<S>(ws.n, pad, &ws.theta, &mut ws.sin, &mut ws.cos);
+        sin_cos_soa::<S>(ws.n, pad, true, &ws.theta, &mut ws.sin, &mut ws.cos);
         let long = ws.n >= BASE_FRAME_FROM;
         for g in 0..groups {
             match (modified, long) {
@@ -201,9 +203,9 @@ impl WithSimd for CrbaOp<'_> {
                 (false, true) => group_long::<S, false>(s, ws, g),
             }
             let (nn, lanes) = (ws.n * ws.n, S::F64_LANES);
-            match out.as_deref_mut() {
-                Some(out) => to_rows(&ws.group_mass, lanes, nn, g * lanes..((g + 1) * lanes).min(rows), out),
-                None => (0..nn).for_each(|k| V::load_scratch(s, &ws.group_mass, k).store(&mut ws.mass, k, g)),
+            match &mut out {
+                MassOut::Rows(out) => to_rows(&ws.group_mass, lanes, nn, g * lanes..((g + 1) * lanes).min(rows), out),
+                MassOut::Soa(out) => (0..nn).for_each(|k| V::load_scratch(s, &ws.group_mass, k).store(out, k, g)),
             }
         }
     }

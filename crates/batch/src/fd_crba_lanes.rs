@@ -34,7 +34,7 @@ pub(crate) struct FdCrbaLanes {
     rnea: RneaLanes,
     /// The chunk's τ′ (rows × n) from the RNEA lane kernel.
     bias: Vec<f64>,
-    /// M as the CRBA lane kernel leaves it in SoA form, then L in its lower triangle (entry
+    /// M as the CRBA lane kernel writes it in SoA form, then L in its lower triangle (entry
     /// (r, c) at quantity r·n + c), n² × CHUNK_ROWS.
     l: Vec<f64>,
     /// τ − τ′, then q̈; the pivots of the factorisation and the inverses of L's diagonal
@@ -54,7 +54,7 @@ impl FdCrbaLanes {
         Self {
             n,
             opts,
-            crba: CrbaLanes::new(robot, opts.motors, true),
+            crba: CrbaLanes::new(robot, opts.motors),
             rnea: RneaLanes::new(robot, opts),
             bias: z(n),
             l: z(n * n),
@@ -85,8 +85,9 @@ impl FdCrbaLanes {
         let n = self.n;
         let rows = q.len() / n;
         check_states(q, qd, tau, n, first_row)?;
-        // M stays in SoA form (its padded lanes are M at q = 0, which factors harmlessly)
-        self.l.copy_from_slice(self.crba.run_soa(robot, lanes, q, first_row)?);
+        // M straight into l in SoA form (its padded lanes are M at q = 0, which factors
+        // harmlessly)
+        self.crba.run_soa(robot, lanes, q, first_row, &mut self.l)?;
         self.rnea.run(robot, lanes, q, Some(qd), None, first_row, &mut self.bias[..rows * n])?;
         // τ − τ′ in the scalar order, then into SoA
         for (b, &t) in self.bias[..rows * n].iter_mut().zip(tau) {

@@ -98,7 +98,7 @@ impl WithSimd for FkOp<'_> {
         let Self { robot, ws, q, rows, pad, groups, want_jac } = self;
         // inside the dispatched target features: these loops vectorise at this width
         dh_soa(robot, q, rows, pad, &mut ws.theta, &mut ws.d);
-        sin_cos_soa::<S>(ws.n, pad, &ws.theta, &mut ws.sin, &mut ws.cos);
+        sin_cos_soa::<S>(ws.n, pad, true, &ws.theta, &mut ws.sin, &mut ws.cos);
         let standard = robot.convention() == Convention::Standard;
         for g in 0..groups {
             match (standard, want_jac) {

@@ -493,17 +493,25 @@ pub(crate) fn dh_soa(robot: &dh_model::Robot, q: &[f64], rows: usize, padded: us
 }
 
 /// `sin`, `cos` of the first `padded` lanes of the `n` quantities of the SoA buffer `theta`
-/// (`linalg::fast_sin_cos_slice_fused`, inlined: called inside a dispatched kernel, its loop
-/// vectorises at the kernel's width with fused multiply-adds; within 2 ulp of `f64::sin_cos`
-/// as the scalar kernels' unfused form). At one lane (pulp's `Scalar`, which has no
-/// multiply-add instruction to rely on: `f64::mul_add` there is libm's software `fma`, which
-/// made the one-lane kernels 3× slower than the scalar kernels) the unfused form.
+/// (`fused`: `linalg::fast_sin_cos_slice_fused`, inlined: called inside a dispatched kernel,
+/// its loop vectorises at the kernel's width with fused multiply-adds; within 2 ulp of
+/// `f64::sin_cos` as the scalar kernels' unfused form, `linalg::fast_sin_cos_slice`, taken
+/// where `fused` is false). At one lane (pulp's `Scalar`, which has no multiply-add
+/// instruction to rely on: `f64::mul_add` there is libm's software `fma`, which made the
+/// one-lane kernels 3× slower than the scalar kernels) always the unfused form.
 #[inline(always)]
-pub(crate) fn sin_cos_soa<S: Simd>(n: usize, padded: usize, theta: &[f64], sin: &mut [f64], cos: &mut [f64]) {
+pub(crate) fn sin_cos_soa<S: Simd>(
+    n: usize,
+    padded: usize,
+    fused: bool,
+    theta: &[f64],
+    sin: &mut [f64],
+    cos: &mut [f64],
+) {
     for i in 0..n {
         let col = i * CHUNK_ROWS..i * CHUNK_ROWS + padded;
         let (t, s, c) = (&theta[col.clone()], &mut sin[col.clone()], &mut cos[col]);
-        if V::<S>::LANES == 1 {
+        if !fused || V::<S>::LANES == 1 {
             linalg::fast_sin_cos_slice(t, s, c);
         } else {
             linalg::fast_sin_cos_slice_fused(t, s, c);

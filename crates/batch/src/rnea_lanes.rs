@@ -175,7 +175,7 @@ impl WithSimd for RneaOp<'_> {
         // inside the dispatched target features: these loops vectorise at this width
         ws.prepare(robot, q, qd, qdd, rows, pad);
         let groups = pad / lane_count;
-        crate::lanes::sin_cos_soa::<S>(ws.n, pad, &ws.theta, &mut ws.sin, &mut ws.cos);
+        crate::lanes::sin_cos_soa::<S>(ws.n, pad, true, &ws.theta, &mut ws.sin, &mut ws.cos);
         let modified = robot.convention() == Convention::Modified;
         for g in 0..groups {
             if modified {
