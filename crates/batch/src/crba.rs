@@ -4,7 +4,7 @@
 
 use rnea_dynamics::{DynamicsWorkspace, Motors, crba};
 
-use crate::crba_lanes::{CrbaLanes, crba_lanes_cover};
+use crate::crba_lanes::{CrbaLanes, MassOut, crba_lanes_cover};
 use crate::drive::{RowCost, drive1};
 use crate::lanes::Lanes;
 use crate::model::check_len;
@@ -44,7 +44,9 @@ fn mass_matrix_with(m: &BatchModel, q: &[f64], mass: &mut [f64], motors: Motors)
             mass,
             n * n,
             || m.workspaces().lease(motors_variant(motors), || CrbaLanes::new(robot, motors)),
-            |ws, range, out| ws.run(robot, m.lanes(), &q[range.start * n..range.end * n], range.start, out),
+            |ws, range, out| {
+                ws.run(robot, m.lanes(), &q[range.start * n..range.end * n], range.start, MassOut::Rows(out))
+            },
         );
     }
     drive1(

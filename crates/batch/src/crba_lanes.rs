@@ -69,11 +69,13 @@ pub(crate) struct CrbaLanes {
     group_mass: Vec<f64>,
 }
 
-/// Where the kernel puts each lane group's M.
-enum MassOut<'a> {
-    /// The chunk's rows, row-major n × n matrices.
+/// Where [`CrbaLanes::run`] puts each lane group's M.
+pub(crate) enum MassOut<'a> {
+    /// The chunk's rows, row-major n × n matrices (rows × n²).
     Rows(&'a mut [f64]),
-    /// SoA form, n² × CHUNK_ROWS ([`CrbaLanes::run_soa`]).
+    /// SoA form: entry (r, c) at quantity r·n + c (both triangles), n² × CHUNK_ROWS, every
+    /// lane up to the lane padding computed (padded lanes at q = 0, a valid M): for the
+    /// CRBA + Cholesky kernel, which factors it in place.
     Soa(&'a mut [f64]),
 }
 
@@ -114,35 +116,9 @@ impl CrbaLanes {
         }
     }
 
-    /// M(q) (rows × n², row-major) of the chunk's `q` (rows × n, rows ≤ CHUNK_ROWS) into
-    /// `mass`, `first_row` its first row in the call.
+    /// M(q) of the chunk's `q` (rows × n, rows ≤ CHUNK_ROWS; `first_row` its first row in the
+    /// call) into `out`, each lane group's M copied out while it is in L1.
     pub(crate) fn run(
-        &mut self,
-        robot: &Robot,
-        lanes: Lanes,
-        q: &[f64],
-        first_row: usize,
-        mass: &mut [f64],
-    ) -> Result<(), crate::BatchError> {
-        self.kernel(robot, lanes, q, first_row, MassOut::Rows(mass))
-    }
-
-    /// M(q) of the chunk's `q` into `mass` in SoA form: entry (r, c) at quantity r·n + c
-    /// (both triangles), n² × CHUNK_ROWS, every lane up to the lane padding computed (padded
-    /// lanes at q = 0, a valid M). For the CRBA + Cholesky kernel, which factors it in place.
-    pub(crate) fn run_soa(
-        &mut self,
-        robot: &Robot,
-        lanes: Lanes,
-        q: &[f64],
-        first_row: usize,
-        mass: &mut [f64],
-    ) -> Result<(), crate::BatchError> {
-        self.kernel(robot, lanes, q, first_row, MassOut::Soa(mass))
-    }
-
-    /// The kernel, each lane group's M copied out to `out` while it is in L1.
-    fn kernel(
         &mut self,
         robot: &Robot,
         lanes: Lanes,

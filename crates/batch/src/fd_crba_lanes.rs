@@ -11,7 +11,7 @@ use pulp::{Simd, WithSimd};
 use rnea_dynamics::RneaOptions;
 
 use crate::BatchError;
-use crate::crba_lanes::{CrbaLanes, crba_lanes_cover};
+use crate::crba_lanes::{CrbaLanes, MassOut, crba_lanes_cover};
 use crate::drive::CHUNK_ROWS;
 use crate::lanes::{Lanes, V, check_states, dispatch, from_soa, lane_count, padded, to_soa};
 use crate::rnea_lanes::RneaLanes;
@@ -87,7 +87,7 @@ impl FdCrbaLanes {
         check_states(q, qd, tau, n, first_row)?;
         // M straight into l in SoA form (its padded lanes are M at q = 0, which factors
         // harmlessly)
-        self.crba.run_soa(robot, lanes, q, first_row, &mut self.l)?;
+        self.crba.run(robot, lanes, q, first_row, MassOut::Soa(&mut self.l))?;
         self.rnea.run(robot, lanes, q, Some(qd), None, first_row, &mut self.bias[..rows * n])?;
         // τ − τ′ in the scalar order, then into SoA
         for (b, &t) in self.bias[..rows * n].iter_mut().zip(tau) {
