@@ -32,6 +32,10 @@
 //! * 2: bad input (arguments, robot file, a result that overflows) or an I/O error: one
 //!   message on stderr, nothing on stdout, no file written.
 //!
+//! Interrupted (Ctrl-C, SIGTERM or SIGHUP), a command removes the output files it has not
+//! finished (their temporaries: a file it replaces is untouched), says so on stderr and exits
+//! with 1.
+//!
 //! # Output files
 //! Every file is written atomically (a temporary file in the same folder, renamed at the
 //! end), never through a symbolic link, never over the robot file the command reads, and never
@@ -71,6 +75,18 @@ fn main() -> ExitCode {
     std::panic::set_hook(Box::new(|info| {
         diag(&format!("error: internal error in serialink ({info}); please report it with the command line used"));
     }));
+    // Ctrl-C, SIGTERM, SIGHUP: remove the outputs still being written, then exit with 1 (no
+    // handler, e.g. where signals cannot be caught: the default action, the temporary stays)
+    let _ = ctrlc::try_set_handler(|| {
+        let removed = outfile::remove_unfinished();
+        // a progress bar may be on stderr's last line
+        let start = if std::io::IsTerminal::is_terminal(&std::io::stderr()) { "\n" } else { "" };
+        diag(&format!(
+            "{start}interrupted: {removed} unfinished output file{} removed",
+            if removed == 1 { "" } else { "s" }
+        ));
+        std::process::exit(1);
+    });
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {

@@ -4,7 +4,10 @@
 //! [`write_atomic_with`] or, for a file streamed while a computation runs, [`AtomicFile`]:
 //! the bytes go to a temporary file in the same folder, which is renamed over the target
 //! only once it is complete, so an interrupted run never leaves a half-written file where a
-//! good one was. Before a command computes anything it checks its outputs with
+//! good one was. The temporary files alive at any moment are listed ([`remove_unfinished`]),
+//! so that an interrupted run (Ctrl-C, SIGTERM, SIGHUP: `main`'s handler) removes them
+//! before it exits instead of leaving a hidden, possibly huge file behind. Before a command
+//! computes anything it checks its outputs with
 //! [`check_outputs`]: no output may be the robot file it reads, and no two outputs may share
 //! a path.
 //!
@@ -19,6 +22,7 @@ use std::fs::{File, OpenOptions};
 use std::io::{self, BufWriter, Write};
 use std::path::{Component, Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Mutex, MutexGuard};
 
 use crate::error::CliError;
 
@@ -138,6 +142,32 @@ pub fn check_outputs(input: Option<&Path>, outputs: &[(&'static str, &Path)]) ->
 /// A counter that makes temporary names unique within the process.
 static TEMP_COUNTER: AtomicUsize = AtomicUsize::new(0);
 
+/// The temporary files of the [`AtomicFile`]s not yet committed or dropped. A path is listed
+/// before its file is created and leaves the list only once the file is renamed or removed,
+/// both under this lock, so [`remove_unfinished`] never misses one nor races a rename.
+static UNFINISHED: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// The list of unfinished temporary files (a panic elsewhere while holding it leaves a list
+/// that is still valid).
+fn unfinished() -> MutexGuard<'static, Vec<PathBuf>> {
+    UNFINISHED.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+/// Removes the temporary file of every output still being written and returns how many
+/// there were; an output that is being renamed over its target finishes first. Called by
+/// the signal handler just before the process exits: the lock stays held, so no output is
+/// created or committed after this.
+pub fn remove_unfinished() -> usize {
+    let mut list = unfinished();
+    let n = list.len();
+    for temp in list.drain(..) {
+        let _ = std::fs::remove_file(temp);
+    }
+    // the process exits while holding the list: nothing can start writing again
+    std::mem::forget(list);
+    n
+}
+
 /// A file being written: bytes go to a temporary file next to the target, which
 /// [`commit`](Self::commit) renames over it. Dropped without a commit (an error, a
 /// computation that failed), the temporary file is removed and the target is untouched.
@@ -173,8 +203,13 @@ impl AtomicFile {
                 let (file, temp) = loop {
                     let k = TEMP_COUNTER.fetch_add(1, Ordering::Relaxed);
                     let temp = dir.join(format!(".{name}.{}-{k}.serialink-tmp", std::process::id()));
+                    // created and listed under the lock: an interrupt sees both or neither
+                    let mut list = unfinished();
                     match OpenOptions::new().write(true).create_new(true).open(&temp) {
-                        Ok(f) => break (f, temp),
+                        Ok(f) => {
+                            list.push(temp.clone());
+                            break (f, temp);
+                        }
                         Err(e) if e.kind() == io::ErrorKind::AlreadyExists && k < 1_000_000 => {}
                         Err(e) => return Err(err(e)),
                     }
@@ -208,7 +243,9 @@ impl AtomicFile {
         if let Ok(m) = std::fs::metadata(&target) {
             let _ = file.set_permissions(m.permissions());
         }
+        let mut list = unfinished();
         std::fs::rename(&temp, &target).map_err(|e| self.error(&e))?;
+        list.retain(|p| *p != temp);
         self.temp = None;
         Ok(())
     }
@@ -217,7 +254,9 @@ impl AtomicFile {
 impl Drop for AtomicFile {
     fn drop(&mut self) {
         if let Some(temp) = self.temp.take() {
-            let _ = std::fs::remove_file(temp);
+            let mut list = unfinished();
+            let _ = std::fs::remove_file(&temp);
+            list.retain(|p| *p != temp);
         }
     }
 }

@@ -138,3 +138,65 @@ fn demo_writes_only_into_a_new_empty_or_earlier_demo_folder() {
     assert!(user.join("ik_R.svg").exists() && user.join("pendulum1.csv").exists());
     assert!(entries(&user).iter().all(|e| !e.contains("serialink-tmp")), "{:?}", entries(&user));
 }
+
+/// The name of the first file in `dir` that ends in `.serialink-tmp` and holds at least
+/// `bytes` bytes.
+fn temporary_of_size(dir: &Path, bytes: u64) -> Option<String> {
+    std::fs::read_dir(dir).ok()?.flatten().find_map(|e| {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let len = e.metadata().ok()?.len();
+        (name.ends_with(".serialink-tmp") && len >= bytes).then_some(name)
+    })
+}
+
+#[cfg(unix)]
+#[test]
+fn an_interrupted_run_removes_its_unfinished_output_and_keeps_the_old_one() {
+    // INT on a new output, TERM and HUP on one that replaces a file
+    for (signal, earlier) in [("INT", None), ("TERM", Some("keep me")), ("HUP", Some("keep me too"))] {
+        let dir = fresh_dir(&format!("interrupt_{signal}"));
+        let out = dir.join("big.csv");
+        if let Some(text) = earlier {
+            std::fs::write(&out, text).unwrap();
+        }
+        // 10^9 states: minutes of output, stopped after the first megabyte
+        let args = ["sample", "puma560", "--n", "1000000000", "--seed", "1", "--compute", "tau,M", "--output", s(&out)];
+        let mut child = Command::new(BIN)
+            .args(args)
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let start = Instant::now();
+        while temporary_of_size(&dir, 1 << 20).is_none() {
+            assert!(start.elapsed() < Duration::from_secs(60), "{signal}: no growing temporary file in {dir:?}");
+            assert!(child.try_wait().unwrap().is_none(), "{signal}: the run ended before it was interrupted");
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        let sent = Command::new("kill").args([format!("-{signal}"), child.id().to_string()]).status().unwrap();
+        assert!(sent.success());
+        let start = Instant::now();
+        let status = loop {
+            if let Some(status) = child.try_wait().unwrap() {
+                break status;
+            }
+            if start.elapsed() > Duration::from_secs(30) {
+                let _ = child.kill();
+                panic!("{signal}: still running 30 s after the signal");
+            }
+            std::thread::sleep(Duration::from_millis(5));
+        };
+        let mut err = String::new();
+        std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).unwrap();
+        assert_eq!(status.code(), Some(1), "{signal}: {status:?}, stderr: {err}");
+        assert!(err.contains("interrupted") && err.contains("1 unfinished output file removed"), "{signal}: {err}");
+        match earlier {
+            None => assert!(entries(&dir).is_empty(), "{signal}: {:?}", entries(&dir)),
+            Some(text) => {
+                assert_eq!(entries(&dir), ["big.csv"], "{signal}: the temporary file is gone");
+                assert_eq!(std::fs::read_to_string(&out).unwrap(), text, "{signal}: the file it replaces is untouched");
+            }
+        }
+    }
+}
