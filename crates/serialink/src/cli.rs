@@ -68,9 +68,10 @@ pub struct BatchArgs {
     #[command(flatten)]
     pub robot: RobotArgs,
     /// The states: a .csv with a header naming the columns q1..qn and, as needed, qd1..qdn,
-    /// qdd1..qddn, tau_in1..tau_inn; or a .npy 2-D float64 array whose columns are q, then
-    /// optionally qd, qdd, tau_in (n, 2n or 3n columns; from 4n on the first 4n are q, qd,
-    /// qdd, tau_in and the rest is ignored, as in a table `sample` or `batch` wrote).
+    /// qdd1..qddn, tau_in1..tau_inn; or a .npy 2-D array (float64, float32 or integers, C or
+    /// Fortran order, either byte order) whose columns are q, then optionally qd, qdd, tau_in
+    /// (n, 2n or 3n columns; from 4n on the first 4n are q, qd, qdd, tau_in and the rest is
+    /// ignored, as in a table `sample` or `batch` wrote).
     #[arg(long, value_name = "FILE")]
     pub input: String,
     #[arg(long, value_name = "KEYS", help = COMPUTE_HELP)]

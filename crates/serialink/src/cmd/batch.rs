@@ -22,8 +22,57 @@ fn input_error(path: &Path, reason: impl Into<String>) -> CliError {
 enum Rows {
     /// CSV: the data lines and, per state block, the column index of each joint.
     Csv { lines: std::io::Lines<BufReader<File>>, columns: [Option<Vec<usize>>; 4], line: usize, width: usize },
-    /// `.npy`: the values, row-major, `width` per row.
-    Npy { values: npyz::NpyReader<f64, BufReader<File>>, width: usize },
+    /// `.npy`: in C order one stream of `width` values a row (the first `row.len()` kept), in
+    /// Fortran order one stream per column kept; `left` rows still to read.
+    Npy { streams: Vec<Values>, width: usize, fortran: bool, row: Vec<f64>, left: u64 },
+}
+
+/// Values of a `.npy` file as f64, one after another in file order, each an error message
+/// when it cannot be read or is no float64.
+type Values = Box<dyn Iterator<Item = Result<f64, String>>>;
+
+/// `v` if it is exactly a float64 (an integer of magnitude at most 2^53).
+fn exact<T: Copy + std::fmt::Display + TryInto<i128>>(v: T) -> Result<f64, String> {
+    match v.try_into() {
+        Ok(i) if i.unsigned_abs() <= 1 << 53 => Ok(i as f64),
+        _ => Err(format!("is {v}, beyond the integers a float64 holds exactly (2^53)")),
+    }
+}
+
+/// The values of the `.npy` file `path` from the flat index `start` on, converted to f64:
+/// float64 and float32 as they are, integers of up to 64 bits when exact, either byte order.
+fn npy_values(path: &Path, start: u64) -> Result<Values, CliError> {
+    use npyz::{DType, TypeChar};
+    let io = |e: std::io::Error| input_error(path, format!("cannot be read ({e})"));
+    let npy = npyz::NpyFile::new(BufReader::new(File::open(path).map_err(io)?))
+        .map_err(|e| input_error(path, format!("is not a .npy file ({e})")))?;
+    let ts = match npy.dtype() {
+        DType::Plain(ts) => ts,
+        _ => return Err(input_error(path, "holds a structured or nested dtype; a plain number array is required")),
+    };
+    let read_err = |e: std::io::Error| format!("cannot be read ({e})");
+    macro_rules! stream {
+        ($t:ty, $to_f64:expr) => {{
+            let mut r = npy.data::<$t>().map_err(|e| input_error(path, e.to_string()))?;
+            r.seek_to(start).map_err(io)?;
+            Box::new(r.map(move |v| v.map_err(read_err).and_then($to_f64))) as Values
+        }};
+    }
+    Ok(match (ts.type_char(), ts.size_field()) {
+        (TypeChar::Float, 8) => stream!(f64, Ok),
+        (TypeChar::Float, 4) => stream!(f32, |v| Ok(f64::from(v))),
+        (TypeChar::Int, 1) => stream!(i8, |v| Ok(f64::from(v))),
+        (TypeChar::Int, 2) => stream!(i16, |v| Ok(f64::from(v))),
+        (TypeChar::Int, 4) => stream!(i32, |v| Ok(f64::from(v))),
+        (TypeChar::Int, 8) => stream!(i64, exact),
+        (TypeChar::Uint, 1) => stream!(u8, |v| Ok(f64::from(v))),
+        (TypeChar::Uint, 2) => stream!(u16, |v| Ok(f64::from(v))),
+        (TypeChar::Uint, 4) => stream!(u32, |v| Ok(f64::from(v))),
+        (TypeChar::Uint, 8) => stream!(u64, exact),
+        _ => {
+            return Err(input_error(path, format!("holds `{ts}` values; float64, float32 or integer arrays are read")));
+        }
+    })
 }
 
 /// Opens the input and finds its state blocks. Returns the rows, the blocks present and the
@@ -43,6 +92,8 @@ fn open(path: &Path, format: Format, n: usize) -> Result<(Rows, [bool; 4], u64),
                     rows += 1;
                 }
             }
+            // a spreadsheet's UTF-8 export may start with a byte-order mark
+            let header = header.strip_prefix('\u{feff}').unwrap_or(&header);
             let names: Vec<&str> = header.trim().split(',').map(str::trim).collect();
             let mut columns: [Option<Vec<usize>>; 4] = Default::default();
             for (b, block) in STATE_BLOCKS.iter().enumerate() {
@@ -70,9 +121,7 @@ fn open(path: &Path, format: Format, n: usize) -> Result<(Rows, [bool; 4], u64),
             let npy = npyz::NpyFile::new(BufReader::new(file))
                 .map_err(|e| input_error(path, format!("is not a .npy file ({e})")))?;
             let shape = npy.shape().to_vec();
-            if npy.order() != npyz::Order::C {
-                return Err(input_error(path, "is in Fortran order; write it in C order (numpy's default)"));
-            }
+            let fortran = npy.order() == npyz::Order::Fortran;
             let [rows, width] = shape[..] else {
                 return Err(input_error(
                     path,
@@ -98,8 +147,15 @@ fn open(path: &Path, format: Format, n: usize) -> Result<(Rows, [bool; 4], u64),
                     ));
                 }
             };
-            let values = npy.data::<f64>().map_err(|e| input_error(path, format!("is not float64 ({e})")))?;
-            Ok((Rows::Npy { values, width: width as usize }, blocks, rows))
+            let used = n * blocks.iter().filter(|&&b| b).count();
+            // Fortran order stores column after column: one stream per column read (at most
+            // 4n: the columns past the state blocks are ignored), each from its column's start
+            let streams = if fortran {
+                (0..used as u64).map(|c| npy_values(path, c * rows)).collect::<Result<Vec<_>, _>>()?
+            } else {
+                vec![npy_values(path, 0)?]
+            };
+            Ok((Rows::Npy { streams, width: w, fortran, row: vec![0.0; used], left: rows }, blocks, rows))
         }
     }
 }
@@ -182,20 +238,30 @@ fn fill(
                     }
                 }
             }
-            Rows::Npy { values, width } => {
-                let mut vals = Vec::with_capacity(*width);
-                for _ in 0..*width {
-                    match values.next() {
-                        Some(v) => vals.push(v.map_err(|e| input_error(path, format!("cannot be read ({e})")))?),
-                        None if vals.is_empty() => return Ok(()),
-                        None => return Err(input_error(path, "ends inside a row")),
+            Rows::Npy { streams, width, fortran, row, left } => {
+                if *left == 0 {
+                    return Ok(());
+                }
+                let at = |c: usize, e: String| input_error(path, format!("row {}: column {} {e}", *row_no + 1, c + 1));
+                let ended = || input_error(path, "ends before its last row");
+                if *fortran {
+                    for (c, (stream, v)) in streams.iter_mut().zip(row.iter_mut()).enumerate() {
+                        *v = stream.next().ok_or_else(ended)?.map_err(|e| at(c, e))?;
+                    }
+                } else {
+                    for c in 0..*width {
+                        let v = streams[0].next().ok_or_else(ended)?.map_err(|e| at(c, e))?;
+                        if let Some(slot) = row.get_mut(c) {
+                            *slot = v;
+                        }
                     }
                 }
+                *left -= 1;
                 let Some(r) = chunk.push() else { return Ok(()) };
                 let slots = [r.q, r.qd, r.qdd, r.tau];
                 for (b, slot) in slots.into_iter().enumerate() {
                     if blocks[b] {
-                        slot.copy_from_slice(&vals[b * n..(b + 1) * n]);
+                        slot.copy_from_slice(&row[b * n..(b + 1) * n]);
                     }
                 }
             }

@@ -155,3 +155,108 @@ fn bad_tables_are_user_errors_naming_the_row() {
     assert!(!out.exists());
     assert_eq!(entries(&dir), ["in.csv"], "no temporary file left behind");
 }
+
+/// A `.npy` file (format 1.0) by hand, as NumPy writes it: `descr` such as `<f8`, the layout,
+/// the shape and the data bytes in file order.
+fn npy_bytes(descr: &str, fortran: bool, shape: [usize; 2], data: &[u8]) -> Vec<u8> {
+    let py = if fortran { "True" } else { "False" };
+    let mut header = format!("{{'descr': '{descr}', 'fortran_order': {py}, 'shape': ({}, {}), }}", shape[0], shape[1]);
+    // magic (6) + version (2) + length (2) + header, a multiple of 64 ending in a newline
+    while (10 + header.len() + 1) % 64 != 0 {
+        header.push(' ');
+    }
+    header.push('\n');
+    let mut out = b"\x93NUMPY\x01\x00".to_vec();
+    out.extend_from_slice(&(header.len() as u16).to_le_bytes());
+    out.extend_from_slice(header.as_bytes());
+    out.extend_from_slice(data);
+    out
+}
+
+/// `rows` (row-major, `cols` a row) in file order for a C or Fortran layout, each value as
+/// `bytes` makes it.
+fn layout<T: Copy>(rows: &[T], cols: usize, fortran: bool, bytes: impl Fn(T) -> Vec<u8>) -> Vec<u8> {
+    let n = rows.len() / cols;
+    let order: Vec<usize> = if fortran {
+        (0..cols).flat_map(|c| (0..n).map(move |r| r * cols + c)).collect()
+    } else {
+        (0..rows.len()).collect()
+    };
+    order.into_iter().flat_map(|i| bytes(rows[i])).collect()
+}
+
+#[test]
+fn npy_inputs_of_either_layout_byte_order_and_number_type_give_the_same_table() {
+    let dir = fresh_dir("batch_npy_kinds");
+    let csv = dir.join("s.csv");
+    // q, qd, qdd, tau_in of 37 states of a 3-joint arm: 12 columns
+    ok(&["sample", "planar3", "--n", "37", "--seed", "4", "--compute", "tau,qdd", "--output", s(&csv)]);
+    let (header, states) = read_csv(&csv);
+    assert_eq!(header.len(), 12 + 6, "q, qd, qdd, tau_in, tau, qdd_fd");
+    let flat: Vec<f64> = states.iter().flat_map(|r| r[..12].to_vec()).collect();
+    let want_out = dir.join("want.csv");
+    ok(&["batch", "planar3", "--input", s(&csv), "--compute", "tau,T", "--output", s(&want_out)]);
+    let (_, want) = read_csv(&want_out);
+    let batch_npy = |name: &str, bytes: Vec<u8>, compute: &str| {
+        let input = dir.join(name);
+        std::fs::write(&input, bytes).unwrap();
+        let out = dir.join(format!("out-{name}"));
+        ok(&["batch", "planar3", "--input", s(&input), "--compute", compute, "--output", s(&out)]);
+        read_npy(&out)
+    };
+    for fortran in [false, true] {
+        for (descr, bytes) in [("<f8", f64::to_le_bytes as fn(f64) -> [u8; 8]), (">f8", f64::to_be_bytes)] {
+            let data = layout(&flat, 12, fortran, |v| bytes(v).to_vec());
+            let (shape, got) = batch_npy(
+                &format!("{descr}-{fortran}.npy").replace(['<', '>'], "_"),
+                npy_bytes(descr, fortran, [37, 12], &data),
+                "tau,T",
+            );
+            assert_eq!(shape, [37, 12 + 3 + 16], "{descr} fortran={fortran}");
+            assert_eq!(got, want.concat(), "{descr} fortran={fortran}: the CSV's table");
+        }
+        // float32: the states as float32 rounds them, read exactly
+        let data = layout(&flat, 12, fortran, |v| (v as f32).to_le_bytes().to_vec());
+        let (_, got) = batch_npy(&format!("f4-{fortran}.npy"), npy_bytes("<f4", fortran, [37, 12], &data), "tau,T");
+        let rounded: Vec<f64> = flat.iter().map(|&v| f64::from(v as f32)).collect();
+        for (r, row) in got.chunks(31).enumerate() {
+            assert_eq!(row[..12], rounded[r * 12..(r + 1) * 12], "float32 row {r}, fortran={fortran}");
+        }
+        // integers (q only): as the same numbers in a CSV
+        let ints: Vec<i16> = (0..37 * 3).map(|k| (k % 7) as i16 - 3).collect();
+        let data = layout(&ints, 3, fortran, |v| v.to_le_bytes().to_vec());
+        let (_, got) = batch_npy(&format!("i2-{fortran}.npy"), npy_bytes("<i2", fortran, [37, 3], &data), "T");
+        let int_csv = dir.join("ints.csv");
+        let text: String = ints.chunks(3).map(|r| format!("{},{},{}\n", r[0], r[1], r[2])).collect::<String>();
+        std::fs::write(&int_csv, format!("q1,q2,q3\n{text}")).unwrap();
+        let int_out = dir.join("ints-out.csv");
+        ok(&["batch", "planar3", "--input", s(&int_csv), "--compute", "T", "--output", s(&int_out)]);
+        assert_eq!(got, read_csv(&int_out).1.concat(), "int16, fortran={fortran}");
+    }
+    // a 64-bit integer past 2^53 is not exactly a float64; booleans are no numbers
+    let big =
+        npy_bytes("<u8", false, [1, 3], &[0u64, 1 << 60, 2].iter().flat_map(|v| v.to_le_bytes()).collect::<Vec<_>>());
+    let input = dir.join("big.npy");
+    std::fs::write(&input, big).unwrap();
+    let out = dir.join("bad.npy");
+    user_error(
+        &["batch", "planar3", "--input", s(&input), "--compute", "T", "--output", s(&out)],
+        &["row 1", "column 2", "2^53"],
+    );
+    std::fs::write(&input, npy_bytes("|b1", false, [1, 3], &[0, 1, 0])).unwrap();
+    user_error(&["batch", "planar3", "--input", s(&input), "--compute", "T", "--output", s(&out)], &["|b1", "float32"]);
+    assert!(!out.exists());
+}
+
+#[test]
+fn a_csv_that_starts_with_a_byte_order_mark_reads_as_without() {
+    let dir = fresh_dir("batch_bom");
+    let plain = dir.join("plain.csv");
+    let bom = dir.join("bom.csv");
+    std::fs::write(&plain, "q1,q2,q3\n0.1,0.2,0.3\n-1,2,0.5\n").unwrap();
+    std::fs::write(&bom, "\u{feff}q1,q2,q3\n0.1,0.2,0.3\n-1,2,0.5\n").unwrap();
+    let (a, b) = (dir.join("a.csv"), dir.join("b.csv"));
+    ok(&["batch", "planar3", "--input", s(&plain), "--compute", "T", "--output", s(&a)]);
+    ok(&["batch", "planar3", "--input", s(&bom), "--compute", "T", "--output", s(&b)]);
+    assert_eq!(std::fs::read_to_string(&a).unwrap(), std::fs::read_to_string(&b).unwrap());
+}
