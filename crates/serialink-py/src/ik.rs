@@ -8,6 +8,7 @@ use pyo3::types::PyTuple;
 use crate::arrays::{Input, Lead, lead_of, output, output_bool, output_scalar};
 use crate::dispatch::Model;
 use crate::error::value_error;
+use crate::threads::on_pool;
 
 /// The options of a preset name.
 pub(crate) fn preset_options(preset: &str) -> PyResult<IkOptions> {
@@ -64,7 +65,7 @@ pub(crate) fn solve<'py>(
     let mut error = vec![0.0; rows];
     let t = targets.values();
     let batched = matches!(lead, Lead::Many(_));
-    py.detach(|| model.ik(&opts, t, q0_values, shared_start, &mut q, &mut converged, &mut error, batched))
+    py.detach(|| on_pool(|| model.ik(&opts, t, q0_values, shared_start, &mut q, &mut converged, &mut error, batched)))
         .map_err(value_error)?;
     let q = output(py, q, lead, &[n])?;
     let converged = output_bool(py, converged, lead)?;

@@ -27,6 +27,7 @@ mod ik;
 mod kernels;
 mod robot;
 mod simulate;
+mod threads;
 mod timing;
 
 use pyo3::prelude::*;
@@ -44,6 +45,8 @@ fn _serialink(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<robot::PyRobot>()?;
     m.add("ModelError", m.py().get_type::<error::ModelError>())?;
     m.add_function(wrap_pyfunction!(builtin_names, m)?)?;
+    m.add_function(wrap_pyfunction!(threads::set_num_threads, m)?)?;
+    m.add_function(wrap_pyfunction!(threads::num_threads, m)?)?;
     m.add_function(wrap_pyfunction!(timing::_time_batch_rnea, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

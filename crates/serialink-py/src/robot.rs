@@ -12,6 +12,7 @@ use crate::arrays::{Input, common_lead, out_array, output};
 use crate::dispatch::{Model, zeroed};
 use crate::error::{model_error, value_error};
 use crate::kernels::{Quantity, options};
+use crate::threads::on_pool;
 use crate::{derivatives, ik, simulate};
 
 /// A serial robot arm: a Denavit–Hartenberg table with link inertias, drives (rotors, gear
@@ -82,14 +83,16 @@ impl PyRobot {
             // borrowed while the inputs are: an `out` that overlaps one of them is refused
             let mut array = out_array(obj, &lead.shape(&trailing))?;
             let dst = array.as_slice_mut().map_err(|e| value_error(format!("out: {e}")))?;
-            py.detach(|| model.eval(quantity, &slices, lead, dst)).map_err(value_error)?;
+            py.detach(|| on_pool(|| model.eval(quantity, &slices, lead, dst))).map_err(value_error)?;
             return Ok(obj.clone());
         }
         let len = lead.rows().checked_mul(quantity.width(n)).ok_or_else(|| value_error("too many states"))?;
         let result = py
             .detach(|| {
-                let mut result = zeroed(len);
-                model.eval(quantity, &slices, lead, &mut result).map(|()| result)
+                on_pool(|| {
+                    let mut result = zeroed(len);
+                    model.eval(quantity, &slices, lead, &mut result).map(|()| result)
+                })
             })
             .map_err(value_error)?;
         output(py, result, lead, &trailing)

@@ -14,6 +14,7 @@ use crate::dispatch::zeroed;
 use crate::error::value_error;
 use crate::kernels::options;
 use crate::robot::PyRobot;
+use crate::threads::on_pool;
 
 /// Seconds of each of `repeats` calls of `batch::rnea_with` on (q, qd, qdd), each (N, n)
 /// float64 C-contiguous, with the GIL released; `fresh`: each call into a new output buffer.
@@ -43,19 +44,21 @@ pub(crate) fn _time_batch_rnea<'py>(
     std::hint::black_box(&mut tau);
     let opts = options(rigid);
     py.detach(|| {
-        (0..repeats)
-            .map(|_| {
-                let t = Instant::now();
-                if fresh {
-                    let mut tau = zeroed(rows * n);
-                    batch::rnea_with(model.batch(), q, qd, qdd, &mut tau, opts).map_err(|e| e.to_string())?;
-                    drop(std::hint::black_box(tau));
-                } else {
-                    batch::rnea_with(model.batch(), q, qd, qdd, &mut tau, opts).map_err(|e| e.to_string())?;
-                }
-                Ok(t.elapsed().as_secs_f64())
-            })
-            .collect::<Result<Vec<f64>, String>>()
+        on_pool(|| {
+            (0..repeats)
+                .map(|_| {
+                    let t = Instant::now();
+                    if fresh {
+                        let mut tau = zeroed(rows * n);
+                        batch::rnea_with(model.batch(), q, qd, qdd, &mut tau, opts).map_err(|e| e.to_string())?;
+                        drop(std::hint::black_box(tau));
+                    } else {
+                        batch::rnea_with(model.batch(), q, qd, qdd, &mut tau, opts).map_err(|e| e.to_string())?;
+                    }
+                    Ok(t.elapsed().as_secs_f64())
+                })
+                .collect::<Result<Vec<f64>, String>>()
+        })
     })
     .map_err(value_error)
 }

@@ -3,6 +3,7 @@
 import copy
 import pathlib
 import pickle
+import sys
 import threading
 import time
 
@@ -344,3 +345,45 @@ def test_batches_release_the_gil(puma):
     # with the GIL held during the call the main thread could not tick inside it at all
     assert end - start > 0.02
     assert len(inside) > 100, f"{len(inside)} ticks in {end - start:.3f} s"
+
+
+def _pool_threads():
+    """The names of this process's threads that serialink's own pool started (Linux)."""
+    names = []
+    for task in pathlib.Path("/proc/self/task").iterdir():
+        try:
+            names.append((task / "comm").read_text().strip())
+        except OSError:  # pragma: no cover - a thread that just ended
+            pass
+    return [n for n in names if n.startswith("serialink-")]
+
+
+def test_the_number_of_threads_is_settable(puma):
+    q, qd, qdd = states(puma, 5000)
+    default = sl.num_threads()
+    assert default >= 1
+    want = puma.rnea(q, qd, qdd), puma.mass_matrix(q), puma.fk(q)
+    want_ik = puma.ik(want[2][:50])
+    try:
+        for k in (1, 3):
+            sl.set_num_threads(k)
+            assert sl.num_threads() == k
+            got = puma.rnea(q, qd, qdd), puma.mass_matrix(q), puma.fk(q)
+            for g, w in zip(got, want):
+                np.testing.assert_array_equal(g, w)
+            if sys.platform.startswith("linux"):
+                assert len(_pool_threads()) >= k
+        # IK and the out= form run on the pool too
+        sl.set_num_threads(2)
+        out = np.empty((5000, 6))
+        assert puma.rnea(q, qd, qdd, out=out) is out
+        np.testing.assert_array_equal(out, want[0])
+        for g, w in zip(puma.ik(want[2][:50]), want_ik):
+            np.testing.assert_array_equal(g, w)
+        for bad in (0, -2):
+            with pytest.raises(ValueError, match="≥ 1"):
+                sl.set_num_threads(bad)
+        assert sl.num_threads() == 2, "a refused size keeps the pool"
+    finally:
+        sl.set_num_threads(None)
+    assert sl.num_threads() == default

@@ -103,3 +103,17 @@ def test_a_robot_travels_as_text():
     q = np.random.default_rng(1).uniform(-1, 1, (10, 6))
     back = ray.get(ray.put(robot))
     np.testing.assert_array_equal(back.fk(q), robot.fk(q))
+
+
+def test_a_task_runs_on_the_cpus_it_reserved(panda_states):
+    # a Ray worker would otherwise start one thread per core of the node for every task
+    assert ray.get(slr._threads_of_a_task.remote()) == 1
+    assert ray.get(slr._threads_of_a_task.options(num_cpus=2).remote()) == 2
+    robot, states = panda_states
+    want = single_process(robot, states)
+    got = slr.map_batches(robot, states, compute=["tau", "T"], chunk=2000, num_cpus=2)
+    for k in ("tau", "T"):
+        np.testing.assert_array_equal(got[k], want[k], err_msg=k)
+    for bad in (0, 1.5, True):
+        with pytest.raises(ValueError, match="num_cpus"):
+            slr.map_batches(robot, states, compute=["tau"], num_cpus=bad)

@@ -11,8 +11,12 @@ kernels with the GIL released. Bad input raises ``ValueError`` (``TypeError`` fo
 non-numeric dtype) with the Rust message; robot files that cannot be read raise
 ``serialink.ModelError``, a ``ValueError``. ``serialink.ray`` spreads a batch over a Ray
 cluster (needs ``ray``); ``python -m serialink`` runs the command line's demo.
+
+Batches run on one thread per core (or ``RAYON_NUM_THREADS``); ``set_num_threads(k)`` gives
+them k threads of their own (``None``: back to the default), ``num_threads()`` says how many
+they use now.
 """
 
-from ._serialink import ModelError, Robot, __version__, builtin_names
+from ._serialink import ModelError, Robot, __version__, builtin_names, num_threads, set_num_threads
 
-__all__ = ["ModelError", "Robot", "__version__", "builtin_names"]
+__all__ = ["ModelError", "Robot", "__version__", "builtin_names", "num_threads", "set_num_threads"]

@@ -18,6 +18,13 @@ class ModelError(ValueError):
 def builtin_names() -> list[str]:
     """The names Robot.load accepts without a file."""
 
+def set_num_threads(n: Optional[int]) -> None:
+    """Sets the number of threads batch calls run on: n >= 1, or None for one per core (or
+    RAYON_NUM_THREADS). Calls already running finish on the threads they started with."""
+
+def num_threads() -> int:
+    """The number of threads a batch call runs on now."""
+
 def _time_batch_rnea(
     robot: Robot,
     q: ArrayLike,

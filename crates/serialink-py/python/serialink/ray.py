@@ -12,7 +12,7 @@ Needs ``ray`` (and ``pyarrow`` for Parquet): ``pip install "serialink[ray]"``. I
 
 The states are cut into chunks of ``chunk`` rows; each chunk is one Ray task that rebuilds the
 robot from its TOML text (a robot crosses process boundaries as text) and runs the batch
-kernels on it. The input arrays go into Ray's object store once and every task reads its rows
+kernels on it, on as many threads as the task reserved CPUs (``num_cpus``, default 1). The input arrays go into Ray's object store once and every task reads its rows
 from there without a copy. Results come back in row order, or are written as a Parquet
 dataset (one file per chunk, ``part-00000.parquet`` …) that Ray Data, Dask, Spark and pyarrow
 read back (``read_parquet`` restores the shapes). A bad row fails the call with a
@@ -33,7 +33,7 @@ try:
 except ImportError as e:  # pragma: no cover - exercised only without ray
     raise ImportError("serialink.ray needs Ray: pip install ray (or pip install 'serialink[ray]')") from e
 
-from ._serialink import Robot
+from ._serialink import Robot, num_threads, set_num_threads
 
 #: Input keys (N, n) arrays may have.
 INPUTS = ("q", "qd", "qdd", "tau_in")
@@ -148,8 +148,27 @@ def read_parquet(path: Union[str, os.PathLike]) -> Dict[str, np.ndarray]:
     return _from_table(pa.concat_tables(tables))
 
 
+def _use_assigned_cpus() -> int:
+    """Runs this worker's batch calls on as many threads as the task was granted CPUs (at
+    least one), not one per core of the node: Ray runs a task per CPU side by side, and each
+    on every core would oversubscribe the node. Returns the thread count."""
+    cpus = ray.get_runtime_context().get_assigned_resources().get("CPU", 1.0)
+    k = max(1, int(cpus))
+    if num_threads() != k:
+        set_num_threads(k)
+    return k
+
+
+@ray.remote
+def _threads_of_a_task() -> int:
+    """The threads a task's batch calls run on (tests)."""
+    _use_assigned_cpus()
+    return num_threads()
+
+
 @ray.remote
 def _run_chunk(text, refs, start, stop, compute, keep, out_file):
+    _use_assigned_cpus()
     robot = _robot(text)
     # refs nested in a dict are not resolved by Ray: get them here (zero-copy, read-only)
     states = {k: ray.get(v)[start:stop] for k, v in refs.items()}
@@ -171,6 +190,7 @@ def _run_chunk(text, refs, start, stop, compute, keep, out_file):
 def _run_file(text, in_file, offset, compute, keep, out_file):
     import pyarrow.parquet as pq
 
+    _use_assigned_cpus()
     robot = _robot(text)
     states = _from_table(pq.read_table(in_file))
     try:
@@ -218,6 +238,7 @@ def map_batches(
     chunk: int = 4096,
     address: Optional[str] = None,
     output: Union[str, os.PathLike, None] = None,
+    num_cpus: int = 1,
 ) -> Union[Dict[str, np.ndarray], pathlib.Path]:
     """Computes ``compute`` for every state on a Ray cluster.
 
@@ -226,7 +247,9 @@ def map_batches(
     float64, as ``map_batches`` writes them; one task per file). ``compute``: names of
     ``QUANTITIES`` (``tau``, ``tau_rigid``, ``M``, ``M_diag``, ``g``, ``bias``, ``qdd_fd``,
     ``T``, ``J``). ``chunk``: rows per task. ``address``: the cluster to join when Ray is not
-    initialised yet (``None``: a local one, or ``RAY_ADDRESS``).
+    initialised yet (``None``: a local one, or ``RAY_ADDRESS``). ``num_cpus``: the CPUs each
+    task reserves and the threads its batch calls run on (default 1: Ray runs one task per
+    CPU, each on one thread, so a node is never oversubscribed).
 
     Returns a dict of arrays (N, …) in row order, or, with ``output`` (a folder that must not
     exist or be empty), writes the inputs and results there as a Parquet dataset and returns
@@ -236,6 +259,8 @@ def map_batches(
         raise TypeError("robot: expected a serialink.Robot")
     if not (isinstance(chunk, int) and chunk >= 1):
         raise ValueError(f"chunk: expected an integer ≥ 1, got {chunk!r}")
+    if not (isinstance(num_cpus, int) and not isinstance(num_cpus, bool) and num_cpus >= 1):
+        raise ValueError(f"num_cpus: expected an integer ≥ 1, got {num_cpus!r}")
     out_dir = None
     if output is not None:
         out_dir = pathlib.Path(output)
@@ -261,7 +286,7 @@ def map_batches(
             offsets.append(total)
             total += pq.ParquetFile(f).metadata.num_rows
         refs = [
-            _run_file.remote(text, str(f), off, compute, keep, None if out_dir is None else str(out_dir / f"part-{i:05d}.parquet"))
+            _run_file.options(num_cpus=num_cpus).remote(text, str(f), off, compute, keep, None if out_dir is None else str(out_dir / f"part-{i:05d}.parquet"))
             for i, (f, off) in enumerate(zip(files, offsets))
         ]
     else:
@@ -285,7 +310,7 @@ def map_batches(
         put = {k: ray.put(v) for k, v in arrays.items()}
         bounds = [(s, min(s + chunk, total)) for s in range(0, total, chunk)]
         refs = [
-            _run_chunk.remote(text, put, s, e, compute, keep, None if out_dir is None else str(out_dir / f"part-{i:05d}.parquet"))
+            _run_chunk.options(num_cpus=num_cpus).remote(text, put, s, e, compute, keep, None if out_dir is None else str(out_dir / f"part-{i:05d}.parquet"))
             for i, (s, e) in enumerate(bounds)
         ]
 

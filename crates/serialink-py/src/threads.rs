@@ -1,0 +1,54 @@
+//! The threads the batch kernels run on: rayon's global pool (one thread per core, or
+//! `RAYON_NUM_THREADS`) until [`set_num_threads`] gives serialink a pool of its own size, e.g.
+//! the CPUs a Ray task or a job scheduler granted the process.
+
+use std::sync::{Arc, PoisonError, RwLock};
+
+use pyo3::prelude::*;
+
+use crate::error::value_error;
+
+/// serialink's own pool, when `set_num_threads` chose a size.
+static POOL: RwLock<Option<Arc<rayon::ThreadPool>>> = RwLock::new(None);
+
+fn own_pool() -> Option<Arc<rayon::ThreadPool>> {
+    POOL.read().unwrap_or_else(PoisonError::into_inner).clone()
+}
+
+/// `f` on serialink's pool when one is set (the caller waits), else on the caller's thread,
+/// whose parallel work goes to rayon's global pool.
+pub(crate) fn on_pool<T: Send>(f: impl FnOnce() -> T + Send) -> T {
+    match own_pool() {
+        Some(pool) => pool.install(f),
+        None => f(),
+    }
+}
+
+/// Sets the number of threads the batch calls of this process run on: ``n`` ≥ 1, or ``None``
+/// for the default, one per core (or ``RAYON_NUM_THREADS``). Calls already running finish on
+/// the threads they started with.
+#[pyfunction]
+#[pyo3(signature = (n))]
+pub(crate) fn set_num_threads(n: Option<i64>) -> PyResult<()> {
+    let pool = match n {
+        None => None,
+        Some(k) if k >= 1 => {
+            let k = usize::try_from(k).map_err(|_| value_error(format!("n: {k} threads is too many")))?;
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(k)
+                .thread_name(|i| format!("serialink-{i}"))
+                .build()
+                .map_err(|e| value_error(format!("n: cannot start {k} threads ({e})")))?;
+            Some(Arc::new(pool))
+        }
+        Some(k) => return Err(value_error(format!("n: expected a number of threads ≥ 1 or None, got {k}"))),
+    };
+    *POOL.write().unwrap_or_else(PoisonError::into_inner) = pool;
+    Ok(())
+}
+
+/// The number of threads a batch call runs on now (see ``set_num_threads``).
+#[pyfunction]
+pub(crate) fn num_threads() -> usize {
+    own_pool().map_or_else(rayon::current_num_threads, |p| p.current_num_threads())
+}
