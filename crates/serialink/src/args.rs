@@ -244,6 +244,22 @@ pub fn positive(flag: &'static str, value: f64) -> Result<f64, CliError> {
     }
 }
 
+/// Runs this process's batch kernels on `threads` threads (`None`: rayon's default, one per
+/// core or `RAYON_NUM_THREADS`), named `batch-0`, `batch-1` …. Called once, before the first
+/// batch call.
+///
+/// # Errors
+/// [`CliError::InvalidValue`] when the threads cannot be started.
+pub fn use_threads(threads: Option<u16>) -> Result<(), CliError> {
+    let Some(k) = threads else { return Ok(()) };
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(usize::from(k)).thread_name(|i| format!("batch-{i}"));
+    pool.build_global().map_err(|e| CliError::InvalidValue {
+        flag: "threads",
+        value: k.to_string(),
+        reason: format!("cannot start {k} threads ({e})"),
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -79,6 +79,9 @@ pub struct BatchArgs {
     /// Output table, .csv (with a header) or .npy (the same columns).
     #[arg(long, value_name = "FILE")]
     pub output: String,
+    /// Threads the batch kernels run on (default: one per core, or RAYON_NUM_THREADS).
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u16).range(1..))]
+    pub threads: Option<u16>,
 }
 
 /// `serialink sample`.
@@ -99,6 +102,9 @@ pub struct SampleArgs {
     /// Output table, .csv (with a header) or .npy (the same columns).
     #[arg(long, value_name = "FILE")]
     pub output: String,
+    /// Threads the batch kernels run on (default: one per core, or RAYON_NUM_THREADS).
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u16).range(1..))]
+    pub threads: Option<u16>,
 }
 
 /// ROBOT, and for a `.urdf` ROBOT which chain to read and in which DH convention: flattened

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use batch::BatchModel;
 
-use crate::args::require_dense_size;
+use crate::args::{require_dense_size, use_threads};
 use crate::cli::BatchArgs;
 use crate::error::CliError;
 use crate::outfile::check_outputs;
@@ -192,6 +192,7 @@ pub fn run(a: &BatchArgs) -> Result<(), CliError> {
         }
     }
     let names = column_names(n, blocks, what);
+    use_threads(a.threads)?;
     let model = BatchModel::new(&robot).map_err(|e| CliError::algorithm("batch", e))?;
     let mut row_no = 0u64;
     write_table(&model, what, output, out_format, &names, blocks, total, |chunk| {

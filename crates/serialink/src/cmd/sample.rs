@@ -13,7 +13,7 @@ use batch::BatchModel;
 use dh_model::{JointType, Robot};
 use linalg::SplitMix64;
 
-use crate::args::require_dense_size;
+use crate::args::{require_dense_size, use_threads};
 use crate::cli::SampleArgs;
 use crate::error::CliError;
 use crate::outfile::check_outputs;
@@ -51,6 +51,7 @@ pub fn run(a: &SampleArgs) -> Result<(), CliError> {
     let n = robot.dof();
     let blocks = needed_blocks(what);
     let names = column_names(n, blocks, what);
+    use_threads(a.threads)?;
     let model = BatchModel::new(&robot).map_err(|e| CliError::algorithm("sample", e))?;
     let mut rng = SplitMix64::new(a.seed);
     let mut left = a.n;

@@ -260,3 +260,79 @@ fn a_csv_that_starts_with_a_byte_order_mark_reads_as_without() {
     ok(&["batch", "planar3", "--input", s(&bom), "--compute", "T", "--output", s(&b)]);
     assert_eq!(std::fs::read_to_string(&a).unwrap(), std::fs::read_to_string(&b).unwrap());
 }
+
+#[test]
+fn threads_sets_the_pool_and_leaves_the_table_as_it_was() {
+    let dir = fresh_dir("batch_threads");
+    let table = |k: &str| {
+        let out = dir.join(format!("t{k}.csv"));
+        ok(&[
+            "sample",
+            "panda",
+            "--n",
+            "5000",
+            "--seed",
+            "2",
+            "--compute",
+            "tau,M,qdd",
+            "--output",
+            s(&out),
+            "--threads",
+            k,
+        ]);
+        let again = dir.join(format!("b{k}.csv"));
+        ok(&["batch", "panda", "--input", s(&out), "--compute", "tau,M,qdd", "--output", s(&again), "--threads", k]);
+        assert_eq!(std::fs::read(&out).unwrap(), std::fs::read(&again).unwrap());
+        std::fs::read(out).unwrap()
+    };
+    assert_eq!(table("1"), table("3"), "the same bytes on 1 and 3 threads");
+    for bad in ["0", "-1", "x"] {
+        let (code, _, err) = run(&[
+            "sample",
+            "panda",
+            "--n",
+            "5",
+            "--compute",
+            "tau",
+            "--output",
+            s(&dir.join("z.csv")),
+            "--threads",
+            bad,
+        ]);
+        assert_eq!(code, 2, "{bad}: {err}");
+        // clap reads `-1` as a flag of its own
+        assert!(err.contains(if bad == "-1" { "-1" } else { "--threads" }), "{err}");
+    }
+    // while a long run works: its pool has the threads asked for
+    #[cfg(target_os = "linux")]
+    {
+        let out = dir.join("long.csv");
+        let mut child = Command::new(BIN)
+            .args(["sample", "panda", "--n", "1000000000", "--compute", "tau", "--output", s(&out), "--threads", "3"])
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        let tasks = Path::new("/proc").join(child.id().to_string()).join("task");
+        let named = || {
+            std::fs::read_dir(&tasks)
+                .map(|d| {
+                    d.flatten()
+                        .filter(|t| {
+                            std::fs::read_to_string(t.path().join("comm")).is_ok_and(|c| c.starts_with("batch-"))
+                        })
+                        .count()
+                })
+                .unwrap_or(0)
+        };
+        let start = Instant::now();
+        while named() < 3 && start.elapsed() < Duration::from_secs(30) {
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        let seen = named();
+        let _ = child.kill();
+        let _ = child.wait();
+        assert_eq!(seen, 3, "threads named batch-0..2 in {tasks:?}");
+    }
+}
