@@ -1,5 +1,5 @@
 //! `Robot.derivatives` and `Robot.forward_dynamics_derivatives`: rnea-dynamics' analytic
-//! derivatives, one state per row.
+//! derivatives, one state per row, the rows in parallel tasks on the batch calls' pool.
 
 use dh_model::Robot;
 use pyo3::prelude::*;
@@ -9,6 +9,7 @@ use rnea_dynamics::{DerivativesWorkspace, RneaOptions, forward_dynamics_derivati
 use crate::arrays::{Input, Lead, common_lead, output};
 use crate::error::value_error;
 use crate::kernels::{check_finite, copy_rows};
+use crate::threads::on_pool;
 
 /// The flat outputs of one derivative call: vectors (n per state), matrices (n² per state),
 /// and the Coulomb-kink flags.
@@ -40,24 +41,73 @@ fn run<'py>(
     };
     let slices = [inputs[0].values(), inputs[1].values(), inputs[2].values()];
     let batched = matches!(lead, Lead::Many(_));
-    py.detach(|| {
-        let mut ws = DerivativesWorkspace::new(robot);
-        for r in 0..rows {
-            let row = |k: usize| &slices[k][r * n..(r + 1) * n];
-            let at = |m: String| if batched { format!("row {r}: {m}") } else { m };
-            let [m0, m1, m2] = &mut out.matrices;
-            let mut mats = [part(m0, r, n * n), part(m1, r, n * n), part(m2, r, n * n)];
-            let v = &mut out.vector[r * n..(r + 1) * n];
-            f(&mut ws, [row(0), row(1), row(2)], v, &mut mats, &mut out.kink[r * n..(r + 1) * n]).map_err(at)?;
-            check_finite(v, batched.then_some(r))?;
-            for m in &mats {
-                check_finite(m, batched.then_some(r))?;
-            }
-        }
-        Ok::<(), String>(())
-    })
-    .map_err(value_error)?;
+    py.detach(|| on_pool(|| rows_in_parallel(robot, n, &slices, &mut out, batched, &f))).map_err(value_error)?;
     Ok((lead, out))
+}
+
+/// Rows a rayon task takes at least: a derivative costs microseconds a row, so that tasks
+/// of a few rows pay for their hand-off and a horizon of a few dozen states spreads over the
+/// cores.
+const ROWS_PER_TASK: usize = 4;
+
+/// The rows of one rayon task: its first row and its slices of the outputs.
+type Piece<'a> = (usize, &'a mut [f64], &'a mut [bool], [&'a mut [f64]; 3]);
+
+/// `f` on every row of `inputs` into `out`, in tasks of [`ROWS_PER_TASK`] rows on the current
+/// pool (one workspace per task); the results do not depend on the split. Returns the error
+/// of the lowest failing row.
+fn rows_in_parallel(
+    robot: &Robot,
+    n: usize,
+    inputs: &[&[f64]; 3],
+    out: &mut Outputs,
+    batched: bool,
+    f: &(
+         impl Fn(&mut DerivativesWorkspace, [&[f64]; 3], &mut [f64], &mut [&mut [f64]; 3], &mut [bool]) -> Result<(), String>
+         + Sync
+     ),
+) -> Result<(), String> {
+    use rayon::prelude::*;
+    let (nn, per) = (n * n, ROWS_PER_TASK);
+    let [m0, m1, m2] = &mut out.matrices;
+    let pieces: Vec<Piece<'_>> = out
+        .vector
+        .chunks_mut(per * n)
+        .zip(out.kink.chunks_mut(per * n))
+        .zip(matrix_chunks(m0, per * nn).zip(matrix_chunks(m1, per * nn)).zip(matrix_chunks(m2, per * nn)))
+        .enumerate()
+        .map(|(k, ((v, kink), ((a, b), c)))| (k * per, v, kink, [a, b, c]))
+        .collect();
+    let first_error = pieces
+        .into_par_iter()
+        .map_init(
+            || DerivativesWorkspace::new(robot),
+            |ws, (first, v, kink, mats)| {
+                let [a, b, c] = mats;
+                for k in 0..v.len() / n {
+                    let r = first + k;
+                    let row = |j: usize| &inputs[j][r * n..(r + 1) * n];
+                    let at = |m: String| (r, if batched { format!("row {r}: {m}") } else { m });
+                    let mut m = [part(a, k, nn), part(b, k, nn), part(c, k, nn)];
+                    let v = &mut v[k * n..(k + 1) * n];
+                    f(ws, [row(0), row(1), row(2)], v, &mut m, &mut kink[k * n..(k + 1) * n]).map_err(at)?;
+                    check_finite(v, batched.then_some(r)).map_err(|e| (r, e))?;
+                    for m in &m {
+                        check_finite(m, batched.then_some(r)).map_err(|e| (r, e))?;
+                    }
+                }
+                Ok(())
+            },
+        )
+        .filter_map(Result::err)
+        .min_by_key(|(r, _)| *r);
+    first_error.map_or(Ok(()), |(_, e)| Err(e))
+}
+
+/// `m` in chunks of `len` values; an unused (empty) matrix output as an empty slice for every
+/// chunk of the others.
+fn matrix_chunks(m: &mut [f64], len: usize) -> Box<dyn Iterator<Item = &mut [f64]> + '_> {
+    if m.is_empty() { Box::new(std::iter::repeat_with(|| &mut [][..])) } else { Box::new(m.chunks_mut(len)) }
 }
 
 /// Row `r` of a flat buffer of rows of `len` values; empty for an unused (empty) buffer.

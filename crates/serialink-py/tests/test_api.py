@@ -387,3 +387,30 @@ def test_the_number_of_threads_is_settable(puma):
     finally:
         sl.set_num_threads(None)
     assert sl.num_threads() == default
+
+
+def test_derivative_batches_run_in_parallel_tasks_with_the_same_results(puma):
+    q, qd, qdd = states(puma, 37)  # not a multiple of the rows per task
+    try:
+        sl.set_num_threads(1)
+        want = puma.derivatives(q, qd, qdd), puma.forward_dynamics_derivatives(q, qd, qdd)
+        sl.set_num_threads(3)
+        got = puma.derivatives(q, qd, qdd), puma.forward_dynamics_derivatives(q, qd, qdd)
+        for g, w in zip(got, want):
+            assert set(g) == set(w)
+            for k in w:
+                np.testing.assert_array_equal(g[k], w[k], err_msg=k)
+        # each row is the single state's result
+        for r in (0, 17, 36):
+            one = puma.forward_dynamics_derivatives(q[r], qd[r], qdd[r])
+            for k in one:
+                np.testing.assert_array_equal(got[1][k][r], one[k], err_msg=f"{k} row {r}")
+        # the lowest bad row is named, whichever task meets it first
+        bad = qd.copy()
+        bad[30, 1] = np.nan
+        bad[5, 4] = np.inf
+        for f in (puma.derivatives, puma.forward_dynamics_derivatives):
+            with pytest.raises(ValueError, match="row 5"):
+                f(q, bad, qdd)
+    finally:
+        sl.set_num_threads(None)
