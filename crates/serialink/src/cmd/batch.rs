@@ -39,6 +39,52 @@ fn exact<T: Copy + std::fmt::Display + TryInto<i128>>(v: T) -> Result<f64, Strin
     }
 }
 
+/// The number of values the `.npy` file `path` declares (the product of its shape) and the
+/// bytes of data it holds after its header, checked before the file is handed to npyz: a
+/// corrupt or hostile shape (2^40 × 2^40, or one whose product wraps around) is refused here
+/// instead of overflowing there. `None` for a file that is not recognisably `.npy` (npyz then
+/// says why).
+fn npy_declared(path: &Path) -> Result<Option<(u64, u64)>, CliError> {
+    use std::io::Read;
+    let io = |e: std::io::Error| input_error(path, format!("cannot be read ({e})"));
+    let mut file = File::open(path).map_err(io)?;
+    let len = file.metadata().map_err(io)?.len();
+    let mut prefix = [0u8; 12];
+    if len < 12 || file.read_exact(&mut prefix).is_err() || &prefix[..6] != b"\x93NUMPY" {
+        return Ok(None);
+    }
+    // format 1.0: a u16 header length after 10 bytes; 2.0 and 3.0: a u32 after 12
+    let (start, header_len) = match prefix[6] {
+        1 => (10, u64::from(u16::from_le_bytes([prefix[8], prefix[9]]))),
+        2 | 3 => (12, u64::from(u32::from_le_bytes([prefix[8], prefix[9], prefix[10], prefix[11]]))),
+        _ => return Ok(None),
+    };
+    if start + header_len > len || header_len > 1 << 20 {
+        return Err(input_error(path, format!("has a header of {header_len} bytes in a file of {len}")));
+    }
+    let mut header = vec![0u8; header_len as usize];
+    let mut file = File::open(path).map_err(io)?;
+    std::io::Seek::seek(&mut file, std::io::SeekFrom::Start(start)).map_err(io)?;
+    file.read_exact(&mut header).map_err(io)?;
+    let header = String::from_utf8_lossy(&header);
+    let shape = header.split_once("'shape'").and_then(|(_, rest)| {
+        let open = rest.find('(')?;
+        let close = rest[open..].find(')')? + open;
+        Some(rest[open + 1..close].to_string())
+    });
+    let Some(shape) = shape else { return Ok(None) };
+    let data = len - start - header_len;
+    let mut values = 1u64;
+    for dim in shape.split(',').map(str::trim).filter(|d| !d.is_empty()) {
+        let Ok(dim) = dim.parse::<u64>() else { return Ok(None) };
+        // at least a byte a value: a product past the data's bytes is refused before it can overflow
+        values = values.checked_mul(dim).filter(|&v| v <= data || dim == 0).ok_or_else(|| {
+            input_error(path, format!("declares the shape ({shape}), more values than its {data} bytes of data hold"))
+        })?;
+    }
+    Ok(Some((values, data)))
+}
+
 /// The values of the `.npy` file `path` from the flat index `start` on, converted to f64:
 /// float64 and float32 as they are, integers of up to 64 bits when exact, either byte order.
 fn npy_values(path: &Path, start: u64) -> Result<Values, CliError> {
@@ -118,8 +164,23 @@ fn open(path: &Path, format: Format, n: usize) -> Result<(Rows, [bool; 4], u64),
             Ok((Rows::Csv { lines, columns, line: 1, width: names.len() }, blocks, rows))
         }
         Format::Npy => {
+            let declared = npy_declared(path)?;
             let npy = npyz::NpyFile::new(BufReader::new(file))
                 .map_err(|e| input_error(path, format!("is not a .npy file ({e})")))?;
+            // a file cut short is refused before any row is read
+            if let (Some((values, data)), Some(size)) = (declared, npy.dtype().num_bytes()) {
+                let need = values.saturating_mul(size as u64);
+                if need > data {
+                    return Err(input_error(
+                        path,
+                        format!(
+                            "holds {data} bytes of data where its shape {:?} of `{}` needs {need}",
+                            npy.shape(),
+                            npy.dtype().descr()
+                        ),
+                    ));
+                }
+            }
             let shape = npy.shape().to_vec();
             let fortran = npy.order() == npyz::Order::Fortran;
             let [rows, width] = shape[..] else {
@@ -151,7 +212,8 @@ fn open(path: &Path, format: Format, n: usize) -> Result<(Rows, [bool; 4], u64),
             // Fortran order stores column after column: one stream per column read (at most
             // 4n: the columns past the state blocks are ignored), each from its column's start
             let streams = if fortran {
-                (0..used as u64).map(|c| npy_values(path, c * rows)).collect::<Result<Vec<_>, _>>()?
+                let start = |c: u64| c.checked_mul(rows).ok_or_else(|| input_error(path, "has too many rows"));
+                (0..used as u64).map(|c| npy_values(path, start(c)?)).collect::<Result<Vec<_>, _>>()?
             } else {
                 vec![npy_values(path, 0)?]
             };
@@ -243,7 +305,7 @@ fn fill(
                 if *left == 0 {
                     return Ok(());
                 }
-                let at = |c: usize, e: String| input_error(path, format!("row {}: column {} {e}", *row_no + 1, c + 1));
+                let at = |c: usize, e: String| input_error(path, format!("row {}: column {c} {e}", *row_no));
                 let ended = || input_error(path, "ends before its last row");
                 if *fortran {
                     for (c, (stream, v)) in streams.iter_mut().zip(row.iter_mut()).enumerate() {

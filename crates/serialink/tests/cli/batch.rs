@@ -241,7 +241,7 @@ fn npy_inputs_of_either_layout_byte_order_and_number_type_give_the_same_table() 
     let out = dir.join("bad.npy");
     user_error(
         &["batch", "planar3", "--input", s(&input), "--compute", "T", "--output", s(&out)],
-        &["row 1", "column 2", "2^53"],
+        &["row 0: column 1 is 1152921504606846976", "2^53"],
     );
     std::fs::write(&input, npy_bytes("|b1", false, [1, 3], &[0, 1, 0])).unwrap();
     user_error(&["batch", "planar3", "--input", s(&input), "--compute", "T", "--output", s(&out)], &["|b1", "float32"]);
@@ -335,4 +335,28 @@ fn threads_sets_the_pool_and_leaves_the_table_as_it_was() {
         let _ = child.wait();
         assert_eq!(seen, 3, "threads named batch-0..2 in {tasks:?}");
     }
+}
+
+#[test]
+fn corrupt_npy_headers_are_user_errors_not_crashes() {
+    let dir = fresh_dir("batch_npy_corrupt");
+    let out = dir.join("out.npy");
+    let case = |name: &str, bytes: Vec<u8>, needles: &[&str]| {
+        let input = dir.join(name);
+        std::fs::write(&input, bytes).unwrap();
+        user_error(&["batch", "planar3", "--input", s(&input), "--compute", "T", "--output", s(&out)], needles);
+        assert!(!out.exists(), "{name}");
+    };
+    // shapes whose product overflows (and, in a release build, wrapped to 0 rows: exit 0, an empty table)
+    case("huge.npy", npy_bytes("<f8", false, [1 << 40, 1 << 40], &[]), &["more values than its 0 bytes"]);
+    let wraps = npy_bytes("<f8", false, [1 << 62, 24], &[0; 64]);
+    case("wraps.npy", wraps, &["more values than its 64 bytes"]);
+    // cut short: 10 rows declared, 2 present
+    case("short.npy", npy_bytes("<f8", false, [10, 3], &[0; 48]), &["48 bytes of data", "needs 240"]);
+    // a header longer than the file
+    let mut long = npy_bytes("<f8", false, [1, 3], &[0; 24]);
+    long[8] = 0xff;
+    long[9] = 0xff;
+    case("long_header.npy", long, &["header of 65535 bytes"]);
+    assert_eq!(entries(&dir).iter().filter(|e| e.ends_with(".serialink-tmp")).count(), 0);
 }
