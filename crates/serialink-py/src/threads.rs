@@ -8,6 +8,10 @@ use pyo3::prelude::*;
 
 use crate::error::value_error;
 
+/// The most threads `set_num_threads` starts (more than any machine's cores: a typo such as
+/// 10⁶ would otherwise try to start a million threads).
+const MAX_THREADS: i64 = 4096;
+
 /// serialink's own pool, when `set_num_threads` chose a size.
 static POOL: RwLock<Option<Arc<rayon::ThreadPool>>> = RwLock::new(None);
 
@@ -24,15 +28,15 @@ pub(crate) fn on_pool<T: Send>(f: impl FnOnce() -> T + Send) -> T {
     }
 }
 
-/// Sets the number of threads the batch calls of this process run on: ``n`` ≥ 1, or ``None``
-/// for the default, one per core (or ``RAYON_NUM_THREADS``). Calls already running finish on
-/// the threads they started with.
+/// Sets the number of threads the batch calls of this process run on: ``n`` from 1 to 4096,
+/// or ``None`` for the default, one per core (or ``RAYON_NUM_THREADS``). Calls already running
+/// finish on the threads they started with.
 #[pyfunction]
 #[pyo3(signature = (n))]
 pub(crate) fn set_num_threads(n: Option<i64>) -> PyResult<()> {
     let pool = match n {
         None => None,
-        Some(k) if k >= 1 => {
+        Some(k) if (1..=MAX_THREADS).contains(&k) => {
             let k = usize::try_from(k).map_err(|_| value_error(format!("n: {k} threads is too many")))?;
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(k)
@@ -41,7 +45,11 @@ pub(crate) fn set_num_threads(n: Option<i64>) -> PyResult<()> {
                 .map_err(|e| value_error(format!("n: cannot start {k} threads ({e})")))?;
             Some(Arc::new(pool))
         }
-        Some(k) => return Err(value_error(format!("n: expected a number of threads ≥ 1 or None, got {k}"))),
+        Some(k) => {
+            return Err(value_error(format!(
+                "n: expected a number of threads from 1 to {MAX_THREADS} or None, got {k}"
+            )));
+        }
     };
     *POOL.write().unwrap_or_else(PoisonError::into_inner) = pool;
     Ok(())

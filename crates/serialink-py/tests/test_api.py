@@ -380,8 +380,8 @@ def test_the_number_of_threads_is_settable(puma):
         np.testing.assert_array_equal(out, want[0])
         for g, w in zip(puma.ik(want[2][:50]), want_ik):
             np.testing.assert_array_equal(g, w)
-        for bad in (0, -2):
-            with pytest.raises(ValueError, match="≥ 1"):
+        for bad in (0, -2, 10**6):
+            with pytest.raises(ValueError, match="from 1 to 4096"):
                 sl.set_num_threads(bad)
         assert sl.num_threads() == 2, "a refused size keeps the pool"
     finally:

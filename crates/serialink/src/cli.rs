@@ -80,7 +80,7 @@ pub struct BatchArgs {
     #[arg(long, value_name = "FILE")]
     pub output: String,
     /// Threads the batch kernels run on (default: one per core, or RAYON_NUM_THREADS).
-    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u16).range(1..))]
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u16).range(1..=4096))]
     pub threads: Option<u16>,
 }
 
@@ -103,7 +103,7 @@ pub struct SampleArgs {
     #[arg(long, value_name = "FILE")]
     pub output: String,
     /// Threads the batch kernels run on (default: one per core, or RAYON_NUM_THREADS).
-    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u16).range(1..))]
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u16).range(1..=4096))]
     pub threads: Option<u16>,
 }
 

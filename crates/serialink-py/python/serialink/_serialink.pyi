@@ -19,7 +19,7 @@ def builtin_names() -> list[str]:
     """The names Robot.load accepts without a file."""
 
 def set_num_threads(n: Optional[int]) -> None:
-    """Sets the number of threads batch calls run on: n >= 1, or None for one per core (or
+    """Sets the number of threads batch calls run on: 1 <= n <= 4096, or None for one per core (or
     RAYON_NUM_THREADS). Calls already running finish on the threads they started with."""
 
 def num_threads() -> int:

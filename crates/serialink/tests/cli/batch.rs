@@ -286,7 +286,7 @@ fn threads_sets_the_pool_and_leaves_the_table_as_it_was() {
         std::fs::read(out).unwrap()
     };
     assert_eq!(table("1"), table("3"), "the same bytes on 1 and 3 threads");
-    for bad in ["0", "-1", "x"] {
+    for bad in ["0", "-1", "x", "5000"] {
         let (code, _, err) = run(&[
             "sample",
             "panda",
