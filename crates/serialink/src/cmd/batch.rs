@@ -125,6 +125,17 @@ fn npy_values(path: &Path, start: u64) -> Result<Values, CliError> {
 /// number of rows.
 fn open(path: &Path, format: Format, n: usize) -> Result<(Rows, [bool; 4], u64), CliError> {
     let io = |e: std::io::Error| input_error(path, format!("cannot be read ({e})"));
+    // a pipe would give its rows to the counting pass and none to the second one
+    if std::fs::metadata(path).map_err(io)?.is_dir() {
+        return Err(input_error(path, "is a folder, not a file"));
+    }
+    if !std::fs::metadata(path).map_err(io)?.is_file() {
+        return Err(input_error(
+            path,
+            "is not a regular file (a pipe or a device): batch reads its input twice, first to count \
+             the rows; save it to a file first",
+        ));
+    }
     let file = File::open(path).map_err(io)?;
     match format {
         Format::Csv => {

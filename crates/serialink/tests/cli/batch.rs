@@ -360,3 +360,21 @@ fn corrupt_npy_headers_are_user_errors_not_crashes() {
     case("long_header.npy", long, &["header of 65535 bytes"]);
     assert_eq!(entries(&dir).iter().filter(|e| e.ends_with(".serialink-tmp")).count(), 0);
 }
+
+#[cfg(unix)]
+#[test]
+fn a_pipe_or_folder_as_input_is_refused_not_read_as_empty() {
+    let dir = fresh_dir("batch_pipe");
+    let out = dir.join("out.csv");
+    // a named pipe: the counting pass would take its rows and the table would be empty
+    let pipe = dir.join("states.csv");
+    assert!(Command::new("mkfifo").arg(&pipe).status().unwrap().success());
+    user_error(
+        &["batch", "planar3", "--input", s(&pipe), "--compute", "T", "--output", s(&out)],
+        &["not a regular file"],
+    );
+    let folder = dir.join("folder.csv");
+    std::fs::create_dir(&folder).unwrap();
+    user_error(&["batch", "planar3", "--input", s(&folder), "--compute", "T", "--output", s(&out)], &["is a folder"]);
+    assert!(!out.exists());
+}
