@@ -105,9 +105,10 @@ impl BatchError {
         }
     }
 
-    /// The same error with its row moved by `offset` (a chunk's first row in a stream).
+    /// The same error with its row moved by `offset`: for a caller that hands a long table to
+    /// the batch kernels in blocks (and for a chunk's first row in a stream).
     #[must_use]
-    pub(crate) fn offset_row(mut self, offset: usize) -> Self {
+    pub fn offset_row(mut self, offset: usize) -> Self {
         if let Self::Input { row, .. }
         | Self::Algorithm { row, .. }
         | Self::Target { row, .. }

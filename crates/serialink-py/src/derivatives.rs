@@ -9,7 +9,7 @@ use rnea_dynamics::{DerivativesWorkspace, RneaOptions, forward_dynamics_derivati
 use crate::arrays::{Input, Lead, common_lead, output};
 use crate::error::value_error;
 use crate::kernels::{check_finite, copy_rows};
-use crate::threads::on_pool;
+use crate::threads::in_blocks;
 
 /// The flat outputs of one derivative call: vectors (n per state), matrices (n² per state),
 /// and the Coulomb-kink flags.
@@ -41,7 +41,8 @@ fn run<'py>(
     };
     let slices = [inputs[0].values(), inputs[1].values(), inputs[2].values()];
     let batched = matches!(lead, Lead::Many(_));
-    py.detach(|| on_pool(|| rows_in_parallel(robot, n, &slices, &mut out, batched, &f))).map_err(value_error)?;
+    // block by block, Ctrl-C looked for in between
+    in_blocks(py, rows, DERIVATIVE_ROWS_PER_BLOCK, |r| rows_in_parallel(robot, n, &slices, &mut out, r, batched, &f))?;
     Ok((lead, out))
 }
 
@@ -50,17 +51,21 @@ fn run<'py>(
 /// cores.
 const ROWS_PER_TASK: usize = 4;
 
+/// Rows between two looks for Ctrl-C (a derivative takes 1–3 µs a row on one core).
+const DERIVATIVE_ROWS_PER_BLOCK: usize = 1 << 14;
+
 /// The rows of one rayon task: its first row and its slices of the outputs.
 type Piece<'a> = (usize, &'a mut [f64], &'a mut [bool], [&'a mut [f64]; 3]);
 
-/// `f` on every row of `inputs` into `out`, in tasks of [`ROWS_PER_TASK`] rows on the current
-/// pool (one workspace per task); the results do not depend on the split. Returns the error
-/// of the lowest failing row.
+/// `f` on the rows `rows` of `inputs` into `out`, in tasks of [`ROWS_PER_TASK`] rows on the
+/// current pool (one workspace per task); the results do not depend on the split. Returns the
+/// error of the lowest failing row.
 fn rows_in_parallel(
     robot: &Robot,
     n: usize,
     inputs: &[&[f64]; 3],
     out: &mut Outputs,
+    rows: std::ops::Range<usize>,
     batched: bool,
     f: &(
          impl Fn(&mut DerivativesWorkspace, [&[f64]; 3], &mut [f64], &mut [&mut [f64]; 3], &mut [bool]) -> Result<(), String>
@@ -70,13 +75,14 @@ fn rows_in_parallel(
     use rayon::prelude::*;
     let (nn, per) = (n * n, ROWS_PER_TASK);
     let [m0, m1, m2] = &mut out.matrices;
-    let pieces: Vec<Piece<'_>> = out
-        .vector
+    let (v, kink) = (&mut out.vector[rows.start * n..rows.end * n], &mut out.kink[rows.start * n..rows.end * n]);
+    let (m0, m1, m2) = (rows_of(m0, &rows, nn), rows_of(m1, &rows, nn), rows_of(m2, &rows, nn));
+    let pieces: Vec<Piece<'_>> = v
         .chunks_mut(per * n)
-        .zip(out.kink.chunks_mut(per * n))
+        .zip(kink.chunks_mut(per * n))
         .zip(matrix_chunks(m0, per * nn).zip(matrix_chunks(m1, per * nn)).zip(matrix_chunks(m2, per * nn)))
         .enumerate()
-        .map(|(k, ((v, kink), ((a, b), c)))| (k * per, v, kink, [a, b, c]))
+        .map(|(k, ((v, kink), ((a, b), c)))| (rows.start + k * per, v, kink, [a, b, c]))
         .collect();
     let first_error = pieces
         .into_par_iter()
@@ -102,6 +108,11 @@ fn rows_in_parallel(
         .filter_map(Result::err)
         .min_by_key(|(r, _)| *r);
     first_error.map_or(Ok(()), |(_, e)| Err(e))
+}
+
+/// The rows `rows` of a buffer of rows of `len` values; an unused (empty) one as it is.
+fn rows_of<'a>(m: &'a mut [f64], rows: &std::ops::Range<usize>, len: usize) -> &'a mut [f64] {
+    if m.is_empty() { m } else { &mut m[rows.start * len..rows.end * len] }
 }
 
 /// `m` in chunks of `len` values; an unused (empty) matrix output as an empty slice for every

@@ -43,14 +43,22 @@ impl Model {
         &self.batch
     }
 
-    /// `quantity` of `lead.rows()` states (flat row-major `inputs`) into `out`.
-    pub fn eval(&self, quantity: Quantity, inputs: &[&[f64]], lead: Lead, out: &mut [f64]) -> Result<(), String> {
+    /// `quantity` of `lead.rows()` states (flat row-major `inputs`) into `out`; `first_row`:
+    /// the row of the first state in the whole call, for the messages.
+    pub fn eval(
+        &self,
+        quantity: Quantity,
+        inputs: &[&[f64]],
+        lead: Lead,
+        out: &mut [f64],
+        first_row: usize,
+    ) -> Result<(), String> {
         let robot = self.robot();
         let Lead::Many(rows) = lead else {
-            return eval_rows(robot, quantity, inputs, 1, false, out);
+            return eval_rows(robot, quantity, inputs, 1, None, out);
         };
         let m = &self.batch;
-        let e = |e: batch::BatchError| e.to_string();
+        let e = |e: batch::BatchError| e.offset_row(first_row).to_string();
         let n = robot.dof();
         match quantity {
             Quantity::Fk => batch::fk(m, inputs[0], out).map_err(e)?,
@@ -76,14 +84,15 @@ impl Model {
             Quantity::ForwardDynamics(opts) if opts == RneaOptions::RIGID => {
                 batch::forward_dynamics_rigid(m, inputs[0], inputs[1], inputs[2], out).map_err(e)?;
             }
-            Quantity::ForwardDynamics(_) => return eval_rows(robot, quantity, inputs, rows, true, out),
+            Quantity::ForwardDynamics(_) => return eval_rows(robot, quantity, inputs, rows, Some(first_row), out),
         }
         // the batch kernels check every result they write (`BatchError::NonFinite`)
         Ok(())
     }
 
     /// One IK solve per row of `targets` (N × 16), from `q0` (one start of n values when
-    /// `shared_start`, else N × n), into `q`, `converged` and `error`.
+    /// `shared_start`, else N × n), into `q`, `converged` and `error`; `first_row`: the row of
+    /// the first target in the whole call, for the messages.
     pub fn ik(
         &self,
         opts: &IkOptions,
@@ -94,13 +103,17 @@ impl Model {
         converged: &mut [bool],
         error: &mut [f64],
         batched: bool,
+        first_row: usize,
     ) -> Result<(), String> {
         if !batched {
             return crate::ik::solve_rows(self.robot(), opts, targets, q0, shared_start, q, converged, error, false);
         }
         let rows = converged.len();
         let targets: Vec<Target> = (0..rows)
-            .map(|r| crate::ik::pose_target(&targets[16 * r..16 * (r + 1)]).map_err(|m| format!("row {r}: {m}")))
+            .map(|r| {
+                crate::ik::pose_target(&targets[16 * r..16 * (r + 1)])
+                    .map_err(|m| format!("row {}: {m}", first_row + r))
+            })
             .collect::<Result<_, _>>()?;
         let starts: Vec<f64>;
         let q0 = if shared_start {
@@ -109,7 +122,7 @@ impl Model {
         } else {
             q0
         };
-        let status = batch::ik(&self.batch, &targets, q0, opts, q).map_err(|e| e.to_string())?;
+        let status = batch::ik(&self.batch, &targets, q0, opts, q).map_err(|e| e.offset_row(first_row).to_string())?;
         for (r, s) in status.iter().enumerate() {
             converged[r] = s.converged();
             error[r] = s.error.norm;

@@ -8,7 +8,7 @@ use pyo3::types::PyTuple;
 use crate::arrays::{Input, Lead, lead_of, output, output_bool, output_scalar};
 use crate::dispatch::Model;
 use crate::error::value_error;
-use crate::threads::on_pool;
+use crate::threads::in_blocks;
 
 /// The options of a preset name.
 pub(crate) fn preset_options(preset: &str) -> PyResult<IkOptions> {
@@ -29,6 +29,10 @@ pub(crate) fn pose_target(t: &[f64]) -> Result<Target, String> {
     let rows: [[f64; 4]; 4] = std::array::from_fn(|i| std::array::from_fn(|j| t[4 * i + j]));
     Ok(Target::pose(rows_to_affine(&rows)))
 }
+
+/// Targets solved between two looks for Ctrl-C (a solve takes 10–30 µs, a thousand when it
+/// does not converge).
+const IK_ROWS_PER_BLOCK: usize = 4096;
 
 /// One solve per row of `targets` from the matching row of `q0`.
 pub(crate) fn solve<'py>(
@@ -65,8 +69,21 @@ pub(crate) fn solve<'py>(
     let mut error = vec![0.0; rows];
     let t = targets.values();
     let batched = matches!(lead, Lead::Many(_));
-    py.detach(|| on_pool(|| model.ik(&opts, t, q0_values, shared_start, &mut q, &mut converged, &mut error, batched)))
-        .map_err(value_error)?;
+    // block by block, Ctrl-C looked for in between
+    in_blocks(py, rows, IK_ROWS_PER_BLOCK, |r| {
+        let q0 = if shared_start { q0_values } else { &q0_values[r.start * n..r.end * n] };
+        model.ik(
+            &opts,
+            &t[r.start * 16..r.end * 16],
+            q0,
+            shared_start,
+            &mut q[r.start * n..r.end * n],
+            &mut converged[r.clone()],
+            &mut error[r.clone()],
+            batched,
+            r.start,
+        )
+    })?;
     let q = output(py, q, lead, &[n])?;
     let converged = output_bool(py, converged, lead)?;
     let error = output_scalar(py, error, lead)?;

@@ -127,13 +127,13 @@ pub(crate) fn check_finite(out: &[f64], row: Option<usize>) -> Result<(), String
 
 /// `quantity` for `rows` states, one per row of the flat `inputs` (`n` values each), into
 /// `out` (`rows` × width), on the scalar kernels, one row after the other. Errors name the row
-/// when `batched`.
+/// when `first_row` (the row of the first state in the whole call) is given.
 pub(crate) fn eval_rows(
     robot: &Robot,
     quantity: Quantity,
     inputs: &[&[f64]],
     rows: usize,
-    batched: bool,
+    first_row: Option<usize>,
     out: &mut [f64],
 ) -> Result<(), String> {
     let n = robot.dof();
@@ -144,8 +144,11 @@ pub(crate) fn eval_rows(
         row_inputs.clear();
         row_inputs.extend(inputs.iter().map(|x| &x[r * n..(r + 1) * n]));
         let o = &mut out[r * width..(r + 1) * width];
-        let at = batched.then_some(r);
-        ws.eval(robot, quantity, &row_inputs, o).map_err(|m| if batched { format!("row {r}: {m}") } else { m })?;
+        let at = first_row.map(|f| f + r);
+        ws.eval(robot, quantity, &row_inputs, o).map_err(|m| match at {
+            Some(row) => format!("row {row}: {m}"),
+            None => m,
+        })?;
         check_finite(o, at)?;
     }
     Ok(())

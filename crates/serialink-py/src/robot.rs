@@ -8,11 +8,11 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
-use crate::arrays::{Input, common_lead, out_array, output};
+use crate::arrays::{Input, Lead, common_lead, out_array, output};
 use crate::dispatch::{Model, zeroed};
 use crate::error::{model_error, value_error};
 use crate::kernels::{Quantity, options};
-use crate::threads::on_pool;
+use crate::threads::{ROWS_PER_BLOCK, in_blocks, on_pool};
 use crate::{derivatives, ik, simulate};
 
 /// A serial robot arm: a Denavit–Hartenberg table with link inertias, drives (rotors, gear
@@ -79,22 +79,26 @@ impl PyRobot {
         let trailing = quantity.trailing(n);
         let slices: Vec<&[f64]> = inputs.iter().map(Input::values).collect();
         let model = &self.model;
+        let width = quantity.width(n);
+        // block by block, Ctrl-C looked for in between (`in_blocks`); errors name the row of
+        // the whole call
+        let fill = |dst: &mut [f64]| {
+            in_blocks(py, lead.rows(), ROWS_PER_BLOCK, |r| {
+                let block: Vec<&[f64]> = slices.iter().map(|x| &x[r.start * n..r.end * n]).collect();
+                let rows = if lead == Lead::One { Lead::One } else { Lead::Many(r.len()) };
+                model.eval(quantity, &block, rows, &mut dst[r.start * width..r.end * width], r.start)
+            })
+        };
         if let Some(obj) = out {
             // borrowed while the inputs are: an `out` that overlaps one of them is refused
             let mut array = out_array(obj, &lead.shape(&trailing))?;
             let dst = array.as_slice_mut().map_err(|e| value_error(format!("out: {e}")))?;
-            py.detach(|| on_pool(|| model.eval(quantity, &slices, lead, dst))).map_err(value_error)?;
+            fill(dst)?;
             return Ok(obj.clone());
         }
-        let len = lead.rows().checked_mul(quantity.width(n)).ok_or_else(|| value_error("too many states"))?;
-        let result = py
-            .detach(|| {
-                on_pool(|| {
-                    let mut result = zeroed(len);
-                    model.eval(quantity, &slices, lead, &mut result).map(|()| result)
-                })
-            })
-            .map_err(value_error)?;
+        let len = lead.rows().checked_mul(width).ok_or_else(|| value_error("too many states"))?;
+        let mut result = py.detach(|| on_pool(|| zeroed(len)));
+        fill(&mut result)?;
         output(py, result, lead, &trailing)
     }
 }

@@ -2,6 +2,7 @@
 //! `RAYON_NUM_THREADS`) until [`set_num_threads`] gives serialink a pool of its own size, e.g.
 //! the CPUs a Ray task or a job scheduler granted the process.
 
+use std::ops::Range;
 use std::sync::{Arc, PoisonError, RwLock};
 
 use pyo3::prelude::*;
@@ -59,4 +60,31 @@ pub(crate) fn set_num_threads(n: Option<i64>) -> PyResult<()> {
 #[pyfunction]
 pub(crate) fn num_threads() -> usize {
     own_pool().map_or_else(rayon::current_num_threads, |p| p.current_num_threads())
+}
+
+/// Rows a batch call computes between two looks for Ctrl-C: a millisecond or two of the fastest
+/// kernels on one core, a fraction of a second of the slowest.
+pub(crate) const ROWS_PER_BLOCK: usize = 1 << 16;
+
+/// `f` on the blocks of `rows` rows (`block` rows each, the last one shorter; one empty block
+/// when `rows` is 0), each with the GIL released and on [`on_pool`]. Between blocks the calling
+/// thread looks at Python's pending signals, so that Ctrl-C during a long call raises
+/// ``KeyboardInterrupt`` within a block instead of after the whole call (the rows not reached
+/// are left as they were).
+pub(crate) fn in_blocks(
+    py: Python<'_>,
+    rows: usize,
+    block: usize,
+    mut f: impl FnMut(Range<usize>) -> Result<(), String> + Send,
+) -> PyResult<()> {
+    let mut start = 0;
+    loop {
+        let end = rows.min(start + block);
+        py.detach(|| on_pool(|| f(start..end))).map_err(value_error)?;
+        if end >= rows {
+            return Ok(());
+        }
+        start = end;
+        py.check_signals()?;
+    }
 }

@@ -414,3 +414,51 @@ def test_derivative_batches_run_in_parallel_tasks_with_the_same_results(puma):
                 f(q, bad, qdd)
     finally:
         sl.set_num_threads(None)
+
+
+def test_long_calls_name_rows_past_their_first_block(puma):
+    # batch calls run in blocks (65536 rows, 16384 for derivatives, 4096 IK targets): a bad
+    # row in a later block is named by its row in the whole call
+    q, qd, qdd = states(puma, 70_001)
+    qd[70_000, 3] = np.nan
+    with pytest.raises(ValueError, match="row 70000"):
+        puma.rnea(q, qd, qdd)
+    with pytest.raises(ValueError, match="row 70000"):
+        puma.rnea(q, qd, qdd, out=np.empty((70_001, 6)))
+    short = qd[:20_001].copy()
+    short[20_000, 1] = np.inf
+    with pytest.raises(ValueError, match="row 20000"):
+        puma.derivatives(q[:20_001], short, qdd[:20_001])
+    targets = puma.fk(q[:5000])
+    targets[4500, 0, 3] = np.inf
+    with pytest.raises(ValueError, match="row 4500"):
+        puma.ik(targets)
+    # and the blocks join up: each row as the batch kernels give it in a batch of its own
+    q, qd, qdd = states(puma, 70_000)
+    tau = puma.rnea(q, qd, qdd)
+    for r in (0, 65_535, 65_536, 69_999):
+        np.testing.assert_array_equal(tau[r], puma.rnea(q[r : r + 1], qd[r : r + 1], qdd[r : r + 1])[0])
+
+
+def test_ctrl_c_stops_a_long_batch_call_within_a_block(puma):
+    """KeyboardInterrupt during a call raises after the block it arrives in, not at the end."""
+    import _thread
+
+    targets = puma.fk(RNG.uniform(-1.0, 1.0, (4096, 6)))
+    try:
+        sl.set_num_threads(1)
+        t0 = time.perf_counter()
+        puma.ik(targets)
+        block = time.perf_counter() - t0  # one block of IK targets on one thread
+        many = np.tile(targets, (40, 1, 1))  # 40 blocks
+        timer = threading.Timer(block, _thread.interrupt_main)
+        t0 = time.perf_counter()
+        timer.start()
+        with pytest.raises(KeyboardInterrupt):
+            puma.ik(many)
+        elapsed = time.perf_counter() - t0
+        timer.join()
+    finally:
+        sl.set_num_threads(None)
+    # the whole call would take ~40 blocks; it stopped after a few
+    assert elapsed < 10 * block, f"{elapsed:.2f} s for blocks of {block:.3f} s"
