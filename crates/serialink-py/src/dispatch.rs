@@ -1,21 +1,25 @@
 //! Where a call runs: one state on the scalar kernels, a batch of states (shape (N, n)) on
 //! the batch kernels, across all cores.
 
+use std::sync::Mutex;
+
 use batch::{BatchModel, IkOptions, RneaOptions, Target};
 use dh_model::Robot;
 use rnea_dynamics::Motors;
 
 use crate::arrays::Lead;
-use crate::kernels::{Quantity, eval_rows};
+use crate::kernels::{Quantity, Workspaces, eval_rows};
 
-/// The robot and its batch model, built once per `Robot` object.
+/// The robot and its batch model, built once per `Robot` object, and the scalar kernels'
+/// workspaces of its one-state calls, kept between calls.
 pub(crate) struct Model {
     batch: BatchModel,
+    scalar: Mutex<Option<Workspaces>>,
 }
 
 /// Values per task of the parallel zero fill of an output: 32 Ki
 /// values, 256 KiB, large enough that a task costs far more than its scheduling.
-const PAR_CHUNK: usize = 1 << 15;
+pub(crate) const PAR_CHUNK: usize = 1 << 15;
 
 /// A zeroed output of `len` values, written by the thread pool's threads in chunks (a fresh
 /// multi-megabyte buffer costs its page faults and zeroing, which one thread would do alone
@@ -32,7 +36,17 @@ pub(crate) fn zeroed(len: usize) -> Vec<f64> {
 
 impl Model {
     pub fn new(robot: Robot) -> Result<Self, String> {
-        Ok(Self { batch: BatchModel::new(&robot).map_err(|e| e.to_string())? })
+        Ok(Self { batch: BatchModel::new(&robot).map_err(|e| e.to_string())?, scalar: Mutex::new(None) })
+    }
+
+    /// `f` with the kept scalar workspaces, built on first use (a one-state call that builds
+    /// them spends more time allocating than computing); fresh ones while another thread
+    /// holds them.
+    fn with_scalar<R>(&self, f: impl FnOnce(&mut Workspaces) -> R) -> R {
+        match self.scalar.try_lock() {
+            Ok(mut kept) => f(kept.get_or_insert_with(|| Workspaces::new(self.robot()))),
+            Err(_) => f(&mut Workspaces::new(self.robot())),
+        }
     }
 
     pub fn robot(&self) -> &Robot {
@@ -55,7 +69,7 @@ impl Model {
     ) -> Result<(), String> {
         let robot = self.robot();
         let Lead::Many(rows) = lead else {
-            return eval_rows(robot, quantity, inputs, 1, None, out);
+            return self.with_scalar(|ws| eval_rows(robot, ws, quantity, inputs, 1, None, out));
         };
         let m = &self.batch;
         let e = |e: batch::BatchError| e.offset_row(first_row).to_string();
@@ -84,7 +98,9 @@ impl Model {
             Quantity::ForwardDynamics(opts) if opts == RneaOptions::RIGID => {
                 batch::forward_dynamics_rigid(m, inputs[0], inputs[1], inputs[2], out).map_err(e)?;
             }
-            Quantity::ForwardDynamics(_) => return eval_rows(robot, quantity, inputs, rows, Some(first_row), out),
+            Quantity::ForwardDynamics(_) => {
+                return self.with_scalar(|ws| eval_rows(robot, ws, quantity, inputs, rows, Some(first_row), out));
+            }
         }
         // the batch kernels check every result they write (`BatchError::NonFinite`)
         Ok(())

@@ -89,7 +89,9 @@ impl Workspaces {
         match quantity {
             Quantity::Fk => {
                 let t = forward_kinematics(robot, &mut self.kin, inputs[0]).map_err(|x| e(&x))?;
-                out.copy_from_slice(&affine_to_rows(t).concat());
+                for (dst, row) in out.chunks_exact_mut(4).zip(affine_to_rows(t)) {
+                    dst.copy_from_slice(&row);
+                }
             }
             Quantity::Jacobian => copy_rows(jacobian(robot, &mut self.kin, inputs[0]).map_err(|x| e(&x))?, out),
             Quantity::Rnea(opts) => out.copy_from_slice(
@@ -130,6 +132,7 @@ pub(crate) fn check_finite(out: &[f64], row: Option<usize>) -> Result<(), String
 /// when `first_row` (the row of the first state in the whole call) is given.
 pub(crate) fn eval_rows(
     robot: &Robot,
+    ws: &mut Workspaces,
     quantity: Quantity,
     inputs: &[&[f64]],
     rows: usize,
@@ -138,7 +141,6 @@ pub(crate) fn eval_rows(
 ) -> Result<(), String> {
     let n = robot.dof();
     let width = quantity.width(n);
-    let mut ws = Workspaces::new(robot);
     let mut row_inputs: Vec<&[f64]> = Vec::with_capacity(inputs.len());
     for r in 0..rows {
         row_inputs.clear();

@@ -9,7 +9,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
 use crate::arrays::{Input, Lead, common_lead, out_array, output};
-use crate::dispatch::{Model, zeroed};
+use crate::dispatch::{Model, PAR_CHUNK, zeroed};
 use crate::error::{model_error, value_error};
 use crate::kernels::{Quantity, options};
 use crate::threads::{ROWS_PER_BLOCK, in_blocks, on_pool};
@@ -97,7 +97,8 @@ impl PyRobot {
             return Ok(obj.clone());
         }
         let len = lead.rows().checked_mul(width).ok_or_else(|| value_error("too many states"))?;
-        let mut result = py.detach(|| on_pool(|| zeroed(len)));
+        // a large output zeroed by the pool's threads, a small one here (no hand-off)
+        let mut result = if len < PAR_CHUNK { vec![0.0; len] } else { py.detach(|| on_pool(|| zeroed(len))) };
         fill(&mut result)?;
         output(py, result, lead, &trailing)
     }

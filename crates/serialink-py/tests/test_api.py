@@ -462,3 +462,28 @@ def test_ctrl_c_stops_a_long_batch_call_within_a_block(puma):
         sl.set_num_threads(None)
     # the whole call would take ~40 blocks; it stopped after a few
     assert elapsed < 10 * block, f"{elapsed:.2f} s for blocks of {block:.3f} s"
+
+
+def test_one_state_calls_from_two_threads_share_the_kept_workspaces(puma):
+    # one-state calls keep their scalar workspaces between calls; a second thread that finds
+    # them in use computes with fresh ones: the values are the same either way
+    q, qd, qdd = states(puma, 200)
+    want = [(puma.rnea(q[r], qd[r], qdd[r]), puma.fk(q[r]), puma.forward_dynamics(q[r], qd[r], qdd[r])) for r in range(200)]
+    errors = []
+
+    def run():
+        try:
+            for _ in range(5):
+                for r in range(200):
+                    got = puma.rnea(q[r], qd[r], qdd[r]), puma.fk(q[r]), puma.forward_dynamics(q[r], qd[r], qdd[r])
+                    for g, w in zip(got, want[r]):
+                        np.testing.assert_array_equal(g, w)
+        except Exception as e:  # pragma: no cover - reported below
+            errors.append(e)
+
+    threads = [threading.Thread(target=run) for _ in range(3)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert not errors, errors[0]
