@@ -152,25 +152,6 @@ impl<'a> Sink<'a> {
         }
     }
 
-    /// Writes one row (Rust's shortest round-trip form of each number in CSV).
-    ///
-    /// # Errors
-    /// The write error.
-    pub fn row(&mut self, values: &[f64]) -> std::io::Result<()> {
-        match self {
-            Sink::Csv(out) => {
-                for (k, v) in values.iter().enumerate() {
-                    if k > 0 {
-                        out.write_all(b",")?;
-                    }
-                    write!(out, "{v:?}")?;
-                }
-                out.write_all(b"\n")
-            }
-            Sink::Npy(w) => w.extend(values.iter().copied()),
-        }
-    }
-
     /// Finishes the table.
     ///
     /// # Errors
@@ -183,13 +164,60 @@ impl<'a> Sink<'a> {
     }
 }
 
+/// Rows a rayon task turns into CSV text (about 2 µs a row of panda's 91 columns).
+const CSV_ROWS_PER_TASK: usize = 256;
+
+/// Row `r` of a computed chunk in column order into `row` (cleared first): the state blocks
+/// `blocks`, then the results. Returns the index of the first result column.
+fn gather_row(res: &ChunkResults<'_>, r: usize, n: usize, blocks: [bool; 4], row: &mut Vec<f64>) -> usize {
+    let states = [res.states.q(), res.states.qd(), res.states.qdd(), res.states.tau()];
+    let results: [(&[f64], usize); 5] =
+        [(res.tau, n), (res.mass, n * n), (res.poses, 16), (res.jacobian, 6 * n), (res.qdd, n)];
+    row.clear();
+    for (s, on) in states.iter().zip(blocks) {
+        if on {
+            row.extend_from_slice(&s[r * n..(r + 1) * n]);
+        }
+    }
+    let first_result = row.len();
+    for (v, w) in results {
+        if !v.is_empty() {
+            row.extend_from_slice(&v[r * w..(r + 1) * w]);
+        }
+    }
+    first_result
+}
+
+/// [`CliError::Overflow`] naming row `r` of the chunk and the column, for the first result
+/// of `row` (from `first_result` on) that is not finite.
+fn check_row(
+    res: &ChunkResults<'_>,
+    r: usize,
+    row: &[f64],
+    first_result: usize,
+    names: &[String],
+) -> Result<(), CliError> {
+    match row[first_result..].iter().position(|x| !x.is_finite()) {
+        None => Ok(()),
+        Some(k) => {
+            let k = first_result + k;
+            Err(CliError::Overflow {
+                quantity: format!("row {}: {}", res.first_row + r, names[k]),
+                value: row[k],
+                inputs: "the states are",
+            })
+        }
+    }
+}
+
 /// Writes the rows of one computed chunk: the state blocks `blocks`, then the results, each
 /// checked finite (a non-finite result is an error naming the row and the column, never
-/// written).
+/// written). CSV text is made on the thread pool, [`CSV_ROWS_PER_TASK`] rows a task, each
+/// number in its shortest round-trip form (`zmij`), and written in row order.
 ///
 /// # Errors
-/// [`CliError::Overflow`] for a non-finite result, [`CliError::Write`] (through `io_err`) for
-/// a write error.
+/// [`CliError::Overflow`] for a non-finite result (the lowest row), [`CliError::Write`]
+/// (through `io_err`) for a write error.
 pub fn write_chunk(
     sink: &mut Sink<'_>,
     res: &ChunkResults<'_>,
@@ -199,31 +227,40 @@ pub fn write_chunk(
     row_buf: &mut Vec<f64>,
     io_err: &dyn Fn(std::io::Error) -> CliError,
 ) -> Result<(), CliError> {
-    let states = [res.states.q(), res.states.qd(), res.states.qdd(), res.states.tau()];
-    let results: [(&[f64], usize); 5] =
-        [(res.tau, n), (res.mass, n * n), (res.poses, 16), (res.jacobian, 6 * n), (res.qdd, n)];
-    for r in 0..res.rows() {
-        row_buf.clear();
-        for (s, on) in states.iter().zip(blocks) {
-            if on {
-                row_buf.extend_from_slice(&s[r * n..(r + 1) * n]);
+    let rows = res.rows();
+    match sink {
+        Sink::Csv(out) => {
+            use rayon::prelude::*;
+            let text = |task: usize| {
+                let mut row = Vec::with_capacity(names.len());
+                let mut text = Vec::with_capacity(CSV_ROWS_PER_TASK * names.len() * 20);
+                let mut number = zmij::Buffer::new();
+                for r in task * CSV_ROWS_PER_TASK..rows.min((task + 1) * CSV_ROWS_PER_TASK) {
+                    let first_result = gather_row(res, r, n, blocks, &mut row);
+                    check_row(res, r, &row, first_result, names)?;
+                    for (k, &v) in row.iter().enumerate() {
+                        if k > 0 {
+                            text.push(b',');
+                        }
+                        // a state column no result reads may hold NaN: written as `NaN`
+                        text.extend_from_slice(number.format(v).as_bytes());
+                    }
+                    text.push(b'\n');
+                }
+                Ok::<_, CliError>(text)
+            };
+            let texts: Vec<_> = (0..rows.div_ceil(CSV_ROWS_PER_TASK)).into_par_iter().map(text).collect();
+            for t in texts {
+                out.write_all(&t?).map_err(io_err)?;
             }
         }
-        let first_result = row_buf.len();
-        for (v, w) in results {
-            if !v.is_empty() {
-                row_buf.extend_from_slice(&v[r * w..(r + 1) * w]);
+        Sink::Npy(w) => {
+            for r in 0..rows {
+                let first_result = gather_row(res, r, n, blocks, row_buf);
+                check_row(res, r, row_buf, first_result, names)?;
+                w.extend(row_buf.iter().copied()).map_err(io_err)?;
             }
         }
-        if let Some(k) = row_buf[first_result..].iter().position(|x| !x.is_finite()) {
-            let k = first_result + k;
-            return Err(CliError::Overflow {
-                quantity: format!("row {}: {}", res.first_row + r, names[k]),
-                value: row_buf[k],
-                inputs: "the states are",
-            });
-        }
-        sink.row(row_buf).map_err(io_err)?;
     }
     Ok(())
 }

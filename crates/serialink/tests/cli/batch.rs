@@ -378,3 +378,34 @@ fn a_pipe_or_folder_as_input_is_refused_not_read_as_empty() {
     user_error(&["batch", "planar3", "--input", s(&folder), "--compute", "T", "--output", s(&out)], &["is a folder"]);
     assert!(!out.exists());
 }
+
+#[test]
+fn csv_text_made_in_parallel_keeps_row_order_and_names_the_lowest_bad_row() {
+    let dir = fresh_dir("batch_csv_parallel");
+    // 1000 rows: four formatting tasks of 256 rows; rows 700 and 900 overflow the torques
+    let mut text = String::from("q1,q2,q3,qd1,qd2,qd3,qdd1,qdd2,qdd3\n");
+    for k in 0..1000 {
+        let qd = if k == 700 || k == 900 { "1e300" } else { "0.5" };
+        text += &format!("{},{},0.3,{qd},{qd},0,0.1,0.2,0.3\n", k as f64 * 1e-3, -(k as f64) * 1e-3);
+    }
+    let input = dir.join("in.csv");
+    std::fs::write(&input, &text).unwrap();
+    let out = dir.join("out.csv");
+    user_error(&["batch", "planar3", "--input", s(&input), "--compute", "tau", "--output", s(&out)], &["row 700"]);
+    assert!(!out.exists());
+    // without the bad rows: the rows in order, each value read back exactly as .npy holds it
+    std::fs::write(&input, text.replace("1e300", "0.5")).unwrap();
+    let npy = dir.join("out.npy");
+    ok(&["batch", "planar3", "--input", s(&input), "--compute", "tau,T", "--output", s(&out)]);
+    ok(&["batch", "planar3", "--input", s(&input), "--compute", "tau,T", "--output", s(&npy)]);
+    let (_, rows) = read_csv(&out);
+    assert_eq!(rows.len(), 1000);
+    assert_eq!(rows.concat(), read_npy(&npy).1);
+    for (k, row) in rows.iter().enumerate() {
+        assert_eq!(row[0], k as f64 * 1e-3, "row {k} in its place");
+    }
+    // a state column no result reads is passed through, NaN included
+    std::fs::write(&input, "q1,q2,q3,qd1,qd2,qd3\n0.1,0.2,0.3,nan,0,0\n").unwrap();
+    ok(&["batch", "planar3", "--input", s(&input), "--compute", "T", "--output", s(&out)]);
+    assert!(std::fs::read_to_string(&out).unwrap().lines().nth(1).unwrap().contains(",NaN,"));
+}
