@@ -22,9 +22,13 @@ fn input_error(path: &Path, reason: impl Into<String>) -> CliError {
 enum Rows {
     /// CSV: the data lines and, per state block, the column index of each joint.
     Csv { lines: std::io::Lines<BufReader<File>>, columns: [Option<Vec<usize>>; 4], line: usize, width: usize },
-    /// `.npy`: in C order one stream of `width` values a row (the first `row.len()` kept), in
-    /// Fortran order one stream per column kept; `left` rows still to read.
+    /// `.npy` of another kind: in C order one stream of `width` values a row (the first
+    /// `row.len()` kept), in Fortran order one stream per column kept; `left` rows still to read.
     Npy { streams: Vec<Values>, width: usize, fortran: bool, row: Vec<f64>, left: u64 },
+    /// `.npy` of little-endian float64 in C order (what numpy writes by default, and `sample`
+    /// and `batch`): read as bytes, `raw` holding a row's first `row.len()` values, the rest of
+    /// the row (`skip` bytes) skipped; `left` rows still to read.
+    NpyF64 { file: BufReader<File>, skip: i64, raw: Vec<u8>, row: Vec<f64>, left: u64 },
 }
 
 /// Values of a `.npy` file as f64, one after another in file order, each an error message
@@ -39,12 +43,12 @@ fn exact<T: Copy + std::fmt::Display + TryInto<i128>>(v: T) -> Result<f64, Strin
     }
 }
 
-/// The number of values the `.npy` file `path` declares (the product of its shape) and the
-/// bytes of data it holds after its header, checked before the file is handed to npyz: a
+/// The number of values the `.npy` file `path` declares (the product of its shape), the bytes
+/// of data it holds after its header and where they start, checked before the file is handed to npyz: a
 /// corrupt or hostile shape (2^40 × 2^40, or one whose product wraps around) is refused here
 /// instead of overflowing there. `None` for a file that is not recognisably `.npy` (npyz then
 /// says why).
-fn npy_declared(path: &Path) -> Result<Option<(u64, u64)>, CliError> {
+fn npy_declared(path: &Path) -> Result<Option<(u64, u64, u64)>, CliError> {
     use std::io::Read;
     let io = |e: std::io::Error| input_error(path, format!("cannot be read ({e})"));
     let mut file = File::open(path).map_err(io)?;
@@ -82,7 +86,7 @@ fn npy_declared(path: &Path) -> Result<Option<(u64, u64)>, CliError> {
             input_error(path, format!("declares the shape ({shape}), more values than its {data} bytes of data hold"))
         })?;
     }
-    Ok(Some((values, data)))
+    Ok(Some((values, data, start + header_len)))
 }
 
 /// The values of the `.npy` file `path` from the flat index `start` on, converted to f64:
@@ -179,7 +183,7 @@ fn open(path: &Path, format: Format, n: usize) -> Result<(Rows, [bool; 4], u64),
             let npy = npyz::NpyFile::new(BufReader::new(file))
                 .map_err(|e| input_error(path, format!("is not a .npy file ({e})")))?;
             // a file cut short is refused before any row is read
-            if let (Some((values, data)), Some(size)) = (declared, npy.dtype().num_bytes()) {
+            if let (Some((values, data, _)), Some(size)) = (declared, npy.dtype().num_bytes()) {
                 let need = values.saturating_mul(size as u64);
                 if need > data {
                     return Err(input_error(
@@ -220,6 +224,19 @@ fn open(path: &Path, format: Format, n: usize) -> Result<(Rows, [bool; 4], u64),
                 }
             };
             let used = n * blocks.iter().filter(|&&b| b).count();
+            let little_f64 = matches!(npy.dtype(), npyz::DType::Plain(ts)
+                if ts.type_char() == npyz::TypeChar::Float
+                    && ts.size_field() == 8
+                    && ts.endianness() == npyz::Endianness::Little);
+            if let (false, true, Some((_, _, offset))) = (fortran, little_f64, declared) {
+                // the common case as bytes, a row's unused columns skipped within the buffer
+                let io = |e: std::io::Error| input_error(path, format!("cannot be read ({e})"));
+                let mut file = BufReader::with_capacity(1 << 20, File::open(path).map_err(io)?);
+                std::io::Seek::seek(&mut file, std::io::SeekFrom::Start(offset)).map_err(io)?;
+                let skip = i64::try_from((w - used) * 8).map_err(|_| input_error(path, "has too many columns"))?;
+                let rows_f64 = Rows::NpyF64 { file, skip, raw: vec![0; used * 8], row: vec![0.0; used], left: rows };
+                return Ok((rows_f64, blocks, rows));
+            }
             // Fortran order stores column after column: one stream per column read (at most
             // 4n: the columns past the state blocks are ignored), each from its column's start
             let streams = if fortran {
@@ -309,6 +326,27 @@ fn fill(
                                 format!("line {line}: `{block}{}` = `{}` is not a number", i + 1, fields[c]),
                             )
                         })?;
+                    }
+                }
+            }
+            Rows::NpyF64 { file, skip, raw, row, left } => {
+                if *left == 0 {
+                    return Ok(());
+                }
+                let ended = |e: std::io::Error| input_error(path, format!("row {}: cannot be read ({e})", *row_no));
+                std::io::Read::read_exact(file, raw).map_err(ended)?;
+                if *skip > 0 {
+                    file.seek_relative(*skip).map_err(ended)?;
+                }
+                for (v, b) in row.iter_mut().zip(raw.chunks_exact(8)) {
+                    *v = f64::from_le_bytes(b.try_into().expect("8 bytes"));
+                }
+                *left -= 1;
+                let Some(r) = chunk.push() else { return Ok(()) };
+                let slots = [r.q, r.qd, r.qdd, r.tau];
+                for (b, slot) in slots.into_iter().enumerate() {
+                    if blocks[b] {
+                        slot.copy_from_slice(&row[b * n..(b + 1) * n]);
                     }
                 }
             }
