@@ -20,8 +20,17 @@ fn input_error(path: &Path, reason: impl Into<String>) -> CliError {
 
 /// The rows of an input table, read chunk by chunk.
 enum Rows {
-    /// CSV: the data lines and, per state block, the column index of each joint.
-    Csv { lines: std::io::Lines<BufReader<File>>, columns: [Option<Vec<usize>>; 4], line: usize, width: usize },
+    /// CSV: the reader after the header, the line being read (`text`, reused), for every
+    /// column the state block and joint it fills (`None`: ignored), one row of values (4n) as
+    /// they are parsed, the line number and the header's column count.
+    Csv {
+        reader: BufReader<File>,
+        text: String,
+        targets: Vec<Option<(usize, usize)>>,
+        values: Vec<f64>,
+        line: usize,
+        width: usize,
+    },
     /// `.npy` of another kind: in C order one stream of `width` values a row (the first
     /// `row.len()` kept), in Fortran order one stream per column kept; `left` rows still to read.
     Npy { streams: Vec<Values>, width: usize, fortran: bool, row: Vec<f64>, left: u64 },
@@ -145,11 +154,18 @@ fn open(path: &Path, format: Format, n: usize) -> Result<(Rows, [bool; 4], u64),
         Format::Csv => {
             // one pass to count the rows (a .npy output states its shape first)
             let mut rows = 0u64;
-            let mut counted = BufReader::new(File::open(path).map_err(io)?).lines();
-            let header = counted.next().ok_or_else(|| input_error(path, "is empty (a header line is required)"))?;
-            let header = header.map_err(io)?;
-            for l in counted {
-                if !l.map_err(io)?.trim().is_empty() {
+            let mut counted = BufReader::with_capacity(1 << 20, File::open(path).map_err(io)?);
+            let mut header = String::new();
+            if counted.read_line(&mut header).map_err(io)? == 0 {
+                return Err(input_error(path, "is empty (a header line is required)"));
+            }
+            let mut bytes = Vec::new();
+            loop {
+                bytes.clear();
+                if counted.read_until(b'\n', &mut bytes).map_err(io)? == 0 {
+                    break;
+                }
+                if !bytes.iter().all(u8::is_ascii_whitespace) {
                     rows += 1;
                 }
             }
@@ -174,9 +190,17 @@ fn open(path: &Path, format: Format, n: usize) -> Result<(Rows, [bool; 4], u64),
                 }
             }
             let blocks = columns.each_ref().map(Option::is_some);
-            let mut lines = BufReader::new(file).lines();
-            lines.next();
-            Ok((Rows::Csv { lines, columns, line: 1, width: names.len() }, blocks, rows))
+            let mut targets = vec![None; names.len()];
+            for (b, cols) in columns.iter().enumerate() {
+                for (i, &c) in cols.iter().flatten().enumerate() {
+                    targets[c] = Some((b, i));
+                }
+            }
+            let mut reader = BufReader::with_capacity(1 << 20, file);
+            let mut text = String::new();
+            reader.read_line(&mut text).map_err(io)?;
+            let rows_csv = Rows::Csv { reader, text, targets, values: vec![0.0; 4 * n], line: 1, width: names.len() };
+            Ok((rows_csv, blocks, rows))
         }
         Format::Npy => {
             let declared = npy_declared(path)?;
@@ -301,31 +325,33 @@ fn fill(
 ) -> Result<(), CliError> {
     while !chunk.is_full() {
         match rows {
-            Rows::Csv { lines, columns, line, width } => {
-                let Some(text) = lines.next() else { return Ok(()) };
+            Rows::Csv { reader, text, targets, values, line, width } => {
+                text.clear();
+                if reader.read_line(text).map_err(|e| input_error(path, format!("cannot be read ({e})")))? == 0 {
+                    return Ok(());
+                }
                 *line += 1;
-                let text = text.map_err(|e| input_error(path, format!("cannot be read ({e})")))?;
                 if text.trim().is_empty() {
                     continue;
                 }
-                let fields: Vec<&str> = text.split(',').map(str::trim).collect();
-                if fields.len() != *width {
-                    return Err(input_error(
-                        path,
-                        format!("line {line}: {} fields, the header has {width}", fields.len()),
-                    ));
+                let mut fields = 0;
+                for (c, field) in text.split(',').enumerate() {
+                    fields += 1;
+                    let Some(&Some((b, i))) = targets.get(c) else { continue };
+                    let field = field.trim();
+                    values[b * n + i] = field.parse::<f64>().map_err(|_| {
+                        let block = STATE_BLOCKS[b];
+                        input_error(path, format!("line {line}: `{block}{}` = `{field}` is not a number", i + 1))
+                    })?;
+                }
+                if fields != *width {
+                    return Err(input_error(path, format!("line {line}: {fields} fields, the header has {width}")));
                 }
                 let Some(r) = chunk.push() else { return Ok(()) };
                 let slots = [r.q, r.qd, r.qdd, r.tau];
-                for ((slot, cols), block) in slots.into_iter().zip(columns.iter()).zip(STATE_BLOCKS) {
-                    let Some(cols) = cols else { continue };
-                    for (i, &c) in cols.iter().enumerate() {
-                        slot[i] = fields[c].parse::<f64>().map_err(|_| {
-                            input_error(
-                                path,
-                                format!("line {line}: `{block}{}` = `{}` is not a number", i + 1, fields[c]),
-                            )
-                        })?;
+                for (b, slot) in slots.into_iter().enumerate() {
+                    if blocks[b] {
+                        slot.copy_from_slice(&values[b * n..(b + 1) * n]);
                     }
                 }
             }
