@@ -409,3 +409,22 @@ fn csv_text_made_in_parallel_keeps_row_order_and_names_the_lowest_bad_row() {
     ok(&["batch", "planar3", "--input", s(&input), "--compute", "T", "--output", s(&out)]);
     assert!(std::fs::read_to_string(&out).unwrap().lines().nth(1).unwrap().contains(",NaN,"));
 }
+
+#[test]
+fn csv_line_endings_blank_lines_and_a_last_line_without_newline_read_alike() {
+    let dir = fresh_dir("batch_line_endings");
+    let plain = "q1,q2,q3\n0.1,0.2,0.3\n-1,2,0.5\n";
+    let variants = ["q1,q2,q3\r\n0.1,0.2,0.3\r\n\r\n-1,2,0.5\r\n", "q1,q2,q3\n\n0.1, 0.2 ,0.3\n  \n-1,2,0.5", plain];
+    let out = |name: &str, text: &str| {
+        let input = dir.join(format!("{name}.csv"));
+        std::fs::write(&input, text).unwrap();
+        let out = dir.join(format!("{name}-out.csv"));
+        ok(&["batch", "planar3", "--input", s(&input), "--compute", "T", "--output", s(&out)]);
+        std::fs::read_to_string(out).unwrap()
+    };
+    let want = out("plain", plain);
+    assert_eq!(want.lines().count(), 3);
+    for (k, text) in variants.iter().enumerate() {
+        assert_eq!(out(&format!("v{k}"), text), want, "variant {k}");
+    }
+}
