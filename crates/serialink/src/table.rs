@@ -12,7 +12,6 @@ use std::path::Path;
 
 use batch::{BatchModel, ChunkResults, Quantities, StateChunk, for_each_chunk};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use npyz::WriterBuilder;
 
 use crate::error::CliError;
 use crate::outfile::AtomicFile;
@@ -117,15 +116,16 @@ pub fn format_of(flag: &'static str, path: &Path) -> Result<Format, CliError> {
 pub enum Sink<'a> {
     /// CSV rows (the header is written by [`Sink::new`]).
     Csv(&'a mut BufWriter<File>),
-    /// `.npy` values, row after row.
-    Npy(npyz::NpyWriter<f64, &'a mut BufWriter<File>>),
+    /// `.npy` values, row after row, as little-endian float64 bytes after the header
+    /// [`npy_header`] wrote: `rows` rows still expected and a reused byte buffer.
+    Npy { out: &'a mut BufWriter<File>, rows: u64, bytes: Vec<u8> },
 }
 
 impl std::fmt::Debug for Sink<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(match self {
             Sink::Csv(_) => "Sink::Csv",
-            Sink::Npy(_) => "Sink::Npy",
+            Sink::Npy { .. } => "Sink::Npy",
         })
     }
 }
@@ -142,12 +142,8 @@ impl<'a> Sink<'a> {
                 Ok(Sink::Csv(out))
             }
             Format::Npy => {
-                let w = npyz::WriteOptions::<f64>::new()
-                    .default_dtype()
-                    .shape(&[rows, names.len() as u64])
-                    .writer(out)
-                    .begin_nd()?;
-                Ok(Sink::Npy(w))
+                out.write_all(&npy_header(rows, names.len()))?;
+                Ok(Sink::Npy { out, rows, bytes: Vec::new() })
             }
         }
     }
@@ -159,9 +155,28 @@ impl<'a> Sink<'a> {
     pub fn finish(self) -> std::io::Result<()> {
         match self {
             Sink::Csv(out) => out.flush(),
-            Sink::Npy(w) => w.finish(),
+            Sink::Npy { out, rows: 0, .. } => out.flush(),
+            Sink::Npy { rows, .. } => Err(std::io::Error::new(
+                std::io::ErrorKind::InvalidData,
+                format!("{rows} rows of the .npy shape were not written"),
+            )),
         }
     }
+}
+
+/// The header of a `.npy` file (format 1.0) of `rows` × `cols` little-endian float64 in C
+/// order, as numpy writes it: the magic string, the version, the length of the text, and the
+/// text padded with spaces to a multiple of 64 bytes, ending in a newline.
+fn npy_header(rows: u64, cols: usize) -> Vec<u8> {
+    let mut text = format!("{{'descr': '<f8', 'fortran_order': False, 'shape': ({rows}, {cols}), }}");
+    let unpadded = 10 + text.len() + 1;
+    text.extend(std::iter::repeat_n(' ', unpadded.next_multiple_of(64) - unpadded));
+    text.push('\n');
+    let mut header = b"\x93NUMPY\x01\x00".to_vec();
+    // at most a few dozen bytes past 64: the length fits a u16
+    header.extend_from_slice(&u16::try_from(text.len()).unwrap_or(u16::MAX).to_le_bytes());
+    header.extend_from_slice(text.as_bytes());
+    header
 }
 
 /// Rows a rayon task turns into CSV text (about 2 µs a row of panda's 91 columns).
@@ -254,12 +269,20 @@ pub fn write_chunk(
                 out.write_all(&t?).map_err(io_err)?;
             }
         }
-        Sink::Npy(w) => {
+        Sink::Npy { out, rows: left, bytes } => {
+            bytes.clear();
             for r in 0..rows {
                 let first_result = gather_row(res, r, n, blocks, row_buf);
                 check_row(res, r, row_buf, first_result, names)?;
-                w.extend(row_buf.iter().copied()).map_err(io_err)?;
+                for v in row_buf.iter() {
+                    bytes.extend_from_slice(&v.to_le_bytes());
+                }
             }
+            // never past the shape the header states
+            *left = left.checked_sub(rows as u64).ok_or_else(|| {
+                io_err(std::io::Error::new(std::io::ErrorKind::InvalidData, "more rows than the .npy shape"))
+            })?;
+            out.write_all(bytes).map_err(io_err)?;
         }
     }
     Ok(())

@@ -95,6 +95,12 @@ fn batch_recomputes_a_sampled_table_in_csv_and_npy() {
     let (header, rows) = read_csv(&csv);
     let (shape, flat) = read_npy(&npy);
     assert_eq!(shape, [301, header.len() as u64]);
+    // numpy's layout: format 1.0, the data 64-byte aligned after the header
+    let bytes = std::fs::read(&npy).unwrap();
+    assert_eq!(&bytes[..8], b"\x93NUMPY\x01\x00");
+    let data = 10 + usize::from(u16::from_le_bytes([bytes[8], bytes[9]]));
+    assert_eq!(data % 64, 0);
+    assert_eq!(bytes.len(), data + 301 * header.len() * 8);
     assert_eq!(flat, rows.concat(), "the .npy holds the CSV's columns");
     // batch over the CSV and the .npy, into both formats
     for (input, output) in [(&csv, "b1.csv"), (&npy, "b2.npy"), (&csv, "b3.npy"), (&npy, "b4.csv")] {
