@@ -314,6 +314,18 @@ pub fn run(a: &BatchArgs) -> Result<(), CliError> {
     })
 }
 
+/// Appends a row to `chunk`: its state blocks `blocks` from `values` (block b at b·n). False
+/// when the chunk is full.
+fn push_row(chunk: &mut batch::StateChunk, blocks: [bool; 4], n: usize, values: &[f64]) -> bool {
+    let Some(r) = chunk.push() else { return false };
+    for (b, slot) in [r.q, r.qd, r.qdd, r.tau].into_iter().enumerate() {
+        if blocks[b] {
+            slot.copy_from_slice(&values[b * n..(b + 1) * n]);
+        }
+    }
+    true
+}
+
 /// Fills `chunk` from the input, up to its capacity.
 fn fill(
     rows: &mut Rows,
@@ -347,12 +359,8 @@ fn fill(
                 if fields != *width {
                     return Err(input_error(path, format!("line {line}: {fields} fields, the header has {width}")));
                 }
-                let Some(r) = chunk.push() else { return Ok(()) };
-                let slots = [r.q, r.qd, r.qdd, r.tau];
-                for (b, slot) in slots.into_iter().enumerate() {
-                    if blocks[b] {
-                        slot.copy_from_slice(&values[b * n..(b + 1) * n]);
-                    }
+                if !push_row(chunk, blocks, n, values) {
+                    return Ok(());
                 }
             }
             Rows::NpyF64 { file, skip, raw, row, left } => {
@@ -368,12 +376,8 @@ fn fill(
                     *v = f64::from_le_bytes(b.try_into().expect("8 bytes"));
                 }
                 *left -= 1;
-                let Some(r) = chunk.push() else { return Ok(()) };
-                let slots = [r.q, r.qd, r.qdd, r.tau];
-                for (b, slot) in slots.into_iter().enumerate() {
-                    if blocks[b] {
-                        slot.copy_from_slice(&row[b * n..(b + 1) * n]);
-                    }
+                if !push_row(chunk, blocks, n, row) {
+                    return Ok(());
                 }
             }
             Rows::Npy { streams, width, fortran, row, left } => {
@@ -395,12 +399,8 @@ fn fill(
                     }
                 }
                 *left -= 1;
-                let Some(r) = chunk.push() else { return Ok(()) };
-                let slots = [r.q, r.qd, r.qdd, r.tau];
-                for (b, slot) in slots.into_iter().enumerate() {
-                    if blocks[b] {
-                        slot.copy_from_slice(&row[b * n..(b + 1) * n]);
-                    }
+                if !push_row(chunk, blocks, n, row) {
+                    return Ok(());
                 }
             }
         }
