@@ -142,9 +142,9 @@ pub fn check_outputs(input: Option<&Path>, outputs: &[(&'static str, &Path)]) ->
 /// A counter that makes temporary names unique within the process.
 static TEMP_COUNTER: AtomicUsize = AtomicUsize::new(0);
 
-/// The temporary files of the [`AtomicFile`]s not yet committed or dropped. A path is listed
-/// before its file is created and leaves the list only once the file is renamed or removed,
-/// both under this lock, so [`remove_unfinished`] never misses one nor races a rename.
+/// The temporary files of the [`AtomicFile`]s not yet committed or dropped. A file is created
+/// and listed under this lock, and leaves the list when it is renamed or removed, under it
+/// too, so [`remove_unfinished`] never misses one nor races a rename.
 static UNFINISHED: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 
 /// The list of unfinished temporary files (a panic elsewhere while holding it leaves a list
