@@ -94,7 +94,8 @@ fn rows_in_parallel(
                     let r = first + k;
                     let row = |j: usize| &inputs[j][r * n..(r + 1) * n];
                     let at = |m: String| (r, if batched { format!("row {r}: {m}") } else { m });
-                    let mut m = [part(a, k, nn), part(b, k, nn), part(c, k, nn)];
+                    let row_k = k..k + 1;
+                    let mut m = [rows_of(a, &row_k, nn), rows_of(b, &row_k, nn), rows_of(c, &row_k, nn)];
                     let v = &mut v[k * n..(k + 1) * n];
                     f(ws, [row(0), row(1), row(2)], v, &mut m, &mut kink[k * n..(k + 1) * n]).map_err(at)?;
                     check_finite(v, batched.then_some(r)).map_err(|e| (r, e))?;
@@ -119,11 +120,6 @@ fn rows_of<'a>(m: &'a mut [f64], rows: &std::ops::Range<usize>, len: usize) -> &
 /// chunk of the others.
 fn matrix_chunks(m: &mut [f64], len: usize) -> Box<dyn Iterator<Item = &mut [f64]> + '_> {
     if m.is_empty() { Box::new(std::iter::repeat_with(|| &mut [][..])) } else { Box::new(m.chunks_mut(len)) }
-}
-
-/// Row `r` of a flat buffer of rows of `len` values; empty for an unused (empty) buffer.
-fn part(v: &mut [f64], r: usize, len: usize) -> &mut [f64] {
-    if v.is_empty() { v } else { &mut v[r * len..(r + 1) * len] }
 }
 
 fn kink_array<'py>(py: Python<'py>, kink: Vec<bool>, lead: Lead, n: usize) -> PyResult<Bound<'py, PyAny>> {

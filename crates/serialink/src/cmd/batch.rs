@@ -53,9 +53,9 @@ fn exact<T: Copy + std::fmt::Display + TryInto<i128>>(v: T) -> Result<f64, Strin
 }
 
 /// The number of values the `.npy` file `path` declares (the product of its shape), the bytes
-/// of data it holds after its header and where they start, checked before the file is handed to npyz: a
-/// corrupt or hostile shape (2^40 × 2^40, or one whose product wraps around) is refused here
-/// instead of overflowing there. `None` for a file that is not recognisably `.npy` (npyz then
+/// of data it holds after its header and where they start, checked before the file is handed
+/// to npyz: a corrupt or hostile shape (2^40 × 2^40, or one whose product wraps around) is
+/// refused here instead of overflowing there. `None` for a file that is not recognisably `.npy` (npyz then
 /// says why).
 fn npy_declared(path: &Path) -> Result<Option<(u64, u64, u64)>, CliError> {
     use std::io::Read;
@@ -76,7 +76,6 @@ fn npy_declared(path: &Path) -> Result<Option<(u64, u64, u64)>, CliError> {
         return Err(input_error(path, format!("has a header of {header_len} bytes in a file of {len}")));
     }
     let mut header = vec![0u8; header_len as usize];
-    let mut file = File::open(path).map_err(io)?;
     std::io::Seek::seek(&mut file, std::io::SeekFrom::Start(start)).map_err(io)?;
     file.read_exact(&mut header).map_err(io)?;
     let header = String::from_utf8_lossy(&header);
@@ -139,10 +138,11 @@ fn npy_values(path: &Path, start: u64) -> Result<Values, CliError> {
 fn open(path: &Path, format: Format, n: usize) -> Result<(Rows, [bool; 4], u64), CliError> {
     let io = |e: std::io::Error| input_error(path, format!("cannot be read ({e})"));
     // a pipe would give its rows to the counting pass and none to the second one
-    if std::fs::metadata(path).map_err(io)?.is_dir() {
+    let kind = std::fs::metadata(path).map_err(io)?;
+    if kind.is_dir() {
         return Err(input_error(path, "is a folder, not a file"));
     }
-    if !std::fs::metadata(path).map_err(io)?.is_file() {
+    if !kind.is_file() {
         return Err(input_error(
             path,
             "is not a regular file (a pipe or a device): batch reads its input twice, first to count \
@@ -254,7 +254,6 @@ fn open(path: &Path, format: Format, n: usize) -> Result<(Rows, [bool; 4], u64),
                     && ts.endianness() == npyz::Endianness::Little);
             if let (false, true, Some((_, _, offset))) = (fortran, little_f64, declared) {
                 // the common case as bytes, a row's unused columns skipped within the buffer
-                let io = |e: std::io::Error| input_error(path, format!("cannot be read ({e})"));
                 let mut file = BufReader::with_capacity(1 << 20, File::open(path).map_err(io)?);
                 std::io::Seek::seek(&mut file, std::io::SeekFrom::Start(offset)).map_err(io)?;
                 let skip = i64::try_from((w - used) * 8).map_err(|_| input_error(path, "has too many columns"))?;
