@@ -2,7 +2,7 @@
 //! chunk by chunk through the batch kernels (all cores, SIMD across states).
 
 use std::fs::File;
-use std::io::{BufRead, BufReader};
+use std::io::{BufRead, BufReader, Read};
 use std::path::Path;
 
 use batch::BatchModel;
@@ -18,14 +18,41 @@ fn input_error(path: &Path, reason: impl Into<String>) -> CliError {
     CliError::InvalidValue { flag: "input", value: path.display().to_string(), reason: reason.into() }
 }
 
+/// The longest line a CSV input may have: a state row of a few hundred numbers is a few KiB,
+/// and a file without line breaks would otherwise be read whole into memory.
+const MAX_LINE: u64 = 16 << 20;
+
+/// Reads the next line of a CSV input into `buf` (emptied first), newline included, and
+/// returns its length (0 at the end of the file). `line` is the line's number (from 1), for
+/// the error when it is longer than [`MAX_LINE`].
+fn read_line(reader: &mut impl BufRead, buf: &mut Vec<u8>, path: &Path, line: usize) -> Result<usize, CliError> {
+    buf.clear();
+    let got = reader
+        .take(MAX_LINE + 1)
+        .read_until(b'\n', buf)
+        .map_err(|e| input_error(path, format!("cannot be read ({e})")))?;
+    if got as u64 > MAX_LINE && buf.last() != Some(&b'\n') {
+        return Err(input_error(
+            path,
+            format!("line {line} is longer than {} MiB: is it a CSV table with a row per line?", MAX_LINE >> 20),
+        ));
+    }
+    Ok(got)
+}
+
+/// `bytes` as text, or the error naming line `line`.
+fn text_of<'a>(bytes: &'a [u8], path: &Path, line: usize) -> Result<&'a str, CliError> {
+    std::str::from_utf8(bytes).map_err(|e| input_error(path, format!("line {line} is not UTF-8 text ({e})")))
+}
+
 /// The rows of an input table, read chunk by chunk.
 enum Rows {
-    /// CSV: the reader after the header, the line being read (`text`, reused), for every
+    /// CSV: the reader after the header, the line being read (`bytes`, reused), for every
     /// column the state block and joint it fills (`None`: ignored), one row of values (4n) as
     /// they are parsed, the line number and the header's column count.
     Csv {
         reader: BufReader<File>,
-        text: String,
+        bytes: Vec<u8>,
         targets: Vec<Option<(usize, usize)>>,
         values: Vec<f64>,
         line: usize,
@@ -155,22 +182,24 @@ fn open(path: &Path, format: Format, n: usize) -> Result<(Rows, [bool; 4], u64),
             // one pass to count the rows (a .npy output states its shape first)
             let mut rows = 0u64;
             let mut counted = BufReader::with_capacity(1 << 20, File::open(path).map_err(io)?);
-            let mut header = String::new();
-            if counted.read_line(&mut header).map_err(io)? == 0 {
+            let mut header = Vec::new();
+            if read_line(&mut counted, &mut header, path, 1)? == 0 {
                 return Err(input_error(path, "is empty (a header line is required)"));
             }
             let mut bytes = Vec::new();
+            let mut line = 1;
             loop {
-                bytes.clear();
-                if counted.read_until(b'\n', &mut bytes).map_err(io)? == 0 {
+                line += 1;
+                if read_line(&mut counted, &mut bytes, path, line)? == 0 {
                     break;
                 }
                 if !bytes.iter().all(u8::is_ascii_whitespace) {
                     rows += 1;
                 }
             }
+            let header = text_of(&header, path, 1)?;
             // a spreadsheet's UTF-8 export may start with a byte-order mark
-            let header = header.strip_prefix('\u{feff}').unwrap_or(&header);
+            let header = header.strip_prefix('\u{feff}').unwrap_or(header);
             let names: Vec<&str> = header.trim().split(',').map(str::trim).collect();
             let mut columns: [Option<Vec<usize>>; 4] = Default::default();
             for (b, block) in STATE_BLOCKS.iter().enumerate() {
@@ -197,9 +226,9 @@ fn open(path: &Path, format: Format, n: usize) -> Result<(Rows, [bool; 4], u64),
                 }
             }
             let mut reader = BufReader::with_capacity(1 << 20, file);
-            let mut text = String::new();
-            reader.read_line(&mut text).map_err(io)?;
-            let rows_csv = Rows::Csv { reader, text, targets, values: vec![0.0; 4 * n], line: 1, width: names.len() };
+            // the header again: the data follow it
+            read_line(&mut reader, &mut bytes, path, 1)?;
+            let rows_csv = Rows::Csv { reader, bytes, targets, values: vec![0.0; 4 * n], line: 1, width: names.len() };
             Ok((rows_csv, blocks, rows))
         }
         Format::Npy => {
@@ -336,12 +365,12 @@ fn fill(
 ) -> Result<(), CliError> {
     while !chunk.is_full() {
         match rows {
-            Rows::Csv { reader, text, targets, values, line, width } => {
-                text.clear();
-                if reader.read_line(text).map_err(|e| input_error(path, format!("cannot be read ({e})")))? == 0 {
+            Rows::Csv { reader, bytes, targets, values, line, width } => {
+                *line += 1;
+                if read_line(reader, bytes, path, *line)? == 0 {
                     return Ok(());
                 }
-                *line += 1;
+                let text = text_of(bytes, path, *line)?;
                 if text.trim().is_empty() {
                     continue;
                 }

@@ -434,3 +434,41 @@ fn csv_line_endings_blank_lines_and_a_last_line_without_newline_read_alike() {
         assert_eq!(out(&format!("v{k}"), text), want, "variant {k}");
     }
 }
+
+#[test]
+fn a_csv_line_longer_than_the_limit_is_refused_not_read_into_memory() {
+    let dir = fresh_dir("batch_long_line");
+    let out = dir.join("out.csv");
+    let input = dir.join("in.csv");
+    // 17 MiB of digits and no line break after the header: one "number" of 17 million digits
+    let mut text = b"q1,q2,q3\n".to_vec();
+    text.resize(text.len() + (17 << 20), b'1');
+    std::fs::write(&input, &text).unwrap();
+    user_error(
+        &["batch", "planar3", "--input", s(&input), "--compute", "T", "--output", s(&out)],
+        &["line 2", "16 MiB"],
+    );
+    // a header without a line break: the same limit on line 1
+    std::fs::write(&input, &text[9..]).unwrap();
+    user_error(
+        &["batch", "planar3", "--input", s(&input), "--compute", "T", "--output", s(&out)],
+        &["line 1", "16 MiB"],
+    );
+    // a long line within the limit reads as before: extra columns of a wide table
+    let mut wide = String::from("q1,q2,q3");
+    let mut row = String::from("0.1,0.2,0.3");
+    for k in 0..200_000 {
+        wide += &format!(",extra{k}");
+        row += ",12345.678";
+    }
+    std::fs::write(&input, format!("{wide}\n{row}\n")).unwrap();
+    ok(&["batch", "planar3", "--input", s(&input), "--compute", "T", "--output", s(&out)]);
+    assert_eq!(read_csv(&out).1.len(), 1);
+    // text that is not UTF-8 is named by its line
+    std::fs::write(&input, b"q1,q2,q3\n0.1,0.2,0.3\n0.1,\xff,0.3\n").unwrap();
+    user_error(
+        &["batch", "planar3", "--input", s(&input), "--compute", "T", "--output", s(&out)],
+        &["line 3", "UTF-8"],
+    );
+    assert_eq!(read_csv(&out).1.len(), 1, "the earlier run's table is untouched");
+}
