@@ -1,12 +1,13 @@
 //! `Robot.derivatives` and `Robot.forward_dynamics_derivatives`: rnea-dynamics' analytic
-//! derivatives, one state per row, the rows in parallel tasks on the batch calls' pool.
+//! derivatives, one state per row, the rows in parallel tasks on the batch calls' pool; one
+//! state on the calling thread, with the `Robot`'s kept workspace.
 
-use dh_model::Robot;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rnea_dynamics::{DerivativesWorkspace, RneaOptions, forward_dynamics_derivatives, rnea_derivatives};
 
 use crate::arrays::{Input, Lead, common_lead, output};
+use crate::dispatch::Model;
 use crate::error::value_error;
 use crate::kernels::{check_finite, copy_rows};
 use crate::threads::in_blocks;
@@ -19,17 +20,17 @@ struct Outputs {
     kink: Vec<bool>,
 }
 
+/// The derivatives of every state of `args` by `f`; one state (shape (n,)) on the calling
+/// thread with the kept workspace, a batch on the pool.
 fn run<'py>(
     py: Python<'py>,
-    robot: &Robot,
+    model: &Model,
     names: [&'static str; 3],
     args: [&Bound<'py, PyAny>; 3],
     matrices: usize,
-    f: impl Fn(&mut DerivativesWorkspace, [&[f64]; 3], &mut [f64], &mut [&mut [f64]; 3], &mut [bool]) -> Result<(), String>
-    + Send
-    + Sync,
+    f: impl RowFn,
 ) -> PyResult<(Lead, Outputs)> {
-    let n = robot.dof();
+    let n = model.robot().dof();
     let inputs = [Input::new(names[0], args[0])?, Input::new(names[1], args[1])?, Input::new(names[2], args[2])?];
     let lead = common_lead(&inputs.iter().collect::<Vec<_>>(), n)?;
     let rows = lead.rows();
@@ -40,9 +41,15 @@ fn run<'py>(
         kink: vec![false; rows * n],
     };
     let slices = [inputs[0].values(), inputs[1].values(), inputs[2].values()];
-    let batched = matches!(lead, Lead::Many(_));
+    if lead == Lead::One {
+        // a microsecond or two of work: a hand-off to the pool would cost more
+        let [a, b, c] = &mut out.matrices;
+        let piece = (0, &mut out.vector[..], &mut out.kink[..], [&mut a[..], &mut b[..], &mut c[..]]);
+        model.with_derivatives(|ws| piece_rows(ws, n, &slices, false, piece, &f)).map_err(|(_, e)| value_error(e))?;
+        return Ok((lead, out));
+    }
     // block by block, Ctrl-C looked for in between
-    in_blocks(py, rows, DERIVATIVE_ROWS_PER_BLOCK, |r| rows_in_parallel(robot, n, &slices, &mut out, r, batched, &f))?;
+    in_blocks(py, rows, DERIVATIVE_ROWS_PER_BLOCK, |r| rows_in_parallel(model, n, &slices, &mut out, r, &f))?;
     Ok((lead, out))
 }
 
@@ -57,20 +64,55 @@ const DERIVATIVE_ROWS_PER_BLOCK: usize = 1 << 14;
 /// The rows of one rayon task: its first row and its slices of the outputs.
 type Piece<'a> = (usize, &'a mut [f64], &'a mut [bool], [&'a mut [f64]; 3]);
 
-/// `f` on the rows `rows` of `inputs` into `out`, in tasks of [`ROWS_PER_TASK`] rows on the
-/// current pool (one workspace per task); the results do not depend on the split. Returns the
-/// error of the lowest failing row.
+/// The function computing one state's derivatives into its slices of the outputs.
+trait RowFn:
+    Fn(&mut DerivativesWorkspace, [&[f64]; 3], &mut [f64], &mut [&mut [f64]; 3], &mut [bool]) -> Result<(), String> + Sync
+{
+}
+impl<F> RowFn for F where
+    F: Fn(&mut DerivativesWorkspace, [&[f64]; 3], &mut [f64], &mut [&mut [f64]; 3], &mut [bool]) -> Result<(), String>
+        + Sync
+{
+}
+
+/// `f` on the rows of `piece` with the workspace `ws`, each result checked finite; the error
+/// of its first failing row, with the row (`row r: …` when `batched`).
+fn piece_rows(
+    ws: &mut DerivativesWorkspace,
+    n: usize,
+    inputs: &[&[f64]; 3],
+    batched: bool,
+    (first, v, kink, mats): Piece<'_>,
+    f: &impl RowFn,
+) -> Result<(), (usize, String)> {
+    let nn = n * n;
+    let [a, b, c] = mats;
+    for k in 0..v.len() / n {
+        let r = first + k;
+        let row = |j: usize| &inputs[j][r * n..(r + 1) * n];
+        let at = |m: String| (r, if batched { format!("row {r}: {m}") } else { m });
+        let row_k = k..k + 1;
+        let mut m = [rows_of(a, &row_k, nn), rows_of(b, &row_k, nn), rows_of(c, &row_k, nn)];
+        let v = &mut v[k * n..(k + 1) * n];
+        f(ws, [row(0), row(1), row(2)], v, &mut m, &mut kink[k * n..(k + 1) * n]).map_err(at)?;
+        check_finite(v, batched.then_some(r)).map_err(|e| (r, e))?;
+        for m in &m {
+            check_finite(m, batched.then_some(r)).map_err(|e| (r, e))?;
+        }
+    }
+    Ok(())
+}
+
+/// `f` on the rows `rows` of `inputs` (a batch) into `out`, in tasks of [`ROWS_PER_TASK`] rows
+/// on the current pool (one workspace per task); the results do not depend on the split.
+/// Returns the error of the lowest failing row.
 fn rows_in_parallel(
-    robot: &Robot,
+    model: &Model,
     n: usize,
     inputs: &[&[f64]; 3],
     out: &mut Outputs,
     rows: std::ops::Range<usize>,
-    batched: bool,
-    f: &(
-         impl Fn(&mut DerivativesWorkspace, [&[f64]; 3], &mut [f64], &mut [&mut [f64]; 3], &mut [bool]) -> Result<(), String>
-         + Sync
-     ),
+    f: &impl RowFn,
 ) -> Result<(), String> {
     use rayon::prelude::*;
     let (nn, per) = (n * n, ROWS_PER_TASK);
@@ -86,26 +128,7 @@ fn rows_in_parallel(
         .collect();
     let first_error = pieces
         .into_par_iter()
-        .map_init(
-            || DerivativesWorkspace::new(robot),
-            |ws, (first, v, kink, mats)| {
-                let [a, b, c] = mats;
-                for k in 0..v.len() / n {
-                    let r = first + k;
-                    let row = |j: usize| &inputs[j][r * n..(r + 1) * n];
-                    let at = |m: String| (r, if batched { format!("row {r}: {m}") } else { m });
-                    let row_k = k..k + 1;
-                    let mut m = [rows_of(a, &row_k, nn), rows_of(b, &row_k, nn), rows_of(c, &row_k, nn)];
-                    let v = &mut v[k * n..(k + 1) * n];
-                    f(ws, [row(0), row(1), row(2)], v, &mut m, &mut kink[k * n..(k + 1) * n]).map_err(at)?;
-                    check_finite(v, batched.then_some(r)).map_err(|e| (r, e))?;
-                    for m in &m {
-                        check_finite(m, batched.then_some(r)).map_err(|e| (r, e))?;
-                    }
-                }
-                Ok(())
-            },
-        )
+        .map_init(|| DerivativesWorkspace::new(model.robot()), |ws, piece| piece_rows(ws, n, inputs, true, piece, f))
         .filter_map(Result::err)
         .min_by_key(|(r, _)| *r);
     first_error.map_or(Ok(()), |(_, e)| Err(e))
@@ -135,12 +158,13 @@ fn kink_array<'py>(py: Python<'py>, kink: Vec<bool>, lead: Lead, n: usize) -> Py
 /// ∂τ/∂q, ∂τ/∂q̇ and τ at (q, q̇, q̈).
 pub(crate) fn inverse<'py>(
     py: Python<'py>,
-    robot: &Robot,
+    model: &Model,
     args: [&Bound<'py, PyAny>; 3],
     opts: RneaOptions,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let robot = model.robot();
     let n = robot.dof();
-    let (lead, out) = run(py, robot, ["q", "qd", "qdd"], args, 2, |ws, [q, qd, qdd], v, m, kink| {
+    let (lead, out) = run(py, model, ["q", "qd", "qdd"], args, 2, |ws, [q, qd, qdd], v, m, kink| {
         let d = rnea_derivatives(robot, ws, q, qd, qdd, opts).map_err(|e| e.to_string())?;
         v.copy_from_slice(d.tau);
         copy_rows(d.dtau_dq, m[0]);
@@ -160,12 +184,13 @@ pub(crate) fn inverse<'py>(
 /// ∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ and q̈ at (q, q̇, τ).
 pub(crate) fn forward<'py>(
     py: Python<'py>,
-    robot: &Robot,
+    model: &Model,
     args: [&Bound<'py, PyAny>; 3],
     opts: RneaOptions,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let robot = model.robot();
     let n = robot.dof();
-    let (lead, out) = run(py, robot, ["q", "qd", "tau"], args, 3, |ws, [q, qd, tau], v, m, kink| {
+    let (lead, out) = run(py, model, ["q", "qd", "tau"], args, 3, |ws, [q, qd, tau], v, m, kink| {
         let d = forward_dynamics_derivatives(robot, ws, q, qd, tau, opts).map_err(|e| e.to_string())?;
         v.copy_from_slice(d.qdd);
         copy_rows(d.dqdd_dq, m[0]);

@@ -366,7 +366,7 @@ impl PyRobot {
         qdd: &Bound<'py, PyAny>,
         rigid: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
-        derivatives::inverse(py, self.robot(), [q, qd, qdd], options(rigid))
+        derivatives::inverse(py, self.model(), [q, qd, qdd], options(rigid))
     }
 
     /// Analytic derivatives of the forward dynamics at (q, qd, tau): a dict with ``qdd``
@@ -380,7 +380,7 @@ impl PyRobot {
         tau: &Bound<'py, PyAny>,
         rigid: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
-        derivatives::forward(py, self.robot(), [q, qd, tau], options(rigid))
+        derivatives::forward(py, self.model(), [q, qd, tau], options(rigid))
     }
 
     /// Inverse kinematics of end-effector poses: ``targets`` (4, 4) or (N, 4, 4) homogeneous

@@ -487,3 +487,29 @@ def test_one_state_calls_from_two_threads_share_the_kept_workspaces(puma):
     for t in threads:
         t.join()
     assert not errors, errors[0]
+
+
+def test_one_state_derivatives_reuse_the_kept_workspace_with_the_batch_rows_results(puma):
+    # a one-state derivatives call runs on the calling thread with the Robot's kept workspace:
+    # inverse, forward, rigid and full, and a refused state between them, each as its row of
+    # one batch call
+    q, qd, qdd = states(puma, 12)
+    calls = [
+        lambda *x: puma.derivatives(*x),
+        lambda *x: puma.forward_dynamics_derivatives(*x),
+        lambda *x: puma.derivatives(*x, rigid=True),
+        lambda *x: puma.forward_dynamics_derivatives(*x, rigid=True),
+    ]
+    batches = [f(q, qd, qdd) for f in calls]
+    bad = qd[3].copy()
+    bad[2] = np.nan
+    for r in range(12):
+        for f, whole in zip(calls, batches):
+            one = f(q[r], qd[r], qdd[r])
+            assert set(one) == set(whole)
+            for k in one:
+                assert one[k].shape == whole[k].shape[1:], k
+                np.testing.assert_array_equal(one[k], whole[k][r], err_msg=f"{k} row {r}")
+            with pytest.raises(ValueError, match="qd") as e:
+                f(q[r], bad, qdd[r])
+            assert "row" not in str(e.value), "a single state is not named as a row"
