@@ -10,6 +10,10 @@
 //! `puma560_rotor`, the reference Puma with Siciliano's full rotor model, whose forward
 //! dynamics is CRBA + Cholesky).
 //!
+//! `batch/<rnea|fd>_derivatives_<scalar|t1|t2>/<puma560|panda>`: the analytic derivatives of
+//! the inverse and forward dynamics (full model), the scalar kernel in a loop beside the batch
+//! call on one and two threads.
+//!
 //! Two sweeps, for the plots of `cargo xtask bench` (criterion ids `group/robot/N`, N the
 //! states per call, criterion's parameter):
 //! - `batch_states/<algo>_<t1|t2>/panda/<N>`: time per configuration against N
@@ -25,7 +29,10 @@ use batch::{BatchModel, Lanes};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use fdyn_sim::{FdMethod, FdWorkspace, forward_dynamics_unchecked};
 use kinematics::{KinematicsWorkspace, forward_kinematics_unchecked, jacobian_unchecked};
-use rnea_dynamics::{DynamicsWorkspace, Motors, RneaOptions, crba_unchecked, rnea_unchecked};
+use rnea_dynamics::{
+    DerivativesWorkspace, DynamicsWorkspace, Motors, RneaOptions, crba_unchecked,
+    forward_dynamics_derivatives_unchecked, rnea_derivatives_unchecked, rnea_unchecked,
+};
 use serialink_benches::robot;
 use test_kit::{SplitMix64, random_configuration, random_vector};
 
@@ -187,7 +194,87 @@ fn bench(c: &mut Criterion) {
         }
         g.finish();
     }
+    derivatives(c, &pools);
     sweeps(c, &pools);
+}
+
+/// The robots of the derivative groups.
+const DERIVATIVE_ROBOTS: &[&str] = &["puma560", "panda"];
+
+/// The `batch/<rnea|fd>_derivatives_*` groups (see the file's doc).
+fn derivatives(c: &mut Criterion, pools: &[(&str, rayon::ThreadPool)]) {
+    for algo in ["rnea_derivatives", "fd_derivatives"] {
+        let mut g = c.benchmark_group(format!("batch/{algo}_scalar"));
+        for name in DERIVATIVE_ROBOTS {
+            let r = robot(name);
+            let n = r.dof();
+            let s = flat(&r, N);
+            let mut ws = DerivativesWorkspace::new(&r);
+            g.bench_function(*name, |b| {
+                b.iter_custom(|iters| {
+                    per_config(iters, N, || {
+                        for k in 0..N {
+                            let i = k * n..(k + 1) * n;
+                            let (q, qd, x) = (&s.q[i.clone()], &s.qd[i.clone()], &s.qdd[i]);
+                            if algo == "rnea_derivatives" {
+                                _ = black_box(rnea_derivatives_unchecked(&r, &mut ws, q, qd, x, RneaOptions::FULL));
+                            } else {
+                                _ = black_box(forward_dynamics_derivatives_unchecked(
+                                    &r,
+                                    &mut ws,
+                                    q,
+                                    qd,
+                                    x,
+                                    RneaOptions::FULL,
+                                ));
+                            }
+                        }
+                    })
+                });
+            });
+        }
+        g.finish();
+        for (threads, pool) in pools {
+            let mut g = c.benchmark_group(format!("batch/{algo}_{threads}"));
+            for name in DERIVATIVE_ROBOTS {
+                let r = robot(name);
+                let m = BatchModel::new(&r).unwrap();
+                let n = r.dof();
+                let s = flat(&r, N);
+                let (mut v, mut kink) = (vec![0.0; N * n], vec![false; N * n]);
+                let mut mats = vec![vec![0.0; N * n * n]; 3];
+                g.bench_function(*name, |b| {
+                    b.iter_custom(|iters| {
+                        pool.install(|| {
+                            per_config(iters, N, || {
+                                let [a, b2, c2] = &mut mats[..] else { unreachable!() };
+                                let r = if algo == "rnea_derivatives" {
+                                    let out = batch::RneaDerivativesOut {
+                                        tau: &mut v,
+                                        dtau_dq: a,
+                                        dtau_dqd: b2,
+                                        coulomb_kink: &mut kink,
+                                    };
+                                    batch::rnea_derivatives(&m, &s.q, &s.qd, &s.qdd, RneaOptions::FULL, out)
+                                } else {
+                                    let out = batch::ForwardDynamicsDerivativesOut {
+                                        qdd: &mut v,
+                                        dqdd_dq: a,
+                                        dqdd_dqd: b2,
+                                        dqdd_dtau: c2,
+                                        coulomb_kink: &mut kink,
+                                    };
+                                    batch::forward_dynamics_derivatives(&m, &s.q, &s.qd, &s.qdd, RneaOptions::FULL, out)
+                                };
+                                black_box(r).unwrap();
+                            })
+                        })
+                    });
+                });
+            }
+            g.finish();
+        }
+    }
 }
 
 /// The `batch_states` and `batch_dof` sweeps (see the file's doc).

@@ -18,6 +18,8 @@
 //! | [`mass_matrix`] / [`mass_matrix_rigid`] | M(q) by the CRBA | `M` / `M_rigid` |
 //! | [`forward_dynamics`] / [`forward_dynamics_rigid`] | q̈(q, q̇, τ): ABA, or CRBA + Cholesky for the full rotor model | `qdd_fd` / `qdd_fd_rigid` |
 //! | [`ik`] | one independent IK solve per row | |
+//! | [`rnea_derivatives`] | τ, ∂τ/∂q, ∂τ/∂q̇ | `derivatives/`: `dtau_dq`, `dtau_dqd` |
+//! | [`forward_dynamics_derivatives`] | q̈, ∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ | `derivatives/`: `dqdd_dq`, `dqdd_dqd`, `dqdd_dtau` |
 //!
 //! [`for_each_chunk`] is the streaming form: the caller fills chunks of states and receives
 //! the results chunk by chunk, in memory independent of the stream's length.
@@ -77,6 +79,7 @@
 mod aba_lanes;
 mod crba;
 mod crba_lanes;
+mod derivatives;
 mod drive;
 mod error;
 mod fd_crba_lanes;
@@ -93,6 +96,9 @@ mod stream;
 mod workspaces;
 
 pub use crba::{mass_matrix, mass_matrix_rigid};
+pub use derivatives::{
+    ForwardDynamicsDerivativesOut, RneaDerivativesOut, forward_dynamics_derivatives, rnea_derivatives,
+};
 pub use error::{AlgorithmError, BatchError};
 pub use fk::{POSE_WIDTH, fk, fk_jacobian};
 pub use forward::{forward_dynamics, forward_dynamics_rigid};

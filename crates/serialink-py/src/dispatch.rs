@@ -5,27 +5,16 @@ use std::sync::Mutex;
 
 use batch::{BatchModel, IkOptions, RneaOptions, Target};
 use dh_model::Robot;
-use rnea_dynamics::{DerivativesWorkspace, Motors};
+use rnea_dynamics::Motors;
 
 use crate::arrays::Lead;
 use crate::kernels::{Quantity, Workspaces, eval_rows};
 
 /// The robot and its batch model, built once per `Robot` object, and the scalar kernels'
-/// workspaces of its one-state calls (the derivatives' apart), kept between calls.
+/// workspaces of its one-state calls, kept between calls.
 pub(crate) struct Model {
     batch: BatchModel,
     scalar: Mutex<Option<Workspaces>>,
-    derivatives: Mutex<Option<DerivativesWorkspace>>,
-}
-
-/// `f` with the workspace kept in `slot`, built by `make` on first use (a one-state call that
-/// builds its workspace spends more time allocating than computing); a fresh one while another
-/// thread holds the kept one.
-fn with_kept<T, R>(slot: &Mutex<Option<T>>, make: impl FnOnce() -> T, f: impl FnOnce(&mut T) -> R) -> R {
-    match slot.try_lock() {
-        Ok(mut kept) => f(kept.get_or_insert_with(make)),
-        Err(_) => f(&mut make()),
-    }
 }
 
 /// Values per task of the parallel zero fill of an output: 32 Ki
@@ -47,21 +36,17 @@ pub(crate) fn zeroed(len: usize) -> Vec<f64> {
 
 impl Model {
     pub fn new(robot: Robot) -> Result<Self, String> {
-        Ok(Self {
-            batch: BatchModel::new(&robot).map_err(|e| e.to_string())?,
-            scalar: Mutex::new(None),
-            derivatives: Mutex::new(None),
-        })
+        Ok(Self { batch: BatchModel::new(&robot).map_err(|e| e.to_string())?, scalar: Mutex::new(None) })
     }
 
-    /// `f` with the kept scalar workspaces (see [`with_kept`]).
+    /// `f` with the kept scalar workspaces, built on first use (a one-state call that builds
+    /// them spends more time allocating than computing); fresh ones while another thread
+    /// holds them.
     fn with_scalar<R>(&self, f: impl FnOnce(&mut Workspaces) -> R) -> R {
-        with_kept(&self.scalar, || Workspaces::new(self.robot()), f)
-    }
-
-    /// `f` with the kept workspace of the analytic derivatives (see [`with_kept`]).
-    pub fn with_derivatives<R>(&self, f: impl FnOnce(&mut DerivativesWorkspace) -> R) -> R {
-        with_kept(&self.derivatives, || DerivativesWorkspace::new(self.robot()), f)
+        match self.scalar.try_lock() {
+            Ok(mut kept) => f(kept.get_or_insert_with(|| Workspaces::new(self.robot()))),
+            Err(_) => f(&mut Workspaces::new(self.robot())),
+        }
     }
 
     pub fn robot(&self) -> &Robot {

@@ -196,6 +196,12 @@ pub const GROUP_ORDER: &[&str] = &[
     "batch/fd_t1",
     "batch/fd_t2",
     "batch/fd_one_lane",
+    "batch/rnea_derivatives_scalar",
+    "batch/rnea_derivatives_t1",
+    "batch/rnea_derivatives_t2",
+    "batch/fd_derivatives_scalar",
+    "batch/fd_derivatives_t1",
+    "batch/fd_derivatives_t2",
     // batch sweeps (per configuration): against N states per call on panda, against n joints
     "batch_states/fk_t1",
     "batch_states/fk_t2",

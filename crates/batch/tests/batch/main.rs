@@ -1,5 +1,6 @@
 //! The batch kernels against the scalar kernels, bad input, streaming and IK.
 
+mod derivatives;
 mod errors;
 mod ik;
 mod lanes;
