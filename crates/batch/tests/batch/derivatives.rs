@@ -23,29 +23,35 @@ impl Derivs {
             kink: vec![false; rows * n],
         }
     }
+
+    /// The buffers as `rnea_derivatives`' outputs (two matrices).
+    fn inverse_out(&mut self) -> RneaDerivativesOut<'_> {
+        let [a, b] = &mut self.matrices[..] else { panic!("two matrices") };
+        RneaDerivativesOut { tau: &mut self.vector, dtau_dq: a, dtau_dqd: b, coulomb_kink: &mut self.kink }
+    }
+
+    /// The buffers as `forward_dynamics_derivatives`' outputs (three matrices).
+    fn forward_out(&mut self) -> ForwardDynamicsDerivativesOut<'_> {
+        let [a, b, c] = &mut self.matrices[..] else { panic!("three matrices") };
+        ForwardDynamicsDerivativesOut {
+            qdd: &mut self.vector,
+            dqdd_dq: a,
+            dqdd_dqd: b,
+            dqdd_dtau: c,
+            coulomb_kink: &mut self.kink,
+        }
+    }
 }
 
 fn inverse(m: &BatchModel, s: &States, opts: RneaOptions) -> Result<Derivs, BatchError> {
-    let rows = s.q.len() / m.dof();
-    let mut d = Derivs::zeros(rows, m.dof(), 2);
-    let [a, b] = &mut d.matrices[..] else { unreachable!() };
-    let out = RneaDerivativesOut { tau: &mut d.vector, dtau_dq: a, dtau_dqd: b, coulomb_kink: &mut d.kink };
-    batch::rnea_derivatives(m, &s.q, &s.qd, &s.qdd, opts, out)?;
+    let mut d = Derivs::zeros(s.q.len() / m.dof(), m.dof(), 2);
+    batch::rnea_derivatives(m, &s.q, &s.qd, &s.qdd, opts, d.inverse_out())?;
     Ok(d)
 }
 
 fn forward(m: &BatchModel, s: &States, opts: RneaOptions) -> Result<Derivs, BatchError> {
-    let rows = s.q.len() / m.dof();
-    let mut d = Derivs::zeros(rows, m.dof(), 3);
-    let [a, b, c] = &mut d.matrices[..] else { unreachable!() };
-    let out = ForwardDynamicsDerivativesOut {
-        qdd: &mut d.vector,
-        dqdd_dq: a,
-        dqdd_dqd: b,
-        dqdd_dtau: c,
-        coulomb_kink: &mut d.kink,
-    };
-    batch::forward_dynamics_derivatives(m, &s.q, &s.qd, &s.tau, opts, out)?;
+    let mut d = Derivs::zeros(s.q.len() / m.dof(), m.dof(), 3);
+    batch::forward_dynamics_derivatives(m, &s.q, &s.qd, &s.tau, opts, d.forward_out())?;
     Ok(d)
 }
 
@@ -128,20 +134,13 @@ fn bad_input_names_the_lowest_row_and_wrong_sizes_are_typed_errors() {
     // sizes
     let s = states(m.robot(), 3, 4);
     let mut d = Derivs::zeros(3, n, 2);
-    let [a, b] = &mut d.matrices[..] else { unreachable!() };
-    let short = &mut b[..3 * n * n - 1];
-    let out = RneaDerivativesOut { tau: &mut d.vector, dtau_dq: a, dtau_dqd: short, coulomb_kink: &mut d.kink };
+    let mut out = d.inverse_out();
+    out.dtau_dqd = &mut std::mem::take(&mut out.dtau_dqd)[..3 * n * n - 1];
     let e = batch::rnea_derivatives(&m, &s.q, &s.qd, &s.qdd, RneaOptions::FULL, out).unwrap_err();
     assert!(matches!(e, BatchError::Length { what: "dtau_dqd", rows: 3, .. }), "{e:?}");
     let mut d = Derivs::zeros(3, n, 3);
-    let [a, b, c] = &mut d.matrices[..] else { unreachable!() };
-    let out = ForwardDynamicsDerivativesOut {
-        qdd: &mut d.vector,
-        dqdd_dq: a,
-        dqdd_dqd: b,
-        dqdd_dtau: c,
-        coulomb_kink: &mut d.kink[..1],
-    };
+    let mut out = d.forward_out();
+    out.coulomb_kink = &mut std::mem::take(&mut out.coulomb_kink)[..1];
     let e = batch::forward_dynamics_derivatives(&m, &s.q, &s.qd, &s.tau, RneaOptions::FULL, out).unwrap_err();
     assert!(matches!(e, BatchError::Length { what: "coulomb_kink", .. }), "{e:?}");
     let e = inverse(&m, &States { q: vec![0.0; 7], ..s }, RneaOptions::FULL).unwrap_err();
