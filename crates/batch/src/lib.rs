@@ -44,7 +44,9 @@
 //! models). Not covered, and run by the scalar kernels (`rnea_dynamics`, `fdyn_sim`,
 //! `ik_solver`) row by row, still on all cores: the mass matrix of chains of more than 32
 //! joints, the full rotor model's forward dynamics of chains of
-//! `rnea_dynamics::BASE_FRAME_FROM` joints or more, and [`ik`].
+//! `rnea_dynamics::BASE_FRAME_FROM` joints or more, [`ik`], and the derivatives
+//! ([`rnea_derivatives`], [`forward_dynamics_derivatives`]: microseconds a row, in tasks of 4
+//! rows).
 //! Results agree with the scalar kernels to 1e-14 relative to a row's largest entry (floor 1;
 //! the lanes use fused multiply-adds, so the last bits may differ); a torque whose rigid-link
 //! part and rotor and friction terms cancel agrees to 1e-14 of the larger part.
