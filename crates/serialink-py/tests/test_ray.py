@@ -54,6 +54,21 @@ def test_distributed_equals_single_process_exactly(panda_states):
         np.testing.assert_array_equal(got[k], want[k], err_msg=k)
 
 
+def test_derivatives_are_distributed_as_single_process(panda_states):
+    robot, states = panda_states
+    inv = robot.derivatives(states["q"], states["qd"], states["qdd"])
+    fwd = robot.forward_dynamics_derivatives(states["q"], states["qd"], states["tau_in"])
+    tau = robot.rnea(states["q"], states["qd"], states["qdd"])  # the lane kernel's, not the derivatives' τ
+    want = {"dtau_dq": inv["dtau_dq"], "dqdd_dtau": fwd["dqdd_dtau"], "dqdd_dq": fwd["dqdd_dq"], "tau": tau}
+    got = slr.map_batches(robot, states, compute=list(want), chunk=2000)
+    assert set(got) == set(want)
+    for k in want:
+        assert got[k].shape == want[k].shape == (len(states["q"]),) + ((7,) if k == "tau" else (7, 7)), k
+        np.testing.assert_array_equal(got[k], want[k], err_msg=k)
+    with pytest.raises(ValueError, match="tau_in"):
+        slr.map_batches(robot, {k: states[k] for k in ("q", "qd", "qdd")}, compute=["dqdd_dqd"])
+
+
 def test_a_bad_row_fails_with_its_index(panda_states):
     robot, states = panda_states
     bad = {k: v.copy() for k, v in states.items()}

@@ -49,7 +49,17 @@ QUANTITIES = {
     "qdd_fd": (("q", "qd", "tau_in"), lambda n: (n,)),
     "T": (("q",), lambda n: (4, 4)),
     "J": (("q",), lambda n: (6, n)),
+    # analytic derivatives of the full model (Robot.derivatives, Robot.forward_dynamics_derivatives)
+    "dtau_dq": (("q", "qd", "qdd"), lambda n: (n, n)),
+    "dtau_dqd": (("q", "qd", "qdd"), lambda n: (n, n)),
+    "dqdd_dq": (("q", "qd", "tau_in"), lambda n: (n, n)),
+    "dqdd_dqd": (("q", "qd", "tau_in"), lambda n: (n, n)),
+    "dqdd_dtau": (("q", "qd", "tau_in"), lambda n: (n, n)),
 }
+
+#: The derivative quantities, each computed by one call for all of its kind.
+_INVERSE_DERIVATIVES = ("dtau_dq", "dtau_dqd")
+_FORWARD_DERIVATIVES = ("dqdd_dq", "dqdd_dqd", "dqdd_dtau")
 
 _SHAPE_KEY = b"serialink.shapes"
 _ROW = re.compile(r"row (\d+)")
@@ -58,6 +68,12 @@ _ROW = re.compile(r"row (\d+)")
 def _evaluate(robot: Robot, states: Mapping[str, np.ndarray], compute: Sequence[str]) -> Dict[str, np.ndarray]:
     """The quantities ``compute`` of ``states`` (a dict of (N, n) arrays) in this process."""
     out = {}
+    if any(name in _INVERSE_DERIVATIVES for name in compute):
+        d = robot.derivatives(states["q"], states["qd"], states["qdd"])
+        out.update((name, d[name]) for name in _INVERSE_DERIVATIVES if name in compute)
+    if any(name in _FORWARD_DERIVATIVES for name in compute):
+        d = robot.forward_dynamics_derivatives(states["q"], states["qd"], states["tau_in"])
+        out.update((name, d[name]) for name in _FORWARD_DERIVATIVES if name in compute)
     for name in compute:
         if name == "tau":
             out[name] = robot.rnea(states["q"], states["qd"], states["qdd"])
@@ -246,7 +262,8 @@ def map_batches(
     rad/s, rad/s², N·m), or the path of a Parquet dataset with such columns (fixed-size lists of
     float64, as ``map_batches`` writes them; one task per file). ``compute``: names of
     ``QUANTITIES`` (``tau``, ``tau_rigid``, ``M``, ``M_diag``, ``g``, ``bias``, ``qdd_fd``,
-    ``T``, ``J``). ``chunk``: rows per task. ``address``: the cluster to join when Ray is not
+    ``T``, ``J``, and the full model's derivatives ``dtau_dq``, ``dtau_dqd`` (from q, qd, qdd),
+    ``dqdd_dq``, ``dqdd_dqd``, ``dqdd_dtau`` (from q, qd, tau_in), each (N, n, n)). ``chunk``: rows per task. ``address``: the cluster to join when Ray is not
     initialised yet (``None``: a local one, or ``RAY_ADDRESS``). ``num_cpus``: the CPUs each
     task reserves and the threads its batch calls run on (default 1: Ray runs one task per
     CPU, each on one thread, so a node is never oversubscribed).
