@@ -1,10 +1,15 @@
 //! The streaming form: states in chunks the caller fills, results handed to the caller chunk
 //! by chunk, so that 10⁹ states never need to be held at once.
 
-use crate::fk::POSE_WIDTH;
-use crate::{BatchError, BatchModel, fk, fk_jacobian, forward_dynamics, mass_matrix, rnea};
+use rnea_dynamics::RneaOptions;
 
-/// Which quantities a stream computes (the CLI's `--compute tau,M,T,J,qdd`).
+use crate::fk::POSE_WIDTH;
+use crate::{
+    BatchError, BatchModel, ForwardDynamicsDerivativesOut, RneaDerivativesOut, fk, fk_jacobian, forward_dynamics,
+    forward_dynamics_derivatives, mass_matrix, rnea, rnea_derivatives,
+};
+
+/// Which quantities a stream computes (the CLI's `--compute tau,M,T,J,qdd,dtau,dqdd`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Quantities {
     /// τ of the full model ([`rnea`], reference key `tau`): needs q, q̇, q̈.
@@ -17,25 +22,31 @@ pub struct Quantities {
     pub jacobian: bool,
     /// Forward dynamics of the full model ([`forward_dynamics`], `qdd_fd`): needs q, q̇, τ.
     pub qdd: bool,
+    /// ∂τ/∂q and ∂τ/∂q̇ of the full model ([`rnea_derivatives`], `dtau_dq`, `dtau_dqd`): needs
+    /// q, q̇, q̈.
+    pub tau_derivatives: bool,
+    /// ∂q̈/∂q, ∂q̈/∂q̇ and ∂q̈/∂τ of the full model ([`forward_dynamics_derivatives`],
+    /// `dqdd_dq`, `dqdd_dqd`, `dqdd_dtau`): needs q, q̇, τ.
+    pub qdd_derivatives: bool,
 }
 
 impl Quantities {
     /// Whether q̇ is read.
     #[must_use]
     pub fn needs_qd(&self) -> bool {
-        self.tau || self.qdd
+        self.tau || self.qdd || self.tau_derivatives || self.qdd_derivatives
     }
 
     /// Whether q̈ is read.
     #[must_use]
     pub fn needs_qdd(&self) -> bool {
-        self.tau
+        self.tau || self.tau_derivatives
     }
 
     /// Whether the input torques τ_in are read.
     #[must_use]
     pub fn needs_tau_in(&self) -> bool {
-        self.qdd
+        self.qdd || self.qdd_derivatives
     }
 }
 
@@ -137,6 +148,11 @@ impl StateChunk {
     }
 }
 
+/// The first `len` values of a result buffer, or the empty buffer of a quantity not computed.
+fn filled(v: &[f64], len: usize) -> &[f64] {
+    if v.is_empty() { v } else { &v[..len] }
+}
+
 /// The results of one chunk, handed to the consumer of [`for_each_chunk`]: the chunk's states
 /// and a slice per computed quantity (empty for those not asked for), rows as in the states.
 #[derive(Debug)]
@@ -155,6 +171,16 @@ pub struct ChunkResults<'a> {
     pub jacobian: &'a [f64],
     /// q̈ of forward dynamics, rows × n.
     pub qdd: &'a [f64],
+    /// ∂τ/∂q, rows × n² (row-major n × n per state: row i = τ_i, column j = q_j).
+    pub dtau_dq: &'a [f64],
+    /// ∂τ/∂q̇, rows × n².
+    pub dtau_dqd: &'a [f64],
+    /// ∂q̈/∂q, rows × n².
+    pub dqdd_dq: &'a [f64],
+    /// ∂q̈/∂q̇, rows × n².
+    pub dqdd_dqd: &'a [f64],
+    /// ∂q̈/∂τ = M⁻¹, rows × n².
+    pub dqdd_dtau: &'a [f64],
 }
 
 impl ChunkResults<'_> {
@@ -195,6 +221,12 @@ where
     let mut poses = buf(what.pose || what.jacobian, POSE_WIDTH);
     let mut jac = buf(what.jacobian, 6 * n);
     let mut qdd = buf(what.qdd, n);
+    let (dt, dq) = (what.tau_derivatives, what.qdd_derivatives);
+    let mut dtau = [buf(dt, n * n), buf(dt, n * n)];
+    let mut dqdd = [buf(dq, n * n), buf(dq, n * n), buf(dq, n * n)];
+    // the derivatives' own τ or q̈ and Coulomb-kink flags, not handed on
+    let mut scratch = buf(dt || dq, n);
+    let mut kink = vec![false; if dt || dq { cap * n } else { 0 }];
     let mut first_row = 0usize;
     loop {
         states.len = 0;
@@ -222,6 +254,23 @@ where
         if what.qdd {
             forward_dynamics(m, q, qd, tau_in, &mut qdd[rq.clone()]).map_err(at)?;
         }
+        if dt || dq {
+            let rd = 0..rows * n * n;
+            let (sv, sk) = (&mut scratch[..rows * n], &mut kink[..rows * n]);
+            if dt {
+                let [a, b] = &mut dtau;
+                let (a, b) = (&mut a[rd.clone()], &mut b[rd.clone()]);
+                let out = RneaDerivativesOut { tau: sv, dtau_dq: a, dtau_dqd: b, coulomb_kink: sk };
+                rnea_derivatives(m, q, qd, qdd_in, RneaOptions::FULL, out).map_err(at)?;
+            }
+            if dq {
+                let [a, b, c] = &mut dqdd;
+                let (a, b, c) = (&mut a[rd.clone()], &mut b[rd.clone()], &mut c[rd]);
+                let out =
+                    ForwardDynamicsDerivativesOut { qdd: sv, dqdd_dq: a, dqdd_dqd: b, dqdd_dtau: c, coulomb_kink: sk };
+                forward_dynamics_derivatives(m, q, qd, tau_in, RneaOptions::FULL, out).map_err(at)?;
+            }
+        }
         let results = ChunkResults {
             first_row,
             states: &states,
@@ -230,6 +279,11 @@ where
             poses: if what.pose { &poses[rp] } else { &[] },
             jacobian: &jac[rj],
             qdd: &qdd[rq],
+            dtau_dq: filled(&dtau[0], rows * n * n),
+            dtau_dqd: filled(&dtau[1], rows * n * n),
+            dqdd_dq: filled(&dqdd[0], rows * n * n),
+            dqdd_dqd: filled(&dqdd[1], rows * n * n),
+            dqdd_dtau: filled(&dqdd[2], rows * n * n),
         };
         consume(&results)?;
         first_row += rows;

@@ -58,8 +58,10 @@ pub enum Command {
 
 const COMPUTE_HELP: &str = "Comma-separated quantities: tau (inverse dynamics, full model), M (mass matrix), T \
                             (end-effector pose), J (geometric Jacobian, world frame), qdd (forward dynamics, full \
-                            model). Output columns: the state columns, then tau1..taun, M1_1..Mn_n, T1_1..T4_4, \
-                            J1_1..J6_n, qdd_fd1..qdd_fdn";
+                            model), dtau (dtau/dq, dtau/dqd), dqdd (dqdd/dq, dqdd/dqd, dqdd/dtau; full model). \
+                            Output columns: the state columns, then tau1..taun, M1_1..Mn_n, T1_1..T4_4, \
+                            J1_1..J6_n, qdd_fd1..qdd_fdn, dtau_dq1_1.., dtau_dqd1_1.., dqdd_dq1_1.., \
+                            dqdd_dqd1_1.., dqdd_dtau1_1.. (n x n each, row-major)";
 
 /// `serialink batch`.
 #[derive(Debug, Args)]

@@ -9,8 +9,8 @@
 //! serialink simulate ROBOT --duration S --dt S [...] [--csv FILE] [--plot FILE.svg|FILE.png] [--json]
 //! serialink demo [--out DIR] [--force] [--format png|svg|both]
 //! serialink convert IN OUT [--tip LINK] [--root LINK] [--convention standard|modified] [--force]
-//! serialink batch ROBOT --input FILE.csv|FILE.npy --compute tau,M,T,J,qdd --output FILE.csv|FILE.npy [--threads K]
-//! serialink sample ROBOT --n N [--seed S] --compute tau,M,T,J,qdd --output FILE.csv|FILE.npy [--threads K]
+//! serialink batch ROBOT --input FILE.csv|FILE.npy --compute tau,M,T,J,qdd,dtau,dqdd --output FILE.csv|FILE.npy [--threads K]
+//! serialink sample ROBOT --n N [--seed S] --compute tau,M,T,J,qdd,dtau,dqdd --output FILE.csv|FILE.npy [--threads K]
 //! ```
 //!
 //! Every command that takes ROBOT takes a `.urdf` file too, with `--tip LINK`, `--root LINK`

@@ -4,7 +4,10 @@
 //!
 //! Columns: the state blocks present, `q1..qn`, `qd1..qdn`, `qdd1..qddn`, `tau_in1..tau_inn`,
 //! then the computed ones named after the reference keys: `tau1..taun`, `M1_1..Mn_n`
-//! (row-major), `T1_1..T4_4`, `J1_1..J6_n`, `qdd_fd1..qdd_fdn`.
+//! (row-major), `T1_1..T4_4`, `J1_1..J6_n`, `qdd_fd1..qdd_fdn`, then the derivatives
+//! `dtau_dq1_1..`, `dtau_dqd1_1..` (`dtau`) and `dqdd_dq1_1..`, `dqdd_dqd1_1..`,
+//! `dqdd_dtau1_1..` (`dqdd`), each n × n row-major (row i the output's entry, column j the
+//! input's).
 
 use std::fs::File;
 use std::io::{BufWriter, IsTerminal, Write};
@@ -19,10 +22,24 @@ use crate::outfile::AtomicFile;
 /// The state blocks, in column order.
 pub const STATE_BLOCKS: [&str; 4] = ["q", "qd", "qdd", "tau_in"];
 
-/// Rows per chunk of a stream.
+/// Rows per chunk of a stream, at most.
 pub const CHUNK_ROWS: usize = 4096;
 
-/// Parses `--compute`: comma-separated keys `tau`, `M`, `T`, `J`, `qdd`.
+/// Values a chunk's buffers hold at most (64 MiB of f64): a wide table (the mass matrix or
+/// the derivatives of a long chain: n² columns each) streams in chunks of fewer rows, where
+/// 4096 rows of a 1000-joint M would be 33 GB.
+const CHUNK_VALUES: usize = 8 << 20;
+
+/// Rows per chunk for a table of `columns` columns: [`CHUNK_ROWS`], fewer for wide tables.
+fn chunk_rows(columns: usize) -> usize {
+    (CHUNK_VALUES / columns.max(1)).clamp(1, CHUNK_ROWS)
+}
+
+/// The `--compute` keys, in column order.
+const KEYS: &str = "tau, M, T, J, qdd, dtau, dqdd";
+
+/// Parses `--compute`: comma-separated keys `tau`, `M`, `T`, `J`, `qdd`, `dtau` (∂τ/∂q and
+/// ∂τ/∂q̇), `dqdd` (∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ).
 ///
 /// # Errors
 /// [`CliError::InvalidValue`] for an unknown or repeated key or an empty list.
@@ -36,8 +53,10 @@ pub fn parse_compute(text: &str) -> Result<Quantities, CliError> {
             "T" => &mut q.pose,
             "J" => &mut q.jacobian,
             "qdd" => &mut q.qdd,
-            "" => return Err(bad("an empty key; give one or more of tau, M, T, J, qdd separated by commas".into())),
-            k => return Err(bad(format!("unknown key `{k}`; the keys are tau, M, T, J, qdd"))),
+            "dtau" => &mut q.tau_derivatives,
+            "dqdd" => &mut q.qdd_derivatives,
+            "" => return Err(bad(format!("an empty key; give one or more of {KEYS} separated by commas"))),
+            k => return Err(bad(format!("unknown key `{k}`; the keys are {KEYS}"))),
         };
         if *slot {
             return Err(bad(format!("`{key}` is given twice")));
@@ -84,8 +103,16 @@ pub fn column_names(n: usize, blocks: [bool; 4], what: Quantities) -> Vec<String
     if what.qdd {
         vector(&mut names, "qdd_fd");
     }
+    let derivatives = [(what.tau_derivatives, &DTAU[..]), (what.qdd_derivatives, &DQDD[..])];
+    for prefix in derivatives.iter().filter(|(on, _)| *on).flat_map(|(_, p)| p.iter()) {
+        matrix(&mut names, prefix, n, n);
+    }
     names
 }
+
+/// The column prefixes of `dtau` and of `dqdd` (reference keys).
+const DTAU: [&str; 2] = ["dtau_dq", "dtau_dqd"];
+const DQDD: [&str; 3] = ["dqdd_dq", "dqdd_dqd", "dqdd_dtau"];
 
 /// A table file format, from the path's extension.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -186,8 +213,19 @@ const CSV_ROWS_PER_TASK: usize = 256;
 /// `blocks`, then the results. Returns the index of the first result column.
 fn gather_row(res: &ChunkResults<'_>, r: usize, n: usize, blocks: [bool; 4], row: &mut Vec<f64>) -> usize {
     let states = [res.states.q(), res.states.qd(), res.states.qdd(), res.states.tau()];
-    let results: [(&[f64], usize); 5] =
-        [(res.tau, n), (res.mass, n * n), (res.poses, 16), (res.jacobian, 6 * n), (res.qdd, n)];
+    let nn = n * n;
+    let results: [(&[f64], usize); 10] = [
+        (res.tau, n),
+        (res.mass, nn),
+        (res.poses, 16),
+        (res.jacobian, 6 * n),
+        (res.qdd, n),
+        (res.dtau_dq, nn),
+        (res.dtau_dqd, nn),
+        (res.dqdd_dq, nn),
+        (res.dqdd_dqd, nn),
+        (res.dqdd_dtau, nn),
+    ];
     row.clear();
     for (s, on) in states.iter().zip(blocks) {
         if on {
@@ -315,7 +353,7 @@ pub fn write_table(
     {
         let mut sink = Sink::new(format, file.writer(), names, total).map_err(io_err)?;
         let mut row_buf = Vec::with_capacity(names.len());
-        for_each_chunk::<CliError, _, _>(model, what, CHUNK_ROWS, fill, |res| {
+        for_each_chunk::<CliError, _, _>(model, what, chunk_rows(names.len()), fill, |res| {
             write_chunk(&mut sink, res, n, blocks, names, &mut row_buf, &io_err)?;
             bar.inc(res.rows() as u64);
             Ok(())
@@ -344,4 +382,41 @@ pub fn progress(total: u64) -> ProgressBar {
         bar.set_style(style);
     }
     bar
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wide_tables_stream_in_chunks_of_at_most_64_mib() {
+        // panda with every key: a few hundred columns, full chunks
+        let all = parse_compute("tau,M,T,J,qdd,dtau,dqdd").unwrap();
+        let names = column_names(7, [true; 4], all);
+        assert_eq!(names.len(), 4 * 7 + 7 + 49 + 16 + 42 + 7 + 5 * 49);
+        assert_eq!(chunk_rows(names.len()), CHUNK_ROWS);
+        // the derivatives of 1000 joints: 5 million columns, one row a chunk
+        let wide = column_names(1000, [true; 4], all).len();
+        assert_eq!(chunk_rows(wide), 1);
+        for columns in [1, 500, 2048, 2049, 100_000, 1 << 23, usize::MAX] {
+            let rows = chunk_rows(columns);
+            assert!((1..=CHUNK_ROWS).contains(&rows));
+            assert!(rows == 1 || rows * columns <= CHUNK_VALUES, "{columns}: {rows}");
+        }
+    }
+
+    #[test]
+    fn derivative_keys_name_their_columns_after_the_reference_keys() {
+        let what = parse_compute("dqdd, dtau").unwrap();
+        assert!(what.tau_derivatives && what.qdd_derivatives && !what.tau);
+        assert_eq!(needed_blocks(what), [true; 4]);
+        let names = column_names(2, [true, true, true, false], parse_compute("dtau").unwrap());
+        let want = "q1 q2 qd1 qd2 qdd1 qdd2 dtau_dq1_1 dtau_dq1_2 dtau_dq2_1 dtau_dq2_2 \
+                    dtau_dqd1_1 dtau_dqd1_2 dtau_dqd2_1 dtau_dqd2_2";
+        assert_eq!(names.join(" "), want);
+        let e = parse_compute("dtau,dtau").unwrap_err().to_string();
+        assert!(e.contains("given twice"), "{e}");
+        let e = parse_compute("dM").unwrap_err().to_string();
+        assert!(e.contains("dtau, dqdd"), "{e}");
+    }
 }

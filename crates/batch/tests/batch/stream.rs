@@ -1,12 +1,22 @@
 //! The streaming form equals the batch functions on the whole buffers, with stream rows in
 //! its errors.
 
-use batch::{BatchError, BatchModel, Quantities, for_each_chunk};
+use batch::{
+    BatchError, BatchModel, ForwardDynamicsDerivativesOut, Quantities, RneaDerivativesOut, RneaOptions, for_each_chunk,
+};
 
 use crate::support::{assert_rows_close, states};
 
 fn all() -> Quantities {
-    Quantities { tau: true, mass: true, pose: true, jacobian: true, qdd: true }
+    Quantities {
+        tau: true,
+        mass: true,
+        pose: true,
+        jacobian: true,
+        qdd: true,
+        tau_derivatives: true,
+        qdd_derivatives: true,
+    }
 }
 
 #[test]
@@ -26,9 +36,18 @@ fn chunks_equal_the_whole_batch() {
     batch::mass_matrix(&m, &s.q, &mut mm).unwrap();
     batch::fk_jacobian(&m, &s.q, &mut t, &mut j).unwrap();
     batch::forward_dynamics(&m, &s.q, &s.qd, &s.tau, &mut qdd).unwrap();
+    // the derivatives' matrices (their τ, q̈ and kink flags are not streamed)
+    let mut d: [Vec<f64>; 5] = std::array::from_fn(|_| vec![0.0; rows * n * n]);
+    let (mut v, mut kink) = (vec![0.0; rows * n], vec![false; rows * n]);
+    let [a, b, c, e, f] = &mut d;
+    let out = RneaDerivativesOut { tau: &mut v, dtau_dq: a, dtau_dqd: b, coulomb_kink: &mut kink };
+    batch::rnea_derivatives(&m, &s.q, &s.qd, &s.qdd, RneaOptions::FULL, out).unwrap();
+    let out =
+        ForwardDynamicsDerivativesOut { qdd: &mut v, dqdd_dq: c, dqdd_dqd: e, dqdd_dtau: f, coulomb_kink: &mut kink };
+    batch::forward_dynamics_derivatives(&m, &s.q, &s.qd, &s.tau, RneaOptions::FULL, out).unwrap();
     for chunk in [1, 7, 64, 1000] {
         let mut next = 0;
-        let mut got: [Vec<f64>; 5] = Default::default();
+        let mut got: [Vec<f64>; 10] = Default::default();
         let mut firsts = Vec::new();
         let streamed = for_each_chunk::<BatchError, _, _>(
             &m,
@@ -49,7 +68,11 @@ fn chunks_equal_the_whole_batch() {
             |res| {
                 firsts.push(res.first_row);
                 assert_eq!(res.states.len(), res.rows());
-                for (g, v) in got.iter_mut().zip([res.tau, res.mass, res.poses, res.jacobian, res.qdd]) {
+                let derivatives = [res.dtau_dq, res.dtau_dqd, res.dqdd_dq, res.dqdd_dqd, res.dqdd_dtau];
+                for (g, v) in got
+                    .iter_mut()
+                    .zip([res.tau, res.mass, res.poses, res.jacobian, res.qdd].into_iter().chain(derivatives))
+                {
                     g.extend_from_slice(v);
                 }
                 Ok(())
@@ -60,6 +83,9 @@ fn chunks_equal_the_whole_batch() {
         assert_eq!(firsts, (0..rows).step_by(chunk).collect::<Vec<_>>());
         for ((g, w), width) in got.iter().zip([&tau, &mm, &t, &j, &qdd]).zip([n, n * n, 16, 6 * n, n]) {
             assert_rows_close(&format!("chunk {chunk}"), g, w, width);
+        }
+        for (k, (g, w)) in got[5..].iter().zip(&d).enumerate() {
+            assert_eq!(g, w, "chunk {chunk}: derivative {k}");
         }
     }
 }
@@ -86,6 +112,8 @@ fn only_the_quantities_asked_for_are_computed_and_errors_count_stream_rows() {
         },
         |res| {
             assert!(res.tau.is_empty() && res.mass.is_empty() && res.jacobian.is_empty() && res.qdd.is_empty());
+            let derivatives = [res.dtau_dq, res.dtau_dqd, res.dqdd_dq, res.dqdd_dqd, res.dqdd_dtau];
+            assert!(derivatives.iter().all(|d| d.is_empty()));
             assert_eq!(res.poses.len(), res.rows() * 16);
             Ok(())
         },
@@ -93,4 +121,41 @@ fn only_the_quantities_asked_for_are_computed_and_errors_count_stream_rows() {
     .unwrap_err();
     assert_eq!(e.to_string(), "row 42: `q[1]` is not finite (NaN)");
     let _ = n;
+}
+
+#[test]
+fn one_family_of_derivatives_alone_leaves_the_other_empty() {
+    let m = BatchModel::builtin("panda").unwrap();
+    let n = m.dof();
+    let s = states(m.robot(), 20, 6);
+    for (inverse, forward) in [(true, false), (false, true)] {
+        let what = Quantities { tau_derivatives: inverse, qdd_derivatives: forward, ..Quantities::default() };
+        assert_eq!((what.needs_qd(), what.needs_qdd(), what.needs_tau_in()), (true, inverse, forward));
+        let mut next = 0;
+        for_each_chunk::<BatchError, _, _>(
+            &m,
+            what,
+            8,
+            |c| {
+                while next < 20 {
+                    let Some(r) = c.push() else { break };
+                    let i = next * n..(next + 1) * n;
+                    r.q.copy_from_slice(&s.q[i.clone()]);
+                    r.qd.copy_from_slice(&s.qd[i.clone()]);
+                    r.qdd.copy_from_slice(&s.qdd[i.clone()]);
+                    r.tau.copy_from_slice(&s.tau[i]);
+                    next += 1;
+                }
+                Ok(())
+            },
+            |res| {
+                let len = |on: bool| if on { res.rows() * n * n } else { 0 };
+                assert_eq!([res.dtau_dq.len(), res.dtau_dqd.len()], [len(inverse); 2]);
+                assert_eq!([res.dqdd_dq.len(), res.dqdd_dqd.len(), res.dqdd_dtau.len()], [len(forward); 3]);
+                assert!(res.tau.is_empty() && res.qdd.is_empty() && res.mass.is_empty());
+                Ok(())
+            },
+        )
+        .unwrap();
+    }
 }

@@ -310,8 +310,8 @@ fn open(path: &Path, format: Format, n: usize) -> Result<(Rows, [bool; 4], u64),
 pub fn run(a: &BatchArgs) -> Result<(), CliError> {
     let robot = a.robot.load()?;
     let what = parse_compute(&a.compute)?;
-    if what.mass {
-        require_dense_size("batch --compute M", &robot)?;
+    if what.mass || what.tau_derivatives || what.qdd_derivatives {
+        require_dense_size("batch --compute M, dtau or dqdd", &robot)?;
     }
     let (input, output) = (Path::new(&a.input), Path::new(&a.output));
     let (in_format, out_format) = (format_of("input", input)?, format_of("output", output)?);

@@ -42,8 +42,8 @@ fn draw(robot: &Robot, rng: &mut SplitMix64, r: batch::StateRowMut<'_>) {
 pub fn run(a: &SampleArgs) -> Result<(), CliError> {
     let robot = a.robot.load()?;
     let what = parse_compute(&a.compute)?;
-    if what.mass {
-        require_dense_size("sample --compute M", &robot)?;
+    if what.mass || what.tau_derivatives || what.qdd_derivatives {
+        require_dense_size("sample --compute M, dtau or dqdd", &robot)?;
     }
     let output = Path::new(&a.output);
     let format = format_of("output", output)?;

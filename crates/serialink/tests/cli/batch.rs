@@ -85,6 +85,50 @@ fn sample_writes_the_documented_columns_and_the_scalar_kernels_values() {
 }
 
 #[test]
+fn derivative_columns_are_the_scalar_kernels_and_batch_recomputes_them() {
+    let dir = fresh_dir("batch_derivatives");
+    let out = dir.join("d.csv");
+    ok(&["sample", "panda", "--n", "300", "--seed", "5", "--compute", "dtau,dqdd,tau", "--output", s(&out)]);
+    let (header, rows) = read_csv(&out);
+    let n = 7;
+    let mut want: Vec<String> = Vec::new();
+    for p in ["q", "qd", "qdd", "tau_in", "tau"] {
+        want.extend(names(p, n));
+    }
+    for p in ["dtau_dq", "dtau_dqd", "dqdd_dq", "dqdd_dqd", "dqdd_dtau"] {
+        want.extend(matrix_names(p, n, n));
+    }
+    assert_eq!(header, want);
+    assert_eq!(rows.len(), 300);
+    let robot = dh_model::Robot::builtin("panda").unwrap();
+    let mut ws = rnea_dynamics::DerivativesWorkspace::new(&robot);
+    let rows_of = |m: linalg::MatRef<'_>| -> Vec<f64> { (0..n).flat_map(|r| (0..n).map(move |c| m[(r, c)])).collect() };
+    let full = rnea_dynamics::RneaOptions::FULL;
+    for row in rows.iter().step_by(37) {
+        let (q, qd, qdd, tau_in) = (&row[0..n], &row[n..2 * n], &row[2 * n..3 * n], &row[3 * n..4 * n]);
+        let d = rnea_dynamics::rnea_derivatives(&robot, &mut ws, q, qd, qdd, full).unwrap();
+        let mut got = [d.dtau_dq, d.dtau_dqd].map(rows_of).concat();
+        let d = rnea_dynamics::forward_dynamics_derivatives(&robot, &mut ws, q, qd, tau_in, full).unwrap();
+        got.extend([d.dqdd_dq, d.dqdd_dqd, d.dqdd_dtau].map(rows_of).concat());
+        // shortest round-trip text: the very values
+        assert_eq!(&row[5 * n..], &got[..]);
+    }
+    // batch reads the sampled table and writes the same derivative columns
+    let again = dir.join("again.npy");
+    ok(&["batch", "panda", "--input", s(&out), "--compute", "dtau,dqdd,tau", "--output", s(&again)]);
+    let (shape, values) = read_npy(&again);
+    assert_eq!(shape, [300, header.len() as u64]);
+    assert_eq!(values, rows.concat());
+    // the forward derivatives read tau_in (a table of q, qd, qdd lacks it)
+    let no_tau = dir.join("no_tau.csv");
+    ok(&["sample", "panda", "--n", "3", "--seed", "5", "--compute", "dtau", "--output", s(&no_tau)]);
+    user_error(
+        &["batch", "panda", "--input", s(&no_tau), "--compute", "dqdd", "--output", s(&dir.join("x.csv"))],
+        &["tau_in1..tau_in7"],
+    );
+}
+
+#[test]
 fn batch_recomputes_a_sampled_table_in_csv_and_npy() {
     let dir = fresh_dir("batch_roundtrip");
     let csv = dir.join("s.csv");
