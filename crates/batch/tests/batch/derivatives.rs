@@ -2,8 +2,9 @@
 //! count and thread count; bad input and overflow naming the row; wrong sizes.
 
 use batch::{BatchError, BatchModel, ForwardDynamicsDerivativesOut, RneaDerivativesOut, RneaOptions};
-use dh_model::Robot;
+use dh_model::{InertiaSpec, Robot};
 use rnea_dynamics::DerivativesWorkspace;
+use test_kit::random::{RandomRobotOptions, random_robot_spec};
 
 use crate::support::{ROWS, States, robots, states};
 
@@ -145,4 +146,21 @@ fn bad_input_names_the_lowest_row_and_wrong_sizes_are_typed_errors() {
     assert!(matches!(e, BatchError::Length { what: "coulomb_kink", .. }), "{e:?}");
     let e = inverse(&m, &States { q: vec![0.0; 7], ..s }, RneaOptions::FULL).unwrap_err();
     assert!(matches!(e, BatchError::Shape { what: "q", .. }), "{e:?}");
+}
+
+#[test]
+fn a_singular_mass_matrix_is_an_algorithm_error_naming_the_row() {
+    // the tip link massless and without rotor: M(q) singular in every row
+    let opts = RandomRobotOptions { drives: true, ..RandomRobotOptions::default() };
+    let mut spec = random_robot_spec(12, 4, opts);
+    let tip = spec.joints.last_mut().unwrap();
+    (tip.mass, tip.inertia, tip.motor_inertia, tip.motor_mass) = (0.0, InertiaSpec::default(), 0.0, 0.0);
+    let robot = Robot::new(&spec).unwrap();
+    let m = BatchModel::new(&robot).unwrap();
+    let s = states(&robot, 9, 8);
+    let e = forward(&m, &s, RneaOptions::FULL).unwrap_err();
+    assert!(matches!(e, BatchError::Algorithm { row: 0, .. }), "{e:?}");
+    assert!(e.to_string().starts_with("row 0: "), "{e}");
+    // the inverse dynamics' derivatives need no inverse of M
+    inverse(&m, &s, RneaOptions::FULL).unwrap();
 }
