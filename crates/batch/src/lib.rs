@@ -33,6 +33,12 @@
 //! names it ([`BatchError`]); so does a result that is not finite although its inputs are
 //! (they overflow: [`BatchError::NonFinite`]), checked while the chunk is in cache.
 //!
+//! A loop of calls runs fastest inside the pool (`pool.install(|| for … { fk(…) })`): a call
+//! from a thread outside it hands its chunks to the pool and sleeps until they are done, and
+//! that hand-off and wake-up cost about 7 µs a call on this 2-core VM (FK of 4096 panda states
+//! on two threads: median 51 µs a call from outside against 44 from inside; ABA 307–314 against
+//! 291–293).
+//!
 //! # SIMD across configurations
 //! [`fk`], [`fk_jacobian`], [`rnea`], [`rnea_rigid`], [`gravity`], [`bias`],
 //! [`mass_matrix`], [`mass_matrix_rigid`] (CRBA), [`forward_dynamics`] and
