@@ -2,10 +2,24 @@
 //! its errors.
 
 use batch::{
-    BatchError, BatchModel, ForwardDynamicsDerivativesOut, Quantities, RneaDerivativesOut, RneaOptions, for_each_chunk,
+    BatchError, BatchModel, ForwardDynamicsDerivativesOut, Quantities, RneaDerivativesOut, RneaOptions, StateChunk,
+    for_each_chunk,
 };
 
-use crate::support::{assert_rows_close, states};
+use crate::support::{States, assert_rows_close, states};
+
+/// Pushes the rows of `s` from row `next` on into the chunk, until it or `s` is full.
+fn push_states(c: &mut StateChunk, s: &States, n: usize, next: &mut usize) {
+    while *next < s.q.len() / n {
+        let Some(r) = c.push() else { break };
+        let i = *next * n..(*next + 1) * n;
+        r.q.copy_from_slice(&s.q[i.clone()]);
+        r.qd.copy_from_slice(&s.qd[i.clone()]);
+        r.qdd.copy_from_slice(&s.qdd[i.clone()]);
+        r.tau.copy_from_slice(&s.tau[i]);
+        *next += 1;
+    }
+}
 
 fn all() -> Quantities {
     Quantities {
@@ -54,15 +68,7 @@ fn chunks_equal_the_whole_batch() {
             all(),
             chunk,
             |c| {
-                while next < rows {
-                    let Some(r) = c.push() else { break };
-                    let i = next * n..(next + 1) * n;
-                    r.q.copy_from_slice(&s.q[i.clone()]);
-                    r.qd.copy_from_slice(&s.qd[i.clone()]);
-                    r.qdd.copy_from_slice(&s.qdd[i.clone()]);
-                    r.tau.copy_from_slice(&s.tau[i]);
-                    next += 1;
-                }
+                push_states(c, &s, n, &mut next);
                 Ok(())
             },
             |res| {
@@ -137,15 +143,7 @@ fn one_family_of_derivatives_alone_leaves_the_other_empty() {
             what,
             8,
             |c| {
-                while next < 20 {
-                    let Some(r) = c.push() else { break };
-                    let i = next * n..(next + 1) * n;
-                    r.q.copy_from_slice(&s.q[i.clone()]);
-                    r.qd.copy_from_slice(&s.qd[i.clone()]);
-                    r.qdd.copy_from_slice(&s.qdd[i.clone()]);
-                    r.tau.copy_from_slice(&s.tau[i]);
-                    next += 1;
-                }
+                push_states(c, &s, n, &mut next);
                 Ok(())
             },
             |res| {
