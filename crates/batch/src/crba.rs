@@ -59,12 +59,7 @@ fn mass_matrix_with(m: &BatchModel, q: &[f64], mass: &mut [f64], motors: Motors)
             for (k, row) in range.enumerate() {
                 let mm =
                     crba(robot, ws, &q[row * n..(row + 1) * n], motors).map_err(|e| BatchError::dynamics(row, e))?;
-                let dst = &mut out[k * n * n..(k + 1) * n * n];
-                for r in 0..n {
-                    for c in 0..n {
-                        dst[r * n + c] = mm[(r, c)];
-                    }
-                }
+                linalg::mat_to_rows(mm, &mut out[k * n * n..(k + 1) * n * n]);
             }
             Ok(())
         },

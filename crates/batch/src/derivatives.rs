@@ -5,7 +5,7 @@
 //! model). Matrices are row-major n × n per configuration, row i the output's entry i, column j
 //! the input's entry j: a batch of ∂τ/∂q is N × n², numpy's (N, n, n).
 
-use linalg::MatRef;
+use linalg::mat_to_rows;
 use rnea_dynamics::{DerivativesWorkspace, RneaOptions};
 
 use crate::drive::Output;
@@ -92,8 +92,8 @@ pub fn rnea_derivatives(
         let d = rnea_dynamics::rnea_derivatives(robot, ws, at(0), at(1), at(2), opts)
             .map_err(|e| BatchError::dynamics(r, e))?;
         out.vector.copy_from_slice(d.tau);
-        copy_rows(d.dtau_dq, out.matrices[0]);
-        copy_rows(d.dtau_dqd, out.matrices[1]);
+        mat_to_rows(d.dtau_dq, out.matrices[0]);
+        mat_to_rows(d.dtau_dqd, out.matrices[1]);
         out.kink.copy_from_slice(d.coulomb_kink);
         Ok(())
     })
@@ -129,22 +129,12 @@ pub fn forward_dynamics_derivatives(
         let d = rnea_dynamics::forward_dynamics_derivatives(robot, ws, at(0), at(1), at(2), opts)
             .map_err(|e| BatchError::dynamics(r, e))?;
         out.vector.copy_from_slice(d.qdd);
-        copy_rows(d.dqdd_dq, out.matrices[0]);
-        copy_rows(d.dqdd_dqd, out.matrices[1]);
-        copy_rows(d.dqdd_dtau, out.third);
+        mat_to_rows(d.dqdd_dq, out.matrices[0]);
+        mat_to_rows(d.dqdd_dqd, out.matrices[1]);
+        mat_to_rows(d.dqdd_dtau, out.third);
         out.kink.copy_from_slice(d.coulomb_kink);
         Ok(())
     })
-}
-
-/// `m` (n × n) into `out` row by row.
-fn copy_rows(m: MatRef<'_>, out: &mut [f64]) {
-    let cols = m.ncols();
-    for (i, row) in out.chunks_exact_mut(cols).enumerate() {
-        for (j, x) in row.iter_mut().enumerate() {
-            *x = m[(i, j)];
-        }
-    }
 }
 
 /// One row's slices of the outputs.

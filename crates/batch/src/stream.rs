@@ -148,11 +148,6 @@ impl StateChunk {
     }
 }
 
-/// The first `len` values of a result buffer, or the empty buffer of a quantity not computed.
-fn filled(v: &[f64], len: usize) -> &[f64] {
-    if v.is_empty() { v } else { &v[..len] }
-}
-
 /// The results of one chunk, handed to the consumer of [`for_each_chunk`]: the chunk's states
 /// and a slice per computed quantity (empty for those not asked for), rows as in the states.
 #[derive(Debug)]
@@ -279,11 +274,11 @@ where
             poses: if what.pose { &poses[rp] } else { &[] },
             jacobian: &jac[rj],
             qdd: &qdd[rq],
-            dtau_dq: filled(&dtau[0], rows * n * n),
-            dtau_dqd: filled(&dtau[1], rows * n * n),
-            dqdd_dq: filled(&dqdd[0], rows * n * n),
-            dqdd_dqd: filled(&dqdd[1], rows * n * n),
-            dqdd_dtau: filled(&dqdd[2], rows * n * n),
+            dtau_dq: &dtau[0][cut(&dtau[0], n * n)],
+            dtau_dqd: &dtau[1][cut(&dtau[1], n * n)],
+            dqdd_dq: &dqdd[0][cut(&dqdd[0], n * n)],
+            dqdd_dqd: &dqdd[1][cut(&dqdd[1], n * n)],
+            dqdd_dtau: &dqdd[2][cut(&dqdd[2], n * n)],
         };
         consume(&results)?;
         first_row += rows;

@@ -1,6 +1,6 @@
 //! Conversions between glam's 3-D types, row-major arrays (robot files, JSON output) and faer.
 
-use crate::{DAffine3, DMat3, DMat4, DVec3, MatMut};
+use crate::{DAffine3, DMat3, DMat4, DVec3, MatMut, MatRef};
 
 /// Builds a 3×3 matrix from its rows (`rows[r][c]` is row r, column c).
 #[must_use]
@@ -18,6 +18,18 @@ pub fn mat3_to_rows(m: &DMat3) -> [[f64; 3]; 3] {
 #[must_use]
 pub fn affine_to_rows(t: &DAffine3) -> [[f64; 4]; 4] {
     affine_to_mat4(t).transpose().to_cols_array_2d()
+}
+
+/// A dense matrix into `out` row by row (`out[r * ncols + c] = m[(r, c)]`; numpy's C order),
+/// `out` holding exactly its `nrows · ncols` values.
+pub fn mat_to_rows(m: MatRef<'_>, out: &mut [f64]) {
+    debug_assert_eq!(out.len(), m.nrows() * m.ncols());
+    let cols = m.ncols();
+    for (r, row) in out.chunks_exact_mut(cols.max(1)).enumerate() {
+        for (c, x) in row.iter_mut().enumerate() {
+            *x = m[(r, c)];
+        }
+    }
 }
 
 /// The 4×4 homogeneous glam matrix of a rigid transform.
@@ -76,5 +88,14 @@ mod tests {
         assert_eq!(a[(1, 4)], 3.0);
         assert_eq!(a[(3, 2)], 7.0);
         assert_eq!(a[(0, 0)], 0.0);
+    }
+
+    #[test]
+    fn a_matrix_to_rows_in_c_order() {
+        // 2 × 3, not square: row r of the output is row r of the matrix
+        let m = crate::Mat::from_fn(2, 3, |r, c| (10 * r + c) as f64);
+        let mut out = [0.0; 6];
+        mat_to_rows(m.as_ref(), &mut out);
+        assert_eq!(out, [0.0, 1.0, 2.0, 10.0, 11.0, 12.0]);
     }
 }

@@ -55,7 +55,9 @@ mod so3;
 mod trig;
 
 pub use backend::{AUTO_FAER_THRESHOLD, AutoBackend, DenseBackend};
-pub use convert::{affine_to_mat4, affine_to_rows, mat3_from_rows, mat3_to_rows, rows_to_affine, write_mat3};
+pub use convert::{
+    affine_to_mat4, affine_to_rows, mat_to_rows, mat3_from_rows, mat3_to_rows, rows_to_affine, write_mat3,
+};
 pub use error::LinalgError;
 pub use faer_backend::FaerBackend;
 pub use glam::{DAffine3, DMat3, DMat4, DQuat, DVec3};

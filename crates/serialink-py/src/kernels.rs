@@ -5,7 +5,7 @@
 use dh_model::Robot;
 use fdyn_sim::{FdMethod, FdWorkspace, forward_dynamics};
 use kinematics::{KinematicsWorkspace, forward_kinematics, jacobian};
-use linalg::{MatRef, affine_to_rows};
+use linalg::{affine_to_rows, mat_to_rows};
 use rnea_dynamics::{DynamicsWorkspace, Motors, RneaOptions, bias_torques, crba, gravity_torques, rnea};
 
 /// A quantity computed per state, with the model options it stands for.
@@ -50,16 +50,6 @@ impl Quantity {
     }
 }
 
-/// Copies `m` into `out` row by row.
-pub(crate) fn copy_rows(m: MatRef<'_>, out: &mut [f64]) {
-    let cols = m.ncols();
-    for i in 0..m.nrows() {
-        for j in 0..cols {
-            out[i * cols + j] = m[(i, j)];
-        }
-    }
-}
-
 /// The workspaces of the scalar kernels for one robot.
 pub(crate) struct Workspaces {
     kin: KinematicsWorkspace,
@@ -93,7 +83,7 @@ impl Workspaces {
                     dst.copy_from_slice(&row);
                 }
             }
-            Quantity::Jacobian => copy_rows(jacobian(robot, &mut self.kin, inputs[0]).map_err(|x| e(&x))?, out),
+            Quantity::Jacobian => mat_to_rows(jacobian(robot, &mut self.kin, inputs[0]).map_err(|x| e(&x))?, out),
             Quantity::Rnea(opts) => out.copy_from_slice(
                 rnea(robot, &mut self.dynamics, inputs[0], inputs[1], inputs[2], opts).map_err(|x| e(&x))?,
             ),
@@ -104,7 +94,7 @@ impl Workspaces {
                 bias_torques(robot, &mut self.dynamics, inputs[0], inputs[1], opts).map_err(|x| e(&x))?,
             ),
             Quantity::MassMatrix(motors) => {
-                copy_rows(crba(robot, &mut self.dynamics, inputs[0], motors).map_err(|x| e(&x))?, out);
+                mat_to_rows(crba(robot, &mut self.dynamics, inputs[0], motors).map_err(|x| e(&x))?, out);
             }
             Quantity::ForwardDynamics(opts) => out.copy_from_slice(
                 forward_dynamics(robot, &mut self.fd, FdMethod::Auto, inputs[0], inputs[1], inputs[2], opts)

@@ -85,7 +85,6 @@ fn exact<T: Copy + std::fmt::Display + TryInto<i128>>(v: T) -> Result<f64, Strin
 /// refused here instead of overflowing there. `None` for a file that is not recognisably `.npy` (npyz then
 /// says why).
 fn npy_declared(path: &Path) -> Result<Option<(u64, u64, u64)>, CliError> {
-    use std::io::Read;
     let io = |e: std::io::Error| input_error(path, format!("cannot be read ({e})"));
     let mut file = File::open(path).map_err(io)?;
     let len = file.metadata().map_err(io)?.len();
@@ -396,7 +395,7 @@ fn fill(
                     return Ok(());
                 }
                 let ended = |e: std::io::Error| input_error(path, format!("row {}: cannot be read ({e})", *row_no));
-                std::io::Read::read_exact(file, raw).map_err(ended)?;
+                file.read_exact(raw).map_err(ended)?;
                 if *skip > 0 {
                     file.seek_relative(*skip).map_err(ended)?;
                 }
