@@ -70,6 +70,23 @@ impl RowCost {
 #[cfg_attr(not(feature = "parallel"), allow(dead_code))]
 const MIN_TASK_NS: f64 = 2000.0;
 
+/// The tasks per pool thread a large call is cut into at least (see [`max_items`]).
+#[cfg_attr(not(feature = "parallel"), allow(dead_code))]
+const TASKS_PER_THREAD: usize = 16;
+
+/// The most chunks of a rayon task of a call of `items` chunks on a pool of `threads`, whose
+/// tasks get at least `least`: a 16th of a thread's share (unbounded on one thread). Rayon cuts a call into as many tasks as threads and
+/// cuts a task again only when another thread steals it, so the caller's first task of a call
+/// of 4096 states on two threads was a quarter of the call, which the other thread could not
+/// share: when the caller's core ran slow, the other waited. Tasks of a 32nd of the call took
+/// the ABA on two threads from 72.3 / 61.3 to 63.6 / 54.7 ns a state (panda / puma560,
+/// criterion, minima of 3 interleaved rounds; medians of another 4: 72 / 60 to 67 / 56); the
+/// other kernels were unchanged within the noise, and a 64th was no better.
+#[cfg_attr(not(feature = "parallel"), allow(dead_code))]
+fn max_items(least: usize, items: usize, threads: usize) -> usize {
+    if threads <= 1 { usize::MAX } else { least.max(items.div_ceil(TASKS_PER_THREAD * threads)) }
+}
+
 /// The fewest chunks of a rayon task for a kernel of cost `cost`.
 #[cfg_attr(not(feature = "parallel"), allow(dead_code))]
 fn min_chunks(cost: RowCost) -> usize {
@@ -148,11 +165,14 @@ where
     #[cfg(feature = "parallel")]
     {
         use rayon::prelude::*;
+        let least = min_chunks(cost);
+        let most = max_items(least, rows.div_ceil(CHUNK_ROWS), rayon::current_num_threads());
         let first = a
             .par_chunks_mut(CHUNK_ROWS * wa)
             .zip(b.par_chunks_mut(CHUNK_ROWS * wb))
             .enumerate()
-            .with_min_len(min_chunks(cost))
+            .with_min_len(least)
+            .with_max_len(most)
             .map_init(&init, |w, (k, (ca, cb))| {
                 let r = f(w, range(k, ca.len()), ca, cb);
                 checked(r, k * CHUNK_ROWS, (ca, wa), (cb, wb))
@@ -210,6 +230,50 @@ mod tests {
                 let k = min_chunks(cost);
                 assert!(k >= 1 && (k as f64) * cost.0 * CHUNK_ROWS as f64 >= MIN_TASK_NS, "{n}: {k}");
             }
+        }
+    }
+
+    #[test]
+    fn a_task_gets_at_most_a_sixteenth_of_a_threads_share_but_its_minimum() {
+        // 128 chunks on two threads: tasks of at most 4, or 3 where the minimum is more
+        assert_eq!(max_items(3, 128, 2), 4);
+        assert_eq!(max_items(1, 1024, 2), 32);
+        assert_eq!(max_items(5, 128, 2), 5);
+        assert_eq!(max_items(1, 1, 8), 1);
+        // one thread has nothing to balance
+        assert_eq!(max_items(3, 128, 1), usize::MAX);
+    }
+
+    #[cfg(feature = "parallel")]
+    #[test]
+    fn no_task_of_a_large_call_on_two_threads_is_larger_than_the_maximum() {
+        use std::sync::Mutex;
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+        let rows = 128 * CHUNK_ROWS;
+        let most = max_items(min_chunks(RowCost::fk(7)), 128, 2);
+        for _ in 0..20 {
+            // the chunks each task (each workspace) ran
+            let (next, ran) = (AtomicUsize::new(0), Mutex::new(vec![0_usize; 128]));
+            let mut out = vec![0.0; rows];
+            pool.install(|| {
+                drive1(
+                    rows,
+                    RowCost::fk(7),
+                    &mut out,
+                    1,
+                    || next.fetch_add(1, Ordering::Relaxed),
+                    |task, _, _| {
+                        ran.lock().unwrap()[*task] += 1;
+                        Ok(())
+                    },
+                )
+            })
+            .unwrap();
+            let ran = ran.into_inner().unwrap();
+            assert_eq!(ran.iter().sum::<usize>(), 128);
+            // rayon alone gave the calling thread's first task 32 chunks
+            assert!(ran.iter().all(|&k| k <= most), "{most}: {ran:?}");
         }
     }
 
