@@ -149,9 +149,10 @@ struct RowOut<'a, C> {
 /// task pays for its hand-off, and a horizon of a few dozen states spreads over the cores.
 const ROWS_PER_TASK: usize = 4;
 
-/// `f(workspace, row, outputs of the row)` for every row, in tasks of [`ROWS_PER_TASK`] rows
-/// (one workspace each, leased from the model), then the row's results checked finite; a call
-/// of one task runs on the calling thread. Returns the error of the lowest failing row.
+/// `f(workspace, row, outputs of the row)` for every row, in groups of [`ROWS_PER_TASK`] rows,
+/// rayon tasks of one or more groups (one workspace each, leased from the model), then the
+/// row's results checked finite; a call of one group runs on the calling thread. Returns the
+/// error of the lowest failing row.
 fn per_row<C: Output, F>(
     m: &BatchModel,
     rows: usize,
@@ -169,14 +170,20 @@ where
     }
     let (n, per) = (m.dof(), ROWS_PER_TASK);
     let nn = n * n;
-    let task = |first: usize, v: &mut [f64], a: &mut [f64], b: &mut [f64], c: &mut [C], kink: &mut [bool]| {
-        let mut ws = m.workspaces().lease(0, || DerivativesWorkspace::new(m.robot()));
+    let lease = || m.workspaces().lease(0, || DerivativesWorkspace::new(m.robot()));
+    let task = |ws: &mut DerivativesWorkspace,
+                first: usize,
+                v: &mut [f64],
+                a: &mut [f64],
+                b: &mut [f64],
+                c: &mut [C],
+                kink: &mut [bool]| {
         let rows = first..first + v.len() / n;
         for (k, r) in rows.enumerate() {
             let (vr, kr) = (&mut v[k * n..(k + 1) * n], &mut kink[k * n..(k + 1) * n]);
             let (ar, br, cr) =
                 (&mut a[k * nn..(k + 1) * nn], &mut b[k * nn..(k + 1) * nn], &mut c[k * nn..(k + 1) * nn]);
-            f(&mut ws, r, RowOut { vector: vr, matrices: [ar, br], third: cr, kink: kr })?;
+            f(ws, r, RowOut { vector: vr, matrices: [ar, br], third: cr, kink: kr })?;
             let mut offset = 0;
             for (bad, len) in
                 [(f64::first_bad(vr), n), (f64::first_bad(ar), nn), (f64::first_bad(br), nn), (C::first_bad(cr), nn)]
@@ -191,25 +198,24 @@ where
     };
     if rows <= per {
         // one task: no hand-off to the pool (a one-state call costs a microsecond or two)
-        return task(0, vector, m0, m1, third, kink);
+        return task(&mut lease(), 0, vector, m0, m1, third, kink);
     }
     #[cfg(feature = "parallel")]
     {
         use rayon::prelude::*;
-        let first = vector
+        let groups = vector
             .par_chunks_mut(per * n)
             .zip(m0.par_chunks_mut(per * nn))
             .zip(m1.par_chunks_mut(per * nn))
             .zip(third.par_chunks_mut(per * nn))
             .zip(kink.par_chunks_mut(per * n))
-            .enumerate()
-            .map(|(k, ((((v, a), b), c), kink))| task(k * per, v, a, b, c, kink))
-            .filter_map(Result::err)
-            .min_by_key(|e| e.row().unwrap_or(0));
-        first.map_or(Ok(()), Err)
+            .enumerate();
+        crate::drive::run_tasks(groups, 1, lease, |ws, (k, ((((v, a), b), c), kink))| {
+            task(ws, k * per, v, a, b, c, kink)
+        })
     }
     #[cfg(not(feature = "parallel"))]
     {
-        task(0, vector, m0, m1, third, kink)
+        task(&mut lease(), 0, vector, m0, m1, third, kink)
     }
 }

@@ -74,8 +74,8 @@ const MIN_TASK_NS: f64 = 2000.0;
 #[cfg_attr(not(feature = "parallel"), allow(dead_code))]
 const TASKS_PER_THREAD: usize = 16;
 
-/// The most chunks of a rayon task of a call of `items` chunks on a pool of `threads`, whose
-/// tasks get at least `least`: a 16th of a thread's share (unbounded on one thread). Rayon cuts a call into as many tasks as threads and
+/// The most items (chunks, or the derivatives' tasks of rows) of a rayon task of a call of
+/// `items` items on a pool of `threads`, whose tasks get at least `least`: a 16th of a thread's share (unbounded on one thread). Rayon cuts a call into as many tasks as threads and
 /// cuts a task again only when another thread steals it, so the caller's first task of a call
 /// of 4096 states on two threads was a quarter of the call, which the other thread could not
 /// share: when the caller's core ran slow, the other waited. Tasks of a 32nd of the call took
@@ -165,21 +165,11 @@ where
     #[cfg(feature = "parallel")]
     {
         use rayon::prelude::*;
-        let least = min_chunks(cost);
-        let most = max_items(least, rows.div_ceil(CHUNK_ROWS), rayon::current_num_threads());
-        let first = a
-            .par_chunks_mut(CHUNK_ROWS * wa)
-            .zip(b.par_chunks_mut(CHUNK_ROWS * wb))
-            .enumerate()
-            .with_min_len(least)
-            .with_max_len(most)
-            .map_init(&init, |w, (k, (ca, cb))| {
-                let r = f(w, range(k, ca.len()), ca, cb);
-                checked(r, k * CHUNK_ROWS, (ca, wa), (cb, wb))
-            })
-            .filter_map(Result::err)
-            .min_by_key(|e| e.row().unwrap_or(0));
-        first.map_or(Ok(()), Err)
+        let chunks = a.par_chunks_mut(CHUNK_ROWS * wa).zip(b.par_chunks_mut(CHUNK_ROWS * wb)).enumerate();
+        run_tasks(chunks, min_chunks(cost), init, |w, (k, (ca, cb))| {
+            let r = f(w, range(k, ca.len()), ca, cb);
+            checked(r, k * CHUNK_ROWS, (ca, wa), (cb, wb))
+        })
     }
     #[cfg(not(feature = "parallel"))]
     {
@@ -192,6 +182,27 @@ where
         }
         Ok(())
     }
+}
+
+/// `f(workspace, item)` for every item of `items`, on rayon's pool in tasks of at least
+/// `least` and at most [`max_items`] items, each task with a workspace of its own from `init`.
+/// Returns the error of the lowest row.
+#[cfg(feature = "parallel")]
+pub(crate) fn run_tasks<It, W, I, F>(items: It, least: usize, init: I, f: F) -> Result<(), BatchError>
+where
+    It: rayon::iter::IndexedParallelIterator,
+    I: Fn() -> W + Sync + Send,
+    F: Fn(&mut W, It::Item) -> Result<(), BatchError> + Sync + Send,
+{
+    use rayon::prelude::*;
+    let most = max_items(least, items.len(), rayon::current_num_threads());
+    let first = items
+        .with_min_len(least)
+        .with_max_len(most)
+        .map_init(init, f)
+        .filter_map(Result::err)
+        .min_by_key(|e| e.row().unwrap_or(0));
+    first.map_or(Ok(()), Err)
 }
 
 /// [`drive`] with one output buffer.
@@ -274,6 +285,37 @@ mod tests {
             assert_eq!(ran.iter().sum::<usize>(), 128);
             // rayon alone gave the calling thread's first task 32 chunks
             assert!(ran.iter().all(|&k| k <= most), "{most}: {ran:?}");
+        }
+    }
+
+    #[cfg(feature = "parallel")]
+    #[test]
+    fn run_tasks_caps_every_task_and_returns_the_lowest_rows_error() {
+        use rayon::prelude::*;
+        use std::sync::Mutex;
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+        for _ in 0..20 {
+            let (next, ran) = (AtomicUsize::new(0), Mutex::new(vec![0_usize; 1024]));
+            let r = pool.install(|| {
+                run_tasks(
+                    (0..1024_usize).into_par_iter(),
+                    1,
+                    || next.fetch_add(1, Ordering::Relaxed),
+                    |task, i| {
+                        ran.lock().unwrap()[*task] += 1;
+                        if i % 300 == 299 {
+                            Err(BatchError::NonFinite { row: i, index: 0, value: f64::NAN })
+                        } else {
+                            Ok(())
+                        }
+                    },
+                )
+            });
+            assert!(matches!(r, Err(BatchError::NonFinite { row: 299, .. })), "{r:?}");
+            let ran = ran.into_inner().unwrap();
+            assert_eq!(ran.iter().sum::<usize>(), 1024);
+            assert!(ran.iter().all(|&k| k <= 32), "{ran:?}");
         }
     }
 
