@@ -210,7 +210,7 @@ where
             .zip(third.par_chunks_mut(per * nn))
             .zip(kink.par_chunks_mut(per * n))
             .enumerate();
-        crate::drive::run_tasks(groups, 1, lease, |ws, (k, ((((v, a), b), c), kink))| {
+        crate::drive::run_tasks(groups, (1, 1), lease, |ws, (k, ((((v, a), b), c), kink))| {
             task(ws, k * per, v, a, b, c, kink)
         })
     }

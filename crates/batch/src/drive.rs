@@ -74,24 +74,46 @@ const MIN_TASK_NS: f64 = 2000.0;
 #[cfg_attr(not(feature = "parallel"), allow(dead_code))]
 const TASKS_PER_THREAD: usize = 16;
 
-/// The most items (chunks, or the derivatives' tasks of rows) of a rayon task of a call of
-/// `items` items on a pool of `threads`, whose tasks get at least `least`: a 16th of a thread's share (unbounded on one thread). Rayon cuts a call into as many tasks as threads and
-/// cuts a task again only when another thread steals it, so the caller's first task of a call
-/// of 4096 states on two threads was a quarter of the call, which the other thread could not
-/// share: when the caller's core ran slow, the other waited. Tasks of a 32nd of the call took
-/// the ABA on two threads from 72.3 / 61.3 to 63.6 / 54.7 ns a state (panda / puma560,
-/// criterion, minima of 3 interleaved rounds; medians of another 4: 72 / 60 to 67 / 56); the
-/// other kernels were unchanged within the noise, and a 64th was no better.
+/// The least estimated work of a task that [`max_items`]'s cap leaves: each task pays for its
+/// split, its workspace lease and its first chunk's cold lines.
 #[cfg_attr(not(feature = "parallel"), allow(dead_code))]
-fn max_items(least: usize, items: usize, threads: usize) -> usize {
-    if threads <= 1 { usize::MAX } else { least.max(items.div_ceil(TASKS_PER_THREAD * threads)) }
+const MIN_CAPPED_TASK_NS: f64 = 8000.0;
+
+/// The most items (chunks, or the derivatives' groups of rows) of a rayon task of a call of
+/// `items` items on a pool of `threads`: a 16th of a thread's share, but not fewer than `floor`
+/// (unbounded on one thread).
+///
+/// Rayon cuts a call into as many tasks as threads and cuts a task again only when another
+/// thread steals it, so the caller's first task of a call of 4096 states on two threads was a
+/// quarter of the call, which the other thread could not share: when the caller's core ran
+/// slow, the other waited. Criterion, N = 4096, two threads, ns a state panda / puma560: tasks
+/// of a 32nd of the call took the ABA from 72.3 / 61.3 to 63.6 / 54.7 (minima of 3 interleaved
+/// rounds; medians of another 4: 72 / 60 to 67 / 56), and a 64th was no better; but tasks of
+/// the 2 µs minimum ([`MIN_TASK_NS`]) made fk_jacobian 5–8 % slower (medians of 5 rounds: 25.3
+/// / 20.5 against 23.4 / 19.8 uncapped), which a floor of [`MIN_CAPPED_TASK_NS`] undid (23.7 /
+/// 19.7) while the ABA kept its tasks.
+#[cfg_attr(not(feature = "parallel"), allow(dead_code))]
+fn max_items(floor: usize, items: usize, threads: usize) -> usize {
+    if threads <= 1 { usize::MAX } else { floor.max(items.div_ceil(TASKS_PER_THREAD * threads)) }
 }
 
 /// The fewest chunks of a rayon task for a kernel of cost `cost`.
 #[cfg_attr(not(feature = "parallel"), allow(dead_code))]
 fn min_chunks(cost: RowCost) -> usize {
+    chunks_of(cost, MIN_TASK_NS)
+}
+
+/// The fewest chunks of a task that [`max_items`] leaves for a kernel of cost `cost`.
+#[cfg_attr(not(feature = "parallel"), allow(dead_code))]
+fn min_capped_chunks(cost: RowCost) -> usize {
+    chunks_of(cost, MIN_CAPPED_TASK_NS)
+}
+
+/// The fewest chunks of estimated work of at least `ns` (one at least).
+#[cfg_attr(not(feature = "parallel"), allow(dead_code))]
+fn chunks_of(cost: RowCost, ns: f64) -> usize {
     let chunk = cost.0 * CHUNK_ROWS as f64;
-    if chunk >= MIN_TASK_NS { 1 } else { (MIN_TASK_NS / chunk).ceil() as usize }
+    if chunk >= ns { 1 } else { (ns / chunk).ceil() as usize }
 }
 
 /// An output value of a batch kernel, checked by the driver once its chunk is computed.
@@ -166,7 +188,7 @@ where
     {
         use rayon::prelude::*;
         let chunks = a.par_chunks_mut(CHUNK_ROWS * wa).zip(b.par_chunks_mut(CHUNK_ROWS * wb)).enumerate();
-        run_tasks(chunks, min_chunks(cost), init, |w, (k, (ca, cb))| {
+        run_tasks(chunks, (min_chunks(cost), min_capped_chunks(cost)), init, |w, (k, (ca, cb))| {
             let r = f(w, range(k, ca.len()), ca, cb);
             checked(r, k * CHUNK_ROWS, (ca, wa), (cb, wb))
         })
@@ -185,17 +207,17 @@ where
 }
 
 /// `f(workspace, item)` for every item of `items`, on rayon's pool in tasks of at least
-/// `least` and at most [`max_items`] items, each task with a workspace of its own from `init`.
-/// Returns the error of the lowest row.
+/// `least` and at most [`max_items`]`(floor, …)` items (`floor` ≥ `least`), each task with a
+/// workspace of its own from `init`. Returns the error of the lowest row.
 #[cfg(feature = "parallel")]
-pub(crate) fn run_tasks<It, W, I, F>(items: It, least: usize, init: I, f: F) -> Result<(), BatchError>
+pub(crate) fn run_tasks<It, W, I, F>(items: It, (least, floor): (usize, usize), init: I, f: F) -> Result<(), BatchError>
 where
     It: rayon::iter::IndexedParallelIterator,
     I: Fn() -> W + Sync + Send,
     F: Fn(&mut W, It::Item) -> Result<(), BatchError> + Sync + Send,
 {
     use rayon::prelude::*;
-    let most = max_items(least, items.len(), rayon::current_num_threads());
+    let most = max_items(floor.max(least), items.len(), rayon::current_num_threads());
     let first = items
         .with_min_len(least)
         .with_max_len(most)
@@ -245,14 +267,23 @@ mod tests {
     }
 
     #[test]
-    fn a_task_gets_at_most_a_sixteenth_of_a_threads_share_but_its_minimum() {
-        // 128 chunks on two threads: tasks of at most 4, or 3 where the minimum is more
+    fn a_task_gets_at_most_a_sixteenth_of_a_threads_share_but_its_floor() {
+        // 128 chunks on two threads: tasks of at most 4, or the floor where it is more
         assert_eq!(max_items(3, 128, 2), 4);
         assert_eq!(max_items(1, 1024, 2), 32);
         assert_eq!(max_items(5, 128, 2), 5);
         assert_eq!(max_items(1, 1, 8), 1);
         // one thread has nothing to balance
         assert_eq!(max_items(3, 128, 1), usize::MAX);
+        // the floor: 8 µs of estimated work (FK of 7 joints: 672 ns a chunk; ABA 3360)
+        assert_eq!(min_capped_chunks(RowCost::fk(7)), 12);
+        assert_eq!(min_capped_chunks(RowCost::aba(7)), 3);
+        assert_eq!(min_capped_chunks(RowCost::PER_ROW), 1);
+        for n in 1..=64 {
+            for cost in [RowCost::fk(n), RowCost::rnea(n), RowCost::crba(n), RowCost::aba(n)] {
+                assert!(min_capped_chunks(cost) >= min_chunks(cost), "{n}");
+            }
+        }
     }
 
     #[cfg(feature = "parallel")]
@@ -262,7 +293,8 @@ mod tests {
         use std::sync::atomic::{AtomicUsize, Ordering};
         let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
         let rows = 128 * CHUNK_ROWS;
-        let most = max_items(min_chunks(RowCost::fk(7)), 128, 2);
+        let most = max_items(min_capped_chunks(RowCost::fk(7)), 128, 2);
+        assert_eq!(most, 12);
         for _ in 0..20 {
             // the chunks each task (each workspace) ran
             let (next, ran) = (AtomicUsize::new(0), Mutex::new(vec![0_usize; 128]));
@@ -300,7 +332,7 @@ mod tests {
             let r = pool.install(|| {
                 run_tasks(
                     (0..1024_usize).into_par_iter(),
-                    1,
+                    (1, 1),
                     || next.fetch_add(1, Ordering::Relaxed),
                     |task, i| {
                         ran.lock().unwrap()[*task] += 1;
