@@ -1,7 +1,7 @@
 //! Workspaces kept between calls. A rayon task of a batch call takes its kernel's workspace
 //! from the model's store at its start and gives it back at its end, so that once a model has
 //! served as many tasks at a time as its calls run, a call builds no workspace at all. Building
-//! one per task (a call of 4096 states runs in 32 or more tasks on two threads) cost
+//! one per task (a call of 4096 states runs in a dozen to 32 tasks or more on two threads) cost
 //! an allocation and the zeroing of its buffers each time, and its first use ran on lines
 //! not in cache. The store keeps one shelf per pool thread (by rayon's thread index, each on
 //! its own cache line): a task takes from its thread's shelf first, so that a workspace goes
