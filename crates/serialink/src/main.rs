@@ -55,6 +55,7 @@ mod cli;
 mod cmd;
 mod error;
 mod figures;
+mod interrupt;
 mod legend;
 mod outfile;
 mod output;
@@ -75,18 +76,7 @@ fn main() -> ExitCode {
     std::panic::set_hook(Box::new(|info| {
         diag(&format!("error: internal error in serialink ({info}); please report it with the command line used"));
     }));
-    // Ctrl-C, SIGTERM, SIGHUP: remove the outputs still being written, then exit with 1 (no
-    // handler, e.g. where signals cannot be caught: the default action, the temporary stays)
-    let _ = ctrlc::try_set_handler(|| {
-        let removed = outfile::remove_unfinished();
-        // a progress bar may be on stderr's last line
-        let start = if std::io::IsTerminal::is_terminal(&std::io::stderr()) { "\n" } else { "" };
-        diag(&format!(
-            "{start}interrupted: {removed} unfinished output file{} removed",
-            if removed == 1 { "" } else { "s" }
-        ));
-        std::process::exit(1);
-    });
+    interrupt::install();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {

@@ -149,6 +149,60 @@ fn temporary_of_size(dir: &Path, bytes: u64) -> Option<String> {
     })
 }
 
+/// Runs `serialink args…` under `nohup` (SIGHUP ignored) until its temporary output in `dir`
+/// holds a megabyte, sends `signals` one after another (20 ms apart), and returns its exit
+/// status and stderr (killed after 30 s).
+#[cfg(target_os = "linux")]
+fn run_under_nohup_and_signal(dir: &Path, args: &[&str], signals: &[&str]) -> (std::process::ExitStatus, String) {
+    let mut child = Command::new("nohup")
+        .arg(BIN)
+        .args(args)
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    while temporary_of_size(dir, 1 << 20).is_none() {
+        assert!(start.elapsed() < Duration::from_secs(60), "no growing temporary file in {dir:?}");
+        assert!(child.try_wait().unwrap().is_none(), "the run ended before it was signalled");
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    for signal in signals {
+        let sent = Command::new("kill").args([format!("-{signal}"), child.id().to_string()]).status().unwrap();
+        assert!(sent.success());
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let start = Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        if start.elapsed() > Duration::from_secs(30) {
+            let _ = child.kill();
+            panic!("still running 30 s after {signals:?}");
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    };
+    let mut err = String::new();
+    std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).unwrap();
+    (status, err)
+}
+
+#[cfg(target_os = "linux")]
+#[test]
+fn under_nohup_a_hangup_is_ignored_and_a_termination_still_removes_the_unfinished_output() {
+    // ctrlc installs all three handlers or none, and refuses where nohup made SIGHUP ignored:
+    // before, SIGTERM then killed the run and left its temporary file
+    let dir = fresh_dir("nohup_term");
+    let out = dir.join("big.csv");
+    let args = ["sample", "puma560", "--n", "1000000000", "--seed", "1", "--compute", "tau", "--output", s(&out)];
+    let (status, err) = run_under_nohup_and_signal(&dir, &args, &["HUP", "TERM"]);
+    assert_eq!(status.code(), Some(1), "{status:?}, stderr: {err}");
+    assert!(err.contains("interrupted") && err.contains("1 unfinished output file removed"), "{err}");
+    assert!(entries(&dir).is_empty(), "{:?}", entries(&dir));
+}
+
 #[cfg(unix)]
 #[test]
 fn an_interrupted_run_removes_its_unfinished_output_and_keeps_the_old_one() {
