@@ -149,23 +149,21 @@ fn temporary_of_size(dir: &Path, bytes: u64) -> Option<String> {
     })
 }
 
-/// Runs `serialink args…` under `nohup` (SIGHUP ignored) until its temporary output in `dir`
-/// holds a megabyte, sends `signals` one after another (20 ms apart), and returns its exit
-/// status and stderr (killed after 30 s).
-#[cfg(target_os = "linux")]
-fn run_under_nohup_and_signal(dir: &Path, args: &[&str], signals: &[&str]) -> (std::process::ExitStatus, String) {
-    let mut child = Command::new("nohup")
-        .arg(BIN)
-        .args(args)
-        .stdin(Stdio::null())
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+/// Runs `serialink args…` (under `nohup`, which ignores SIGHUP, where `nohup`) until its
+/// temporary output in `dir` holds a megabyte, sends `signals` one after another (20 ms
+/// apart), and returns its exit status and stderr (killed after 30 s).
+#[cfg(unix)]
+fn run_and_signal(dir: &Path, nohup: bool, args: &[&str], signals: &[&str]) -> (std::process::ExitStatus, String) {
+    let mut command = Command::new(if nohup { "nohup" } else { BIN });
+    if nohup {
+        command.arg(BIN);
+    }
+    let mut child =
+        command.args(args).stdin(Stdio::null()).stdout(Stdio::null()).stderr(Stdio::piped()).spawn().unwrap();
     let start = Instant::now();
     while temporary_of_size(dir, 1 << 20).is_none() {
-        assert!(start.elapsed() < Duration::from_secs(60), "no growing temporary file in {dir:?}");
-        assert!(child.try_wait().unwrap().is_none(), "the run ended before it was signalled");
+        assert!(start.elapsed() < Duration::from_secs(60), "{signals:?}: no growing temporary file in {dir:?}");
+        assert!(child.try_wait().unwrap().is_none(), "{signals:?}: the run ended before it was signalled");
         std::thread::sleep(Duration::from_millis(10));
     }
     for signal in signals {
@@ -180,7 +178,7 @@ fn run_under_nohup_and_signal(dir: &Path, args: &[&str], signals: &[&str]) -> (s
         }
         if start.elapsed() > Duration::from_secs(30) {
             let _ = child.kill();
-            panic!("still running 30 s after {signals:?}");
+            panic!("{signals:?}: still running 30 s after the signals");
         }
         std::thread::sleep(Duration::from_millis(5));
     };
@@ -197,7 +195,7 @@ fn under_nohup_a_hangup_is_ignored_and_a_termination_still_removes_the_unfinishe
     let dir = fresh_dir("nohup_term");
     let out = dir.join("big.csv");
     let args = ["sample", "puma560", "--n", "1000000000", "--seed", "1", "--compute", "tau", "--output", s(&out)];
-    let (status, err) = run_under_nohup_and_signal(&dir, &args, &["HUP", "TERM"]);
+    let (status, err) = run_and_signal(&dir, true, &args, &["HUP", "TERM"]);
     assert_eq!(status.code(), Some(1), "{status:?}, stderr: {err}");
     assert!(err.contains("interrupted") && err.contains("1 unfinished output file removed"), "{err}");
     assert!(entries(&dir).is_empty(), "{:?}", entries(&dir));
@@ -215,34 +213,7 @@ fn an_interrupted_run_removes_its_unfinished_output_and_keeps_the_old_one() {
         }
         // 10^9 states: minutes of output, stopped after the first megabyte
         let args = ["sample", "puma560", "--n", "1000000000", "--seed", "1", "--compute", "tau,M", "--output", s(&out)];
-        let mut child = Command::new(BIN)
-            .args(args)
-            .stdin(Stdio::null())
-            .stdout(Stdio::null())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        let start = Instant::now();
-        while temporary_of_size(&dir, 1 << 20).is_none() {
-            assert!(start.elapsed() < Duration::from_secs(60), "{signal}: no growing temporary file in {dir:?}");
-            assert!(child.try_wait().unwrap().is_none(), "{signal}: the run ended before it was interrupted");
-            std::thread::sleep(Duration::from_millis(10));
-        }
-        let sent = Command::new("kill").args([format!("-{signal}"), child.id().to_string()]).status().unwrap();
-        assert!(sent.success());
-        let start = Instant::now();
-        let status = loop {
-            if let Some(status) = child.try_wait().unwrap() {
-                break status;
-            }
-            if start.elapsed() > Duration::from_secs(30) {
-                let _ = child.kill();
-                panic!("{signal}: still running 30 s after the signal");
-            }
-            std::thread::sleep(Duration::from_millis(5));
-        };
-        let mut err = String::new();
-        std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).unwrap();
+        let (status, err) = run_and_signal(&dir, false, &args, &[signal]);
         assert_eq!(status.code(), Some(1), "{signal}: {status:?}, stderr: {err}");
         assert!(err.contains("interrupted") && err.contains("1 unfinished output file removed"), "{signal}: {err}");
         match earlier {
