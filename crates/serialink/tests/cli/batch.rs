@@ -54,8 +54,9 @@ fn sample_writes_the_documented_columns_and_the_scalar_kernels_values() {
         let tau = rnea_dynamics::rnea(&robot, &mut ws, q, qd, qdd, rnea_dynamics::RneaOptions::FULL).unwrap();
         assert!(rel_diff(&row[4 * n..5 * n], tau) < 1e-14);
         let m = rnea_dynamics::crba(&robot, &mut ws, q, rnea_dynamics::Motors::Model).unwrap();
-        let m: Vec<f64> = (0..n).flat_map(|r| (0..n).map(move |c| (r, c))).map(|(r, c)| m[(r, c)]).collect();
-        assert!(rel_diff(&row[5 * n..5 * n + n * n], &m) < 1e-14);
+        let mut m_rows = vec![0.0; n * n];
+        linalg::mat_to_rows(m.as_ref(), &mut m_rows);
+        assert!(rel_diff(&row[5 * n..5 * n + n * n], &m_rows) < 1e-14);
         let t = kinematics::forward_kinematics(&robot, &mut kin, q).unwrap();
         let t = linalg::affine_to_rows(t).concat();
         let k = 5 * n + n * n;
@@ -102,7 +103,11 @@ fn derivative_columns_are_the_scalar_kernels_and_batch_recomputes_them() {
     assert_eq!(rows.len(), 300);
     let robot = dh_model::Robot::builtin("panda").unwrap();
     let mut ws = rnea_dynamics::DerivativesWorkspace::new(&robot);
-    let rows_of = |m: linalg::MatRef<'_>| -> Vec<f64> { (0..n).flat_map(|r| (0..n).map(move |c| m[(r, c)])).collect() };
+    let rows_of = |m: linalg::MatRef<'_>| {
+        let mut v = vec![0.0; n * n];
+        linalg::mat_to_rows(m, &mut v);
+        v
+    };
     let full = rnea_dynamics::RneaOptions::FULL;
     for row in rows.iter().step_by(37) {
         let (q, qd, qdd, tau_in) = (&row[0..n], &row[n..2 * n], &row[2 * n..3 * n], &row[3 * n..4 * n]);
