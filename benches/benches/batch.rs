@@ -10,6 +10,10 @@
 //! `puma560_rotor`, the reference Puma with Siciliano's full rotor model, whose forward
 //! dynamics is CRBA + Cholesky).
 //!
+//! `batch/<fk|rnea|fd>_outside/<puma560|panda>`: the batch call from criterion's thread,
+//! outside any pool, on rayon's global pool (`RAYON_NUM_THREADS`, by default one thread per
+//! core) beside the calling thread, as a program calls it from `main`.
+//!
 //! `batch/<rnea|fd>_derivatives_<scalar|t1|t2>/<puma560|panda>`: the analytic derivatives of
 //! the inverse and forward dynamics (full model), the scalar kernel in a loop beside the batch
 //! call on one and two threads.
@@ -194,8 +198,26 @@ fn bench(c: &mut Criterion) {
         }
         g.finish();
     }
+    outside(c);
     derivatives(c, &pools);
     sweeps(c, &pools);
+}
+
+/// The `batch/<algo>_outside/<robot>` groups: the batch call from criterion's own thread,
+/// outside any rayon pool, as a program calls it from `main`: the call runs on rayon's global
+/// pool (`RAYON_NUM_THREADS` threads, by default one per core) and the calling thread.
+fn outside(c: &mut Criterion) {
+    for algo in ["fk", "rnea", "fd"] {
+        let mut g = c.benchmark_group(format!("batch/{algo}_outside"));
+        for name in LANE_ROBOTS {
+            let r = bench_robot(name);
+            let m = BatchModel::new(&r).unwrap();
+            let s = flat(&r, N);
+            let mut o = Outputs::new(N, r.dof());
+            g.bench_function(*name, |b| b.iter_custom(|iters| per_config(iters, N, || o.run(&m, algo, &s, N))));
+        }
+        g.finish();
+    }
 }
 
 /// The robots of the derivative groups.

@@ -150,8 +150,10 @@ struct RowOut<'a, C> {
 const ROWS_PER_TASK: usize = 4;
 
 /// `f(workspace, row, outputs of the row)` for every row, in groups of [`ROWS_PER_TASK`] rows,
-/// rayon tasks of one or more groups (one workspace each, leased from the model), then the
-/// row's results checked finite; a call of one group runs on the calling thread. Returns the
+/// then the row's results checked finite: from a pool thread in rayon tasks of one or more
+/// groups, from a thread outside any pool on it and the global pool's threads
+/// ([`beside_the_caller`](crate::drive::beside_the_caller)), each with a workspace leased from
+/// the model; a call of one group, or on one thread, runs on the calling thread. Returns the
 /// error of the lowest failing row.
 fn per_row<C: Output, F>(
     m: &BatchModel,
@@ -196,26 +198,35 @@ where
         }
         Ok(())
     };
-    if rows <= per {
-        // one task: no hand-off to the pool (a one-state call costs a microsecond or two)
-        return task(&mut lease(), 0, vector, m0, m1, third, kink);
-    }
     #[cfg(feature = "parallel")]
     {
+        use crate::drive::{Cut, beside_the_caller, run_tasks};
         use rayon::prelude::*;
-        let groups = vector
-            .par_chunks_mut(per * n)
-            .zip(m0.par_chunks_mut(per * nn))
-            .zip(m1.par_chunks_mut(per * nn))
-            .zip(third.par_chunks_mut(per * nn))
-            .zip(kink.par_chunks_mut(per * n))
-            .enumerate();
-        crate::drive::run_tasks(groups, (1, 1), lease, |ws, (k, ((((v, a), b), c), kink))| {
-            task(ws, k * per, v, a, b, c, kink)
-        })
+        let groups = rows.div_ceil(per);
+        let threads = rayon::current_num_threads().min(groups);
+        if threads > 1 && rayon::current_thread_index().is_some() {
+            let groups = vector
+                .par_chunks_mut(per * n)
+                .zip(m0.par_chunks_mut(per * nn))
+                .zip(m1.par_chunks_mut(per * nn))
+                .zip(third.par_chunks_mut(per * nn))
+                .zip(kink.par_chunks_mut(per * n))
+                .enumerate();
+            return run_tasks(groups, (1, 1), lease, |ws, (k, ((((v, a), b), c), kink))| {
+                task(ws, k * per, v, a, b, c, kink)
+            });
+        }
+        if threads > 1 {
+            let parts = (
+                (((Cut(vector, per * n), Cut(m0, per * nn)), Cut(m1, per * nn)), Cut(third, per * nn)),
+                Cut(kink, per * n),
+            );
+            return beside_the_caller(groups, threads, 1, parts, &lease, &|ws, g, ((((v, a), b), c), kink)| {
+                task(ws, g * per, v.0, a.0, b.0, c.0, kink.0)
+            });
+        }
     }
-    #[cfg(not(feature = "parallel"))]
-    {
-        task(&mut lease(), 0, vector, m0, m1, third, kink)
-    }
+    // one thread, or one group: on the calling thread (a one-state call costs a microsecond
+    // or two, a hand-off to the pool more)
+    task(&mut lease(), 0, vector, m0, m1, third, kink)
 }

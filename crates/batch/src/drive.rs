@@ -1,8 +1,11 @@
 //! The row-chunk driver every batch kernel runs on: the rows are cut into chunks of
-//! [`CHUNK_ROWS`] configurations; with the `parallel` feature the chunks run on rayon's global
-//! pool (`map_init`: one workspace per rayon task, reused for all of its chunks), without it
-//! one after the other with one workspace. A chunk's function gets the row range and the
-//! chunk's slices of the two output buffers. Every f64 a chunk computes is checked to be
+//! [`CHUNK_ROWS`] configurations. With the `parallel` feature, a call with work for more than
+//! one of the current pool's threads runs, from a pool thread, as rayon tasks of chunks
+//! (`map_init`: one workspace per task, reused for all of its chunks), and from a thread
+//! outside any pool on the calling thread and threads of rayon's global pool
+//! ([`beside_the_caller`]); a smaller call, one on a pool of one thread, and every call without
+//! the feature run the chunks one after the other on the calling thread with one workspace.
+//! A chunk's function gets the row range and the chunk's slices of the two output buffers. Every f64 a chunk computes is checked to be
 //! finite while it is still in cache ([`Output`]): a NaN/∞ result is an error naming its row.
 
 use std::ops::Range;
@@ -157,8 +160,8 @@ fn checked<A: Output, B: Output>(
     Ok(())
 }
 
-/// Runs `f` over the chunks of `rows` rows, in rayon tasks of at least [`min_chunks`] of
-/// `cost`. `a` and `b` are output buffers of `wa` and `wb` values per row (`a.len() = rows·wa`,
+/// Runs `f` over the chunks of `rows` rows (see the module's doc; rayon tasks and blocks of at
+/// least [`min_chunks`] of `cost`). `a` and `b` are output buffers of `wa` and `wb` values per row (`a.len() = rows·wa`,
 /// `b.len() = rows·wb`, both checked by the caller; pass `&mut units` of `vec![(); rows]` and
 /// width 1 when there is a single output). `init` builds a workspace. Returns the error of the
 /// lowest failing row.
@@ -184,26 +187,135 @@ where
     }
     debug_assert!(a.len() == rows * wa && b.len() == rows * wb && wa > 0 && wb > 0);
     let range = |k: usize, len: usize| k * CHUNK_ROWS..k * CHUNK_ROWS + len / wa;
+    let chunk = |w: &mut W, k: usize, ca: &mut [A], cb: &mut [B]| {
+        let r = f(w, range(k, ca.len()), ca, cb);
+        checked(r, k * CHUNK_ROWS, (ca, wa), (cb, wb))
+    };
     #[cfg(feature = "parallel")]
     {
         use rayon::prelude::*;
-        let chunks = a.par_chunks_mut(CHUNK_ROWS * wa).zip(b.par_chunks_mut(CHUNK_ROWS * wb)).enumerate();
-        run_tasks(chunks, (min_chunks(cost), min_capped_chunks(cost)), init, |w, (k, (ca, cb))| {
-            let r = f(w, range(k, ca.len()), ca, cb);
-            checked(r, k * CHUNK_ROWS, (ca, wa), (cb, wb))
-        })
+        let (least, chunks, inside) =
+            (min_chunks(cost), rows.div_ceil(CHUNK_ROWS), rayon::current_thread_index().is_some());
+        // the threads a call this large keeps busy: from outside a pool, each of them gets the
+        // capped tasks' floor, which pays for waiting on a thread that wakes up late
+        let share = if inside { least } else { min_capped_chunks(cost) };
+        let threads = rayon::current_num_threads().min(chunks / share).max(1);
+        if threads > 1 && inside {
+            let chunks = a.par_chunks_mut(CHUNK_ROWS * wa).zip(b.par_chunks_mut(CHUNK_ROWS * wb)).enumerate();
+            return run_tasks(chunks, (least, min_capped_chunks(cost)), init, |w, (k, (ca, cb))| chunk(w, k, ca, cb));
+        }
+        if threads > 1 {
+            let parts = (Cut(a, CHUNK_ROWS * wa), Cut(b, CHUNK_ROWS * wb));
+            return beside_the_caller(chunks, threads, least, parts, &init, &|w, first, (ca, cb)| {
+                for (j, (ca, cb)) in ca.0.chunks_mut(CHUNK_ROWS * wa).zip(cb.0.chunks_mut(CHUNK_ROWS * wb)).enumerate()
+                {
+                    chunk(w, first + j, ca, cb)?;
+                }
+                Ok(())
+            });
+        }
     }
     #[cfg(not(feature = "parallel"))]
-    {
-        // one thread: nothing to cut into tasks
-        let _ = cost;
-        let mut w = init();
-        for (k, (ca, cb)) in a.chunks_mut(CHUNK_ROWS * wa).zip(b.chunks_mut(CHUNK_ROWS * wb)).enumerate() {
-            let r = f(&mut w, range(k, ca.len()), ca, cb);
-            checked(r, k * CHUNK_ROWS, (ca, wa), (cb, wb))?;
+    let _ = cost;
+    // one thread, or too little work to share: on the calling thread, in row order
+    let mut w = init();
+    for (k, (ca, cb)) in a.chunks_mut(CHUNK_ROWS * wa).zip(b.chunks_mut(CHUNK_ROWS * wb)).enumerate() {
+        chunk(&mut w, k, ca, cb)?;
+    }
+    Ok(())
+}
+
+/// Output buffers that [`beside_the_caller`] hands out a block of items (chunks, groups of
+/// rows) at a time.
+#[cfg(feature = "parallel")]
+pub(crate) trait Items: Send + Sized {
+    /// The first `items` items (fewer where fewer are left), cut off the front.
+    fn take(&mut self, items: usize) -> Self;
+}
+
+/// A buffer of items of `per` values each (the last one may be shorter).
+#[cfg(feature = "parallel")]
+pub(crate) struct Cut<'a, T>(pub(crate) &'a mut [T], pub(crate) usize);
+
+#[cfg(feature = "parallel")]
+impl<T: Send> Items for Cut<'_, T> {
+    fn take(&mut self, items: usize) -> Self {
+        let at = items.saturating_mul(self.1).min(self.0.len());
+        let (front, rest) = std::mem::take(&mut self.0).split_at_mut(at);
+        self.0 = rest;
+        Cut(front, self.1)
+    }
+}
+
+#[cfg(feature = "parallel")]
+impl<X: Items, Y: Items> Items for (X, Y) {
+    fn take(&mut self, items: usize) -> Self {
+        (self.0.take(items), self.1.take(items))
+    }
+}
+
+/// A call from a thread outside any rayon pool, on `threads` threads: the calling thread and
+/// `threads - 1` jobs it spawns into rayon's global pool take blocks of the `items` items of
+/// `parts` from one shared rest (guided self-scheduling: a `2·threads`-th of the items left,
+/// at least `least`), each with a workspace of its own from `init`; `f(workspace, first item,
+/// block)`. Returns the error of the lowest row.
+///
+/// Rayon alone hands such a call to the pool and puts the caller to sleep until it is done.
+/// FK of 4096 panda states took 150–200 µs a call that way on a pool of one thread (84 from
+/// inside the pool: the pool's thread woke up on either core, and the rows' cache lines moved
+/// with it), 57–65 on two (45 inside; probe, medians of 5000 calls, 19:20 UTC).
+#[cfg(feature = "parallel")]
+pub(crate) fn beside_the_caller<W, P, I, F>(
+    items: usize,
+    threads: usize,
+    least: usize,
+    parts: P,
+    init: &I,
+    f: &F,
+) -> Result<(), BatchError>
+where
+    P: Items,
+    I: Fn() -> W + Sync + Send,
+    F: Fn(&mut W, usize, P) -> Result<(), BatchError> + Sync + Send,
+{
+    use std::sync::{Mutex, PoisonError};
+    let rest = Mutex::new((0, parts));
+    let grab = || {
+        let mut g = rest.lock().unwrap_or_else(PoisonError::into_inner);
+        let (next, parts) = &mut *g;
+        let left = items - *next;
+        if left == 0 {
+            return None;
+        }
+        let take = (left / (2 * threads)).max(least).min(left);
+        let first = *next;
+        *next += take;
+        Some((first, parts.take(take)))
+    };
+    // a puller's blocks come in row order, so its first error is its lowest
+    let pull = || {
+        let mut w = None;
+        while let Some((first, block)) = grab() {
+            f(w.get_or_insert_with(init), first, block)?;
         }
         Ok(())
-    }
+    };
+    let lowest = Mutex::new(None::<BatchError>);
+    let keep = |r: Result<(), BatchError>| {
+        if let Err(e) = r {
+            let mut l = lowest.lock().unwrap_or_else(PoisonError::into_inner);
+            if l.as_ref().is_none_or(|o| e.row() < o.row()) {
+                *l = Some(e);
+            }
+        }
+    };
+    rayon::in_place_scope(|scope| {
+        for _ in 1..threads {
+            scope.spawn(|_| keep(pull()));
+        }
+        keep(pull());
+    });
+    lowest.into_inner().unwrap_or_else(PoisonError::into_inner).map_or(Ok(()), Err)
 }
 
 /// `f(workspace, item)` for every item of `items`, on rayon's pool in tasks of at least
@@ -388,6 +500,69 @@ mod tests {
         // 24 chunks: at most 8 tasks of 3
         for _ in 0..20 {
             assert!(tasks(24 * CHUNK_ROWS, RowCost::fk(7)) <= 8);
+        }
+    }
+
+    /// The rayon thread (`None`: a thread outside any pool) each chunk of a `drive1` call of
+    /// `chunks` chunks of cost `cost` ran on, from the test's own thread, outside any pool,
+    /// every chunk taking `pause`; errors at `bad` rows.
+    #[cfg(feature = "parallel")]
+    fn outside_call(
+        chunks: usize,
+        cost: RowCost,
+        pause: std::time::Duration,
+        bad: &[usize],
+    ) -> (Vec<Option<usize>>, Result<(), BatchError>) {
+        use std::sync::Mutex;
+        assert!(rayon::current_thread_index().is_none());
+        let rows = chunks * CHUNK_ROWS - 5;
+        let on = Mutex::new(vec![Some(usize::MAX); chunks]);
+        let mut out = vec![0.0; rows];
+        let r = drive1(
+            rows,
+            cost,
+            &mut out,
+            1,
+            || (),
+            |_, range, c| {
+                std::thread::sleep(pause);
+                on.lock().unwrap()[range.start / CHUNK_ROWS] = rayon::current_thread_index();
+                for (x, row) in c.iter_mut().zip(range) {
+                    *x = if bad.contains(&row) { f64::NAN } else { row as f64 };
+                }
+                Ok(())
+            },
+        );
+        if r.is_ok() {
+            assert!(out.iter().enumerate().all(|(i, &x)| x == i as f64));
+        }
+        (on.into_inner().unwrap(), r)
+    }
+
+    #[cfg(feature = "parallel")]
+    #[test]
+    fn a_call_from_outside_the_pool_runs_on_the_calling_thread_beside_the_pool() {
+        let (on, r) = outside_call(64, RowCost::PER_ROW, std::time::Duration::from_micros(300), &[]);
+        r.unwrap();
+        assert!(on.iter().all(|t| *t != Some(usize::MAX)), "a chunk did not run: {on:?}");
+        // rayon alone ran every chunk on the pool while the caller slept
+        assert!(on.contains(&None), "{on:?}");
+        if rayon::current_num_threads() > 1 {
+            assert!(on.iter().any(Option::is_some), "the pool took no chunk: {on:?}");
+        }
+        // less than the capped floor (8 µs: 12 chunks of FK) for each of two threads: all of
+        // it on the caller, which would otherwise wait for a pool thread to wake up
+        let (on, r) = outside_call(23, RowCost::fk(7), std::time::Duration::ZERO, &[]);
+        r.unwrap();
+        assert_eq!(on, [None; 23]);
+    }
+
+    #[cfg(feature = "parallel")]
+    #[test]
+    fn a_call_from_outside_the_pool_returns_the_lowest_rows_error() {
+        for _ in 0..20 {
+            let (_, r) = outside_call(64, RowCost::PER_ROW, std::time::Duration::from_micros(20), &[1500, 700, 1900]);
+            assert!(matches!(r, Err(BatchError::NonFinite { row: 700, .. })), "{r:?}");
         }
     }
 }

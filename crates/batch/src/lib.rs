@@ -29,15 +29,22 @@
 //! (its size is the caller's: `rayon::ThreadPoolBuilder::build_global`, or `install` in a
 //! local pool; a task gets at least about 2 µs of work, so that a call of a few dozen states
 //! stays on one thread), one workspace per task, none per configuration; the model keeps the
-//! workspaces between calls, so a repeated call allocates nothing. Every error about a row
+//! workspaces between calls, so a repeated call allocates nothing (from a thread outside any
+//! pool: only the job rayon boxes for each pool thread that helps). Every error about a row
 //! names it ([`BatchError`]); so does a result that is not finite although its inputs are
 //! (they overflow: [`BatchError::NonFinite`]), checked while the chunk is in cache.
 //!
-//! A loop of calls runs fastest inside the pool (`pool.install(|| for … { fk(…) })`): a call
-//! from a thread outside it hands its chunks to the pool and sleeps until they are done, and
-//! that hand-off and wake-up cost about 7 µs a call on this 2-core VM (FK of 4096 panda states
-//! on two threads: median 51 µs a call from outside against 44 from inside; ABA 307–314 against
-//! 291–293).
+//! A call from a thread outside any pool (a program's `main`, Python) works on that thread,
+//! and on threads of rayon's global pool beside it when it has at least 8 µs of estimated work
+//! for each: rayon alone would hand the call to the pool and put the caller to sleep until it
+//! is done. Criterion `batch/<algo>_outside`, N = 4096, ns a state, puma560 / panda, before →
+//! after, 3 interleaved rounds, minima: on a global pool of one thread FK 41.1 / 43.2 → 17.8 /
+//! 20.8, RNEA 72.1 / 82.1 → 45.7 / 55.9, ABA 134.9 / 151.5 → 101.9 / 122.9; on two threads
+//! unchanged (FK 13.5 / 15.6 → 13.0 / 15.5). Calls of FK on panda 300 µs apart on two threads
+//! (the pool's threads asleep; probe, medians): 256 states 65–75 → 7–11 µs a call, 1024 states
+//! 95–109 → 42–48, 4096 states 196–214 → 111–151. A loop of calls still runs fastest inside a
+//! pool (`pool.install(|| for … { fk(…) })`, as the `_t1` and `_t2` groups do: FK 19–21 and
+//! 11–12 ns a state).
 //!
 //! # SIMD across configurations
 //! [`fk`], [`fk_jacobian`], [`rnea`], [`rnea_rigid`], [`gravity`], [`bias`],

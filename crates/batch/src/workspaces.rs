@@ -17,7 +17,9 @@ use rnea_dynamics::{Motors, RneaOptions};
 /// Shelves: threads of index i and i + SHELVES share one.
 const SHELVES: usize = 8;
 
-/// Most workspaces a shelf keeps (what tasks beyond that give back is dropped).
+/// Most workspaces a shelf keeps: a workspace given back to a full shelf pushes out the one
+/// given back longest ago, so that the kinds in use stay (a program calling a few kernels from
+/// both a pool and its own thread keeps one of each).
 const KEPT: usize = 8;
 
 /// A workspace's kind: its type, and which options it was built for (`variant`).
@@ -29,10 +31,11 @@ type Key = (TypeId, u32);
 struct Shelf(Mutex<Vec<(Key, Box<dyn Any + Send>)>>);
 
 impl Shelf {
-    /// The kept workspace of kind `key` last given back to this shelf, if any.
+    /// The kept workspace of kind `key` last given back to this shelf, if any (the others
+    /// keep their order, oldest first).
     fn take(&self, key: Key) -> Option<Box<dyn Any + Send>> {
         let mut free = self.0.lock().unwrap_or_else(PoisonError::into_inner);
-        free.iter().rposition(|(k, _)| *k == key).map(|i| free.swap_remove(i).1)
+        free.iter().rposition(|(k, _)| *k == key).map(|i| free.remove(i).1)
     }
 
     fn len(&self) -> usize {
@@ -118,9 +121,15 @@ impl<W: Any + Send> Drop for Lease<'_, W> {
         if let Some(w) = self.w.take() {
             let shelf = &self.home.shelves[own_shelf()];
             let mut free = shelf.0.lock().unwrap_or_else(PoisonError::into_inner);
-            if free.len() < KEPT {
+            if free.len() == KEPT {
+                // the oldest goes; dropped outside the lock
+                let oldest = free.remove(0);
                 free.push((self.key, w));
+                drop(free);
+                drop(oldest);
+                return;
             }
+            free.push((self.key, w));
         }
     }
 }
@@ -155,6 +164,11 @@ mod tests {
         drop(leases);
         assert_eq!(home.len(), KEPT);
         assert_eq!(home.shelves[0].len(), KEPT);
+        // a kind given back to the full shelf stays, in place of the oldest
+        drop(home.lease(0, || 5_u8));
+        assert_eq!(home.len(), KEPT);
+        let kept = home.lease(0, || 6_u8);
+        assert_eq!((*kept, home.shelves[0].len()), (5, KEPT - 1));
     }
 
     #[cfg(feature = "parallel")]

@@ -1,6 +1,7 @@
 //! No batch call allocates per configuration: workspaces and SoA buffers are built once per
 //! rayon task running at a time and kept by the model, so a repeated call allocates nothing
-//! (a binary of its own, with the counting allocator).
+//! from a pool thread, and from a thread outside any pool only the one job rayon boxes for
+//! each other thread of the global pool (a binary of its own, with the counting allocator).
 
 #[global_allocator]
 static ALLOCATOR: test_kit::CountingAllocator = test_kit::CountingAllocator;
@@ -26,8 +27,15 @@ fn allocations_do_not_grow_with_the_number_of_configurations() {
             // 128 chunks of 32 rows: a handful of workspaces, never one per configuration
             assert!(a.this_thread < 200, "{name} {lanes:?}: {} allocations for {rows} rows", a.this_thread);
             // the model keeps its workspaces: the same call again builds none
-            let ((), a) = pool.install(|| test_kit::count_allocations(call));
+            let ((), a) = pool.install(|| test_kit::count_allocations(&mut *call));
             assert_eq!(a.this_thread, 0, "{name} {lanes:?}: allocations on the second call");
+            // from this thread, outside any pool: the calling thread works beside the global
+            // pool's threads, and rayon boxes the job it spawns for each of them
+            let ((), a) = test_kit::count_allocations(&mut *call);
+            let ((), a2) = test_kit::count_allocations(call);
+            let helpers = rayon::current_num_threads() - 1;
+            assert!(a.this_thread < 200, "{name} {lanes:?}: {} allocations outside the pool", a.this_thread);
+            assert!(a2.this_thread <= helpers, "{name} {lanes:?}: {} allocations outside the pool", a2.this_thread);
         };
         check("rnea", &mut || batch::rnea(&m, &q, &qd, &qd, &mut out[..rows * n]).unwrap());
         check("gravity", &mut || batch::gravity(&m, &q, &mut out[..rows * n]).unwrap());
