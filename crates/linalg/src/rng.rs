@@ -25,9 +25,11 @@ impl SplitMix64 {
     pub fn unit(&mut self) -> f64 {
         (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
     }
-    /// Uniform in [lo, hi).
+    /// Uniform in [lo, hi) (finite `lo` ≤ `hi`; also where `hi − lo` overflows, e.g. limits
+    /// of ±1.7e308).
     pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
+        let (width, u) = (hi - lo, self.unit());
+        if width.is_finite() { lo + width * u } else { lo * (1.0 - u) + hi * u }
     }
 }
 
@@ -43,6 +45,12 @@ mod tests {
             let u = a.uniform(-2.0, 3.0);
             assert!((-2.0..3.0).contains(&u));
             b.unit();
+        }
+        // a range wider than the largest f64: still finite, inside it
+        let mut c = SplitMix64::new(7);
+        for _ in 0..1000 {
+            let u = c.uniform(-f64::MAX, f64::MAX);
+            assert!(u.is_finite() && (-f64::MAX..=f64::MAX).contains(&u), "{u}");
         }
         // the published first output of seed 0
         assert_eq!(SplitMix64::new(0).next_u64(), 0xE220_A839_7B1D_CDAF);

@@ -244,14 +244,28 @@ pub fn positive(flag: &'static str, value: f64) -> Result<f64, CliError> {
     }
 }
 
+/// The most threads `--threads` and `RAYON_NUM_THREADS` may ask for.
+pub const MAX_THREADS: usize = 4096;
+
 /// Runs this process's batch kernels on `threads` threads (`None`: rayon's default, one per
 /// core or `RAYON_NUM_THREADS`), named `batch-0`, `batch-1` …. Called once, before the first
 /// batch call.
 ///
 /// # Errors
-/// [`CliError::InvalidValue`] when the threads cannot be started.
+/// [`CliError::InvalidValue`] when the threads cannot be started; [`CliError::Usage`] when
+/// `RAYON_NUM_THREADS` asks for more than [`MAX_THREADS`] (rayon would start them all, for
+/// minutes).
 pub fn use_threads(threads: Option<u16>) -> Result<(), CliError> {
-    let Some(k) = threads else { return Ok(()) };
+    let Some(k) = threads else {
+        let asked = std::env::var("RAYON_NUM_THREADS").ok().and_then(|v| v.trim().parse::<u128>().ok());
+        return match asked {
+            Some(k) if k > MAX_THREADS as u128 => Err(CliError::Usage(format!(
+                "RAYON_NUM_THREADS={k} asks for more than {MAX_THREADS} threads; set it to at most {MAX_THREADS}, \
+                 or pass --threads"
+            ))),
+            _ => Ok(()),
+        };
+    };
     let pool = rayon::ThreadPoolBuilder::new().num_threads(usize::from(k)).thread_name(|i| format!("batch-{i}"));
     pool.build_global().map_err(|e| CliError::InvalidValue {
         flag: "threads",

@@ -73,7 +73,8 @@ pub struct BatchArgs {
     /// qdd1..qddn, tau_in1..tau_inn; or a .npy 2-D array (float64, float32 or integers, C or
     /// Fortran order, either byte order) whose columns are q, then optionally qd, qdd, tau_in
     /// (n, 2n or 3n columns; from 4n on the first 4n are q, qd, qdd, tau_in and the rest is
-    /// ignored, as in a table `sample` or `batch` wrote).
+    /// ignored, as in every table `sample` writes and a `batch` table of an input with all four
+    /// blocks; a .npy names no columns, so a `batch` table of fewer blocks does not read back).
     #[arg(long, value_name = "FILE")]
     pub input: String,
     #[arg(long, value_name = "KEYS", help = COMPUTE_HELP)]
@@ -82,7 +83,7 @@ pub struct BatchArgs {
     #[arg(long, value_name = "FILE")]
     pub output: String,
     /// Threads the batch kernels run on (default: one per core, or RAYON_NUM_THREADS).
-    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u16).range(1..=4096))]
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u16).range(1..=crate::args::MAX_THREADS as i64))]
     pub threads: Option<u16>,
 }
 
@@ -92,11 +93,12 @@ pub struct BatchArgs {
 pub struct SampleArgs {
     #[command(flatten)]
     pub robot: RobotArgs,
-    /// Number of states.
+    /// Number of states (refused when the table cannot fit on the output's file system).
     #[arg(long, value_name = "N")]
     pub n: u64,
     /// Seed of the random states (SplitMix64): q uniform inside the joint limits (revolute
-    /// without limits in [−π, π], prismatic in [0, 1] m), qd, qdd, tau_in uniform in [−1, 1].
+    /// without limits in [−π, π], prismatic in [0, 1] m), qd, qdd, tau_in uniform in [−1, 1];
+    /// the table holds all four blocks, then the computed columns.
     #[arg(long, value_name = "S", default_value_t = 0)]
     pub seed: u64,
     #[arg(long, value_name = "KEYS", help = COMPUTE_HELP)]
@@ -105,7 +107,7 @@ pub struct SampleArgs {
     #[arg(long, value_name = "FILE")]
     pub output: String,
     /// Threads the batch kernels run on (default: one per core, or RAYON_NUM_THREADS).
-    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u16).range(1..=4096))]
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u16).range(1..=crate::args::MAX_THREADS as i64))]
     pub threads: Option<u16>,
 }
 

@@ -179,6 +179,9 @@ pub struct AtomicFile {
     target: Option<PathBuf>,
     /// The temporary file, until it is renamed.
     temp: Option<PathBuf>,
+    /// The folders `create` made for it, deepest first: removed again (when still empty) if
+    /// the file is dropped without a commit.
+    made: Vec<PathBuf>,
     out: BufWriter<File>,
 }
 
@@ -194,11 +197,13 @@ impl AtomicFile {
         match resolve(path)? {
             Target::Special(p) => {
                 let file = OpenOptions::new().write(true).open(&p).map_err(err)?;
-                Ok(Self { shown, target: None, temp: None, out: BufWriter::new(file) })
+                Ok(Self { shown, target: None, temp: None, made: Vec::new(), out: BufWriter::new(file) })
             }
             Target::File(target) => {
                 let dir = target.parent().ok_or_else(|| path_error(path, "has no folder"))?.to_path_buf();
+                let made: Vec<PathBuf> = dir.ancestors().take_while(|d| !d.exists()).map(Path::to_path_buf).collect();
                 std::fs::create_dir_all(&dir).map_err(err)?;
+                let mut dropped = MadeFolders(made);
                 let name = target.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
                 let (file, temp) = loop {
                     let k = TEMP_COUNTER.fetch_add(1, Ordering::Relaxed);
@@ -211,10 +216,15 @@ impl AtomicFile {
                             break (f, temp);
                         }
                         Err(e) if e.kind() == io::ErrorKind::AlreadyExists && k < 1_000_000 => {}
-                        Err(e) => return Err(err(e)),
+                        Err(e) => {
+                            drop(list);
+                            dropped.remove_made();
+                            return Err(err(e));
+                        }
                     }
                 };
-                Ok(Self { shown, target: Some(target), temp: Some(temp), out: BufWriter::new(file) })
+                let made = std::mem::take(&mut dropped.0);
+                Ok(Self { shown, target: Some(target), temp: Some(temp), made, out: BufWriter::new(file) })
             }
         }
     }
@@ -257,6 +267,22 @@ impl Drop for AtomicFile {
             let mut list = unfinished();
             let _ = std::fs::remove_file(&temp);
             list.retain(|p| *p != temp);
+            drop(list);
+            MadeFolders(std::mem::take(&mut self.made)).remove_made();
+        }
+    }
+}
+
+/// Folders made for an output, deepest first.
+struct MadeFolders(Vec<PathBuf>);
+
+impl MadeFolders {
+    /// Removes the folders that are still empty (one that now holds anything stays).
+    fn remove_made(&mut self) {
+        for d in self.0.drain(..) {
+            if std::fs::remove_dir(&d).is_err() {
+                break;
+            }
         }
     }
 }

@@ -295,7 +295,7 @@ pub fn write_chunk(
                         if k > 0 {
                             text.push(b',');
                         }
-                        // a state column no result reads may hold NaN: written as `NaN`
+                        // every value is finite: the states were checked as they were read
                         text.extend_from_slice(number.format(v).as_bytes());
                     }
                     text.push(b'\n');

@@ -45,6 +45,64 @@ fn text_of<'a>(bytes: &'a [u8], path: &Path, line: usize) -> Result<&'a str, Cli
     std::str::from_utf8(bytes).map_err(|e| input_error(path, format!("line {line} is not UTF-8 text ({e})")))
 }
 
+/// A CSV name or field without the whitespace around it and one pair of double quotes around
+/// that (R's `write.csv` quotes every name: `"q1"`).
+fn unquoted(field: &str) -> &str {
+    let field = field.trim();
+    field.strip_prefix('"').and_then(|f| f.strip_suffix('"')).unwrap_or(field)
+}
+
+/// The state block (index into [`STATE_BLOCKS`]) and the joint number's text of a column
+/// named a state prefix and an integer (`qd12`: block 1, `12`); `None` for another name
+/// (`tau1`, `M1_1`, `qdd_fd1`), which the input may hold and batch ignores.
+fn state_column(name: &str) -> Option<(usize, &str)> {
+    // `qd1` is `qd` and `1`: the rest after `q` (`d1`) is no integer
+    STATE_BLOCKS.iter().enumerate().find_map(|(b, prefix)| {
+        let rest = name.strip_prefix(prefix)?;
+        (!rest.is_empty() && rest.bytes().all(|c| c.is_ascii_digit())).then_some((b, rest))
+    })
+}
+
+/// For every state block the header's column of each of the `n` joints (0-based, `None`
+/// where absent), from the header's `names`.
+///
+/// # Errors
+/// A state column named twice, or one whose joint the robot lacks (`q0`, `q7` of a 6-joint
+/// robot: a table of another robot), naming the column.
+fn state_columns(names: &[&str], n: usize, path: &Path) -> Result<[Vec<Option<usize>>; 4], CliError> {
+    let mut columns: [Vec<Option<usize>>; 4] = std::array::from_fn(|_| vec![None; n]);
+    for (c, name) in names.iter().enumerate() {
+        let Some((b, digits)) = state_column(name) else { continue };
+        let block = STATE_BLOCKS[b];
+        let joint = digits.parse::<usize>().ok().filter(|j| (1..=n).contains(j)).ok_or_else(|| {
+            input_error(
+                path,
+                format!(
+                    "has column `{name}`, but the robot has {n} joints (`{block}1`..`{block}{n}`): is the table \
+                     for another robot?"
+                ),
+            )
+        })?;
+        if digits.starts_with('0') {
+            return Err(input_error(
+                path,
+                format!("has column `{name}`: name it `{block}{joint}`, without leading zeros"),
+            ));
+        }
+        if let Some(first) = columns[b][joint - 1].replace(c) {
+            return Err(input_error(
+                path,
+                format!(
+                    "names column `{name}` twice (columns {} and {}): which one holds the states?",
+                    first + 1,
+                    c + 1
+                ),
+            ));
+        }
+    }
+    Ok(columns)
+}
+
 /// The rows of an input table, read chunk by chunk.
 enum Rows {
     /// CSV: the reader after the header, the line being read (`bytes`, reused), for every
@@ -112,11 +170,19 @@ fn npy_declared(path: &Path) -> Result<Option<(u64, u64, u64)>, CliError> {
     });
     let Some(shape) = shape else { return Ok(None) };
     let data = len - start - header_len;
+    let Ok(dims) =
+        shape.split(',').map(str::trim).filter(|d| !d.is_empty()).map(str::parse::<u64>).collect::<Result<Vec<_>, _>>()
+    else {
+        return Ok(None);
+    };
+    // no values when a dimension is 0, whatever the others (5 rows of 0 columns)
+    if dims.contains(&0) {
+        return Ok(Some((0, data, start + header_len)));
+    }
     let mut values = 1u64;
-    for dim in shape.split(',').map(str::trim).filter(|d| !d.is_empty()) {
-        let Ok(dim) = dim.parse::<u64>() else { return Ok(None) };
+    for dim in dims {
         // at least a byte a value: a product past the data's bytes is refused before it can overflow
-        values = values.checked_mul(dim).filter(|&v| v <= data || dim == 0).ok_or_else(|| {
+        values = values.checked_mul(dim).filter(|&v| v <= data).ok_or_else(|| {
             input_error(path, format!("declares the shape ({shape}), more values than its {data} bytes of data hold"))
         })?;
     }
@@ -199,11 +265,9 @@ fn open(path: &Path, format: Format, n: usize) -> Result<(Rows, [bool; 4], u64),
             let header = text_of(&header, path, 1)?;
             // a spreadsheet's UTF-8 export may start with a byte-order mark
             let header = header.strip_prefix('\u{feff}').unwrap_or(header);
-            let names: Vec<&str> = header.trim().split(',').map(str::trim).collect();
+            let names: Vec<&str> = header.trim().split(',').map(unquoted).collect();
             let mut columns: [Option<Vec<usize>>; 4] = Default::default();
-            for (b, block) in STATE_BLOCKS.iter().enumerate() {
-                let idx: Vec<Option<usize>> =
-                    (1..=n).map(|i| names.iter().position(|c| *c == format!("{block}{i}"))).collect();
+            for (b, (block, idx)) in STATE_BLOCKS.iter().zip(state_columns(&names, n, path)?).enumerate() {
                 if idx.iter().all(Option::is_some) {
                     columns[b] = Some(idx.into_iter().flatten().collect());
                 } else if let Some(i) = idx.iter().position(Option::is_some) {
@@ -341,16 +405,31 @@ pub fn run(a: &BatchArgs) -> Result<(), CliError> {
     })
 }
 
-/// Appends a row to `chunk`: its state blocks `blocks` from `values` (block b at b·n). False
-/// when the chunk is full.
-fn push_row(chunk: &mut batch::StateChunk, blocks: [bool; 4], n: usize, values: &[f64]) -> bool {
-    let Some(r) = chunk.push() else { return false };
+/// Appends row `row_no` (0-based, of the whole input) to `chunk`: its state blocks `blocks`
+/// from `values` (block b at b·n). False when the chunk is full.
+///
+/// # Errors
+/// A NaN or ∞ in any of its state blocks, also one that no result reads (it would be copied
+/// to the output), named as the kernels name it: ``row 3: `qd[1]` is not finite (NaN)``.
+fn push_row(
+    chunk: &mut batch::StateChunk,
+    blocks: [bool; 4],
+    n: usize,
+    values: &[f64],
+    row_no: u64,
+) -> Result<bool, CliError> {
+    for (b, block) in STATE_BLOCKS.iter().enumerate().filter(|&(b, _)| blocks[b]) {
+        linalg::check_finite(block, &values[b * n..(b + 1) * n]).map_err(|source| {
+            CliError::from(batch::BatchError::Input { row: usize::try_from(row_no).unwrap_or(usize::MAX), source })
+        })?;
+    }
+    let Some(r) = chunk.push() else { return Ok(false) };
     for (b, slot) in [r.q, r.qd, r.qdd, r.tau].into_iter().enumerate() {
         if blocks[b] {
             slot.copy_from_slice(&values[b * n..(b + 1) * n]);
         }
     }
-    true
+    Ok(true)
 }
 
 /// Fills `chunk` from the input, up to its capacity.
@@ -377,7 +456,7 @@ fn fill(
                 for (c, field) in text.split(',').enumerate() {
                     fields += 1;
                     let Some(&Some((b, i))) = targets.get(c) else { continue };
-                    let field = field.trim();
+                    let field = unquoted(field);
                     values[b * n + i] = field.parse::<f64>().map_err(|_| {
                         let block = STATE_BLOCKS[b];
                         input_error(path, format!("line {line}: `{block}{}` = `{field}` is not a number", i + 1))
@@ -386,7 +465,7 @@ fn fill(
                 if fields != *width {
                     return Err(input_error(path, format!("line {line}: {fields} fields, the header has {width}")));
                 }
-                if !push_row(chunk, blocks, n, values) {
+                if !push_row(chunk, blocks, n, values, *row_no)? {
                     return Ok(());
                 }
             }
@@ -403,7 +482,7 @@ fn fill(
                     *v = f64::from_le_bytes(b.try_into().expect("8 bytes"));
                 }
                 *left -= 1;
-                if !push_row(chunk, blocks, n, row) {
+                if !push_row(chunk, blocks, n, row, *row_no)? {
                     return Ok(());
                 }
             }
@@ -426,7 +505,7 @@ fn fill(
                     }
                 }
                 *left -= 1;
-                if !push_row(chunk, blocks, n, row) {
+                if !push_row(chunk, blocks, n, row, *row_no)? {
                     return Ok(());
                 }
             }

@@ -5,7 +5,8 @@
 //! joint limits (revolute joints without limits in [−π, π], prismatic ones in [0, 1] m), then
 //! q̇ uniform in [−1, 1] rad/s (m/s), q̈ in [−1, 1] rad/s² (m/s²) and τ_in in [−1, 1] N·m (N)
 //! per joint; all four are drawn for every row, so a seed gives the same states whatever is
-//! computed. The table holds q and the blocks the computation reads.
+//! computed. The table holds all four blocks (4n columns, the same for every `--compute`, so
+//! that `batch` reads a `.npy` table back by its column count), then the computed columns.
 
 use std::path::Path;
 
@@ -17,7 +18,60 @@ use crate::args::{require_dense_size, use_threads};
 use crate::cli::SampleArgs;
 use crate::error::CliError;
 use crate::outfile::check_outputs;
-use crate::table::{column_names, format_of, needed_blocks, parse_compute, write_table};
+use crate::table::{Format, column_names, format_of, parse_compute, write_table};
+
+/// The fewest bytes a table of `rows` rows of `columns` values can take: 8 a value in a
+/// `.npy`, 2 in a CSV (a digit and its separator; a drawn or computed value takes about 20).
+fn least_bytes(format: Format, rows: u64, columns: usize) -> u128 {
+    let per_value = match format {
+        Format::Npy => 8,
+        Format::Csv => 2,
+    };
+    u128::from(rows).saturating_mul(columns as u128).saturating_mul(per_value)
+}
+
+/// The bytes free to this user on the file system that `output` will be written to (its
+/// nearest existing folder), where the platform tells.
+#[cfg(unix)]
+fn free_bytes(output: &Path) -> Option<u128> {
+    let dir = output.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let dir = dir.ancestors().find(|d| d.is_dir() || d.as_os_str().is_empty())?;
+    let dir = if dir.as_os_str().is_empty() { Path::new(".") } else { dir };
+    let st = nix::sys::statvfs::statvfs(dir).ok()?;
+    Some(u128::from(st.blocks_available()) * u128::from(st.fragment_size()))
+}
+
+#[cfg(not(unix))]
+fn free_bytes(_output: &Path) -> Option<u128> {
+    None
+}
+
+/// Refuses a sample whose table cannot fit on the output's file system, before a byte is
+/// written (a typo such as `--n 1000000000000` would otherwise fill the disk).
+fn check_room(output: &Path, format: Format, rows: u64, columns: usize) -> Result<(), CliError> {
+    let need = least_bytes(format, rows, columns);
+    match free_bytes(output) {
+        Some(free) if need > free => Err(CliError::Usage(format!(
+            "a sample of {rows} rows of {columns} columns takes at least {} in this format, and the file system of \
+             `{}` has {} free; ask for fewer rows (--n) or write elsewhere",
+            bytes_text(need),
+            output.display(),
+            bytes_text(free)
+        ))),
+        _ => Ok(()),
+    }
+}
+
+/// `b` bytes in a unit a reader takes in at a glance (kB, MB, … powers of 1000).
+fn bytes_text(b: u128) -> String {
+    let units = ["bytes", "kB", "MB", "GB", "TB", "PB", "EB", "ZB", "YB"];
+    let (mut v, mut i) = (b as f64, 0);
+    while v >= 1000.0 && i + 1 < units.len() {
+        v /= 1000.0;
+        i += 1;
+    }
+    if i == 0 { format!("{b} bytes") } else { format!("{v:.1} {}", units[i]) }
+}
 
 /// One random state: q inside the limits, q̇, q̈, τ_in in [−1, 1].
 fn draw(robot: &Robot, rng: &mut SplitMix64, r: batch::StateRowMut<'_>) {
@@ -49,8 +103,9 @@ pub fn run(a: &SampleArgs) -> Result<(), CliError> {
     let format = format_of("output", output)?;
     check_outputs(a.robot.file(), &[("output", output)])?;
     let n = robot.dof();
-    let blocks = needed_blocks(what);
+    let blocks = [true; 4];
     let names = column_names(n, blocks, what);
+    check_room(output, format, a.n, names.len())?;
     use_threads(a.threads)?;
     let model = BatchModel::new(&robot).map_err(|e| CliError::algorithm("sample", e))?;
     let mut rng = SplitMix64::new(a.seed);
@@ -63,4 +118,19 @@ pub fn run(a: &SampleArgs) -> Result<(), CliError> {
         }
         Ok(())
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes_read_at_a_glance() {
+        assert_eq!(bytes_text(999), "999 bytes");
+        assert_eq!(bytes_text(1_500), "1.5 kB");
+        assert_eq!(bytes_text(2_000_000_000_000), "2.0 TB");
+        assert_eq!(least_bytes(Format::Npy, 10, 3), 240);
+        assert_eq!(least_bytes(Format::Csv, u64::MAX, 3), u128::from(u64::MAX) * 6);
+        assert_eq!(least_bytes(Format::Csv, u64::MAX, usize::MAX), u128::MAX);
+    }
 }

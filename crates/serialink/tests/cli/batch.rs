@@ -81,7 +81,7 @@ fn sample_writes_the_documented_columns_and_the_scalar_kernels_values() {
     let t_only = dir.join("t.csv");
     ok(&["sample", "puma560", "--n", "5000", "--seed", "3", "--compute", "T", "--output", s(&t_only)]);
     let (h, t_rows) = read_csv(&t_only);
-    assert_eq!(h.len(), n + 16, "q and T only: {h:?}");
+    assert_eq!(h.len(), 4 * n + 16, "the four state blocks and T: {h:?}");
     assert_eq!(t_rows[4321][..n], rows[4321][..n]);
 }
 
@@ -126,7 +126,8 @@ fn derivative_columns_are_the_scalar_kernels_and_batch_recomputes_them() {
     assert_eq!(values, rows.concat());
     // the forward derivatives read tau_in (a table of q, qd, qdd lacks it)
     let no_tau = dir.join("no_tau.csv");
-    ok(&["sample", "panda", "--n", "3", "--seed", "5", "--compute", "dtau", "--output", s(&no_tau)]);
+    let header: Vec<String> = ["q", "qd", "qdd"].iter().flat_map(|p| names(p, 7)).collect();
+    std::fs::write(&no_tau, format!("{}\n{}\n", header.join(","), vec!["0.1"; 21].join(","))).unwrap();
     user_error(
         &["batch", "panda", "--input", s(&no_tau), "--compute", "dqdd", "--output", s(&dir.join("x.csv"))],
         &["tau_in1..tau_in7"],
@@ -363,7 +364,7 @@ fn threads_sets_the_pool_and_leaves_the_table_as_it_was() {
     {
         let out = dir.join("long.csv");
         let mut child = Command::new(BIN)
-            .args(["sample", "panda", "--n", "1000000000", "--compute", "tau", "--output", s(&out), "--threads", "3"])
+            .args(["sample", "panda", "--n", "10000000", "--compute", "tau", "--output", s(&out), "--threads", "3"])
             .stdin(Stdio::null())
             .stdout(Stdio::null())
             .stderr(Stdio::null())
@@ -459,10 +460,11 @@ fn csv_text_made_in_parallel_keeps_row_order_and_names_the_lowest_bad_row() {
     for (k, row) in rows.iter().enumerate() {
         assert_eq!(row[0], k as f64 * 1e-3, "row {k} in its place");
     }
-    // a state column no result reads is passed through, NaN included
+    // a state column no result reads is copied to the output, so it must be finite too
     std::fs::write(&input, "q1,q2,q3,qd1,qd2,qd3\n0.1,0.2,0.3,nan,0,0\n").unwrap();
-    ok(&["batch", "planar3", "--input", s(&input), "--compute", "T", "--output", s(&out)]);
-    assert!(std::fs::read_to_string(&out).unwrap().lines().nth(1).unwrap().contains(",NaN,"));
+    let out = dir.join("nan.csv");
+    user_error(&["batch", "planar3", "--input", s(&input), "--compute", "T", "--output", s(&out)], &["row 0", "qd"]);
+    assert!(!out.exists());
 }
 
 #[test]
@@ -520,4 +522,80 @@ fn a_csv_line_longer_than_the_limit_is_refused_not_read_into_memory() {
         &["line 3", "UTF-8"],
     );
     assert_eq!(read_csv(&out).1.len(), 1, "the earlier run's table is untouched");
+}
+
+#[test]
+fn every_sampled_npy_table_reads_back_as_the_states_it_holds() {
+    // a .npy has no names: batch reads 4n columns or more as q, qd, qdd, tau_in first, so
+    // sample writes all four blocks whatever it computes (it wrote q, qd, tau_in, qdd_fd
+    // for qdd, and batch took tau_in for qdd; q and M made 4n columns for planar3)
+    let dir = fresh_dir("batch_npy_blocks");
+    for compute in ["qdd", "M", "T", "tau"] {
+        let sampled = dir.join(format!("{compute}.npy"));
+        ok(&["sample", "planar3", "--n", "40", "--seed", "5", "--compute", compute, "--output", s(&sampled)]);
+        let (shape, flat) = read_npy(&sampled);
+        let again = dir.join(format!("{compute}_again.npy"));
+        ok(&["batch", "planar3", "--input", s(&sampled), "--compute", compute, "--output", s(&again)]);
+        assert_eq!(read_npy(&again), (shape.clone(), flat.clone()), "{compute}: the same states, the same results");
+        let csv = dir.join(format!("{compute}.csv"));
+        ok(&["sample", "planar3", "--n", "40", "--seed", "5", "--compute", compute, "--output", s(&csv)]);
+        let (header, rows) = read_csv(&csv);
+        let want: Vec<String> = ["q", "qd", "qdd", "tau_in"].iter().flat_map(|p| names(p, 3)).collect();
+        assert_eq!(header[..12], want[..], "{compute}");
+        assert_eq!(rows.concat(), flat, "{compute}: the CSV holds the .npy's columns");
+    }
+}
+
+#[test]
+fn a_sample_that_cannot_fit_on_its_disk_is_refused_before_a_byte_is_written() {
+    let dir = fresh_dir("batch_sample_room");
+    let out = dir.join("deep/er/s.csv");
+    for n in ["1000000000000000000", "18446744073709551615"] {
+        let start = Instant::now();
+        user_error(
+            &["sample", "planar3", "--n", n, "--compute", "tau", "--output", s(&out)],
+            &["takes at least", "free"],
+        );
+        assert!(start.elapsed() < Duration::from_secs(20), "refused at once");
+        // nothing left behind: no file, no temporary file, not the folders made for it
+        assert!(entries(&dir).is_empty(), "{:?}", entries(&dir));
+    }
+}
+
+#[test]
+fn rayon_num_threads_beyond_the_limit_is_refused_like_threads() {
+    let dir = fresh_dir("batch_rayon_threads");
+    let out = dir.join("s.csv");
+    let args = ["sample", "planar3", "--n", "10", "--compute", "tau", "--output", s(&out)];
+    let run_with = |v: &str| {
+        let start = Instant::now();
+        let o = Command::new(BIN).args(args).env("RAYON_NUM_THREADS", v).output().unwrap();
+        (outcome(&args, &o), start.elapsed())
+    };
+    let ((code, stdout, err), took) = run_with("100000");
+    assert_eq!(code, 2, "{err}");
+    assert!(stdout.is_empty() && err.contains("RAYON_NUM_THREADS=100000") && err.contains("4096"), "{err}");
+    assert!(took < Duration::from_secs(20), "refused before starting the threads: {took:?}");
+    assert!(!out.exists());
+    let ((code, _, err), _) = run_with("2");
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(read_csv(&out).1.len(), 10);
+}
+
+#[test]
+fn a_failed_run_removes_the_folders_it_made_for_its_output() {
+    let dir = fresh_dir("batch_made_folders");
+    let bad = dir.join("bad.csv");
+    std::fs::write(&bad, "q1,q2,q3\n1,2,x\n").unwrap();
+    let out = dir.join("new/sub/out.csv");
+    user_error(&["batch", "planar3", "--input", s(&bad), "--compute", "T", "--output", s(&out)], &["line 2"]);
+    assert_eq!(entries(&dir), ["bad.csv"]);
+    // a folder that was there stays, and a successful run keeps what it made
+    std::fs::create_dir(dir.join("kept")).unwrap();
+    let out = dir.join("kept/a/out.csv");
+    user_error(&["batch", "planar3", "--input", s(&bad), "--compute", "T", "--output", s(&out)], &["line 2"]);
+    assert!(dir.join("kept").is_dir() && !dir.join("kept/a").exists());
+    std::fs::write(&bad, "q1,q2,q3\n1,2,3\n").unwrap();
+    ok(&["batch", "planar3", "--input", s(&bad), "--compute", "T", "--output", s(&out)]);
+    assert_eq!(read_csv(&out).1.len(), 1);
 }

@@ -5,6 +5,7 @@
 //! test over random argument vectors.
 
 mod batch;
+mod batch_input;
 mod crashes;
 mod derivatives;
 mod docs;

@@ -194,7 +194,7 @@ fn under_nohup_a_hangup_is_ignored_and_a_termination_still_removes_the_unfinishe
     // before, SIGTERM then killed the run and left its temporary file
     let dir = fresh_dir("nohup_term");
     let out = dir.join("big.csv");
-    let args = ["sample", "puma560", "--n", "1000000000", "--seed", "1", "--compute", "tau", "--output", s(&out)];
+    let args = ["sample", "puma560", "--n", "10000000", "--seed", "1", "--compute", "tau", "--output", s(&out)];
     let (status, err) = run_and_signal(&dir, true, &args, &["HUP", "TERM"]);
     assert_eq!(status.code(), Some(1), "{status:?}, stderr: {err}");
     assert!(err.contains("interrupted") && err.contains("1 unfinished output file removed"), "{err}");
@@ -211,8 +211,8 @@ fn an_interrupted_run_removes_its_unfinished_output_and_keeps_the_old_one() {
         if let Some(text) = earlier {
             std::fs::write(&out, text).unwrap();
         }
-        // 10^9 states: minutes of output, stopped after the first megabyte
-        let args = ["sample", "puma560", "--n", "1000000000", "--seed", "1", "--compute", "tau,M", "--output", s(&out)];
+        // 10^7 states: seconds of output (gigabytes), stopped after the first megabyte
+        let args = ["sample", "puma560", "--n", "10000000", "--seed", "1", "--compute", "tau,M", "--output", s(&out)];
         let (status, err) = run_and_signal(&dir, false, &args, &[signal]);
         assert_eq!(status.code(), Some(1), "{signal}: {status:?}, stderr: {err}");
         assert!(err.contains("interrupted") && err.contains("1 unfinished output file removed"), "{signal}: {err}");
