@@ -147,6 +147,7 @@ struct RowOut<'a, C> {
 
 /// Rows a task takes at least: a derivative costs 1–3 µs a row (puma560, panda), so that a
 /// task pays for its hand-off, and a horizon of a few dozen states spreads over the cores.
+#[cfg(feature = "parallel")]
 const ROWS_PER_TASK: usize = 4;
 
 /// `f(workspace, row, outputs of the row)` for every row, in groups of [`ROWS_PER_TASK`] rows,
@@ -170,7 +171,7 @@ where
     if rows == 0 {
         return Ok(());
     }
-    let (n, per) = (m.dof(), ROWS_PER_TASK);
+    let n = m.dof();
     let nn = n * n;
     let lease = || m.workspaces().lease(0, || DerivativesWorkspace::new(m.robot()));
     let task = |ws: &mut DerivativesWorkspace,
@@ -202,6 +203,7 @@ where
     {
         use crate::drive::{Cut, beside_the_caller, run_tasks};
         use rayon::prelude::*;
+        let per = ROWS_PER_TASK;
         let groups = rows.div_ceil(per);
         let threads = rayon::current_num_threads().min(groups);
         if threads > 1 && rayon::current_thread_index().is_some() {

@@ -5,8 +5,9 @@
 //! outside any pool on the calling thread and threads of rayon's global pool
 //! ([`beside_the_caller`]); a smaller call, one on a pool of one thread, and every call without
 //! the feature run the chunks one after the other on the calling thread with one workspace.
-//! A chunk's function gets the row range and the chunk's slices of the two output buffers. Every f64 a chunk computes is checked to be
-//! finite while it is still in cache ([`Output`]): a NaN/∞ result is an error naming its row.
+//! A chunk's function gets the row range and the chunk's slices of the two output buffers.
+//! Every f64 a chunk computes is checked to be finite while it is still in cache
+//! ([`Output`]): a NaN/∞ result is an error naming its row.
 
 use std::ops::Range;
 
@@ -161,9 +162,9 @@ fn checked<A: Output, B: Output>(
 }
 
 /// Runs `f` over the chunks of `rows` rows (see the module's doc; rayon tasks and blocks of at
-/// least [`min_chunks`] of `cost`). `a` and `b` are output buffers of `wa` and `wb` values per row (`a.len() = rows·wa`,
-/// `b.len() = rows·wb`, both checked by the caller; pass `&mut units` of `vec![(); rows]` and
-/// width 1 when there is a single output). `init` builds a workspace. Returns the error of the
+/// least [`min_chunks`] of `cost`). `a` and `b` are output buffers of `wa` and `wb` values per
+/// row (`a.len() = rows·wa`, `b.len() = rows·wb`, both checked by the caller; pass `&mut
+/// units` of `vec![(); rows]` and width 1 when there is a single output). `init` builds a workspace. Returns the error of the
 /// lowest failing row.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn drive<W, A, B, I, F>(
@@ -260,10 +261,13 @@ impl<X: Items, Y: Items> Items for (X, Y) {
 /// at least `least`), each with a workspace of its own from `init`; `f(workspace, first item,
 /// block)`. Returns the error of the lowest row.
 ///
-/// Rayon alone hands such a call to the pool and puts the caller to sleep until it is done.
-/// FK of 4096 panda states took 150–200 µs a call that way on a pool of one thread (84 from
-/// inside the pool: the pool's thread woke up on either core, and the rows' cache lines moved
-/// with it), 57–65 on two (45 inside; probe, medians of 5000 calls, 19:20 UTC).
+/// Rayon alone hands such a call to the pool and puts the caller to sleep until it is done:
+/// calls of FK on panda 300 µs apart on two threads, the pool's threads asleep, took 65–75 µs
+/// for 256 states (7–11 now, on the caller alone), 95–109 for 1024 (42–48) and 196–214 for
+/// 4096 (111–151; probe, medians of 1500 calls, 3 rounds); back to back, on one thread FK of
+/// 4096 states took 41–43 ns a state (18–21 now, inline: the pool's thread woke on either
+/// core, and the rows' cache lines moved with it), on two the same as now (criterion
+/// `batch/fk_outside`).
 #[cfg(feature = "parallel")]
 pub(crate) fn beside_the_caller<W, P, I, F>(
     items: usize,

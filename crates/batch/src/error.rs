@@ -78,6 +78,22 @@ pub enum BatchError {
         /// Its value (NaN or ±∞).
         value: f64,
     },
+    /// [`BatchError::NonFinite`] of one of several quantities a call computes, named by its
+    /// reference key (`tau`, `M`, `T`, `J`, `qdd_fd`, `dtau`, `dqdd`): [`for_each_chunk`]'s
+    /// error, where the row alone does not say which result overflowed.
+    ///
+    /// [`for_each_chunk`]: crate::for_each_chunk
+    #[error("row {row}: `{quantity}` is not finite (entry {index} is {value}): the inputs overflow")]
+    NonFiniteResult {
+        /// The quantity's reference key (`T or J` for the pose and Jacobian computed together).
+        quantity: &'static str,
+        /// 0-based row index.
+        row: usize,
+        /// The entry within the row's result.
+        index: usize,
+        /// Its value (NaN or ±∞).
+        value: f64,
+    },
     /// One row's IK target is invalid (not finite, not a rotation, an empty mask).
     #[error("row {row}: {source}")]
     Target {
@@ -100,7 +116,8 @@ impl BatchError {
             Self::Input { row, .. }
             | Self::Algorithm { row, .. }
             | Self::Target { row, .. }
-            | Self::NonFinite { row, .. } => Some(*row),
+            | Self::NonFinite { row, .. }
+            | Self::NonFiniteResult { row, .. } => Some(*row),
             _ => None,
         }
     }
@@ -112,11 +129,22 @@ impl BatchError {
         if let Self::Input { row, .. }
         | Self::Algorithm { row, .. }
         | Self::Target { row, .. }
-        | Self::NonFinite { row, .. } = &mut self
+        | Self::NonFinite { row, .. }
+        | Self::NonFiniteResult { row, .. } = &mut self
         {
             *row += offset;
         }
         self
+    }
+
+    /// The error with a [`BatchError::NonFinite`] named as the result `quantity`'s
+    /// ([`BatchError::NonFiniteResult`]); any other error as it is.
+    #[must_use]
+    pub(crate) fn of_quantity(self, quantity: &'static str) -> Self {
+        match self {
+            Self::NonFinite { row, index, value } => Self::NonFiniteResult { quantity, row, index, value },
+            e => e,
+        }
     }
 
     /// A scalar dynamics error at `row`: bad input as [`BatchError::Input`], the rest as

@@ -230,24 +230,24 @@ where
         if rows == 0 {
             return Ok(first_row);
         }
-        let at = |e: BatchError| E::from(e.offset_row(first_row));
+        let at = |quantity: &'static str| move |e: BatchError| E::from(e.of_quantity(quantity).offset_row(first_row));
         let (q, qd, qdd_in, tau_in) = (states.q(), states.qd(), states.qdd(), states.tau());
         let cut = |v: &[f64], w: usize| 0..if v.is_empty() { 0 } else { rows * w };
         let (rt, rm, rp, rj, rq) =
             (cut(&tau, n), cut(&mass, n * n), cut(&poses, POSE_WIDTH), cut(&jac, 6 * n), cut(&qdd, n));
         if what.tau {
-            rnea(m, q, qd, qdd_in, &mut tau[rt.clone()]).map_err(at)?;
+            rnea(m, q, qd, qdd_in, &mut tau[rt.clone()]).map_err(at("tau"))?;
         }
         if what.mass {
-            mass_matrix(m, q, &mut mass[rm.clone()]).map_err(at)?;
+            mass_matrix(m, q, &mut mass[rm.clone()]).map_err(at("M"))?;
         }
         if what.jacobian {
-            fk_jacobian(m, q, &mut poses[rp.clone()], &mut jac[rj.clone()]).map_err(at)?;
+            fk_jacobian(m, q, &mut poses[rp.clone()], &mut jac[rj.clone()]).map_err(at("T or J"))?;
         } else if what.pose {
-            fk(m, q, &mut poses[rp.clone()]).map_err(at)?;
+            fk(m, q, &mut poses[rp.clone()]).map_err(at("T"))?;
         }
         if what.qdd {
-            forward_dynamics(m, q, qd, tau_in, &mut qdd[rq.clone()]).map_err(at)?;
+            forward_dynamics(m, q, qd, tau_in, &mut qdd[rq.clone()]).map_err(at("qdd_fd"))?;
         }
         if dt || dq {
             let rd = 0..rows * n * n;
@@ -256,14 +256,14 @@ where
                 let [a, b] = &mut dtau;
                 let (a, b) = (&mut a[rd.clone()], &mut b[rd.clone()]);
                 let out = RneaDerivativesOut { tau: sv, dtau_dq: a, dtau_dqd: b, coulomb_kink: sk };
-                rnea_derivatives(m, q, qd, qdd_in, RneaOptions::FULL, out).map_err(at)?;
+                rnea_derivatives(m, q, qd, qdd_in, RneaOptions::FULL, out).map_err(at("dtau"))?;
             }
             if dq {
                 let [a, b, c] = &mut dqdd;
                 let (a, b, c) = (&mut a[rd.clone()], &mut b[rd.clone()], &mut c[rd]);
                 let out =
                     ForwardDynamicsDerivativesOut { qdd: sv, dqdd_dq: a, dqdd_dqd: b, dqdd_dtau: c, coulomb_kink: sk };
-                forward_dynamics_derivatives(m, q, qd, tau_in, RneaOptions::FULL, out).map_err(at)?;
+                forward_dynamics_derivatives(m, q, qd, tau_in, RneaOptions::FULL, out).map_err(at("dqdd"))?;
             }
         }
         let results = ChunkResults {

@@ -130,6 +130,42 @@ fn only_the_quantities_asked_for_are_computed_and_errors_count_stream_rows() {
 }
 
 #[test]
+fn a_result_that_overflows_is_named_by_its_quantity_and_stream_row() {
+    // q̇ = 1e200 at stream row 57 (the sixth chunk of 10): q̇² overflows τ and q̈
+    let m = BatchModel::builtin("puma560").unwrap();
+    for (what, quantity) in [
+        (Quantities { tau: true, qdd: true, ..Quantities::default() }, "tau"),
+        (Quantities { qdd: true, ..Quantities::default() }, "qdd_fd"),
+        (Quantities { tau_derivatives: true, ..Quantities::default() }, "dtau"),
+    ] {
+        let mut next = 0usize;
+        let e = for_each_chunk::<BatchError, _, _>(
+            &m,
+            what,
+            10,
+            |c| {
+                while next < 100 {
+                    let Some(r) = c.push() else { break };
+                    r.q.fill(0.3);
+                    r.qd.fill(if next == 57 { 1e200 } else { 0.5 });
+                    r.qdd.fill(0.1);
+                    r.tau.fill(1.0);
+                    next += 1;
+                }
+                Ok(())
+            },
+            |_| Ok(()),
+        )
+        .unwrap_err();
+        assert!(
+            matches!(e, BatchError::NonFiniteResult { quantity: q, row: 57, .. } if q == quantity),
+            "{quantity}: {e:?}"
+        );
+        assert!(e.to_string().starts_with(&format!("row 57: `{quantity}` is not finite")), "{e}");
+    }
+}
+
+#[test]
 fn one_family_of_derivatives_alone_leaves_the_other_empty() {
     let m = BatchModel::builtin("panda").unwrap();
     let n = m.dof();

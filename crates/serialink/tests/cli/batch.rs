@@ -447,7 +447,10 @@ fn csv_text_made_in_parallel_keeps_row_order_and_names_the_lowest_bad_row() {
     let input = dir.join("in.csv");
     std::fs::write(&input, &text).unwrap();
     let out = dir.join("out.csv");
-    user_error(&["batch", "planar3", "--input", s(&input), "--compute", "tau", "--output", s(&out)], &["row 700"]);
+    user_error(
+        &["batch", "planar3", "--input", s(&input), "--compute", "tau", "--output", s(&out)],
+        &["row 700: `tau`"],
+    );
     assert!(!out.exists());
     // without the bad rows: the rows in order, each value read back exactly as .npy holds it
     std::fs::write(&input, text.replace("1e300", "0.5")).unwrap();
