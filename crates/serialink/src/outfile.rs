@@ -201,9 +201,12 @@ impl AtomicFile {
             }
             Target::File(target) => {
                 let dir = target.parent().ok_or_else(|| path_error(path, "has no folder"))?.to_path_buf();
-                let made: Vec<PathBuf> = dir.ancestors().take_while(|d| !d.exists()).map(Path::to_path_buf).collect();
-                std::fs::create_dir_all(&dir).map_err(err)?;
-                let mut dropped = MadeFolders(made);
+                let mut made =
+                    MadeFolders(dir.ancestors().take_while(|d| !d.exists()).map(Path::to_path_buf).collect());
+                if let Err(e) = std::fs::create_dir_all(&dir) {
+                    made.remove_made();
+                    return Err(err(e));
+                }
                 let name = target.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
                 let (file, temp) = loop {
                     let k = TEMP_COUNTER.fetch_add(1, Ordering::Relaxed);
@@ -218,13 +221,12 @@ impl AtomicFile {
                         Err(e) if e.kind() == io::ErrorKind::AlreadyExists && k < 1_000_000 => {}
                         Err(e) => {
                             drop(list);
-                            dropped.remove_made();
+                            made.remove_made();
                             return Err(err(e));
                         }
                     }
                 };
-                let made = std::mem::take(&mut dropped.0);
-                Ok(Self { shown, target: Some(target), temp: Some(temp), made, out: BufWriter::new(file) })
+                Ok(Self { shown, target: Some(target), temp: Some(temp), made: made.0, out: BufWriter::new(file) })
             }
         }
     }
@@ -277,11 +279,14 @@ impl Drop for AtomicFile {
 struct MadeFolders(Vec<PathBuf>);
 
 impl MadeFolders {
-    /// Removes the folders that are still empty (one that now holds anything stays).
+    /// Removes the folders that are still empty, deepest first (one that now holds anything
+    /// stays, and so do the folders above it; one not made after all is passed over).
     fn remove_made(&mut self) {
         for d in self.0.drain(..) {
-            if std::fs::remove_dir(&d).is_err() {
-                break;
+            match std::fs::remove_dir(&d) {
+                Ok(()) => {}
+                Err(e) if e.kind() == io::ErrorKind::NotFound => {}
+                Err(_) => break,
             }
         }
     }
