@@ -2,8 +2,8 @@
 //! its errors.
 
 use batch::{
-    BatchError, BatchModel, ForwardDynamicsDerivativesOut, Quantities, RneaDerivativesOut, RneaOptions, StateChunk,
-    for_each_chunk,
+    BatchError, BatchModel, ChunkResults, ForwardDynamicsDerivativesOut, Quantities, RneaDerivativesOut, RneaOptions,
+    StateChunk, StateRowMut, for_each_chunk,
 };
 
 use crate::support::{States, assert_rows_close, states};
@@ -96,37 +96,43 @@ fn chunks_equal_the_whole_batch() {
     }
 }
 
+/// The error of a stream of 100 rows in chunks of 10 (row k set by `set(k, row)`), whose
+/// chunks' results `check` sees.
+fn error_of_100_rows(
+    m: &BatchModel,
+    what: Quantities,
+    mut set: impl FnMut(usize, StateRowMut<'_>),
+    check: impl FnMut(&ChunkResults<'_>) -> Result<(), BatchError>,
+) -> BatchError {
+    let mut next = 0usize;
+    let fill = |c: &mut StateChunk| {
+        while next < 100 {
+            let Some(r) = c.push() else { break };
+            set(next, r);
+            next += 1;
+        }
+        Ok(())
+    };
+    for_each_chunk::<BatchError, _, _>(m, what, 10, fill, check).unwrap_err()
+}
+
 #[test]
 fn only_the_quantities_asked_for_are_computed_and_errors_count_stream_rows() {
     let m = BatchModel::builtin("puma560").unwrap();
-    let n = m.dof();
-    let mut next = 0usize;
     let what = Quantities { pose: true, ..Quantities::default() };
-    let e = for_each_chunk::<BatchError, _, _>(
-        &m,
-        what,
-        10,
-        |c| {
-            while next < 100 {
-                let Some(r) = c.push() else { break };
-                r.q[1] = if next == 42 { f64::NAN } else { 0.1 };
-                // q̇ is not read for poses: a NaN there is no error
-                r.qd[0] = f64::NAN;
-                next += 1;
-            }
-            Ok(())
-        },
-        |res| {
-            assert!(res.tau.is_empty() && res.mass.is_empty() && res.jacobian.is_empty() && res.qdd.is_empty());
-            let derivatives = [res.dtau_dq, res.dtau_dqd, res.dqdd_dq, res.dqdd_dqd, res.dqdd_dtau];
-            assert!(derivatives.iter().all(|d| d.is_empty()));
-            assert_eq!(res.poses.len(), res.rows() * 16);
-            Ok(())
-        },
-    )
-    .unwrap_err();
+    let set = |k: usize, r: StateRowMut<'_>| {
+        r.q[1] = if k == 42 { f64::NAN } else { 0.1 };
+        // q̇ is not read for poses: a NaN there is no error
+        r.qd[0] = f64::NAN;
+    };
+    let e = error_of_100_rows(&m, what, set, |res| {
+        assert!(res.tau.is_empty() && res.mass.is_empty() && res.jacobian.is_empty() && res.qdd.is_empty());
+        let derivatives = [res.dtau_dq, res.dtau_dqd, res.dqdd_dq, res.dqdd_dqd, res.dqdd_dtau];
+        assert!(derivatives.iter().all(|d| d.is_empty()));
+        assert_eq!(res.poses.len(), res.rows() * 16);
+        Ok(())
+    });
     assert_eq!(e.to_string(), "row 42: `q[1]` is not finite (NaN)");
-    let _ = n;
 }
 
 #[test]
@@ -138,25 +144,13 @@ fn a_result_that_overflows_is_named_by_its_quantity_and_stream_row() {
         (Quantities { qdd: true, ..Quantities::default() }, "qdd_fd"),
         (Quantities { tau_derivatives: true, ..Quantities::default() }, "dtau"),
     ] {
-        let mut next = 0usize;
-        let e = for_each_chunk::<BatchError, _, _>(
-            &m,
-            what,
-            10,
-            |c| {
-                while next < 100 {
-                    let Some(r) = c.push() else { break };
-                    r.q.fill(0.3);
-                    r.qd.fill(if next == 57 { 1e200 } else { 0.5 });
-                    r.qdd.fill(0.1);
-                    r.tau.fill(1.0);
-                    next += 1;
-                }
-                Ok(())
-            },
-            |_| Ok(()),
-        )
-        .unwrap_err();
+        let set = |k: usize, r: StateRowMut<'_>| {
+            r.q.fill(0.3);
+            r.qd.fill(if k == 57 { 1e200 } else { 0.5 });
+            r.qdd.fill(0.1);
+            r.tau.fill(1.0);
+        };
+        let e = error_of_100_rows(&m, what, set, |_| Ok(()));
         assert!(
             matches!(e, BatchError::NonFiniteResult { quantity: q, row: 57, .. } if q == quantity),
             "{quantity}: {e:?}"
