@@ -164,8 +164,8 @@ fn checked<A: Output, B: Output>(
 /// Runs `f` over the chunks of `rows` rows (see the module's doc; rayon tasks and blocks of at
 /// least [`min_chunks`] of `cost`). `a` and `b` are output buffers of `wa` and `wb` values per
 /// row (`a.len() = rows·wa`, `b.len() = rows·wb`, both checked by the caller; pass `&mut
-/// units` of `vec![(); rows]` and width 1 when there is a single output). `init` builds a workspace. Returns the error of the
-/// lowest failing row.
+/// units` of `vec![(); rows]` and width 1 when there is a single output). `init` builds a
+/// workspace. Returns the error of the lowest failing row.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn drive<W, A, B, I, F>(
     rows: usize,
@@ -192,6 +192,13 @@ where
         let r = f(w, range(k, ca.len()), ca, cb);
         checked(r, k * CHUNK_ROWS, (ca, wa), (cb, wb))
     };
+    // the chunks of a block of rows, in row order, the first of index `first`
+    let block = |w: &mut W, first: usize, a: &mut [A], b: &mut [B]| {
+        for (j, (ca, cb)) in a.chunks_mut(CHUNK_ROWS * wa).zip(b.chunks_mut(CHUNK_ROWS * wb)).enumerate() {
+            chunk(w, first + j, ca, cb)?;
+        }
+        Ok(())
+    };
     #[cfg(feature = "parallel")]
     {
         use rayon::prelude::*;
@@ -208,22 +215,14 @@ where
         if threads > 1 {
             let parts = (Cut(a, CHUNK_ROWS * wa), Cut(b, CHUNK_ROWS * wb));
             return beside_the_caller(chunks, threads, least, parts, &init, &|w, first, (ca, cb)| {
-                for (j, (ca, cb)) in ca.0.chunks_mut(CHUNK_ROWS * wa).zip(cb.0.chunks_mut(CHUNK_ROWS * wb)).enumerate()
-                {
-                    chunk(w, first + j, ca, cb)?;
-                }
-                Ok(())
+                block(w, first, ca.0, cb.0)
             });
         }
     }
     #[cfg(not(feature = "parallel"))]
     let _ = cost;
     // one thread, or too little work to share: on the calling thread, in row order
-    let mut w = init();
-    for (k, (ca, cb)) in a.chunks_mut(CHUNK_ROWS * wa).zip(b.chunks_mut(CHUNK_ROWS * wb)).enumerate() {
-        chunk(&mut w, k, ca, cb)?;
-    }
-    Ok(())
+    block(&mut init(), 0, a, b)
 }
 
 /// Output buffers that [`beside_the_caller`] hands out a block of items (chunks, groups of

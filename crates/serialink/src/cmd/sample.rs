@@ -34,9 +34,8 @@ fn least_bytes(format: Format, rows: u64, columns: usize) -> u128 {
 /// nearest existing folder), where the platform tells.
 #[cfg(unix)]
 fn free_bytes(output: &Path) -> Option<u128> {
-    let dir = output.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let dir = dir.ancestors().find(|d| d.is_dir() || d.as_os_str().is_empty())?;
-    let dir = if dir.as_os_str().is_empty() { Path::new(".") } else { dir };
+    // a relative path's ancestors end in "", which is the working folder
+    let dir = output.parent().and_then(|p| p.ancestors().find(|d| d.is_dir())).unwrap_or(Path::new("."));
     let st = nix::sys::statvfs::statvfs(dir).ok()?;
     Some(u128::from(st.blocks_available()) * u128::from(st.fragment_size()))
 }
