@@ -390,10 +390,31 @@ pub enum Lanes {
     /// FMA 4 lanes on x86-64; NEON 2 lanes on aarch64; else one lane).
     #[default]
     Auto,
+    /// AVX2 + FMA's 4 lanes on an x86-64 CPU that has them, also where it has AVX-512 (whose
+    /// 8 lanes [`Lanes::Auto`] takes): to test or time the AVX2 kernels on such a CPU, or to run
+    /// them where AVX-512 lowers the clock. Without AVX2 + FMA, and on other architectures,
+    /// the same as [`Lanes::Auto`].
+    Avx2,
     /// The same SIMD-kernel source at one lane (pulp's `Scalar`): for tests and comparisons.
     One,
     /// No SIMD kernel: every row through the scalar crates' kernels (the reference path).
     PerRow,
+}
+
+impl Lanes {
+    /// The configurations evaluated side by side, one per lane, at this choice on this CPU:
+    /// 8 (AVX-512), 4 (AVX2 + FMA), 2 (NEON), 1 ([`Lanes::One`], [`Lanes::PerRow`], a CPU
+    /// without any of them).
+    ///
+    /// ```
+    /// use batch::Lanes;
+    /// assert_eq!(Lanes::One.width(), 1);
+    /// assert!(Lanes::Avx2.width() <= Lanes::Auto.width());
+    /// ```
+    #[must_use]
+    pub fn width(self) -> usize {
+        if self == Self::PerRow { 1 } else { lane_count(self) }
+    }
 }
 
 /// The lane count of the width `lanes` selects.
@@ -414,6 +435,11 @@ pub(crate) fn lane_count(lanes: Lanes) -> usize {
 pub(crate) fn dispatch<Op: pulp::WithSimd>(lanes: Lanes, op: Op) -> Op::Output {
     match lanes {
         Lanes::One => op.with_simd(pulp::Scalar::new()),
+        #[cfg(target_arch = "x86_64")]
+        Lanes::Avx2 => match pulp::x86::V3::try_new() {
+            Some(avx2) => Simd::vectorize(avx2, op),
+            None => pulp::Arch::new().dispatch(op),
+        },
         _ => pulp::Arch::new().dispatch(op),
     }
 }

@@ -63,8 +63,9 @@
 //! Results agree with the scalar kernels to 1e-14 relative to a row's largest entry (floor 1;
 //! the lanes use fused multiply-adds, so the last bits may differ); a torque whose rigid-link
 //! part and rotor and friction terms cancel agrees to 1e-14 of the larger part.
-//! [`BatchModel::with_lanes`] picks the one-lane instantiation or the scalar kernels instead,
-//! for comparisons.
+//! [`BatchModel::with_lanes`] picks AVX2's 4 lanes on a CPU with AVX-512 ([`Lanes::Avx2`]), the
+//! one-lane instantiation or the scalar kernels instead, for comparisons; [`Lanes::width`]
+//! says how many configurations a choice evaluates side by side on this CPU.
 //!
 //! # Example
 //! ```

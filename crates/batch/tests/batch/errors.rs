@@ -3,7 +3,7 @@
 use batch::{BatchError, BatchModel};
 use linalg::InputError;
 
-use crate::support::states;
+use crate::support::{all_lanes, states};
 
 fn puma() -> BatchModel {
     BatchModel::builtin("puma560").unwrap()
@@ -84,7 +84,7 @@ fn wrong_sizes_are_typed_errors() {
 #[test]
 fn a_result_that_overflows_is_an_error_naming_its_row() {
     // finite inputs whose torques overflow: q̇ = 1e200 squares past f64::MAX
-    for lanes in [batch::Lanes::Auto, batch::Lanes::One, batch::Lanes::PerRow] {
+    for lanes in all_lanes() {
         let m = puma().with_lanes(lanes);
         let n = m.dof();
         let rows = 150;

@@ -7,9 +7,7 @@ use dh_model::{Convention, InertiaSpec, Robot, RotorModel};
 use rnea_dynamics::{DynamicsWorkspace, Motors};
 use test_kit::random::{RandomRobotOptions, random_robot, random_robot_spec};
 
-use crate::support::{assert_rows_close, robots, states};
-
-const LANES: [Lanes; 3] = [Lanes::Auto, Lanes::One, Lanes::PerRow];
+use crate::support::{all_lanes, assert_rows_close, robots, simd_lanes, states};
 
 fn test_robots() -> Vec<Robot> {
     let modified = RandomRobotOptions {
@@ -44,7 +42,7 @@ fn a_bad_entry_is_named_at_every_lane_position() {
             let col = pos % n;
             let mut s = states(&robot, rows, 5);
             s.q[pos * n + col] = f64::NAN;
-            for lanes in LANES {
+            for lanes in all_lanes() {
                 let m = BatchModel::new(&robot).unwrap().with_lanes(lanes);
                 for e in errors(&m, &s) {
                     assert_eq!(e.to_string(), format!("row {pos}: `q[{col}]` is not finite (NaN)"), "{lanes:?}");
@@ -53,7 +51,7 @@ fn a_bad_entry_is_named_at_every_lane_position() {
             let mut s = states(&robot, rows, 5);
             s.qd[pos * n + col] = f64::INFINITY;
             s.tau[pos * n + (col + 1) % n] = f64::NAN;
-            for lanes in LANES {
+            for lanes in all_lanes() {
                 let m = BatchModel::new(&robot).unwrap().with_lanes(lanes);
                 let mut qdd = vec![0.0; rows * n];
                 let e = batch::forward_dynamics_rigid(&m, &s.q, &s.qd, &s.tau, &mut qdd).unwrap_err();
@@ -73,7 +71,7 @@ fn the_lowest_bad_row_wins_whatever_the_argument() {
         s.q[30 * n] = f64::NAN;
         s.qd[20 * n + 1] = f64::NAN;
         s.tau[11 * n + 2] = f64::NEG_INFINITY;
-        for lanes in LANES {
+        for lanes in all_lanes() {
             let m = BatchModel::new(&robot).unwrap().with_lanes(lanes);
             let mut qdd = vec![0.0; rows * n];
             let e = batch::forward_dynamics(&m, &s.q, &s.qd, &s.tau, &mut qdd).unwrap_err();
@@ -104,7 +102,7 @@ fn a_joint_without_inertia_is_the_scalar_kernels_error() {
         let per_row = BatchModel::new(&robot).unwrap().with_lanes(Lanes::PerRow);
         let want = batch::forward_dynamics(&per_row, &s.q, &s.qd, &s.tau, &mut qdd).unwrap_err();
         assert_eq!(want.row(), Some(0), "{want}");
-        for lanes in [Lanes::Auto, Lanes::One] {
+        for lanes in simd_lanes() {
             let m = BatchModel::new(&robot).unwrap().with_lanes(lanes);
             let got = batch::forward_dynamics(&m, &s.q, &s.qd, &s.tau, &mut qdd).unwrap_err();
             assert_eq!(got, want, "{convention:?} {lanes:?}");
@@ -118,7 +116,7 @@ fn mass_matrices_are_exactly_symmetric() {
         let n = robot.dof();
         let rows = 11;
         let s = states(&robot, rows, 9);
-        for lanes in [Lanes::Auto, Lanes::One] {
+        for lanes in simd_lanes() {
             let m = BatchModel::new(&robot).unwrap().with_lanes(lanes);
             let mut mm = vec![0.0; rows * n * n];
             batch::mass_matrix(&m, &s.q, &mut mm).unwrap();
@@ -150,7 +148,7 @@ fn the_lane_widths_agree() {
             (mm, mr, fd, fr)
         };
         let per_row = run(Lanes::PerRow);
-        for lanes in [Lanes::Auto, Lanes::One] {
+        for lanes in simd_lanes() {
             let got = run(lanes);
             let at = |what: &str| format!("{label} {lanes:?}: {what}");
             assert_rows_close(&at("mass_matrix"), &got.0, &per_row.0, n * n);
@@ -185,7 +183,7 @@ fn long_chains_equal_the_scalar_kernel() {
                         }
                     }
                 }
-                for lanes in LANES {
+                for lanes in all_lanes() {
                     let m = BatchModel::new(&robot).unwrap().with_lanes(lanes);
                     let mut mm = vec![0.0; rows * n * n];
                     if motors == Motors::Model {
@@ -198,4 +196,44 @@ fn long_chains_equal_the_scalar_kernel() {
             }
         }
     }
+}
+
+#[test]
+fn each_lane_choice_runs_at_its_width_and_avx2_matches_the_scalar_kernel() {
+    assert_eq!(Lanes::One.width(), 1);
+    assert_eq!(Lanes::PerRow.width(), 1);
+    assert!(Lanes::Avx2.width() <= Lanes::Auto.width());
+    #[cfg(target_arch = "x86_64")]
+    {
+        let has = |f: &[bool]| f.iter().all(|&x| x);
+        let v3 = has(&[
+            is_x86_feature_detected!("avx2"),
+            is_x86_feature_detected!("fma"),
+            is_x86_feature_detected!("bmi1"),
+            is_x86_feature_detected!("bmi2"),
+            is_x86_feature_detected!("lzcnt"),
+        ]);
+        assert_eq!(Lanes::Avx2.width(), if v3 { 4 } else { Lanes::Auto.width() });
+        if v3 {
+            assert!(Lanes::Auto.width() >= 4);
+        }
+    }
+    // the AVX2 choice runs its own dispatch: FK, RNEA and the mass matrix through it, against
+    // the scalar path, 13 rows (a partial last group at 4 and 8 lanes)
+    let robot = Robot::builtin("panda").unwrap();
+    let n = robot.dof();
+    let rows = 13;
+    let s = states(&robot, rows, 12);
+    let run = |lanes: Lanes| {
+        let m = BatchModel::new(&robot).unwrap().with_lanes(lanes);
+        let (mut t, mut tau, mut mm) = (vec![0.0; rows * 16], vec![0.0; rows * n], vec![0.0; rows * n * n]);
+        batch::fk(&m, &s.q, &mut t).unwrap();
+        batch::rnea(&m, &s.q, &s.qd, &s.qdd, &mut tau).unwrap();
+        batch::mass_matrix(&m, &s.q, &mut mm).unwrap();
+        (t, tau, mm)
+    };
+    let (want, got) = (run(Lanes::PerRow), run(Lanes::Avx2));
+    assert_rows_close("fk", &got.0, &want.0, 16);
+    assert_rows_close("rnea", &got.1, &want.1, n);
+    assert_rows_close("mass_matrix", &got.2, &want.2, n * n);
 }

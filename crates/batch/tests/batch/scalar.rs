@@ -7,7 +7,7 @@ use fdyn_sim::{FdMethod, FdWorkspace};
 use kinematics::KinematicsWorkspace;
 use rnea_dynamics::{DynamicsWorkspace, Motors, RneaOptions};
 
-use crate::support::{ROWS, States, assert_rows_close, robots, states};
+use crate::support::{ROWS, States, all_lanes, assert_rows_close, robots, states};
 
 /// The scalar kernels' results for every row, concatenated; `Err(row)` at the first row the
 /// scalar kernel refuses.
@@ -179,7 +179,7 @@ fn check(label: &str, robot: &Robot, rows: usize, lanes: Lanes) {
 fn every_function_equals_the_scalar_kernel_on_every_robot_and_row_count() {
     for (label, robot) in robots() {
         for &rows in ROWS {
-            for lanes in [Lanes::Auto, Lanes::One, Lanes::PerRow] {
+            for lanes in all_lanes() {
                 check(&label, &robot, rows, lanes);
             }
         }

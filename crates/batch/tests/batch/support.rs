@@ -1,5 +1,6 @@
 //! The robots and states every test runs on, and the one comparison.
 
+use batch::Lanes;
 use dh_model::{Convention, Robot, RotorModel};
 use test_kit::random::{RandomRobotOptions, SplitMix64, random_configuration, random_robot, random_vector};
 
@@ -56,6 +57,23 @@ pub fn states(robot: &Robot, rows: usize, seed: u64) -> States {
 
 /// Row counts: none, one, not a multiple of any lane width (2, 4, 8), and more than one
 /// chunk of rows (`CHUNK_ROWS` = 32), so that several threads share the work.
+/// The SIMD widths this CPU runs: [`Lanes::Auto`], [`Lanes::One`], and [`Lanes::Avx2`] where it
+/// is not Auto's width (a CPU with AVX-512), so that every kernel width the CPU has is tested.
+pub fn simd_lanes() -> Vec<Lanes> {
+    let mut lanes = vec![Lanes::Auto, Lanes::One];
+    if Lanes::Avx2.width() != Lanes::Auto.width() {
+        lanes.push(Lanes::Avx2);
+    }
+    lanes
+}
+
+/// [`simd_lanes`] and the scalar path, [`Lanes::PerRow`].
+pub fn all_lanes() -> Vec<Lanes> {
+    let mut lanes = simd_lanes();
+    lanes.push(Lanes::PerRow);
+    lanes
+}
+
 pub const ROWS: &[usize] = &[0, 1, 2, 3, 5, 9, 13, 17, 203];
 
 /// The batch result equals the scalar one: relative error (floor 1) at most 1e-14 per row.
