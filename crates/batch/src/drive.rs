@@ -20,7 +20,11 @@ use crate::BatchError;
 pub(crate) const CHUNK_ROWS: usize = 32;
 
 /// A kernel's estimated time per row on one core, in nanoseconds (within about 2× of what the
-/// AVX-512 lanes take here): it sets the fewest chunks a rayon task runs ([`min_chunks`]).
+/// AVX-512 lanes take on the machine they were measured on): it sets the fewest chunks a rayon
+/// task runs ([`min_chunks`]). A slower core runs longer tasks than these minima: on the AVX2
+/// lanes of a Zen 1 EPYC (2.4 GHz) the kernels take 4–5× these, and estimates 4× as large
+/// changed no two-thread time at N = 4096 there beyond the noise (criterion, 2 interleaved
+/// rounds, minima, all five kernels within ±7 %).
 #[derive(Debug, Clone, Copy)]
 #[cfg_attr(not(feature = "parallel"), allow(dead_code))]
 pub(crate) struct RowCost(f64);

@@ -1,16 +1,17 @@
 //! Structure-of-arrays lanes: one configuration per SIMD lane, one source for every lane
-//! width. `V<S>` wraps pulp's `S::f64s` (AVX-512: 8 lanes, AVX2 + FMA: 4, NEON: 2, pulp's
-//! `Scalar`: 1) with the arithmetic operators, so that a kernel is written once, generic over
-//! `S: pulp::Simd`, and runs at the width `pulp::Arch` detects at run time. The one-lane
-//! instantiation is the same code with `f64`.
+//! width. `V<S>` wraps pulp's `S::f64s` (AVX-512: 8 lanes, AVX2 + FMA: 4, SSE 4.2 and NEON:
+//! 2, pulp's `Scalar`: 1) with the arithmetic operators, so that a kernel is written once,
+//! generic over `S: pulp::Simd`, and runs at the width detected at run time ([`dispatch`]:
+//! `pulp::Arch`, and SSE 4.2 below it on x86-64). The one-lane instantiation is the same code
+//! with `f64`.
 //!
 //! Buffers inside a kernel are SoA: quantity k of the chunk's rows at `buf[k·CHUNK_ROWS ..]`,
 //! lane group g (rows g·L .. g·L + L) the g-th vector of that slice. No `unsafe`: pulp's safe
 //! slice splitting (`as_simd_f64s`) does the loads and stores.
 //!
 //! Arithmetic follows the scalar kernels' order, with `a·b + c` fused into one multiply-add
-//! where the CPU has it (pulp's `mul_add_e`: x86-64 v3/v4 and NEON fuse, the one-lane
-//! `Scalar` does not), so the results match the scalar kernels' to rounding, not bit for bit
+//! where the CPU has it ([`fuses`]: x86-64 v3/v4 and NEON fuse, SSE 4.2 and the one-lane
+//! `Scalar` multiply and add), so the results match the scalar kernels' to rounding, not bit for bit
 //! (the tests allow 1e-14 relative).
 
 use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub};
@@ -22,6 +23,19 @@ use crate::drive::CHUNK_ROWS;
 /// The most f64 lanes of any of pulp's vector types (AVX-512's 8), the size of a group-local
 /// scratch quantity.
 pub(crate) const MAX_LANES: usize = 8;
+
+/// Whether the lane type `S` has a fused multiply-add: AVX2 + FMA, AVX-512 and NEON do;
+/// pulp's `Scalar` (whose `mul_add_e` is a multiply and an add) and x86-64-v2's SSE 4.2 (whose
+/// fused `mul_add` pulp computes in software, lane by lane) do not, and there the kernels
+/// multiply and add. A constant once `S` is known.
+#[inline(always)]
+pub(crate) fn fuses<S: Simd>() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    if std::any::TypeId::of::<S>() == std::any::TypeId::of::<pulp::x86::V2>() {
+        return false;
+    }
+    !S::IS_SCALAR
+}
 
 /// One f64 per lane.
 #[derive(Debug, Clone, Copy)]
@@ -53,10 +67,10 @@ impl<S: Simd> V<S> {
         Self { s: self.s, v: self.s.sqrt_f64s(self.v) }
     }
 
-    /// `self·b + c`, fused where the CPU has a fused multiply-add.
+    /// `self·b + c`, fused where the CPU has a fused multiply-add ([`fuses`]).
     #[inline(always)]
     pub(crate) fn mul_add(self, b: Self, c: Self) -> Self {
-        Self { s: self.s, v: self.s.mul_add_e_f64s(self.v, b.v, c.v) }
+        if fuses::<S>() { Self { s: self.s, v: self.s.mul_add_e_f64s(self.v, b.v, c.v) } } else { self * b + c }
     }
 
     /// `self·b − c`, fused where the CPU has a fused multiply-add.
@@ -386,8 +400,8 @@ impl<S: Simd> KV3<S> {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[non_exhaustive]
 pub enum Lanes {
-    /// The widest the CPU supports (pulp's run-time detection: AVX-512 8 lanes, else AVX2 +
-    /// FMA 4 lanes on x86-64; NEON 2 lanes on aarch64; else one lane).
+    /// The widest the CPU supports, detected at run time: on x86-64 AVX-512's 8 lanes, else
+    /// AVX2 + FMA's 4, else SSE 4.2's 2 ([`Lanes::Sse42`]); NEON's 2 on aarch64; else one lane.
     #[default]
     Auto,
     /// AVX2 + FMA's 4 lanes on an x86-64 CPU that has them, also where it has AVX-512 (whose
@@ -395,6 +409,12 @@ pub enum Lanes {
     /// them where AVX-512 lowers the clock. Without AVX2 + FMA, and on other architectures,
     /// the same as [`Lanes::Auto`].
     Avx2,
+    /// x86-64-v2's SSE 4.2: 2 lanes, multiplies and adds not fused (the one-lane kernels'
+    /// rounding). [`Lanes::Auto`] takes it on an x86-64 CPU without AVX2 + FMA (older or
+    /// low-power ones, such as the Atom and Celeron cores of many embedded controllers); this
+    /// forces it where the CPU has wider lanes, to test or time it. Without SSE 4.2, and on
+    /// other architectures, the same as [`Lanes::Auto`].
+    Sse42,
     /// The same SIMD-kernel source at one lane (pulp's `Scalar`): for tests and comparisons.
     One,
     /// No SIMD kernel: every row through the scalar crates' kernels (the reference path).
@@ -403,8 +423,8 @@ pub enum Lanes {
 
 impl Lanes {
     /// The configurations evaluated side by side, one per lane, at this choice on this CPU:
-    /// 8 (AVX-512), 4 (AVX2 + FMA), 2 (NEON), 1 ([`Lanes::One`], [`Lanes::PerRow`], a CPU
-    /// without any of them).
+    /// 8 (AVX-512), 4 (AVX2 + FMA), 2 (SSE 4.2, NEON), 1 ([`Lanes::One`], [`Lanes::PerRow`], a
+    /// CPU without any of them).
     ///
     /// ```
     /// use batch::Lanes;
@@ -433,13 +453,26 @@ pub(crate) fn lane_count(lanes: Lanes) -> usize {
 /// Runs `op` at the width `lanes` selects.
 #[inline]
 pub(crate) fn dispatch<Op: pulp::WithSimd>(lanes: Lanes, op: Op) -> Op::Output {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use pulp::x86::{V2, V3};
+        let detected = pulp::Arch::new();
+        match lanes {
+            Lanes::One => op.with_simd(pulp::Scalar::new()),
+            Lanes::Avx2 if let Some(avx2) = V3::try_new() => Simd::vectorize(avx2, op),
+            Lanes::Sse42 if let Some(sse) = V2::try_new() => Simd::vectorize(sse, op),
+            // pulp's detection goes from AVX-512 and AVX2 straight to one lane
+            _ if matches!(detected, pulp::Arch::Scalar)
+                && let Some(sse) = V2::try_new() =>
+            {
+                Simd::vectorize(sse, op)
+            }
+            _ => detected.dispatch(op),
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
     match lanes {
         Lanes::One => op.with_simd(pulp::Scalar::new()),
-        #[cfg(target_arch = "x86_64")]
-        Lanes::Avx2 => match pulp::x86::V3::try_new() {
-            Some(avx2) => Simd::vectorize(avx2, op),
-            None => pulp::Arch::new().dispatch(op),
-        },
         _ => pulp::Arch::new().dispatch(op),
     }
 }
@@ -537,7 +570,7 @@ pub(crate) fn sin_cos_soa<S: Simd>(
     for i in 0..n {
         let col = i * CHUNK_ROWS..i * CHUNK_ROWS + padded;
         let (t, s, c) = (&theta[col.clone()], &mut sin[col.clone()], &mut cos[col]);
-        if !fused || V::<S>::LANES == 1 {
+        if !fused || !fuses::<S>() {
             linalg::fast_sin_cos_slice(t, s, c);
         } else {
             linalg::fast_sin_cos_slice_fused(t, s, c);

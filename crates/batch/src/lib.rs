@@ -52,8 +52,8 @@
 //! [`forward_dynamics_rigid`] (ABA, or CRBA + Cholesky for Siciliano's full rotor model with
 //! coupled rotors) run structure-of-arrays kernels, one configuration per SIMD lane, one source
 //! generic over pulp's lane type with run-time dispatch (AVX-512: 8 lanes; AVX2 + FMA: 4;
-//! NEON: 2; otherwise 1), the joint angles' sines and cosines by linalg's fdlibm kernels
-//! vectorised at that width. The RNEA family covers every robot and option (both rotor
+//! SSE 4.2, NEON: 2; otherwise 1), the joint angles' sines and cosines by linalg's fdlibm
+//! kernels vectorised at that width. The RNEA family covers every robot and option (both rotor
 //! models). Not covered, and run by the scalar kernels (`rnea_dynamics`, `fdyn_sim`,
 //! `ik_solver`) row by row, still on all cores: the mass matrix of chains of more than 32
 //! joints, the full rotor model's forward dynamics of chains of
@@ -61,11 +61,12 @@
 //! ([`rnea_derivatives`], [`forward_dynamics_derivatives`]: microseconds a row, in tasks of 4
 //! rows).
 //! Results agree with the scalar kernels to 1e-14 relative to a row's largest entry (floor 1;
-//! the lanes use fused multiply-adds, so the last bits may differ); a torque whose rigid-link
+//! the lanes use fused multiply-adds where the CPU has them, so the last bits may differ); a torque whose rigid-link
 //! part and rotor and friction terms cancel agrees to 1e-14 of the larger part.
-//! [`BatchModel::with_lanes`] picks AVX2's 4 lanes on a CPU with AVX-512 ([`Lanes::Avx2`]), the
-//! one-lane instantiation or the scalar kernels instead, for comparisons; [`Lanes::width`]
-//! says how many configurations a choice evaluates side by side on this CPU.
+//! [`BatchModel::with_lanes`] picks a narrower width than the CPU's widest ([`Lanes::Avx2`],
+//! [`Lanes::Sse42`]), the one-lane instantiation or the scalar kernels instead, for
+//! comparisons; [`Lanes::width`] says how many configurations a choice evaluates side by side
+//! on this CPU.
 //!
 //! # Example
 //! ```

@@ -199,41 +199,62 @@ fn long_chains_equal_the_scalar_kernel() {
 }
 
 #[test]
-fn each_lane_choice_runs_at_its_width_and_avx2_matches_the_scalar_kernel() {
+fn each_lane_choice_runs_at_its_width_and_the_narrower_ones_match_the_scalar_kernel() {
     assert_eq!(Lanes::One.width(), 1);
     assert_eq!(Lanes::PerRow.width(), 1);
-    assert!(Lanes::Avx2.width() <= Lanes::Auto.width());
+    assert!(Lanes::Sse42.width() <= Lanes::Avx2.width() && Lanes::Avx2.width() <= Lanes::Auto.width());
     #[cfg(target_arch = "x86_64")]
     {
         let has = |f: &[bool]| f.iter().all(|&x| x);
-        let v3 = has(&[
-            is_x86_feature_detected!("avx2"),
-            is_x86_feature_detected!("fma"),
-            is_x86_feature_detected!("bmi1"),
-            is_x86_feature_detected!("bmi2"),
-            is_x86_feature_detected!("lzcnt"),
+        let v2 = has(&[
+            is_x86_feature_detected!("sse4.2"),
+            is_x86_feature_detected!("ssse3"),
+            is_x86_feature_detected!("popcnt"),
         ]);
+        let v3 = v2
+            && has(&[
+                is_x86_feature_detected!("avx2"),
+                is_x86_feature_detected!("fma"),
+                is_x86_feature_detected!("bmi1"),
+                is_x86_feature_detected!("bmi2"),
+                is_x86_feature_detected!("lzcnt"),
+            ]);
         assert_eq!(Lanes::Avx2.width(), if v3 { 4 } else { Lanes::Auto.width() });
-        if v3 {
-            assert!(Lanes::Auto.width() >= 4);
-        }
+        assert_eq!(Lanes::Sse42.width(), if v2 { 2 } else { Lanes::Auto.width() });
+        // pulp detects AVX-512 and AVX2; SSE 4.2 is the batch crate's own step below them
+        assert!(
+            Lanes::Auto.width()
+                >= if v3 {
+                    4
+                } else if v2 {
+                    2
+                } else {
+                    1
+                }
+        );
     }
-    // the AVX2 choice runs its own dispatch: FK, RNEA and the mass matrix through it, against
-    // the scalar path, 13 rows (a partial last group at 4 and 8 lanes)
+    // each choice runs its own dispatch: FK, RNEA, the mass matrix and the ABA through it,
+    // against the scalar path, 13 rows (a partial last group at 2, 4 and 8 lanes)
     let robot = Robot::builtin("panda").unwrap();
     let n = robot.dof();
     let rows = 13;
     let s = states(&robot, rows, 12);
     let run = |lanes: Lanes| {
         let m = BatchModel::new(&robot).unwrap().with_lanes(lanes);
-        let (mut t, mut tau, mut mm) = (vec![0.0; rows * 16], vec![0.0; rows * n], vec![0.0; rows * n * n]);
+        let (mut t, mut tau) = (vec![0.0; rows * 16], vec![0.0; rows * n]);
+        let (mut mm, mut qdd) = (vec![0.0; rows * n * n], vec![0.0; rows * n]);
         batch::fk(&m, &s.q, &mut t).unwrap();
         batch::rnea(&m, &s.q, &s.qd, &s.qdd, &mut tau).unwrap();
         batch::mass_matrix(&m, &s.q, &mut mm).unwrap();
-        (t, tau, mm)
+        batch::forward_dynamics(&m, &s.q, &s.qd, &s.tau, &mut qdd).unwrap();
+        (t, tau, mm, qdd)
     };
-    let (want, got) = (run(Lanes::PerRow), run(Lanes::Avx2));
-    assert_rows_close("fk", &got.0, &want.0, 16);
-    assert_rows_close("rnea", &got.1, &want.1, n);
-    assert_rows_close("mass_matrix", &got.2, &want.2, n * n);
+    let want = run(Lanes::PerRow);
+    for lanes in [Lanes::Avx2, Lanes::Sse42] {
+        let got = run(lanes);
+        assert_rows_close(&format!("fk {lanes:?}"), &got.0, &want.0, 16);
+        assert_rows_close(&format!("rnea {lanes:?}"), &got.1, &want.1, n);
+        assert_rows_close(&format!("mass_matrix {lanes:?}"), &got.2, &want.2, n * n);
+        assert_rows_close(&format!("forward_dynamics {lanes:?}"), &got.3, &want.3, n);
+    }
 }

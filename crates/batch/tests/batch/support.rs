@@ -57,12 +57,15 @@ pub fn states(robot: &Robot, rows: usize, seed: u64) -> States {
 
 /// Row counts: none, one, not a multiple of any lane width (2, 4, 8), and more than one
 /// chunk of rows (`CHUNK_ROWS` = 32), so that several threads share the work.
-/// The SIMD widths this CPU runs: [`Lanes::Auto`], [`Lanes::One`], and [`Lanes::Avx2`] where it
-/// is not Auto's width (a CPU with AVX-512), so that every kernel width the CPU has is tested.
+/// The SIMD widths this CPU runs: [`Lanes::Auto`], [`Lanes::One`], and [`Lanes::Avx2`] and
+/// [`Lanes::Sse42`] where they are narrower than Auto's, so that every kernel width the CPU has
+/// is tested.
 pub fn simd_lanes() -> Vec<Lanes> {
     let mut lanes = vec![Lanes::Auto, Lanes::One];
-    if Lanes::Avx2.width() != Lanes::Auto.width() {
-        lanes.push(Lanes::Avx2);
+    for narrower in [Lanes::Avx2, Lanes::Sse42] {
+        if narrower.width() < Lanes::Auto.width() {
+            lanes.push(narrower);
+        }
     }
     lanes
 }
