@@ -11,8 +11,8 @@
 //!
 //! Arithmetic follows the scalar kernels' order, with `a·b + c` fused into one multiply-add
 //! where the CPU has it ([`fuses`]: x86-64 v3/v4 and NEON fuse, SSE 4.2 and the one-lane
-//! `Scalar` multiply and add), so the results match the scalar kernels' to rounding, not bit for bit
-//! (the tests allow 1e-14 relative).
+//! `Scalar` multiply and add), so the results match the scalar kernels' to rounding, not bit
+//! for bit (the tests allow 1e-14 relative).
 
 use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub};
 
