@@ -222,16 +222,14 @@ fn each_lane_choice_runs_at_its_width_and_the_narrower_ones_match_the_scalar_ker
         assert_eq!(Lanes::Avx2.width(), if v3 { 4 } else { Lanes::Auto.width() });
         assert_eq!(Lanes::Sse42.width(), if v2 { 2 } else { Lanes::Auto.width() });
         // pulp detects AVX-512 and AVX2; SSE 4.2 is the batch crate's own step below them
-        assert!(
-            Lanes::Auto.width()
-                >= if v3 {
-                    4
-                } else if v2 {
-                    2
-                } else {
-                    1
-                }
-        );
+        let least = if v3 {
+            4
+        } else if v2 {
+            2
+        } else {
+            1
+        };
+        assert!(Lanes::Auto.width() >= least);
     }
     // each choice runs its own dispatch: FK, RNEA, the mass matrix and the ABA through it,
     // against the scalar path, 13 rows (a partial last group at 2, 4 and 8 lanes)

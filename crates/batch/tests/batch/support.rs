@@ -55,8 +55,6 @@ pub fn states(robot: &Robot, rows: usize, seed: u64) -> States {
     States { q, qd, qdd, tau }
 }
 
-/// Row counts: none, one, not a multiple of any lane width (2, 4, 8), and more than one
-/// chunk of rows (`CHUNK_ROWS` = 32), so that several threads share the work.
 /// The SIMD widths this CPU runs: [`Lanes::Auto`], [`Lanes::One`], and [`Lanes::Avx2`] and
 /// [`Lanes::Sse42`] where they are narrower than Auto's, so that every kernel width the CPU has
 /// is tested.
@@ -77,6 +75,8 @@ pub fn all_lanes() -> Vec<Lanes> {
     lanes
 }
 
+/// Row counts: none, one, not a multiple of any lane width (2, 4, 8), and more than one
+/// chunk of rows (`CHUNK_ROWS` = 32), so that several threads share the work.
 pub const ROWS: &[usize] = &[0, 1, 2, 3, 5, 9, 13, 17, 203];
 
 /// The batch result equals the scalar one: relative error (floor 1) at most 1e-14 per row.
