@@ -9,26 +9,41 @@ use numpy::{
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::error::{type_error, value_error};
+use crate::error::{Failure, try_repeat, type_error, value_error};
 
-/// An input array: float64, C-contiguous, borrowed read-only from Python.
+/// An input array: float64, C-contiguous, aligned, borrowed read-only from Python; or, once
+/// [`broadcast`](Self::broadcast) to more states than it holds, its one state repeated.
 pub(crate) struct Input<'py> {
     /// Argument name, for messages.
     pub name: &'static str,
     array: PyReadonlyArrayDyn<'py, f64>,
+    /// The state repeated for every row of a call, after [`broadcast`](Self::broadcast).
+    repeated: Option<Vec<f64>>,
+}
+
+/// `a` borrowed read-only when it can be read as one slice (float64 by type, C-contiguous and
+/// aligned), else `None`.
+fn readable<'py>(a: &Bound<'py, PyArrayDyn<f64>>) -> Option<PyReadonlyArrayDyn<'py, f64>> {
+    if !(a.is_c_contiguous() && a.is_aligned()) {
+        return None;
+    }
+    let array = a.try_readonly().ok()?;
+    array.as_slice().is_ok().then_some(array)
 }
 
 impl<'py> Input<'py> {
-    /// `obj` as float64 C-contiguous: used as it is when it already is such an ndarray,
-    /// converted once (`numpy.ascontiguousarray(obj, dtype=float64)`) otherwise. Integer and
-    /// float element types are accepted; bool, complex, object and strings are a `TypeError`.
+    /// `obj` as float64 C-contiguous aligned: used as it is when it already is such an
+    /// ndarray, converted once otherwise (`numpy.asarray(obj, dtype=float64, order="C")`, and a
+    /// copy where that leaves it unaligned): lists, scalars (shape ()), integer arrays,
+    /// float32, byte-swapped, strided, Fortran-order, read-only and unaligned arrays alike.
+    /// Integer and float element types are accepted; bool, complex, object and strings are a
+    /// `TypeError`.
     pub fn new(name: &'static str, obj: &Bound<'py, PyAny>) -> PyResult<Self> {
         let py = obj.py();
         if let Ok(a) = obj.cast::<PyArrayDyn<f64>>()
-            && a.is_c_contiguous()
+            && let Some(array) = readable(a)
         {
-            let array = a.try_readonly().map_err(|e| value_error(format!("{name}: {e}")))?;
-            return Ok(Self { name, array });
+            return Ok(Self { name, array, repeated: None });
         }
         let np = py.import("numpy")?;
         let asarray = np.getattr("asarray")?;
@@ -43,10 +58,17 @@ impl<'py> Input<'py> {
         }
         let kwargs = PyDict::new(py);
         kwargs.set_item("dtype", np.getattr("float64")?)?;
-        let converted = np.getattr("ascontiguousarray")?.call((any,), Some(&kwargs))?;
-        let a = converted.cast::<PyArrayDyn<f64>>().map_err(|e| type_error(format!("{name}: {e}")))?;
-        let array = a.try_readonly().map_err(|e| value_error(format!("{name}: {e}")))?;
-        Ok(Self { name, array })
+        kwargs.set_item("order", "C")?;
+        let mut converted = asarray.call((any,), Some(&kwargs))?;
+        for _ in 0..2 {
+            let a = converted.cast::<PyArrayDyn<f64>>().map_err(|e| type_error(format!("{name}: {e}")))?;
+            if let Some(array) = readable(a) {
+                return Ok(Self { name, array, repeated: None });
+            }
+            // unaligned (or otherwise unreadable as a slice): a copy of its own is neither
+            converted = np.getattr("array")?.call((converted.clone(),), Some(&kwargs))?;
+        }
+        Err(value_error(format!("{name}: the array cannot be read as float64 values")))
     }
 
     /// The array's shape.
@@ -56,8 +78,22 @@ impl<'py> Input<'py> {
 
     /// The values, row-major.
     pub fn values(&self) -> &[f64] {
-        // C-contiguous by construction
-        self.array.as_slice().expect("a C-contiguous array is a slice")
+        if let Some(r) = &self.repeated {
+            return r;
+        }
+        // float64, C-contiguous and aligned: checked in `readable`
+        self.array.as_slice().unwrap_or(&[])
+    }
+
+    /// Makes [`values`](Self::values) hold `rows` states of `width` values where the array
+    /// holds one (shape (…) or (1, …)) and `rows` is not 1: that state repeated, as numpy
+    /// broadcasts it.
+    pub fn broadcast(&mut self, rows: usize, width: usize) -> Result<(), Failure> {
+        let v = self.values();
+        if v.len() == width && rows != 1 {
+            self.repeated = Some(try_repeat(v, rows, self.name)?);
+        }
+        Ok(())
     }
 }
 
@@ -114,6 +150,9 @@ pub(crate) fn out_array<'py>(obj: &Bound<'py, PyAny>, shape: &[usize]) -> PyResu
             "out: the array is not C-contiguous (use numpy.empty(shape) or numpy.ascontiguousarray)",
         ));
     }
+    if !a.is_aligned() {
+        return Err(value_error("out: the array is not aligned (use numpy.empty(shape))"));
+    }
     a.try_readwrite().map_err(|e| match e {
         BorrowError::NotWriteable => value_error("out: the array is read-only"),
         BorrowError::AlreadyBorrowed => {
@@ -142,26 +181,39 @@ pub(crate) fn lead_of(input: &Input<'_>, trailing: &[usize]) -> PyResult<Lead> {
     )))
 }
 
-/// The common leading dimension of several inputs of `dof` values per state.
-pub(crate) fn common_lead(inputs: &[&Input<'_>], dof: usize) -> PyResult<Lead> {
-    let mut lead = None;
-    for input in inputs {
+/// The common leading dimension of several inputs of `dof` values per state, as numpy
+/// broadcasts them: N states where one input holds N (the others one state each, shape (n,)
+/// or (1, n), or N), one state where every input holds one. Inputs that hold one state of a
+/// call of N are [`Input::broadcast`] to N.
+pub(crate) fn common_lead(inputs: &mut [Input<'_>], dof: usize) -> PyResult<Lead> {
+    let mut lead = Lead::One;
+    let mut first_many: Option<usize> = None;
+    for (k, input) in inputs.iter().enumerate() {
         let l = lead_of(input, &[dof])?;
-        match lead {
-            None => lead = Some(l),
-            Some(first) if first != l => {
+        match (lead, l) {
+            (_, Lead::One) => {}
+            (Lead::One, Lead::Many(_)) | (Lead::Many(1), Lead::Many(_)) => {
+                lead = l;
+                first_many = Some(k);
+            }
+            (Lead::Many(a), Lead::Many(b)) if a == b || b == 1 => {}
+            (Lead::Many(_), Lead::Many(_)) => {
+                let first = &inputs[first_many.unwrap_or(0)];
                 return Err(value_error(format!(
-                    "{} has shape {} but {} has shape {}: every argument must hold the same number of states",
-                    inputs[0].name,
-                    fmt_shape(inputs[0].shape()),
+                    "{} has shape {} but {} has shape {}: every argument must hold the same number of \
+                     states, or one state (shape ({dof},) or (1, {dof})) used for each",
+                    first.name,
+                    fmt_shape(first.shape()),
                     input.name,
                     fmt_shape(input.shape()),
                 )));
             }
-            Some(_) => {}
         }
     }
-    Ok(lead.unwrap_or(Lead::One))
+    for input in inputs.iter_mut() {
+        input.broadcast(lead.rows(), dof)?;
+    }
+    Ok(lead)
 }
 
 /// `(a, b)` as numpy prints shapes; `usize::MAX` is written `N`.

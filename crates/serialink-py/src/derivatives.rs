@@ -8,7 +8,7 @@ use pyo3::types::PyDict;
 
 use crate::arrays::{Input, Lead, common_lead, output};
 use crate::dispatch::Model;
-use crate::error::value_error;
+use crate::error::{Failure, memory_error, try_filled, value_error};
 use crate::threads::in_blocks;
 
 /// The flat outputs of one derivative call: the vector (n per state), the matrices (n² per
@@ -40,14 +40,16 @@ fn run<'py>(
     call: impl Fn(&BatchModel, [&[f64]; 3], Block<'_>) -> Result<(), BatchError> + Sync,
 ) -> PyResult<(Lead, Outputs)> {
     let n = model.robot().dof();
-    let inputs = [Input::new(names[0], args[0])?, Input::new(names[1], args[1])?, Input::new(names[2], args[2])?];
-    let lead = common_lead(&inputs.iter().collect::<Vec<_>>(), n)?;
+    let mut inputs = [Input::new(names[0], args[0])?, Input::new(names[1], args[1])?, Input::new(names[2], args[2])?];
+    let lead = common_lead(&mut inputs, n)?;
     let rows = lead.rows();
-    let nn = n.checked_mul(n).and_then(|x| x.checked_mul(rows)).ok_or_else(|| value_error("too many states"))?;
+    let nn = n.checked_mul(n).and_then(|x| x.checked_mul(rows)).ok_or_else(|| memory_error("too many states"))?;
+    // fallible allocations: a batch too large for the memory is a MemoryError, not an abort
+    let matrix = |k: usize| if k < matrices { try_filled(nn, 0.0, "a derivative matrix") } else { Ok(Vec::new()) };
     let mut out = Outputs {
-        vector: vec![0.0; rows * n],
-        matrices: std::array::from_fn(|k| if k < matrices { vec![0.0; nn] } else { Vec::new() }),
-        kink: vec![false; rows * n],
+        vector: try_filled(rows * n, 0.0, "the result")?,
+        matrices: [matrix(0)?, matrix(1)?, matrix(2)?],
+        kink: try_filled(rows * n, false, "the Coulomb-kink flags")?,
     };
     let slices = [inputs[0].values(), inputs[1].values(), inputs[2].values()];
     let block = |out: &mut Outputs, r: std::ops::Range<usize>| {
@@ -71,7 +73,7 @@ fn run<'py>(
         };
     }
     // block by block, Ctrl-C looked for in between
-    in_blocks(py, rows, DERIVATIVE_ROWS_PER_BLOCK, |r| block(&mut out, r).map_err(|e| e.to_string()))?;
+    in_blocks(py, rows, DERIVATIVE_ROWS_PER_BLOCK, |r| block(&mut out, r).map_err(|e| Failure::Value(e.to_string())))?;
     Ok((lead, out))
 }
 

@@ -8,6 +8,7 @@ use dh_model::Robot;
 use rnea_dynamics::Motors;
 
 use crate::arrays::Lead;
+use crate::error::{Failure, try_filled, try_repeat, try_with_capacity};
 use crate::kernels::{Quantity, Workspaces, eval_rows};
 
 /// The robot and its batch model, built once per `Robot` object, and the scalar kernels'
@@ -23,15 +24,15 @@ pub(crate) const PAR_CHUNK: usize = 1 << 15;
 
 /// A zeroed output of `len` values, written by the thread pool's threads in chunks (a fresh
 /// multi-megabyte buffer costs its page faults and zeroing, which one thread would do alone
-/// before the kernel starts).
-pub(crate) fn zeroed(len: usize) -> Vec<f64> {
+/// before the kernel starts); [`Failure::Memory`] where the system refuses the memory.
+pub(crate) fn zeroed(len: usize) -> Result<Vec<f64>, Failure> {
     use rayon::prelude::*;
     if len < PAR_CHUNK {
-        return vec![0.0; len];
+        return try_filled(len, 0.0, "the result");
     }
-    let mut v = Vec::with_capacity(len);
+    let mut v = try_with_capacity(len, "the result")?;
     rayon::iter::repeat_n(0.0, len).with_min_len(PAR_CHUNK).collect_into_vec(&mut v);
-    v
+    Ok(v)
 }
 
 impl Model {
@@ -66,10 +67,10 @@ impl Model {
         lead: Lead,
         out: &mut [f64],
         first_row: usize,
-    ) -> Result<(), String> {
+    ) -> Result<(), Failure> {
         let robot = self.robot();
         let Lead::Many(rows) = lead else {
-            return self.with_scalar(|ws| eval_rows(robot, ws, quantity, inputs, 1, None, out));
+            return Ok(self.with_scalar(|ws| eval_rows(robot, ws, quantity, inputs, 1, None, out))?);
         };
         let m = &self.batch;
         let e = |e: batch::BatchError| e.offset_row(first_row).to_string();
@@ -77,7 +78,7 @@ impl Model {
         match quantity {
             Quantity::Fk => batch::fk(m, inputs[0], out).map_err(e)?,
             Quantity::Jacobian => {
-                let mut poses = vec![0.0; rows * batch::POSE_WIDTH];
+                let mut poses = try_filled(rows * batch::POSE_WIDTH, 0.0, "the poses")?;
                 batch::fk_jacobian(m, inputs[0], &mut poses, out).map_err(e)?;
             }
             Quantity::Rnea(opts) => batch::rnea_with(m, inputs[0], inputs[1], inputs[2], out, opts).map_err(e)?,
@@ -87,7 +88,7 @@ impl Model {
             }
             Quantity::Bias(opts) => {
                 // τ(q, q̇, 0) is the bias by definition (rnea_dynamics::bias_torques)
-                let zeros = vec![0.0; rows * n];
+                let zeros = try_filled(rows * n, 0.0, "the accelerations")?;
                 batch::rnea_with(m, inputs[0], inputs[1], &zeros, out, opts).map_err(e)?;
             }
             Quantity::MassMatrix(Motors::Model) => batch::mass_matrix(m, inputs[0], out).map_err(e)?,
@@ -99,7 +100,7 @@ impl Model {
                 batch::forward_dynamics_rigid(m, inputs[0], inputs[1], inputs[2], out).map_err(e)?;
             }
             Quantity::ForwardDynamics(_) => {
-                return self.with_scalar(|ws| eval_rows(robot, ws, quantity, inputs, rows, Some(first_row), out));
+                return Ok(self.with_scalar(|ws| eval_rows(robot, ws, quantity, inputs, rows, Some(first_row), out))?);
             }
         }
         // the batch kernels check every result they write (`BatchError::NonFinite`)
@@ -120,20 +121,32 @@ impl Model {
         error: &mut [f64],
         batched: bool,
         first_row: usize,
-    ) -> Result<(), String> {
+    ) -> Result<(), Failure> {
         if !batched {
-            return crate::ik::solve_rows(self.robot(), opts, targets, q0, shared_start, q, converged, error, false);
+            return Ok(crate::ik::solve_rows(
+                self.robot(),
+                opts,
+                targets,
+                q0,
+                shared_start,
+                q,
+                converged,
+                error,
+                false,
+            )?);
         }
         let rows = converged.len();
-        let targets: Vec<Target> = (0..rows)
-            .map(|r| {
+        let mut poses: Vec<Target> = try_with_capacity(rows, "the targets")?;
+        for r in 0..rows {
+            poses.push(
                 crate::ik::pose_target(&targets[16 * r..16 * (r + 1)])
-                    .map_err(|m| format!("row {}: {m}", first_row + r))
-            })
-            .collect::<Result<_, _>>()?;
+                    .map_err(|m| format!("row {}: {m}", first_row + r))?,
+            );
+        }
+        let targets = poses;
         let starts: Vec<f64>;
         let q0 = if shared_start {
-            starts = q0.repeat(rows);
+            starts = try_repeat(q0, rows, "the start configurations")?;
             &starts
         } else {
             q0

@@ -43,11 +43,13 @@ fn builtin_names() -> Vec<&'static str> {
 #[pymodule]
 fn _serialink(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<robot::PyRobot>()?;
+    m.add_class::<ik::IkResult>()?;
     m.add("ModelError", m.py().get_type::<error::ModelError>())?;
     m.add_function(wrap_pyfunction!(builtin_names, m)?)?;
     m.add_function(wrap_pyfunction!(threads::set_num_threads, m)?)?;
     m.add_function(wrap_pyfunction!(threads::num_threads, m)?)?;
     m.add_function(wrap_pyfunction!(timing::_time_batch_rnea, m)?)?;
+    m.add_function(wrap_pyfunction!(threads::_pool_entries, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

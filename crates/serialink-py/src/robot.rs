@@ -10,9 +10,9 @@ use pyo3::types::{PyDict, PyTuple};
 
 use crate::arrays::{Input, Lead, common_lead, out_array, output};
 use crate::dispatch::{Model, PAR_CHUNK, zeroed};
-use crate::error::{model_error, value_error};
+use crate::error::{memory_error, model_error, try_filled, value_error};
 use crate::kernels::{Quantity, options};
-use crate::threads::{ROWS_PER_BLOCK, in_blocks, on_pool};
+use crate::threads::{ROWS_PER_BLOCK, in_blocks, pool, run_on};
 use crate::{derivatives, ik, simulate};
 
 /// A serial robot arm: a Denavit–Hartenberg table with link inertias, drives (rotors, gear
@@ -74,21 +74,25 @@ impl PyRobot {
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.robot().dof();
-        let inputs = args.iter().map(|(name, obj)| Input::new(name, obj)).collect::<PyResult<Vec<_>>>()?;
-        let lead = common_lead(&inputs.iter().collect::<Vec<_>>(), n)?;
+        let mut inputs = args.iter().map(|(name, obj)| Input::new(name, obj)).collect::<PyResult<Vec<_>>>()?;
+        let lead = common_lead(&mut inputs, n)?;
         let trailing = quantity.trailing(n);
         let slices: Vec<&[f64]> = inputs.iter().map(Input::values).collect();
         let model = &self.model;
         let width = quantity.width(n);
-        // block by block, Ctrl-C looked for in between (`in_blocks`); errors name the row of
-        // the whole call
-        let fill = |dst: &mut [f64]| {
+        // one state: on the calling thread (the GIL released), never through a thread pool,
+        // whose hand-off would cost ten times the computation
+        let one =
+            |dst: &mut [f64]| -> PyResult<()> { Ok(py.detach(|| model.eval(quantity, &slices, Lead::One, dst, 0))?) };
+        // a batch block by block, Ctrl-C looked for in between (`in_blocks`); errors name the
+        // row of the whole call
+        let many = |dst: &mut [f64]| {
             in_blocks(py, lead.rows(), ROWS_PER_BLOCK, |r| {
                 let block: Vec<&[f64]> = slices.iter().map(|x| &x[r.start * n..r.end * n]).collect();
-                let rows = if lead == Lead::One { Lead::One } else { Lead::Many(r.len()) };
-                model.eval(quantity, &block, rows, &mut dst[r.start * width..r.end * width], r.start)
+                model.eval(quantity, &block, Lead::Many(r.len()), &mut dst[r.start * width..r.end * width], r.start)
             })
         };
+        let fill = |dst: &mut [f64]| if lead == Lead::One { one(dst) } else { many(dst) };
         if let Some(obj) = out {
             // borrowed while the inputs are: an `out` that overlaps one of them is refused
             let mut array = out_array(obj, &lead.shape(&trailing))?;
@@ -96,9 +100,14 @@ impl PyRobot {
             fill(dst)?;
             return Ok(obj.clone());
         }
-        let len = lead.rows().checked_mul(width).ok_or_else(|| value_error("too many states"))?;
+        let len = lead.rows().checked_mul(width).ok_or_else(|| memory_error("too many states for one result"))?;
         // a large output zeroed by the pool's threads, a small one here (no hand-off)
-        let mut result = if len < PAR_CHUNK { vec![0.0; len] } else { py.detach(|| on_pool(|| zeroed(len))) };
+        let mut result = if len < PAR_CHUNK {
+            try_filled(len, 0.0, "the result")?
+        } else {
+            let pool = pool()?;
+            py.detach(|| run_on(pool.as_deref(), || zeroed(len)))?
+        };
         fill(&mut result)?;
         output(py, result, lead, &trailing)
     }
@@ -129,7 +138,11 @@ impl PyRobot {
             return Err(value_error(format!("tip, root and convention apply to URDF files only, not to `{arg}`")));
         }
         let r = if names_a_file(&arg) {
-            dh_model::Robot::from_file(&robot).map_err(|e| model_error(format!("{arg}: {e}")))?
+            // an error that names the file already is not prefixed with its name again
+            dh_model::Robot::from_file(&robot).map_err(|e| {
+                let text = e.to_string();
+                model_error(if text.contains(&arg) { text } else { format!("{arg}: {text}") })
+            })?
         } else {
             dh_model::Robot::builtin(&arg).map_err(model_error)?
         };
@@ -192,6 +205,20 @@ impl PyRobot {
             Convention::Modified => "modified",
         };
         format!("Robot({:?}, dof={}, convention={c:?})", self.robot().name(), self.robot().dof())
+    }
+
+    /// Robots are equal when they are the same robot by value: the same text of their TOML
+    /// robot file (``to_toml``), whatever they were loaded from.
+    fn __eq__(&self, other: &Self) -> bool {
+        std::ptr::eq(self, other) || self.to_toml() == other.to_toml()
+    }
+
+    /// A hash of the TOML text, consistent with ``==``.
+    fn __hash__(&self) -> u64 {
+        use std::hash::{Hash, Hasher};
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        self.to_toml().hash(&mut h);
+        h.finish()
     }
 
     /// The robot's name.
@@ -267,9 +294,12 @@ impl PyRobot {
     }
 
     /// Inverse dynamics by recursive Newton–Euler: joint torques (N·m or N) for q (rad or m),
-    /// qd, qdd, each (n,) or (N, n). ``rigid=False``: everything the robot models (links,
-    /// rotors, friction; reference key ``tau``); ``rigid=True``: the links alone
-    /// (``tau_rigid``).
+    /// qd, qdd, each (n,) or (N, n); an (n,) or (1, n) argument beside (N, n) ones is used for
+    /// every state, as numpy broadcasts. ``rigid=False`` (the default): everything the robot
+    /// models (links, rotors, and the friction of its drives: a URDF's
+    /// ``<dynamics damping friction>`` adds viscous damping·qd and Coulomb friction·sign(qd);
+    /// reference key ``tau``); ``rigid=True``: the links alone (``tau_rigid``), what
+    /// Pinocchio's ``rnea`` computes from the same URDF.
     /// ``out``: an optional numpy array (float64, C-contiguous, writeable, of the result's
     /// shape, sharing no memory with an input) filled in place and returned instead of a new
     /// array; anything else is a ``ValueError`` (after an error its content is unspecified).
@@ -385,11 +415,15 @@ impl PyRobot {
 
     /// Inverse kinematics of end-effector poses: ``targets`` (4, 4) or (N, 4, 4) homogeneous
     /// transforms in the base frame, ``q0`` start configurations (n,) (used for every target)
-    /// or (N, n) (default: zeros). ``preset``: ``"precise"`` (Levenberg–Marquardt with joint
-    /// limits and random restarts, 1e-9 m / 1e-9 rad), ``"fast"`` (the same to 1e-6) or
-    /// ``"seed"`` (the seed's damped least squares). Returns ``(q, converged, error)``: the
-    /// solutions (…, n), whether each met the tolerance (bool), and each remaining task-error
-    /// norm (m and rad).
+    /// or (N, n) (default: zeros; N starts for one target are N solves). ``preset``:
+    /// ``"precise"`` (the default: Levenberg–Marquardt with joint limits and random restarts,
+    /// converged when the position error is below 1e-9 m and the orientation error below
+    /// 1e-9 rad), ``"fast"`` (the same to 1e-6 m / 1e-6 rad) or ``"seed"`` (the seed's damped
+    /// least squares, converged when the norm of the whole task error, m and rad mixed, is
+    /// below 0.5: a loose rule, an error of tens of centimetres counts as converged).
+    /// Returns an ``IkResult`` that unpacks as ``(q, converged, error)``: the solutions
+    /// (…, n), whether each met the preset's tolerance (bool), and each remaining task-error
+    /// norm (m and rad); its ``tolerance`` (a dict) and ``preset`` say which rule ran.
     #[pyo3(signature = (targets, q0=None, *, preset="precise"))]
     fn ik<'py>(
         &self,
@@ -397,7 +431,7 @@ impl PyRobot {
         targets: &Bound<'py, PyAny>,
         q0: Option<&Bound<'py, PyAny>>,
         preset: &str,
-    ) -> PyResult<Bound<'py, PyTuple>> {
+    ) -> PyResult<ik::IkResult> {
         ik::solve(py, &self.model, targets, q0, preset)
     }
 
@@ -408,7 +442,8 @@ impl PyRobot {
     /// ``stick_slip=False``; ``rigid`` as in ``rnea``. Returns a dict of arrays: ``t`` (K,),
     /// ``q``, ``qd``, ``qdd``, ``tau`` (K, n), and the energies ``kinetic``, ``potential``,
     /// ``dissipated``, ``actuator_work`` (K,) in J. Raises ``RuntimeError`` if the state
-    /// becomes non-finite.
+    /// becomes non-finite; Ctrl-C stops the run within a few tens of milliseconds
+    /// (``KeyboardInterrupt``).
     #[pyo3(signature = (q0, qd0=None, *, duration, dt=1e-3, integrator="rk4", record_every=1, tau=None, rigid=false, stick_slip=true))]
     fn simulate<'py>(
         &self,

@@ -1,4 +1,7 @@
-//! `Robot.simulate`: fdyn-sim's simulator under a constant torque, recorded as arrays.
+//! `Robot.simulate`: fdyn-sim's simulator under a constant torque, recorded as arrays, with
+//! Ctrl-C looked for while it runs.
+
+use std::time::{Duration, Instant};
 
 use dh_model::Robot;
 use fdyn_sim::{Actuation, ConstantTorque, Dopri5Options, Integrator, SimError, SimOptions, Simulator, ZeroTorque};
@@ -53,6 +56,47 @@ fn vector(name: &'static str, obj: Option<&Bound<'_, PyAny>>, n: usize) -> PyRes
     }
 }
 
+/// Torque calls between two looks at the clock.
+const CALLS_PER_CLOCK_LOOK: u32 = 64;
+
+/// Time between two looks for Ctrl-C.
+const SIGNAL_INTERVAL: Duration = Duration::from_millis(20);
+
+/// An actuation that looks for Python's pending signals while the simulator runs with the GIL
+/// released: every [`SIGNAL_INTERVAL`] it takes the GIL back for `check_signals`. A signal
+/// handler's exception (``KeyboardInterrupt`` for Ctrl-C) is kept and the torque set to NaN,
+/// which ends the run at that step (`SimError::NonFinite`); the caller raises the kept
+/// exception instead.
+struct Interruptible<'a> {
+    inner: &'a mut (dyn Actuation + Send),
+    calls: u32,
+    last: Instant,
+    interrupt: Option<PyErr>,
+}
+
+impl Actuation for Interruptible<'_> {
+    fn torque(&mut self, t: f64, q: &[f64], qd: &[f64], tau: &mut [f64]) {
+        self.inner.torque(t, q, qd, tau);
+        self.calls += 1;
+        if self.calls >= CALLS_PER_CLOCK_LOOK {
+            self.calls = 0;
+            if self.last.elapsed() >= SIGNAL_INTERVAL {
+                self.last = Instant::now();
+                if self.interrupt.is_none() {
+                    self.interrupt = Python::attach(|py| py.check_signals().err());
+                }
+            }
+        }
+        if self.interrupt.is_some() {
+            tau.fill(f64::NAN);
+        }
+    }
+
+    fn dof(&self) -> Option<usize> {
+        self.inner.dof()
+    }
+}
+
 pub(crate) fn simulate<'py>(
     py: Python<'py>,
     robot: &Robot,
@@ -79,7 +123,12 @@ pub(crate) fn simulate<'py>(
         Some(t) => Box::new(ConstantTorque::new(t).map_err(sim_error)?),
         None => Box::new(ZeroTorque),
     };
-    let traj = py.detach(|| sim.simulate(&q0, &qd0, act.as_mut())).map_err(sim_error)?;
+    let mut watched = Interruptible { inner: act.as_mut(), calls: 0, last: Instant::now(), interrupt: None };
+    let run = py.detach(|| sim.simulate(&q0, &qd0, &mut watched));
+    if let Some(e) = watched.interrupt {
+        return Err(e);
+    }
+    let traj = run.map_err(sim_error)?;
     let k = traj.len();
     let per_sample = |f: &dyn Fn(usize) -> f64| (0..k).map(f).collect::<Vec<f64>>();
     let rows = |f: fn(&fdyn_sim::Trajectory, usize) -> &[f64]| {

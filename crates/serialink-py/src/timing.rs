@@ -14,7 +14,7 @@ use crate::dispatch::zeroed;
 use crate::error::value_error;
 use crate::kernels::options;
 use crate::robot::PyRobot;
-use crate::threads::on_pool;
+use crate::threads::{pool, run_on};
 
 /// Seconds of each of `repeats` calls of `batch::rnea_with` on (q, qd, qdd), each (N, n)
 /// float64 C-contiguous, with the GIL released; `fresh`: each call into a new output buffer.
@@ -32,8 +32,8 @@ pub(crate) fn _time_batch_rnea<'py>(
 ) -> PyResult<Vec<f64>> {
     let model = robot.model();
     let n = model.robot().dof();
-    let inputs = [Input::new("q", q)?, Input::new("qd", qd)?, Input::new("qdd", qdd)?];
-    let Lead::Many(rows) = common_lead(&inputs.iter().collect::<Vec<_>>(), n)? else {
+    let mut inputs = [Input::new("q", q)?, Input::new("qd", qd)?, Input::new("qdd", qdd)?];
+    let Lead::Many(rows) = common_lead(&mut inputs, n)? else {
         return Err(value_error("_time_batch_rnea takes (N, n) arrays"));
     };
     let (q, qd, qdd) = (inputs[0].values(), inputs[1].values(), inputs[2].values());
@@ -43,13 +43,14 @@ pub(crate) fn _time_batch_rnea<'py>(
     tau.fill(1.0);
     std::hint::black_box(&mut tau);
     let opts = options(rigid);
+    let pool = pool()?;
     py.detach(|| {
-        on_pool(|| {
+        run_on(pool.as_deref(), || {
             (0..repeats)
                 .map(|_| {
                     let t = Instant::now();
                     if fresh {
-                        let mut tau = zeroed(rows * n);
+                        let mut tau = zeroed(rows * n).map_err(|e| format!("{e:?}"))?;
                         batch::rnea_with(model.batch(), q, qd, qdd, &mut tau, opts).map_err(|e| e.to_string())?;
                         drop(std::hint::black_box(tau));
                     } else {

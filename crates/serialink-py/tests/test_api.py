@@ -142,7 +142,7 @@ def test_mismatched_rows_are_value_errors(puma):
     with pytest.raises(ValueError, match="same number of states"):
         puma.rnea(np.zeros((3, 6)), np.zeros((4, 6)), np.zeros((3, 6)))
     with pytest.raises(ValueError, match="same number of states"):
-        puma.rnea(np.zeros(6), np.zeros((1, 6)), np.zeros(6))
+        puma.rnea(np.zeros(6), np.zeros((2, 6)), np.zeros((3, 6)))
 
 
 @pytest.mark.parametrize(

@@ -17,6 +17,6 @@ them k threads of their own (``None``: back to the default), ``num_threads()`` s
 they use now.
 """
 
-from ._serialink import ModelError, Robot, __version__, builtin_names, num_threads, set_num_threads
+from ._serialink import IkResult, ModelError, Robot, __version__, builtin_names, num_threads, set_num_threads
 
-__all__ = ["ModelError", "Robot", "__version__", "builtin_names", "num_threads", "set_num_threads"]
+__all__ = ["IkResult", "ModelError", "Robot", "__version__", "builtin_names", "num_threads", "set_num_threads"]

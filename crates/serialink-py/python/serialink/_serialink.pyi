@@ -1,7 +1,7 @@
 """Type stubs of the extension module (see the docstrings of the compiled module)."""
 
 from os import PathLike
-from typing import Literal, Optional, Sequence, Tuple, TypedDict, Union, overload
+from typing import Dict, Iterator, Literal, Optional, Sequence, Tuple, TypedDict, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -24,6 +24,27 @@ def set_num_threads(n: Optional[int]) -> None:
 
 def num_threads() -> int:
     """The number of threads a batch call runs on now."""
+
+def _pool_entries() -> int:
+    """The number of calls handed to a thread pool in this process so far (tests)."""
+
+class IkResult:
+    """What Robot.ik returns; unpacks as (q, converged, error)."""
+
+    @property
+    def q(self) -> F64: ...
+    @property
+    def converged(self) -> Union[bool, npt.NDArray[np.bool_]]: ...
+    @property
+    def error(self) -> Union[float, F64]: ...
+    @property
+    def preset(self) -> str: ...
+    @property
+    def tolerance(self) -> Dict[str, float]:
+        """{"error_norm": t} or {"position": m, "orientation": rad}: the rule converged reports."""
+    def __len__(self) -> int: ...
+    def __getitem__(self, index: int) -> Union[F64, bool, float, npt.NDArray[np.bool_]]: ...
+    def __iter__(self) -> Iterator[Union[F64, bool, float, npt.NDArray[np.bool_]]]: ...
 
 def _time_batch_rnea(
     robot: Robot,
@@ -100,6 +121,8 @@ class Robot:
     def to_urdf(self) -> str:
         """The robot as URDF text."""
     def __reduce__(self) -> Tuple[object, Tuple[str]]: ...
+    def __eq__(self, other: object) -> bool: ...
+    def __hash__(self) -> int: ...
     @property
     def name(self) -> str:
         """The robot's name."""
@@ -150,8 +173,8 @@ class Robot:
         q0: Optional[ArrayLike] = None,
         *,
         preset: Literal["precise", "fast", "seed"] = "precise",
-    ) -> Tuple[F64, Union[bool, npt.NDArray[np.bool_]], Union[float, F64]]:
-        """Inverse kinematics of poses (4, 4) or (N, 4, 4): (q, converged, error)."""
+    ) -> IkResult:
+        """Inverse kinematics of poses (4, 4) or (N, 4, 4): an IkResult, (q, converged, error)."""
     def simulate(
         self,
         q0: ArrayLike,
