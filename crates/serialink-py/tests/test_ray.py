@@ -132,3 +132,12 @@ def test_a_task_runs_on_the_cpus_it_reserved(panda_states):
     for bad in (0, 1.5, True):
         with pytest.raises(ValueError, match="num_cpus"):
             slr.map_batches(robot, states, compute=["tau"], num_cpus=bad)
+
+
+def test_the_default_chunk_is_large_enough_to_pay_for_a_task():
+    import inspect
+
+    assert inspect.signature(slr.map_batches).parameters["chunk"].default == slr.DEFAULT_CHUNK == 65536
+    robot = sl.Robot.load("puma560")
+    with pytest.raises(ValueError, match="chunk"):
+        slr.map_batches(robot, {"q": np.zeros((3, 6))}, compute=["g"], chunk=True)

@@ -24,7 +24,7 @@ from __future__ import annotations
 import os
 import pathlib
 import re
-from typing import Dict, Iterable, List, Mapping, Optional, Sequence, Union
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Union, cast
 
 import numpy as np
 
@@ -34,6 +34,13 @@ except ImportError as e:  # pragma: no cover - exercised only without ray
     raise ImportError("serialink.ray needs Ray: pip install ray (or pip install 'serialink[ray]')") from e
 
 from ._serialink import Robot, num_threads, set_num_threads
+
+#: Rows per task unless ``map_batches`` is told otherwise: a task costs Ray tens of
+#: milliseconds, which tasks of 4096 rows spent over and over (1.0e6 Panda states of ``tau``
+#: and ``M`` on a local cluster of two CPUs took about 2.5x as long as in tasks of 16,384 rows or
+#: more, which all took the same time); fewer rows per task spread a small batch over more
+#: CPUs.
+DEFAULT_CHUNK = 65536
 
 #: Input keys (N, n) arrays may have.
 INPUTS = ("q", "qd", "qdd", "tau_in")
@@ -67,13 +74,16 @@ _ROW = re.compile(r"row (\d+)")
 
 def _evaluate(robot: Robot, states: Mapping[str, np.ndarray], compute: Sequence[str]) -> Dict[str, np.ndarray]:
     """The quantities ``compute`` of ``states`` (a dict of (N, n) arrays) in this process."""
-    out = {}
+    out: Dict[str, np.ndarray] = {}
     if any(name in _INVERSE_DERIVATIVES for name in compute):
-        d = robot.derivatives(states["q"], states["qd"], states["qdd"])
-        out.update((name, d[name]) for name in _INVERSE_DERIVATIVES if name in compute)
+        inv = cast(Mapping[str, np.ndarray], robot.derivatives(states["q"], states["qd"], states["qdd"]))
+        out.update((name, inv[name]) for name in _INVERSE_DERIVATIVES if name in compute)
     if any(name in _FORWARD_DERIVATIVES for name in compute):
-        d = robot.forward_dynamics_derivatives(states["q"], states["qd"], states["tau_in"])
-        out.update((name, d[name]) for name in _FORWARD_DERIVATIVES if name in compute)
+        fwd = cast(
+            Mapping[str, np.ndarray],
+            robot.forward_dynamics_derivatives(states["q"], states["qd"], states["tau_in"]),
+        )
+        out.update((name, fwd[name]) for name in _FORWARD_DERIVATIVES if name in compute)
     for name in compute:
         if name == "tau":
             out[name] = robot.rnea(states["q"], states["qd"], states["qdd"])
@@ -112,13 +122,15 @@ def _robot(text: str) -> Robot:
     return r
 
 
-def _to_table(columns: Mapping[str, np.ndarray]):
+def _to_table(columns: Mapping[str, np.ndarray]) -> Any:
     """A pyarrow table with one fixed-size-list column per (N, …) array, shapes in the metadata."""
     import json
 
     import pyarrow as pa
 
-    arrays, names, shapes = [], [], {}
+    arrays: List[Any] = []
+    names: List[str] = []
+    shapes: Dict[str, List[int]] = {}
     for name, a in columns.items():
         a = np.ascontiguousarray(a, dtype=np.float64)
         width = int(np.prod(a.shape[1:], dtype=np.int64))
@@ -130,7 +142,7 @@ def _to_table(columns: Mapping[str, np.ndarray]):
     return pa.Table.from_arrays(arrays, schema=schema)
 
 
-def _from_table(table) -> Dict[str, np.ndarray]:
+def _from_table(table: Any) -> Dict[str, np.ndarray]:
     """The arrays of a table written by ``_to_table`` (or any table of fixed-size-list columns)."""
     import json
 
@@ -138,7 +150,7 @@ def _from_table(table) -> Dict[str, np.ndarray]:
 
     meta = table.schema.metadata or {}
     shapes = json.loads(meta.get(_SHAPE_KEY, b"{}"))
-    out = {}
+    out: Dict[str, np.ndarray] = {}
     for name in table.column_names:
         col = table.column(name).combine_chunks()
         if not pa.types.is_fixed_size_list(col.type):
@@ -183,7 +195,15 @@ def _threads_of_a_task() -> int:
 
 
 @ray.remote
-def _run_chunk(text, refs, start, stop, compute, keep, out_file):
+def _run_chunk(
+    text: str,
+    refs: Mapping[str, Any],
+    start: int,
+    stop: int,
+    compute: Sequence[str],
+    keep: Sequence[str],
+    out_file: Optional[str],
+) -> Union[Dict[str, np.ndarray], int]:
     _use_assigned_cpus()
     robot = _robot(text)
     # refs nested in a dict are not resolved by Ray: get them here (zero-copy, read-only)
@@ -203,7 +223,14 @@ def _run_chunk(text, refs, start, stop, compute, keep, out_file):
 
 
 @ray.remote
-def _run_file(text, in_file, offset, compute, keep, out_file):
+def _run_file(
+    text: str,
+    in_file: str,
+    offset: int,
+    compute: Sequence[str],
+    keep: Sequence[str],
+    out_file: Optional[str],
+) -> Union[Dict[str, np.ndarray], int]:
     import pyarrow.parquet as pq
 
     _use_assigned_cpus()
@@ -223,20 +250,20 @@ def _run_file(text, in_file, offset, compute, keep, out_file):
 
 
 def _check_compute(compute: Iterable[str], available: Iterable[str]) -> List[str]:
-    compute = list(compute)
-    if not compute:
+    names = list(compute)
+    if not names:
         raise ValueError("compute names no quantity")
     have = set(available)
-    for name in compute:
+    for name in names:
         if name not in QUANTITIES:
             raise ValueError(f"compute: unknown quantity `{name}` (known: {', '.join(QUANTITIES)})")
         missing = [k for k in QUANTITIES[name][0] if k not in have]
         if missing:
             raise ValueError(f"compute: `{name}` needs the input(s) {', '.join(missing)}")
-    return compute
+    return names
 
 
-def _gather(refs):
+def _gather(refs: List[Any]) -> List[Any]:
     """ray.get with the task's own ValueError (its message names the row) re-raised here."""
     try:
         return ray.get(refs)
@@ -251,7 +278,7 @@ def map_batches(
     robot: Robot,
     states: Union[Mapping[str, np.ndarray], str, os.PathLike],
     compute: Sequence[str] = ("tau",),
-    chunk: int = 4096,
+    chunk: int = DEFAULT_CHUNK,
     address: Optional[str] = None,
     output: Union[str, os.PathLike, None] = None,
     num_cpus: int = 1,
@@ -263,7 +290,7 @@ def map_batches(
     float64, as ``map_batches`` writes them; one task per file). ``compute``: names of
     ``QUANTITIES`` (``tau``, ``tau_rigid``, ``M``, ``M_diag``, ``g``, ``bias``, ``qdd_fd``,
     ``T``, ``J``, and the full model's derivatives ``dtau_dq``, ``dtau_dqd`` (from q, qd, qdd),
-    ``dqdd_dq``, ``dqdd_dqd``, ``dqdd_dtau`` (from q, qd, tau_in), each (N, n, n)). ``chunk``: rows per task. ``address``: the cluster to join when Ray is not
+    ``dqdd_dq``, ``dqdd_dqd``, ``dqdd_dtau`` (from q, qd, tau_in), each (N, n, n)). ``chunk``: rows per task (default 65,536). ``address``: the cluster to join when Ray is not
     initialised yet (``None``: a local one, or ``RAY_ADDRESS``). ``num_cpus``: the CPUs each
     task reserves and the threads its batch calls run on (default 1: Ray runs one task per
     CPU, each on one thread, so a node is never oversubscribed).
@@ -274,7 +301,7 @@ def map_batches(
     """
     if not isinstance(robot, Robot):
         raise TypeError("robot: expected a serialink.Robot")
-    if not (isinstance(chunk, int) and chunk >= 1):
+    if not (isinstance(chunk, int) and not isinstance(chunk, bool) and chunk >= 1):
         raise ValueError(f"chunk: expected an integer ≥ 1, got {chunk!r}")
     if not (isinstance(num_cpus, int) and not isinstance(num_cpus, bool) and num_cpus >= 1):
         raise ValueError(f"num_cpus: expected an integer ≥ 1, got {num_cpus!r}")
