@@ -167,6 +167,31 @@ impl IkResult {
         Ok(d)
     }
 
+    /// Pickling (a worker's results cross processes): rebuilt from the arrays and the preset.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        let rebuild = py.get_type::<IkResult>().getattr("_rebuild")?;
+        let [q, converged, error] = self.items(py);
+        let args = PyTuple::new(py, [q, converged, error, self.preset.clone().into_pyobject(py)?.into_any()])?;
+        PyTuple::new(py, [rebuild, args.into_any()])
+    }
+
+    /// The inverse of ``__reduce__``.
+    #[staticmethod]
+    fn _rebuild(
+        q: Bound<'_, PyAny>,
+        converged: Bound<'_, PyAny>,
+        error: Bound<'_, PyAny>,
+        preset: &str,
+    ) -> PyResult<Self> {
+        Ok(Self {
+            q: q.unbind(),
+            converged: converged.unbind(),
+            error: error.unbind(),
+            tolerance: preset_options(preset)?.tolerance,
+            preset: preset.to_string(),
+        })
+    }
+
     fn __len__(&self) -> usize {
         3
     }

@@ -324,6 +324,11 @@ def test_ik_reports_the_tolerance_it_converged_to_and_defaults_to_precise(panda)
     assert qs.shape == (3, 7) and ok.shape == (3,) and err.shape == (3,)
     assert len(seed) == 3 and seed[0] is seed.q and seed[-1] is seed.error
     assert "tolerance" in sl.Robot.ik.__doc__ and "0.5" in sl.Robot.ik.__doc__
+    # it crosses processes as a tuple did
+    back = pickle.loads(pickle.dumps(seed))
+    assert back.preset == "seed" and back.tolerance == seed.tolerance
+    for a, b in zip(back, seed):
+        np.testing.assert_array_equal(a, b)
 
 
 # --- shapes, arguments, equality, messages (items 20, 29) -----------------------------------
