@@ -12,9 +12,10 @@ import os
 import shutil
 import subprocess
 import sys
+from typing import List, Optional
 
 
-def find_cli():
+def find_cli() -> Optional[str]:
     """The path of the serialink command-line tool, or None."""
     named = os.environ.get("SERIALINK_CLI")
     if named:
@@ -22,7 +23,7 @@ def find_cli():
     return shutil.which("serialink")
 
 
-def main(argv=None):
+def main(argv: Optional[List[str]] = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     cli = find_cli()
     if cli is None:

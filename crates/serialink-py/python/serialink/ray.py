@@ -162,7 +162,7 @@ def _from_table(table: Any) -> Dict[str, np.ndarray]:
     return out
 
 
-def read_parquet(path: Union[str, os.PathLike]) -> Dict[str, np.ndarray]:
+def read_parquet(path: Union[str, "os.PathLike[str]"]) -> Dict[str, np.ndarray]:
     """A Parquet dataset (a folder of files or one file) written by ``map_batches`` as a dict of
     arrays of their original shapes, rows in order."""
     import pyarrow as pa
@@ -276,11 +276,11 @@ def _gather(refs: List[Any]) -> List[Any]:
 
 def map_batches(
     robot: Robot,
-    states: Union[Mapping[str, np.ndarray], str, os.PathLike],
+    states: Union[Mapping[str, np.ndarray], str, "os.PathLike[str]"],
     compute: Sequence[str] = ("tau",),
     chunk: int = DEFAULT_CHUNK,
     address: Optional[str] = None,
-    output: Union[str, os.PathLike, None] = None,
+    output: Union[str, "os.PathLike[str]", None] = None,
     num_cpus: int = 1,
 ) -> Union[Dict[str, np.ndarray], pathlib.Path]:
     """Computes ``compute`` for every state on a Ray cluster.
