@@ -292,8 +292,8 @@ SIGINT = """
     import serialink as sl
 
     r = sl.Robot.load("pendulum1")
-    threading.Timer(0.2, os.kill, (os.getpid(), signal.SIGINT)).start()
     try:
+        threading.Timer(0.2, os.kill, (os.getpid(), signal.SIGINT)).start()
         # 10⁹ steps: hours, were Ctrl-C not looked for while it runs
         r.simulate(np.array([0.5]), duration=1e5, dt=1e-4, record_every=10**6)
     except KeyboardInterrupt:
