@@ -20,7 +20,8 @@ def builtin_names() -> list[str]:
 
 def set_num_threads(n: Optional[int]) -> None:
     """Sets the number of threads batch calls run on: 1 <= n <= 4096, or None for one per core (or
-    RAYON_NUM_THREADS). Calls already running finish on the threads they started with."""
+    RAYON_NUM_THREADS). Calls already running finish on the threads they started with; a forked
+    child starts a pool of the same size. TypeError for a bool or a non-integer."""
 
 def num_threads() -> int:
     """The number of threads a batch call runs on now."""
