@@ -13,6 +13,7 @@ use fdyn_sim::Trajectory;
 use ik_solver::{Target, TaskError, Tolerance, task_error, wrap_angle};
 use kinematics::{KinematicsWorkspace, forward_kinematics};
 use linalg::{DAffine3, DVec3};
+use plotters::style::RGBColor;
 
 use crate::error::CliError;
 use crate::outfile::write_atomic;
@@ -247,6 +248,9 @@ fn thin(len: usize, max: usize) -> Vec<usize> {
     v
 }
 
+/// The colour of the total energy's curve: black, which no other energy curve uses.
+const TOTAL_ENERGY_COLOR: RGBColor = RGBColor(0, 0, 0);
+
 /// Joint angles and energies over time: panels `[joints, energy]`.
 pub fn trajectory_panels(traj: &Trajectory, name: &str) -> Vec<Panel> {
     let n = traj.dof();
@@ -260,12 +264,16 @@ pub fn trajectory_panels(traj: &Trajectory, name: &str) -> Vec<Panel> {
         Series::new("potential", curve(&|k| traj.potential(k)), color(1)),
         Series::new("dissipated by friction", curve(&|k| traj.dissipated(k)), color(3)),
         Series::new("kinetic + potential", curve(&|k| traj.total_energy(k)), color(2)),
+        // last, so drawn over the others, and black and wider than them: it runs along the
+        // kinetic curve wherever the arm is at rest with the total at 0 J (a pendulum that
+        // starts at rest from the horizontal)
         Series::new(
             "total: kinetic + potential + dissipated − work",
             curve(&|k| traj.total_energy(k) + traj.dissipated(k) - traj.actuator_work(k)),
-            color(7),
+            TOTAL_ENERGY_COLOR,
         )
-        .dashed(),
+        .dashed()
+        .with_width(3.0),
     ];
     vec![
         Panel::new(format!("{name}: joint coordinates"), "t (s)", "q (rad or m)", joints),
@@ -362,6 +370,40 @@ mod tests {
             error_text(&e, &Tolerance::Separate { position: 1e-9, orientation: 1e-9 }),
             "position error = 2.00e-10 m < 1e-9 m, orientation error = 1.50e-9 rad ≥ 1e-9 rad"
         );
+    }
+
+    #[test]
+    fn the_total_energy_is_drawn_over_the_kinetic_curve_in_a_style_of_its_own() {
+        // pendulum1 from the horizontal at rest: the total stays at 0 J, where the kinetic
+        // curve starts (and ends, at rest)
+        let robot = Robot::builtin("pendulum1").unwrap();
+        let options = fdyn_sim::SimOptions { duration: 1.0, dt: 0.01, ..fdyn_sim::SimOptions::default() };
+        let traj = fdyn_sim::Simulator::new(&robot, options)
+            .unwrap()
+            .simulate(&[0.0], &[0.0], &mut fdyn_sim::ZeroTorque)
+            .unwrap();
+        let energy = trajectory_panels(&traj, "pendulum1").remove(1);
+        let (total, others) = energy.series.split_last().unwrap();
+        assert!(total.label.starts_with("total"), "{}", total.label);
+        assert!(total.dash.is_some(), "dashed");
+        for s in others {
+            assert_ne!(s.color, total.color, "{} has the total's colour", s.label);
+            assert!(total.width > s.width, "the total is no wider than {}", s.label);
+        }
+        assert!(total.points.iter().all(|p| p.1.abs() < 1e-6), "the total stays at 0 J");
+        // in the SVG the total's first stroke comes after the first stroke of every other curve
+        let svg = String::from_utf8(
+            crate::plot::chart("e", std::slice::from_ref(&energy), 900, 400, crate::plot::Format::Svg).unwrap(),
+        )
+        .unwrap();
+        let first = |c: RGBColor, w: f64| {
+            let style = format!(r##"stroke="#{:02X}{:02X}{:02X}" stroke-width="{w}""##, c.0, c.1, c.2);
+            svg.find(&style).unwrap_or_else(|| panic!("no `{style}` in the SVG"))
+        };
+        let at = first(total.color, total.width);
+        for s in others {
+            assert!(first(s.color, s.width) < at, "{} is drawn over the total", s.label);
+        }
     }
 
     #[test]

@@ -1,7 +1,8 @@
 //! Legends of the figures, drawn by serialink rather than by plotters' series labels, so that
 //! every sample is drawn exactly like its curve (same width, dash pattern and marker) and the
 //! box goes where no data is: a free corner of the plotting area if there is one, else outside,
-//! to the right of it. Where it goes is a pure function of the data ([`place`]).
+//! to the right of it. Where it goes is a pure function of the data ([`free_corners`], and
+//! [`shared`] for the panels of one figure).
 
 use plotters::coord::Shift;
 use plotters::element::{DashedPathElement, Drawable, PointCollection};
@@ -271,21 +272,38 @@ pub enum Spot {
     Outside,
 }
 
-/// Where a legend of `size` goes: the first corner (upper right, upper left, lower right,
-/// lower left) where the box, `inset` away from the frame and grown by `clearance`, touches
-/// none of the `paths`; else outside.
+/// The corners in the order a legend takes them.
+const CORNERS: [Corner; 4] = [Corner::UpperRight, Corner::UpperLeft, Corner::LowerRight, Corner::LowerLeft];
+
+/// Where the legends of the panels of one figure go, given the [`free_corners`] of each
+/// panel's legend: all in the first corner that is free in every panel, else all outside.
+/// Every panel then shows its legend in the same place.
+#[must_use]
+pub fn shared(free: &[Vec<Corner>]) -> Spot {
+    CORNERS.into_iter().find(|c| free.iter().all(|f| f.contains(c))).map_or(Spot::Outside, Spot::Inside)
+}
+
+/// The corners, in the order upper right, upper left, lower right, lower left, where a legend
+/// of `size`, `inset` away from the frame and grown by `clearance`, touches none of the
+/// `paths`.
 ///
 /// Everything is in normalised plot coordinates: 0…1 across the plotting area from the left,
 /// 0…1 up from the bottom (so sizes are fractions of the plot's width and height). `paths` are
 /// the polylines of the data, a single point being a path of one point; parts outside 0…1 are
 /// off the plot and count only where they cross it.
 #[must_use]
-pub fn place(size: (f64, f64), inset: (f64, f64), clearance: (f64, f64), paths: &[Vec<(f64, f64)>]) -> Spot {
+pub fn free_corners(
+    size: (f64, f64),
+    inset: (f64, f64),
+    clearance: (f64, f64),
+    paths: &[Vec<(f64, f64)>],
+) -> Vec<Corner> {
     let (w, h) = size;
     if w + 2.0 * inset.0 > 1.0 || h + 2.0 * inset.1 > 1.0 {
-        return Spot::Outside;
+        return Vec::new();
     }
-    for corner in [Corner::UpperRight, Corner::UpperLeft, Corner::LowerRight, Corner::LowerLeft] {
+    let mut free = Vec::new();
+    for corner in CORNERS {
         let x0 = match corner {
             Corner::UpperRight | Corner::LowerRight => 1.0 - inset.0 - w,
             Corner::UpperLeft | Corner::LowerLeft => inset.0,
@@ -297,10 +315,10 @@ pub fn place(size: (f64, f64), inset: (f64, f64), clearance: (f64, f64), paths: 
         let rect =
             Rect { x0: x0 - clearance.0, y0: y0 - clearance.1, x1: x0 + w + clearance.0, y1: y0 + h + clearance.1 };
         if !paths.iter().any(|p| rect.meets_path(p)) {
-            return Spot::Inside(corner);
+            free.push(corner);
         }
     }
-    Spot::Outside
+    free
 }
 
 /// An axis-aligned rectangle in normalised plot coordinates.
@@ -361,6 +379,11 @@ mod tests {
     const INSET: (f64, f64) = (0.02, 0.02);
     const CLEAR: (f64, f64) = (0.01, 0.01);
 
+    /// Where one legend goes: its first free corner, else outside.
+    fn place(size: (f64, f64), inset: (f64, f64), clearance: (f64, f64), paths: &[Vec<(f64, f64)>]) -> Spot {
+        shared(&[free_corners(size, inset, clearance, paths)])
+    }
+
     fn curve(f: impl Fn(f64) -> f64) -> Vec<(f64, f64)> {
         (0..=200).map(|i| f64::from(i) / 200.0).map(|x| (x, f(x))).collect()
     }
@@ -419,6 +442,20 @@ mod tests {
     #[test]
     fn a_legend_larger_than_the_plot_goes_outside() {
         assert_eq!(place((0.99, 0.2), INSET, CLEAR, &[]), Spot::Outside);
+    }
+
+    #[test]
+    fn the_panels_of_a_figure_share_the_first_corner_free_in_all() {
+        use Corner::{LowerLeft, LowerRight, UpperLeft, UpperRight};
+        assert_eq!(shared(&[vec![UpperRight, LowerLeft], vec![UpperLeft, LowerLeft]]), Spot::Inside(LowerLeft));
+        assert_eq!(shared(&[vec![UpperRight, UpperLeft], vec![UpperLeft]]), Spot::Inside(UpperLeft));
+        // one panel without a free corner puts every legend outside, not only its own
+        assert_eq!(shared(&[vec![UpperRight], vec![]]), Spot::Outside);
+        assert_eq!(shared(&[vec![LowerRight]]), Spot::Inside(LowerRight));
+        assert_eq!(shared(&[]), Spot::Inside(UpperRight));
+        // the corners come in the order the legends take them
+        let p = curve(|x| x);
+        assert_eq!(free_corners(SIZE, INSET, CLEAR, &[p]), vec![UpperLeft, LowerRight]);
     }
 
     #[test]

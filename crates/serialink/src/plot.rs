@@ -18,7 +18,7 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use crate::legend::{self, Entry, Marker, Spot, Stroke};
+use crate::legend::{self, Corner, Entry, Marker, Spot, Stroke};
 use crate::raster;
 
 /// A drawing error (plotters' own message).
@@ -392,16 +392,22 @@ fn plot_size<DB: DrawingBackend>(
     Ok(chart.plotting_area().dim_in_pixel())
 }
 
-/// Where a legend of `legend` device pixels goes in a plotting area of `plot` device pixels.
-fn spot_for(legend: (u32, u32), plot: (u32, u32), paths: &[Vec<(f64, f64)>], k: Scale) -> Spot {
+/// The corners where a legend of `legend` device pixels fits without touching `paths` in a
+/// plotting area of `plot` device pixels ([`legend::free_corners`]).
+fn free_corners_for(legend: (u32, u32), plot: (u32, u32), paths: &[Vec<(f64, f64)>], k: Scale) -> Vec<Corner> {
     let (pw, ph) = (f64::from(plot.0.max(1)), f64::from(plot.1.max(1)));
     let frac = |v: f64, of: f64| v / of;
-    legend::place(
+    legend::free_corners(
         (frac(f64::from(legend.0), pw), frac(f64::from(legend.1), ph)),
         (frac(k.0 * legend::INSET, pw), frac(k.0 * legend::INSET, ph)),
         (frac(k.0 * legend::CLEARANCE, pw), frac(k.0 * legend::CLEARANCE, ph)),
         paths,
     )
+}
+
+/// Where a legend of `legend` device pixels goes in a plotting area of `plot` device pixels.
+fn spot_for(legend: (u32, u32), plot: (u32, u32), paths: &[Vec<(f64, f64)>], k: Scale) -> Spot {
+    legend::shared(&[free_corners_for(legend, plot, paths, k)])
 }
 
 /// Top-left corner (device pixels, absolute) of a legend of `size` at `spot` of the plotting
@@ -474,33 +480,28 @@ impl Drawing for Chart<'_> {
         let root = titled(root, self.title, 24.0, k, true)?;
         let areas = root.split_evenly((self.panels.len().max(1), 1));
         let mut layout = Vec::new();
+        let mut free = Vec::new();
         for (area, panel) in areas.iter().zip(self.panels) {
             let body = titled(area, &panel.title, 20.0, k, false)?;
             let entries = panel.entries();
             let size = legend::size(area, &entries, k)?;
-            let (x, y) = (panel.x_range(), panel.y_range());
-            let paths = panel.normalised(x, y);
-            let spot = if entries.is_empty() {
-                Spot::Inside(legend::Corner::UpperRight)
-            } else {
-                spot_for(size, plot_size(&body, CHART_FRAME, 0, k)?, &paths, k)
-            };
-            layout.push((entries, size, paths, spot));
+            if !entries.is_empty() {
+                let paths = panel.normalised(panel.x_range(), panel.y_range());
+                free.push(free_corners_for(size, plot_size(&body, CHART_FRAME, 0, k)?, &paths, k));
+            }
+            layout.push((entries, size));
         }
-        // a legend without a free corner goes to the right of its plot; then every panel keeps
-        // that room free, so that the panels' time axes stay aligned
-        let reserve = if layout.iter().any(|l| l.3 == Spot::Outside) {
+        // every panel's legend in the same place: the first corner free in all of them, else
+        // to the right of every plot, which then keeps that room free in every panel so that
+        // the panels' time axes stay aligned
+        let spot = legend::shared(&free);
+        let reserve = if spot == Spot::Outside {
             layout.iter().map(|l| l.1.0).max().unwrap_or(0) + k.u(2.0 * legend::INSET)
         } else {
             0
         };
-        for ((area, panel), (entries, size, paths, spot)) in areas.iter().zip(self.panels).zip(&layout) {
+        for ((area, panel), (entries, size)) in areas.iter().zip(self.panels).zip(&layout) {
             let body = titled(area, &panel.title, 20.0, k, true)?;
-            let spot = if reserve > 0 && !entries.is_empty() {
-                spot_for(*size, plot_size(&body, CHART_FRAME, reserve, k)?, paths, k)
-            } else {
-                *spot
-            };
             let plot = draw_panel(&body, panel, reserve, k)?;
             draw_legend_at(area, legend_origin(spot, &plot, *size, k), entries, k)?;
         }
@@ -677,6 +678,10 @@ impl ArmFigure {
         Stroke::solid(color(0).to_rgba(), 4.0)
     }
 
+    fn ee_axis_stroke() -> Stroke {
+        Stroke::solid(color(3).to_rgba(), 2.0)
+    }
+
     fn target_dir_stroke() -> Stroke {
         Stroke::dashed(color(2).to_rgba(), 2.0, 5.0, 3.0)
     }
@@ -702,9 +707,10 @@ impl ArmFigure {
             BLACK.to_rgba(),
             4.0,
         ));
+        // the red stub from the end effector is the direction of its x axis (planar targets)
         v.push(Entry {
-            label: "end effector".into(),
-            line: None,
+            label: if self.final_angle.is_some() { "end effector and its x axis" } else { "end effector" }.into(),
+            line: self.final_angle.map(|_| Self::ee_axis_stroke()),
             marker: Some((Marker::Circle, color(3).to_rgba(), EE_RADIUS)),
         });
         if let Some((_, _, phi)) = self.target {
@@ -865,7 +871,7 @@ impl Drawing for Arm<'_> {
         }
         if let (Some(phi), Some(&(ex, ey))) = (fig.final_angle, fig.posture.points.last()) {
             let tip = (ex + arrow * phi.cos(), ey + arrow * phi.sin());
-            draw_line(&mut chart, vec![(ex, ey), tip], &Stroke::solid(color(3).to_rgba(), 2.0), k)?;
+            draw_line(&mut chart, vec![(ex, ey), tip], &ArmFigure::ee_axis_stroke(), k)?;
         }
         if let Some(&e) = fig.posture.points.last() {
             chart
@@ -1265,6 +1271,60 @@ mod tests {
         let red = count(&rgb, color(3));
         // the dot in the plot and the legend's sample dot (both red; no arrow in this figure)
         assert!(red as f64 > 0.7 * std::f64::consts::PI * r * r, "{red} red pixels for a dot of radius {r:.1}");
+    }
+
+    #[test]
+    fn the_legend_names_the_end_effector_axis_where_it_is_drawn() {
+        let plain = reaching_arm();
+        let ee = |fig: &ArmFigure| fig.entries().into_iter().find(|e| e.label.starts_with("end effector")).unwrap();
+        assert_eq!((ee(&plain).label.as_str(), ee(&plain).line), ("end effector", None));
+        // a planar target: the red stub along the end effector's x axis is drawn, and named
+        let fig = ArmFigure { final_angle: Some(1.2), ..reaching_arm() };
+        let entry = ee(&fig);
+        assert_eq!(entry.label, "end effector and its x axis");
+        assert_eq!(entry.line, Some(ArmFigure::ee_axis_stroke()));
+        assert_eq!(entry.line.unwrap().color, color(3).to_rgba(), "the stub's red");
+        let svg = String::from_utf8(arm(&fig, 700, 500, Format::Svg).unwrap()).unwrap();
+        assert!(svg.contains("end effector and its x axis"), "{svg:.300}");
+    }
+
+    /// The x and y of every legend frame in an SVG chart (its outline: no fill, 0.4 opaque).
+    fn legend_frames(svg: &str) -> Vec<(i64, i64)> {
+        let attr = |tag: &str, name: &str| -> i64 {
+            let start = tag.find(&format!(" {name}=\"")).unwrap() + name.len() + 3;
+            tag[start..].split('"').next().unwrap().parse().unwrap()
+        };
+        svg.lines()
+            .filter(|l| l.starts_with("<rect") && l.contains(r#"opacity="0.4" fill="none""#))
+            .map(|l| (attr(l, "x"), attr(l, "y")))
+            .collect()
+    }
+
+    #[test]
+    fn the_panels_of_a_chart_put_their_legends_in_the_same_place() {
+        // pendulum3's figure: the upper panel's curves leave no corner free, the lower panel's
+        // leave the upper right one free; both legends go outside, at the same x
+        let curve = |f: &dyn Fn(f64) -> f64| (0..=100).map(|i| f64::from(i) / 10.0).map(|t| (t, f(t))).collect();
+        let full = Panel::new(
+            "everywhere",
+            "t (s)",
+            "q (rad)",
+            vec![Series::new("up", curve(&|t| t), color(0)), Series::new("down", curve(&|t| 10.0 - t), color(1))],
+        );
+        let low = Panel::new("low", "t (s)", "q (rad)", vec![Series::new("flat", curve(&|t| -t / 10.0), color(0))]);
+        for panels in [vec![full.clone(), low.clone()], vec![low.clone(), full.clone()]] {
+            let svg = String::from_utf8(chart("t", &panels, 900, 400, Format::Svg).unwrap()).unwrap();
+            let frames = legend_frames(&svg);
+            assert_eq!(frames.len(), 2, "{frames:?}");
+            assert_eq!(frames[0].0, frames[1].0, "legends at different places: {frames:?}");
+        }
+        // two panels with the same free corner keep their legends inside it, where a chart of
+        // one such panel has it
+        let svg = |panels: &[Panel]| String::from_utf8(chart("t", panels, 900, 400, Format::Svg).unwrap()).unwrap();
+        let alone = legend_frames(&svg(std::slice::from_ref(&low)));
+        let frames = legend_frames(&svg(&[low.clone(), low]));
+        assert_eq!(frames.len(), 2);
+        assert_eq!((frames[0].0, frames[1].0), (alone[0].0, alone[0].0), "{frames:?} against {alone:?}");
     }
 
     #[test]

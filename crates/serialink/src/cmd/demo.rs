@@ -157,8 +157,26 @@ enum Length {
 /// Runs the command: every experiment, everything written into `--out`.
 pub fn run(args: &DemoArgs) -> Result<(), CliError> {
     let length = if args.quick { Length::Quick } else { Length::Full };
+    refuse_linked_folder(&args.out)?;
     prepare_fresh_dir(&args.out, args.force || holds_earlier_demo(&args.out))?;
     run_all(&args.out, length, args.format)
+}
+
+/// Refuses an `--out` folder that is a symbolic link (to a folder, or dangling), with or
+/// without `--force`: the demo never writes through a link. The path is looked at without its
+/// trailing slashes and `.` components, which would make the system follow the link.
+///
+/// # Errors
+/// [`CliError::OutputPath`] naming the path as given.
+fn refuse_linked_folder(dir: &Path) -> Result<(), CliError> {
+    let named: PathBuf = dir.components().collect();
+    if std::fs::symlink_metadata(&named).is_ok_and(|m| m.file_type().is_symlink()) {
+        return Err(CliError::OutputPath {
+            path: dir.display().to_string(),
+            reason: "is a symbolic link; the demo never writes through a link: give the folder itself".into(),
+        });
+    }
+    Ok(())
 }
 
 /// The first line of every `report.md` the demo writes.
@@ -554,13 +572,14 @@ fn pendulums(demo: &mut Demo, length: Length) -> Result<(), CliError> {
         let _ = writeln!(
             demo.md,
             "{joints_md}\n\n*{name}: joint coordinates over time, falling from q₀ = 0 to rest \
-             hanging down (q₁ = −π/2, the other joints straight).{wrap} Data: [`{name}.csv`]({name}.csv) (the fdyn-sim trajectory columns \
+             hanging down (q₁ = −π/2{straight}).{wrap} Data: [`{name}.csv`]({name}.csv) (the fdyn-sim trajectory columns \
              t, q, q̇, q̈, τ, kinetic, potential, dissipated).*\n\n\
              {energy_md}\n\n*{name}: kinetic, potential and dissipated energy; \
              kinetic + potential falls by what friction dissipates, and their sum with the dissipated energy \
-             (dashed) stays at the initial value. Data: [`{name}.csv`]({name}.csv).*\n",
+             (black, dashed, drawn over the other curves) stays at the initial value. Data: [`{name}.csv`]({name}.csv).*\n",
             joints_md = demo.shows(&format!("{name} joint angles"), &format!("{name}_joints"), false),
             energy_md = demo.shows(&format!("{name} energy"), &format!("{name}_energy"), false),
+            straight = if run.robot.dof() > 1 { ", the other joints straight" } else { "" },
             wrap = if run.robot.dof() > 1 {
                 " The lower panel wraps the angles to (−π, π]: a joint that swung over the top several times ends a multiple of 2π from where it rests."
             } else {

@@ -77,3 +77,38 @@ fn unknown_figure_format_is_a_usage_error() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("png") && err.contains("svg") && err.contains("both"), "{err}");
 }
+
+#[test]
+fn demo_captions_and_legends_say_what_the_figures_show() {
+    let out = tmp("demo_captions");
+    let _ = std::fs::remove_dir_all(&out);
+    ok(&["demo", "--quick", "--format", "svg", "--out", s(&out)]);
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    // the joint-angle captions: "the other joints" only where there are other joints
+    let caption = |name: &str| {
+        let start = report.find(&format!("*{name}: joint coordinates")).unwrap();
+        report[start..].lines().next().unwrap().to_string()
+    };
+    assert!(!caption("pendulum1").contains("other joints"), "{}", caption("pendulum1"));
+    assert!(caption("pendulum3").contains("the other joints straight"), "{}", caption("pendulum3"));
+    // the red stub at the end effector is in the legend of every planar IK figure
+    for stem in ["ik_R", "ik_C", "ik_S", "ik_half_heart", "ik_E_secondary_off", "ik_F_secondary_on"] {
+        let svg = std::fs::read_to_string(out.join(format!("{stem}.svg"))).unwrap();
+        assert!(svg.contains("end effector and its x axis"), "{stem}.svg");
+    }
+    // the energy figures draw the total black, 3 px wide, and say so
+    for name in ["pendulum1", "pendulum3"] {
+        let svg = std::fs::read_to_string(out.join(format!("{name}_energy.svg"))).unwrap();
+        assert!(svg.contains(r##"stroke="#000000" stroke-width="3""##), "{name}_energy.svg");
+    }
+    assert!(report.contains("(black, dashed, drawn over the other curves)"));
+    // the two panels of pendulum3's joint figure put their legends in the same place
+    let svg = std::fs::read_to_string(out.join("pendulum3_joints.svg")).unwrap();
+    let xs: Vec<&str> = svg
+        .lines()
+        .filter(|l| l.starts_with("<rect") && l.contains(r#"opacity="0.4" fill="none""#))
+        .map(|l| l.split(" x=\"").nth(1).unwrap().split('"').next().unwrap())
+        .collect();
+    assert_eq!(xs.len(), 2, "{xs:?}");
+    assert_eq!(xs[0], xs[1], "the legends of pendulum3_joints.svg");
+}

@@ -7,6 +7,7 @@
 mod batch;
 mod batch_input;
 mod crashes;
+mod demo_paths;
 mod derivatives;
 mod docs;
 mod exit_codes;
