@@ -52,7 +52,6 @@ mod principal;
 mod reference;
 mod robot;
 mod spec;
-mod toml_text;
 pub mod urdf;
 mod validate;
 
