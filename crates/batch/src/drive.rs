@@ -184,6 +184,7 @@ pub(crate) fn drive<W, A, B, I, F>(
 where
     A: Output,
     B: Output,
+    W: Send,
     I: Fn() -> W + Sync + Send,
     F: Fn(&mut W, Range<usize>, &mut [A], &mut [B]) -> Result<(), BatchError> + Sync + Send,
 {
@@ -264,6 +265,14 @@ impl<X: Items, Y: Items> Items for (X, Y) {
 /// at least `least`), each with a workspace of its own from `init`; `f(workspace, first item,
 /// block)`. Returns the error of the lowest row.
 ///
+/// The calling thread takes all `threads` workspaces from `init` before it spawns a job, one
+/// for itself and one for each job: which threads pull blocks, and how many at once, depends
+/// on the scheduler, so a workspace built inside a job would be built on whichever thread the
+/// kept ones happened to be busy on. Taken up front, a repeated call builds none on any thread
+/// once the first has built them, and allocates on the calling thread only the list of the
+/// workspaces and the `threads - 1` jobs rayon boxes, whatever the load (the allocation test
+/// counts on it).
+///
 /// Rayon alone hands such a call to the pool and puts the caller to sleep until it is done:
 /// calls of FK on panda 300 µs apart on two threads, the pool's threads asleep, took 65–75 µs
 /// for 256 states (7–11 now, on the caller alone), 95–109 for 1024 (42–48) and 196–214 for
@@ -281,6 +290,7 @@ pub(crate) fn beside_the_caller<W, P, I, F>(
     f: &F,
 ) -> Result<(), BatchError>
 where
+    W: Send,
     P: Items,
     I: Fn() -> W + Sync + Send,
     F: Fn(&mut W, usize, P) -> Result<(), BatchError> + Sync + Send,
@@ -300,10 +310,9 @@ where
         Some((first, parts.take(take)))
     };
     // a puller's blocks come in row order, so its first error is its lowest
-    let pull = || {
-        let mut w = None;
+    let pull = |mut w: W| {
         while let Some((first, block)) = grab() {
-            f(w.get_or_insert_with(init), first, block)?;
+            f(&mut w, first, block)?;
         }
         Ok(())
     };
@@ -316,11 +325,19 @@ where
             }
         }
     };
+    // every puller's workspace, taken before the first job starts (one that finished at once
+    // would give its workspace back to be taken again for the next)
+    let mut ws: Vec<W> = Vec::with_capacity(threads);
+    ws.extend((0..threads).map(|_| init()));
+    let (pull, keep) = (&pull, &keep);
     rayon::in_place_scope(|scope| {
-        for _ in 1..threads {
-            scope.spawn(|_| keep(pull()));
+        let mine = ws.pop();
+        for w in ws.drain(..) {
+            scope.spawn(move |_| keep(pull(w)));
         }
-        keep(pull());
+        if let Some(w) = mine {
+            keep(pull(w));
+        }
     });
     lowest.into_inner().unwrap_or_else(PoisonError::into_inner).map_or(Ok(()), Err)
 }
@@ -357,6 +374,7 @@ pub(crate) fn drive1<W, A, I, F>(
 ) -> Result<(), BatchError>
 where
     A: Output,
+    W: Send,
     I: Fn() -> W + Sync + Send,
     F: Fn(&mut W, Range<usize>, &mut [A]) -> Result<(), BatchError> + Sync + Send,
 {

@@ -25,10 +25,17 @@ const KEPT: usize = 8;
 /// A workspace's kind: its type, and which options it was built for (`variant`).
 type Key = (TypeId, u32);
 
-/// The workspaces of one shelf, on a cache line of its own.
-#[derive(Default)]
+/// The workspaces of one shelf, on a cache line of its own. Its list holds room for
+/// [`KEPT`] from the start, so that giving a workspace back never allocates (which thread's
+/// shelf a workspace goes back to is the scheduler's choice).
 #[repr(align(128))]
 struct Shelf(Mutex<Vec<(Key, Box<dyn Any + Send>)>>);
+
+impl Default for Shelf {
+    fn default() -> Self {
+        Self(Mutex::new(Vec::with_capacity(KEPT)))
+    }
+}
 
 impl Shelf {
     /// The kept workspace of kind `key` last given back to this shelf, if any (the others
@@ -160,8 +167,12 @@ mod tests {
     fn no_more_than_kept_are_kept() {
         // outside a rayon pool every lease goes back to shelf 0
         let home = Workspaces::default();
+        // room for all of them from the start: a lease given back never grows a shelf's list
+        let room = |home: &Workspaces| home.shelves.iter().map(|s| s.0.lock().unwrap().capacity()).min();
+        assert_eq!(room(&home), Some(KEPT));
         let leases: Vec<_> = (0..KEPT + 5).map(|_| home.lease(0, || 0_u32)).collect();
         drop(leases);
+        assert_eq!(room(&home), Some(KEPT));
         assert_eq!(home.len(), KEPT);
         assert_eq!(home.shelves[0].len(), KEPT);
         // a kind given back to the full shelf stays, in place of the oldest

@@ -30,12 +30,17 @@ fn allocations_do_not_grow_with_the_number_of_configurations() {
             let ((), a) = pool.install(|| test_kit::count_allocations(&mut *call));
             assert_eq!(a.this_thread, 0, "{name} {lanes:?}: allocations on the second call");
             // from this thread, outside any pool: the calling thread works beside the global
-            // pool's threads, and rayon boxes the job it spawns for each of them
+            // pool's threads: it allocates the list of the pullers' workspaces, and rayon
+            // boxes the job it spawns for each other thread. The caller takes every puller's
+            // workspace before it spawns, so the second call builds none on this thread
+            // however the scheduler shares the blocks (when each job took its own, a job
+            // that ran late or at once left the first call with one workspace, and under load
+            // the second built another here)
             let ((), a) = test_kit::count_allocations(&mut *call);
             let ((), a2) = test_kit::count_allocations(call);
             let helpers = rayon::current_num_threads() - 1;
             assert!(a.this_thread < 200, "{name} {lanes:?}: {} allocations outside the pool", a.this_thread);
-            assert!(a2.this_thread <= helpers, "{name} {lanes:?}: {} allocations outside the pool", a2.this_thread);
+            assert!(a2.this_thread <= 1 + helpers, "{name} {lanes:?}: {} allocations outside the pool", a2.this_thread);
         };
         check("rnea", &mut || batch::rnea(&m, &q, &qd, &qd, &mut out[..rows * n]).unwrap());
         check("gravity", &mut || batch::gravity(&m, &q, &mut out[..rows * n]).unwrap());
