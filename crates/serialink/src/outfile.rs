@@ -85,20 +85,73 @@ fn canonical_of_new(path: &Path) -> io::Result<PathBuf> {
     Ok(out)
 }
 
+/// Whether the text of `path` names a folder whatever is there: it ends in a path separator,
+/// `/.` or `/..` (or is `.` or `..`). The file system resolves `l.toml/` through the link
+/// `l.toml`, and `Path` drops the trailing separator, so without this check such a path
+/// would pass the link and `--force` checks as `l.toml` and then replace the link.
+#[must_use]
+pub fn names_a_folder(path: &Path) -> bool {
+    let bytes = path.as_os_str().as_encoded_bytes();
+    let last = bytes.rsplit(|&b| b == b'/' || (cfg!(windows) && b == b'\\')).next().unwrap_or(bytes);
+    matches!(last, b"" | b"." | b"..")
+}
+
+/// An OS error in the words of a sentence: `permission denied`, `no space left on the
+/// device`, without the error number; other errors in the platform's words, lower-cased.
+#[must_use]
+pub fn os_words(e: &io::Error) -> String {
+    match e.kind() {
+        io::ErrorKind::NotFound => "no such file or folder".into(),
+        io::ErrorKind::PermissionDenied => "permission denied".into(),
+        io::ErrorKind::NotADirectory => "a part of the path is not a folder".into(),
+        io::ErrorKind::IsADirectory => "it is a folder".into(),
+        io::ErrorKind::ReadOnlyFilesystem => "the file system is read-only".into(),
+        io::ErrorKind::StorageFull => "no space left on the device".into(),
+        io::ErrorKind::QuotaExceeded => "the disk quota is exceeded".into(),
+        io::ErrorKind::FileTooLarge => "the file is too large for the file system".into(),
+        io::ErrorKind::CrossesDevices => "the temporary file and the target are on different file systems".into(),
+        _ => {
+            let text = e.to_string();
+            // `Too many open files (os error 24)` → `too many open files`
+            let text = text.split(" (os error").next().unwrap_or(&text);
+            let mut chars = text.chars();
+            chars.next().map(|c| c.to_lowercase().chain(chars).collect()).unwrap_or_default()
+        }
+    }
+}
+
+/// The reason a path `path` whose lookup failed with `e` cannot be written to: for a path
+/// through a file (`f/o.toml` where `f` is a file), the file that is no folder.
+fn lookup_reason(path: &Path, e: &io::Error) -> String {
+    if e.kind() == io::ErrorKind::NotADirectory {
+        let blocking = path.ancestors().skip(1).find(|a| {
+            !a.as_os_str().is_empty() && std::fs::symlink_metadata(a).is_ok_and(|m| !m.is_dir() && !m.is_symlink())
+        });
+        if let Some(f) = blocking {
+            return format!("is inside `{}`, which is a file, not a folder", f.display());
+        }
+    }
+    format!("cannot be looked up: {}", os_words(e))
+}
+
 /// Where `path` leads (see the module doc).
 ///
 /// # Errors
-/// [`CliError::OutputPath`] for a folder, a symbolic link to anything but a device or pipe
-/// (dangling links included), or a path whose folder cannot be resolved.
+/// [`CliError::OutputPath`] for a folder (also a path whose text ends in `/`, `/.` or `/..`:
+/// [`names_a_folder`]), a symbolic link to anything but a device or pipe (dangling links
+/// included), a path through a file, or a path whose folder cannot be resolved.
 pub fn resolve(path: &Path) -> Result<Target, CliError> {
     if path.as_os_str().is_empty() {
         return Err(path_error(path, "is an empty path"));
     }
+    if names_a_folder(path) {
+        return Err(path_error(path, "names a folder (it ends in a path separator, `.` or `..`); give a file name"));
+    }
     match std::fs::symlink_metadata(path) {
-        Err(e) if e.kind() == io::ErrorKind::NotFound => canonical_of_new(path)
-            .map(Target::File)
-            .map_err(|e| path_error(path, format!("its folder cannot be resolved ({e})"))),
-        Err(e) => Err(path_error(path, e.to_string())),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => canonical_of_new(path).map(Target::File).map_err(|e| {
+            path_error(path, format!("cannot be written: its folder cannot be resolved ({})", os_words(&e)))
+        }),
+        Err(e) => Err(path_error(path, lookup_reason(path, &e))),
         Ok(m) if m.file_type().is_symlink() => match std::fs::metadata(path) {
             Ok(t) if !t.is_file() && !t.is_dir() => {
                 Ok(Target::Special(absolute(path).unwrap_or_else(|_| path.to_path_buf())))
@@ -111,7 +164,7 @@ pub fn resolve(path: &Path) -> Result<Target, CliError> {
         Ok(m) if m.is_dir() => Err(path_error(path, "is a folder, not a file")),
         Ok(m) if m.is_file() => std::fs::canonicalize(path)
             .map(Target::File)
-            .map_err(|e| path_error(path, format!("cannot be resolved ({e})"))),
+            .map_err(|e| path_error(path, format!("cannot be resolved: {}", os_words(&e)))),
         Ok(_) => Ok(Target::Special(std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf()))),
     }
 }
@@ -193,7 +246,7 @@ impl AtomicFile {
     /// Those of [`resolve`], and [`CliError::Write`] if the folder or the file cannot be made.
     pub fn create(path: &Path) -> Result<Self, CliError> {
         let shown = path.display().to_string();
-        let err = |e: io::Error| CliError::Write { path: shown.clone(), message: e.to_string() };
+        let err = |e: io::Error| CliError::Write { path: shown.clone(), message: os_words(&e) };
         match resolve(path)? {
             Target::Special(p) => {
                 let file = OpenOptions::new().write(true).open(&p).map_err(err)?;
@@ -239,7 +292,7 @@ impl AtomicFile {
     /// A write error on this file, naming it.
     #[must_use]
     pub fn error(&self, e: &io::Error) -> CliError {
-        CliError::Write { path: self.shown.clone(), message: e.to_string() }
+        CliError::Write { path: self.shown.clone(), message: os_words(e) }
     }
 
     /// Finishes the file: flushes it to disk and renames it over the target (keeping the
@@ -325,7 +378,7 @@ pub fn prepare_fresh_dir(dir: &Path, force: bool) -> Result<(), CliError> {
         return Err(path_error(dir, "is an empty path"));
     }
     let shown = dir.display().to_string();
-    let err = |e: io::Error| CliError::Write { path: shown.clone(), message: e.to_string() };
+    let err = |e: io::Error| CliError::Write { path: shown.clone(), message: os_words(&e) };
     match std::fs::metadata(dir) {
         Err(e) if e.kind() == io::ErrorKind::NotFound => {
             if std::fs::symlink_metadata(dir).is_ok() {

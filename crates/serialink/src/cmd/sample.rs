@@ -8,7 +8,7 @@
 //! computed. The table holds all four blocks (4n columns, the same for every `--compute`, so
 //! that `batch` reads a `.npy` table back by its column count), then the computed columns.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use batch::BatchModel;
 use dh_model::{JointType, Robot};
@@ -17,7 +17,7 @@ use linalg::SplitMix64;
 use crate::args::{require_dense_size, use_threads};
 use crate::cli::SampleArgs;
 use crate::error::CliError;
-use crate::outfile::check_outputs;
+use crate::outfile::{Target, check_outputs, resolve};
 use crate::table::{Format, column_names, format_of, parse_compute, write_table};
 
 /// The fewest bytes a table of `rows` rows of `columns` values can take: 8 a value in a
@@ -30,34 +30,64 @@ fn least_bytes(format: Format, rows: u64, columns: usize) -> u128 {
     u128::from(rows).saturating_mul(columns as u128).saturating_mul(per_value)
 }
 
-/// The bytes free to this user on the file system that `output` will be written to (its
-/// nearest existing folder), where the platform tells.
+/// What the file system that a new file `target` (a resolved path) will be written to says
+/// of its room: the nearest existing folder's file system.
+#[derive(Debug, Clone, PartialEq, Eq)]
+enum Room {
+    /// Bytes free to this user.
+    Free(u128),
+    /// A file system without storage (no blocks at all: `/proc`, `/sys`), at the folder.
+    Virtual(PathBuf),
+    /// A read-only file system, at the folder.
+    ReadOnly(PathBuf),
+    /// The platform does not tell.
+    Unknown,
+}
+
 #[cfg(unix)]
-fn free_bytes(output: &Path) -> Option<u128> {
-    // a relative path's ancestors end in "", which is the working folder
-    let dir = output.parent().and_then(|p| p.ancestors().find(|d| d.is_dir())).unwrap_or(Path::new("."));
-    let st = nix::sys::statvfs::statvfs(dir).ok()?;
-    Some(u128::from(st.blocks_available()) * u128::from(st.fragment_size()))
+fn room(target: &Path) -> Room {
+    use nix::sys::statvfs::{FsFlags, statvfs};
+    let dir = target.parent().and_then(|p| p.ancestors().find(|d| d.is_dir())).unwrap_or(Path::new("."));
+    let Ok(st) = statvfs(dir) else { return Room::Unknown };
+    if st.blocks() == 0 {
+        Room::Virtual(dir.to_path_buf())
+    } else if st.flags().contains(FsFlags::ST_RDONLY) {
+        Room::ReadOnly(dir.to_path_buf())
+    } else {
+        Room::Free(u128::from(st.blocks_available()) * u128::from(st.fragment_size()))
+    }
 }
 
 #[cfg(not(unix))]
-fn free_bytes(_output: &Path) -> Option<u128> {
-    None
+fn room(_target: &Path) -> Room {
+    Room::Unknown
 }
 
 /// Refuses a sample whose table cannot fit on the output's file system, before a byte is
-/// written (a typo such as `--n 1000000000000` would otherwise fill the disk).
+/// written (a typo such as `--n 1000000000000` would otherwise fill the disk), and an output
+/// on a file system that stores nothing or is read-only. A device or a pipe (`/dev/null`, a
+/// link to it) takes what it is given: no check.
 fn check_room(output: &Path, format: Format, rows: u64, columns: usize) -> Result<(), CliError> {
+    let Target::File(target) = resolve(output)? else { return Ok(()) };
     let need = least_bytes(format, rows, columns);
-    match free_bytes(output) {
-        Some(free) if need > free => Err(CliError::Usage(format!(
+    let refused = |reason: String| CliError::OutputPath { path: output.display().to_string(), reason };
+    match room(&target) {
+        Room::Free(free) if need > free => Err(CliError::Usage(format!(
             "a sample of {rows} rows of {columns} columns takes at least {} in this format, and the file system of \
              `{}` has {} free; ask for fewer rows (--n) or write elsewhere",
             bytes_text(need),
             output.display(),
             bytes_text(free)
         ))),
-        _ => Ok(()),
+        Room::Virtual(dir) => Err(refused(format!(
+            "is on the file system of `{}`, a virtual one that stores no files (such as /proc or /sys); write to a \
+             folder on a disk",
+            dir.display()
+        ))),
+        Room::ReadOnly(dir) => {
+            Err(refused(format!("is on the file system of `{}`, which is mounted read-only", dir.display())))
+        }
+        Room::Free(_) | Room::Unknown => Ok(()),
     }
 }
 
@@ -131,5 +161,26 @@ mod tests {
         assert_eq!(least_bytes(Format::Npy, 10, 3), 240);
         assert_eq!(least_bytes(Format::Csv, u64::MAX, 3), u128::from(u64::MAX) * 6);
         assert_eq!(least_bytes(Format::Csv, u64::MAX, usize::MAX), u128::MAX);
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn devices_take_any_size_and_virtual_file_systems_are_named() {
+        let dir = std::env::temp_dir().join(format!("serialink-room-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        // a link to /dev/null is written in place: no disk to fill, however many rows
+        let null = dir.join("null.csv");
+        let _ = std::fs::remove_file(&null);
+        std::os::unix::fs::symlink("/dev/null", &null).unwrap();
+        check_room(&null, Format::Csv, u64::MAX, 100).unwrap();
+        check_room(Path::new("/dev/null"), Format::Npy, u64::MAX, 100).unwrap();
+        // a file on a disk: more than any disk holds
+        let e = check_room(&dir.join("big.csv"), Format::Csv, u64::MAX, 100).unwrap_err().to_string();
+        assert!(e.contains("ask for fewer rows"), "{e}");
+        if Path::new("/proc/self").exists() {
+            let e = check_room(Path::new("/proc/x.csv"), Format::Csv, 10, 3).unwrap_err().to_string();
+            assert!(e.contains("virtual") && !e.contains("0 bytes free"), "{e}");
+        }
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }

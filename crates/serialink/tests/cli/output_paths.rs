@@ -225,3 +225,92 @@ fn an_interrupted_run_removes_its_unfinished_output_and_keeps_the_old_one() {
         }
     }
 }
+
+#[cfg(unix)]
+#[test]
+fn a_trailing_slash_gets_past_neither_the_link_nor_the_force_check() {
+    // `l.toml/` resolved through the dangling link `l.toml` and `Path` dropped the slash:
+    // the output then replaced the link (issue 28, item 7)
+    let dir = fresh_dir("trailing_slash");
+    let input = dir.join("in.csv");
+    std::fs::write(&input, "q1,q2,q3\n0.1,0.2,0.3\n").unwrap();
+    let kept = dir.join("kept.toml");
+    std::fs::write(&kept, "the user's file").unwrap();
+    let names = ["l.toml", "l2.csv", "l.png", "l.svg", "t.csv", "l3.csv", "l4.npy"];
+    for name in names {
+        std::os::unix::fs::symlink(dir.join("nowhere"), dir.join(name)).unwrap();
+    }
+    for suffix in ["/", "/.", "//"] {
+        let p = |name: &str| format!("{}{suffix}", s(&dir.join(name)));
+        let sim = ["simulate", "pendulum1", "--duration", "0.1", "--dt", "0.01"];
+        let cases: Vec<Vec<String>> = vec![
+            vec!["convert".into(), "puma560".into(), p("l.toml")],
+            vec!["convert".into(), "puma560".into(), p("kept.toml")],
+            sim.iter().map(|a| a.to_string()).chain(["--csv".into(), p("l2.csv")]).collect(),
+            sim.iter().map(|a| a.to_string()).chain(["--plot".into(), p("l.png")]).collect(),
+            vec!["ik".into(), "planar3".into(), "--planar".into(), "2,2,0".into(), "--plot".into(), p("l.svg")],
+            vec!["ik".into(), "planar3".into(), "--planar".into(), "2,2,0".into(), "--trajectory".into(), p("t.csv")],
+            ["sample", "planar3", "--n", "5", "--compute", "tau", "--output"]
+                .iter()
+                .map(|a| a.to_string())
+                .chain([p("l3.csv")])
+                .collect(),
+            ["batch", "planar3", "--input", s(&input), "--compute", "T", "--output"]
+                .iter()
+                .map(|a| a.to_string())
+                .chain([p("l4.npy")])
+                .collect(),
+        ];
+        for args in &cases {
+            let args: Vec<&str> = args.iter().map(String::as_str).collect();
+            user_error(&args, &["names a folder"]);
+        }
+    }
+    for name in names {
+        let m = std::fs::symlink_metadata(dir.join(name)).unwrap();
+        assert!(m.file_type().is_symlink(), "{name} is still the link");
+    }
+    assert_eq!(std::fs::read_to_string(&kept).unwrap(), "the user's file");
+    assert!(!dir.join("nowhere").exists());
+    let mut want: Vec<String> =
+        names.iter().map(|n| n.to_string()).chain(["in.csv".into(), "kept.toml".into()]).collect();
+    want.sort();
+    assert_eq!(entries(&dir), want, "nothing else written");
+}
+
+#[test]
+fn an_output_inside_a_file_says_so_in_a_sentence() {
+    // was "output `f/o.toml` Not a directory (os error 20)" (issue 28, item 19)
+    let dir = fresh_dir("inside_a_file");
+    std::fs::write(dir.join("f"), "a file").unwrap();
+    for args in [
+        vec!["convert", "puma560", "f/o.toml"],
+        vec!["convert", "puma560", "f/sub/o.toml"],
+        vec!["ik", "planar3", "--planar", "2,2,0", "--trajectory", "f/t.csv"],
+        vec!["sample", "planar3", "--n", "5", "--compute", "tau", "--output", "f/o.csv"],
+    ] {
+        let err = user_error_in(Some(&dir), &args, &["is inside `f`, which is a file, not a folder"]);
+        assert!(!err.contains("os error") && err.lines().count() == 1, "{err}");
+    }
+    assert_eq!(entries(&dir), ["f"]);
+}
+
+#[cfg(target_os = "linux")]
+#[test]
+fn a_sample_into_a_virtual_file_system_or_a_device_is_not_judged_by_its_free_space() {
+    // /proc has no blocks: "0 bytes free" before (issue 28, item 19)
+    if std::path::Path::new("/proc/self").exists() {
+        let err = user_error(
+            &["sample", "planar3", "--n", "5", "--compute", "tau", "--output", "/proc/serialink-test.csv"],
+            &["/proc", "virtual"],
+        );
+        assert!(!err.contains("0 bytes free"), "{err}");
+    }
+    // a link to /dev/null is written in place, with its summary line
+    let dir = fresh_dir("sample_to_null");
+    let null = dir.join("null.csv");
+    std::os::unix::fs::symlink("/dev/null", &null).unwrap();
+    let (code, out, err) = run(&["sample", "planar3", "--n", "50", "--compute", "tau", "--output", s(&null)]);
+    assert_eq!((code, out.as_str()), (0, ""), "{err}");
+    assert!(std::fs::symlink_metadata(&null).unwrap().file_type().is_symlink());
+}
