@@ -2,7 +2,7 @@
 //! chunk by chunk through the batch kernels (all cores, SIMD across states).
 
 use std::fs::File;
-use std::io::{BufRead, BufReader, Read};
+use std::io::{BufRead, BufReader, Read, Seek};
 use std::path::Path;
 
 use batch::BatchModel;
@@ -38,6 +38,14 @@ fn read_line(reader: &mut impl BufRead, buf: &mut Vec<u8>, path: &Path, line: us
         ));
     }
     Ok(got)
+}
+
+/// Whether a CSV line is blank, and so no row: UTF-8 text of nothing but white space
+/// (Unicode's, as `str::trim` takes it: also a vertical tab, a no-break space, U+3000 or NEL).
+/// The one definition, used both where the rows are counted (a `.npy` output states its shape
+/// first) and where they are read.
+fn is_blank(line: &[u8]) -> bool {
+    std::str::from_utf8(line).is_ok_and(|t| t.trim().is_empty())
 }
 
 /// `bytes` as text, or the error naming line `line`.
@@ -116,18 +124,118 @@ enum Rows {
         line: usize,
         width: usize,
     },
-    /// `.npy` of another kind: in C order one stream of `width` values a row (the first
-    /// `row.len()` kept), in Fortran order one stream per column kept; `left` rows still to read.
-    Npy { streams: Vec<Values>, width: usize, fortran: bool, row: Vec<f64>, left: u64 },
-    /// `.npy` of little-endian float64 in C order (what numpy writes by default, and `sample`
-    /// and `batch`): read as bytes, `raw` holding a row's first `row.len()` values, the rest of
-    /// the row (`skip` bytes) skipped; `left` rows still to read.
-    NpyF64 { file: BufReader<File>, skip: i64, raw: Vec<u8>, row: Vec<f64>, left: u64 },
+    /// `.npy` in C order (what numpy writes by default, and `sample` and `batch`): read as
+    /// bytes, `raw` holding a row's first `row.len()` values, the rest of the row (`skip`
+    /// bytes) skipped; `left` rows still to read.
+    NpyC { file: BufReader<File>, scalar: Scalar, skip: i64, raw: Vec<u8>, row: Vec<f64>, left: u64 },
+    /// `.npy` in Fortran order (column after column), read through one open file a block of
+    /// rows at a time: for each of the `row.len()` columns kept, the block's stretch of that
+    /// column (`raw`, reused) is read at its offset into `block` (column-major, `cap` rows a
+    /// column). `data` is where the values start, `rows` the rows of the file, `first` the
+    /// first row of the block, `have` its rows and `next` the next row of it to hand out.
+    NpyFortran {
+        file: File,
+        scalar: Scalar,
+        data: u64,
+        rows: u64,
+        raw: Vec<u8>,
+        block: Vec<f64>,
+        cap: usize,
+        first: u64,
+        have: usize,
+        next: usize,
+        row: Vec<f64>,
+    },
 }
 
-/// Values of a `.npy` file as f64, one after another in file order, each an error message
-/// when it cannot be read or is no float64.
-type Values = Box<dyn Iterator<Item = Result<f64, String>>>;
+/// The values a Fortran-order block holds at most (4 MiB of f64).
+const FORTRAN_BLOCK_VALUES: usize = 1 << 19;
+
+/// The kind of a plain `.npy` number.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    Float,
+    Int,
+    Uint,
+}
+
+/// How one value of a `.npy` file is stored: its kind, its size in bytes and its byte order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Scalar {
+    kind: Kind,
+    size: usize,
+    big_endian: bool,
+}
+
+impl Scalar {
+    /// The scalar of a `.npy` dtype: float64 and float32, integers of 1 to 8 bytes, either
+    /// byte order.
+    ///
+    /// # Errors
+    /// The reason, for a structured dtype or another type.
+    fn of(dtype: &npyz::DType) -> Result<Self, String> {
+        use npyz::{DType, Endianness, TypeChar};
+        let DType::Plain(ts) = dtype else {
+            return Err("holds a structured or nested dtype; a plain number array is required".into());
+        };
+        let kind = match (ts.type_char(), ts.size_field()) {
+            (TypeChar::Float, 4 | 8) => Kind::Float,
+            (TypeChar::Int, 1 | 2 | 4 | 8) => Kind::Int,
+            (TypeChar::Uint, 1 | 2 | 4 | 8) => Kind::Uint,
+            _ => return Err(format!("holds `{ts}` values; float64, float32 or integer arrays are read")),
+        };
+        Ok(Self { kind, size: ts.size_field() as usize, big_endian: ts.endianness() == Endianness::Big })
+    }
+
+    /// The value stored in `bytes` (exactly [`Self::size`] of them) as f64.
+    ///
+    /// # Errors
+    /// The reason, for a 64-bit integer that no float64 holds exactly.
+    fn decode(self, bytes: &[u8]) -> Result<f64, String> {
+        let mut le = [0u8; 8];
+        for (i, &b) in bytes.iter().enumerate().take(self.size) {
+            le[if self.big_endian { self.size - 1 - i } else { i }] = b;
+        }
+        let shift = 64 - 8 * self.size as u32;
+        match (self.kind, self.size) {
+            (Kind::Float, 8) => Ok(f64::from_le_bytes(le)),
+            (Kind::Float, _) => Ok(f64::from(f32::from_le_bytes([le[0], le[1], le[2], le[3]]))),
+            // sign-extended from the value's width
+            (Kind::Int, 8) => exact(i64::from_le_bytes(le)),
+            (Kind::Int, _) => Ok(((i64::from_le_bytes(le) << shift) >> shift) as f64),
+            (Kind::Uint, 8) => exact(u64::from_le_bytes(le)),
+            (Kind::Uint, _) => Ok(u64::from_le_bytes(le) as f64),
+        }
+    }
+}
+
+/// A library's multi-line message (a parse error with a caret diagram under the text) as one
+/// line: its first line, with the position (`--> 1:5`) and the expectation (`= expected …`)
+/// of the lines below.
+fn one_line(message: &str) -> String {
+    let mut lines = message.lines().map(str::trim).filter(|l| !l.is_empty());
+    let first = lines.next().unwrap_or_default();
+    let (head, mut at) = match first.split_once("-->") {
+        Some((head, at)) => (head.trim_end(), Some(at.trim())),
+        None => (first, None),
+    };
+    let mut expected = None;
+    for l in lines {
+        if let Some(rest) = l.strip_prefix("-->") {
+            at = Some(rest.trim());
+        } else if let Some(rest) = l.strip_prefix('=') {
+            expected = Some(rest.trim());
+        }
+    }
+    let mut s = head.trim_end_matches(':').to_string();
+    if let Some(at) = at {
+        s.push_str(&format!(" at line:column {at}"));
+    }
+    if let Some(e) = expected {
+        s.push_str(&format!(", {e}"));
+    }
+    s
+}
 
 /// `v` if it is exactly a float64 (an integer of magnitude at most 2^53).
 fn exact<T: Copy + std::fmt::Display + TryInto<i128>>(v: T) -> Result<f64, String> {
@@ -189,42 +297,6 @@ fn npy_declared(path: &Path) -> Result<Option<(u64, u64, u64)>, CliError> {
     Ok(Some((values, data, start + header_len)))
 }
 
-/// The values of the `.npy` file `path` from the flat index `start` on, converted to f64:
-/// float64 and float32 as they are, integers of up to 64 bits when exact, either byte order.
-fn npy_values(path: &Path, start: u64) -> Result<Values, CliError> {
-    use npyz::{DType, TypeChar};
-    let io = |e: std::io::Error| input_error(path, format!("cannot be read ({e})"));
-    let npy = npyz::NpyFile::new(BufReader::new(File::open(path).map_err(io)?))
-        .map_err(|e| input_error(path, format!("is not a .npy file ({e})")))?;
-    let ts = match npy.dtype() {
-        DType::Plain(ts) => ts,
-        _ => return Err(input_error(path, "holds a structured or nested dtype; a plain number array is required")),
-    };
-    let read_err = |e: std::io::Error| format!("cannot be read ({e})");
-    macro_rules! stream {
-        ($t:ty, $to_f64:expr) => {{
-            let mut r = npy.data::<$t>().map_err(|e| input_error(path, e.to_string()))?;
-            r.seek_to(start).map_err(io)?;
-            Box::new(r.map(move |v| v.map_err(read_err).and_then($to_f64))) as Values
-        }};
-    }
-    Ok(match (ts.type_char(), ts.size_field()) {
-        (TypeChar::Float, 8) => stream!(f64, Ok),
-        (TypeChar::Float, 4) => stream!(f32, |v| Ok(f64::from(v))),
-        (TypeChar::Int, 1) => stream!(i8, |v| Ok(f64::from(v))),
-        (TypeChar::Int, 2) => stream!(i16, |v| Ok(f64::from(v))),
-        (TypeChar::Int, 4) => stream!(i32, |v| Ok(f64::from(v))),
-        (TypeChar::Int, 8) => stream!(i64, exact),
-        (TypeChar::Uint, 1) => stream!(u8, |v| Ok(f64::from(v))),
-        (TypeChar::Uint, 2) => stream!(u16, |v| Ok(f64::from(v))),
-        (TypeChar::Uint, 4) => stream!(u32, |v| Ok(f64::from(v))),
-        (TypeChar::Uint, 8) => stream!(u64, exact),
-        _ => {
-            return Err(input_error(path, format!("holds `{ts}` values; float64, float32 or integer arrays are read")));
-        }
-    })
-}
-
 /// Opens the input and finds its state blocks. Returns the rows, the blocks present and the
 /// number of rows.
 fn open(path: &Path, format: Format, n: usize) -> Result<(Rows, [bool; 4], u64), CliError> {
@@ -258,7 +330,7 @@ fn open(path: &Path, format: Format, n: usize) -> Result<(Rows, [bool; 4], u64),
                 if read_line(&mut counted, &mut bytes, path, line)? == 0 {
                     break;
                 }
-                if !bytes.iter().all(u8::is_ascii_whitespace) {
+                if !is_blank(&bytes) {
                     rows += 1;
                 }
             }
@@ -297,7 +369,7 @@ fn open(path: &Path, format: Format, n: usize) -> Result<(Rows, [bool; 4], u64),
         Format::Npy => {
             let declared = npy_declared(path)?;
             let npy = npyz::NpyFile::new(BufReader::new(file))
-                .map_err(|e| input_error(path, format!("is not a .npy file ({e})")))?;
+                .map_err(|e| input_error(path, format!("is not a .npy file ({})", one_line(&e.to_string()))))?;
             // a file cut short is refused before any row is read
             if let (Some((values, data, _)), Some(size)) = (declared, npy.dtype().num_bytes()) {
                 let need = values.saturating_mul(size as u64);
@@ -340,27 +412,37 @@ fn open(path: &Path, format: Format, n: usize) -> Result<(Rows, [bool; 4], u64),
                 }
             };
             let used = n * blocks.iter().filter(|&&b| b).count();
-            let little_f64 = matches!(npy.dtype(), npyz::DType::Plain(ts)
-                if ts.type_char() == npyz::TypeChar::Float
-                    && ts.size_field() == 8
-                    && ts.endianness() == npyz::Endianness::Little);
-            if let (false, true, Some((_, _, offset))) = (fortran, little_f64, declared) {
-                // the common case as bytes, a row's unused columns skipped within the buffer
-                let mut file = BufReader::with_capacity(1 << 20, File::open(path).map_err(io)?);
-                std::io::Seek::seek(&mut file, std::io::SeekFrom::Start(offset)).map_err(io)?;
-                let skip = i64::try_from((w - used) * 8).map_err(|_| input_error(path, "has too many columns"))?;
-                let rows_f64 = Rows::NpyF64 { file, skip, raw: vec![0; used * 8], row: vec![0.0; used], left: rows };
-                return Ok((rows_f64, blocks, rows));
-            }
-            // Fortran order stores column after column: one stream per column read (at most
-            // 4n: the columns past the state blocks are ignored), each from its column's start
-            let streams = if fortran {
-                let start = |c: u64| c.checked_mul(rows).ok_or_else(|| input_error(path, "has too many rows"));
-                (0..used as u64).map(|c| npy_values(path, start(c)?)).collect::<Result<Vec<_>, _>>()?
-            } else {
-                vec![npy_values(path, 0)?]
+            let scalar = Scalar::of(&npy.dtype()).map_err(|reason| input_error(path, reason))?;
+            let Some((_, _, data)) = declared else {
+                return Err(input_error(path, "has a .npy header whose shape serialink cannot read"));
             };
-            Ok((Rows::Npy { streams, width: w, fortran, row: vec![0.0; used], left: rows }, blocks, rows))
+            let mut file = File::open(path).map_err(io)?;
+            if fortran {
+                // one open file, whatever the number of columns: a block of rows of every
+                // column kept, each column's stretch read at its offset
+                let cap = usize::try_from(rows).unwrap_or(usize::MAX).min(FORTRAN_BLOCK_VALUES / used.max(1)).max(1);
+                let rows_fortran = Rows::NpyFortran {
+                    file,
+                    scalar,
+                    data,
+                    rows,
+                    raw: vec![0; cap * scalar.size],
+                    block: vec![0.0; cap * used],
+                    cap,
+                    first: 0,
+                    have: 0,
+                    next: 0,
+                    row: vec![0.0; used],
+                };
+                return Ok((rows_fortran, blocks, rows));
+            }
+            std::io::Seek::seek(&mut file, std::io::SeekFrom::Start(data)).map_err(io)?;
+            let skip =
+                i64::try_from((w - used) * scalar.size).map_err(|_| input_error(path, "has too many columns"))?;
+            let file = BufReader::with_capacity(1 << 20, file);
+            let rows_c =
+                Rows::NpyC { file, scalar, skip, raw: vec![0; used * scalar.size], row: vec![0.0; used], left: rows };
+            Ok((rows_c, blocks, rows))
         }
     }
 }
@@ -448,10 +530,10 @@ fn fill(
                 if read_line(reader, bytes, path, *line)? == 0 {
                     return Ok(());
                 }
-                let text = text_of(bytes, path, *line)?;
-                if text.trim().is_empty() {
+                if is_blank(bytes) {
                     continue;
                 }
+                let text = text_of(bytes, path, *line)?;
                 let mut fields = 0;
                 for (c, field) in text.split(',').enumerate() {
                     fields += 1;
@@ -469,7 +551,7 @@ fn fill(
                     return Ok(());
                 }
             }
-            Rows::NpyF64 { file, skip, raw, row, left } => {
+            Rows::NpyC { file, scalar, skip, raw, row, left } => {
                 if *left == 0 {
                     return Ok(());
                 }
@@ -478,33 +560,40 @@ fn fill(
                 if *skip > 0 {
                     file.seek_relative(*skip).map_err(ended)?;
                 }
-                for (v, b) in row.iter_mut().zip(raw.chunks_exact(8)) {
-                    *v = f64::from_le_bytes(b.try_into().expect("8 bytes"));
+                for (c, (v, b)) in row.iter_mut().zip(raw.chunks_exact(scalar.size)).enumerate() {
+                    *v = scalar.decode(b).map_err(|e| input_error(path, format!("row {}: column {c} {e}", *row_no)))?;
                 }
                 *left -= 1;
                 if !push_row(chunk, blocks, n, row, *row_no)? {
                     return Ok(());
                 }
             }
-            Rows::Npy { streams, width, fortran, row, left } => {
-                if *left == 0 {
-                    return Ok(());
-                }
-                let at = |c: usize, e: String| input_error(path, format!("row {}: column {c} {e}", *row_no));
-                let ended = || input_error(path, "ends before its last row");
-                if *fortran {
-                    for (c, (stream, v)) in streams.iter_mut().zip(row.iter_mut()).enumerate() {
-                        *v = stream.next().ok_or_else(ended)?.map_err(|e| at(c, e))?;
+            Rows::NpyFortran { file, scalar, data, rows, raw, block, cap, first, have, next, row } => {
+                if *next == *have {
+                    *first += *have as u64;
+                    if *first >= *rows {
+                        return Ok(());
                     }
-                } else {
-                    for c in 0..*width {
-                        let v = streams[0].next().ok_or_else(ended)?.map_err(|e| at(c, e))?;
-                        if let Some(slot) = row.get_mut(c) {
-                            *slot = v;
+                    *have = usize::try_from(*rows - *first).unwrap_or(usize::MAX).min(*cap);
+                    *next = 0;
+                    let bytes = &mut raw[..*have * scalar.size];
+                    for (c, column) in block.chunks_exact_mut(*cap).enumerate() {
+                        let ended = |e: std::io::Error| input_error(path, format!("column {c}: cannot be read ({e})"));
+                        // the product is below the file's size, checked when it was opened
+                        let at = *data + (c as u64 * *rows + *first) * scalar.size as u64;
+                        file.seek(std::io::SeekFrom::Start(at)).map_err(ended)?;
+                        file.read_exact(bytes).map_err(ended)?;
+                        for (k, (v, b)) in column.iter_mut().zip(bytes.chunks_exact(scalar.size)).enumerate() {
+                            *v = scalar
+                                .decode(b)
+                                .map_err(|e| input_error(path, format!("row {}: column {c} {e}", *first + k as u64)))?;
                         }
                     }
                 }
-                *left -= 1;
+                for (c, v) in row.iter_mut().enumerate() {
+                    *v = block[c * *cap + *next];
+                }
+                *next += 1;
                 if !push_row(chunk, blocks, n, row, *row_no)? {
                     return Ok(());
                 }

@@ -131,3 +131,68 @@ fn an_npy_of_no_columns_says_so_and_which_column_counts_are_read() {
     write_npy::<f64>(&npy, "<f8", false, [5, 0], &[]);
     refused(&dir, &npy, "T", &["has 0 columns", "3 joints", "3, 6, 9 or at least 12 columns"]);
 }
+
+#[cfg(unix)]
+#[test]
+fn a_fortran_order_npy_is_read_through_one_open_file() {
+    // one stream per column opened the file 100 times: "Too many open files" under a low
+    // RLIMIT_NOFILE (issue 28, item 8)
+    let dir = fresh_dir("batch_input_fortran_fds");
+    let (rows, cols) = (5usize, 100usize);
+    let values: Vec<f64> = (0..rows * cols).map(|k| ((k * 7) % 13) as f64 * 0.1 - 0.6).collect();
+    let by_columns: Vec<f64> =
+        (0..cols).flat_map(|c| (0..rows).map(move |r| (r, c))).map(|(r, c)| values[r * cols + c]).collect();
+    let (fortran, c_order) = (dir.join("f.npy"), dir.join("c.npy"));
+    write_npy(&fortran, "<f8", true, [rows as u64, cols as u64], &by_columns);
+    write_npy(&c_order, "<f8", false, [rows as u64, cols as u64], &values);
+    let (from_f, from_c) = (dir.join("from_f.csv"), dir.join("from_c.csv"));
+    let script = "ulimit -n 64 && exec \"$0\" \"$@\"";
+    let args =
+        ["-c", script, BIN, "batch", "planar100", "--input", s(&fortran), "--compute", "T", "--output", s(&from_f)];
+    let out = Command::new("sh").args(args).output().unwrap();
+    let (code, _, err) = outcome(&args, &out);
+    assert_eq!(code, 0, "{err}");
+    ok(&["batch", "planar100", "--input", s(&c_order), "--compute", "T", "--output", s(&from_c)]);
+    let (a, b) = (std::fs::read_to_string(&from_f).unwrap(), std::fs::read_to_string(&from_c).unwrap());
+    assert_eq!(a.lines().count(), rows + 1);
+    assert_eq!(a, b, "the same table in either order");
+}
+
+#[test]
+fn a_line_of_unicode_white_space_is_blank_for_the_row_count_and_the_reading_alike() {
+    // VT, NBSP, U+3000 and NEL: counted as a row, skipped when read: "1 rows of the .npy shape
+    // were not written" (issue 28, item 9)
+    let dir = fresh_dir("batch_input_blank");
+    let input = dir.join("in.csv");
+    for blank in ["\u{b}", "\u{a0}", "\u{3000}", "\u{85}", " \u{a0}\t\u{3000} \r"] {
+        std::fs::write(&input, format!("q1,q2,q3\n0.1,0.2,0.3\n{blank}\n-0.1,0.5,1\n{blank}\n")).unwrap();
+        let (csv, npy) = (dir.join("o.csv"), dir.join("o.npy"));
+        ok(&["batch", "planar3", "--input", s(&input), "--compute", "T", "--output", s(&csv)]);
+        ok(&["batch", "planar3", "--input", s(&input), "--compute", "T", "--output", s(&npy)]);
+        assert_eq!(std::fs::read_to_string(&csv).unwrap().lines().count(), 3, "{blank:?}: header and two rows");
+        let header = String::from_utf8_lossy(&std::fs::read(&npy).unwrap()[..128]).into_owned();
+        assert!(header.contains("'shape': (2, 19)"), "{blank:?}: {header}");
+    }
+}
+
+#[test]
+fn a_malformed_npy_header_is_one_line() {
+    // a parse error with a caret diagram took 6 lines (issue 28, item 17)
+    let dir = fresh_dir("batch_input_bad_header");
+    let npy = dir.join("bad.npy");
+    let mut text = "{'descr': '<f8', 'fortran_order': False, 'shape': (2, 3), ".to_string();
+    while !(10 + text.len() + 1).is_multiple_of(64) {
+        text.push(' ');
+    }
+    text.push('\n');
+    let mut bytes = b"\x93NUMPY\x01\x00".to_vec();
+    bytes.extend_from_slice(&(text.len() as u16).to_le_bytes());
+    bytes.extend_from_slice(text.as_bytes());
+    bytes.extend_from_slice(&[0; 48]);
+    std::fs::write(&npy, bytes).unwrap();
+    let err = user_error(
+        &["batch", "planar3", "--input", s(&npy), "--compute", "T", "--output", s(&dir.join("o.csv"))],
+        &["is not a .npy file"],
+    );
+    assert_eq!(err.lines().count(), 1, "{err}");
+}
