@@ -18,6 +18,18 @@ impl std::fmt::Display for Location {
     }
 }
 
+/// A number in error messages: the shortest text that reads back as the same `f64` (Rust's
+/// `{:?}`, without a trailing `.0`), so `-1e-300` prints as `-1e-300`, not as 300 zeros.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Shortest(pub(crate) f64);
+
+impl std::fmt::Display for Shortest {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let text = format!("{:?}", self.0);
+        f.write_str(text.strip_suffix(".0").unwrap_or(&text))
+    }
+}
+
 /// Everything that can be wrong with a robot model: reading, parsing and validating it.
 ///
 /// Bad input to an algorithm (a joint vector of the wrong length or with NaN/∞) is not a model
@@ -41,7 +53,7 @@ pub enum ModelError {
         got: usize,
     },
     /// A number is NaN or infinite.
-    #[error("{at}: `{field}` is not finite ({value})")]
+    #[error("{at}: `{field}` is not finite ({})", Shortest(*.value))]
     NonFinite {
         /// Where.
         at: Location,
@@ -50,8 +62,22 @@ pub enum ModelError {
         /// The offending value.
         value: f64,
     },
+    /// A name (the robot's or a joint's) holds a control character (U+0000–U+001F,
+    /// U+007F–U+009F: NUL, tab, newline, escape …), which URDF cannot keep (XML has no NUL and
+    /// turns tabs and newlines in attributes into spaces) and a terminal would act on.
+    #[error("{at}: `{field}` \"{}\" contains the control character U+{code:04X}, which robot files and URDF cannot keep", name.escape_debug())]
+    ControlCharacter {
+        /// Where.
+        at: Location,
+        /// `name`.
+        field: &'static str,
+        /// The name as given.
+        name: String,
+        /// The first control character's code point.
+        code: u32,
+    },
     /// A link mass is negative.
-    #[error("{at}: `mass` is negative ({mass} kg)")]
+    #[error("{at}: `mass` is negative ({} kg)", Shortest(*.mass))]
     NegativeMass {
         /// Where.
         at: Location,
@@ -59,7 +85,7 @@ pub enum ModelError {
         mass: f64,
     },
     /// An inertia matrix is not symmetric.
-    #[error("{at}: `inertia` is not symmetric (entry ({row},{col}) = {upper} but ({col},{row}) = {lower})")]
+    #[error("{at}: `inertia` is not symmetric (entry ({row},{col}) = {} but ({col},{row}) = {})", Shortest(*.upper), Shortest(*.lower))]
     InertiaNotSymmetric {
         /// Where.
         at: Location,
@@ -82,7 +108,7 @@ pub enum ModelError {
         eigenvalue: f64,
     },
     /// Joint limits with min > max.
-    #[error("{at}: `qlim` min {min} is greater than max {max}")]
+    #[error("{at}: `qlim` min {} is greater than max {}", Shortest(*.min), Shortest(*.max))]
     InvalidLimits {
         /// Where.
         at: Location,
@@ -92,7 +118,7 @@ pub enum ModelError {
         max: f64,
     },
     /// A drive or friction parameter outside its physical range.
-    #[error("{at}: `{field}` = {value} is invalid: {reason}")]
+    #[error("{at}: `{field}` = {} is invalid: {reason}", Shortest(*.value))]
     InvalidParameter {
         /// Where.
         at: Location,
@@ -114,7 +140,8 @@ pub enum ModelError {
     /// A robot file could not be parsed: syntax error, unknown field, wrong type.
     #[error("{format} error at line {line}, column {column}{}: {message}", if path.is_empty() || path == "." { String::new() } else { format!(" (in `{path}`)") })]
     Parse {
-        /// `TOML` or `JSON`.
+        /// `TOML` or `JSON`; for a file read as TOML by its content (no `.urdf`, `.toml` or
+        /// `.json` extension) `TOML (no .urdf, .toml or .json extension: read as TOML)`.
         format: &'static str,
         /// Path of the field being read, e.g. `joints[2].masss` (`.` at the top level).
         path: String,
@@ -133,12 +160,17 @@ pub enum ModelError {
         /// The OS error.
         message: String,
     },
-    /// A robot file has an extension other than `.toml` or `.json`.
-    #[error("robot file {path}: unknown extension (expected .toml or .json)")]
+    /// A robot file of an unknown format. [`read_spec`](crate::read_spec) no longer returns it
+    /// (a file without a `.urdf`, `.toml` or `.json` extension is read by its content); it is
+    /// kept for callers that match on it.
+    #[error("robot file {path}: unknown extension (expected .urdf, .toml or .json)")]
     UnknownFormat {
         /// The path.
         path: String,
     },
+    /// A robot file read as a URDF (by its `.urdf` extension or its content) does not load.
+    #[error("read as URDF: {0}")]
+    Urdf(Box<crate::UrdfError>),
     /// A robot file path names something other than a regular file once symlinks are
     /// followed (a directory, a FIFO, a device such as `/dev/zero`, a socket): refused before
     /// it is opened, since reading it may block or never end.

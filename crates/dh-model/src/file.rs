@@ -86,23 +86,52 @@ fn strip_bom(text: &str) -> &str {
 /// few kB, and a bound keeps a wrong path from filling memory.
 pub(crate) const MAX_ROBOT_FILE_BYTES: u64 = 64 << 20;
 
-/// Reads a `.toml` or `.json` robot file into a spec.
+/// What a robot file without a `.urdf`, `.toml` or `.json` extension is read as, by its first
+/// character after a byte-order mark and whitespace: `<` URDF, `{` JSON, anything else TOML.
+/// The format of [`ModelError::Parse`] then says so.
+pub(crate) const TOML_BY_CONTENT: &str = "TOML (no .urdf, .toml or .json extension: read as TOML)";
+
+/// Reads a robot file into a spec: `.toml` as TOML, `.json` as JSON, `.urdf` as a URDF (the
+/// chain of the default [`UrdfOptions`](crate::UrdfOptions): the single leaf as tip, modified
+/// DH); a file with another extension or none is read by its content: URDF if its first
+/// character (after a byte-order mark and whitespace) is `<`, JSON if it is `{`, TOML
+/// otherwise. Extensions are matched in any case.
 ///
 /// Only regular files are read (symlinks are followed): a directory, a FIFO, a device or a
 /// socket is refused before it is opened, as is a file over 64 MiB. A leading UTF-8
 /// byte-order mark is skipped.
 ///
 /// # Errors
-/// [`ModelError::UnknownFormat`], [`ModelError::NotRegularFile`], [`ModelError::FileTooLarge`],
-/// [`ModelError::Io`] (also for text that is not UTF-8), [`ModelError::Parse`].
+/// [`ModelError::NotRegularFile`], [`ModelError::FileTooLarge`], [`ModelError::Io`] (also
+/// for text that is not UTF-8), [`ModelError::Parse`] (for a file read as TOML by its
+/// content, its format says so and lists the extensions), [`ModelError::Urdf`].
 pub fn read_spec(path: &Path) -> Result<RobotSpec, ModelError> {
-    let shown = path.display().to_string();
-    let parse = match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
-        Some("toml") => parse_toml,
-        Some("json") => parse_json,
-        _ => return Err(ModelError::UnknownFormat { path: shown }),
-    };
-    parse(&read_text(path)?)
+    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let text = read_text(path)?;
+    match ext.as_deref() {
+        Some("toml") => parse_toml(&text),
+        Some("json") => parse_json(&text),
+        Some("urdf") => urdf_spec(&text),
+        _ => match strip_bom(&text).trim_start().chars().next() {
+            Some('<') => urdf_spec(&text),
+            Some('{') => parse_json(&text),
+            _ => parse_toml(&text).map_err(|e| match e {
+                ModelError::Parse { path, line, column, message, .. } => {
+                    ModelError::Parse { format: TOML_BY_CONTENT, path, line, column, message }
+                }
+                other => other,
+            }),
+        },
+    }
+}
+
+/// The spec of the default chain of URDF text.
+fn urdf_spec(text: &str) -> Result<RobotSpec, ModelError> {
+    match crate::urdf::load_urdf_str(strip_bom(text), &crate::UrdfOptions::default()) {
+        Ok(import) => Ok(import.robot.to_spec()),
+        Err(crate::UrdfError::Model(e)) => Err(e),
+        Err(e) => Err(ModelError::Urdf(Box::new(e))),
+    }
 }
 
 /// The UTF-8 text of a regular file of at most [`MAX_ROBOT_FILE_BYTES`].
@@ -210,13 +239,15 @@ pub(crate) fn to_spec(robot: &Robot) -> RobotSpec {
 }
 
 impl RobotSpec {
-    /// The spec as TOML text (a robot file).
+    /// The spec as TOML text (a robot file) a person can edit: one key per line, vectors
+    /// inline, matrices one row per line, numbers in the shortest form that reads back as the
+    /// same `f64` (−0.0 as 0.0). Loading it gives this spec again.
     ///
     /// # Panics
-    /// Never for specs of validated robots (all values finite).
+    /// Never: every spec serialises (the schema has no maps and no `None` inside arrays).
     #[must_use]
     pub fn to_toml_string(&self) -> String {
-        toml::to_string_pretty(self).expect("a robot spec always serialises")
+        crate::toml_text::to_toml(self).expect("a robot spec always serialises")
     }
 
     /// The spec as pretty JSON text (a robot file).

@@ -52,6 +52,7 @@ mod principal;
 mod reference;
 mod robot;
 mod spec;
+mod toml_text;
 pub mod urdf;
 mod validate;
 

@@ -52,10 +52,11 @@ impl Robot {
         Self::new(&crate::file::parse_json(text)?)
     }
 
-    /// Loads a `.toml` or `.json` robot file.
+    /// Loads a robot file: `.toml`, `.json`, `.urdf` (the default chain), or, with any other
+    /// extension or none, by its content (rules: [`read_spec`](crate::read_spec)).
     ///
     /// # Errors
-    /// [`ModelError::Io`], [`ModelError::UnknownFormat`], then as [`Robot::from_toml_str`].
+    /// As [`read_spec`](crate::read_spec), then as [`Robot::from_toml_str`].
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self, ModelError> {
         Self::new(&crate::file::read_spec(path.as_ref())?)
     }
@@ -75,7 +76,7 @@ impl Robot {
     /// As [`Robot::builtin`] or [`Robot::from_file`].
     pub fn load(name_or_path: &str) -> Result<Self, ModelError> {
         let p = Path::new(name_or_path);
-        let looks_like_file = name_or_path.ends_with(".toml") || name_or_path.ends_with(".json") || p.exists();
+        let looks_like_file = [".toml", ".json", ".urdf"].iter().any(|e| name_or_path.ends_with(e)) || p.exists();
         if looks_like_file { Self::from_file(p) } else { Self::builtin(name_or_path) }
     }
 

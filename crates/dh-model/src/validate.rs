@@ -11,6 +11,14 @@ fn finite(at: Location, field: &'static str, value: f64) -> Result<f64, ModelErr
     if value.is_finite() { Ok(value) } else { Err(ModelError::NonFinite { at, field, value }) }
 }
 
+/// A name without control characters ([`ModelError::ControlCharacter`]).
+fn plain_name(at: Location, field: &'static str, name: &str) -> Result<(), ModelError> {
+    match name.chars().find(|c| c.is_control()) {
+        Some(c) => Err(ModelError::ControlCharacter { at, field, name: name.to_string(), code: c.into() }),
+        None => Ok(()),
+    }
+}
+
 fn fixed<const N: usize>(at: Location, field: &'static str, v: &[f64]) -> Result<[f64; N], ModelError> {
     if v.len() != N {
         return Err(ModelError::WrongLength { at, field, expected: N, got: v.len() });
@@ -240,6 +248,12 @@ fn joint(i: usize, s: &JointSpec, warnings: &mut Vec<ModelWarning>) -> Result<Jo
 pub(crate) fn build(spec: &RobotSpec) -> Result<Robot, ModelError> {
     if spec.joints.is_empty() {
         return Err(ModelError::NoJoints);
+    }
+    plain_name(Location::Robot, "name", &spec.name)?;
+    for (i, j) in spec.joints.iter().enumerate() {
+        if let Some(name) = &j.name {
+            plain_name(Location::Joint(i), "name", name)?;
+        }
     }
     let gravity = DVec3::from_array(fixed::<3>(Location::Robot, "gravity", &spec.gravity)?);
     let base = rigid_transform("base", &spec.base)?;

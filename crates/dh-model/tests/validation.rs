@@ -517,7 +517,9 @@ fn file_errors() {
     std::fs::create_dir_all(&dir).unwrap();
     let p = dir.join("robot.yaml");
     std::fs::write(&p, "joints: []").unwrap();
-    assert!(matches!(Robot::from_file(&p).unwrap_err(), ModelError::UnknownFormat { .. }));
+    // another extension: read by its content, here as TOML, and the error says so
+    let e = Robot::from_file(&p).unwrap_err();
+    assert!(matches!(e, ModelError::Parse { line: 1, .. }) && e.to_string().contains(".urdf, .toml or .json"), "{e}");
     let p = dir.join("robot.toml");
     std::fs::write(&p, toml_with("", "", "")).unwrap();
     assert_eq!(Robot::load(p.to_str().unwrap()).unwrap().dof(), 2);

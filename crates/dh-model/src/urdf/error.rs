@@ -1,6 +1,7 @@
 use thiserror::Error;
 
 use crate::ModelError;
+use crate::error::Shortest;
 
 /// Everything that can be wrong with a URDF, or with the serial chain asked of it.
 ///
@@ -23,6 +24,52 @@ pub enum UrdfError {
     Parse {
         /// The parser's message.
         message: String,
+    },
+    /// Elements are nested deeper than [`MAX_DEPTH`](crate::urdf::MAX_DEPTH) levels: refused
+    /// before any parser recurses into them.
+    #[error("URDF nests elements more than {limit} levels deep (at byte {offset}): refused")]
+    TooDeep {
+        /// The deepest nesting accepted.
+        limit: usize,
+        /// Byte offset of the first element beyond it.
+        offset: u64,
+    },
+    /// The document has more than [`MAX_ELEMENTS`](crate::urdf::MAX_ELEMENTS) elements.
+    #[error("URDF has more than {limit} elements: refused")]
+    TooManyElements {
+        /// The most elements accepted.
+        limit: usize,
+    },
+    /// An element has more than [`MAX_ATTRIBUTES`](crate::urdf::MAX_ATTRIBUTES) attributes.
+    #[error("URDF has an element with more than {limit} attributes (at byte {offset}): refused")]
+    TooManyAttributes {
+        /// The most attributes accepted on one element.
+        limit: usize,
+        /// Byte offset just after that element's tag.
+        offset: u64,
+    },
+    /// A document that only urdf-rs reads (URDF version 1.1 or later, a DOCTYPE with an
+    /// internal subset, geometry left in, or an error for urdf-rs to word) is larger than
+    /// [`MAX_FALLBACK_ELEMENTS`](crate::urdf::MAX_FALLBACK_ELEMENTS).
+    #[error(
+        "URDF of {elements} elements needs urdf-rs (URDF version 1.1 or later, a DOCTYPE with an internal subset, or an error to report), which is given at most {limit}: refused"
+    )]
+    TooLargeForUrdfRs {
+        /// Elements in the document.
+        elements: usize,
+        /// The most elements urdf-rs is given.
+        limit: usize,
+    },
+    /// A robot, link or joint name holds a control character (U+0000–U+001F, U+007F–U+009F),
+    /// which no URDF or robot file written from it can keep.
+    #[error("<{element} name=\"{}\">: the name contains the control character U+{code:04X}, which URDF cannot keep", name.escape_debug())]
+    ControlCharacter {
+        /// `robot`, `link` or `joint`.
+        element: &'static str,
+        /// The name as read.
+        name: String,
+        /// The first control character's code point.
+        code: u32,
     },
     /// The URDF has no `<link>`.
     #[error("URDF has no <link>")]
@@ -95,7 +142,7 @@ pub enum UrdfError {
         tip: String,
     },
     /// No tip was given and the tree below the root has several leaves.
-    #[error("the URDF tree has {} leaf links; choose the tip among: {}", leaves.len(), leaves.join(", "))]
+    #[error("the URDF tree has {} leaf links; choose the tip among: {} (with `--tip`; Python: `tip=`)", leaves.len(), leaves.join(", "))]
     AmbiguousTip {
         /// The leaf links below the root.
         leaves: Vec<String>,
@@ -135,7 +182,7 @@ pub enum UrdfError {
         joint: String,
     },
     /// A number is NaN or infinite where a finite value is required.
-    #[error("{element}: not finite ({value})")]
+    #[error("{element}: not finite ({})", Shortest(*.value))]
     NonFinite {
         /// The element and attribute, e.g. ``joint `j3` <origin xyz>``.
         element: String,
@@ -143,7 +190,7 @@ pub enum UrdfError {
         value: f64,
     },
     /// A link's mass is negative.
-    #[error("link `{link}`: <mass value> is negative ({mass} kg)")]
+    #[error("link `{link}`: <mass value> is negative ({} kg)", Shortest(*.mass))]
     NegativeMass {
         /// The link.
         link: String,
@@ -159,7 +206,7 @@ pub enum UrdfError {
         eigenvalue: f64,
     },
     /// A value outside its physical range (negative damping, friction, limits …).
-    #[error("{element} = {value} is invalid: {reason}")]
+    #[error("{element} = {} is invalid: {reason}", Shortest(*.value))]
     InvalidValue {
         /// The element and attribute, e.g. ``joint `j3` <dynamics damping>``.
         element: String,

@@ -2,6 +2,10 @@
 
 use std::collections::HashMap;
 
+use quick_xml::NsReader;
+use quick_xml::events::{BytesStart, Event};
+use quick_xml::name::ResolveResult;
+
 use super::UrdfError;
 use crate::RotorModel;
 
@@ -90,9 +94,28 @@ fn numbers<const N: usize>(element: &str, attribute: &str, text: &str) -> Result
     Ok(out)
 }
 
-fn drive(element: &str, e: &xml::Element) -> Result<DriveExt, UrdfError> {
+/// The unprefixed attributes of an element (namespace declarations and prefixed names are
+/// not the extension's), unescaped.
+fn attributes(e: &BytesStart<'_>) -> Result<Vec<(String, String)>, UrdfError> {
+    let bad = |e: &dyn std::fmt::Display| UrdfError::Parse { message: e.to_string() };
+    let mut out = Vec::new();
+    for a in e.attributes() {
+        let a = a.map_err(|e| bad(&e))?;
+        let key = std::str::from_utf8(a.key.as_ref()).map_err(|e| bad(&e))?;
+        if !key.contains(':') && key != "xmlns" {
+            out.push((key.to_string(), a.unescape_value().map_err(|e| bad(&e))?.into_owned()));
+        }
+    }
+    Ok(out)
+}
+
+fn get<'a>(attrs: &'a [(String, String)], key: &str) -> Option<&'a str> {
+    attrs.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str())
+}
+
+fn drive(element: &str, attrs: &[(String, String)]) -> Result<DriveExt, UrdfError> {
     let mut d = DriveExt::default();
-    let get = |a: &str| e.get_attribute(a, None);
+    let get = |a: &str| get(attrs, a);
     let one = |a: &str| get(a).map(|t| numbers::<1>(element, a, t).map(|v| v[0])).transpose();
     let two = |a: &str| get(a).map(|t| numbers::<2>(element, a, t)).transpose();
     if let Some(v) = one("motor_inertia")? {
@@ -115,46 +138,75 @@ fn drive(element: &str, e: &xml::Element) -> Result<DriveExt, UrdfError> {
     Ok(d)
 }
 
-/// Reads the extension elements of a URDF document. Documents that never mention the
-/// namespace are not parsed a second time.
+fn model(out: &mut ModelExt, attrs: &[(String, String)]) -> Result<(), UrdfError> {
+    if let Some(g) = get(attrs, "gravity") {
+        out.gravity = Some(numbers::<3>("<serialink:model>", "gravity", g)?);
+    }
+    if let Some(r) = get(attrs, "rotor_model") {
+        out.rotor_model = Some(match r.trim() {
+            "reflected" => RotorModel::Reflected,
+            "full" => RotorModel::Full,
+            _ => {
+                return Err(UrdfError::Extension {
+                    element: "<serialink:model>".into(),
+                    attribute: "rotor_model".into(),
+                    value: r.to_string(),
+                    reason: "expected `reflected` or `full`",
+                });
+            }
+        });
+    }
+    Ok(())
+}
+
+/// Reads the extension elements of a URDF document: `<serialink:model>` children of the root
+/// element and the first `<serialink:drive>` child of each `<joint>` child of the root, in one
+/// streaming pass (memory: the open elements). Documents that never mention the namespace
+/// are not read a second time.
 pub(crate) fn read(text: &str) -> Result<Extensions, UrdfError> {
     let mut out = Extensions::default();
     if !text.contains(SERIALINK_NS) {
         return Ok(out);
     }
-    let root: xml::Element =
-        text.parse().map_err(|e: xml::BuilderError| UrdfError::Parse { message: e.to_string() })?;
-    for c in &root.children {
-        let xml::Xml::ElementNode(e) = c else { continue };
-        match (e.name.as_str(), e.ns.as_deref()) {
-            ("model", Some(SERIALINK_NS)) => {
-                if let Some(g) = e.get_attribute("gravity", None) {
-                    out.model.gravity = Some(numbers::<3>("<serialink:model>", "gravity", g)?);
+    let mut reader = NsReader::from_str(text);
+    let mut depth = 0usize;
+    // the `<joint>` child of the root being read: its name, and whether its drive was read
+    let mut joint: Option<(String, bool)> = None;
+    loop {
+        let (ns, event) = reader.read_resolved_event().map_err(|e| UrdfError::Parse { message: e.to_string() })?;
+        let ours = matches!(ns, ResolveResult::Bound(n) if n.as_ref() == SERIALINK_NS.as_bytes());
+        let (e, open) = match event {
+            Event::Start(e) => (e, true),
+            Event::Empty(e) => (e, false),
+            Event::End(_) => {
+                if depth == 2 {
+                    joint = None;
                 }
-                if let Some(r) = e.get_attribute("rotor_model", None) {
-                    out.model.rotor_model = Some(match r.trim() {
-                        "reflected" => RotorModel::Reflected,
-                        "full" => RotorModel::Full,
-                        _ => {
-                            return Err(UrdfError::Extension {
-                                element: "<serialink:model>".into(),
-                                attribute: "rotor_model".into(),
-                                value: r.to_string(),
-                                reason: "expected `reflected` or `full`",
-                            });
-                        }
-                    });
-                }
+                depth = depth.saturating_sub(1);
+                continue;
             }
-            ("joint", ns) if ns != Some(SERIALINK_NS) => {
-                let name = e.get_attribute("name", None).unwrap_or_default();
-                if let Some(d) = e.get_child("drive", Some(SERIALINK_NS)) {
+            Event::Eof => return Ok(out),
+            _ => continue,
+        };
+        let level = depth + 1;
+        let name = e.local_name();
+        match (level, name.as_ref()) {
+            (2, b"model") if ours => model(&mut out.model, &attributes(&e)?)?,
+            (2, b"joint") if !ours => {
+                let name = get(&attributes(&e)?, "name").unwrap_or_default().to_string();
+                joint = open.then_some((name, false));
+            }
+            (3, b"drive") if ours => {
+                if let Some((name, read @ false)) = &mut joint {
                     let element = format!("joint `{name}` <serialink:drive>");
-                    out.drives.insert(name.to_string(), drive(&element, d)?);
+                    out.drives.insert(name.clone(), drive(&element, &attributes(&e)?)?);
+                    *read = true;
                 }
             }
             _ => {}
         }
+        if open {
+            depth = level;
+        }
     }
-    Ok(out)
 }

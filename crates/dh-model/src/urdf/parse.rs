@@ -276,8 +276,16 @@ pub(crate) fn strip_ignored(text: &str) -> std::borrow::Cow<'_, str> {
                 None => return text.into(),
             }
             continue;
+        } else if rest.starts_with(b"<!DOCTYPE") {
+            // a DOCTYPE without an internal subset defines nothing and ends at its first `>`
+            // (for RustyXML too); one with a subset may hide anything: leave it all to the parser
+            match skip_to(b, i, b">") {
+                Some(e) if !b[i..e].contains(&b'[') => i = e,
+                _ => return text.into(),
+            }
+            continue;
         } else if rest.starts_with(b"<!") {
-            return text.into(); // a DOCTYPE may hide anything: leave it all to the parser
+            return text.into(); // anything else unusual: leave it all to the parser
         } else {
             ignored_element(b, i).map(|name| element_end(b, i, name))
         };
@@ -340,15 +348,17 @@ fn element_end(b: &[u8], i: usize, name: &[u8]) -> Option<usize> {
     None
 }
 
-/// Parses URDF text into urdf-rs's types and checks it into a [`Tree`]: in one pass by
-/// [`super::read`] where that reader is sure to read what urdf-rs reads, else by urdf-rs
-/// itself (which also words every error).
+/// Parses URDF text into urdf-rs's types and checks it into a [`Tree`]: first held to the
+/// bounds of [`super::limits`], then read in one pass by [`super::read`] where that reader is
+/// sure to read what urdf-rs reads, else by urdf-rs itself (which also words every error).
 pub(crate) fn parse(text: &str) -> Result<Tree, UrdfError> {
+    let shape = super::limits::scan(text)?;
     let text = strip_ignored(text);
     let text = text.as_ref();
     if let Some(robot) = super::read::read(text) {
         return tree(&robot);
     }
+    super::limits::check_fallback(shape)?;
     // urdf-rs re-serialises the document through RustyXML, whose formatter `expect`s on
     // namespace prefixes it cannot find; a malformed document must be an error, not a panic
     let parsed = std::panic::catch_unwind(|| urdf_rs::read_from_string(text)).map_err(|_| UrdfError::Parse {
@@ -358,10 +368,25 @@ pub(crate) fn parse(text: &str) -> Result<Tree, UrdfError> {
     tree(&robot)
 }
 
+/// A name without control characters ([`UrdfError::ControlCharacter`]).
+fn plain_name(element: &'static str, name: &str) -> Result<(), UrdfError> {
+    match name.chars().find(|c| c.is_control()) {
+        Some(c) => Err(UrdfError::ControlCharacter { element, name: name.to_string(), code: c.into() }),
+        None => Ok(()),
+    }
+}
+
 /// Checks a parsed urdf-rs robot into a [`Tree`].
 pub(crate) fn tree(robot: &urdf_rs::Robot) -> Result<Tree, UrdfError> {
     if robot.links.is_empty() {
         return Err(UrdfError::NoLinks);
+    }
+    plain_name("robot", &robot.name)?;
+    for l in &robot.links {
+        plain_name("link", &l.name)?;
+    }
+    for j in &robot.joints {
+        plain_name("joint", &j.name)?;
     }
     let mut link_index = HashMap::with_capacity(robot.links.len());
     let mut links = Vec::with_capacity(robot.links.len());
@@ -432,7 +457,12 @@ mod tests {
             "<robot><link name=\"a\"><inertial/><visualize/></link><![CDATA[<visual>]]></robot>"
         );
         // unterminated or unusual: unchanged
-        for t in ["<robot><visual>", "<robot><!-- ", "<!DOCTYPE r><robot/>", "<robot><visual a=\"</robot>"] {
+        for t in [
+            "<robot><visual>",
+            "<robot><!-- ",
+            "<!DOCTYPE r [<!ENTITY x \"y\">]><robot/>",
+            "<robot><visual a=\"</robot>",
+        ] {
             assert_eq!(strip_ignored(t), t);
         }
         let real = include_str!("../../../../tests/data/urdf/panda.urdf");

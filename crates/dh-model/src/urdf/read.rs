@@ -11,12 +11,13 @@
 //! The reader builds exactly what urdf-rs would build — `urdf_rs::Robot` with the same
 //! defaults (absent `<inertial>`: massless, absent `<axis>`: x, absent `<limit>` attributes:
 //! 0, URDF 1.0's limits) — and returns `None` wherever urdf-rs might see the document
-//! otherwise: a `version` attribute, a DOCTYPE, any XML error, a missing or unparsable
+//! otherwise: a `version` of 1.1 or later, a DOCTYPE with an internal subset, any XML error, a missing or unparsable
 //! required attribute, a field given twice, `<visual>`/`<collision>` left in, an element or
 //! attribute that collides with a field name. urdf-rs then reads the document (and words the
 //! error). The checks on the values stay in [`super::parse`], for both paths. A test compares
 //! the two readers on every URDF of the repository and on documents built to probe each
-//! fallback.
+//! fallback. Elements no urdf-rs field is named after are checked as XML and dropped, so
+//! memory follows the links and joints, not the size of the document.
 
 use quick_xml::Reader;
 use quick_xml::events::{BytesStart, Event};
@@ -56,12 +57,68 @@ fn node(e: &BytesStart<'_>) -> Option<Node> {
     Some(Node { name, attrs, children: Vec::new() })
 }
 
+/// Every element or attribute name that any urdf-rs struct read here has a field for. Other
+/// elements are never looked at (serde ignores them, and so does [`El::fields`]): the tree
+/// keeps no node for them nor for anything inside them, so unknown markup costs no memory.
+const FIELDS: &[&str] = &[
+    "link",
+    "joint",
+    "material",
+    "name",
+    "version",
+    "inertial",
+    "visual",
+    "collision",
+    "origin",
+    "mass",
+    "inertia",
+    "xyz",
+    "rpy",
+    "value",
+    "ixx",
+    "ixy",
+    "ixz",
+    "iyy",
+    "iyz",
+    "izz",
+    "parent",
+    "child",
+    "axis",
+    "limit",
+    "calibration",
+    "dynamics",
+    "mimic",
+    "safety_controller",
+    "type",
+    "lower",
+    "upper",
+    "effort",
+    "velocity",
+    "acceleration",
+    "deceleration",
+    "jerk",
+    "rising",
+    "falling",
+    "multiplier",
+    "offset",
+    "soft_lower_limit",
+    "soft_upper_limit",
+    "k_position",
+    "k_velocity",
+    "color",
+    "texture",
+    "rgba",
+    "filename",
+];
+
 /// The element tree of `text` and its root, or `None` for anything but one well-formed
-/// element tree without a DOCTYPE.
+/// element tree without a DOCTYPE that defines anything. Elements outside [`FIELDS`] (and
+/// their contents) are checked as XML but not kept.
 fn elements(text: &str) -> Option<(Vec<Node>, usize)> {
     let mut reader = Reader::from_str(text);
     let mut nodes: Vec<Node> = Vec::new();
-    let mut stack: Vec<usize> = Vec::new();
+    // the open elements: their node, `None` for one that is not kept
+    let mut stack: Vec<Option<usize>> = Vec::new();
     let mut root = None;
     loop {
         let (e, open) = match reader.read_event().ok()? {
@@ -71,19 +128,32 @@ fn elements(text: &str) -> Option<(Vec<Node>, usize)> {
                 stack.pop()?;
                 continue;
             }
+            // `<!DOCTYPE robot>` or with an external ID: nothing defined, nothing read (for
+            // urdf-rs too, which skips to the first `>`); an internal subset is urdf-rs's
+            Event::DocType(d) if !d.iter().any(|c| matches!(c, b'[' | b'>')) => continue,
             Event::DocType(_) => return None,
             Event::Eof => break,
             _ => continue, // text, comments, CDATA, declarations, processing instructions
         };
-        let n = nodes.len();
-        nodes.push(node(&e)?);
-        match stack.last() {
-            Some(&p) => nodes[p].children.push(n),
-            None if root.is_none() => root = Some(n),
+        let n = node(&e)?;
+        let next = nodes.len();
+        let kept = match stack.last() {
+            Some(&Some(p)) if FIELDS.contains(&n.name.as_str()) => {
+                nodes[p].children.push(next);
+                Some(next)
+            }
+            Some(_) => None,
+            None if root.is_none() => {
+                root = Some(next);
+                Some(next)
+            }
             None => return None, // a second root element
+        };
+        if kept.is_some() {
+            nodes.push(n);
         }
         if open {
-            stack.push(n);
+            stack.push(kept);
         }
     }
     if !stack.is_empty() {
@@ -312,6 +382,17 @@ fn material(nodes: &[Node], n: &Node) -> Option<Material> {
     Some(Material { name: e.string("name")?, color, texture })
 }
 
+/// Whether urdf-rs reads a document with this `version` attribute as URDF 1.0, the rules
+/// this reader follows: as urdfdom, a version before 1.1 or one that does not parse
+/// (`major.minor`, trimmed) is 1.0. From 1.1 on, `quat_xyzw` and the 1.2 limits are urdf-rs's.
+fn is_version_1_0(v: &str) -> bool {
+    let parsed = v
+        .trim()
+        .split_once('.')
+        .and_then(|(major, minor)| Some((major.parse::<u32>().ok()?, minor.parse::<u32>().ok()?)));
+    parsed.is_none_or(|version| version < (1, 1))
+}
+
 /// The robot urdf-rs would read from `text`, or `None` where the document is left to urdf-rs
 /// (see the module documentation).
 pub(crate) fn read(text: &str) -> Option<Robot> {
@@ -322,12 +403,14 @@ pub(crate) fn read(text: &str) -> Option<Robot> {
     }
     // `link`, `joint` and `material` are sequences: any number of them
     let e = El::fields(&nodes, r, &[], &["name", "version"])?;
-    if e.attr("version").is_some() || r.attrs.iter().any(|(k, _)| ["link", "joint", "material"].contains(&k.as_str())) {
+    if e.attr("version").is_some_and(|v| !is_version_1_0(v))
+        || r.attrs.iter().any(|(k, _)| ["link", "joint", "material"].contains(&k.as_str()))
+    {
         return None;
     }
     let mut robot = Robot {
         name: e.attr("name").unwrap_or_default().to_string(),
-        version: None,
+        version: e.string("version"),
         links: Vec::new(),
         joints: Vec::new(),
         materials: Vec::new(),
@@ -408,13 +491,36 @@ mod tests {
     }
 
     #[test]
+    fn urdf_1_0_versions_and_simple_doctypes_are_read_here() {
+        for version in ["1.0", " 1.0 ", "0.9", "1", "x", ""] {
+            agrees(&format!(r#"<robot name="r" version="{version}"><link name="a"/></robot>"#));
+        }
+        agrees(r#"<?xml version="1.0"?><!DOCTYPE robot><robot><link name="a"/></robot>"#);
+        agrees(r#"<!DOCTYPE robot SYSTEM "robot.dtd"><robot><link name="a"/></robot>"#);
+    }
+
+    #[test]
+    fn unknown_elements_are_not_kept() {
+        let unknown = "<gazebo><plugin><x/><y/></plugin></gazebo><x/>".repeat(100);
+        let text = format!(r#"<robot name="r"><link name="a"><other><x/></other></link>{unknown}</robot>"#);
+        agrees(&text);
+        let (nodes, _) = elements(&text).unwrap();
+        assert_eq!(nodes.len(), 2); // robot and link
+        // malformed unknown markup is still refused
+        falls_back(r#"<robot><link name="a"/><x a="1" a="2"/></robot>"#);
+        falls_back(r#"<robot><link name="a"/><x a="&unknown;"/></robot>"#);
+    }
+
+    #[test]
     fn anything_urdf_rs_may_read_otherwise_is_left_to_it() {
         let two = |body: &str| format!(r#"<robot name="r"><link name="a"/><link name="b"/>{J}{body}</joint></robot>"#);
         for text in [
             "not xml".to_string(),
             "<robot><link name=\"a\"></robot>".into(),
-            r#"<robot version="1.0"><link name="a"/></robot>"#.into(),
-            r#"<!DOCTYPE robot><robot><link name="a"/></robot>"#.into(),
+            r#"<robot version="1.1"><link name="a"/></robot>"#.into(),
+            r#"<robot version=" 2.0 "><link name="a"/></robot>"#.into(),
+            r#"<!DOCTYPE robot [<!ENTITY x "1">]><robot><link name="a"/></robot>"#.into(),
+            r#"<!DOCTYPE robot SYSTEM "a>b"><robot><link name="a"/></robot>"#.into(),
             r#"<robot><link/></robot>"#.into(),
             r#"<robot link="x"><link name="a"/></robot>"#.into(),
             r#"<robot><link name="a"><visual><geometry><box size="1 1 1"/></geometry></visual></link></robot>"#.into(),

@@ -1,8 +1,10 @@
 //! Hardening of the loader (issue 11): valid inertias that were refused, robot files that were
-//! read forever, byte-order marks. Each test feeds the input that broke.
+//! read forever, byte-order marks; and of round 3 (issue 28): deep, slow and huge URDFs, names,
+//! files without an extension, TOML output. Each test feeds the input that broke.
 
 mod principal_moments;
 mod robot_files;
+mod round3;
 
 use dh_model::{ModelError, Robot};
 
