@@ -125,6 +125,29 @@ impl RobotArgs {
     }
 }
 
+/// The figure formats, by extension (any case), as the message lists them.
+pub const FIGURE_EXTENSIONS: [&str; 2] = ["svg", "png"];
+
+/// Checks a figure output `--flag path` (`--plot`) before anything is computed: its name must
+/// end in `.svg` or `.png` (any case), which picks the format; a device or pipe without an
+/// extension (`/dev/stdout`) is drawn as SVG. Anything else (`f.jpg`, `f`) is refused rather
+/// than written as an SVG under a name that says otherwise.
+///
+/// # Errors
+/// [`CliError::InvalidValue`] naming the accepted extensions.
+pub fn check_figure_path(flag: &'static str, path: &Path) -> Result<(), CliError> {
+    let ext = path.extension().map(|e| e.to_string_lossy().to_ascii_lowercase());
+    match ext.as_deref() {
+        Some(e) if FIGURE_EXTENSIONS.contains(&e) => Ok(()),
+        None if matches!(crate::outfile::resolve(path), Ok(crate::outfile::Target::Special(_))) => Ok(()),
+        _ => Err(CliError::InvalidValue {
+            flag,
+            value: path.display().to_string(),
+            reason: "a figure is written as SVG or PNG: the file name must end in .svg or .png".into(),
+        }),
+    }
+}
+
 /// The most joints `dynamics` and `simulate` take: both build n×n matrices (M, the Coriolis
 /// matrix, the Cholesky factor), 32 MB each at this size.
 pub const MAX_DENSE_JOINTS: usize = 2000;

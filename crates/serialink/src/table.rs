@@ -18,6 +18,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use crate::error::CliError;
 use crate::outfile::AtomicFile;
+use crate::output::diag;
 
 /// The state blocks, in column order.
 pub const STATE_BLOCKS: [&str; 4] = ["q", "qd", "qdd", "tau_in"];
@@ -330,7 +331,9 @@ pub fn write_chunk(
 /// state blocks `blocks`, then what `what` computes): `fill` puts the next states into each
 /// chunk (as in [`batch::for_each_chunk`]), every result row is checked and written by
 /// [`write_chunk`], a progress bar counts `total` rows, and the file is committed atomically
-/// at the end (nothing is left at `output` on an error).
+/// at the end (nothing is left at `output` on an error). On success one line on stderr says
+/// what was written (`wrote 1000 rows × 91 columns to `o.csv` in 0.42 s`): stdout may be the
+/// table itself (`--output /dev/stdout`).
 ///
 /// # Errors
 /// Those of `fill`, of the kernels (naming the row) and of [`write_chunk`]; a file that cannot
@@ -346,6 +349,7 @@ pub fn write_table(
     fill: impl FnMut(&mut StateChunk) -> Result<(), CliError>,
 ) -> Result<(), CliError> {
     let n = model.dof();
+    let start = std::time::Instant::now();
     let mut file = AtomicFile::create(output)?;
     let shown = output.display().to_string();
     let io_err = |e: std::io::Error| CliError::Write { path: shown.clone(), message: e.to_string() };
@@ -361,7 +365,21 @@ pub fn write_table(
         sink.finish().map_err(io_err)?;
     }
     bar.finish_and_clear();
-    file.commit()
+    file.commit()?;
+    diag(&summary(total, names.len(), output, start.elapsed()));
+    Ok(())
+}
+
+/// The line `batch` and `sample` end with: rows, columns, file and time.
+fn summary(rows: u64, columns: usize, output: &Path, took: std::time::Duration) -> String {
+    let plural = |k: u64, one: &str, many: &str| format!("{k} {}", if k == 1 { one } else { many });
+    format!(
+        "wrote {} × {} to `{}` in {:.2} s",
+        plural(rows, "row", "rows"),
+        plural(columns as u64, "column", "columns"),
+        output.display(),
+        took.as_secs_f64()
+    )
 }
 
 impl From<batch::BatchError> for CliError {
@@ -403,6 +421,12 @@ mod tests {
             assert!((1..=CHUNK_ROWS).contains(&rows));
             assert!(rows == 1 || rows * columns <= CHUNK_VALUES, "{columns}: {rows}");
         }
+    }
+
+    #[test]
+    fn the_summary_says_rows_columns_file_and_time() {
+        let line = summary(1, 91, Path::new("o.csv"), std::time::Duration::from_millis(1234));
+        assert_eq!(line, "wrote 1 row × 91 columns to `o.csv` in 1.23 s");
     }
 
     #[test]

@@ -138,6 +138,9 @@ pub fn run(args: &IkArgs) -> Result<(), CliError> {
         .filter_map(|(flag, p)| p.as_deref().map(|p| (flag, p)))
         .collect();
     check_outputs(args.robot.file(), &outputs)?;
+    if let Some(plot) = &args.plot {
+        crate::args::check_figure_path("plot", plot)?;
+    }
     let (target, mark, target_text) = target_of(args, &robot)?;
     let q0 = joint_vector_or_zero("q0", args.q0.as_deref(), &robot)?;
     let q_des = args.q_des.as_deref().map(|t| joint_vector("q-des", t, &robot)).transpose()?;

@@ -294,6 +294,9 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         .filter_map(|(flag, p)| p.as_deref().map(|p| (flag, p)))
         .collect();
     check_outputs(args.robot.file(), &outputs)?;
+    if let Some(plot) = &args.plot {
+        crate::args::check_figure_path("plot", plot)?;
+    }
     require_dense_size("simulate", &robot)?;
     let q0 = joint_vector_or_zero("q0", args.q0.as_deref(), &robot)?;
     let qd0 = joint_vector_or_zero("qd0", args.qd0.as_deref(), &robot)?;

@@ -602,3 +602,30 @@ fn a_failed_run_removes_the_folders_it_made_for_its_output() {
     ok(&["batch", "planar3", "--input", s(&bad), "--compute", "T", "--output", s(&out)]);
     assert_eq!(read_csv(&out).1.len(), 1);
 }
+
+#[test]
+fn sample_and_batch_end_with_one_summary_line_on_stderr_and_nothing_on_stdout() {
+    // both printed nothing on success (issue 28, item 29)
+    let dir = fresh_dir("summary_line");
+    let table = dir.join("t.csv");
+    let (code, out, err) = run(&["sample", "planar3", "--n", "10", "--compute", "tau", "--output", s(&table)]);
+    assert_eq!((code, out.as_str()), (0, ""), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    let want = format!("wrote 10 rows × 15 columns to `{}` in ", s(&table));
+    assert!(err.starts_with(&want) && err.trim_end().ends_with(" s"), "{err}");
+    let npy = dir.join("o.npy");
+    let (code, out, err) = run(&["batch", "planar3", "--input", s(&table), "--compute", "T", "--output", s(&npy)]);
+    assert_eq!((code, out.as_str()), (0, ""), "{err}");
+    assert!(err.starts_with(&format!("wrote 10 rows × 28 columns to `{}` in ", s(&npy))), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    // the table on stdout (through a link to it), the summary on stderr only
+    #[cfg(unix)]
+    {
+        let stdout = dir.join("stdout.csv");
+        std::os::unix::fs::symlink("/dev/stdout", &stdout).unwrap();
+        let (code, out, err) = run(&["sample", "planar3", "--n", "2", "--compute", "tau", "--output", s(&stdout)]);
+        assert_eq!(code, 0, "{err}");
+        assert!(out.starts_with("q1,q2,q3,") && out.lines().count() == 3, "{out}");
+        assert!(err.starts_with("wrote 2 rows × 15 columns") && err.lines().count() == 1, "{err}");
+    }
+}

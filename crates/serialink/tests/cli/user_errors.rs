@@ -80,3 +80,36 @@ fn clap_usage_errors_exit_2() {
         assert!(out.contains(c), "{out}");
     }
 }
+
+#[test]
+fn a_figure_with_an_unknown_extension_is_refused_naming_the_accepted_ones() {
+    // `--plot f.jpg` wrote an SVG into f.jpg (issue 28, item 28)
+    let dir = fresh_dir("plot_extension");
+    for name in ["f.jpg", "f", "f.svg.gz", "f.PDF"] {
+        let plot = dir.join(name);
+        for args in [
+            vec!["ik", "planar3", "--planar", "2,2,0", "--plot", s(&plot)],
+            vec!["simulate", "pendulum1", "--duration", "0.1", "--dt", "0.01", "--plot", s(&plot)],
+        ] {
+            user_error(&args, &["`--plot`", name, ".svg", ".png"]);
+        }
+    }
+    assert!(entries(&dir).is_empty(), "{:?}", entries(&dir));
+    // any case of the two, and a device without an extension (an SVG)
+    ok(&["ik", "planar3", "--planar", "2,2,0", "--plot", s(&dir.join("f.SVG"))]);
+    ok(&["ik", "planar3", "--planar", "2,2,0", "--plot", s(&dir.join("f.Png"))]);
+    assert!(ok(&["ik", "planar3", "--planar", "2,2,0", "--plot", "/dev/stdout"]).contains("<svg"));
+}
+
+#[test]
+fn a_robot_file_without_an_extension_is_read_when_written_with_a_path() {
+    // the README's "write `./panda` for a file called `panda`" (issue 28, item 23): the ROBOT
+    // rule sends `./panda` to the file, which dh-model reads by its content
+    let dir = fresh_dir("extensionless_robot");
+    std::fs::write(dir.join("panda"), TWO_LINK_TOML).unwrap();
+    let (code, out, err) = run_in(Some(&dir), &["info", "./panda"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.starts_with("robot: two (2 joints)"), "{out}");
+    // without the path it is the built-in, as the README says
+    assert!(ok(&["info", "panda"]).starts_with("robot: panda"));
+}
