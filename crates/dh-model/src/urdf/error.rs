@@ -3,6 +3,11 @@ use thiserror::Error;
 use crate::ModelError;
 use crate::error::Shortest;
 
+/// Names for a message: all of them up to 20, else the first 20 and the count.
+fn listed(names: &[String]) -> String {
+    if names.len() > 20 { format!("{}, … ({} links)", names[..20].join(", "), names.len()) } else { names.join(", ") }
+}
+
 /// Everything that can be wrong with a URDF, or with the serial chain asked of it.
 ///
 /// Every variant names the element it is about (link, joint, attribute), so that the message
@@ -47,6 +52,14 @@ pub enum UrdfError {
         limit: usize,
         /// Byte offset just after that element's tag.
         offset: u64,
+    },
+    /// More than [`MAX_LINKS`](crate::urdf::MAX_LINKS) `<link>` (or `<joint>`) elements.
+    #[error("URDF has more than {limit} <{element}> elements: refused")]
+    TooManyLinks {
+        /// `link` or `joint`.
+        element: &'static str,
+        /// The most accepted of each.
+        limit: usize,
     },
     /// A document that only urdf-rs reads (URDF version 1.1 or later, a DOCTYPE with an
     /// internal subset, geometry left in, or an error for urdf-rs to word) is larger than
@@ -112,13 +125,13 @@ pub enum UrdfError {
     },
     /// Every link is some joint's child, or some links cannot be reached from the root:
     /// the joints form a cycle.
-    #[error("the joints form a cycle through links {}", links.join(", "))]
+    #[error("the joints form a cycle through links {}", listed(links))]
     Cycle {
         /// Links on or behind the cycle (unreachable from any root).
         links: Vec<String>,
     },
     /// More than one link has no parent joint: the URDF is not one tree.
-    #[error("URDF has {} root links ({}): a robot is one tree with one root", roots.len(), roots.join(", "))]
+    #[error("URDF has {} root links ({}): a robot is one tree with one root", roots.len(), listed(roots))]
     MultipleRoots {
         /// The links without a parent joint.
         roots: Vec<String>,
@@ -142,7 +155,7 @@ pub enum UrdfError {
         tip: String,
     },
     /// No tip was given and the tree below the root has several leaves.
-    #[error("the URDF tree has {} leaf links; choose the tip among: {} (with `--tip`; Python: `tip=`)", leaves.len(), leaves.join(", "))]
+    #[error("the URDF tree has {} leaf links; choose the tip among: {} (with `--tip`; Python: `tip=`)", leaves.len(), listed(leaves))]
     AmbiguousTip {
         /// The leaf links below the root.
         leaves: Vec<String>,

@@ -3,8 +3,9 @@
 //! One streaming quick-xml pass (no tree, memory bounded by the nesting depth) counts the
 //! elements and follows the nesting. A document nested deeper than [`MAX_DEPTH`], with more
 //! than [`MAX_ELEMENTS`] elements or with an element of more than [`MAX_ATTRIBUTES`]
-//! attributes is refused with [`UrdfError::TooDeep`], [`UrdfError::TooManyElements`] or
-//! [`UrdfError::TooManyAttributes`]; one that urdf-rs would have to read (see [`super::read`])
+//! attributes, or with more than [`MAX_LINKS`] links or joints, is refused with
+//! [`UrdfError::TooDeep`], [`UrdfError::TooManyElements`], [`UrdfError::TooManyAttributes`]
+//! or [`UrdfError::TooManyLinks`]; one that urdf-rs would have to read (see [`super::read`])
 //! is held to [`MAX_FALLBACK_ELEMENTS`] ([`UrdfError::TooLargeForUrdfRs`]). urdf-rs's readers recurse once per nesting level and
 //! keep several copies of the tree, so without these bounds a deep document overflows the
 //! stack and a large one takes gigabytes. Every later pass is linear in the text.
@@ -32,6 +33,11 @@ pub const MAX_FALLBACK_ELEMENTS: usize = 100_000;
 /// those before it, which is quadratic in their number. URDF elements have a few.
 pub const MAX_ATTRIBUTES: usize = 256;
 
+/// The most `<link>` and the most `<joint>` elements a URDF may have (each): every one is
+/// kept in several forms while the tree is checked (about 0.6 kB a link), and a 10 000-joint
+/// arm as `Robot::to_urdf` writes it has about 20 000 of each.
+pub const MAX_LINKS: usize = 100_000;
+
 /// What the scan saw.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Shape {
@@ -46,7 +52,8 @@ pub(crate) struct Shape {
 /// # Errors
 /// [`UrdfError::TooDeep`] at the first element nested deeper than [`MAX_DEPTH`],
 /// [`UrdfError::TooManyElements`] at element [`MAX_ELEMENTS`] + 1,
-/// [`UrdfError::TooManyAttributes`] at an element with more than [`MAX_ATTRIBUTES`], and
+/// [`UrdfError::TooManyAttributes`] at an element with more than [`MAX_ATTRIBUTES`],
+/// [`UrdfError::TooManyLinks`] at `<link>` or `<joint>` [`MAX_LINKS`] + 1, and
 /// [`UrdfError::Parse`]
 /// for text that is not XML (with quick-xml's message and the byte offset).
 pub(crate) fn scan(text: &str) -> Result<Shape, UrdfError> {
@@ -55,6 +62,7 @@ pub(crate) fn scan(text: &str) -> Result<Shape, UrdfError> {
     reader.config_mut().check_end_names = false;
     let mut shape = Shape { elements: 0, depth: 0 };
     let mut depth = 0usize;
+    let (mut links, mut joints) = (0usize, 0usize);
     loop {
         let event = reader
             .read_event()
@@ -80,6 +88,19 @@ pub(crate) fn scan(text: &str) -> Result<Shape, UrdfError> {
         // without the duplicate check: linear; malformed attributes are the readers' to word
         if e.attributes().with_checks(false).count() > MAX_ATTRIBUTES {
             return Err(UrdfError::TooManyAttributes { limit: MAX_ATTRIBUTES, offset: reader.buffer_position() });
+        }
+        if level == 2 {
+            let count = match e.local_name().as_ref() {
+                b"link" => Some(("link", &mut links)),
+                b"joint" => Some(("joint", &mut joints)),
+                _ => None,
+            };
+            if let Some((element, count)) = count {
+                *count += 1;
+                if *count > MAX_LINKS {
+                    return Err(UrdfError::TooManyLinks { element, limit: MAX_LINKS });
+                }
+            }
         }
         shape.depth = shape.depth.max(level);
         if open {
@@ -135,6 +156,18 @@ mod tests {
             UrdfError::TooLargeForUrdfRs { elements: MAX_FALLBACK_ELEMENTS + 1, limit: MAX_FALLBACK_ELEMENTS }
         );
         assert!(check_fallback(Shape { elements: MAX_FALLBACK_ELEMENTS, depth: 2 }).is_ok());
+    }
+
+    #[test]
+    fn too_many_links_or_joints_are_refused() {
+        let links = format!("<robot>{}</robot>", "<link name=\"a\"/>".repeat(MAX_LINKS));
+        assert!(scan(&links).is_ok());
+        let e = scan(&links.replace("</robot>", "<link/></robot>")).unwrap_err();
+        assert_eq!(e, UrdfError::TooManyLinks { element: "link", limit: MAX_LINKS });
+        let e = scan(&links.replace("link", "joint").replace("</robot>", "<joint/></robot>")).unwrap_err();
+        assert_eq!(e, UrdfError::TooManyLinks { element: "joint", limit: MAX_LINKS });
+        // deeper ones are other elements (`<parent link>` is an attribute anyway)
+        assert!(scan(&format!("<robot><x>{}</x></robot>", "<link/>".repeat(MAX_LINKS + 1))).is_ok());
     }
 
     #[test]

@@ -2,10 +2,12 @@
 //!
 //! # Loading
 //! [`Robot::from_urdf`] / [`Robot::from_urdf_str`] (or [`load_urdf_str`] for a report of what
-//! was merged and locked) first scan the text once: nesting deeper than [`MAX_DEPTH`] or more
-//! than [`MAX_ELEMENTS`] elements is refused ([`UrdfError::TooDeep`],
-//! [`UrdfError::TooManyElements`]) before any parser recurses or allocates; every pass is
-//! linear in the text. They then read the text into urdf-rs's types (comments, `<visual>` and
+//! was merged and locked) first scan the text once: nesting deeper than [`MAX_DEPTH`], more
+//! than [`MAX_ELEMENTS`] elements, more than [`MAX_LINKS`] links or joints, or an element of
+//! more than [`MAX_ATTRIBUTES`] attributes is refused ([`UrdfError::TooDeep`],
+//! [`UrdfError::TooManyElements`], [`UrdfError::TooManyLinks`],
+//! [`UrdfError::TooManyAttributes`]) before any parser recurses or builds a tree; every pass
+//! is linear in the text. They then read the text into urdf-rs's types (comments, `<visual>` and
 //! `<collision>` are dropped from the text first: meshes are never opened; a one-pass
 //! quick-xml reader where it reads exactly what urdf-rs reads, urdf-rs itself otherwise, for
 //! documents of at most [`MAX_FALLBACK_ELEMENTS`] elements), and
@@ -113,7 +115,7 @@ use linalg::{DMat3, affine_to_rows, mat3_to_rows};
 
 pub use error::UrdfError;
 pub use ext::SERIALINK_NS;
-pub use limits::{MAX_ATTRIBUTES, MAX_DEPTH, MAX_ELEMENTS, MAX_FALLBACK_ELEMENTS};
+pub use limits::{MAX_ATTRIBUTES, MAX_DEPTH, MAX_ELEMENTS, MAX_FALLBACK_ELEMENTS, MAX_LINKS};
 
 use crate::spec::{CoulombSpec, InertiaSpec, JointSpec, RobotSpec};
 use crate::{Convention, JointType, Robot};

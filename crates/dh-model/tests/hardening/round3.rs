@@ -216,4 +216,9 @@ fn several_leaves_error_names_the_tip_flag() {
         two_links("", r#"<link name="c"/><joint name="k" type="fixed"><parent link="a"/><child link="c"/></joint>"#);
     let e = load_urdf_str(&text, &UrdfOptions::default()).unwrap_err().to_string();
     assert!(e.contains("`--tip`") && e.contains("`tip=`") && e.contains("b, c"), "{e}");
+    // 99 000 root links: the message names 20 and the count, not a 700 kB list
+    let roots: String = (0..99_000).map(|i| format!("<link name=\"l{i}\"/>")).collect();
+    let e = load(two_links("", &roots)).unwrap_err();
+    assert!(matches!(&e, UrdfError::MultipleRoots { roots } if roots.len() == 99_001));
+    assert!(e.to_string().len() < 300 && e.to_string().contains("(99001 links)"), "{e}");
 }
