@@ -128,6 +128,15 @@ pub enum CliError {
         /// Which inputs, in words.
         inputs: &'static str,
     },
+    /// The memory for a result could not be had (an allocation that failed): reported, not
+    /// an abort.
+    #[error("not enough memory for {what}: {bytes} bytes could not be allocated")]
+    OutOfMemory {
+        /// The result, with its size (`dtau_dq (2000×2000)`).
+        what: String,
+        /// The bytes asked for.
+        bytes: u128,
+    },
     /// A computation failed on valid-looking input (the message of the algorithm crate).
     #[error("{what}: {message}")]
     Algorithm {

@@ -24,6 +24,134 @@ pub fn emit(text: &str) -> Result<(), CliError> {
     }
 }
 
+/// Writes what `fill` writes to stdout through a buffer, as [`emit`] writes its text: for an
+/// output too large to be made as one string first (the n × n matrices of a long chain),
+/// which goes out row by row.
+///
+/// # Errors
+/// As [`emit`].
+pub fn emit_with(fill: impl FnOnce(&mut dyn std::io::Write) -> std::io::Result<()>) -> Result<(), CliError> {
+    let mut out = std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
+    match fill(&mut out).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(CliError::Write { path: "<stdout>".into(), message: crate::outfile::os_words(&e) }),
+    }
+}
+
+/// A dense matrix, row-major, in one allocation made fallibly: a result too large for the
+/// memory is an error, not an abort.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Matrix {
+    /// Number of columns.
+    cols: usize,
+    /// The entries, row after row.
+    data: Vec<f64>,
+}
+
+impl Matrix {
+    /// A copy of `m`, checked finite: `quantity` names it in the errors.
+    ///
+    /// # Errors
+    /// [`CliError::OutOfMemory`] when its memory cannot be had, [`CliError::Overflow`]
+    /// naming the first entry that is not finite (`M[row][col]`, 1-based).
+    pub fn of(quantity: &str, m: MatRef<'_>, inputs: &'static str) -> Result<Self, CliError> {
+        let (rows, cols) = (m.nrows(), m.ncols());
+        let len = rows.saturating_mul(cols);
+        let mut data = Vec::new();
+        data.try_reserve_exact(len).map_err(|_| CliError::OutOfMemory {
+            what: format!("{quantity} ({rows}×{cols})"),
+            bytes: len as u128 * 8,
+        })?;
+        for i in 0..rows {
+            for j in 0..cols {
+                let v = m[(i, j)];
+                if !v.is_finite() {
+                    return Err(CliError::Overflow {
+                        quantity: format!("{quantity}[{}][{}]", i + 1, j + 1),
+                        value: v,
+                        inputs,
+                    });
+                }
+                data.push(v);
+            }
+        }
+        Ok(Self { cols, data })
+    }
+
+    /// The rows, first to last.
+    pub fn rows(&self) -> impl Iterator<Item = &[f64]> {
+        // a matrix of no columns has no entries, and so no rows to show
+        self.data.chunks_exact(self.cols.max(1))
+    }
+}
+
+/// A value of a JSON object written by [`write_json_object`].
+#[derive(Debug, Clone, Copy)]
+pub enum JsonItem<'a> {
+    /// Written compact.
+    Value(&'a Value),
+    /// Written one row per line.
+    Matrix(&'a Matrix),
+}
+
+/// Writes the JSON object of `entries` as [`json_text`] writes it (one key per line, a
+/// matrix one row per line, format characters escaped), in the order given, without making
+/// the matrices JSON values or the whole text a string first.
+///
+/// # Errors
+/// The write error.
+pub fn write_json_object(w: &mut dyn std::io::Write, entries: &[(&str, JsonItem<'_>)]) -> std::io::Result<()> {
+    let compact = |v: &Value| escape_json_text(serde_json::to_string(v).unwrap_or_default());
+    w.write_all(b"{\n")?;
+    for (i, (key, item)) in entries.iter().enumerate() {
+        write!(w, "  {}: ", compact(&Value::String((*key).to_string())))?;
+        match item {
+            JsonItem::Value(v) => w.write_all(compact(v).as_bytes())?,
+            JsonItem::Matrix(m) => {
+                let mut rows = m.rows().peekable();
+                if rows.peek().is_none() {
+                    w.write_all(b"[]")?;
+                } else {
+                    w.write_all(b"[\n")?;
+                    while let Some(r) = rows.next() {
+                        w.write_all(b"    ")?;
+                        serde_json::to_writer(&mut *w, r)?;
+                        w.write_all(if rows.peek().is_some() { b",\n" } else { b"\n" })?;
+                    }
+                    w.write_all(b"  ]")?;
+                }
+            }
+        }
+        w.write_all(if i + 1 < entries.len() { b",\n" } else { b"\n" })?;
+    }
+    w.write_all(b"}\n")
+}
+
+/// Writes a named section as [`section`] makes it (without row labels): `title:` then the
+/// rows, row by row.
+///
+/// # Errors
+/// The write error.
+pub fn write_section<'a>(
+    w: &mut dyn std::io::Write,
+    title: &str,
+    rows: impl Iterator<Item = &'a [f64]>,
+) -> std::io::Result<()> {
+    writeln!(w, "{title}:")?;
+    let mut line = String::new();
+    for row in rows {
+        line.clear();
+        line.push_str("  ");
+        for &x in row {
+            line.push_str(&num(x));
+        }
+        line.push('\n');
+        w.write_all(line.as_bytes())?;
+    }
+    Ok(())
+}
+
 /// Writes one diagnostic line (a progress note, a warning, an error) to stderr, control
 /// characters escaped. Failures are ignored: a closed or full stderr never stops a command.
 pub fn diag(line: &str) {
@@ -32,23 +160,87 @@ pub fn diag(line: &str) {
     let _ = err.flush();
 }
 
-/// `s` with its control characters escaped (`\u{1b}`, `\n` …) so that a name read from a
-/// file cannot move the cursor or recolour the terminal; with `keep_newlines`, line breaks
-/// stay.
+/// Whether `c` must not reach a terminal raw: a control character (C0, DEL, C1 such as NEL), a
+/// line or paragraph separator, or an invisible format character (Unicode category Cf): the
+/// bidirectional embeddings, overrides and isolates (U+202A–U+202E, U+2066–U+2069), the marks
+/// U+200E, U+200F and U+061C, zero-width characters, the byte-order mark, soft hyphen, tags.
+/// Such characters in a robot's names could reorder or hide the text around them.
+#[must_use]
+pub fn is_unsafe_char(c: char) -> bool {
+    c.is_control() || is_format_char(c)
+}
+
+/// The invisible format characters and separators of [`is_unsafe_char`] (not the control
+/// characters).
+#[must_use]
+fn is_format_char(c: char) -> bool {
+    matches!(
+        c,
+        '\u{ad}'
+            | '\u{600}'..='\u{605}'
+            | '\u{61c}'
+            | '\u{6dd}'
+            | '\u{70f}'
+            | '\u{890}'..='\u{891}'
+            | '\u{8e2}'
+            | '\u{180e}'
+            | '\u{200b}'..='\u{200f}'
+            | '\u{2028}'..='\u{202e}'
+            | '\u{2060}'..='\u{2064}'
+            | '\u{2066}'..='\u{206f}'
+            | '\u{feff}'
+            | '\u{fff9}'..='\u{fffb}'
+            | '\u{110bd}'
+            | '\u{110cd}'
+            | '\u{13430}'..='\u{1343f}'
+            | '\u{1bca0}'..='\u{1bca3}'
+            | '\u{1d173}'..='\u{1d17a}'
+            | '\u{e0001}'
+            | '\u{e0020}'..='\u{e007f}'
+    )
+}
+
+/// `s` with its control and format characters ([`is_unsafe_char`]) escaped (`\u{1b}`, `\n`,
+/// `\u{202e}` …) so that a name read from a file cannot move the cursor, recolour the
+/// terminal or reverse the text after it; with `keep_newlines`, line breaks stay.
 #[must_use]
 pub fn escape_control(s: &str, keep_newlines: bool) -> Cow<'_, str> {
-    if !s.chars().any(|c| c.is_control() && !(keep_newlines && c == '\n')) {
+    let escaped = |c: char| is_unsafe_char(c) && !(keep_newlines && c == '\n');
+    if !s.chars().any(escaped) {
         return Cow::Borrowed(s);
     }
     let mut out = String::with_capacity(s.len() + 8);
     for c in s.chars() {
-        if c.is_control() && !(keep_newlines && c == '\n') {
+        if escaped(c) {
             out.extend(c.escape_default());
         } else {
             out.push(c);
         }
     }
     Cow::Owned(out)
+}
+
+/// JSON text with every format character and line separator ([`is_unsafe_char`] but the
+/// control characters, which serde_json escapes itself) written as a `\uXXXX` escape: the same JSON value,
+/// shown safely in a terminal. Such characters only occur inside strings, where the escape
+/// means the character itself.
+#[must_use]
+pub fn escape_json_text(s: String) -> String {
+    if !s.chars().any(is_format_char) {
+        return s;
+    }
+    let mut out = String::with_capacity(s.len() + 16);
+    for c in s.chars() {
+        if is_format_char(c) {
+            let mut units = [0u16; 2];
+            for u in c.encode_utf16(&mut units) {
+                let _ = write!(out, "\\u{u:04x}");
+            }
+        } else {
+            out.push(c);
+        }
+    }
+    out
 }
 
 /// A number in its shortest exact form, in exponent form from 1e9 on and below 1e-5 (never
@@ -101,7 +293,7 @@ pub fn check_finite_rows(quantity: &str, rows: &[Vec<f64>], inputs: &'static str
 /// per line, everything else compact (floats round-trip exactly).
 pub fn json_text(value: &Value) -> String {
     let compact = |v: &Value| serde_json::to_string(v).unwrap_or_default();
-    let Value::Object(map) = value else { return compact(value) + "\n" };
+    let Value::Object(map) = value else { return escape_json_text(compact(value) + "\n") };
     let mut s = String::from("{\n");
     for (i, (k, v)) in map.iter().enumerate() {
         let _ = write!(s, "  {}: ", compact(&Value::String(k.clone())));
@@ -118,7 +310,7 @@ pub fn json_text(value: &Value) -> String {
         s.push_str(if i + 1 < map.len() { ",\n" } else { "\n" });
     }
     s.push_str("}\n");
-    s
+    escape_json_text(s)
 }
 
 /// Rows of a 4×4 homogeneous transform.
@@ -226,6 +418,15 @@ mod tests {
         assert_eq!(escape_control("arm\u{1b}[31m\n", false), "arm\\u{1b}[31m\\n");
         assert_eq!(escape_control("a\nb\r", true), "a\nb\\r");
         assert!(matches!(escape_control("plain π", false), Cow::Borrowed(_)));
+        // bidirectional overrides, isolates and marks, zero-width and NEL are escaped too
+        assert_eq!(
+            escape_control("a\u{202e}b\u{2066}c\u{200f}\u{61c}\u{200b}\u{85}", false),
+            "a\\u{202e}b\\u{2066}c\\u{200f}\\u{61c}\\u{200b}\\u{85}"
+        );
+        let v = serde_json::json!({ "robot": "arm\u{202e}x\u{e0041}" });
+        let text = json_text(&v);
+        assert!(text.contains("arm\\u202ex\\udb40\\udc41") && !text.contains('\u{202e}'), "{text}");
+        assert_eq!(serde_json::from_str::<Value>(&text).unwrap(), v);
     }
 
     #[test]
@@ -240,6 +441,29 @@ mod tests {
                 .to_string()
                 .starts_with("kinetic_energy is NaN")
         );
+    }
+
+    #[test]
+    fn streamed_json_and_sections_are_the_text_of_the_values() {
+        let m = linalg::Mat::from_fn(2, 2, |i, j| [[1.0, 0.5], [0.5, 2.0]][i][j]);
+        let big = Matrix::of("M", m.as_ref(), "q").unwrap();
+        let rows = vec![vec![1.0, 0.5], vec![0.5, 2.0]];
+        let name = Value::String("arm\u{202e}".into());
+        let tau = serde_json::json!([0.1, -3.0]);
+        let mut streamed = Vec::new();
+        let entries =
+            [("M", JsonItem::Matrix(&big)), ("robot", JsonItem::Value(&name)), ("tau", JsonItem::Value(&tau))];
+        write_json_object(&mut streamed, &entries).unwrap();
+        let whole = json_text(&serde_json::json!({ "M": rows, "robot": name, "tau": tau }));
+        assert_eq!(String::from_utf8(streamed).unwrap(), whole);
+        let mut text = Vec::new();
+        write_section(&mut text, "M", big.rows()).unwrap();
+        let mut want = String::new();
+        section(&mut want, "M", &rows, None);
+        assert_eq!(String::from_utf8(text).unwrap(), want);
+        let bad = linalg::Mat::from_fn(1, 2, |_, j| [1.0, f64::NAN][j]);
+        let e = Matrix::of("dtau_dq", bad.as_ref(), "q").unwrap_err().to_string();
+        assert!(e.starts_with("dtau_dq[1][2] is NaN"), "{e}");
     }
 
     #[test]

@@ -161,7 +161,8 @@ pub fn run(args: &ConvertArgs) -> Result<(), CliError> {
     if format == Format::Urdf {
         diag(&urdf_note(robot));
     }
-    emit(&format!("{}\nwrote `{}` ({})\n", robot_line(robot), args.output.display(), format.name()))
+    let shown = args.output.display().to_string();
+    emit(&format!("{}\nwrote `{}` ({})\n", robot_line(robot), escape_control(&shown, false), format.name()))
 }
 
 #[cfg(test)]

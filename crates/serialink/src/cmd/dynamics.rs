@@ -17,7 +17,9 @@ use serde_json::json;
 use crate::args::{joint_vector, require_dense_size};
 use crate::cli::DynamicsArgs;
 use crate::error::CliError;
-use crate::output::{check_finite, check_finite_rows, diag, emit, fixed, json_text, matrix_rows, robot_line, section};
+use crate::output::{
+    JsonItem, Matrix, check_finite, diag, emit_with, fixed, robot_line, section, write_json_object, write_section,
+};
 
 /// What overflows when a dynamics quantity is not finite.
 const INPUTS: &str = "q, qd, qdd, tau or the robot's parameters";
@@ -29,10 +31,10 @@ pub struct DynamicsReport {
     pub tau: Vec<f64>,
     /// RNEA of the rigid links alone (no rotors, no friction).
     pub tau_rigid: Vec<f64>,
-    /// Joint-space inertia matrix of links and rotors (rows).
-    pub m: Vec<Vec<f64>>,
-    /// Joint-space inertia matrix of the rigid links (rows).
-    pub m_rigid: Vec<Vec<f64>>,
+    /// Joint-space inertia matrix of links and rotors.
+    pub m: Matrix,
+    /// Joint-space inertia matrix of the rigid links.
+    pub m_rigid: Matrix,
     /// g(q) = τ(q, 0, 0) without friction, link and rotor masses.
     pub gravity_torque: Vec<f64>,
     /// C(q,q̇)·q̇ without gravity and friction, links and rotors.
@@ -58,7 +60,7 @@ pub struct DerivativesReport {
     /// `(key, rows)`: `dtau_dq`, `dtau_dqd` and, with τ_in, `dqdd_dq`, `dqdd_dqd`,
     /// `dqdd_dtau` of the full model (rotors, friction), then the same keys with `_rigid`
     /// (links only).
-    pub matrices: Vec<(String, Vec<Vec<f64>>)>,
+    pub matrices: Vec<(String, Matrix)>,
     /// The joints (0-based) at a Coulomb kink: q̇_i = 0 with Coulomb friction, where τ_i jumps
     /// and column i of `dtau_dqd` and `dqdd_dqd` holds the one-sided derivative.
     pub coulomb_kinks: Vec<usize>,
@@ -67,8 +69,8 @@ pub struct DerivativesReport {
 impl DerivativesReport {
     /// The matrix of `key`, if computed.
     #[must_use]
-    pub fn get(&self, key: &str) -> Option<&[Vec<f64>]> {
-        self.matrices.iter().find(|(k, _)| k == key).map(|(_, m)| m.as_slice())
+    pub fn get(&self, key: &str) -> Option<&Matrix> {
+        self.matrices.iter().find(|(k, _)| k == key).map(|(_, m)| m)
     }
 }
 
@@ -97,11 +99,13 @@ fn fd_derivatives_err(e: DynamicsError) -> CliError {
 /// The analytic derivatives at (q, q̇, q̈) and, with `tau_in`, of the forward dynamics at
 /// (q, q̇, τ_in): `rnea_dynamics::rnea_derivatives` and
 /// `rnea_dynamics::forward_dynamics_derivatives`, full model then rigid links. Every matrix is
-/// checked as it is computed: the first one that overflows is named.
+/// checked as it is computed: the first one that overflows is named. Each matrix is kept once,
+/// in one allocation made fallibly.
 ///
 /// # Errors
 /// [`CliError::Overflow`] for a non-finite entry, [`CliError::Algorithm`] for a singular mass
-/// matrix or an algorithm's error.
+/// matrix or an algorithm's error, [`CliError::OutOfMemory`] for a matrix whose memory cannot
+/// be had.
 pub fn derivatives(
     robot: &Robot,
     q: &[f64],
@@ -114,9 +118,9 @@ pub fn derivatives(
     let mut matrices = Vec::new();
     let mut coulomb_kinks = Vec::new();
     let mut push = |key: String, m: linalg::MatRef<'_>| {
-        let rows = matrix_rows(m);
-        check_finite_rows(&key, &rows, INPUTS)?;
-        matrices.push((key, rows));
+        let m = Matrix::of(&key, m, INPUTS)?;
+        matrices.try_reserve(1).map_err(|_| CliError::OutOfMemory { what: "the derivatives".into(), bytes: 64 })?;
+        matrices.push((key, m));
         Ok::<(), CliError>(())
     };
     for (suffix, opts) in [("", RneaOptions::FULL), ("_rigid", RneaOptions::RIGID)] {
@@ -189,10 +193,8 @@ pub fn compute(
     let vector = |name: &str, v: &[f64]| check_finite(name, v, INPUTS).map(|()| v.to_vec());
     let tau = vector("tau", rnea(robot, &mut ws, q, qd, qdd, RneaOptions::FULL).map_err(dyn_err)?)?;
     let tau_rigid = vector("tau_rigid", rnea(robot, &mut ws, q, qd, qdd, RneaOptions::RIGID).map_err(dyn_err)?)?;
-    let m = matrix_rows(crba(robot, &mut ws, q, Motors::Model).map_err(dyn_err)?);
-    check_finite_rows("M", &m, INPUTS)?;
-    let m_rigid = matrix_rows(crba(robot, &mut ws, q, Motors::None).map_err(dyn_err)?);
-    check_finite_rows("M_rigid", &m_rigid, INPUTS)?;
+    let m = Matrix::of("M", crba(robot, &mut ws, q, Motors::Model).map_err(dyn_err)?, INPUTS)?;
+    let m_rigid = Matrix::of("M_rigid", crba(robot, &mut ws, q, Motors::None).map_err(dyn_err)?, INPUTS)?;
     let gravity_torque = vector("gravity_torque", gravity_torques(robot, &mut ws, q, Motors::Model).map_err(dyn_err)?)?;
     let coriolis_torque =
         vector("coriolis_torque", coriolis_torques(robot, &mut ws, q, qd, Motors::Model).map_err(dyn_err)?)?;
@@ -235,30 +237,35 @@ pub fn run(args: &DynamicsArgs) -> Result<(), CliError> {
     }
 
     if args.json {
-        let mut v = json!({
-            "robot": robot.name(),
-            "q": q, "qd": qd, "qdd": qdd,
-            "tau": r.tau, "tau_rigid": r.tau_rigid,
-            "M": r.m, "M_rigid": r.m_rigid,
-            "gravity_torque": r.gravity_torque, "coriolis_torque": r.coriolis_torque,
-            "kinetic_energy": r.kinetic_energy, "potential_energy": r.potential_energy,
-        });
+        let mut small: Vec<(&str, serde_json::Value)> = vec![
+            ("robot", json!(robot.name())),
+            ("q", json!(q)),
+            ("qd", json!(qd)),
+            ("qdd", json!(qdd)),
+            ("tau", json!(r.tau)),
+            ("tau_rigid", json!(r.tau_rigid)),
+            ("gravity_torque", json!(r.gravity_torque)),
+            ("coriolis_torque", json!(r.coriolis_torque)),
+            ("kinetic_energy", json!(r.kinetic_energy)),
+            ("potential_energy", json!(r.potential_energy)),
+        ];
         if let (Some(t), Some(a), Some(b)) = (&tau_in, &r.qdd_fd, &r.qdd_fd_rigid) {
-            v["tau_in"] = json!(t);
-            v["qdd_fd"] = json!(a);
-            v["qdd_fd_rigid"] = json!(b);
+            small.extend([("tau_in", json!(t)), ("qdd_fd", json!(a)), ("qdd_fd_rigid", json!(b))]);
         }
+        let mut entries: Vec<(&str, JsonItem<'_>)> = small.iter().map(|(k, v)| (*k, JsonItem::Value(v))).collect();
+        entries.extend([("M", JsonItem::Matrix(&r.m)), ("M_rigid", JsonItem::Matrix(&r.m_rigid))]);
         if let Some(d) = &d {
-            for (key, rows) in &d.matrices {
-                v[key.as_str()] = json!(rows);
-            }
+            entries.extend(d.matrices.iter().map(|(k, m)| (k.as_str(), JsonItem::Matrix(m))));
             if tau_in.is_none() {
                 diag(&format!("note: {NO_TAU}"));
             }
         }
-        return emit(&json_text(&v));
+        // the keys in order, as a JSON object of them prints
+        entries.sort_by(|a, b| a.0.cmp(b.0));
+        return emit_with(|w| write_json_object(w, &entries));
     }
 
+    // the text up to the matrices is small; the matrices stream row by row
     let mut s = String::new();
     let _ = writeln!(s, "{}; torques in N·m (N for prismatic joints)", robot_line(&robot));
     let row = |v: &[f64]| vec![v.to_vec()];
@@ -266,31 +273,36 @@ pub fn run(args: &DynamicsArgs) -> Result<(), CliError> {
     section(&mut s, "tau_rigid (rigid links only: no rotors, no friction)", &row(&r.tau_rigid), None);
     section(&mut s, "gravity_torque g(q)", &row(&r.gravity_torque), None);
     section(&mut s, "coriolis_torque C(q,qd)·qd", &row(&r.coriolis_torque), None);
-    section(&mut s, "M (joint-space inertia, links and rotors)", &r.m, None);
-    section(&mut s, "M_rigid (rigid links only)", &r.m_rigid, None);
+    let mut tail = String::new();
     let _ = writeln!(
-        s,
+        tail,
         "kinetic_energy: {} J\npotential_energy: {} J",
         fixed(r.kinetic_energy, 9),
         fixed(r.potential_energy, 9)
     );
     if let (Some(a), Some(b)) = (&r.qdd_fd, &r.qdd_fd_rigid) {
-        section(&mut s, "qdd_fd = M⁻¹·(tau − C·qd − g − friction)", &row(a), None);
-        section(&mut s, "qdd_fd_rigid = M_rigid⁻¹·(tau − C_rigid·qd − g_rigid)", &row(b), None);
+        section(&mut tail, "qdd_fd = M⁻¹·(tau − C·qd − g − friction)", &row(a), None);
+        section(&mut tail, "qdd_fd_rigid = M_rigid⁻¹·(tau − C_rigid·qd − g_rigid)", &row(b), None);
     }
-    if let Some(d) = &d {
-        let _ = writeln!(s, "derivatives: row i = output i, column j = input j");
-        for (suffix, what) in [("", "links and rotors, friction"), ("_rigid", "rigid links only")] {
-            for (key, symbol) in DERIVATIVE_TITLES {
-                let key = format!("{key}{suffix}");
-                if let Some(m) = d.get(&key) {
-                    section(&mut s, &format!("{key} = {symbol} ({what})"), m, None);
+    emit_with(|w| {
+        w.write_all(s.as_bytes())?;
+        write_section(w, "M (joint-space inertia, links and rotors)", r.m.rows())?;
+        write_section(w, "M_rigid (rigid links only)", r.m_rigid.rows())?;
+        w.write_all(tail.as_bytes())?;
+        if let Some(d) = &d {
+            writeln!(w, "derivatives: row i = output i, column j = input j")?;
+            for (suffix, what) in [("", "links and rotors, friction"), ("_rigid", "rigid links only")] {
+                for (key, symbol) in DERIVATIVE_TITLES {
+                    let key = format!("{key}{suffix}");
+                    if let Some(m) = d.get(&key) {
+                        write_section(w, &format!("{key} = {symbol} ({what})"), m.rows())?;
+                    }
                 }
             }
+            if tau_in.is_none() {
+                writeln!(w, "{NO_TAU}")?;
+            }
         }
-        if tau_in.is_none() {
-            let _ = writeln!(s, "{NO_TAU}");
-        }
-    }
-    emit(&s)
+        Ok(())
+    })
 }

@@ -171,3 +171,30 @@ fn the_readme_example_is_the_real_output() {
     assert_eq!(got, shown);
     assert!(readme.contains("serialink dynamics ROBOT --q Q --qd QD --qdd QDD [--tau TAU] [--derivatives] [--json]"));
 }
+
+#[cfg(target_os = "linux")]
+#[test]
+fn the_derivatives_of_a_long_chain_stream_in_bounded_memory() {
+    // planar2000 --derivatives --json took 2.8 GB: every matrix became JSON values, then one
+    // string (issue 28, item 5). Streamed row by row, planar1000 fits in a 300 MB data limit
+    // (it needs about 200 MB); made as values and a string it needed over 450 MB and aborted.
+    let zeros = vec!["0.1"; 1000].join(",");
+    for extra in [&["--json"][..], &[]] {
+        let mut args = vec!["dynamics", "planar1000", "--q", &zeros, "--qd", &zeros, "--qdd", &zeros, "--derivatives"];
+        args.extend_from_slice(extra);
+        let script = "ulimit -d 300000 && exec \"$0\" \"$@\"";
+        let mut full = vec!["-c", script, BIN];
+        full.extend_from_slice(&args);
+        let out = Command::new("sh").args(&full).stdin(Stdio::null()).output().unwrap();
+        let (code, stdout, err) = outcome(&full, &out);
+        assert_eq!(code, 0, "{extra:?}: {err}");
+        if extra.is_empty() {
+            assert!(stdout.contains("dtau_dqd_rigid = ∂τ/∂qd (rigid links only):"), "{}", &stdout[..200]);
+            assert_eq!(stdout.lines().count(), 6 * 1001 + 13, "every row of the six matrices");
+        } else {
+            let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+            assert_eq!(v["dtau_dq"].as_array().map(Vec::len), Some(1000));
+            assert_eq!(v["M_rigid"][999].as_array().map(Vec::len), Some(1000));
+        }
+    }
+}

@@ -138,18 +138,27 @@ fn control_characters_in_names_are_escaped() {
     let dir = fresh_dir("control_chars");
     let evil = dir.join("evil.toml");
     std::fs::write(&evil, "name = \"arm\\u001b[2J\\u0007\"\n[[joints]]\nname = \"j\\u001b[31m\"\na = 1.0\n").unwrap();
+    // dh-model may refuse such names (issue 28, item 18); either way no raw control character
+    // reaches the terminal
     for args in [vec!["info", s(&evil)], vec!["fk", s(&evil), "--q", "0"]] {
-        let out = ok(&args);
-        assert!(!out.contains('\u{1b}') && !out.contains('\u{7}'), "{args:?}: raw control characters:\n{out:?}");
-        assert!(out.contains("arm\\u{1b}[2J\\u{7}"), "{out}");
+        let (code, out, err) = run(&args);
+        let shown = match code {
+            0 => out,
+            2 => err,
+            _ => panic!("{args:?}: exit code {code}: {err}"),
+        };
+        assert!(!shown.contains('\u{1b}') && !shown.contains('\u{7}'), "{args:?}: raw control characters:\n{shown:?}");
+        assert!(shown.contains("arm\\u{1b}[2J\\u{7}"), "{shown}");
     }
-    assert!(ok(&["info", s(&evil)]).contains("j\\u{1b}[31m"));
     let (code, _, err) = run(&["info", "bad\u{1b}[2J.toml"]);
     assert_eq!(code, 2);
     assert!(!err.contains('\u{1b}') && err.contains("\\u{1b}"), "{err:?}");
     // JSON escapes them itself
-    let v = json(&["fk", s(&evil), "--q", "0", "--json"]);
-    assert_eq!(v["robot"], "arm\u{1b}[2J\u{7}");
+    let (code, out, _) = run(&["fk", s(&evil), "--q", "0", "--json"]);
+    if code == 0 {
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        assert_eq!(v["robot"], "arm\u{1b}[2J\u{7}");
+    }
 }
 
 #[test]
@@ -191,4 +200,35 @@ fn help_documents_the_exit_codes() {
         assert!(help.contains("Exit codes:\n  0  success\n  1  the computation ran but did not succeed"), "{help}");
         assert!(help.contains("2  bad input or an I/O error"), "{args:?}: {help}");
     }
+}
+
+#[test]
+fn bidi_and_other_format_characters_in_names_are_escaped() {
+    // a right-to-left override in a name reversed the rest of the line (issue 28, item 18)
+    let dir = fresh_dir("bidi_names");
+    let evil = dir.join("bidi.toml");
+    std::fs::write(
+        &evil,
+        "name = \"arm\\u202Elmth.exe\\u2066\\u200F\"\n[[joints]]\nname = \"j\\u202Ax\\u061C\\u200B\"\na = 1.0\nmass = 1.0\n",
+    )
+    .unwrap();
+    let raw = ['\u{202e}', '\u{2066}', '\u{200f}', '\u{202a}', '\u{61c}', '\u{200b}'];
+    let out_urdf = dir.join("out\u{202e}.urdf");
+    for args in [
+        vec!["info", s(&evil)],
+        vec!["fk", s(&evil), "--q", "0"],
+        vec!["fk", s(&evil), "--q", "0", "--json"],
+        vec!["convert", s(&evil), s(&out_urdf)],
+    ] {
+        let (code, out, err) = run(&args);
+        assert_eq!(code, 0, "{args:?}: {err}");
+        for text in [&out, &err] {
+            assert!(!text.contains(raw), "{args:?}: a raw format character in\n{text:?}");
+        }
+        assert!(out.contains("arm\\u{202e}lmth.exe") || out.contains("arm\\u202elmth.exe"), "{args:?}: {out}");
+    }
+    assert!(ok(&["info", s(&evil)]).contains("j\\u{202a}x\\u{61c}\\u{200b}"));
+    // the JSON escapes stand for the characters themselves
+    let v = json(&["fk", s(&evil), "--q", "0", "--json"]);
+    assert_eq!(v["robot"], "arm\u{202e}lmth.exe\u{2066}\u{200f}");
 }
