@@ -286,3 +286,44 @@ fn convert_never_writes_over_its_input_or_an_existing_file_without_force() {
     assert!(!dir.join("bad.toml").exists() && !dir.join("two.xml").exists());
     assert!(entries(&dir).iter().all(|e| !e.contains("serialink-tmp")), "{:?}", entries(&dir));
 }
+
+/// Issue 28, items 1–3: a deep URDF through every command that reads one is refused with exit 2
+/// (it aborted with a stack overflow, exit 134), also with a `version` or the namespace.
+#[test]
+fn deeply_nested_urdf_is_a_user_error_not_an_abort() {
+    let dir = fresh_dir("urdf-deep");
+    let head = r#"<robot name="r" version="1.0"><link name="a"/><link name="b"/><joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#;
+    let deep = format!("{head}<!-- urn:serialink:urdf -->{}{}</robot>", "<x>".repeat(20_000), "</x>".repeat(20_000));
+    let path = dir.join("deep.urdf");
+    std::fs::write(&path, deep).unwrap();
+    for args in [vec!["info", s(&path)], vec!["fk", s(&path), "--q", "0"], vec!["convert", s(&path), "deep.toml"]] {
+        user_error_in(Some(&dir), &args, &["levels deep"]);
+    }
+    assert!(!dir.join("deep.toml").exists());
+}
+
+/// Issue 28, item 23: `./panda` reads a robot file called `panda` (no extension) by its content.
+#[test]
+fn robot_file_without_extension_is_read_by_its_content() {
+    let dir = fresh_dir("urdf-no-extension");
+    std::fs::write(dir.join("panda"), TWO_LINK_TOML).unwrap();
+    let (code, out, err) = run_in(Some(&dir), &["info", "./panda"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("two"), "{out}");
+}
+
+/// Issue 28, items 25 and 26: `convert` writes TOML a person can edit that reads back as the
+/// same robot; the several-leaves error names `--tip`.
+#[test]
+fn converted_toml_is_short_and_the_leaves_error_names_the_flag() {
+    let dir = fresh_dir("urdf-toml-layout");
+    let out = dir.join("ur5.toml");
+    ok(&["convert", s(&urdf_data("ur5.urdf")), s(&out), "--tip", "tool0"]);
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(text.lines().count() <= 200 && text.contains("\ninertia = [\n    ["), "{text}");
+    assert!(!text.contains("= -0.0\n") && !text.contains("-0.0,") && !text.contains("-0.0]"), "{text}");
+    let q = "0.1,0.2,0.3,0.4,0.5,0.6";
+    let urdf = json(&["fk", s(&urdf_data("ur5.urdf")), "--tip", "tool0", "--q", q, "--json"]);
+    assert_eq!(json(&["fk", s(&out), "--q", q, "--json"])["T"], urdf["T"]);
+    user_error(&["fk", s(&urdf_data("ur5.urdf")), "--q", q], &["choose the tip among", "`--tip`"]);
+}
