@@ -261,7 +261,7 @@ pub struct IkArgs {
     #[arg(long, value_name = "FILE.csv")]
     pub trajectory: Option<PathBuf>,
     /// Draw the final posture with the end-effector trail of the iterates to this file: PNG
-    /// (1600 px wide) if its name ends in .png, SVG otherwise.
+    /// (1600 px wide) if its name ends in .png, SVG if in .svg (any other name is refused).
     #[arg(long, value_name = "FILE.svg|FILE.png")]
     pub plot: Option<PathBuf>,
     /// Print JSON (status, iterations, q, error, T).
@@ -322,7 +322,7 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "FILE.csv")]
     pub csv: Option<PathBuf>,
     /// Draw joint angles and energies over time to this file: PNG (1600 px wide) if its name
-    /// ends in .png, SVG otherwise.
+    /// ends in .png, SVG if in .svg (any other name is refused).
     #[arg(long, value_name = "FILE.svg|FILE.png")]
     pub plot: Option<PathBuf>,
     /// Print a JSON summary (final state, energies, steps).

@@ -446,6 +446,18 @@ mod tests {
     }
 
     #[test]
+    fn a_trailing_separator_dot_or_dot_dot_names_a_folder() {
+        for p in ["l.toml/", "l.toml//", "a/l.csv/.", "a/..", ".", "..", "/"] {
+            assert!(names_a_folder(Path::new(p)), "{p}");
+        }
+        for p in ["l.toml", "a/b.csv", "./x.svg", "../x.png", ".hidden", "a/..b"] {
+            assert!(!names_a_folder(Path::new(p)), "{p}");
+        }
+        assert_eq!(os_words(&io::Error::from_raw_os_error(20)), "a part of the path is not a folder");
+        assert_eq!(os_words(&io::Error::other("Too many open files (os error 24)")), "too many open files");
+    }
+
+    #[test]
     fn written_files_replace_the_target_and_leave_no_temporary() {
         let d = scratch("write");
         let p = d.join("sub/out.txt");
