@@ -256,8 +256,9 @@ fn ignored_element(b: &[u8], i: usize) -> Option<&'static [u8]> {
 
 /// The text without comments and without `<visual>`/`<collision>` elements, which the loader
 /// ignores (their meshes are never opened): urdf-rs's two XML passes then read a third less of
-/// a typical URDF. Everything else is kept byte for byte; at anything unusual (a DOCTYPE, an
-/// unterminated tag or comment) the text is returned unchanged, for the parser to judge.
+/// a typical URDF. Everything else is kept byte for byte, a DOCTYPE without an internal subset
+/// included; at anything unusual (a DOCTYPE with a subset, an unterminated tag or comment) the
+/// text is returned unchanged, for the parser to judge.
 pub(crate) fn strip_ignored(text: &str) -> std::borrow::Cow<'_, str> {
     let b = text.as_bytes();
     let mut out = Vec::with_capacity(b.len());
@@ -465,6 +466,7 @@ mod tests {
         ] {
             assert_eq!(strip_ignored(t), t);
         }
+        assert_eq!(strip_ignored("<!DOCTYPE r><robot><visual/></robot>"), "<!DOCTYPE r><robot></robot>");
         let real = include_str!("../../../../tests/data/urdf/panda.urdf");
         let stripped = strip_ignored(real);
         assert!(stripped.len() < real.len() * 2 / 3 && !stripped.contains("<visual") && !stripped.contains("mesh"));

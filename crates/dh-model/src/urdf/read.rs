@@ -11,9 +11,9 @@
 //! The reader builds exactly what urdf-rs would build — `urdf_rs::Robot` with the same
 //! defaults (absent `<inertial>`: massless, absent `<axis>`: x, absent `<limit>` attributes:
 //! 0, URDF 1.0's limits) — and returns `None` wherever urdf-rs might see the document
-//! otherwise: a `version` of 1.1 or later, a DOCTYPE with an internal subset, any XML error, a missing or unparsable
-//! required attribute, a field given twice, `<visual>`/`<collision>` left in, an element or
-//! attribute that collides with a field name. urdf-rs then reads the document (and words the
+//! otherwise: a `version` of 1.1 or later, a DOCTYPE with an internal subset, any XML error,
+//! a missing or unparsable required attribute, a field given twice, `<visual>`/`<collision>`
+//! left in, an element or attribute that collides with a field name. urdf-rs then reads the document (and words the
 //! error). The checks on the values stay in [`super::parse`], for both paths. A test compares
 //! the two readers on every URDF of the repository and on documents built to probe each
 //! fallback. Elements no urdf-rs field is named after are checked as XML and dropped, so
