@@ -30,6 +30,17 @@ impl std::fmt::Display for Shortest {
     }
 }
 
+/// A computed number in a warning: six decimals (`0.350000`) where that is short and says
+/// enough, else six significant digits in exponent form (`1.000000e200`, `2.500000e-9`).
+struct SixDigits(f64);
+
+impl std::fmt::Display for SixDigits {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let v = self.0;
+        if v == 0.0 || (1e-3..1e6).contains(&v.abs()) { write!(f, "{v:.6}") } else { write!(f, "{v:.6e}") }
+    }
+}
+
 /// Everything that can be wrong with a robot model: reading, parsing and validating it.
 ///
 /// Bad input to an algorithm (a joint vector of the wrong length or with NaN/∞) is not a model
@@ -228,11 +239,11 @@ impl std::fmt::Display for ModelWarning {
         match self {
             ModelWarning::TriangleInequality { joint, principal_moments: p } => write!(
                 f,
-                "joint {}: inertia is not physically realizable: principal moments [{:.6}, {:.6}, {:.6}] violate the triangle inequality",
+                "joint {}: inertia is not physically realizable: principal moments [{}, {}, {}] violate the triangle inequality",
                 joint + 1,
-                p[0],
-                p[1],
-                p[2]
+                SixDigits(p[0]),
+                SixDigits(p[1]),
+                SixDigits(p[2])
             ),
         }
     }

@@ -136,6 +136,13 @@ fn tiny_and_huge_values_print_in_shortest_form() {
 }
 
 #[test]
+fn huge_principal_moments_in_a_warning_print_in_exponent_form() {
+    let r = Robot::from_toml_str("[[joints]]\ninertia = [1e200, 1e200, 3e200]\n").unwrap();
+    let w = r.warnings()[0].to_string();
+    assert!(w.contains("[1.000000e200, 1.000000e200, 3.000000e200]") && w.len() < 150, "{w}");
+}
+
+#[test]
 fn control_characters_in_names_are_refused_at_load_time() {
     let e = Robot::from_toml_str("[[joints]]\nname = \"a\\u0000b\"\n").unwrap_err();
     assert_eq!(e, ModelError::ControlCharacter { at: Location::Joint(0), field: "name", name: "a\0b".into(), code: 0 });
