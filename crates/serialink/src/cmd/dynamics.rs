@@ -223,9 +223,34 @@ pub fn compute(
     })
 }
 
+/// The n × n matrices' worth of memory `dynamics` asks for up front, without and with
+/// `--derivatives`: about what its workspaces (rnea-dynamics' and fdyn-sim's, which allocate
+/// infallibly) and the results kept take at their peak (planar1000 with `--derivatives`
+/// runs in a data limit of 250 MB, without it in 40 MB).
+const MATRICES_NEEDED: [usize; 2] = [4, 24];
+
+/// Asks for the memory of `matrices` n × n matrices of f64 and gives it back: where the
+/// process's memory is limited (`ulimit -v`, `ulimit -d`), a robot clearly too large for it
+/// is an error here rather than an abort in a workspace's allocation. The results themselves
+/// are allocated fallibly ([`Matrix::of`]); a limit just above this probe can still be
+/// reached inside a workspace.
+///
+/// # Errors
+/// [`CliError::OutOfMemory`].
+fn reserve_up_front(n: usize, matrices: usize) -> Result<(), CliError> {
+    let values = n.saturating_mul(n).saturating_mul(matrices);
+    let mut probe: Vec<f64> = Vec::new();
+    probe.try_reserve_exact(values).map_err(|_| CliError::OutOfMemory {
+        what: format!("the {matrices} matrices of {n}×{n} values that `dynamics` needs"),
+        bytes: values as u128 * 8,
+    })
+}
+
 /// Runs the command.
 pub fn run(args: &DynamicsArgs) -> Result<(), CliError> {
     let robot = args.robot.load()?;
+    require_dense_size("dynamics", &robot)?;
+    reserve_up_front(robot.dof(), MATRICES_NEEDED[usize::from(args.derivatives)])?;
     let q = joint_vector("q", &args.q, &robot)?;
     let qd = joint_vector("qd", &args.qd, &robot)?;
     let qdd = joint_vector("qdd", &args.qdd, &robot)?;

@@ -198,3 +198,19 @@ fn the_derivatives_of_a_long_chain_stream_in_bounded_memory() {
         }
     }
 }
+
+#[cfg(target_os = "linux")]
+#[test]
+fn a_robot_too_large_for_the_memory_limit_is_an_error_not_an_abort() {
+    // the n×n workspaces of planar1000 in a 100 MB data limit aborted with "memory allocation
+    // of … bytes failed" (issue 28, item 5)
+    let zeros = vec!["0.1"; 1000].join(",");
+    let script = "ulimit -d 100000 && exec \"$0\" \"$@\"";
+    let full =
+        ["-c", script, BIN, "dynamics", "planar1000", "--q", &zeros, "--qd", &zeros, "--qdd", &zeros, "--derivatives"];
+    let out = Command::new("sh").args(full).stdin(Stdio::null()).output().unwrap();
+    let (code, stdout, err) = outcome(&full, &out);
+    assert_eq!(code, 2, "{err}");
+    assert!(stdout.is_empty() && err.starts_with("error: not enough memory for"), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+}
