@@ -249,12 +249,12 @@ fn reserve_up_front(n: usize, matrices: usize) -> Result<(), CliError> {
 /// Runs the command.
 pub fn run(args: &DynamicsArgs) -> Result<(), CliError> {
     let robot = args.robot.load()?;
-    require_dense_size("dynamics", &robot)?;
-    reserve_up_front(robot.dof(), MATRICES_NEEDED[usize::from(args.derivatives)])?;
     let q = joint_vector("q", &args.q, &robot)?;
     let qd = joint_vector("qd", &args.qd, &robot)?;
     let qdd = joint_vector("qdd", &args.qdd, &robot)?;
     let tau_in = args.tau.as_deref().map(|t| joint_vector("tau", t, &robot)).transpose()?;
+    require_dense_size("dynamics", &robot)?;
+    reserve_up_front(robot.dof(), MATRICES_NEEDED[usize::from(args.derivatives)])?;
     let r = compute(&robot, &q, &qd, &qdd, tau_in.as_deref())?;
     let d = if args.derivatives { Some(derivatives(&robot, &q, &qd, &qdd, tau_in.as_deref())?) } else { None };
     if let Some(note) = d.as_ref().and_then(|d| coulomb_note(&d.coulomb_kinks, tau_in.is_some())) {
