@@ -42,10 +42,38 @@ pub fn load_robot(arg: &str) -> Result<Robot, CliError> {
 }
 
 /// Whether a ROBOT argument names a URDF file: a file ([`names_a_file`]) whose extension is
-/// `.urdf` (any case).
+/// `.urdf` (any case), or a regular file with another extension than `.toml` or `.json`, or
+/// none, whose text starts with `<` (after a byte-order mark and white space), as the library
+/// reads such a file by its content.
 #[must_use]
 pub fn is_urdf(arg: &str) -> bool {
-    names_a_file(arg) && Path::new(arg).extension().is_some_and(|e| e.eq_ignore_ascii_case("urdf"))
+    if !names_a_file(arg) {
+        return false;
+    }
+    let path = Path::new(arg);
+    match path.extension().map(|e| e.to_ascii_lowercase()) {
+        Some(e) if e == "urdf" => true,
+        Some(e) if e == "toml" || e == "json" => false,
+        _ => starts_with_a_tag(path),
+    }
+}
+
+/// Whether the regular file at `path` starts with `<` after a UTF-8 byte-order mark and ASCII
+/// white space, judged by its first 4 KiB (anything that is not a regular file, or cannot be
+/// read: `false`, and the load that follows says why).
+fn starts_with_a_tag(path: &Path) -> bool {
+    use std::io::Read;
+    // metadata before opening: opening a FIFO would wait for a writer
+    if !std::fs::metadata(path).is_ok_and(|m| m.is_file()) {
+        return false;
+    }
+    let mut head = Vec::with_capacity(4096);
+    let read = std::fs::File::open(path).and_then(|f| f.take(4096).read_to_end(&mut head));
+    if read.is_err() {
+        return false;
+    }
+    let text = head.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(&head);
+    text.iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'<')
 }
 
 /// A robot read from ROBOT, with the report of the URDF load when ROBOT is a URDF file.
@@ -94,7 +122,8 @@ pub fn load_robot_with(arg: &str, urdf: &UrdfArgs) -> Result<LoadedRobot, CliErr
         if !given.is_empty() {
             let what = if names_a_file(arg) { "a DH robot file" } else { "a built-in robot" };
             return Err(CliError::Usage(format!(
-                "{} appl{} to URDF files only (a ROBOT ending in .urdf); `{arg}` is {what}",
+                "{} appl{} to URDF files only (a ROBOT ending in .urdf, or a file whose text starts with `<`); \
+                 `{arg}` is {what}",
                 given.join(", "),
                 if given.len() == 1 { "ies" } else { "y" }
             )));

@@ -327,3 +327,24 @@ fn converted_toml_is_short_and_the_leaves_error_names_the_flag() {
     assert_eq!(json(&["fk", s(&out), "--q", q, "--json"])["T"], urdf["T"]);
     user_error(&["fk", s(&urdf_data("ur5.urdf")), "--q", q], &["choose the tip among", "`--tip`"]);
 }
+
+/// Issue 28, item 23: a URDF without the `.urdf` extension is a URDF for the command line too
+/// (its text starts with `<`): `info` shows the URDF report and `--tip` applies, as for `ur5.urdf`.
+#[test]
+fn a_urdf_without_its_extension_takes_the_urdf_flags() {
+    let dir = fresh_dir("urdf-no-extension-flags");
+    let arm = dir.join("ur5");
+    std::fs::write(&arm, format!("\u{feff}\n  {}", std::fs::read_to_string(urdf_data("ur5.urdf")).unwrap())).unwrap();
+    let q = "0.1,0.2,0.3,0.4,0.5,0.6";
+    let with_ext = json(&["fk", s(&urdf_data("ur5.urdf")), "--tip", "tool0", "--q", q, "--json"]);
+    assert_eq!(json(&["fk", s(&arm), "--tip", "tool0", "--q", q, "--json"])["T"], with_ext["T"]);
+    let (code, out, err) = run_in(Some(&dir), &["info", "./ur5", "--tip", "tool0"]);
+    assert_eq!(code, 0, "{err}");
+    let (_, reference, _) = run_in(Some(&dir), &["info", s(&urdf_data("ur5.urdf")), "--tip", "tool0"]);
+    // the same report, but for the path it names
+    let tail = |t: &str| t.lines().skip(1).map(str::to_owned).collect::<Vec<_>>();
+    assert_eq!(tail(&out), tail(&reference), "{out}");
+    // a TOML file is still no URDF, whatever its name
+    std::fs::write(dir.join("two"), TWO_LINK_TOML).unwrap();
+    user_error_in(Some(&dir), &["info", "./two", "--tip", "b"], &["URDF files only", "starts with `<`"]);
+}
