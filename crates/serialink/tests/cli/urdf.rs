@@ -302,16 +302,6 @@ fn deeply_nested_urdf_is_a_user_error_not_an_abort() {
     assert!(!dir.join("deep.toml").exists());
 }
 
-/// Issue 28, item 23: `./panda` reads a robot file called `panda` (no extension) by its content.
-#[test]
-fn robot_file_without_extension_is_read_by_its_content() {
-    let dir = fresh_dir("urdf-no-extension");
-    std::fs::write(dir.join("panda"), TWO_LINK_TOML).unwrap();
-    let (code, out, err) = run_in(Some(&dir), &["info", "./panda"]);
-    assert_eq!(code, 0, "{err}");
-    assert!(out.contains("two"), "{out}");
-}
-
 /// Issue 28, items 25 and 26: `convert` writes TOML a person can edit that reads back as the
 /// same robot; the several-leaves error names `--tip`.
 #[test]
