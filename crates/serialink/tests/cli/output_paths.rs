@@ -149,6 +149,25 @@ fn temporary_of_size(dir: &Path, bytes: u64) -> Option<String> {
     })
 }
 
+/// What each thread of process `pid` is doing, for a run that does not end: its name, state
+/// (R running, S sleeping, D in uninterruptible I/O) and the kernel function it waits in
+/// (Linux; empty elsewhere).
+#[cfg(unix)]
+fn thread_states(pid: u32) -> String {
+    let Ok(tasks) = std::fs::read_dir(format!("/proc/{pid}/task")) else { return String::new() };
+    let read = |p: std::path::PathBuf| std::fs::read_to_string(p).unwrap_or_default();
+    let states: Vec<String> = tasks
+        .flatten()
+        .map(|t| {
+            let stat = read(t.path().join("stat"));
+            // `pid (name) state …`: the state follows the name's closing parenthesis
+            let state = stat.rsplit_once(") ").map_or("?", |(_, rest)| &rest[..1.min(rest.len())]);
+            format!("{} {state} {}", read(t.path().join("comm")).trim(), read(t.path().join("wchan")).trim())
+        })
+        .collect();
+    states.join("; ")
+}
+
 /// Runs `serialink args…` (under `nohup`, which ignores SIGHUP, where `nohup`) until its
 /// temporary output in `dir` holds a megabyte, sends `signals` one after another (20 ms
 /// apart), and returns its exit status and stderr (killed after 30 s).
@@ -177,8 +196,9 @@ fn run_and_signal(dir: &Path, nohup: bool, args: &[&str], signals: &[&str]) -> (
             break status;
         }
         if start.elapsed() > Duration::from_secs(30) {
+            let threads = thread_states(child.id());
             let _ = child.kill();
-            panic!("{signals:?}: still running 30 s after the signals");
+            panic!("{signals:?}: still running 30 s after the signals; its threads (state, wait channel): {threads}");
         }
         std::thread::sleep(Duration::from_millis(5));
     };
