@@ -170,7 +170,10 @@ fn thread_states(pid: u32) -> String {
 
 /// Runs `serialink args…` (under `nohup`, which ignores SIGHUP, where `nohup`) until its
 /// temporary output in `dir` holds a megabyte, sends `signals` one after another (20 ms
-/// apart), and returns its exit status and stderr (killed after 30 s).
+/// apart), and returns its exit status and stderr (killed after 120 s: a process ends only
+/// once each of its threads leaves the kernel, and a writer the kernel holds back while the
+/// machine's dirty pages are written out, as after a build that wrote gigabytes, can wait
+/// there for seconds).
 #[cfg(unix)]
 fn run_and_signal(dir: &Path, nohup: bool, args: &[&str], signals: &[&str]) -> (std::process::ExitStatus, String) {
     let mut command = Command::new(if nohup { "nohup" } else { BIN });
@@ -195,10 +198,10 @@ fn run_and_signal(dir: &Path, nohup: bool, args: &[&str], signals: &[&str]) -> (
         if let Some(status) = child.try_wait().unwrap() {
             break status;
         }
-        if start.elapsed() > Duration::from_secs(30) {
+        if start.elapsed() > Duration::from_secs(120) {
             let threads = thread_states(child.id());
             let _ = child.kill();
-            panic!("{signals:?}: still running 30 s after the signals; its threads (state, wait channel): {threads}");
+            panic!("{signals:?}: still running 120 s after the signals; its threads (state, wait channel): {threads}");
         }
         std::thread::sleep(Duration::from_millis(5));
     };
