@@ -146,3 +146,8 @@ pub use {linalg, rnea_dynamics};
 #[cfg(doctest)]
 #[doc = include_str!("../../../README.md")]
 pub struct ReadmeDoctests;
+
+/// `docs/crates.md`, so that its Rust examples are compiled and run exactly as shown.
+#[cfg(doctest)]
+#[doc = include_str!("../../../docs/crates.md")]
+pub struct CratesDocDoctests;

@@ -7,7 +7,7 @@
 //! unit test inside kinematics, rnea-dynamics or fdyn-sim (see the crate doc, "Layering").
 //!
 //! A key names the quantity, and with it the model options (`tau`: everything, `tau_rigid`:
-//! the links alone, as the README defines them); a [`Via`] names the algorithm, where the
+//! the links alone, as docs/conventions.md defines them); a [`Via`] names the algorithm, where the
 //! workspace has more than one ([`ways`]: `M` by CRBA or by RNEA columns, `qdd_fd` by every
 //! forward-dynamics method). The first of [`ways`] is what validate uses.
 

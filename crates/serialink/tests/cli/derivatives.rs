@@ -159,12 +159,12 @@ fn bad_inputs_and_results_that_overflow_are_errors() {
     }
 }
 
-/// The README's `--derivatives` example is the command's real output.
+/// The `--derivatives` example of the CLI reference (`docs/cli.md`) is the command's real output.
 #[test]
-fn the_readme_example_is_the_real_output() {
-    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../README.md")).unwrap();
+fn the_cli_reference_example_is_the_real_output() {
+    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/cli.md")).unwrap();
     let command = "$ serialink dynamics pendulum3 --q -pi/2,0.3,0 --qd 0.5,-0.5,1 --qdd 0,0,0 --tau 0,0,0 --derivatives | sed -n '/^derivatives/,$p'\n";
-    let start = readme.find(command).expect("README shows the --derivatives example") + command.len();
+    let start = readme.find(command).expect("docs/cli.md shows the --derivatives example") + command.len();
     let shown = &readme[start..start + readme[start..].find("```").unwrap()];
     let out = ok(&args("pendulum3", ["-pi/2,0.3,0", "0.5,-0.5,1", "0,0,0"], Some("0,0,0"), &[]));
     let got = &out[out.find("derivatives: ").unwrap()..];

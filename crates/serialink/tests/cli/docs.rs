@@ -1,8 +1,9 @@
 //! What the documentation promises (issue 11, item 7; issue 28, item 24): the Jacobian in the
-//! end-effector frame from `fk`, help texts that say what they mean, the README's instructions,
-//! and the README's examples against the real CLI: every command of its `console` blocks run
-//! and its output compared with the lines shown, every flag of its synopsis in `--help`, and
-//! its robot file loaded, with every key the error messages list documented beside it.
+//! end-effector frame from `fk`, help texts that say what they mean, the instructions of the
+//! README and `docs/*.md`, and their examples against the real CLI: every command of every
+//! `console` block in them run and its output compared with the lines shown, every flag of the
+//! synopsis (`docs/cli.md`) in `--help`, and the robot file of `docs/robot-files.md` loaded,
+//! with every key the error messages list documented beside it.
 
 use super::*;
 
@@ -37,8 +38,20 @@ fn fk_help_names_the_frames_without_placeholders() {
 }
 
 #[test]
-fn the_readme_documents_exit_codes_names_and_output_safety() {
-    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../README.md")).unwrap();
+fn the_docs_document_exit_codes_names_and_output_safety() {
+    let readme = readme();
+    // every page of docs/ is linked from the README's table of contents
+    for (name, _) in doc_pages() {
+        if name != "README.md" {
+            assert!(readme.contains(&format!("]({name})")), "the README does not link {name}");
+        }
+    }
+    for needle in
+        ["cargo install --locked --path crates/serialink", "path separator", "fk --frame", "cargo test --workspace"]
+    {
+        assert!(readme.contains(needle), "README lacks `{needle}`");
+    }
+    let docs = doc_pages().into_iter().map(|(_, text)| text).collect::<Vec<_>>().join("\n");
     for needle in [
         "cargo install --locked --path crates/serialink",
         "**Exit codes**",
@@ -48,9 +61,9 @@ fn the_readme_documents_exit_codes_names_and_output_safety() {
         "fn main() -> Result<(), Box<dyn std::error::Error>>",
         "use fdyn_sim::{Robot,",
     ] {
-        assert!(readme.contains(needle), "README lacks `{needle}`");
+        assert!(docs.contains(needle), "neither the README nor docs/*.md has `{needle}`");
     }
-    assert!(!readme.contains("# Ok::<"), "the README shows complete programs, no rustdoc-hidden lines");
+    assert!(!docs.contains("# Ok::<"), "the docs show complete programs, no rustdoc-hidden lines");
 }
 
 /// The README at the workspace root.
@@ -58,19 +71,40 @@ fn readme() -> String {
     std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../README.md")).unwrap()
 }
 
-/// One command of a `console` block of the README and the lines shown below it.
+/// The README and every page of `docs/`, each with its path relative to the workspace root,
+/// the README first, then the pages by name.
+fn doc_pages() -> Vec<(String, String)> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let mut pages: Vec<String> = std::fs::read_dir(root.join("docs"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|name| name.ends_with(".md"))
+        .map(|name| format!("docs/{name}"))
+        .collect();
+    pages.sort();
+    assert!(pages.len() >= 5, "docs/ holds {pages:?}");
+    pages.insert(0, "README.md".to_string());
+    pages.into_iter().map(|p| (p.clone(), std::fs::read_to_string(root.join(&p)).unwrap())).collect()
+}
+
+/// The page of `docs/` called `name`.
+fn doc_page(name: &str) -> String {
+    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs").join(name)).unwrap()
+}
+
+/// One command of a `console` block of a page and the lines shown below it.
 #[derive(Debug)]
 struct Example {
     command: String,
     shown: Vec<String>,
 }
 
-/// The commands (`$ …` lines) of the README's `console` blocks, each with the lines shown
+/// The commands (`$ …` lines) of a page's `console` blocks, each with the lines shown
 /// below it up to the next command or the end of the block.
-fn console_examples(readme: &str) -> Vec<Example> {
+fn console_examples(page: &str) -> Vec<Example> {
     let mut examples: Vec<Example> = Vec::new();
     let mut block: Option<usize> = None; // index of the block's first example
-    for line in readme.lines() {
+    for line in page.lines() {
         match (&block, line) {
             (None, "```console") => block = Some(examples.len()),
             (None, _) => {}
@@ -87,9 +121,9 @@ fn console_examples(readme: &str) -> Vec<Example> {
     examples
 }
 
-/// The lines of the README's fenced block whose first line starts with `first`.
-fn fenced_block(readme: &str, fence: &str, first: &str) -> Vec<String> {
-    let mut lines = readme.lines();
+/// The lines of a page's fenced block whose first line starts with `first`.
+fn fenced_block(page: &str, fence: &str, first: &str) -> Vec<String> {
+    let mut lines = page.lines();
     while let Some(line) = lines.next() {
         if line == fence {
             let block: Vec<String> = lines.by_ref().take_while(|l| *l != "```").map(str::to_string).collect();
@@ -98,7 +132,7 @@ fn fenced_block(readme: &str, fence: &str, first: &str) -> Vec<String> {
             }
         }
     }
-    panic!("the README has no {fence} block starting with `{first}`")
+    panic!("the page has no {fence} block starting with `{first}`")
 }
 
 /// `line` with the durations that differ from run to run replaced by `#`: the wall-clock time
@@ -119,7 +153,7 @@ fn mask_times(line: &str) -> String {
     out
 }
 
-/// Whether an output line is the line the README shows: word for word once the times are
+/// Whether an output line is the line a page shows: word for word once the times are
 /// masked, where a number below 1e-9 in magnitude (rounding noise, such as an energy balance
 /// of −1.9e-12 J, which differs between builds) matches any other such number.
 fn same_line(shown: &str, actual: &str) -> bool {
@@ -129,7 +163,7 @@ fn same_line(shown: &str, actual: &str) -> bool {
     a.len() == b.len() && a.iter().zip(&b).all(|(x, y)| x == y || (noise(x) && noise(y)))
 }
 
-/// Whether the output lines `actual` are what the README `shown`: line for line
+/// Whether the output lines `actual` are what a page `shown`: line for line
 /// ([`same_line`]), a shown line that starts with `…` standing for any number of lines.
 fn shows(shown: &[String], actual: &[&str]) -> bool {
     match shown.split_first() {
@@ -139,7 +173,7 @@ fn shows(shown: &[String], actual: &[&str]) -> bool {
     }
 }
 
-/// Runs `command` as the shell of the README's examples does, in `dir`, with the binary under
+/// Runs `command` as the shell of the pages' examples does, in `dir`, with the binary under
 /// test first on the PATH as `serialink` (and `cargo run --release -p serialink --` standing for
 /// it): the exit code and what a terminal shows, stdout and stderr in the order written.
 fn run_shell(dir: &Path, command: &str) -> (i32, String) {
@@ -160,19 +194,26 @@ fn run_shell(dir: &Path, command: &str) -> (i32, String) {
     (code, String::from_utf8_lossy(&out.stdout).into_owned())
 }
 
-/// The robot file of the README's error example: line 3 has the typo `masss`.
+/// The robot file of the error example (`docs/cli.md`): line 3 has the typo `masss`.
 const ARM_WITH_A_TYPO: &str = "name = \"arm\"\n[[joints]]\nmasss = 2.0\n";
 
 #[test]
-fn the_readme_console_examples_show_the_real_output() {
-    let readme = readme();
-    let examples = console_examples(&readme);
-    // the demo, fk, two of dynamics, two of ik, simulate, and the three mistakes
-    assert!(examples.len() >= 10, "{} console examples found: {examples:#?}", examples.len());
+fn the_docs_console_examples_show_the_real_output() {
+    let pages = doc_pages();
+    let examples: Vec<(&str, Example)> = pages
+        .iter()
+        .flat_map(|(name, text)| console_examples(text).into_iter().map(move |e| (name.as_str(), e)))
+        .collect();
+    // the demo and fk (README); fk, two of dynamics, two of ik, simulate, and the three
+    // mistakes (docs/cli.md)
+    assert!(examples.len() >= 11, "{} console examples found: {examples:#?}", examples.len());
+    for page in ["README.md", "docs/cli.md"] {
+        assert!(examples.iter().any(|(name, _)| *name == page), "{page} shows no console example");
+    }
     let dir = fresh_dir("readme_examples");
     std::fs::write(dir.join("arm.toml"), ARM_WITH_A_TYPO).unwrap();
     let mut failures = Vec::new();
-    for e in &examples {
+    for (page, e) in &examples {
         if e.command.contains("arm.toml") {
             assert!(e.command.contains("line 3 of arm.toml says `masss = 2.0`"), "{}", e.command);
         }
@@ -182,27 +223,31 @@ fn the_readme_console_examples_show_the_real_output() {
         let fails = e.shown.last().is_some_and(|l| l.starts_with("error: "));
         if !shows(&e.shown, &actual) || (code != 0) != fails {
             failures.push(format!(
-                "$ {}\n--- the README shows:\n{}\n--- the command printed (exit code {code}):\n{output}",
+                "$ {}\n--- {page} shows:\n{}\n--- the command printed (exit code {code}):\n{output}",
                 e.command,
                 e.shown.join("\n")
             ));
         }
     }
-    assert!(failures.is_empty(), "README examples that drifted from the real output:\n\n{}", failures.join("\n\n"));
+    assert!(
+        failures.is_empty(),
+        "examples of the docs that drifted from the real output:\n\n{}",
+        failures.join("\n\n")
+    );
 }
 
 #[test]
-fn the_readme_robot_file_loads_and_its_section_names_every_key() {
-    let readme = readme();
+fn the_docs_robot_file_loads_and_its_section_names_every_key() {
+    let page = doc_page("robot-files.md");
     let dir = fresh_dir("readme_robot_file");
-    let toml = fenced_block(&readme, "```toml", "name = \"two-link\"").join("\n");
+    let toml = fenced_block(&page, "```toml", "name = \"two-link\"").join("\n");
     std::fs::write(dir.join("two-link.toml"), &toml).unwrap();
     let info = ok(&["info", s(&dir.join("two-link.toml"))]);
     assert!(info.contains("two-link") && info.contains("0.25") && info.contains("100"), "{info}");
     // the keys a robot file may have, as the real error messages list them: a joint's and
     // the robot's, each documented in the section that shows the file
-    let start = readme.find("A robot file, in TOML").unwrap();
-    let section = &readme[start..start + readme[start..].find("\n## ").unwrap()];
+    let start = page.find("A robot file, in TOML").unwrap();
+    let section = &page[start..start + page[start..].find("\n## ").unwrap_or(page.len() - start)];
     std::fs::write(dir.join("arm.toml"), ARM_WITH_A_TYPO).unwrap();
     std::fs::write(dir.join("top.toml"), "nme = \"arm\"\n[[joints]]\n").unwrap();
     for (file, field) in [("arm.toml", "joints[0].masss"), ("top.toml", "nme")] {
@@ -211,15 +256,15 @@ fn the_readme_robot_file_loads_and_its_section_names_every_key() {
         let keys: Vec<&str> = keys.split(',').map(|k| k.trim().trim_matches('`')).collect();
         assert!(keys.len() > 5, "{err}");
         for key in keys {
-            assert!(section.contains(&format!("`{key}`")), "the README's robot-file section lacks `{key}`");
+            assert!(section.contains(&format!("`{key}`")), "docs/robot-files.md lacks `{key}`");
         }
     }
 }
 
 #[test]
-fn the_readme_synopsis_names_only_real_flags() {
-    let readme = readme();
-    let synopsis = fenced_block(&readme, "```text", "serialink info ROBOT");
+fn the_cli_reference_synopsis_names_only_real_flags() {
+    let page = doc_page("cli.md");
+    let synopsis = fenced_block(&page, "```text", "serialink info ROBOT");
     let mut commands: Vec<(String, Vec<String>)> = Vec::new();
     for line in &synopsis {
         let words = line.split_whitespace().map(|w| w.trim_matches(|c| "[]()|".contains(c)));

@@ -103,13 +103,13 @@ fn a_figure_with_an_unknown_extension_is_refused_naming_the_accepted_ones() {
 
 #[test]
 fn a_robot_file_without_an_extension_is_read_when_written_with_a_path() {
-    // the README's "write `./panda` for a file called `panda`" (issue 28, item 23): the ROBOT
+    // docs/cli.md's "write `./panda` for a file called `panda`" (issue 28, item 23): the ROBOT
     // rule sends `./panda` to the file, which dh-model reads by its content
     let dir = fresh_dir("extensionless_robot");
     std::fs::write(dir.join("panda"), TWO_LINK_TOML).unwrap();
     let (code, out, err) = run_in(Some(&dir), &["info", "./panda"]);
     assert_eq!(code, 0, "{err}");
     assert!(out.starts_with("robot: two (2 joints)"), "{out}");
-    // without the path it is the built-in, as the README says
+    // without the path it is the built-in, as docs/cli.md says
     assert!(ok(&["info", "panda"]).starts_with("robot: panda"));
 }
