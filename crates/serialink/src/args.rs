@@ -4,7 +4,7 @@ use std::path::Path;
 
 use dh_model::{Convention, ModelError, Robot, UrdfError, UrdfOptions, UrdfReport};
 
-use crate::cli::{ConventionArg, RobotArgs, UrdfArgs};
+use crate::cli::{ConventionArg, MAX_THREADS, RobotArgs, UrdfArgs};
 use crate::error::CliError;
 
 /// Whether a ROBOT argument names a file: it contains a path separator or ends in `.toml`,
@@ -295,9 +295,6 @@ pub fn positive(flag: &'static str, value: f64) -> Result<f64, CliError> {
         })
     }
 }
-
-/// The most threads `--threads` and `RAYON_NUM_THREADS` may ask for.
-pub const MAX_THREADS: usize = 4096;
 
 /// Runs this process's batch kernels on `threads` threads (`None`: rayon's default, one per
 /// core or `RAYON_NUM_THREADS`), named `batch-0`, `batch-1` …. Called once, before the first

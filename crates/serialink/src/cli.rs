@@ -5,6 +5,9 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
+/// The most threads `--threads` and `RAYON_NUM_THREADS` may ask for.
+pub const MAX_THREADS: usize = 4096;
+
 const ROBOT_HELP: &str = "Robot file or built-in name. An argument with a path separator or a .toml, .json or .urdf \
                           extension is a file (reference-data files too; write ./NAME for a file without one); \
                           anything else is a built-in: puma560, stanford, panda, planar<N> (1 ≤ N ≤ 10000, e.g. \
@@ -83,7 +86,7 @@ pub struct BatchArgs {
     #[arg(long, value_name = "FILE")]
     pub output: String,
     /// Threads the batch kernels run on (default: one per core, or RAYON_NUM_THREADS).
-    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u16).range(1..=crate::args::MAX_THREADS as i64))]
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u16).range(1..=MAX_THREADS as i64))]
     pub threads: Option<u16>,
 }
 
@@ -107,7 +110,7 @@ pub struct SampleArgs {
     #[arg(long, value_name = "FILE")]
     pub output: String,
     /// Threads the batch kernels run on (default: one per core, or RAYON_NUM_THREADS).
-    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u16).range(1..=crate::args::MAX_THREADS as i64))]
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u16).range(1..=MAX_THREADS as i64))]
     pub threads: Option<u16>,
 }
 

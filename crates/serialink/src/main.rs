@@ -46,9 +46,9 @@
 //! One module per subcommand under `cmd/` (`info`, `fk`, `dynamics`, `ik`, `simulate`,
 //! `demo`, `convert`); none uses another. What several share: `args` (robots and vectors from the
 //! command line), `output` (text and JSON, stdout and stderr), `outfile` (safe, atomic output
-//! files), `figures` (figures and the CSV behind them), `plot` (drawing, SVG or PNG),
-//! `legend` (legends and where they go) and `raster` (the bundled font, PNG and GIF
-//! encoding); `error` the one error type and its exit codes.
+//! files), `figures/` (figures and the CSV behind them: charts, arm drawings, GIF and SVG
+//! animations, legends, the bundled font and PNG/GIF encoding, one concern per file); `error`
+//! the one error type and its exit codes.
 
 mod args;
 mod cli;
@@ -56,11 +56,8 @@ mod cmd;
 mod error;
 mod figures;
 mod interrupt;
-mod legend;
 mod outfile;
 mod output;
-mod plot;
-mod raster;
 mod table;
 
 use std::process::ExitCode;

@@ -12,13 +12,12 @@ use serde_json::json;
 use crate::args::{joint_vector, joint_vector_or_zero, task_vector};
 use crate::cli::{IkArgs, Preset};
 use crate::error::CliError;
-use crate::figures::{TargetMark, error_text, ik_figure, ik_trajectory_csv, write_figure};
+use crate::figures::{self, Format, TargetMark, error_text, ik_figure, ik_trajectory_csv, write_figure};
 use crate::outfile::{check_outputs, write_atomic};
 use crate::output::{
     check_finite, check_finite_rows, diag, emit, g, ik_status_text, json_text, matrix_text, robot_line, transform_rows,
     vector_text,
 };
-use crate::plot::{self, Format};
 
 /// What overflows when an IK result is not finite.
 const INPUTS: &str = "the target, --q0, --q-des or the robot's lengths";
@@ -182,7 +181,7 @@ pub fn run(args: &IkArgs) -> Result<(), CliError> {
     if let Some(path) = &args.plot {
         let sub = format!("{}; {}", ik_status_text(&r), error_text(&r.error, &opts.tolerance));
         let fig = ik_figure(&robot, &rows, &r.q, mark, format!("{}: inverse kinematics", robot.name()), sub)?;
-        write_figure(path, plot::arm(&fig, 900, 760, Format::for_path(path)))?;
+        write_figure(path, figures::arm(&fig, 900, 760, Format::for_path(path)))?;
     }
 
     let text = if args.json {

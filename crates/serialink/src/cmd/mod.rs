@@ -1,5 +1,5 @@
 //! One module per subcommand; none uses another (what they share lives in `crate::args`,
-//! `crate::output`, `crate::figures` and `crate::plot`).
+//! `crate::output` and `crate::figures`).
 
 pub mod batch;
 pub mod convert;

@@ -17,10 +17,9 @@ use serde_json::json;
 use crate::args::{joint_vector, joint_vector_or_zero, parse_vector, positive, require_dense_size};
 use crate::cli::{IntegratorArg, SimulateArgs};
 use crate::error::CliError;
-use crate::figures::{trajectory_panels, write_figure};
+use crate::figures::{self, Format, trajectory_panels, write_figure};
 use crate::outfile::{AtomicFile, check_outputs};
 use crate::output::{check_finite, clean, diag, emit, fixed, g, json_text, robot_line, vector_text};
-use crate::plot::{self, Format};
 
 /// What overflows when a simulated quantity is not finite at the first step.
 const INPUTS: &str = "--q0, --qd0, the torques, the gains or --dt";
@@ -370,7 +369,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         }
         let title = format!("{}: {} with {}, Δt = {} s", robot.name(), law, opts.integrator.name(), g(dt));
         let panels = trajectory_panels(&traj, robot.name());
-        write_figure(path, plot::chart(&title, &panels, 960, 420, Format::for_path(path)))?;
+        write_figure(path, figures::chart(&title, &panels, 960, 420, Format::for_path(path)))?;
     }
     let status = if diverged.is_some() { "diverged" } else { "finished" };
     let text = if args.json {

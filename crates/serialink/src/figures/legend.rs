@@ -10,7 +10,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters_backend::{BackendCoord, DrawingErrorKind};
 
-use crate::plot::{PlotResult, Scale, perr};
+use super::style::{PlotResult, Scale, perr};
 
 /// Label font size, SVG pixels.
 const FONT_SIZE: f64 = 13.0;

@@ -13,10 +13,10 @@ use std::sync::{Once, OnceLock};
 
 use plotters::style::FontStyle;
 
-use crate::plot::{FONT, PALETTE, PlotResult, perr};
+use super::style::{FONT, PALETTE, PlotResult, perr};
 
 /// DejaVu Sans 2.37, unmodified (`assets/fonts/README.md`).
-static DEJAVU_SANS: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
+static DEJAVU_SANS: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 
 /// Registers the bundled font as the figures' font family; every drawing calls this first
 /// (plotters measures text with it for SVG too).

@@ -1,6 +1,6 @@
 //! The figures of the commands and of the demo, and the CSV behind them, built from robots,
 //! IK iterates and simulation trajectories on top of the drawing primitives of
-//! [`crate::plot`]. `ik` and `demo` draw IK runs with [`ik_figure`] and write their iterates
+//! [`super::chart`] and [`super::arm`]. `ik` and `demo` draw IK runs with [`ik_figure`] and write their iterates
 //! with [`ik_trajectory_csv`]; `simulate` and `demo` chart trajectories with
 //! [`trajectory_panels`] and [`wrapped_panel`]. Every figure file is written by
 //! [`write_figure`], and subtitles print errors with [`error_text`].
@@ -15,9 +15,11 @@ use kinematics::{KinematicsWorkspace, forward_kinematics};
 use linalg::{DAffine3, DVec3};
 use plotters::style::RGBColor;
 
+use super::arm::{ArmFigure, Posture};
+use super::chart::{Panel, Series};
+use super::style::{PlotResult, color};
 use crate::error::CliError;
 use crate::outfile::write_atomic;
-use crate::plot::{ArmFigure, Panel, PlotResult, Posture, Series, color};
 
 /// Writes the bytes of a figure (SVG, PNG or GIF) to `path`, or reports the drawing error of
 /// `figure` naming the path. Every figure file goes through here.
@@ -393,7 +395,14 @@ mod tests {
         assert!(total.points.iter().all(|p| p.1.abs() < 1e-6), "the total stays at 0 J");
         // in the SVG the total's first stroke comes after the first stroke of every other curve
         let svg = String::from_utf8(
-            crate::plot::chart("e", std::slice::from_ref(&energy), 900, 400, crate::plot::Format::Svg).unwrap(),
+            crate::figures::chart::chart(
+                "e",
+                std::slice::from_ref(&energy),
+                900,
+                400,
+                crate::figures::style::Format::Svg,
+            )
+            .unwrap(),
         )
         .unwrap();
         let first = |c: RGBColor, w: f64| {
