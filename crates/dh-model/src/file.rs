@@ -112,8 +112,8 @@ pub fn read_spec(path: &Path) -> Result<RobotSpec, ModelError> {
         Some("toml") => parse_toml(&text),
         Some("json") => parse_json(&text),
         Some("urdf") => urdf_spec(&text),
+        _ if crate::robot_arg::starts_with_a_tag(text.as_bytes()) => urdf_spec(&text),
         _ => match strip_bom(&text).trim_start().chars().next() {
-            Some('<') => urdf_spec(&text),
             Some('{') => parse_json(&text),
             _ => parse_toml(&text).map_err(|e| match e {
                 ModelError::Parse { path, line, column, message, .. } => {

@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use dh_model::{Convention, UrdfOptions};
+use dh_model::{Convention, UrdfOptions, names_a_file};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
@@ -25,13 +25,6 @@ use crate::{derivatives, ik, simulate};
 #[pyclass(frozen, module = "serialink", name = "Robot")]
 pub(crate) struct PyRobot {
     model: Model,
-}
-
-/// Whether a ROBOT argument names a file (the command line's rule): a path separator, or a
-/// `.toml`/`.json`/`.urdf` extension in any case. Anything else is a built-in name.
-fn names_a_file(arg: &str) -> bool {
-    let lower = arg.to_ascii_lowercase();
-    arg.chars().any(std::path::is_separator) || [".toml", ".json", ".urdf"].iter().any(|e| lower.ends_with(e))
 }
 
 fn parse_convention(text: &str) -> PyResult<Convention> {
@@ -119,7 +112,8 @@ impl PyRobot {
     /// ``"planar<N>"``, ``"pendulum1"``, ``"pendulum3"``) or a robot file (``.toml``,
     /// ``.json``, ``.urdf``). As on the command line, an argument with a path separator or one
     /// of these extensions is a file, anything else a built-in name (write ``"./panda"`` for a
-    /// file named ``panda``). ``tip``, ``root`` (link names) and ``convention``
+    /// file named ``panda``); a file with another extension or none is read by its content
+    /// (URDF if it starts with ``<``). ``tip``, ``root`` (link names) and ``convention``
     /// (``"modified"``, the default, or ``"standard"``) choose the chain and DH convention of a
     /// URDF.
     ///
@@ -129,8 +123,8 @@ impl PyRobot {
     #[pyo3(signature = (robot, *, tip=None, root=None, convention=None))]
     fn load(robot: PathBuf, tip: Option<String>, root: Option<String>, convention: Option<String>) -> PyResult<Self> {
         let arg = robot.to_string_lossy().into_owned();
-        let urdf = arg.to_ascii_lowercase().ends_with(".urdf");
-        if names_a_file(&arg) && urdf {
+        let urdf = names_a_file(&arg) && dh_model::is_urdf_file(&robot);
+        if urdf {
             let opts = urdf_options(tip, root, convention.as_deref())?;
             return Self::wrap(dh_model::Robot::from_urdf(&robot, &opts).map_err(model_error)?);
         }

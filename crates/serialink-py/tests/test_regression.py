@@ -403,3 +403,18 @@ def test_to_toml_writes_each_number_in_its_shortest_form():
     long = [x for x in numbers if len(x) > len(repr(float(x)))]
     assert not long, long[:5]
     assert sl.Robot.from_toml(text) == robot
+
+
+def test_a_urdf_without_its_extension_takes_tip_like_the_command_line(tmp_path):
+    # dh-model reads a file with no extension by its content; Robot.load judged URDFs by the
+    # `.urdf` extension alone, so `tip=` was refused for one (issue 28, item 23)
+    from conftest import URDF
+
+    arm = tmp_path / "ur5"
+    arm.write_text("\ufeff\n  " + (URDF / "ur5.urdf").read_text())
+    robot = sl.Robot.load(str(arm), tip="tool0")
+    assert robot == sl.Robot.load(str(URDF / "ur5.urdf"), tip="tool0")
+    toml = tmp_path / "two"
+    toml.write_text(sl.Robot.load("planar3").to_toml())
+    with pytest.raises(ValueError, match="URDF files only"):
+        sl.Robot.load(str(toml), tip="b")

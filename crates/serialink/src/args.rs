@@ -2,19 +2,11 @@
 
 use std::path::Path;
 
+pub use dh_model::names_a_file;
 use dh_model::{Convention, ModelError, Robot, UrdfError, UrdfOptions, UrdfReport};
 
 use crate::cli::{ConventionArg, MAX_THREADS, RobotArgs, UrdfArgs};
 use crate::error::CliError;
-
-/// Whether a ROBOT argument names a file: it contains a path separator or ends in `.toml`,
-/// `.json` or `.urdf` (any case). Anything else is a built-in name, even when a file of that
-/// name exists in the working folder (write `./panda` to read it).
-#[must_use]
-pub fn names_a_file(arg: &str) -> bool {
-    let lower = arg.to_ascii_lowercase();
-    arg.chars().any(std::path::is_separator) || [".toml", ".json", ".urdf"].iter().any(|e| lower.ends_with(e))
-}
 
 /// The robot file a ROBOT argument names, if it names one ([`names_a_file`]).
 #[must_use]
@@ -41,39 +33,11 @@ pub fn load_robot(arg: &str) -> Result<Robot, CliError> {
     })
 }
 
-/// Whether a ROBOT argument names a URDF file: a file ([`names_a_file`]) whose extension is
-/// `.urdf` (any case), or a regular file with another extension than `.toml` or `.json`, or
-/// none, whose text starts with `<` (after a byte-order mark and white space), as the library
-/// reads such a file by its content.
+/// Whether a ROBOT argument names a URDF file: a file ([`names_a_file`]) that dh-model reads
+/// as a URDF ([`dh_model::is_urdf_file`]: by its `.urdf` extension, or by its content).
 #[must_use]
 pub fn is_urdf(arg: &str) -> bool {
-    if !names_a_file(arg) {
-        return false;
-    }
-    let path = Path::new(arg);
-    match path.extension().map(|e| e.to_ascii_lowercase()) {
-        Some(e) if e == "urdf" => true,
-        Some(e) if e == "toml" || e == "json" => false,
-        _ => starts_with_a_tag(path),
-    }
-}
-
-/// Whether the regular file at `path` starts with `<` after a UTF-8 byte-order mark and ASCII
-/// white space, judged by its first 4 KiB (anything that is not a regular file, or cannot be
-/// read: `false`, and the load that follows says why).
-fn starts_with_a_tag(path: &Path) -> bool {
-    use std::io::Read;
-    // metadata before opening: opening a FIFO would wait for a writer
-    if !std::fs::metadata(path).is_ok_and(|m| m.is_file()) {
-        return false;
-    }
-    let mut head = Vec::with_capacity(4096);
-    let read = std::fs::File::open(path).and_then(|f| f.take(4096).read_to_end(&mut head));
-    if read.is_err() {
-        return false;
-    }
-    let text = head.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(&head);
-    text.iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'<')
+    names_a_file(arg) && dh_model::is_urdf_file(Path::new(arg))
 }
 
 /// A robot read from ROBOT, with the report of the URDF load when ROBOT is a URDF file.
@@ -343,16 +307,6 @@ mod tests {
         }
         assert_eq!(parse_vector("q", "-π/2").unwrap(), vec![-PI / 2.0]);
         assert_eq!(parse_vector("q", "3/4").unwrap(), vec![0.75]);
-    }
-
-    #[test]
-    fn robot_argument_rule() {
-        for file in ["arm.toml", "ARM.JSON", "x.urdf", "./panda", "dir/planar3", "/abs/robot"] {
-            assert!(names_a_file(file), "{file}");
-        }
-        for name in ["panda", "planar3", "puma560", "tomljson"] {
-            assert!(!names_a_file(name), "{name}");
-        }
     }
 
     #[test]
