@@ -30,7 +30,8 @@
 //! local pool; a task gets at least about 2 µs of work, so that a call of a few dozen states
 //! stays on one thread), one workspace per task, none per configuration; the model keeps the
 //! workspaces between calls, so a repeated call allocates nothing (from a thread outside any
-//! pool: only the job rayon boxes for each pool thread that helps). Every error about a row
+//! pool: only the list of its threads' workspaces and the job rayon boxes for each pool thread
+//! that helps). Every error about a row
 //! names it ([`BatchError`]); so does a result that is not finite although its inputs are
 //! (they overflow: [`BatchError::NonFinite`]), checked while the chunk is in cache.
 //!
@@ -111,6 +112,11 @@ mod rnea_lanes;
 mod spatial_lanes;
 mod stream;
 mod workspaces;
+
+/// The most threads a caller of the batch kernels should start for them (the command line's
+/// `--threads` and `RAYON_NUM_THREADS`, Python's `set_num_threads`): more than any machine's
+/// cores, so that a typo such as 10⁶ is refused instead of starting a million threads.
+pub const MAX_THREADS: usize = 4096;
 
 pub use crba::{mass_matrix, mass_matrix_rigid};
 pub use derivatives::{

@@ -18,9 +18,8 @@ use pyo3::types::PyBool;
 
 use crate::error::{Failure, type_error, value_error};
 
-/// The most threads `set_num_threads` starts (more than any machine's cores: a typo such as
-/// 10⁶ would otherwise try to start a million threads).
-const MAX_THREADS: i64 = 4096;
+/// The most threads `set_num_threads` starts ([`batch::MAX_THREADS`]).
+const MAX_THREADS: i64 = batch::MAX_THREADS as i64;
 
 /// serialink's own pool and the process it was started in.
 #[derive(Clone)]

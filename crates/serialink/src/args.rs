@@ -5,7 +5,9 @@ use std::path::Path;
 pub use dh_model::names_a_file;
 use dh_model::{Convention, ModelError, Robot, UrdfError, UrdfOptions, UrdfReport};
 
-use crate::cli::{ConventionArg, MAX_THREADS, RobotArgs, UrdfArgs};
+use batch::MAX_THREADS;
+
+use crate::cli::{ConventionArg, RobotArgs, UrdfArgs};
 use crate::error::CliError;
 
 /// The robot file a ROBOT argument names, if it names one ([`names_a_file`]).

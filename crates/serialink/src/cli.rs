@@ -3,10 +3,8 @@
 
 use std::path::PathBuf;
 
+use batch::MAX_THREADS;
 use clap::{Args, Parser, Subcommand, ValueEnum};
-
-/// The most threads `--threads` and `RAYON_NUM_THREADS` may ask for.
-pub const MAX_THREADS: usize = 4096;
 
 const ROBOT_HELP: &str = "Robot file or built-in name. An argument with a path separator or a .toml, .json or .urdf \
                           extension is a file (reference-data files too; write ./NAME for a file without one); \
