@@ -367,23 +367,29 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
 /// Prepares the demo's output folder `dir`: a folder that does not exist is created; an
 /// existing one must be empty, or, with `force`, hold nothing but regular files and folders
 /// (no symbolic links, devices or pipes: the demo then replaces only the files it names and
-/// leaves the rest alone).
+/// leaves the rest alone). `dir` itself must not be a symbolic link (to a folder, or
+/// dangling), with or without `force`; it is looked at without its trailing slashes and `.`
+/// components, through which the system would follow the link.
 ///
 /// # Errors
-/// [`CliError::OutputPath`] for a path that is not a folder, a non-empty folder without
-/// `force`, or one that holds a link or a special file; [`CliError::Write`] when it cannot be
-/// created or read.
+/// [`CliError::OutputPath`] for a link, a path that is not a folder, a non-empty folder
+/// without `force`, or one that holds a link or a special file; [`CliError::Write`] when it
+/// cannot be created or read.
 pub fn prepare_fresh_dir(dir: &Path, force: bool) -> Result<(), CliError> {
     if dir.as_os_str().is_empty() {
         return Err(path_error(dir, "is an empty path"));
+    }
+    let named: PathBuf = dir.components().collect();
+    if std::fs::symlink_metadata(&named).is_ok_and(|m| m.file_type().is_symlink()) {
+        return Err(path_error(
+            dir,
+            "is a symbolic link; the demo never writes through a link: give the folder itself",
+        ));
     }
     let shown = dir.display().to_string();
     let err = |e: io::Error| CliError::Write { path: shown.clone(), message: os_words(&e) };
     match std::fs::metadata(dir) {
         Err(e) if e.kind() == io::ErrorKind::NotFound => {
-            if std::fs::symlink_metadata(dir).is_ok() {
-                return Err(path_error(dir, "is a dangling symbolic link"));
-            }
             return std::fs::create_dir_all(dir).map_err(err);
         }
         Err(e) => return Err(err(e)),

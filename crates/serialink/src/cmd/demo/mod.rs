@@ -22,7 +22,7 @@ mod pendulums;
 mod report;
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Instant;
 
 use crate::cli::{DemoArgs, FigureFormats};
@@ -34,26 +34,8 @@ use report::Demo;
 /// Runs the command: every experiment, everything written into `--out`.
 pub fn run(args: &DemoArgs) -> Result<(), CliError> {
     let length = if args.quick { Length::Quick } else { Length::Full };
-    refuse_linked_folder(&args.out)?;
     prepare_fresh_dir(&args.out, args.force || holds_earlier_demo(&args.out))?;
     run_all(&args.out, length, args.format)
-}
-
-/// Refuses an `--out` folder that is a symbolic link (to a folder, or dangling), with or
-/// without `--force`: the demo never writes through a link. The path is looked at without its
-/// trailing slashes and `.` components, which would make the system follow the link.
-///
-/// # Errors
-/// [`CliError::OutputPath`] naming the path as given.
-fn refuse_linked_folder(dir: &Path) -> Result<(), CliError> {
-    let named: PathBuf = dir.components().collect();
-    if std::fs::symlink_metadata(&named).is_ok_and(|m| m.file_type().is_symlink()) {
-        return Err(CliError::OutputPath {
-            path: dir.display().to_string(),
-            reason: "is a symbolic link; the demo never writes through a link: give the folder itself".into(),
-        });
-    }
-    Ok(())
 }
 
 /// The first line of every `report.md` the demo writes.
