@@ -1,10 +1,12 @@
 //! Forward kinematics and the geometric Jacobian of many configurations.
 
-use kinematics::{KinematicsWorkspace, forward_kinematics, jacobian};
+use dh_model::{Convention, Robot};
+use kinematics::{FkSink, KinematicsWorkspace, forward_kinematics, jacobian};
+use linalg::{M3, Pack, Real, Twist, V3};
+use pulp::{Simd, WithSimd};
 
-use crate::drive::{RowCost, drive, drive1};
-use crate::fk_lanes::FkLanes;
-use crate::lanes::Lanes;
+use crate::drive::{CHUNK_ROWS, RowCost, drive, drive1};
+use crate::lanes::{Lanes, check_rows, dh_soa, dispatch, lane_count, padded, sin_cos_soa};
 use crate::model::check_len;
 use crate::{BatchError, BatchModel};
 
@@ -111,5 +113,158 @@ pub(crate) fn write_pose(t: &linalg::DAffine3, dst: &mut [f64]) {
     let rows = linalg::affine_to_rows(t);
     for (r, row) in rows.iter().enumerate() {
         dst[r * 4..r * 4 + 4].copy_from_slice(row);
+    }
+}
+
+/// SoA values of a pose: rows 0–2 of the 4 × 4 transform, row-major (the last row is
+/// constant).
+const POSE_SOA: usize = 12;
+
+/// Per-chunk buffers of the FK/Jacobian kernel, built once per rayon task.
+#[derive(Debug)]
+pub(crate) struct FkLanes {
+    n: usize,
+    /// θ_i, then sin θ_i, cos θ_i, and d_i of the chunk's rows (n × CHUNK_ROWS each).
+    theta: Vec<f64>,
+    sin: Vec<f64>,
+    cos: Vec<f64>,
+    d: Vec<f64>,
+    /// Each joint's twist with the sin α, cos α the kernel applies (`kinematics::joint_twist`).
+    twists: Vec<(Twist, f64, f64)>,
+    /// Joint axis z and a point p on it per joint (6n vectors of the current lane group), for
+    /// the Jacobian.
+    axes: Vec<f64>,
+    /// Results: 12 pose values, then 6n Jacobian values (row-major), × CHUNK_ROWS.
+    out: Vec<f64>,
+}
+
+impl FkLanes {
+    pub(crate) fn new(robot: &Robot) -> Self {
+        let n = robot.dof();
+        let z = |k: usize| vec![0.0; k * CHUNK_ROWS];
+        let twists = robot.joints().iter().map(kinematics::joint_twist).collect();
+        Self { n, theta: z(n), sin: z(n), cos: z(n), d: z(n), twists, axes: z(6 * n), out: z(POSE_SOA + 6 * n) }
+    }
+
+    /// Poses (`poses`: rows × 16) and, when `jac` is given, Jacobians (rows × 6n) of the
+    /// chunk's `q` (rows × n, rows ≤ CHUNK_ROWS), `first_row` its first row in the call.
+    pub(crate) fn run(
+        &mut self,
+        robot: &Robot,
+        lanes: Lanes,
+        q: &[f64],
+        first_row: usize,
+        poses: &mut [f64],
+        jac: Option<&mut [f64]>,
+    ) -> Result<(), crate::BatchError> {
+        let n = self.n;
+        let rows = q.len() / n;
+        let want_jac = jac.is_some();
+        let lane_count = lane_count(lanes);
+        let groups = padded(rows, lane_count) / lane_count;
+        // a NaN/∞ in q: the first bad value's row
+        check_rows("q", q, n, first_row)?;
+        dispatch(lanes, FkOp { robot, ws: self, q, rows, pad: groups * lane_count, groups, want_jac });
+        // the poses row by row, each row a fixed-size array (see `lanes::to_soa`)
+        let (cols, jac_cols) = self.out.split_at(POSE_SOA * CHUNK_ROWS);
+        let (cols, _) = cols.as_chunks::<CHUNK_ROWS>();
+        let (dst, _) = poses[..rows * 16].as_chunks_mut::<16>();
+        for (r, t) in dst.iter_mut().enumerate() {
+            for k in 0..POSE_SOA {
+                t[k] = cols[k][r];
+            }
+            t[12..].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
+        }
+        if let Some(jac) = jac {
+            let (jac_cols, _) = jac_cols.as_chunks::<CHUNK_ROWS>();
+            for (r, row) in jac[..rows * 6 * n].chunks_exact_mut(6 * n).enumerate() {
+                for (x, col) in row.iter_mut().zip(jac_cols) {
+                    *x = col[r];
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+struct FkOp<'a> {
+    robot: &'a Robot,
+    ws: &'a mut FkLanes,
+    q: &'a [f64],
+    rows: usize,
+    pad: usize,
+    groups: usize,
+    want_jac: bool,
+}
+
+impl WithSimd for FkOp<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, s: S) {
+        let Self { robot, ws, q, rows, pad, groups, want_jac } = self;
+        // inside the dispatched target features: these loops vectorise at this width
+        dh_soa(robot, q, rows, pad, &mut ws.theta, &mut ws.d);
+        sin_cos_soa::<S>(ws.n, pad, true, &ws.theta, &mut ws.sin, &mut ws.cos);
+        let standard = robot.convention() == Convention::Standard;
+        for g in 0..groups {
+            match (standard, want_jac) {
+                (true, true) => group::<S, true, true>(s, robot, ws, g),
+                (true, false) => group::<S, true, false>(s, robot, ws, g),
+                (false, true) => group::<S, false, true>(s, robot, ws, g),
+                (false, false) => group::<S, false, false>(s, robot, ws, g),
+            }
+        }
+    }
+}
+
+/// The joint axes of a lane group into the kernel's scratch, for the Jacobian (`JAC`).
+struct Axes<'a, const JAC: bool> {
+    axes: &'a mut [f64],
+}
+
+impl<T: Real, const JAC: bool> FkSink<T> for Axes<'_, JAC> {
+    #[inline(always)]
+    fn joint(&mut self, i: usize, z: V3<T>, zp: V3<T>, _: &M3<T>, _: V3<T>) {
+        if JAC {
+            z.store_packed(self.axes, 6 * i);
+            zp.store_packed(self.axes, 6 * i + 3);
+        }
+    }
+}
+
+/// One lane group: `kinematics::fk_kernel`, then the pose and the Jacobian columns into the
+/// SoA results.
+#[inline(always)]
+fn group<S: Simd, const STANDARD: bool, const JAC: bool>(s: S, robot: &Robot, ws: &mut FkLanes, g: usize) {
+    type T<S> = Pack<S>;
+    let n = ws.n;
+    let mut sink = Axes::<JAC> { axes: &mut ws.axes };
+    let (r, p) = kinematics::fk_kernel::<T<S>, STANDARD, _>(
+        s,
+        robot,
+        &ws.twists,
+        (&ws.sin, &ws.cos, &ws.d),
+        CHUNK_ROWS,
+        g,
+        &mut sink,
+    );
+    let at = |k: usize| k * CHUNK_ROWS + g * T::<S>::LANES;
+    // pose rows: T[row][col] = R col `col` component `row`, T[row][3] = p[row]
+    let out = &mut ws.out;
+    for (c, col) in [r.x, r.y, r.z, p].into_iter().enumerate() {
+        col.x.store(out, at(c));
+        col.y.store(out, at(4 + c));
+        col.z.store(out, at(8 + c));
+    }
+    if JAC {
+        let zero = T::<S>::splat(s, 0.0);
+        for (i, joint) in robot.joints().iter().enumerate() {
+            let z = V3::load_packed(s, &ws.axes, 6 * i);
+            let zp = V3::load_packed(s, &ws.axes, 6 * i + 3);
+            let (v, w) = kinematics::jacobian_column(zero, joint.is_revolute(), z, zp, p);
+            for (k, x) in [v.x, v.y, v.z, w.x, w.y, w.z].into_iter().enumerate() {
+                x.store(&mut ws.out, at(POSE_SOA + k * n + i));
+            }
+        }
     }
 }

@@ -94,22 +94,16 @@
 //! ```
 #![warn(missing_docs)]
 
-mod aba_lanes;
 mod crba;
-mod crba_lanes;
 mod derivatives;
 mod drive;
 mod error;
-mod fd_crba_lanes;
 mod fk;
-mod fk_lanes;
 mod forward;
 mod ik;
 mod lanes;
 mod model;
 mod rnea;
-mod rnea_lanes;
-mod spatial_lanes;
 mod stream;
 mod workspaces;
 

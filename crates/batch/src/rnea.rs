@@ -2,12 +2,14 @@
 
 use std::ops::Range;
 
-use rnea_dynamics::{DynamicsWorkspace, Motors, RneaOptions, bias_torques, gravity_torques};
+use dh_model::{Convention, Robot};
+use linalg::Pack;
+use pulp::{Simd, WithSimd};
+use rnea_dynamics::{DynamicsWorkspace, Motors, RneaInputs, RneaModel, RneaOptions, bias_torques, gravity_torques};
 
-use crate::drive::{RowCost, drive1};
-use crate::lanes::Lanes;
+use crate::drive::{CHUNK_ROWS, RowCost, drive1};
+use crate::lanes::{Lanes, check_rows, dh_soa, dispatch, first_bad_row, lane_count, padded, to_soa};
 use crate::model::check_len;
-use crate::rnea_lanes::RneaLanes;
 use crate::workspaces::variant;
 use crate::{BatchError, BatchModel};
 
@@ -147,4 +149,135 @@ fn inverse_dynamics(
             Ok(())
         },
     )
+}
+
+/// Per-chunk buffers of the RNEA kernel, built once per rayon task.
+#[derive(Debug)]
+pub(crate) struct RneaLanes {
+    n: usize,
+    opts: RneaOptions,
+    model: RneaModel,
+    /// θ_i, sin θ_i, cos θ_i, d_i, q̇_i, q̈_i and the joint-local torque (reflected inertia,
+    /// friction) of the chunk's rows, n × CHUNK_ROWS each.
+    theta: Vec<f64>,
+    sin: Vec<f64>,
+    cos: Vec<f64>,
+    d: Vec<f64>,
+    qd: Vec<f64>,
+    qdd: Vec<f64>,
+    tau: Vec<f64>,
+    /// Link forces and moments of the forward pass, 6n × CHUNK_ROWS.
+    links: Vec<f64>,
+}
+
+impl RneaLanes {
+    /// Buffers for `robot` with `opts`.
+    pub(crate) fn new(robot: &Robot, opts: RneaOptions) -> Self {
+        let n = robot.dof();
+        let z = |k: usize| vec![0.0; k * CHUNK_ROWS];
+        Self {
+            n,
+            opts,
+            model: RneaModel::new(robot),
+            theta: z(n),
+            sin: z(n),
+            cos: z(n),
+            d: z(n),
+            qd: z(n),
+            qdd: z(n),
+            tau: z(n),
+            links: z(6 * n),
+        }
+    }
+
+    /// τ (rows × n into `tau`) of the chunk's `q`, `qd`, `qdd` (rows × n; `None`: zero),
+    /// `first_row` its first row in the call.
+    pub(crate) fn run(
+        &mut self,
+        robot: &Robot,
+        lanes: Lanes,
+        q: &[f64],
+        qd: Option<&[f64]>,
+        qdd: Option<&[f64]>,
+        first_row: usize,
+        tau: &mut [f64],
+    ) -> Result<(), crate::BatchError> {
+        let n = self.n;
+        let rows = q.len() / n;
+        let lane_count = lane_count(lanes);
+        let pad = padded(rows, lane_count);
+        // a NaN/∞ in the inputs: the first bad value's row (θ or d overflowing on finite
+        // inputs computes on, as the scalar kernel would)
+        let check = |what, v: Option<&[f64]>| v.map_or(Ok(()), |v| check_rows(what, v, n, first_row));
+        first_bad_row([check("q", Some(q)), check("qd", qd), check("qdd", qdd)])?;
+        dispatch(lanes, RneaOp { robot, ws: self, q, qd, qdd, rows, pad, lane_count });
+        crate::lanes::from_soa(&self.tau, n, rows, tau);
+        Ok(())
+    }
+
+    /// The chunk's inputs in SoA, and the joint-local torque (reflected inertia, friction),
+    /// in the scalar kernel's order.
+    #[inline(always)]
+    fn prepare(&mut self, robot: &Robot, q: &[f64], qd: Option<&[f64]>, qdd: Option<&[f64]>, rows: usize, pad: usize) {
+        let n = self.n;
+        dh_soa(robot, q, rows, pad, &mut self.theta, &mut self.d);
+        for (src, dst) in [(qd, &mut self.qd), (qdd, &mut self.qdd)] {
+            match src {
+                Some(v) => to_soa(v, n, rows, pad, 0.0, dst),
+                None => (0..n).for_each(|i| dst[i * CHUNK_ROWS..i * CHUNK_ROWS + pad].fill(0.0)),
+            }
+        }
+        rnea_dynamics::joint_local_torques(&self.model, self.opts, &self.qd, &self.qdd, CHUNK_ROWS, pad, &mut self.tau);
+    }
+}
+
+struct RneaOp<'a> {
+    robot: &'a Robot,
+    ws: &'a mut RneaLanes,
+    q: &'a [f64],
+    qd: Option<&'a [f64]>,
+    qdd: Option<&'a [f64]>,
+    rows: usize,
+    pad: usize,
+    lane_count: usize,
+}
+
+impl WithSimd for RneaOp<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, s: S) {
+        let Self { robot, ws, q, qd, qdd, rows, pad, lane_count } = self;
+        // inside the dispatched target features: these loops vectorise at this width
+        ws.prepare(robot, q, qd, qdd, rows, pad);
+        let groups = pad / lane_count;
+        crate::lanes::sin_cos_soa::<S>(ws.n, pad, true, &ws.theta, &mut ws.sin, &mut ws.cos);
+        let modified = robot.convention() == Convention::Modified;
+        for g in 0..groups {
+            if modified {
+                group::<S, true>(s, robot, ws, g);
+            } else {
+                group::<S, false>(s, robot, ws, g);
+            }
+        }
+    }
+}
+
+/// One lane group: `rnea_dynamics::rnea_kernel` on the chunk's SoA buffers.
+#[inline(always)]
+fn group<S: Simd, const MODIFIED: bool>(s: S, robot: &Robot, ws: &mut RneaLanes, g: usize) {
+    let RneaLanes { opts, model, sin, cos, d, qd, qdd, tau, links, .. } = ws;
+    let inp = RneaInputs { sin, cos, d, qd, qdd, stride: CHUNK_ROWS };
+    rnea_dynamics::rnea_kernel::<Pack<S>, MODIFIED, ()>(
+        s,
+        robot,
+        model,
+        opts.motors,
+        opts.gravity,
+        &inp,
+        g,
+        None,
+        links,
+        tau,
+        &mut (),
+    );
 }

@@ -1,7 +1,7 @@
 //! The geometric Jacobian, column by column (Siciliano et al. 2009, §3.1.3).
 
 use dh_model::Robot;
-use linalg::{DVec3, MatRef};
+use linalg::{DVec3, MatRef, V3};
 
 use crate::{KinematicsError, KinematicsWorkspace, forward_kinematics_unchecked};
 
@@ -29,7 +29,8 @@ pub fn jacobian_unchecked<'w>(robot: &Robot, ws: &'w mut KinematicsWorkspace, q:
     for ((joint, col), (z, p)) in
         robot.joints().iter().zip(ws.jacobian.chunks_exact_mut(6)).zip(axes.iter().zip(points))
     {
-        let (v, w) = if joint.is_revolute() { (z.cross(pe - *p), *z) } else { (*z, DVec3::ZERO) };
+        let (v, w) =
+            crate::jacobian_column(0.0, joint.is_revolute(), V3::splat((), *z), V3::splat((), *p), V3::splat((), pe));
         col.copy_from_slice(&[v.x, v.y, v.z, w.x, w.y, w.z]);
     }
     ws.jacobian()

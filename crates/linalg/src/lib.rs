@@ -24,6 +24,10 @@
 //!   still over a slice ([`fast_sin_cos_slice`]); forward kinematics spends a large share of
 //!   its time there.
 //!
+//! * [`Real`]: the number type every rigid-body algorithm is written over, `f64` for one
+//!   state and [`Pack`] (pulp's SIMD vectors, one state per lane) for many, with the small
+//!   vectors and matrices over it ([`V3`], [`M3`]) and a DH twist's `Rx(α)` ([`Twist`]).
+//!
 //! * [`InputError`], the one error type for bad input to any algorithm of the workspace (a
 //!   vector of the wrong length or with NaN/∞, a workspace built for another robot size), and
 //!   the checks that produce it: [`check_len`], [`check_finite`], [`check_vector`],
@@ -45,16 +49,20 @@
 #![warn(missing_docs)]
 
 mod backend;
+mod cholesky;
 mod convert;
 mod error;
 mod faer_backend;
 mod input;
 mod native;
+mod real;
 mod rng;
 mod so3;
 mod trig;
+mod vec3;
 
 pub use backend::{AUTO_FAER_THRESHOLD, AutoBackend, DenseBackend};
+pub use cholesky::{cholesky_scale, cholesky_solve, cholesky_update};
 pub use convert::{
     affine_to_mat4, affine_to_rows, mat_to_rows, mat3_from_rows, mat3_to_rows, rows_to_affine, write_mat3,
 };
@@ -63,9 +71,11 @@ pub use faer_backend::FaerBackend;
 pub use glam::{DAffine3, DMat3, DMat4, DQuat, DVec3};
 pub use input::{InputError, check_finite, check_len, check_vector, check_workspace};
 pub use native::NativeBackend;
+pub use real::{Pack, Real, soa_index};
 pub use rng::SplitMix64;
 pub use so3::{so3_exp, so3_log};
 pub use trig::{FAST_SIN_COS_LIMIT, fast_sin_cos, fast_sin_cos_slice, fast_sin_cos_slice_fused};
+pub use vec3::{K, KV3, M3, Twist, V3, cross_add, dot, m_mul_skew, m_sub, m_sub_outer, m_t, skew, sub_mul};
 
 /// Owned dense matrix (faer, column-major).
 pub type Mat = faer::Mat<f64>;

@@ -15,61 +15,18 @@ pub struct NativeBackend {
     k: Option<usize>,
 }
 
-/// In-place Cholesky of the k × k column-major matrix `buf` (lower triangle read and written);
-/// `inv_diag[c]` receives 1 / L[c][c] so that solves multiply instead of divide.
+/// In-place Cholesky of the k × k column-major matrix `buf` (lower triangle read and written,
+/// [`crate::cholesky_update`]); `inv_diag[c]` receives 1 / L[c][c] so that solves multiply
+/// instead of divide.
 fn factor_in_place(buf: &mut [f64], inv_diag: &mut [f64], k: usize) -> Result<(), LinalgError> {
-    let buf = &mut buf[..k * k];
-    let inv_diag = &mut inv_diag[..k];
     for c in 0..k {
-        let (done, rest) = buf.split_at_mut(c * k);
-        let col = &mut rest[c..k];
-        // col[c..] -= sum_{p < c} L[c][p] * L[c..][p]  (left-looking, column by column)
-        for p in 0..c {
-            let lp = &done[p * k + c..(p + 1) * k];
-            let f = lp[0];
-            for (x, &y) in col.iter_mut().zip(lp) {
-                *x -= f * y;
-            }
-        }
-        let pivot = col[0];
-        let positive = pivot.is_finite() && pivot > 0.0;
-        if !positive {
+        let pivot = crate::cholesky_update::<f64>((), buf, k, c, 0, 1);
+        if !(pivot.is_finite() && pivot > 0.0) {
             return Err(LinalgError::NotPositiveDefinite { index: c, pivot });
         }
-        let d = pivot.sqrt();
-        let inv = 1.0 / d;
-        col[0] = d;
-        inv_diag[c] = inv;
-        for x in &mut col[1..] {
-            *x *= inv;
-        }
+        inv_diag[c] = crate::cholesky_scale::<f64>((), buf, k, c, 0, 1, pivot);
     }
     Ok(())
-}
-
-/// Solves L·Lᵀ·x = b in place with the k × k column-major factor `l` and its inverse diagonal.
-fn solve_in_place(l: &[f64], inv_diag: &[f64], k: usize, b: &mut [f64]) {
-    let l = &l[..k * k];
-    let b = &mut b[..k];
-    let inv_diag = &inv_diag[..k];
-    // forward: L y = b (column-oriented)
-    for c in 0..k {
-        let y = b[c] * inv_diag[c];
-        b[c] = y;
-        let col = &l[c * k + c + 1..(c + 1) * k];
-        for (bi, &li) in b[c + 1..].iter_mut().zip(col) {
-            *bi -= li * y;
-        }
-    }
-    // backward: Lᵀ x = y (row of Lᵀ = column of L)
-    for c in (0..k).rev() {
-        let col = &l[c * k + c + 1..(c + 1) * k];
-        let mut s = b[c];
-        for (&bi, &li) in b[c + 1..].iter().zip(col) {
-            s -= li * bi;
-        }
-        b[c] = s * inv_diag[c];
-    }
 }
 
 /// Copies the lower triangle of `a` (k × k) into the column-major buffer `buf`.
@@ -117,7 +74,7 @@ impl DenseBackend for NativeBackend {
         if b.len() != k {
             return Err(LinalgError::DimensionMismatch { what: "right-hand side", expected: k, got: b.len() });
         }
-        solve_in_place(&self.l, &self.inv_diag, k, b);
+        crate::cholesky_solve::<f64>((), &self.l, &self.inv_diag, b, k, 0, 1);
         Ok(())
     }
 }

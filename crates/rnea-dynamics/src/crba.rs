@@ -1,11 +1,13 @@
 //! Composite-rigid-body algorithm for the joint-space inertia matrix (Featherstone,
-//! *Rigid Body Dynamics Algorithms*, 2008, ch. 6, Table 6.2), in local DH link frames.
+//! *Rigid Body Dynamics Algorithms*, 2008, ch. 6, Table 6.2), in local DH link frames, written
+//! once over the number type ([`Real`]): `f64` for one configuration ([`crba`]), a SIMD pack
+//! of configurations for many ([`crba_kernel`], which the `batch` crate calls).
 
-use dh_model::Robot;
-use linalg::{DMat3, DVec3, MatRef};
+use dh_model::{Convention, Robot};
+use linalg::{DMat3, DVec3, M3, MatRef, Real, Twist, V3, dot, soa_index};
 
-use crate::spatial::{Body, Step, SymBody};
-use crate::workspace::JointData;
+use crate::spatial::generic::{Consts, Step, SymBody};
+use crate::spatial::{Body, link_bodies, rotor_axis, rotor_coupled};
 use crate::{DynamicsError, DynamicsWorkspace, Motors};
 
 /// Joint-space inertia matrix M(q) (n × n, symmetric) by the composite-rigid-body algorithm
@@ -44,11 +46,13 @@ pub fn crba<'w>(
 pub fn crba_unchecked<'w>(robot: &Robot, ws: &'w mut DynamicsWorkspace, q: &[f64], motors: Motors) -> MatRef<'w> {
     debug_assert_eq!(ws.n, robot.dof(), "workspace built for another robot");
     ws.update_steps(q);
-    match (ws.modified, ws.n >= BASE_FRAME_FROM) {
-        (true, false) => crba_conv::<true>(ws, motors),
-        (false, false) => crba_conv::<false>(ws, motors),
-        (true, true) => crba_base_frame::<true>(ws, motors),
-        (false, true) => crba_base_frame::<false>(ws, motors),
+    let DynamicsWorkspace { crba_rigid, crba_model, sin_theta, cos_theta, d, links, axis_lines, mass, .. } = ws;
+    let model = if motors == Motors::Model { &*crba_model } else { &*crba_rigid };
+    let mut data = CrbaData { sin: sin_theta, cos: cos_theta, d, stride: 1, wrench: links, lines: axis_lines, mass };
+    if model.modified {
+        crba_kernel::<f64, true>((), model, &mut data, 0);
+    } else {
+        crba_kernel::<f64, false>((), model, &mut data, 0);
     }
     ws.mass_matrix()
 }
@@ -57,187 +61,268 @@ pub fn crba_unchecked<'w>(robot: &Robot, ws: &'w mut DynamicsWorkspace, q: &[f64
 /// base frame (see [`crba`]).
 pub const BASE_FRAME_FROM: usize = 10;
 
-/// Wrench (force, moment about the origin) a body needs for a unit acceleration of a joint
-/// along/about the z axis through its origin, at rest.
+/// What the CRBA needs of one joint, taken from the robot once.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct CrbaJoint {
+    revolute: bool,
+    a: f64,
+    sa: f64,
+    ca: f64,
+    form: Twist,
+    /// Link i in frame {i} about its origin, with its rotors for [`Motors::Model`].
+    body: Body,
+    /// G²·Jm for [`Motors::Model`], else 0.
+    reflected: f64,
+    /// The full rotor model's reaction `G·Jm·z_m` of coupled rotor i on link i − 1, in that
+    /// link's frame (`None`: no coupled rotor or [`Motors::None`]).
+    spin: Option<DVec3>,
+}
+
+/// What the CRBA needs of a robot with a choice of [`Motors`], derived once (the derived
+/// model data beside [`Robot`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CrbaModel {
+    modified: bool,
+    joints: Vec<CrbaJoint>,
+}
+
+impl CrbaModel {
+    /// The derived data of `robot` with `motors`.
+    #[must_use]
+    pub fn new(robot: &Robot, motors: Motors) -> Self {
+        let model = motors == Motors::Model;
+        let bodies = link_bodies(robot, model);
+        let joints = robot
+            .joints()
+            .iter()
+            .enumerate()
+            .map(|(i, j)| CrbaJoint {
+                revolute: j.is_revolute(),
+                a: j.a(),
+                sa: j.sin_alpha(),
+                ca: j.cos_alpha(),
+                form: Twist::of(j.sin_alpha(), j.cos_alpha()),
+                body: bodies[i],
+                reflected: if model { j.reflected_inertia() } else { 0.0 },
+                spin: (model && rotor_coupled(robot, i))
+                    .then(|| rotor_axis(robot, i) * (j.drive().gear_ratio * j.drive().motor_inertia)),
+            })
+            .collect();
+        Self { modified: robot.convention() == Convention::Modified, joints }
+    }
+
+    /// Joints.
+    #[must_use]
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+}
+
+/// The buffers of one [`crba_kernel`] call. `sin`, `cos`, `d`: sin θ_i, cos θ_i, d_i of joint
+/// i at `i·stride + g·LANES`; the others are scratch of one lane group, quantity k at
+/// `k·LANES`: `wrench` 6n (each column's wrench on its way to the base), `lines` 6n (long
+/// chains: the joint axes as Plücker lines in frame {0}, coordinate k of joint i at
+/// `k·n + i`), `mass` n² (M, entry (r, c) at `r·n + c`, both triangles).
+#[derive(Debug)]
+pub struct CrbaData<'a> {
+    /// sin θ_i.
+    pub sin: &'a [f64],
+    /// cos θ_i.
+    pub cos: &'a [f64],
+    /// d_i.
+    pub d: &'a [f64],
+    /// States per quantity of `sin`, `cos`, `d`.
+    pub stride: usize,
+    /// Scratch: the columns' wrenches.
+    pub wrench: &'a mut [f64],
+    /// Scratch: the joint axes of long chains.
+    pub lines: &'a mut [f64],
+    /// The result M.
+    pub mass: &'a mut [f64],
+}
+
+/// M(q) of lane group `g` into `data.mass` (the short-chain or the long-chain variant, by
+/// [`BASE_FRAME_FROM`]).
 #[inline(always)]
-fn unit_motion_wrench(c: &SymBody, revolute: bool) -> (DVec3, DVec3) {
-    // e_z × h and h × e_z written out: no multiplies by the zeros of e_z
-    let h = c.h;
-    if revolute {
-        (DVec3::new(-h.y, h.x, 0.0), c.i_z())
+pub fn crba_kernel<T: Real, const MODIFIED: bool>(s: T::Simd, model: &CrbaModel, data: &mut CrbaData<'_>, g: usize) {
+    if model.joints.len() >= BASE_FRAME_FROM {
+        group_long::<T, MODIFIED>(s, model, data, g);
     } else {
-        (DVec3::new(0.0, 0.0, c.m), DVec3::new(h.y, -h.x, 0.0))
+        group::<T, MODIFIED>(s, model, data, g);
     }
 }
 
+/// Joint i's DH step in lane group g.
 #[inline(always)]
-fn project(f: DVec3, n: DVec3, revolute: bool) -> f64 {
-    if revolute { n.z } else { f.z }
-}
-
-/// Composites tip → base, shared by both variants: the diagonal of M and each column's
-/// wrench in its joint's frame (`wf[i]`, `wm[i]`). The composite inertias are [`SymBody`]s
-/// (mass, first moment, six inertia entries), moved joint to joint by the DH step (two plane
-/// rotations, one where α = 0, and the parallel-axis shift). `before(i, mass, wf, wm)` runs
-/// at the start of step i, while `wf`, `wm` hold the columns i + 1.. of the subtree.
-#[inline(always)]
-fn composites<const MODIFIED: bool>(
-    joints: &[JointData],
-    bodies: &[Body],
-    steps: &[Step],
-    mass: &mut [f64],
-    wf: &mut [DVec3],
-    wm: &mut [DVec3],
-    model: bool,
-    spin: bool,
-    mut before: impl FnMut(usize, &mut [f64], &mut [DVec3], &mut [DVec3]),
-) {
-    let n = joints.len();
-    // composite of subtree i + 1 in frame {i} about its origin
-    let mut child = SymBody::ZERO;
-    for i in (0..n).rev() {
-        before(i, mass, wf, wm);
-        let j = &joints[i];
-        let sub = SymBody::sum(&bodies[i], &child); // subtree i, frame {i}
-        // the composite in joint i's frame: {i−1} (standard) or {i} (modified)
-        let comp = if MODIFIED { sub } else { sub.moved_to_parent::<false>(&steps[i]) };
-        if i > 0 {
-            child = if MODIFIED { sub.moved_to_parent::<true>(&steps[i]) } else { comp };
-        }
-        let (f, mut m) = unit_motion_wrench(&comp, j.revolute);
-        mass[i * n + i] = project(f, m, j.revolute) + if model { j.reflected } else { 0.0 };
-        if spin && !MODIFIED && j.rotor_coupled {
-            // rotor i on link i − 1, whose frame is joint i's frame here
-            m += j.rotor_axis * (j.gear * j.jm);
-        }
-        (wf[i], wm[i]) = (f, m);
-    }
-}
-
-/// Columns i + 1.. carried from joint i + 1's frame into joint i's (`step`), projected on
-/// joint i's axis (i > 0).
-#[inline(always)]
-fn carry<const MODIFIED: bool, const PLANAR: bool>(
+fn step<T: Real, const MODIFIED: bool>(
+    s: T::Simd,
+    model: &CrbaModel,
+    data: &CrbaData<'_>,
     i: usize,
-    step: &Step,
-    joints: &[JointData],
-    mass: &mut [f64],
-    wf: &mut [DVec3],
-    wm: &mut [DVec3],
-    spin: bool,
-) {
-    let n = joints.len();
-    let revolute = joints[i].revolute;
-    for c in i + 1..n {
-        let (f, mut m) = if PLANAR {
-            step.wrench_to_parent_planar::<MODIFIED>(wf[c], wm[c])
-        } else {
-            step.wrench_to_parent::<MODIFIED>(wf[c], wm[c])
-        };
-        if MODIFIED && spin && c == i + 1 && joints[c].rotor_coupled {
-            // rotor c spins up on link c − 1 = i: its reaction G·Jm·z_m in frame {i}
-            m += joints[c].rotor_axis * (joints[c].gear * joints[c].jm);
+    g: usize,
+) -> Step<T> {
+    let j = &model.joints[i];
+    let k = soa_index::<T>(i, g, data.stride);
+    let (st, ct, d) = (T::load(s, data.sin, k), T::load(s, data.cos, k), T::load(s, data.d, k));
+    let (sa, ca) = (T::splat(s, j.sa), T::splat(s, j.ca));
+    let a = T::splat(s, j.a);
+    let r = if MODIFIED { V3::new(a, -(d * sa), d * ca) } else { V3::new(a, d * sa, d * ca) };
+    Step::new(s, st, ct, j.sa, j.ca, j.form, r)
+}
+
+/// Wrench a composite needs for a unit acceleration of a joint along/about its z axis, at rest.
+#[inline(always)]
+fn unit_motion_wrench<T: Real>(zero: T, c: &SymBody<T>, revolute: bool) -> (V3<T>, V3<T>) {
+    let h = c.h;
+    if revolute { (V3::new(-h.y, h.x, zero), c.i_z()) } else { (V3::new(zero, zero, c.m), V3::new(h.y, -h.x, zero)) }
+}
+
+/// One lane group of a short chain: composites tip → base, the diagonal, each column's wrench
+/// carried into every ancestor's joint frame and projected on its axis.
+#[inline(always)]
+fn group<T: Real, const MODIFIED: bool>(s: T::Simd, model: &CrbaModel, data: &mut CrbaData<'_>, g: usize) {
+    let n = model.joints.len();
+    let k = Consts::new(s);
+    let mut child = SymBody::zero(s);
+    for i in (0..n).rev() {
+        let j = model.joints[i];
+        // carry the columns of the subtree into joint i's frame and project on its axis
+        let carry = if MODIFIED { i + 1 } else { i };
+        if carry < n {
+            let st = step::<T, MODIFIED>(s, model, data, carry, g);
+            if i == 0 {
+                // the last step: only the projection on joint 1's axis is needed
+                for c in 1..n {
+                    let (f, m) = (V3::load_packed(s, data.wrench, 6 * c), V3::load_packed(s, data.wrench, 6 * c + 3));
+                    let mut v = st.projected_to_parent::<MODIFIED>(f, m, j.revolute);
+                    if MODIFIED
+                        && c == 1
+                        && j.revolute
+                        && let Some(spin) = model.joints[1].spin
+                    {
+                        v += T::splat(s, spin.z);
+                    }
+                    v.store(data.mass, c * T::LANES);
+                    v.store(data.mass, c * n * T::LANES);
+                }
+            } else {
+                for c in i + 1..n {
+                    let (f, m) = (V3::load_packed(s, data.wrench, 6 * c), V3::load_packed(s, data.wrench, 6 * c + 3));
+                    let (f, mut m) = st.wrench_to_parent::<MODIFIED>(f, m);
+                    if MODIFIED
+                        && c == i + 1
+                        && let Some(spin) = model.joints[c].spin
+                    {
+                        // rotor c spins up on link c − 1 = i: its reaction in frame {i}
+                        m += V3::splat(s, spin);
+                    }
+                    let v = if j.revolute { m.z } else { f.z };
+                    v.store(data.mass, (i * n + c) * T::LANES);
+                    v.store(data.mass, (c * n + i) * T::LANES);
+                    f.store_packed(data.wrench, 6 * c);
+                    m.store_packed(data.wrench, 6 * c + 3);
+                }
+            }
         }
-        let v = project(f, m, revolute);
-        mass[c * n + i] = v;
-        mass[i * n + c] = v;
-        (wf[c], wm[c]) = (f, m);
+        composite::<T, MODIFIED>(s, &k, model, data, i, g, &mut child);
     }
 }
 
-#[inline(never)]
-fn crba_conv<const MODIFIED: bool>(ws: &mut DynamicsWorkspace, motors: Motors) {
-    let n = ws.n;
-    let model = motors == Motors::Model;
-    let spin = model && ws.any_rotor_coupled;
-    let DynamicsWorkspace { joints, rigid, with_rotors, steps, mass, column_force, column_moment, .. } = ws;
-    let bodies = if model { &with_rotors[..n] } else { &rigid[..n] };
-    let (joints, steps, mass) = (&joints[..n], &steps[..n], &mut mass[..n * n]);
-    // wf[c], wm[c]: the wrench of column c (subtree c accelerated by a unit q̈_c), carried
-    // towards the base one joint frame per step; all columns move together, so the
-    // transforms of one step are independent of each other
-    let (wf, wm) = (&mut column_force[..n], &mut column_moment[..n]);
-    composites::<MODIFIED>(joints, bodies, steps, mass, wf, wm, model, spin, |i, mass, wf, wm| {
-        // carry the columns of the subtree into joint i's frame and project on its axis
-        let step = if MODIFIED { steps.get(i + 1) } else { Some(&steps[i]) };
-        let Some(step) = step else { return };
-        let j = &joints[i];
-        if i == 0 {
-            // the last step: only the projection on joint 1's axis is needed
-            for c in 1..n {
-                let mut v = step.projected_to_parent::<MODIFIED>(wf[c], wm[c], j.revolute);
-                if MODIFIED && spin && c == 1 && j.revolute && joints[1].rotor_coupled {
-                    v += joints[1].rotor_axis.z * (joints[1].gear * joints[1].jm);
-                }
-                mass[c * n] = v;
-                mass[c] = v;
-            }
-        } else {
-            // α = 0 (sin α = 0 exactly, so cos α = 1): Rx(α) is the identity, skipped
-            if step.sa == 0.0 {
-                carry::<MODIFIED, true>(i, step, joints, mass, wf, wm, spin);
-            } else {
-                carry::<MODIFIED, false>(i, step, joints, mass, wf, wm, spin);
-            }
-        }
-    });
-}
-
-/// CRBA for long chains: composites and diagonal as in [`crba_conv`], then every column's
-/// wrench in the base frame once, and `M_ic = zᵢ·n_c + (pᵢ × zᵢ)·f_c` (revolute i) or
-/// `zᵢ·f_c` (prismatic i), with zᵢ, pᵢ joint i's axis and origin in the base frame.
-fn crba_base_frame<const MODIFIED: bool>(ws: &mut DynamicsWorkspace, motors: Motors) {
-    let n = ws.n;
-    let model = motors == Motors::Model;
-    let spin = model && ws.any_rotor_coupled;
-    let DynamicsWorkspace { joints, rigid, with_rotors, steps, mass, column_force, column_moment, axis_lines, .. } = ws;
-    let bodies = if model { &with_rotors[..n] } else { &rigid[..n] };
-    let (joints, steps, mass) = (&joints[..n], &steps[..n], &mut mass[..n * n]);
-    let (wf, wm) = (&mut column_force[..n], &mut column_moment[..n]);
-    // joint i's axis as a Plücker line (angular, linear part) against which a base-frame
-    // wrench (n, f) is projected: (z, p × z) revolute, (0, z) prismatic; one slice per
-    // coordinate, so that the projections of a column vectorise
-    let (ax, rest) = axis_lines[..6 * n].split_at_mut(n);
-    let (ay, rest) = rest.split_at_mut(n);
-    let (az, rest) = rest.split_at_mut(n);
-    let (lx, rest) = rest.split_at_mut(n);
-    let (ly, lz) = rest.split_at_mut(n);
-    // composites tip → base: the diagonal and each column's wrench in its joint's frame
-    composites::<MODIFIED>(joints, bodies, steps, mass, wf, wm, model, spin, |_, _, _, _| {});
-    // base → tip: poses of the frames in the base frame, columns and axes there
-    let (mut rot, mut org) = (DMat3::IDENTITY, DVec3::ZERO); // frame {i−1}
+/// One lane group of a long chain ([`BASE_FRAME_FROM`] joints or more): composites and
+/// diagonal as in [`group`], then every column's wrench and every joint axis (as a Plücker
+/// line) in frame {0} once, and `M_ic` as their dot product.
+#[inline(always)]
+fn group_long<T: Real, const MODIFIED: bool>(s: T::Simd, model: &CrbaModel, data: &mut CrbaData<'_>, g: usize) {
+    let n = model.joints.len();
+    let k = Consts::new(s);
+    let mut child = SymBody::zero(s);
+    for i in (0..n).rev() {
+        composite::<T, MODIFIED>(s, &k, model, data, i, g, &mut child);
+    }
+    // base → tip: the frames' poses in frame {0}, the columns and the axes there
+    let (mut rot, mut org) = (M3::splat(s, &DMat3::IDENTITY), V3::splat(s, DVec3::ZERO)); // frame {i−1}
     for i in 0..n {
-        let (s, j) = (&steps[i], &joints[i]);
+        let j = model.joints[i];
+        let st = step::<T, MODIFIED>(s, model, data, i, g);
         let (rot_prev, org_prev) = (rot, org);
-        (rot, org) = s.pose::<MODIFIED>(&rot_prev, org_prev);
+        (rot, org) = st.pose::<MODIFIED>(s, &rot_prev, org_prev);
         // joint i's frame: {i−1} (standard) or {i} (modified)
         let (jr, jo) = if MODIFIED { (rot, org) } else { (rot_prev, org_prev) };
-        let (ang, lin) = if j.revolute { (jr.z_axis, jo.cross(jr.z_axis)) } else { (DVec3::ZERO, jr.z_axis) };
-        (ax[i], ay[i], az[i], lx[i], ly[i], lz[i]) = (ang.x, ang.y, ang.z, lin.x, lin.y, lin.z);
-        // a revolute joint's unit-motion force has no z component
-        let f = if j.revolute { jr.x_axis * wf[i].x + jr.y_axis * wf[i].y } else { jr * wf[i] };
-        let mut m = jr * wm[i] + jo.cross(f);
-        if spin && MODIFIED && j.rotor_coupled {
+        let (wf, wm) = (V3::load_packed(s, data.wrench, 6 * i), V3::load_packed(s, data.wrench, 6 * i + 3));
+        let (ang, lin, f) = if j.revolute {
+            // a revolute joint's unit-motion force has no z component
+            (jr.z, jo.cross(jr.z), jr.y.scale_add(wf.y, jr.x.scale(wf.x)))
+        } else {
+            (V3::splat(s, DVec3::ZERO), jr.z, jr.mul(wf))
+        };
+        let mut m = jr.mul(wm) + jo.cross(f);
+        if MODIFIED && let Some(spin) = j.spin {
             // rotor i on link i − 1: its reaction G·Jm·z_m, z_m given in frame {i−1}
-            m += rot_prev * (j.rotor_axis * (j.gear * j.jm));
+            m += rot_prev.mul(V3::splat(s, spin));
         }
-        (wf[i], wm[i]) = (f, m);
+        f.store_packed(data.wrench, 6 * i);
+        m.store_packed(data.wrench, 6 * i + 3);
+        for (c, x) in [ang.x, ang.y, ang.z, lin.x, lin.y, lin.z].into_iter().enumerate() {
+            x.store(data.lines, (c * n + i) * T::LANES);
+        }
     }
-    // column c, rows 0..c: `a·n + l·f` as `DVec3::dot`s, one contiguous slice per coordinate
+    // M_ic = a_i·m_c + l_i·f_c, i < c: column c's upper part, coordinate by coordinate
+    // contiguous in i, then mirrored
+    let line = |c: usize, i: usize| (c * n + i) * T::LANES;
     for c in 1..n {
-        let (f, m) = (wf[c], wm[c]);
-        let col = &mut mass[c * n..c * n + c];
-        let (ax, ay, az, lx, ly, lz) = (&ax[..c], &ay[..c], &az[..c], &lx[..c], &ly[..c], &lz[..c]);
+        let (f, m) = (V3::load_packed(s, data.wrench, 6 * c), V3::load_packed(s, data.wrench, 6 * c + 3));
         for i in 0..c {
-            col[i] = (ax[i] * m.x + ay[i] * m.y + az[i] * m.z) + (lx[i] * f.x + ly[i] * f.y + lz[i] * f.z);
+            let l = &*data.lines;
+            let a = V3::new(T::load(s, l, line(0, i)), T::load(s, l, line(1, i)), T::load(s, l, line(2, i)));
+            let p = V3::new(T::load(s, l, line(3, i)), T::load(s, l, line(4, i)), T::load(s, l, line(5, i)));
+            (dot(a, m) + dot(p, f)).store(data.mass, (c * n + i) * T::LANES);
         }
     }
-    // the lower triangle mirrored from the upper: column i, rows i + 1.. from row i of the
-    // columns i + 1..
     for i in 0..n {
-        let (left, right) = mass.split_at_mut((i + 1) * n);
-        for (v, col) in left[i * n + i + 1..].iter_mut().zip(right.chunks_exact(n)) {
-            *v = col[i];
+        for c in i + 1..n {
+            T::load(s, data.mass, (c * n + i) * T::LANES).store(data.mass, (i * n + c) * T::LANES);
         }
     }
+}
+
+/// Step i of the composites tip → base: subtree i's composite from `child` (subtree i + 1 in
+/// frame {i}), M_ii, column i's unit-motion wrench in joint i's frame into the wrench scratch,
+/// and `child` moved on to subtree i in frame {i−1}.
+#[inline(always)]
+fn composite<T: Real, const MODIFIED: bool>(
+    s: T::Simd,
+    k: &Consts<T>,
+    model: &CrbaModel,
+    data: &mut CrbaData<'_>,
+    i: usize,
+    g: usize,
+    child: &mut SymBody<T>,
+) {
+    let n = model.joints.len();
+    let j = model.joints[i];
+    let sub = SymBody::sum(s, &j.body, child); // subtree i, frame {i}
+    // the composite in joint i's frame: {i−1} (standard) or {i} (modified)
+    let comp = if MODIFIED {
+        sub
+    } else {
+        let st = step::<T, false>(s, model, data, i, g);
+        sub.moved_to_parent::<false>(k, &st)
+    };
+    if i > 0 {
+        *child = if MODIFIED {
+            let st = step::<T, true>(s, model, data, i, g);
+            sub.moved_to_parent::<true>(k, &st)
+        } else {
+            comp
+        };
+    }
+    let (f, mut m) = unit_motion_wrench(k.zero, &comp, j.revolute);
+    let diag = if j.revolute { m.z } else { f.z };
+    (diag + T::splat(s, j.reflected)).store(data.mass, (i * n + i) * T::LANES);
+    if !MODIFIED && let Some(spin) = j.spin {
+        // rotor i on link i − 1, whose frame is joint i's frame here
+        m += V3::splat(s, spin);
+    }
+    f.store_packed(data.wrench, 6 * i);
+    m.store_packed(data.wrench, 6 * i + 3);
 }

@@ -91,9 +91,9 @@ mod spatial;
 mod spd_inverse;
 mod workspace;
 
-pub use aba::{aba, aba_supports, aba_unchecked};
+pub use aba::{AbaData, AbaModel, aba, aba_kernel, aba_supports, aba_unchecked, torques_less_friction};
 pub use coriolis::coriolis_matrix;
-pub use crba::{BASE_FRAME_FROM, crba, crba_unchecked};
+pub use crba::{BASE_FRAME_FROM, CrbaData, CrbaModel, crba, crba_kernel, crba_unchecked};
 pub use derivatives_workspace::DerivativesWorkspace;
 pub use energy::{kinetic_energy, potential_energy};
 pub use error::DynamicsError;
@@ -105,8 +105,8 @@ pub use lagrange3::Planar3;
 pub use mass_rnea::{mass_matrix_rnea, mass_matrix_rnea_unchecked};
 pub use options::{Motors, RneaOptions};
 pub use rnea::{
-    EndEffectorWrench, bias_torques, bias_torques_unchecked, coriolis_torques, gravity_torques, rnea, rnea_unchecked,
-    rnea_with_wrench,
+    EndEffectorWrench, RneaInputs, RneaModel, RneaSink, bias_torques, bias_torques_unchecked, coriolis_torques,
+    gravity_torques, joint_local_torques, rnea, rnea_kernel, rnea_unchecked, rnea_with_wrench,
 };
 pub use rnea_derivatives::{RneaDerivatives, rnea_derivatives, rnea_derivatives_unchecked};
 pub use workspace::DynamicsWorkspace;

@@ -2,9 +2,10 @@
 //! Villani, Oriolo, *Robotics: Modelling, Planning and Control*, 2009, §7.5, with the
 //! rotors of §7.5 and the ROTORS paragraph of the reference data).
 
-use dh_model::Robot;
-use linalg::{DMat3, DVec3};
+use dh_model::{Convention, Robot};
+use linalg::{DMat3, DVec3, K, KV3, M3, Real, Twist, V3, dot, soa_index};
 
+use crate::spatial::{Body, link_bodies, rotor_axis, rotor_coupled};
 use crate::{DynamicsError, DynamicsWorkspace, Motors, RneaOptions};
 
 /// An external wrench at the end effector: what the end effector exerts **on the
@@ -185,7 +186,9 @@ fn check3(robot: &Robot, ws: &DynamicsWorkspace, q: &[f64], qd: &[f64], qdd: &[f
     Ok(())
 }
 
-/// The recursion at the steps already in `ws.steps`; result in `ws.tau`.
+/// The recursion at the sines and cosines already in the workspace
+/// ([`DynamicsWorkspace::update_steps`]); result in `ws.tau`, the joint reactions in
+/// `ws.joint_force`, `ws.joint_moment`.
 pub(crate) fn pass(
     robot: &Robot,
     ws: &mut DynamicsWorkspace,
@@ -194,133 +197,332 @@ pub(crate) fn pass(
     opts: RneaOptions,
     ext: Option<(DVec3, DVec3)>,
 ) {
-    if ws.modified {
-        pass_conv::<true>(robot, ws, qd, qdd, opts, ext);
+    let n = ws.n;
+    let DynamicsWorkspace { rnea, sin_theta, cos_theta, d, links, tau, joint_force, joint_moment, .. } = ws;
+    let (qd, qdd) = (&qd[..n], &qdd[..n]);
+    joint_local_torques(rnea, opts, qd, qdd, 1, 1, tau);
+    let inp = RneaInputs { sin: sin_theta, cos: cos_theta, d, qd, qdd, stride: 1 };
+    let mut sink = Reactions { force: joint_force, moment: joint_moment };
+    if rnea.modified {
+        rnea_kernel::<f64, true, _>((), robot, rnea, opts.motors, opts.gravity, &inp, 0, ext, links, tau, &mut sink);
     } else {
-        pass_conv::<false>(robot, ws, qd, qdd, opts, ext);
+        rnea_kernel::<f64, false, _>((), robot, rnea, opts.motors, opts.gravity, &inp, 0, ext, links, tau, &mut sink);
     }
 }
 
-fn pass_conv<const MODIFIED: bool>(
-    robot: &Robot,
-    ws: &mut DynamicsWorkspace,
+/// The scalar workspace's joint reactions.
+struct Reactions<'a> {
+    force: &'a mut [DVec3],
+    moment: &'a mut [DVec3],
+}
+
+impl RneaSink<f64> for Reactions<'_> {
+    #[inline(always)]
+    fn joint_reaction(&mut self, i: usize, force: V3<f64>, moment: V3<f64>) {
+        self.force[i] = force.to_dvec3();
+        self.moment[i] = moment.to_dvec3();
+    }
+}
+
+/// Rotor i + 1 of Siciliano's full rotor model on link i: its axis in frame {i} and G·Jm.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Spin {
+    axis: DVec3,
+    gj: f64,
+}
+
+/// A joint's DH constants as the recursion applies them: the twist with its structural
+/// zeros ([`Twist`]), sin α and cos α (exact where the twist is special), a, and for a
+/// revolute joint the constant origin offset r of its frame (modified: (a, −d·sin α,
+/// d·cos α), standard: (a, d·sin α, d·cos α)).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct JointConsts {
+    revolute: bool,
+    twist: Twist,
+    sa: f64,
+    ca: f64,
+    a: f64,
+    r: DVec3,
+    /// Reflected rotor inertia G²·Jm, link-side viscous coefficient, Coulomb levels.
+    reflected: f64,
+    viscous: f64,
+    coulomb: [f64; 2],
+}
+
+/// What the recursive Newton–Euler algorithm needs of a robot, derived once (the derived
+/// model data beside [`Robot`]): each joint's constants, the link bodies without and with
+/// their rotors ([`link_bodies`]), and the spin terms of coupled full-model rotors.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RneaModel {
+    modified: bool,
+    joints: Vec<JointConsts>,
+    rigid: Vec<Body>,
+    with_rotors: Vec<Body>,
+    /// `spins[i]`: the spin of rotor i + 1 on link i.
+    spins: Vec<Option<Spin>>,
+}
+
+impl RneaModel {
+    /// The derived data of `robot`.
+    #[must_use]
+    pub fn new(robot: &Robot) -> Self {
+        let n = robot.dof();
+        let modified = robot.convention() == Convention::Modified;
+        let joints = robot
+            .joints()
+            .iter()
+            .map(|j| {
+                let (twist, sa, ca) = Twist::classify(j.sin_alpha(), j.cos_alpha());
+                let d = j.d();
+                let r = if modified { DVec3::new(j.a(), -(d * sa), d * ca) } else { DVec3::new(j.a(), d * sa, d * ca) };
+                JointConsts {
+                    revolute: j.is_revolute(),
+                    twist,
+                    sa,
+                    ca,
+                    a: j.a(),
+                    r,
+                    reflected: j.reflected_inertia(),
+                    viscous: j.viscous_link_side(),
+                    coulomb: j.coulomb_link_side(),
+                }
+            })
+            .collect();
+        let spins = (0..n)
+            .map(|i| {
+                let next = i + 1;
+                (next < n && rotor_coupled(robot, next)).then(|| {
+                    let d = robot.joints()[next].drive();
+                    Spin { axis: rotor_axis(robot, next), gj: d.gear_ratio * d.motor_inertia }
+                })
+            })
+            .collect();
+        Self { modified, joints, rigid: link_bodies(robot, false), with_rotors: link_bodies(robot, true), spins }
+    }
+
+    /// Joints.
+    #[must_use]
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+}
+
+/// The joint-local torques of `opts` (reflected rotor inertia G²·Jm·q̈, link-side friction
+/// `(G²·B + B_link)·q̇ + Tc(q̇)`) into `tau`, before the recursion adds the rest: joint i's
+/// `pad` states at `tau[i·stride ..]`, q̇ and q̈ in the same layout.
+#[inline(always)]
+pub fn joint_local_torques(
+    model: &RneaModel,
+    opts: RneaOptions,
     qd: &[f64],
     qdd: &[f64],
-    opts: RneaOptions,
-    ext: Option<(DVec3, DVec3)>,
+    stride: usize,
+    pad: usize,
+    tau: &mut [f64],
 ) {
-    let n = ws.n;
-    let model = opts.motors == Motors::Model;
-    let spin = model && ws.any_rotor_coupled;
-    let DynamicsWorkspace {
-        joints,
-        rigid,
-        with_rotors,
-        steps,
-        link_force,
-        link_moment,
-        joint_force,
-        joint_moment,
-        tau,
-        ..
-    } = ws;
-    let bodies = if model { &with_rotors[..n] } else { &rigid[..n] };
-    let (joints, steps, qd, qdd, tau) = (&joints[..n], &steps[..n], &qd[..n], &qdd[..n], &mut tau[..n]);
-    let (link_force, link_moment) = (&mut link_force[..n], &mut link_moment[..n]);
-
-    // joint-local terms: reflected rotor inertia and friction
-    match (model, opts.friction) {
-        (false, false) => tau.fill(0.0),
-        (true, false) => {
-            for ((t, j), &a) in tau.iter_mut().zip(joints).zip(qdd) {
-                *t = j.reflected * a;
-            }
-        }
-        (m, true) => {
-            for ((t, j), (&v, &a)) in tau.iter_mut().zip(joints).zip(qd.iter().zip(qdd)) {
-                let r = if m { j.reflected * a } else { 0.0 };
-                // Tc⁺ for q̇ > 0, Tc⁻ for q̇ < 0, 0 at rest; branch-free (random signs would
-                // defeat the branch predictor), exactly the value of the branching form
-                let c = f64::from(u8::from(v > 0.0)) * j.coulomb[0] + f64::from(u8::from(v < 0.0)) * j.coulomb[1];
-                *t = r + (j.viscous * v + c);
+    let rotors = opts.motors == Motors::Model;
+    for (i, j) in model.joints.iter().enumerate() {
+        let col = i * stride..i * stride + pad;
+        let t = &mut tau[col.clone()];
+        match (rotors, opts.friction) {
+            (false, false) => t.fill(0.0),
+            (true, false) => t.iter_mut().zip(&qdd[col]).for_each(|(t, a)| *t = j.reflected * a),
+            (m, true) => {
+                for ((t, &v), &a) in t.iter_mut().zip(&qd[col.clone()]).zip(&qdd[col]) {
+                    let rr = if m { j.reflected * a } else { 0.0 };
+                    // Tc⁺ for q̇ > 0, Tc⁻ for q̇ < 0, 0 at rest; branch-free (random signs would
+                    // defeat the branch predictor), exactly the value of the branching form
+                    let c = f64::from(u8::from(v > 0.0)) * j.coulomb[0] + f64::from(u8::from(v < 0.0)) * j.coulomb[1];
+                    *t = rr + (j.viscous * v + c);
+                }
             }
         }
     }
+}
 
-    // forward pass (products with the zeros of e_z written out): ω, ω̇ of link i and the acceleration of the origin of {i}, in frame {i}
-    let mut w = DVec3::ZERO;
-    let mut dw = DVec3::ZERO;
-    let mut acc = if opts.gravity { -(robot.base().matrix3.transpose() * robot.gravity()) } else { DVec3::ZERO };
+/// What [`rnea_kernel`] reports of its backward pass.
+pub trait RneaSink<T: Real> {
+    /// The force and moment link i − 1 exerts on link i through joint i, in joint i's frame
+    /// (see [`DynamicsWorkspace`]'s frames).
+    fn joint_reaction(&mut self, i: usize, force: V3<T>, moment: V3<T>);
+}
+
+/// No joint reactions wanted.
+impl<T: Real> RneaSink<T> for () {
+    #[inline(always)]
+    fn joint_reaction(&mut self, _: usize, _: V3<T>, _: V3<T>) {}
+}
+
+/// `R_iᵀ·v`, `Rx(α)` by its twist.
+#[inline(always)]
+fn rot_t<T: Real, const MODIFIED: bool>(tw: Twist, st: T, ct: T, sa: T, ca: T, v: V3<T>) -> V3<T> {
+    if MODIFIED {
+        let (y, z) = tw.rx_t(sa, ca, v.y, v.z);
+        V3::new(ct.mul_add(v.x, st * y), ct.mul_sub(y, st * v.x), z)
+    } else {
+        let (x, y) = (ct.mul_add(v.x, st * v.y), ct.mul_sub(v.y, st * v.x));
+        let (y, z) = tw.rx_t(sa, ca, y, v.z);
+        V3::new(x, y, z)
+    }
+}
+
+/// `R_i·v`, `Rx(α)` by its twist.
+#[inline(always)]
+fn rot<T: Real, const MODIFIED: bool>(tw: Twist, st: T, ct: T, sa: T, ca: T, v: V3<T>) -> V3<T> {
+    if MODIFIED {
+        let (x, y) = (ct.mul_sub(v.x, st * v.y), st.mul_add(v.x, ct * v.y));
+        let (y, z) = tw.rx(sa, ca, y, v.z);
+        V3::new(x, y, z)
+    } else {
+        let (y, z) = tw.rx(sa, ca, v.y, v.z);
+        V3::new(ct.mul_sub(v.x, st * y), st.mul_add(v.x, ct * y), z)
+    }
+}
+
+/// Joint i's origin offset r with its structural zeros: the constant of a revolute joint,
+/// or from the lanes' d of a prismatic one.
+#[inline(always)]
+fn offset<T: Real, const MODIFIED: bool>(s: T::Simd, jc: &JointConsts, d: T) -> KV3<T> {
+    if jc.revolute {
+        return KV3 { x: K::splat(s, jc.r.x), y: K::splat(s, jc.r.y), z: K::splat(s, jc.r.z) };
+    }
+    let (sa, ca) = (T::splat(s, jc.sa), T::splat(s, jc.ca));
+    // modified: r.y = −d·sin α, standard: r.y = d·sin α; r.z = d·cos α
+    let (y, z) = match jc.twist {
+        Twist::Zero => (K::Zero, K::Val { v: d, neg: -d }),
+        Twist::Pi => (K::Zero, K::Val { v: -d, neg: d }),
+        Twist::Plus | Twist::Minus => {
+            let up = (jc.twist == Twist::Plus) != MODIFIED;
+            (if up { K::Val { v: d, neg: -d } } else { K::Val { v: -d, neg: d } }, K::Zero)
+        }
+        Twist::General => (K::lanes(if MODIFIED { -(d * sa) } else { d * sa }), K::lanes(d * ca)),
+    };
+    KV3 { x: K::splat(s, jc.a), y, z }
+}
+
+/// The inputs of one [`rnea_kernel`] call: sin θ_i, cos θ_i, d_i, q̇_i, q̈_i of joint i at
+/// `i·stride + g·LANES` (`Joint::dh_variables`).
+#[derive(Debug, Clone, Copy)]
+pub struct RneaInputs<'a> {
+    /// sin θ_i.
+    pub sin: &'a [f64],
+    /// cos θ_i.
+    pub cos: &'a [f64],
+    /// d_i.
+    pub d: &'a [f64],
+    /// q̇_i.
+    pub qd: &'a [f64],
+    /// q̈_i.
+    pub qdd: &'a [f64],
+    /// States per quantity.
+    pub stride: usize,
+}
+
+/// The recursion of [`rnea`] for one group of [`Real::LANES`] states `g`: the forward pass
+/// base → tip, then the backward pass tip → base, adding to `tau` (which holds the
+/// joint-local torques of [`joint_local_torques`], same layout as the inputs). `links`:
+/// scratch of 6n values per lane; `gravity`: whether the base accelerates at −g; `ext`: the
+/// wrench the end effector exerts, in frame {n}, the moment about its origin.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn rnea_kernel<T: Real, const MODIFIED: bool, O: RneaSink<T>>(
+    s: T::Simd,
+    robot: &Robot,
+    model: &RneaModel,
+    motors: Motors,
+    gravity: bool,
+    inp: &RneaInputs<'_>,
+    g: usize,
+    ext: Option<(DVec3, DVec3)>,
+    links: &mut [f64],
+    tau: &mut [f64],
+    sink: &mut O,
+) {
+    let n = model.joints.len();
+    let rotors = motors == Motors::Model;
+    let bodies = if rotors { &model.with_rotors } else { &model.rigid };
+    let zero = T::splat(s, 0.0);
+    let two = T::splat(s, 2.0);
+    let z3 = V3::new(zero, zero, zero);
+    let mut w = z3;
+    let mut dw = z3;
+    let mut acc = if gravity { V3::splat(s, -(robot.base().matrix3.transpose() * robot.gravity())) } else { z3 };
     for i in 0..n {
-        let (s, j, b) = (&steps[i], &joints[i], &bodies[i]);
-        let (v, a) = (qd[i], qdd[i]);
+        let k = soa_index::<T>(i, g, inp.stride);
+        let (jc, b) = (&model.joints[i], &bodies[i]);
+        let (st, ct) = (T::load(s, inp.sin, k), T::load(s, inp.cos, k));
+        let (tw, sa, ca) = (jc.twist, T::splat(s, jc.sa), T::splat(s, jc.ca));
+        let r = offset::<T, MODIFIED>(s, jc, T::load(s, inp.d, k));
+        let (v, a) = (T::load(s, inp.qd, k), T::load(s, inp.qdd, k));
         if MODIFIED {
-            let r = s.r;
-            let ap = acc + dw.cross(r) + w.cross(w.cross(r));
-            let wr = s.rot_t::<true>(w);
-            dw = s.rot_t::<true>(dw);
-            acc = s.rot_t::<true>(ap);
-            if j.revolute {
-                w = DVec3::new(wr.x, wr.y, wr.z + v);
-                dw += DVec3::new(wr.y * v, -wr.x * v, a);
+            let ap = acc + r.rcross(dw, zero) + w.cross(r.rcross(w, zero));
+            let wr = rot_t::<T, true>(tw, st, ct, sa, ca, w);
+            dw = rot_t::<T, true>(tw, st, ct, sa, ca, dw);
+            acc = rot_t::<T, true>(tw, st, ct, sa, ca, ap);
+            if jc.revolute {
+                w = V3::new(wr.x, wr.y, wr.z + v);
+                dw = V3::new(wr.y.mul_add(v, dw.x), dw.y - wr.x * v, dw.z + a);
             } else {
                 w = wr;
-                let v2 = 2.0 * v;
-                acc = DVec3::new(acc.x + w.y * v2, acc.y - w.x * v2, acc.z + a);
+                let v2 = two * v;
+                acc = V3::new(w.y.mul_add(v2, acc.x), acc.y - w.x * v2, acc.z + a);
             }
+        } else if jc.revolute {
+            let wp = V3::new(w.x, w.y, w.z + v);
+            let dwp = V3::new(w.y.mul_add(v, dw.x), dw.y - w.x * v, dw.z + a);
+            w = rot_t::<T, false>(tw, st, ct, sa, ca, wp);
+            dw = rot_t::<T, false>(tw, st, ct, sa, ca, dwp);
+            acc = rot_t::<T, false>(tw, st, ct, sa, ca, acc) + r.rcross(dw, zero) + w.cross(r.rcross(w, zero));
         } else {
-            let r = s.r;
-            if j.revolute {
-                let wp = DVec3::new(w.x, w.y, w.z + v);
-                let dwp = DVec3::new(dw.x + w.y * v, dw.y - w.x * v, dw.z + a);
-                w = s.rot_t::<false>(wp);
-                dw = s.rot_t::<false>(dwp);
-                acc = s.rot_t::<false>(acc) + dw.cross(r) + w.cross(w.cross(r));
-            } else {
-                w = s.rot_t::<false>(w);
-                dw = s.rot_t::<false>(dw);
-                let zi = DVec3::new(0.0, s.sa, s.ca);
-                acc = s.rot_t::<false>(DVec3::new(acc.x, acc.y, acc.z + a))
-                    + dw.cross(r)
-                    + w.cross(w.cross(r))
-                    + w.cross(zi) * (2.0 * v);
-            }
+            w = rot_t::<T, false>(tw, st, ct, sa, ca, w);
+            dw = rot_t::<T, false>(tw, st, ct, sa, ca, dw);
+            let zi = V3::new(zero, sa, ca);
+            acc = rot_t::<T, false>(tw, st, ct, sa, ca, V3::new(acc.x, acc.y, acc.z + a))
+                + r.rcross(dw, zero)
+                + w.cross(r.rcross(w, zero))
+                + w.cross(zi).scale(two * v);
         }
         // Newton–Euler of body i about the origin of {i}
-        let wh = w.cross(b.h);
-        let mut nm = b.i_o * dw + w.cross(b.i_o * w) + b.h.cross(acc);
-        link_force[i] = acc * b.m + dw.cross(b.h) + w.cross(wh);
-        if spin && i + 1 < n {
-            let jn = &joints[i + 1];
-            if jn.rotor_coupled {
-                // rotor i+1 on link i: spin terms beyond its rigid inertia Jm·z·zᵀ (in body i)
-                let z = jn.rotor_axis;
-                let (vn, an) = (qd[i + 1], qdd[i + 1]);
-                let gj = jn.gear * jn.jm;
-                nm += (z * an + w.cross(z) * vn) * gj;
-                tau[i + 1] += gj * z.dot(dw);
-            }
+        let (m, h, i_o) = (T::splat(s, b.m), V3::splat(s, b.h), M3::splat(s, &b.i_o));
+        let wh = w.cross(h);
+        let mut nm = i_o.mul(dw) + w.cross(i_o.mul(w)) + h.cross(acc);
+        let f = acc.scale_add(m, dw.cross(h)) + w.cross(wh);
+        if rotors && let Some(sp) = model.spins[i] {
+            // rotor i+1 on link i: spin terms beyond its rigid inertia Jm·z·zᵀ (in body i)
+            let (z, gj) = (V3::splat(s, sp.axis), T::splat(s, sp.gj));
+            let kn = soa_index::<T>(i + 1, g, inp.stride);
+            let (vn, an) = (T::load(s, inp.qd, kn), T::load(s, inp.qdd, kn));
+            nm += (z.scale(an) + w.cross(z).scale(vn)).scale(gj);
+            (T::load(s, tau, kn) + gj * dot(z, dw)).store(tau, kn);
         }
-        link_moment[i] = nm;
+        f.store_packed(links, 6 * i);
+        nm.store_packed(links, 6 * i + 3);
     }
-
-    // backward pass: wrench of subtree i across joint i
-    let (mut fc, mut nc) = ext.unwrap_or((DVec3::ZERO, DVec3::ZERO));
-    let (joint_force, joint_moment) = (&mut joint_force[..n], &mut joint_moment[..n]);
+    // backward pass: the wrench of subtree i across joint i
+    let (mut fc, mut nc) = match ext {
+        Some((f, m)) => (V3::splat(s, f), V3::splat(s, m)),
+        None => (z3, z3),
+    };
     for i in (0..n).rev() {
-        let s = &steps[i];
-        let f = link_force[i] + fc;
-        let m = link_moment[i] + nc;
+        let k = soa_index::<T>(i, g, inp.stride);
+        let jc = &model.joints[i];
+        let (st, ct) = (T::load(s, inp.sin, k), T::load(s, inp.cos, k));
+        let (tw, sa, ca) = (jc.twist, T::splat(s, jc.sa), T::splat(s, jc.ca));
+        let r = offset::<T, MODIFIED>(s, jc, T::load(s, inp.d, k));
+        let f = V3::load_packed(s, links, 6 * i) + fc;
+        let m = V3::load_packed(s, links, 6 * i + 3) + nc;
+        let mut t = T::load(s, tau, k);
         if MODIFIED {
-            tau[i] += if joints[i].revolute { m.z } else { f.z };
-            joint_force[i] = f;
-            joint_moment[i] = m;
-            (fc, nc) = s.wrench_to_parent::<true>(f, m);
+            t += if jc.revolute { m.z } else { f.z };
+            sink.joint_reaction(i, f, m);
+            let fr = rot::<T, true>(tw, st, ct, sa, ca, f);
+            (fc, nc) = (fr, rot::<T, true>(tw, st, ct, sa, ca, m) + r.cross(fr, zero));
         } else {
-            (fc, nc) = s.wrench_to_parent::<false>(f, m);
-            tau[i] += if joints[i].revolute { nc.z } else { fc.z };
-            joint_force[i] = fc;
-            joint_moment[i] = nc;
+            let mr = m + r.cross(f, zero);
+            (fc, nc) = (rot::<T, false>(tw, st, ct, sa, ca, f), rot::<T, false>(tw, st, ct, sa, ca, mr));
+            t += if jc.revolute { nc.z } else { fc.z };
+            sink.joint_reaction(i, fc, nc);
         }
+        t.store(tau, k);
     }
 }

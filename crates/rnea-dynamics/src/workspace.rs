@@ -2,7 +2,8 @@ use dh_model::{Convention, Robot, RotorModel};
 use linalg::{DVec3, MatRef};
 
 use crate::aba::AbaBuffers;
-use crate::spatial::{Body, Step};
+use crate::spatial::{Body, Step, link_bodies};
+use crate::{CrbaModel, RneaModel};
 use crate::{DynamicsError, Motors};
 
 /// Constant data of one joint, taken from the robot once.
@@ -64,8 +65,17 @@ pub struct DynamicsWorkspace {
     pub(crate) coupled: bool,
     /// Some rotor is coupled in the full model (spin terms in the recursion).
     pub(crate) any_rotor_coupled: bool,
+    /// The recursive Newton–Euler algorithm's derived data of the robot.
+    pub(crate) rnea: RneaModel,
+    /// The CRBA's derived data of the robot, rigid links and with the rotors.
+    pub(crate) crba_rigid: CrbaModel,
+    pub(crate) crba_model: CrbaModel,
     /// DH steps at the last configuration.
     pub(crate) steps: Vec<Step>,
+    /// The RNEA's link forces and moments of its forward pass, 6 per link.
+    pub(crate) links: Vec<f64>,
+    /// DH offsets d_i at the last configuration (m).
+    pub(crate) d: Vec<f64>,
     /// Per link: net force and moment (about the link frame's origin, link frame) of the
     /// forward pass.
     pub(crate) link_force: Vec<DVec3>,
@@ -73,9 +83,6 @@ pub struct DynamicsWorkspace {
     /// Joint reactions of the last backward pass (see the type's doc).
     pub(crate) joint_force: Vec<DVec3>,
     pub(crate) joint_moment: Vec<DVec3>,
-    /// CRBA: the wrench of every mass-matrix column on its way to the base.
-    pub(crate) column_force: Vec<DVec3>,
-    pub(crate) column_moment: Vec<DVec3>,
     /// Result of the torque algorithms, length n.
     pub(crate) tau: Vec<f64>,
     /// Scratch joint vectors, length n each.
@@ -87,7 +94,7 @@ pub struct DynamicsWorkspace {
     pub(crate) theta: Vec<f64>,
     pub(crate) sin_theta: Vec<f64>,
     pub(crate) cos_theta: Vec<f64>,
-    /// CRBA of long chains: the joint axes as Plücker lines in the base frame, one slice of
+    /// CRBA of long chains: the joint axes as Plücker lines in the base frame, one run of
     /// length n per coordinate (angular x, y, z, linear x, y, z), 6n.
     pub(crate) axis_lines: Vec<f64>,
     /// Mass matrix (n × n, column-major).
@@ -129,21 +136,9 @@ impl DynamicsWorkspace {
                 }
             })
             .collect();
-        let rigid: Vec<Body> =
-            robot.joints().iter().map(|j| Body::from_com(j.link().mass, j.link().com, j.link().inertia)).collect();
-        let mut with_rotors = rigid.clone();
-        for (i, j) in robot.joints().iter().enumerate().skip(1) {
-            let jd = &joints[i];
-            // rotor i sits on link i − 1, on joint i's axis: at the origin of {i−1} (standard)
-            // or at (a_{i−1}, 0, 0) in {i−1} (modified, before Rz(θ_i)·Tz(d_i))
-            let p = if modified { DVec3::new(jd.a, 0.0, 0.0) } else { DVec3::ZERO };
-            let mut b = Body::point(j.drive().motor_mass, p);
-            if jd.rotor_coupled {
-                b.i_o += crate::spatial::outer(jd.rotor_axis, jd.rotor_axis) * jd.jm;
-            }
-            with_rotors[i - 1] = with_rotors[i - 1].add(&b);
-        }
-        let aba = AbaBuffers::new(robot, &rigid);
+        let rigid = link_bodies(robot, false);
+        let with_rotors = link_bodies(robot, true);
+        let aba = AbaBuffers::new(robot);
         let any_rotor_coupled = joints.iter().any(|j| j.rotor_coupled);
         let coupled = any_rotor_coupled || robot.joints().iter().skip(1).any(|j| j.drive().motor_mass > 0.0);
         Self {
@@ -154,13 +149,16 @@ impl DynamicsWorkspace {
             with_rotors,
             coupled,
             any_rotor_coupled,
+            rnea: RneaModel::new(robot),
+            crba_rigid: CrbaModel::new(robot, Motors::None),
+            crba_model: CrbaModel::new(robot, Motors::Model),
             steps: vec![Step::IDENTITY; n],
+            links: vec![0.0; 6 * n],
+            d: vec![0.0; n],
             link_force: vec![DVec3::ZERO; n],
             link_moment: vec![DVec3::ZERO; n],
             joint_force: vec![DVec3::ZERO; n],
             joint_moment: vec![DVec3::ZERO; n],
-            column_force: vec![DVec3::ZERO; n],
-            column_moment: vec![DVec3::ZERO; n],
             tau: vec![0.0; n],
             zeros: vec![0.0; n],
             scratch_a: vec![0.0; n],
@@ -250,7 +248,7 @@ impl DynamicsWorkspace {
     #[inline]
     pub(crate) fn update_steps(&mut self, q: &[f64]) {
         let modified = self.modified;
-        let Self { joints, steps, theta, sin_theta, cos_theta, .. } = self;
+        let Self { joints, steps, theta, sin_theta, cos_theta, d: dv, .. } = self;
         let n = steps.len().min(q.len());
         let (joints, steps, q, theta) = (&joints[..n], &mut steps[..n], &q[..n], &mut theta[..n]);
         for ((t, j), &qi) in theta.iter_mut().zip(joints).zip(q) {
@@ -258,8 +256,11 @@ impl DynamicsWorkspace {
         }
         let (sin_theta, cos_theta) = (&mut sin_theta[..n], &mut cos_theta[..n]);
         linalg::fast_sin_cos_slice(theta, sin_theta, cos_theta);
-        for ((((s, j), &qi), &st), &ct) in steps.iter_mut().zip(joints).zip(q).zip(&*sin_theta).zip(&*cos_theta) {
+        for (((((s, dd), j), &qi), &st), &ct) in
+            steps.iter_mut().zip(&mut dv[..n]).zip(joints).zip(q).zip(&*sin_theta).zip(&*cos_theta)
+        {
             let d = if j.revolute { j.fixed } else { qi + j.offset };
+            *dd = d;
             let r = if modified { DVec3::new(j.a, -d * j.sa, d * j.ca) } else { DVec3::new(j.a, d * j.sa, d * j.ca) };
             *s = Step { st, ct, sa: j.sa, ca: j.ca, r };
         }

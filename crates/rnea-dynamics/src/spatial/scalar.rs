@@ -8,6 +8,7 @@
 //! coordinates to frame {i−1}, `rot_t` the other way. The articulated-body algorithm describes
 //! every chain, standard DH included, by steps of the modified form `Tx(a)·Rx(α)·Rz(θ)·Tz(d)`.
 
+use dh_model::{Convention, Robot, RotorModel};
 use linalg::{DMat3, DVec3};
 
 /// Mass properties of a body about the origin O of the frame they are expressed in.
@@ -173,6 +174,41 @@ impl SymBody {
             Self { m: s.m, h, i }
         }
     }
+}
+
+/// Whether rotor i (0-based) is coupled in Siciliano's full rotor model: a rotor inertia on a
+/// moving link (joint 2 onwards).
+pub(crate) fn rotor_coupled(robot: &Robot, i: usize) -> bool {
+    robot.rotor_model() == RotorModel::Full && i > 0 && robot.joints()[i].drive().motor_inertia > 0.0
+}
+
+/// Spin axis of rotor i in the frame of the link carrying it (link i − 1): standard
+/// (0, 0, 1), modified (0, −sin α_i, cos α_i).
+pub(crate) fn rotor_axis(robot: &Robot, i: usize) -> DVec3 {
+    let j = &robot.joints()[i];
+    if robot.convention() == Convention::Modified { DVec3::new(0.0, -j.sin_alpha(), j.cos_alpha()) } else { DVec3::Z }
+}
+
+/// Link i in frame {i} about its origin, for every link: the rigid link (`with_rotors =
+/// false`), or with the rotors it carries (`true`): rotor i + 1's mass at the origin of {i}
+/// (standard) or at (a_{i+1}, 0, 0) (modified, before Rz(θ_{i+1})·Tz(d_{i+1})), and a coupled
+/// full-model rotor's inertia Jm·z_m·z_mᵀ about its spin axis.
+pub(crate) fn link_bodies(robot: &Robot, with_rotors: bool) -> Vec<Body> {
+    let modified = robot.convention() == Convention::Modified;
+    let mut b: Vec<Body> =
+        robot.joints().iter().map(|j| Body::from_com(j.link().mass, j.link().com, j.link().inertia)).collect();
+    if with_rotors {
+        for (i, j) in robot.joints().iter().enumerate().skip(1) {
+            let p = if modified { DVec3::new(j.a(), 0.0, 0.0) } else { DVec3::ZERO };
+            let mut r = Body::point(j.drive().motor_mass, p);
+            if rotor_coupled(robot, i) {
+                let z = rotor_axis(robot, i);
+                r.i_o += outer(z, z) * j.drive().motor_inertia;
+            }
+            b[i - 1] = b[i - 1].add(&r);
+        }
+    }
+    b
 }
 
 /// `a·bᵀ`.
