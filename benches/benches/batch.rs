@@ -31,11 +31,10 @@ use std::time::{Duration, Instant};
 
 use batch::{BatchModel, Lanes};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use fdyn_sim::{FdMethod, FdWorkspace, forward_dynamics_unchecked};
 use kinematics::{KinematicsWorkspace, forward_kinematics_unchecked, jacobian_unchecked};
 use rnea_dynamics::{
-    DerivativesWorkspace, DynamicsWorkspace, Motors, RneaOptions, crba_unchecked,
-    forward_dynamics_derivatives_unchecked, rnea_derivatives_unchecked, rnea_unchecked,
+    DerivativesWorkspace, DynamicsWorkspace, FdMethod, FdWorkspace, Motors, RneaOptions, crba_unchecked,
+    forward_dynamics_derivatives_unchecked, forward_dynamics_unchecked, rnea_derivatives_unchecked, rnea_unchecked,
 };
 use serialink_benches::robot;
 use test_kit::{SplitMix64, random_configuration, random_vector};

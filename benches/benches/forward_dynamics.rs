@@ -6,11 +6,8 @@
 //! stick–slip included), from a random state.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use fdyn_sim::{
-    FdWorkspace, Integrator, Motors, RneaOptions, SimOptions, Simulator, ZeroTorque, fd_crba_unchecked,
-    fd_rnea_columns_unchecked,
-};
-use rnea_dynamics::{DynamicsWorkspace, aba_unchecked};
+use fdyn_sim::{Integrator, Motors, RneaOptions, SimOptions, Simulator, ZeroTorque};
+use rnea_dynamics::{DynamicsWorkspace, FdWorkspace, aba_unchecked, fd_crba_unchecked, fd_rnea_columns_unchecked};
 use serialink_benches::{BENCH_ROBOTS, robot, state_group, states};
 use std::hint::black_box;
 

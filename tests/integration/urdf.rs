@@ -3,12 +3,13 @@
 //! URDF → DH → URDF → DH; random URDF chains against a direct evaluation of the XML.
 
 use dh_model::{Convention, ReferenceCase, Robot, RotorModel, UrdfOptions, load_reference};
-use fdyn_sim::{FdMethod, FdWorkspace, forward_dynamics};
 use kinematics::{KinematicsWorkspace, forward_kinematics, jacobian};
 use linalg::{DAffine3, DMat3, DVec3, affine_to_rows};
 use proptest::prelude::*;
 use proptest::test_runner::Config;
-use rnea_dynamics::{DynamicsWorkspace, Motors, RneaOptions, crba, friction_torques};
+use rnea_dynamics::{
+    DynamicsWorkspace, FdMethod, FdWorkspace, Motors, RneaOptions, crba, forward_dynamics, friction_torques,
+};
 use test_kit::max_rel_err as rel_diff;
 use test_kit::quantity::{Checked, Evaluator, Tol, ways};
 use test_kit::reference::reference_files;

@@ -14,17 +14,13 @@ use std::ops::Range;
 use crate::BatchError;
 
 /// Configurations per chunk: large enough to amortise a task and the per-chunk set-up, small
-/// enough that a chunk's SoA inputs and outputs stay in L1 (48 KiB here: with 64 rows the
-/// Jacobian, CRBA and ABA kernels spilled to L2 and ran 5–20 % slower; 16 rows gave the same
-/// times as 32) and that N = 4096 gives every thread work.
+/// enough that a chunk's SoA inputs and outputs stay in L1 and that N = 4096 gives every thread
+/// work (`benches/RESULTS.md`, "Scheduling").
 pub(crate) const CHUNK_ROWS: usize = 32;
 
 /// A kernel's estimated time per row on one core, in nanoseconds (within about 2× of what the
-/// AVX-512 lanes take on the machine they were measured on): it sets the fewest chunks a rayon
-/// task runs ([`min_chunks`]). A slower core runs longer tasks than these minima: on the AVX2
-/// lanes of a Zen 1 EPYC (2.4 GHz) the kernels take 4–5× these, and estimates 4× as large
-/// changed no two-thread time at N = 4096 there beyond the noise (criterion, 2 interleaved
-/// rounds, minima, all five kernels within ±7 %).
+/// AVX-512 lanes take): it sets the fewest chunks a rayon task runs ([`min_chunks`]). A slower
+/// core runs longer tasks than these minima.
 #[derive(Debug, Clone, Copy)]
 #[cfg_attr(not(feature = "parallel"), allow(dead_code))]
 pub(crate) struct RowCost(f64);
@@ -40,41 +36,40 @@ impl RowCost {
         Self(per_joint * n + per_joint_sq * n * n)
     }
 
-    /// The FK lanes (puma560 / panda: 16–22 ns per row).
+    /// The FK lanes.
     pub(crate) fn fk(n: usize) -> Self {
         Self::lanes(n, 3.0, 0.0)
     }
 
-    /// The FK + Jacobian lanes (29–50 ns).
+    /// The FK + Jacobian lanes.
     pub(crate) fn fk_jacobian(n: usize) -> Self {
         Self::lanes(n, 6.0, 0.0)
     }
 
-    /// The RNEA lanes, every variant (37–60 ns).
+    /// The RNEA lanes, every variant.
     pub(crate) fn rnea(n: usize) -> Self {
         Self::lanes(n, 7.0, 0.0)
     }
 
-    /// The CRBA lanes (38–66 ns; planar10 / 20: 172 / 555).
+    /// The CRBA lanes (O(n²)).
     pub(crate) fn crba(n: usize) -> Self {
         Self::lanes(n, 2.0, 1.4)
     }
 
-    /// The ABA lanes (82–130 ns).
+    /// The ABA lanes.
     pub(crate) fn aba(n: usize) -> Self {
         Self::lanes(n, 15.0, 0.0)
     }
 
-    /// The CRBA + Cholesky lanes of the full rotor model (puma560_rotor: 230–250 ns).
+    /// The CRBA + Cholesky lanes of the full rotor model.
     pub(crate) fn crba_cholesky(n: usize) -> Self {
         Self::lanes(n, 10.0, 5.0)
     }
 }
 
 /// The least estimated work of a rayon task. Handing a task to another thread costs about a
-/// microsecond when that thread is awake (and tens when it sleeps): a call of 64 states of
-/// FK on two threads took 33 ns a state where one thread took 24, so a call with less work than
-/// this runs on one thread, and a larger one is cut into tasks of at least this much.
+/// microsecond when that thread is awake (and tens when it sleeps), so a call with less work
+/// than this runs on one thread, and a larger one is cut into tasks of at least this much.
 #[cfg_attr(not(feature = "parallel"), allow(dead_code))]
 const MIN_TASK_NS: f64 = 2000.0;
 
@@ -92,14 +87,10 @@ const MIN_CAPPED_TASK_NS: f64 = 8000.0;
 /// (unbounded on one thread).
 ///
 /// Rayon cuts a call into as many tasks as threads and cuts a task again only when another
-/// thread steals it, so the caller's first task of a call of 4096 states on two threads was a
-/// quarter of the call, which the other thread could not share: when the caller's core ran
-/// slow, the other waited. Criterion, N = 4096, two threads, ns a state panda / puma560: tasks
-/// of a 32nd of the call took the ABA from 72.3 / 61.3 to 63.6 / 54.7 (minima of 3 interleaved
-/// rounds; medians of another 4: 72 / 60 to 67 / 56), and a 64th was no better; but tasks of
-/// the 2 µs minimum ([`MIN_TASK_NS`]) made fk_jacobian 5–8 % slower (medians of 5 rounds: 25.3
-/// / 20.5 against 23.4 / 19.8 uncapped), which a floor of [`MIN_CAPPED_TASK_NS`] undid (23.7 /
-/// 19.7) while the ABA kept its tasks.
+/// thread steals it, so without the cap the caller's first task of a call of 4096 states on
+/// two threads is a quarter of the call, which the other thread cannot share: when the
+/// caller's core runs slow, the other waits. The floor ([`MIN_CAPPED_TASK_NS`]) keeps the
+/// tasks of cheap kernels from paying more in splits than they save.
 #[cfg_attr(not(feature = "parallel"), allow(dead_code))]
 fn max_items(floor: usize, items: usize, threads: usize) -> usize {
     if threads <= 1 { usize::MAX } else { floor.max(items.div_ceil(TASKS_PER_THREAD * threads)) }
@@ -273,13 +264,8 @@ impl<X: Items, Y: Items> Items for (X, Y) {
 /// workspaces and the `threads - 1` jobs rayon boxes, whatever the load (the allocation test
 /// counts on it).
 ///
-/// Rayon alone hands such a call to the pool and puts the caller to sleep until it is done:
-/// calls of FK on panda 300 µs apart on two threads, the pool's threads asleep, took 65–75 µs
-/// for 256 states (7–11 now, on the caller alone), 95–109 for 1024 (42–48) and 196–214 for
-/// 4096 (111–151; probe, medians of 1500 calls, 3 rounds); back to back, on one thread FK of
-/// 4096 states took 41–43 ns a state (18–21 now, inline: the pool's thread woke on either
-/// core, and the rows' cache lines moved with it), on two the same as now (criterion
-/// `batch/fk_outside`).
+/// Rayon alone would hand such a call to the pool and put the caller to sleep until it is
+/// done, waking a pool thread on either core and moving the rows' cache lines with it.
 #[cfg(feature = "parallel")]
 pub(crate) fn beside_the_caller<W, P, I, F>(
     items: usize,

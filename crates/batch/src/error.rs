@@ -7,12 +7,10 @@ pub enum AlgorithmError {
     /// A kinematics algorithm failed.
     #[error(transparent)]
     Kinematics(kinematics::KinematicsError),
-    /// A rigid-body algorithm failed (a joint without inertia in the ABA, `D_i ≤ 0`).
+    /// A rigid-body algorithm failed (a joint without inertia in the ABA, `D_i ≤ 0`; a mass
+    /// matrix that is not positive definite in CRBA + Cholesky forward dynamics).
     #[error(transparent)]
     Dynamics(rnea_dynamics::DynamicsError),
-    /// Forward dynamics failed (a mass matrix that is not positive definite).
-    #[error(transparent)]
-    Simulation(fdyn_sim::SimError),
 }
 
 /// Errors of the batch entry points. Every error about one configuration names its row
@@ -153,15 +151,6 @@ impl BatchError {
         match e {
             rnea_dynamics::DynamicsError::Input(source) => Self::Input { row, source },
             e => Self::Algorithm { row, source: AlgorithmError::Dynamics(e) },
-        }
-    }
-
-    /// A forward-dynamics error at `row`, as [`BatchError::dynamics`].
-    pub(crate) fn simulation(row: usize, e: fdyn_sim::SimError) -> Self {
-        match e {
-            fdyn_sim::SimError::Input(source) => Self::Input { row, source },
-            fdyn_sim::SimError::Dynamics(d) => Self::dynamics(row, d),
-            e => Self::Algorithm { row, source: AlgorithmError::Simulation(e) },
         }
     }
 

@@ -2,7 +2,7 @@
 
 use dh_model::{Convention, Robot};
 use kinematics::{FkSink, KinematicsWorkspace, forward_kinematics, jacobian};
-use linalg::{M3, Pack, Real, Twist, V3};
+use linalg::{M3, Pack, Real, V3};
 use pulp::{Simd, WithSimd};
 
 use crate::drive::{CHUNK_ROWS, RowCost, drive, drive1};
@@ -129,8 +129,8 @@ pub(crate) struct FkLanes {
     sin: Vec<f64>,
     cos: Vec<f64>,
     d: Vec<f64>,
-    /// Each joint's twist with the sin α, cos α the kernel applies (`kinematics::joint_twist`).
-    twists: Vec<(Twist, f64, f64)>,
+    /// Each joint's constants (`kinematics::FkJoint`).
+    consts: Vec<kinematics::FkJoint>,
     /// Joint axis z and a point p on it per joint (6n vectors of the current lane group), for
     /// the Jacobian.
     axes: Vec<f64>,
@@ -142,8 +142,8 @@ impl FkLanes {
     pub(crate) fn new(robot: &Robot) -> Self {
         let n = robot.dof();
         let z = |k: usize| vec![0.0; k * CHUNK_ROWS];
-        let twists = robot.joints().iter().map(kinematics::joint_twist).collect();
-        Self { n, theta: z(n), sin: z(n), cos: z(n), d: z(n), twists, axes: z(6 * n), out: z(POSE_SOA + 6 * n) }
+        let consts = kinematics::FkJoint::of_robot(robot);
+        Self { n, theta: z(n), sin: z(n), cos: z(n), d: z(n), consts, axes: z(6 * n), out: z(POSE_SOA + 6 * n) }
     }
 
     /// Poses (`poses`: rows × 16) and, when `jac` is given, Jacobians (rows × 6n) of the
@@ -242,7 +242,7 @@ fn group<S: Simd, const STANDARD: bool, const JAC: bool>(s: S, robot: &Robot, ws
     let (r, p) = kinematics::fk_kernel::<T<S>, STANDARD, _>(
         s,
         robot,
-        &ws.twists,
+        &ws.consts,
         (&ws.sin, &ws.cos, &ws.d),
         CHUNK_ROWS,
         g,

@@ -4,10 +4,12 @@
 //! ([`AbaLanes`], [`FdCrbaLanes`]).
 
 use dh_model::{Convention, Robot};
-use fdyn_sim::{FdMethod, FdWorkspace, forward_dynamics as fd};
+
 use linalg::{DVec3, Pack, Real, soa_index};
 use pulp::{Simd, WithSimd};
-use rnea_dynamics::{AbaData, AbaModel, DynamicsError, RneaOptions, aba_supports};
+use rnea_dynamics::{
+    AbaData, AbaModel, DynamicsError, FdMethod, FdWorkspace, RneaOptions, aba_supports, forward_dynamics as fd,
+};
 
 use crate::crba::{CrbaLanes, MassOut, crba_lanes_cover};
 use crate::drive::{CHUNK_ROWS, RowCost, drive1};
@@ -18,7 +20,7 @@ use crate::workspaces::variant;
 use crate::{BatchError, BatchModel};
 
 /// Forward dynamics q̈(q, q̇, τ) of the **full model** (gravity, friction, rotors: the
-/// reference key `qdd_fd`, as `fdyn_sim::forward_dynamics` with [`FdMethod::Auto`]): the ABA
+/// reference key `qdd_fd`, as `rnea_dynamics::forward_dynamics` with [`FdMethod::Auto`]): the ABA
 /// where it supports the model, CRBA + Cholesky otherwise (Siciliano's full rotor model),
 /// both on SIMD lanes (CRBA + Cholesky for chains of fewer than
 /// `rnea_dynamics::BASE_FRAME_FROM` joints; longer ones row by row).
@@ -98,7 +100,7 @@ fn forward_dynamics_with(
             for (k, row) in range.enumerate() {
                 let r = row * n..(row + 1) * n;
                 let a = fd(robot, ws, FdMethod::Auto, &q[r.clone()], &qd[r.clone()], &tau[r], opts)
-                    .map_err(|e| BatchError::simulation(row, e))?;
+                    .map_err(|e| BatchError::dynamics(row, e))?;
                 out[k * n..(k + 1) * n].copy_from_slice(a);
             }
             Ok(())
@@ -357,7 +359,7 @@ impl FdCrbaLanes {
         for r in (0..q.len() / n).filter(|&r| (0..n).any(|c| bad(self.pivots[c * CHUNK_ROWS + r]))) {
             let at = r * n..(r + 1) * n;
             let scalar = self.scalar.get_or_insert_with(|| FdWorkspace::new(robot));
-            let a = fdyn_sim::forward_dynamics(
+            let a = rnea_dynamics::forward_dynamics(
                 robot,
                 scalar,
                 FdMethod::Crba,
@@ -366,7 +368,7 @@ impl FdCrbaLanes {
                 &tau[at.clone()],
                 self.opts,
             )
-            .map_err(|e| BatchError::simulation(first_row + r, e))?;
+            .map_err(|e| BatchError::dynamics(first_row + r, e))?;
             qdd[at].copy_from_slice(a);
         }
         Ok(())
@@ -421,7 +423,7 @@ mod tests {
         ws.settle_failed_rows(&robot, &q, &qd, &tau, 0, &mut qdd).unwrap();
         let mut fdw = FdWorkspace::new(&robot);
         let at = 2 * n..3 * n;
-        let want = fdyn_sim::forward_dynamics(
+        let want = rnea_dynamics::forward_dynamics(
             &robot,
             &mut fdw,
             FdMethod::Crba,

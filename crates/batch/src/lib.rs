@@ -38,25 +38,20 @@
 //! A call from a thread outside any pool (a program's `main`, Python) works on that thread,
 //! and on threads of rayon's global pool beside it when it has at least 8 µs of estimated work
 //! for each: rayon alone would hand the call to the pool and put the caller to sleep until it
-//! is done. Criterion `batch/<algo>_outside`, N = 4096, ns a state, puma560 / panda, before →
-//! after, 3 interleaved rounds, minima: on a global pool of one thread FK 41.1 / 43.2 → 17.8 /
-//! 20.8, RNEA 72.1 / 82.1 → 45.7 / 55.9, ABA 134.9 / 151.5 → 101.9 / 122.9; on two threads
-//! unchanged (FK 13.5 / 15.6 → 13.0 / 15.5). Calls of FK on panda 300 µs apart on two threads
-//! (the pool's threads asleep; probe, medians): 256 states 65–75 → 7–11 µs a call, 1024 states
-//! 95–109 → 42–48, 4096 states 196–214 → 111–151. A loop of calls still runs fastest inside a
-//! pool (`pool.install(|| for … { fk(…) })`, as the `_t1` and `_t2` groups do: FK 19–21 and
-//! 11–12 ns a state).
+//! is done. A loop of calls still runs fastest inside a pool (`pool.install(|| for … { fk(…) })`).
+//! Measurements: `benches/RESULTS.md`.
 //!
 //! # SIMD across configurations
 //! [`fk`], [`fk_jacobian`], [`rnea`], [`rnea_rigid`], [`gravity`], [`bias`],
 //! [`mass_matrix`], [`mass_matrix_rigid`] (CRBA), [`forward_dynamics`] and
 //! [`forward_dynamics_rigid`] (ABA, or CRBA + Cholesky for Siciliano's full rotor model with
-//! coupled rotors) run structure-of-arrays kernels, one configuration per SIMD lane, one source
-//! generic over pulp's lane type with run-time dispatch (AVX-512: 8 lanes; AVX2 + FMA: 4;
-//! SSE 4.2, NEON: 2; otherwise 1), the joint angles' sines and cosines by linalg's fdlibm
-//! kernels vectorised at that width. The RNEA family covers every robot and option (both rotor
-//! models). Not covered, and run by the scalar kernels (`rnea_dynamics`, `fdyn_sim`,
-//! `ik_solver`) row by row, still on all cores: the mass matrix of chains of more than 32
+//! coupled rotors) run the algorithms of `kinematics` and `rnea_dynamics`, written once over
+//! `linalg::Real`, on `linalg::Pack` lanes: structure-of-arrays buffers, one configuration
+//! per SIMD lane, the width chosen at run time (AVX-512: 8 lanes; AVX2 + FMA: 4; SSE 4.2,
+//! NEON: 2; otherwise 1), the joint angles' sines and cosines by linalg's fdlibm kernels
+//! vectorised at that width. The RNEA family covers every robot and option (both rotor
+//! models). Not covered, and run one state at a time (`rnea_dynamics`, `ik_solver`) row by
+//! row, still on all cores: the mass matrix of chains of more than 32
 //! joints, the full rotor model's forward dynamics of chains of
 //! `rnea_dynamics::BASE_FRAME_FROM` joints or more, [`ik`], and the derivatives
 //! ([`rnea_derivatives`], [`forward_dynamics_derivatives`]: microseconds a row, in tasks of 4

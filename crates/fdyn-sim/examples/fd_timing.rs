@@ -1,8 +1,8 @@
 //! Quick min-of-batches timing of the three forward-dynamics methods (a noise-robust companion
 //! of `cargo bench --bench forward_dynamics`): `cargo run --release -p fdyn-sim --example fd_timing`.
 use dh_model::Robot;
-use fdyn_sim::{FdWorkspace, Motors, RneaOptions, fd_crba_unchecked, fd_rnea_columns_unchecked};
-use rnea_dynamics::{DynamicsWorkspace, aba_unchecked};
+use fdyn_sim::{Motors, RneaOptions};
+use rnea_dynamics::{DynamicsWorkspace, FdWorkspace, aba_unchecked, fd_crba_unchecked, fd_rnea_columns_unchecked};
 use std::hint::black_box;
 use std::time::Instant;
 use test_kit::{SplitMix64, random_configuration, random_vector};

@@ -1,23 +1,11 @@
-//! Forward dynamics and time integration of DH serial robots: q̈ = M(q)⁻¹·(τ_act − τ′(q, q̇))
-//! and its integration over time.
+//! Time integration of DH serial robots: q̈ = M(q)⁻¹·(τ_act − τ′(q, q̇)) integrated over
+//! time, with stick–slip friction, energies and trajectories.
 //!
-//! # Forward dynamics, three ways
-//! * [`fd_rnea_columns`]: the seed's method: M(q) from n RNEA columns, τ′ = C·q̇ + g (+ friction)
-//!   from RNEA with q̈ = 0, then a Cholesky **solve** (the seed inverts M; a solve is cheaper,
-//!   backward stable and reports an indefinite M; see [`fd_rnea_columns`]). O(n³).
-//! * [`fd_crba`]: M(q) by the composite-rigid-body algorithm (Featherstone 2008, ch. 6) + Cholesky.
-//! * [`FdMethod::Aba`]: the articulated-body algorithm of rnea-dynamics
-//!   ([`rnea_dynamics::aba`], Featherstone 2008, ch. 7), O(n), DH-specialised: rigid links,
-//!   reflected rotor inertia G²·Jm (armature) and rotor masses. Siciliano's full rotor model
-//!   (2009, §7.5: rotor spin coupled with the carrying link) is refused with
-//!   [`DynamicsError::Unsupported`] (as [`SimError::Dynamics`]), never ignored; RNEA columns
-//!   and CRBA support it.
-//!
-//! All three agree to 1e-10 with each other and with the reference data (`qdd_fd`,
-//! `qdd_fd_rigid` of every file and case), and `RNEA(q, q̇, FD(q, q̇, τ)) = τ` to 1e-10 on
-//! random robots. [`forward_dynamics`] picks one at run time ([`FdMethod`]); every buffer lives in
-//! an [`FdWorkspace`] built once, and no call allocates. This crate owns what integrates over
-//! time; every rigid-body algorithm it calls lives in rnea-dynamics.
+//! Forward dynamics at one instant lives in rnea-dynamics beside the other rigid-body
+//! algorithms ([`rnea_dynamics::forward_dynamics`], its methods [`FdMethod`]: RNEA columns,
+//! CRBA + Cholesky, the articulated-body algorithm); the simulator evaluates it through one
+//! [`rnea_dynamics::FdWorkspace`] and chooses the method by [`SimOptions::fd_method`]. This
+//! crate holds no rigid-body algorithm of its own.
 //!
 //! # Simulation
 //! A [`Simulator`] owns the robot, the workspaces and the integrator's stage buffers:
@@ -74,17 +62,7 @@
 //! # Example
 //! ```
 //! use dh_model::Robot;
-//! use fdyn_sim::{
-//!     FdMethod, FdWorkspace, Integrator, RneaOptions, SimOptions, Simulator, ZeroTorque, forward_dynamics,
-//! };
-//!
-//! // forward dynamics, three ways
-//! let puma = Robot::builtin("puma560")?;
-//! let mut ws = FdWorkspace::new(&puma);
-//! let (q, qd, tau) = ([0.1, 0.7, -0.4, 0.1, 0.5, 0.0], [0.2, -0.1, 0.3, 0.0, 0.5, -1.0], [1.0; 6]);
-//! let a = forward_dynamics(&puma, &mut ws, FdMethod::Aba, &q, &qd, &tau, RneaOptions::FULL)?.to_vec();
-//! let b = forward_dynamics(&puma, &mut ws, FdMethod::Crba, &q, &qd, &tau, RneaOptions::FULL)?;
-//! assert!(a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-10));
+//! use fdyn_sim::{Integrator, SimOptions, Simulator, ZeroTorque};
 //!
 //! // the seed's pendulum, let go from the horizontal: it falls and settles hanging down
 //! let pendulum = Robot::builtin("pendulum1")?;
@@ -111,27 +89,19 @@ mod actuation;
 mod dopri5;
 mod error;
 mod euler;
-mod fd_crba;
-mod fd_rnea;
-mod forward;
 mod integrator;
 mod rk4;
 mod semi_implicit;
 mod simulator;
 mod stick_slip;
 mod trajectory;
-mod workspace;
 
 pub use actuation::{Actuation, ComputedTorque, ConstantTorque, PdController, ZeroTorque};
 pub use error::SimError;
-pub use fd_crba::{fd_crba, fd_crba_unchecked};
-pub use fd_rnea::{fd_rnea_columns, fd_rnea_columns_unchecked};
-pub use forward::{FdMethod, forward_dynamics, forward_dynamics_unchecked};
 pub use integrator::{Dopri5Options, Integrator};
-pub use rnea_dynamics::{DynamicsError, Motors, RneaOptions};
+pub use rnea_dynamics::{DynamicsError, FdMethod, Motors, RneaOptions};
 pub use simulator::{SimOptions, Simulator};
 pub use trajectory::Trajectory;
-pub use workspace::FdWorkspace;
 
 pub use simulator::{MAX_STEPS, MAX_TRAJECTORY_BYTES};
 pub use trajectory::Sample;

@@ -2,18 +2,17 @@
 //! with every buffer allocated once.
 
 use dh_model::Robot;
-use linalg::{InputError, Mat};
-use rnea_dynamics::{RneaOptions, kinetic_energy, potential_energy};
+use linalg::{AutoBackend, DenseBackend, InputError, Mat};
+use rnea_dynamics::{FdWorkspace, RneaOptions, kinetic_energy, potential_energy};
 
 use crate::dopri5::{Dopri5Buffers, dopri5_advance};
 use crate::euler::euler_step;
-use crate::forward::resolve_supported;
 use crate::integrator::Rhs;
 use crate::rk4::{Rk4Buffers, rk4_step};
 use crate::semi_implicit::semi_implicit_step;
 use crate::stick_slip::Plant;
 use crate::trajectory::Sample;
-use crate::{Actuation, FdMethod, FdWorkspace, Integrator, SimError, Trajectory};
+use crate::{Actuation, FdMethod, Integrator, SimError, Trajectory};
 
 /// Options of a simulation. [`Default`]: RK4, Δt = 1 ms, 10 s, every step recorded, automatic
 /// forward-dynamics method, the full model (gravity, friction, rotors), stick–slip on.
@@ -180,7 +179,7 @@ impl Simulator {
     pub fn new(robot: &Robot, opts: SimOptions) -> Result<Self, SimError> {
         opts.validate()?;
         let inner = RneaOptions { friction: false, ..opts.model };
-        let method = resolve_supported(opts.fd_method, robot, inner)?;
+        let method = opts.fd_method.resolve_supported(robot, inner)?;
         let n = robot.dof();
         let len = 2 * n + 2;
         let coulomb = robot.joints().iter().map(|j| j.coulomb_link_side() != [0.0, 0.0]).collect();
@@ -193,7 +192,11 @@ impl Simulator {
             friction: opts.model.friction && robot.has_friction(),
             stick_slip: opts.stick_slip,
             fd: FdWorkspace::new(robot),
+            qdd: vec![0.0; n],
+            mass: Mat::zeros(n, n),
             masked: Mat::zeros(n, n),
+            backend: AutoBackend::with_capacity(n),
+            bias: vec![0.0; n],
             stuck: vec![false; n],
             any_stuck: false,
             zero_dir: vec![0.0; n],
@@ -305,7 +308,7 @@ impl Simulator {
         let motors = self.plant.model.motors;
         let (q, qd) = (&self.y[..n], &self.y[n..2 * n]);
         let robot = &self.plant.robot;
-        let ws = &mut self.plant.fd.dynamics;
+        let ws = self.plant.fd.dynamics();
         let k = kinetic_energy(robot, ws, q, qd, motors)?;
         let v = if self.plant.model.gravity { potential_energy(robot, ws, q, motors)? } else { 0.0 };
         Ok((k, v))

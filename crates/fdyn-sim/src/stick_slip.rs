@@ -24,11 +24,12 @@
 //! ([`Plant::update_stick`]). The [`Simulator`](crate::Simulator) drives it.
 
 use dh_model::Robot;
-use linalg::{DenseBackend, Mat};
-use rnea_dynamics::{RneaOptions, bias_torques_unchecked, crba_unchecked, kinetic_energy};
+use linalg::{AutoBackend, DenseBackend, Mat};
+use rnea_dynamics::{
+    FdWorkspace, RneaOptions, bias_torques_unchecked, crba_unchecked, forward_dynamics_core, kinetic_energy,
+};
 
-use crate::forward::forward_dynamics_core;
-use crate::{Actuation, FdMethod, FdWorkspace, SimError};
+use crate::{Actuation, FdMethod, SimError};
 
 /// How far a holding torque `h` lies outside the static band `[tc_neg, tc_pos]` (0 inside).
 #[inline]
@@ -54,7 +55,14 @@ pub(crate) struct Plant {
     pub(crate) friction: bool,
     pub(crate) stick_slip: bool,
     pub(crate) fd: FdWorkspace,
+    /// The accelerations of the last evaluation.
+    pub(crate) qdd: Vec<f64>,
+    /// The locked system's M(q), the same with the locked rows and columns replaced by the
+    /// identity, its Cholesky backend, and the bias torques τ′.
+    pub(crate) mass: Mat,
     pub(crate) masked: Mat,
+    pub(crate) backend: AutoBackend,
+    pub(crate) bias: Vec<f64>,
     /// Joints locked by static friction (q̇_i = q̈_i = 0).
     pub(crate) stuck: Vec<bool>,
     pub(crate) any_stuck: bool,
@@ -129,7 +137,7 @@ impl Plant {
         }
     }
 
-    /// q̈ at (t, q, q̇) into `self.fd.qdd`, `self.tau` and `self.fric` updated.
+    /// q̈ at (t, q, q̇) into `self.qdd`, `self.tau` and `self.fric` updated.
     pub(crate) fn accelerations(
         &mut self,
         act: &mut dyn Actuation,
@@ -149,8 +157,9 @@ impl Plant {
                 self.net[i] = self.tau[i] - self.fric[i];
             }
             forward_dynamics_core(&self.robot, &mut self.fd, self.method, q, qd, &self.net, self.inner)?;
+            self.qdd.copy_from_slice(self.fd.qdd());
         }
-        let qdd = &self.fd.qdd;
+        let qdd = &self.qdd;
         self.non_finite("qdd", qdd)
     }
 
@@ -159,7 +168,7 @@ impl Plant {
         let (q, qd) = (&y[..n], &y[n..2 * n]);
         self.accelerations(act, t, q, qd)?;
         dy[..n].copy_from_slice(qd);
-        dy[n..2 * n].copy_from_slice(&self.fd.qdd);
+        dy[n..2 * n].copy_from_slice(&self.qdd);
         let mut p_fric = 0.0;
         let mut p_act = 0.0;
         for i in 0..n {
@@ -255,14 +264,14 @@ impl Plant {
         self.set_dirs(qd);
         if reset {
             // kinetic energy removed by zeroing the residual velocities counts as dissipated
-            let k_before = kinetic_energy(&self.robot, &mut self.fd.dynamics, q, &self.qd_saved, self.model.motors)?;
-            let k_after = kinetic_energy(&self.robot, &mut self.fd.dynamics, q, qd, self.model.motors)?;
+            let k_before = kinetic_energy(&self.robot, self.fd.dynamics(), q, &self.qd_saved, self.model.motors)?;
+            let k_after = kinetic_energy(&self.robot, self.fd.dynamics(), q, qd, self.model.motors)?;
             y[2 * n] += k_before - k_after;
         }
         Ok(changed)
     }
 
-    /// Joint accelerations at (q, q̇) into `self.fd.qdd` with the stuck joints held at q̈_i = 0
+    /// Joint accelerations at (q, q̇) into `self.qdd` with the stuck joints held at q̈_i = 0
     /// (their q̇_i must be 0), and the holding torques of the stuck joints written into
     /// `self.fric` (the free joints' entries are used as their friction torques).
     ///
@@ -270,30 +279,32 @@ impl Plant {
     /// and columns replaced by the identity (`self.masked`, so one Cholesky of fixed size serves
     /// every set).
     pub(crate) fn locked_accelerations(&mut self, q: &[f64], qd: &[f64]) -> Result<(), SimError> {
-        let Plant { robot, n, inner, fd: ws, masked, stuck: locked, tau, fric, .. } = self;
+        let Plant { robot, n, inner, fd, qdd, mass, masked, backend, bias: bias_out, stuck: locked, tau, fric, .. } =
+            self;
         let n = *n;
-        let bias = bias_torques_unchecked(robot, &mut ws.dynamics, q, qd, *inner);
-        ws.bias.copy_from_slice(bias);
-        let m = crba_unchecked(robot, &mut ws.dynamics, q, inner.motors);
+        let bias = bias_torques_unchecked(robot, fd.dynamics(), q, qd, *inner);
+        bias_out.copy_from_slice(bias);
+        let bias = &*bias_out;
+        let m = crba_unchecked(robot, fd.dynamics(), q, inner.motors);
         for c in 0..n {
             for r in 0..n {
                 let v = m[(r, c)];
-                ws.mass[(r, c)] = v;
+                mass[(r, c)] = v;
                 masked[(r, c)] = if locked[r] || locked[c] { if r == c { 1.0 } else { 0.0 } } else { v };
             }
         }
         for i in 0..n {
-            ws.qdd[i] = if locked[i] { 0.0 } else { tau[i] - fric[i] - ws.bias[i] };
+            qdd[i] = if locked[i] { 0.0 } else { tau[i] - fric[i] - bias[i] };
         }
-        ws.backend.cholesky(masked.as_ref())?;
-        ws.backend.cholesky_solve_in_place(&mut ws.qdd)?;
+        backend.cholesky(masked.as_ref())?;
+        backend.cholesky_solve_in_place(qdd)?;
         for i in 0..n {
             if locked[i] {
                 let mut s = 0.0;
                 for j in 0..n {
-                    s += ws.mass[(i, j)] * ws.qdd[j];
+                    s += mass[(i, j)] * qdd[j];
                 }
-                fric[i] = tau[i] - ws.bias[i] - s;
+                fric[i] = tau[i] - bias[i] - s;
             }
         }
         Ok(())

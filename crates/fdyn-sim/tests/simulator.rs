@@ -24,9 +24,9 @@ fn records_every_kth_step_and_the_final_state() {
     assert_eq!(sim.steps_done(), 100);
     assert_eq!(tr.q(0), [0.1, 0.2, 0.3]);
     // the recorded q̈ is the acceleration at the recorded state
-    let mut ws = fdyn_sim::FdWorkspace::new(&planar3());
+    let mut ws = rnea_dynamics::FdWorkspace::new(&planar3());
     let k = 5;
-    let qdd = fdyn_sim::forward_dynamics(
+    let qdd = rnea_dynamics::forward_dynamics(
         &planar3(),
         &mut ws,
         FdMethod::Crba,

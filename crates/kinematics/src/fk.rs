@@ -7,11 +7,34 @@ use linalg::{DAffine3, DVec3, K, M3, Real, Twist, V3, fast_sin_cos_slice};
 
 use crate::{KinematicsError, KinematicsWorkspace};
 
-/// A joint's twist as the kernels apply `Rx(α)` ([`Twist`]), with the (sin α, cos α) they
-/// compute with: exact zeros and ones where α is 0, ±π/2 or π.
-#[must_use]
-pub fn joint_twist(joint: &Joint) -> (Twist, f64, f64) {
-    Twist::classify(joint.sin_alpha(), joint.cos_alpha())
+/// What forward kinematics needs of one joint, derived once from the robot: its type, its
+/// twist as the kernels apply `Rx(α)` ([`Twist`], with the (sin α, cos α) they compute with:
+/// exact zeros and ones where α is 0, ±π/2 or π), a, and d of a revolute joint.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FkJoint {
+    revolute: bool,
+    twist: (Twist, f64, f64),
+    a: f64,
+    d: f64,
+}
+
+impl FkJoint {
+    /// The constants of `joint`.
+    #[must_use]
+    pub fn new(joint: &Joint) -> Self {
+        Self {
+            revolute: joint.is_revolute(),
+            twist: Twist::classify(joint.sin_alpha(), joint.cos_alpha()),
+            a: joint.a(),
+            d: joint.d(),
+        }
+    }
+
+    /// The constants of every joint of `robot`.
+    #[must_use]
+    pub fn of_robot(robot: &Robot) -> Vec<Self> {
+        robot.joints().iter().map(Self::new).collect()
+    }
 }
 
 /// `Rx(α)ᵀ` applied to the (y, z) components of two frame axes: `(y·ca + z·sa, z·ca − y·sa)`
@@ -100,15 +123,15 @@ pub trait FkSink<T: Real> {
 /// The forward pass of one group of [`Real::LANES`] configurations: frames {1}..{n}, each
 /// joint's axis, and the end-effector pose (tool included), returned as (rotation, origin).
 ///
-/// `sin`, `cos`, `d`: sin θ_i, cos θ_i, d_i of joint i at `i·stride + g·LANES`
-/// ([`Joint::dh_variables`]); `twists[i]` = [`joint_twist`] of joint i. `STANDARD` selects
-/// the convention at compile time.
+/// `joints`: [`FkJoint::of_robot`]; `sin`, `cos`, `d`: sin θ_i, cos θ_i, d_i of joint i at
+/// `i·stride + g·LANES` ([`Joint::dh_variables`]). `STANDARD` selects the convention at
+/// compile time.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub fn fk_kernel<T: Real, const STANDARD: bool, O: FkSink<T>>(
     s: T::Simd,
     robot: &Robot,
-    twists: &[(Twist, f64, f64)],
+    joints: &[FkJoint],
     (sin, cos, d): (&[f64], &[f64], &[f64]),
     stride: usize,
     g: usize,
@@ -117,11 +140,11 @@ pub fn fk_kernel<T: Real, const STANDARD: bool, O: FkSink<T>>(
     let base = robot.base();
     let mut r = M3::splat(s, &base.matrix3);
     let mut p = V3::splat(s, base.translation);
-    for (i, joint) in robot.joints().iter().enumerate() {
+    for (i, joint) in joints.iter().enumerate() {
         let at = i * stride + g * T::LANES;
         let (st, ct) = (T::load(s, sin, at), T::load(s, cos, at));
-        let dk = if joint.is_revolute() { K::splat(s, joint.d()) } else { K::lanes(T::load(s, d, at)) };
-        let (rn, pn) = dh_step::<T, STANDARD>(s, (&r, p), (st, ct), twists[i], joint.a(), dk);
+        let dk = if joint.revolute { K::splat(s, joint.d) } else { K::lanes(T::load(s, d, at)) };
+        let (rn, pn) = dh_step::<T, STANDARD>(s, (&r, p), (st, ct), joint.twist, joint.a, dk);
         if STANDARD {
             sink.joint(i, r.z, p, &rn, pn);
         } else {
@@ -201,7 +224,7 @@ fn fk_pass<const STANDARD: bool>(robot: &Robot, ws: &mut KinematicsWorkspace, q:
     let joints = robot.joints();
     let n = joints.len();
     let q = &q[..n];
-    let KinematicsWorkspace { o_m_i, ee, axis, axis_point, theta, sin_theta, cos_theta, d, twists, .. } = ws;
+    let KinematicsWorkspace { o_m_i, ee, axis, axis_point, theta, sin_theta, cos_theta, d, consts, .. } = ws;
     let (theta, dv) = (&mut theta[..n], &mut d[..n]);
     for i in 0..n {
         (theta[i], dv[i]) = joints[i].dh_variables(q[i]);
@@ -209,7 +232,7 @@ fn fk_pass<const STANDARD: bool>(robot: &Robot, ws: &mut KinematicsWorkspace, q:
     fast_sin_cos_slice(theta, sin_theta, cos_theta);
     o_m_i[0] = *robot.base();
     let mut sink = Frames { frames: &mut o_m_i[..=n], axes: &mut axis[..n], points: &mut axis_point[..n] };
-    let (r, p) = fk_kernel::<f64, STANDARD, _>((), robot, twists, (sin_theta, cos_theta, dv), 1, 0, &mut sink);
+    let (r, p) = fk_kernel::<f64, STANDARD, _>((), robot, consts, (sin_theta, cos_theta, dv), 1, 0, &mut sink);
     *ee = DAffine3 { matrix3: r.to_dmat3(), translation: p.to_dvec3() };
 }
 

@@ -32,8 +32,8 @@ mod workspace;
 
 pub use error::KinematicsError;
 pub use fk::{
-    FkSink, dh_compose, dh_step, end_effector_pose, fk_kernel, forward_kinematics, forward_kinematics_unchecked,
-    jacobian_column, joint_twist, point_in_world,
+    FkJoint, FkSink, dh_compose, dh_step, end_effector_pose, fk_kernel, forward_kinematics,
+    forward_kinematics_unchecked, jacobian_column, point_in_world,
 };
 pub use jacobian::{jacobian, jacobian_ee, jacobian_unchecked};
 pub use workspace::KinematicsWorkspace;

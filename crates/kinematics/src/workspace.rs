@@ -1,5 +1,5 @@
 use dh_model::Robot;
-use linalg::{DAffine3, DVec3, MatRef, Twist};
+use linalg::{DAffine3, DVec3, MatRef};
 
 use crate::KinematicsError;
 
@@ -29,8 +29,8 @@ pub struct KinematicsWorkspace {
     pub(crate) cos_theta: Vec<f64>,
     /// DH offset d_i of every joint at the last q (m).
     pub(crate) d: Vec<f64>,
-    /// Each joint's twist with the sin α, cos α the kernel applies ([`crate::joint_twist`]).
-    pub(crate) twists: Vec<(Twist, f64, f64)>,
+    /// Each joint's constants ([`crate::FkJoint`]).
+    pub(crate) consts: Vec<crate::FkJoint>,
 }
 
 impl KinematicsWorkspace {
@@ -49,7 +49,7 @@ impl KinematicsWorkspace {
             sin_theta: vec![0.0; n],
             cos_theta: vec![1.0; n],
             d: vec![0.0; n],
-            twists: robot.joints().iter().map(crate::joint_twist).collect(),
+            consts: crate::FkJoint::of_robot(robot),
         }
     }
 

@@ -13,26 +13,31 @@ use crate::{Real, soa_index};
 /// column where the pivot is positive and finite.
 #[inline(always)]
 pub fn cholesky_update<T: Real>(s: T::Simd, l: &mut [f64], k: usize, c: usize, g: usize, stride: usize) -> T {
-    let at = |r: usize, c: usize| soa_index::<T>(c * k + r, g, stride);
+    let off = soa_index::<T>(0, g, stride);
+    let (done, rest) = l.split_at_mut(c * k * stride);
+    // rows c..k of column c, and of each column p < c: one run of `stride` values an entry
+    let col = &mut rest[c * stride..k * stride];
     for p in 0..c {
-        let f = T::load(s, l, at(c, p));
-        for r in c..k {
-            (T::load(s, l, at(r, c)) - f * T::load(s, l, at(r, p))).store(l, at(r, c));
+        let lp = &done[(p * k + c) * stride..(p * k + k) * stride];
+        let f = T::load(s, lp, off);
+        for (x, y) in col.chunks_exact_mut(stride).zip(lp.chunks_exact(stride)) {
+            (T::load(s, x, off) - f * T::load(s, y, off)).store(x, off);
         }
     }
-    T::load(s, l, at(c, c))
+    T::load(s, col, off)
 }
 
 /// Finishes column `c` with its `pivot` ([`cholesky_update`]): `L[c][c] = √pivot`, the rest of
 /// the column divided by it; returns `1 / L[c][c]`, which the solve multiplies by.
 #[inline(always)]
 pub fn cholesky_scale<T: Real>(s: T::Simd, l: &mut [f64], k: usize, c: usize, g: usize, stride: usize, pivot: T) -> T {
-    let at = |r: usize| soa_index::<T>(c * k + r, g, stride);
+    let off = soa_index::<T>(0, g, stride);
+    let col = &mut l[(c * k + c) * stride..(c * k + k) * stride];
     let d = pivot.sqrt();
     let inv = T::splat(s, 1.0) / d;
-    d.store(l, at(c));
-    for r in c + 1..k {
-        (T::load(s, l, at(r)) * inv).store(l, at(r));
+    d.store(col, off);
+    for x in col[stride..].chunks_exact_mut(stride) {
+        (T::load(s, x, off) * inv).store(x, off);
     }
     inv
 }
@@ -41,22 +46,26 @@ pub fn cholesky_scale<T: Real>(s: T::Simd, l: &mut [f64], k: usize, c: usize, g:
 /// ([`cholesky_scale`]); `b` and `inv`: entry i at `soa_index(i, g, stride)`.
 #[inline(always)]
 pub fn cholesky_solve<T: Real>(s: T::Simd, l: &[f64], inv: &[f64], b: &mut [f64], k: usize, g: usize, stride: usize) {
-    let at = |r: usize, c: usize| soa_index::<T>(c * k + r, g, stride);
-    let v = |i: usize| soa_index::<T>(i, g, stride);
+    let off = soa_index::<T>(0, g, stride);
+    let b = &mut b[..k * stride];
     // forward: L·y = b, column by column
     for c in 0..k {
-        let y = T::load(s, b, v(c)) * T::load(s, inv, v(c));
-        y.store(b, v(c));
-        for r in c + 1..k {
-            (T::load(s, b, v(r)) - T::load(s, l, at(r, c)) * y).store(b, v(r));
+        let (head, below) = b.split_at_mut((c + 1) * stride);
+        let y = T::load(s, head, c * stride + off) * T::load(s, inv, c * stride + off);
+        y.store(head, c * stride + off);
+        let col = &l[(c * k + c + 1) * stride..(c * k + k) * stride];
+        for (x, lr) in below.chunks_exact_mut(stride).zip(col.chunks_exact(stride)) {
+            (T::load(s, x, off) - T::load(s, lr, off) * y).store(x, off);
         }
     }
     // backward: Lᵀ·x = y, a row of Lᵀ being a column of L
     for c in (0..k).rev() {
-        let mut acc = T::load(s, b, v(c));
-        for r in c + 1..k {
-            acc = acc - T::load(s, l, at(r, c)) * T::load(s, b, v(r));
+        let (head, below) = b.split_at_mut((c + 1) * stride);
+        let col = &l[(c * k + c + 1) * stride..(c * k + k) * stride];
+        let mut acc = T::load(s, head, c * stride + off);
+        for (x, lr) in below.chunks_exact(stride).zip(col.chunks_exact(stride)) {
+            acc = acc - T::load(s, lr, off) * T::load(s, x, off);
         }
-        (acc * T::load(s, inv, v(c))).store(b, v(c));
+        (acc * T::load(s, inv, c * stride + off)).store(head, c * stride + off);
     }
 }

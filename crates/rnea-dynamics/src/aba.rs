@@ -12,7 +12,7 @@
 //! * standard DH: B_i = {i−1}·Rz(θ_i)·Tz(d_i), so ā_i, ᾱ_i are the a, α of joint i−1 (0 for the
 //!   first joint) and link i's inertia is moved once from {i} = B_i·Tx(a_i)·Rx(α_i) into B_i.
 //!
-//! θ_i's sine and cosine are those of `DynamicsWorkspace::update_steps`, shared with RNEA and
+//! θ_i's sine and cosine are those of `DynamicsWorkspace::update_dh`, shared with RNEA and
 //! CRBA. The three passes are written once over the number type ([`Real`]): `f64` for one
 //! state ([`aba`]), a SIMD pack of states for many ([`aba_kernel`], which the `batch` crate
 //! calls).
@@ -288,7 +288,7 @@ pub fn aba_unchecked<'w>(
     opts: RneaOptions,
 ) -> &'w [f64] {
     debug_assert_eq!(ws.n, robot.dof(), "workspace built for another robot");
-    ws.update_steps(q);
+    ws.update_dh(q);
     let n = ws.n;
     let DynamicsWorkspace { sin_theta, cos_theta, d, aba, .. } = ws;
     let AbaBuffers { model, tau: tau_f, c, p, u6, u, d: dd, qdd } = aba;

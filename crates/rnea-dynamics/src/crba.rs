@@ -45,7 +45,13 @@ pub fn crba<'w>(
 /// builds only).
 pub fn crba_unchecked<'w>(robot: &Robot, ws: &'w mut DynamicsWorkspace, q: &[f64], motors: Motors) -> MatRef<'w> {
     debug_assert_eq!(ws.n, robot.dof(), "workspace built for another robot");
-    ws.update_steps(q);
+    ws.update_dh(q);
+    crba_at_dh(ws, motors)
+}
+
+/// [`crba_unchecked`] at the DH variables already in the workspace
+/// (`DynamicsWorkspace::update_dh` or `update_steps`).
+pub(crate) fn crba_at_dh(ws: &mut DynamicsWorkspace, motors: Motors) -> MatRef<'_> {
     let DynamicsWorkspace { crba_rigid, crba_model, sin_theta, cos_theta, d, links, axis_lines, mass, .. } = ws;
     let model = if motors == Motors::Model { &*crba_model } else { &*crba_rigid };
     let mut data = CrbaData { sin: sin_theta, cos: cos_theta, d, stride: 1, wrench: links, lines: axis_lines, mass };
@@ -266,21 +272,27 @@ fn group_long<T: Real, const MODIFIED: bool>(s: T::Simd, model: &CrbaModel, data
             x.store(data.lines, (c * n + i) * T::LANES);
         }
     }
-    // M_ic = a_i·m_c + l_i·f_c, i < c: column c's upper part, coordinate by coordinate
-    // contiguous in i, then mirrored
-    let line = |c: usize, i: usize| (c * n + i) * T::LANES;
+    // M_ic = a_i·m_c + l_i·f_c, i < c: column c's upper part, each coordinate of the lines a
+    // contiguous run over i (which the f64 form vectorises), then mirrored
+    let l = T::LANES;
+    let (lines, mass) = (&data.lines[..6 * n * l], &mut data.mass[..n * n * l]);
+    let coord = |k: usize| lines[k * n * l..(k + 1) * n * l].chunks_exact(l);
     for c in 1..n {
         let (f, m) = (V3::load_packed(s, data.wrench, 6 * c), V3::load_packed(s, data.wrench, 6 * c + 3));
-        for i in 0..c {
-            let l = &*data.lines;
-            let a = V3::new(T::load(s, l, line(0, i)), T::load(s, l, line(1, i)), T::load(s, l, line(2, i)));
-            let p = V3::new(T::load(s, l, line(3, i)), T::load(s, l, line(4, i)), T::load(s, l, line(5, i)));
-            (dot(a, m) + dot(p, f)).store(data.mass, (c * n + i) * T::LANES);
+        let column = mass[c * n * l..(c * n + c) * l].chunks_exact_mut(l);
+        let lines = coord(0).zip(coord(1)).zip(coord(2)).zip(coord(3).zip(coord(4)).zip(coord(5)));
+        for (out, (((ax, ay), az), ((lx, ly), lz))) in column.zip(lines) {
+            let a = V3::new(T::load(s, ax, 0), T::load(s, ay, 0), T::load(s, az, 0));
+            let p = V3::new(T::load(s, lx, 0), T::load(s, ly, 0), T::load(s, lz, 0));
+            (dot(a, m) + dot(p, f)).store(out, 0);
         }
     }
+    // row i, columns i + 1..: from entry i of the columns i + 1..
     for i in 0..n {
-        for c in i + 1..n {
-            T::load(s, data.mass, (c * n + i) * T::LANES).store(data.mass, (i * n + c) * T::LANES);
+        let (head, tail) = mass.split_at_mut((i + 1) * n * l);
+        let row = head[(i * n + i + 1) * l..].chunks_exact_mut(l);
+        for (out, column) in row.zip(tail.chunks_exact(n * l)) {
+            T::load(s, &column[i * l..], 0).store(out, 0);
         }
     }
 }

@@ -6,7 +6,7 @@ use linalg::MatRef;
 
 use crate::matmul::matmul2;
 use crate::rnea_derivatives::derivatives_at_steps;
-use crate::{DerivativesWorkspace, DynamicsError, RneaOptions, crba_unchecked};
+use crate::{DerivativesWorkspace, DynamicsError, RneaOptions};
 
 /// The result of [`forward_dynamics_derivatives`]: borrows into the [`DerivativesWorkspace`].
 #[derive(Debug, Clone, Copy)]
@@ -90,8 +90,9 @@ fn compute(
     opts: RneaOptions,
 ) -> Result<(), DynamicsError> {
     let n = ws.dof();
-    // M(q) (the CRBA sets the DH steps at q), the bias torques at those steps, q̈
-    crba_unchecked(robot, &mut ws.dynamics, q, opts.motors);
+    // the DH steps at q, M(q) and the bias torques there, q̈
+    ws.dynamics.update_steps(q);
+    crate::crba::crba_at_dh(&mut ws.dynamics, opts.motors);
     let zeros = std::mem::take(&mut ws.dynamics.zeros);
     crate::rnea::pass(robot, &mut ws.dynamics, qd, &zeros, opts, None);
     ws.dynamics.zeros = zeros;

@@ -63,7 +63,7 @@ pub fn rnea_unchecked<'w>(
     qdd: &[f64],
     opts: RneaOptions,
 ) -> &'w [f64] {
-    ws.update_steps(q);
+    ws.update_dh(q);
     pass(robot, ws, qd, qdd, opts, None);
     &ws.tau
 }
@@ -122,7 +122,7 @@ pub fn bias_torques_unchecked<'w>(
     qd: &[f64],
     opts: RneaOptions,
 ) -> &'w [f64] {
-    ws.update_steps(q);
+    ws.update_dh(q);
     let zeros = std::mem::take(&mut ws.zeros);
     pass(robot, ws, qd, &zeros, opts, None);
     ws.zeros = zeros;
@@ -142,7 +142,7 @@ pub fn gravity_torques<'w>(
 ) -> Result<&'w [f64], DynamicsError> {
     ws.check_robot(robot)?;
     robot.check_vector("q", q)?;
-    ws.update_steps(q);
+    ws.update_dh(q);
     let zeros = std::mem::take(&mut ws.zeros);
     pass(robot, ws, &zeros, &zeros, RneaOptions { gravity: true, friction: false, motors }, None);
     ws.zeros = zeros;
@@ -187,7 +187,7 @@ fn check3(robot: &Robot, ws: &DynamicsWorkspace, q: &[f64], qd: &[f64], qdd: &[f
 }
 
 /// The recursion at the sines and cosines already in the workspace
-/// ([`DynamicsWorkspace::update_steps`]); result in `ws.tau`, the joint reactions in
+/// (`DynamicsWorkspace::update_dh`); result in `ws.tau`, the joint reactions in
 /// `ws.joint_force`, `ws.joint_moment`.
 pub(crate) fn pass(
     robot: &Robot,

@@ -242,25 +242,32 @@ impl DynamicsWorkspace {
         Ok(linalg::check_workspace(self.n, robot.dof())?)
     }
 
-    /// DH steps (sin/cos of θ once per joint, link offsets) at configuration `q`. The sines
-    /// and cosines of all joints come from one pass of [`linalg::fast_sin_cos_slice`] (bit
-    /// for bit [`linalg::fast_sin_cos`], vectorised).
+    /// The DH variables at configuration `q`: θ_i, d_i and the sines and cosines of every θ_i,
+    /// from one pass of [`linalg::fast_sin_cos_slice`] (bit for bit [`linalg::fast_sin_cos`],
+    /// vectorised): what the generic kernels (RNEA, CRBA, ABA) read.
     #[inline]
-    pub(crate) fn update_steps(&mut self, q: &[f64]) {
-        let modified = self.modified;
-        let Self { joints, steps, theta, sin_theta, cos_theta, d: dv, .. } = self;
-        let n = steps.len().min(q.len());
-        let (joints, steps, q, theta) = (&joints[..n], &mut steps[..n], &q[..n], &mut theta[..n]);
-        for ((t, j), &qi) in theta.iter_mut().zip(joints).zip(q) {
-            *t = if j.revolute { qi + j.offset } else { j.fixed };
+    pub(crate) fn update_dh(&mut self, q: &[f64]) {
+        let Self { joints, theta, sin_theta, cos_theta, d: dv, .. } = self;
+        let n = joints.len().min(q.len());
+        let (joints, q, theta, dv) = (&joints[..n], &q[..n], &mut theta[..n], &mut dv[..n]);
+        for (((t, d), j), &qi) in theta.iter_mut().zip(dv.iter_mut()).zip(joints).zip(q) {
+            (*t, *d) = if j.revolute { (qi + j.offset, j.fixed) } else { (j.fixed, qi + j.offset) };
         }
         let (sin_theta, cos_theta) = (&mut sin_theta[..n], &mut cos_theta[..n]);
         linalg::fast_sin_cos_slice(theta, sin_theta, cos_theta);
-        for (((((s, dd), j), &qi), &st), &ct) in
-            steps.iter_mut().zip(&mut dv[..n]).zip(joints).zip(q).zip(&*sin_theta).zip(&*cos_theta)
+    }
+
+    /// [`update_dh`](Self::update_dh) and the DH steps (sin/cos of θ, link offsets) at
+    /// configuration `q`, for the algorithms on the `f64` spatial layer.
+    #[inline]
+    pub(crate) fn update_steps(&mut self, q: &[f64]) {
+        self.update_dh(q);
+        let modified = self.modified;
+        let Self { joints, steps, sin_theta, cos_theta, d: dv, .. } = self;
+        let n = steps.len().min(q.len());
+        for ((((s, &d), j), &st), &ct) in
+            steps[..n].iter_mut().zip(&dv[..n]).zip(&joints[..n]).zip(&*sin_theta).zip(&*cos_theta)
         {
-            let d = if j.revolute { j.fixed } else { qi + j.offset };
-            *dd = d;
             let r = if modified { DVec3::new(j.a, -d * j.sa, d * j.ca) } else { DVec3::new(j.a, d * j.sa, d * j.ca) };
             *s = Step { st, ct, sa: j.sa, ca: j.ca, r };
         }

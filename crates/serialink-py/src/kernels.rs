@@ -3,10 +3,12 @@
 //! No algorithm lives here: each arm is one library call and a copy into the output row.
 
 use dh_model::Robot;
-use fdyn_sim::{FdMethod, FdWorkspace, forward_dynamics};
 use kinematics::{KinematicsWorkspace, forward_kinematics, jacobian};
 use linalg::{affine_to_rows, mat_to_rows};
-use rnea_dynamics::{DynamicsWorkspace, Motors, RneaOptions, bias_torques, crba, gravity_torques, rnea};
+use rnea_dynamics::{
+    DynamicsWorkspace, FdMethod, FdWorkspace, Motors, RneaOptions, bias_torques, crba, forward_dynamics,
+    gravity_torques, rnea,
+};
 
 /// A quantity computed per state, with the model options it stands for.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -33,7 +33,7 @@
 //! allocator, [`random`] — is built on linalg and dh-model only, which sit below every algorithm crate;
 //! unit tests of kinematics, rnea-dynamics, ik-solver and fdyn-sim may use it (dh-model's and
 //! linalg's own unit tests may use only the parts that carry none of their types).
-//! [`quantity`] calls kinematics, rnea-dynamics and fdyn-sim; it exists only with the feature
+//! [`quantity`] calls kinematics and rnea-dynamics; it exists only with the feature
 //! `algorithms`, which those crates enable for their integration tests, and which no unit
 //! test may use.
 //!

@@ -14,13 +14,13 @@
 use std::fmt;
 
 use dh_model::{ReferenceCase, Robot};
-use fdyn_sim::{FdMethod, FdWorkspace, SimError, forward_dynamics};
 use kinematics::{KinematicsWorkspace, forward_kinematics, jacobian};
 use linalg::affine_to_rows;
 use rnea_dynamics::{
     DerivativesWorkspace, DynamicsError, DynamicsWorkspace, Motors, RneaOptions, aba, coriolis_torques, crba,
     forward_dynamics_derivatives, gravity_torques, kinetic_energy, mass_matrix_rnea, rnea, rnea_derivatives,
 };
+use rnea_dynamics::{FdMethod, FdWorkspace, forward_dynamics};
 
 use crate::reference::{Case, Reference, Values, derivative_data, reference_data};
 use crate::{max_abs_diff, max_err_over_max, max_rel_err};
@@ -46,7 +46,7 @@ pub enum Via {
     KineticEnergy,
     /// The articulated-body algorithm itself, `rnea_dynamics::aba` (`qdd_fd`, `qdd_fd_rigid`).
     Aba,
-    /// `fdyn_sim::forward_dynamics` with this method (`qdd_fd`, `qdd_fd_rigid`).
+    /// `rnea_dynamics::forward_dynamics` with this method (`qdd_fd`, `qdd_fd_rigid`).
     ForwardDynamics(FdMethod),
     /// The analytic inverse-dynamics derivatives, `rnea_dynamics::rnea_derivatives` at
     /// (q, q̇, q̈) (`dtau_dq`, `dtau_dqd` and their `_rigid` twins).
@@ -138,13 +138,6 @@ fn dynamics_error(e: DynamicsError) -> NotComputed {
     }
 }
 
-fn sim_error(e: SimError) -> NotComputed {
-    match e {
-        SimError::Dynamics(d) => dynamics_error(d),
-        _ => NotComputed::Error(e.to_string()),
-    }
-}
-
 /// The workspaces of every algorithm for one robot, and the map from reference keys to the
 /// calls that compute them.
 #[derive(Debug)]
@@ -231,7 +224,7 @@ impl<'r> Evaluator<'r> {
                 Ok(Values::vector(aba(robot, dynamics, q, qd, tau_in, rnea_options).map_err(dynamics_error)?))
             }
             ("qdd_fd" | "qdd_fd_rigid", Via::ForwardDynamics(method)) => Ok(Values::vector(
-                forward_dynamics(robot, &mut self.fd, method, q, qd, tau_in, rnea_options).map_err(sim_error)?,
+                forward_dynamics(robot, &mut self.fd, method, q, qd, tau_in, rnea_options).map_err(dynamics_error)?,
             )),
             (_, Via::RneaDerivatives) if ways(key) == [Via::RneaDerivatives] => {
                 let d =

@@ -3,12 +3,13 @@
 //! algorithm against an independent way of computing the same thing.
 
 use dh_model::{BUILTIN_NAMES, Convention, CoulombSpec, JointSpec, Robot, RobotSpec, RotorModel};
-use fdyn_sim::{FdMethod, FdWorkspace, Integrator, SimOptions, Simulator, ZeroTorque, forward_dynamics};
+use fdyn_sim::{FdMethod, Integrator, SimOptions, Simulator, ZeroTorque};
 use ik_solver::{IkOptions, IkSolver, Target};
 use kinematics::{KinematicsWorkspace, forward_kinematics, jacobian};
 use linalg::{Mat, affine_to_rows, so3_log};
 use rnea_dynamics::{
-    DynamicsWorkspace, Motors, Planar3, RneaOptions, aba_supports, crba, kinetic_energy, mass_matrix_rnea, rnea,
+    DynamicsWorkspace, FdWorkspace, Motors, Planar3, RneaOptions, aba_supports, crba, forward_dynamics, kinetic_energy,
+    mass_matrix_rnea, rnea,
 };
 use test_kit::{RandomRobotOptions, SplitMix64, random_configuration, random_robot, random_vector, rows};
 

@@ -3,9 +3,8 @@
 
 use batch::{BatchModel, Lanes};
 use dh_model::Robot;
-use fdyn_sim::{FdMethod, FdWorkspace};
 use kinematics::KinematicsWorkspace;
-use rnea_dynamics::{DynamicsWorkspace, Motors, RneaOptions};
+use rnea_dynamics::{DynamicsWorkspace, FdMethod, FdWorkspace, Motors, RneaOptions};
 
 use crate::support::{ROWS, States, all_lanes, assert_rows_close, robots, states};
 
@@ -151,7 +150,7 @@ fn check(label: &str, robot: &Robot, rows: usize, lanes: Lanes) {
     // forward dynamics; where the scalar kernel refuses a row, the batch names that row
     for opts in [RneaOptions::FULL, RneaOptions::RIGID] {
         let want = scalar_rows(robot, &s, n, |q, qd, _, tau, out| {
-            match fdyn_sim::forward_dynamics(robot, &mut fdw, FdMethod::Auto, q, qd, tau, opts) {
+            match rnea_dynamics::forward_dynamics(robot, &mut fdw, FdMethod::Auto, q, qd, tau, opts) {
                 Ok(a) => {
                     out.extend(a);
                     true
@@ -218,7 +217,7 @@ fn forward_dynamics_agrees_on_many_states_of_every_reference_robot() {
         let mut fdw = FdWorkspace::new(robot);
         for opts in [RneaOptions::FULL, RneaOptions::RIGID] {
             let want = scalar_rows(robot, s, n, |q, qd, _, tau, out| {
-                out.extend(fdyn_sim::forward_dynamics(robot, &mut fdw, FdMethod::Auto, q, qd, tau, opts).unwrap());
+                out.extend(rnea_dynamics::forward_dynamics(robot, &mut fdw, FdMethod::Auto, q, qd, tau, opts).unwrap());
                 true
             })
             .unwrap();

@@ -395,3 +395,108 @@ impl<T: Real> Step<T> {
 fn neg3<T: Real>(v: V3<T>) -> V3<T> {
     V3::new(-v.x, -v.y, -v.z)
 }
+
+#[cfg(test)]
+mod tests {
+    use linalg::{DMat3, DVec3};
+
+    use super::*;
+
+    fn v3(v: DVec3) -> V3<f64> {
+        V3::splat((), v)
+    }
+
+    fn close(a: V3<f64>, b: DVec3, tol: f64) -> bool {
+        (a.to_dvec3() - b).length() <= tol
+    }
+
+    fn close_m(a: &M3<f64>, b: DMat3, tol: f64) -> bool {
+        (a.to_dmat3() - b).to_cols_array().iter().all(|e| e.abs() <= tol)
+    }
+
+    /// Steps of α = −1.3 (general), 0, π/2, −π/2 and π (the exact twists) at θ = 0.7.
+    fn steps() -> Vec<(Step<f64>, f64, f64)> {
+        use std::f64::consts::{FRAC_PI_2, PI};
+        [-1.3, 0.0, FRAC_PI_2, -FRAC_PI_2, PI]
+            .into_iter()
+            .map(|alpha: f64| {
+                let (tw, sa, ca) = Twist::classify(alpha.sin(), alpha.cos());
+                let t: f64 = 0.7;
+                (Step::new((), t.sin(), t.cos(), sa, ca, tw, v3(DVec3::new(0.1, 0.2, 0.3))), t, alpha)
+            })
+            .collect()
+    }
+
+    fn rmat(t: f64, alpha: f64, modified: bool) -> DMat3 {
+        let (rz, rx) = (DMat3::from_rotation_z(t), DMat3::from_rotation_x(alpha));
+        if modified { rx * rz } else { rz * rx }
+    }
+
+    /// Rotations, wrench transport, the projection on the parent's axis and the conjugations
+    /// of general and symmetric matrices equal the matrix products, for every twist.
+    #[test]
+    fn the_step_equals_the_matrix_products() {
+        let v = DVec3::new(0.3, -1.1, 2.0);
+        let (f, n) = (DVec3::new(0.4, -0.9, 1.3), DVec3::new(-0.2, 0.5, 0.8));
+        let m = DMat3::from_cols(DVec3::new(0.3, -1.2, 0.7), DVec3::new(2.0, 0.1, -0.4), DVec3::new(-0.6, 0.9, 1.5));
+        let sym = m + m.transpose();
+        for (s, t, alpha) in steps() {
+            let (rz, rx) = (DMat3::from_rotation_z(t), DMat3::from_rotation_x(alpha));
+            assert!(close(s.rot_z(v3(v)), rz * v, 1e-15) && close(s.rot_x(v3(v)), rx * v, 1e-15), "α {alpha}");
+            assert!(close_m(&s.conj_z(&M3::splat((), &m)), rz * m * rz.transpose(), 1e-14), "α {alpha}");
+            assert!(close_m(&s.conj_x(&M3::splat((), &m)), rx * m * rx.transpose(), 1e-14), "α {alpha}");
+            let sy = Sym::splat((), &sym);
+            assert!(close_m(&sy.rot_z(s.ct, s.st).to_m3(), rz * sym * rz.transpose(), 1e-14), "α {alpha}");
+            assert!(close_m(&s.sym_rot_x(&sy).to_m3(), rx * sym * rx.transpose(), 1e-14), "α {alpha}");
+            for modified in [false, true] {
+                let r = rmat(t, alpha, modified);
+                let (rv, (fp, np)) = if modified {
+                    (s.rot::<true>(v3(v)), s.wrench_to_parent::<true>(v3(f), v3(n)))
+                } else {
+                    (s.rot::<false>(v3(v)), s.wrench_to_parent::<false>(v3(f), v3(n)))
+                };
+                assert!(close(rv, r * v, 1e-15), "α {alpha}");
+                // the moment about the parent's origin: {i}'s origin at r (modified: in {i−1})
+                let p = if modified { s.r.to_dvec3() } else { r * s.r.to_dvec3() };
+                assert!(close(fp, r * f, 1e-15) && close(np, r * n + p.cross(r * f), 1e-14), "α {alpha}");
+                for revolute in [true, false] {
+                    let z = if modified {
+                        s.projected_to_parent::<true>(v3(f), v3(n), revolute)
+                    } else {
+                        s.projected_to_parent::<false>(v3(f), v3(n), revolute)
+                    };
+                    assert!((z - if revolute { np.z } else { fp.z }).abs() < 1e-15, "α {alpha}");
+                }
+            }
+        }
+    }
+
+    /// A body moved to the parent frame is the rotated, shifted body; a pose composes the step.
+    #[test]
+    fn bodies_and_poses_move_with_the_step() {
+        let (m, c) = (2.5, DVec3::new(0.1, -0.4, 0.3));
+        let ic = DMat3::from_cols(DVec3::new(0.3, 0.01, 0.02), DVec3::new(0.01, 0.2, 0.0), DVec3::new(0.02, 0.0, 0.4));
+        let body = SymBody::sum((), &Body::from_com(m, c, ic), &SymBody::zero(()));
+        let (rot0, org0) = (DMat3::from_rotation_y(0.4), DVec3::new(0.5, -0.2, 1.0));
+        for (s, t, alpha) in steps() {
+            for modified in [false, true] {
+                let r = rmat(t, alpha, modified);
+                let k = Consts::new(());
+                let moved =
+                    if modified { body.moved_to_parent::<true>(&k, &s) } else { body.moved_to_parent::<false>(&k, &s) };
+                let sr = s.r.to_dvec3();
+                let c_parent = if modified { r * c + sr } else { r * (c + sr) };
+                let direct = Body::from_com(m, c_parent, r * ic * r.transpose());
+                assert!((moved.m - m).abs() < 1e-15 && close(moved.h, direct.h, 1e-14), "α {alpha}");
+                assert!(close_m(&moved.i.to_m3(), direct.i_o, 1e-14), "α {alpha}");
+                let (rot, org) = if modified {
+                    s.pose::<true>((), &M3::splat((), &rot0), v3(org0))
+                } else {
+                    s.pose::<false>((), &M3::splat((), &rot0), v3(org0))
+                };
+                let want = if modified { org0 + rot0 * sr } else { org0 + rot0 * r * sr };
+                assert!(close_m(&rot, rot0 * r, 1e-15) && close(org, want, 1e-15), "α {alpha}");
+            }
+        }
+    }
+}

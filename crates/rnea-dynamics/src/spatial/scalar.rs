@@ -56,13 +56,6 @@ impl Sym {
         Self { xx: m.x_axis.x, yy: m.y_axis.y, zz: m.z_axis.z, xy: m.y_axis.x, xz: m.z_axis.x, yz: m.z_axis.y }
     }
 
-    /// The full (mirrored) 3 × 3 matrix.
-    #[inline(always)]
-    pub(crate) fn to_mat(self) -> DMat3 {
-        let Self { xx, yy, zz, xy, xz, yz } = self;
-        DMat3::from_cols(DVec3::new(xx, xy, xz), DVec3::new(xy, yy, yz), DVec3::new(xz, yz, zz))
-    }
-
     /// `Rz(θ)·S·Rz(θ)ᵀ`, (c, s) = (cos θ, sin θ): as two plane rotations.
     #[inline(always)]
     pub(crate) fn rot_z(&self, c: f64, s: f64) -> Self {
@@ -96,12 +89,6 @@ pub(crate) struct SymBody {
 impl SymBody {
     pub(crate) const ZERO: Self =
         Self { m: 0.0, h: DVec3::ZERO, i: Sym { xx: 0.0, yy: 0.0, zz: 0.0, xy: 0.0, xz: 0.0, yz: 0.0 } };
-
-    /// The same body with its rotational inertia as a full matrix.
-    #[inline(always)]
-    pub(crate) fn to_body(self) -> Body {
-        Body { m: self.m, h: self.h, i_o: self.i.to_mat() }
-    }
 
     /// `b.add(o)` of a body and a composite.
     #[inline(always)]
@@ -257,18 +244,6 @@ impl Step {
         DVec3::new(ct * v.x - st * v.y, st * v.x + ct * v.y, v.z)
     }
 
-    /// [`wrench_to_parent`](Self::wrench_to_parent) of a step with α = 0 (sin α = 0,
-    /// cos α = 1): the same arithmetic without the identity Rx(α).
-    #[inline(always)]
-    pub(crate) fn wrench_to_parent_planar<const MODIFIED: bool>(&self, f: DVec3, n: DVec3) -> (DVec3, DVec3) {
-        if MODIFIED {
-            let fr = self.rot_z(f);
-            (fr, self.rot_z(n) + self.r.cross(fr))
-        } else {
-            (self.rot_z(f), self.rot_z(n + self.r.cross(f)))
-        }
-    }
-
     /// `R_iᵀ·v` (frame {i−1} → frame {i}).
     #[inline(always)]
     pub(crate) fn rot_t<const MODIFIED: bool>(&self, v: DVec3) -> DVec3 {
@@ -292,79 +267,6 @@ impl Step {
         } else {
             (self.rot::<MODIFIED>(f), self.rot::<MODIFIED>(n + self.r.cross(f)))
         }
-    }
-}
-
-impl Step {
-    /// The z component of [`wrench_to_parent`](Self::wrench_to_parent)'s moment (`revolute`)
-    /// or force: the projection on the parent joint's axis, without the rest of the transform.
-    #[inline(always)]
-    pub(crate) fn projected_to_parent<const MODIFIED: bool>(&self, f: DVec3, n: DVec3, revolute: bool) -> f64 {
-        let (st, ct, sa, ca, r) = (self.st, self.ct, self.sa, self.ca, self.r);
-        if MODIFIED {
-            if revolute {
-                let (fx, fy) = (ct * f.x - st * f.y, st * f.x + ct * f.y);
-                let fy = ca * fy - sa * f.z;
-                sa * (st * n.x + ct * n.y) + ca * n.z + r.x * fy - r.y * fx
-            } else {
-                sa * (st * f.x + ct * f.y) + ca * f.z
-            }
-        } else if revolute {
-            let uy = n.y + r.z * f.x - r.x * f.z;
-            let uz = n.z + r.x * f.y - r.y * f.x;
-            sa * uy + ca * uz
-        } else {
-            sa * f.y + ca * f.z
-        }
-    }
-}
-
-/// The rotations of the articulated-body algorithm, whose steps all have the modified-DH form
-/// `R = Rx(α)·Rz(θ)`: one plane rotation at a time, so that a step with α = 0 skips `Rx`.
-impl Step {
-    /// `Rx(α)·v`.
-    #[inline(always)]
-    pub(crate) fn rot_x(&self, v: DVec3) -> DVec3 {
-        let (sa, ca) = (self.sa, self.ca);
-        DVec3::new(v.x, ca * v.y - sa * v.z, sa * v.y + ca * v.z)
-    }
-
-    /// `Rz(θ)ᵀ·v`: [`rot_t`](Self::rot_t) of a step with α = 0 (sin α = 0, cos α = 1).
-    #[inline(always)]
-    pub(crate) fn rot_z_t(&self, v: DVec3) -> DVec3 {
-        let (st, ct) = (self.st, self.ct);
-        DVec3::new(ct * v.x + st * v.y, -st * v.x + ct * v.y, v.z)
-    }
-
-    /// `Rz(θ)·M·Rz(θ)ᵀ` of a general 3 × 3 matrix: every column rotated, then columns 0 and 1
-    /// mixed.
-    #[inline(always)]
-    pub(crate) fn conj_z(&self, m: DMat3) -> DMat3 {
-        let (st, ct) = (self.st, self.ct);
-        let (c0, c1, c2) = (self.rot_z(m.x_axis), self.rot_z(m.y_axis), self.rot_z(m.z_axis));
-        DMat3::from_cols(c0 * ct - c1 * st, c0 * st + c1 * ct, c2)
-    }
-
-    /// `Rx(α)·M·Rx(α)ᵀ` of a general 3 × 3 matrix.
-    #[inline(always)]
-    pub(crate) fn conj_x(&self, m: DMat3) -> DMat3 {
-        let (sa, ca) = (self.sa, self.ca);
-        let (c0, c1, c2) = (self.rot_x(m.x_axis), self.rot_x(m.y_axis), self.rot_x(m.z_axis));
-        DMat3::from_cols(c0, c1 * ca - c2 * sa, c1 * sa + c2 * ca)
-    }
-
-    /// `Rz(θ)·S·Rz(θ)ᵀ` of a symmetric S given as a full matrix (its upper triangle is read):
-    /// [`Sym::rot_z`].
-    #[inline(always)]
-    pub(crate) fn conj_z_sym(&self, m: DMat3) -> DMat3 {
-        Sym::from_mat(&m).rot_z(self.ct, self.st).to_mat()
-    }
-
-    /// `Rx(α)·Rz(θ)·S·Rz(θ)ᵀ·Rx(α)ᵀ` of a symmetric S given as a full matrix:
-    /// [`Sym::rot_z`], then [`Sym::rot_x`].
-    #[inline(always)]
-    pub(crate) fn conj_zx_sym(&self, m: DMat3) -> DMat3 {
-        Sym::from_mat(&m).rot_z(self.ct, self.st).rot_x(self.ca, self.sa).to_mat()
     }
 
     /// Frame {i} in the base frame, `(rotation, origin)`, from frame {i−1}'s: `R_{0,i} =
@@ -435,22 +337,6 @@ mod tests {
                 let p = if modified { s.r } else { r * s.r };
                 assert!((fp - r * f).length() < 1e-15);
                 assert!((np - (r * n + p.cross(r * f))).length() < 1e-14);
-                if s.sa == 0.0 {
-                    let (fq, nq) = if modified {
-                        s.wrench_to_parent_planar::<true>(f, n)
-                    } else {
-                        s.wrench_to_parent_planar::<false>(f, n)
-                    };
-                    assert!((fq - fp).length() < 1e-15 && (nq - np).length() < 1e-15);
-                }
-                for revolute in [true, false] {
-                    let p = if modified {
-                        s.projected_to_parent::<true>(f, n, revolute)
-                    } else {
-                        s.projected_to_parent::<false>(f, n, revolute)
-                    };
-                    assert!((p - if revolute { np.z } else { fp.z }).abs() < 1e-15);
-                }
             }
         }
     }
@@ -472,24 +358,6 @@ mod tests {
                 assert!((mat(&moved) - direct.i_o).to_cols_array().iter().all(|e| e.abs() < 1e-14));
                 assert_eq!(moved.i_z(), mat(&moved).z_axis);
             }
-        }
-    }
-
-    #[test]
-    fn articulated_body_rotations_match_matrices() {
-        let m = DMat3::from_cols(DVec3::new(0.3, -1.2, 0.7), DVec3::new(2.0, 0.1, -0.4), DVec3::new(-0.6, 0.9, 1.5));
-        let sym = m + m.transpose();
-        let v = DVec3::new(0.3, -1.1, 2.0);
-        for s in [step(0.7, -1.3), step(-2.1, 0.0)] {
-            let rz = DMat3::from_rotation_z(s.st.atan2(s.ct));
-            let rx = DMat3::from_rotation_x(s.sa.atan2(s.ca));
-            let close = |a: DMat3, b: DMat3| (a - b).to_cols_array().iter().all(|e| e.abs() < 1e-14);
-            assert!((s.rot_x(v) - rx * v).length() < 1e-15);
-            assert!((s.rot_z_t(v) - rz.transpose() * v).length() < 1e-15);
-            assert!(close(s.conj_z(m), rz * m * rz.transpose()));
-            assert!(close(s.conj_x(m), rx * m * rx.transpose()));
-            assert!(close(s.conj_z_sym(sym), rz * sym * rz.transpose()));
-            assert!(close(s.conj_zx_sym(sym), rx * rz * sym * rz.transpose() * rx.transpose()));
         }
     }
 

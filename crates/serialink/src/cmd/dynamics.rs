@@ -6,11 +6,11 @@
 use std::fmt::Write as _;
 
 use dh_model::Robot;
-use fdyn_sim::{FdMethod, FdWorkspace, SimError, forward_dynamics};
 use linalg::LinalgError;
 use rnea_dynamics::{
-    DerivativesWorkspace, DynamicsError, DynamicsWorkspace, Motors, RneaOptions, coriolis_torques, crba,
-    forward_dynamics_derivatives, gravity_torques, kinetic_energy, potential_energy, rnea, rnea_derivatives,
+    DerivativesWorkspace, DynamicsError, DynamicsWorkspace, FdMethod, FdWorkspace, Motors, RneaOptions,
+    coriolis_torques, crba, forward_dynamics, forward_dynamics_derivatives, gravity_torques, kinetic_energy,
+    potential_energy, rnea, rnea_derivatives,
 };
 use serde_json::json;
 
@@ -159,7 +159,7 @@ fn coulomb_note(kinks: &[usize], with_fd: bool) -> Option<String> {
 const NO_TAU: &str = "dqdd_dq, dqdd_dqd, dqdd_dtau (and _rigid): not computed without --tau (the forward dynamics \
                       needs the applied torques)";
 
-/// Forward dynamics by fdyn-sim (CRBA + Cholesky, which covers every rotor model): the q̈ that
+/// Forward dynamics by rnea-dynamics (CRBA + Cholesky, which covers every rotor model): the q̈ that
 /// solves `τ_in = M·q̈ + C·q̇ + g (+ friction)` with the terms of `opts`. A robot whose mass
 /// matrix is singular (a joint that moves no mass) is reported with the joint (1-based), not
 /// inverted.
@@ -167,7 +167,7 @@ fn forward(robot: &Robot, q: &[f64], qd: &[f64], tau_in: &[f64], opts: RneaOptio
     let mut ws = FdWorkspace::new(robot);
     forward_dynamics(robot, &mut ws, FdMethod::Crba, q, qd, tau_in, opts).map(<[f64]>::to_vec).map_err(|e| {
         let message = match e {
-            SimError::Linalg(LinalgError::NotPositiveDefinite { index, pivot }) => format!(
+            DynamicsError::Linalg(LinalgError::NotPositiveDefinite { index, pivot }) => format!(
                 "the mass matrix is singular at joint {} (Cholesky pivot {pivot:e}): does every joint move some \
                  mass or rotor inertia?",
                 index + 1

@@ -61,8 +61,8 @@ fn sample_writes_the_documented_columns_and_the_scalar_kernels_values() {
         let t = linalg::affine_to_rows(t).concat();
         let k = 5 * n + n * n;
         assert!(rel_diff(&row[k..k + 16], &t) < 1e-14);
-        let mut fd = fdyn_sim::FdWorkspace::new(&robot);
-        let qdd_fd = fdyn_sim::forward_dynamics(
+        let mut fd = rnea_dynamics::FdWorkspace::new(&robot);
+        let qdd_fd = rnea_dynamics::forward_dynamics(
             &robot,
             &mut fd,
             fdyn_sim::FdMethod::Auto,

@@ -1,18 +1,18 @@
-//! Forward dynamics the seed's way: M(q) from n RNEA columns, τ′ from one RNEA call with
+//! Forward dynamics by the RNEA-column method of the Advanced Robotics report this project reproduces: M(q) from n RNEA columns, τ′ from one RNEA call with
 //! q̈ = 0, then a Cholesky solve (Siciliano et al. 2009, §7.6: "the inertia matrix …
 //! column by column"; Walker & Orin 1982, method 1).
 
+use crate::{RneaOptions, mass_matrix_rnea_unchecked};
 use dh_model::Robot;
-use rnea_dynamics::{RneaOptions, mass_matrix_rnea_unchecked};
 
-use crate::workspace::{dense_forward_dynamics, qdd_or_nan};
-use crate::{FdWorkspace, SimError};
+use crate::fd_workspace::{dense_forward_dynamics, qdd_or_nan};
+use crate::{DynamicsError, FdWorkspace};
 
 /// Forward dynamics `q̈ = M(q)⁻¹·(τ − τ′(q, q̇))` with M(q) from n RNEA columns
-/// ([`mass_matrix_rnea`](rnea_dynamics::mass_matrix_rnea)) and τ′ = C(q, q̇)·q̇ + g(q)
+/// ([`mass_matrix_rnea`](crate::mass_matrix_rnea)) and τ′ = C(q, q̇)·q̇ + g(q)
 /// (+ friction) from RNEA with q̈ = 0, then `L·Lᵀ = M`, two triangular solves.
 ///
-/// M is *solved with*, never inverted (the seed computes M⁻¹): a Cholesky factorisation plus
+/// M is *solved with*, never inverted (the report computes M⁻¹): a Cholesky factorisation plus
 /// two triangular solves costs n³/6 + 2n² flops against ≈ n³ + n² for an inverse and a
 /// product, it is backward stable (the error is that of a nearby M, whatever the condition
 /// number), and it reports an indefinite M (a broken model) instead of returning garbage.
@@ -23,8 +23,8 @@ use crate::{FdWorkspace, SimError};
 /// O(n²)). The result lands in the workspace ([`FdWorkspace::qdd`]).
 ///
 /// # Errors
-/// [`SimError::Input`] for a bad vector or a workspace built for another robot size;
-/// [`SimError::Linalg`] if M is not positive definite (a joint without inertia).
+/// [`DynamicsError::Input`] for a bad vector or a workspace built for another robot size;
+/// [`DynamicsError::Linalg`] if M is not positive definite (a joint without inertia).
 pub fn fd_rnea_columns<'w>(
     robot: &Robot,
     ws: &'w mut FdWorkspace,
@@ -32,7 +32,7 @@ pub fn fd_rnea_columns<'w>(
     qd: &[f64],
     tau: &[f64],
     opts: RneaOptions,
-) -> Result<&'w [f64], SimError> {
+) -> Result<&'w [f64], DynamicsError> {
     ws.check(robot, q, qd, tau)?;
     dense_forward_dynamics(robot, ws, q, qd, tau, opts, mass_matrix_rnea_unchecked)?;
     Ok(&ws.qdd)

@@ -1,8 +1,8 @@
-use dh_model::Robot;
-use linalg::{AutoBackend, DenseBackend, Mat};
-use rnea_dynamics::{DynamicsWorkspace, Motors, RneaOptions, bias_torques_unchecked};
+//! The forward-dynamics workspace: the rigid-body buffers, a Cholesky backend and the result.
 
-use crate::SimError;
+use crate::{DynamicsError, DynamicsWorkspace, Motors, RneaOptions, bias_torques_unchecked};
+use dh_model::Robot;
+use linalg::{AutoBackend, DenseBackend};
 
 /// Every buffer of the forward-dynamics algorithms for one robot size: the rigid-body
 /// workspace (RNEA, CRBA, ABA, energies), a Cholesky backend sized once, and the result.
@@ -10,12 +10,10 @@ use crate::SimError;
 #[derive(Debug)]
 pub struct FdWorkspace {
     pub(crate) n: usize,
-    /// Rigid-body buffers (rnea-dynamics: RNEA, CRBA, ABA).
+    /// Rigid-body buffers (RNEA, CRBA, ABA).
     pub(crate) dynamics: DynamicsWorkspace,
     /// Dense Cholesky factor storage.
     pub(crate) backend: AutoBackend,
-    /// A copy of M(q) that callers may modify (locked joints in the simulator), n × n.
-    pub(crate) mass: Mat,
     /// Bias torques of the last evaluation, length n.
     pub(crate) bias: Vec<f64>,
     /// Result: joint accelerations, length n (rad/s² or m/s²).
@@ -31,7 +29,6 @@ impl FdWorkspace {
             n,
             dynamics: DynamicsWorkspace::new(robot),
             backend: AutoBackend::with_capacity(n),
-            mass: Mat::zeros(n, n),
             bias: vec![0.0; n],
             qdd: vec![0.0; n],
         }
@@ -54,7 +51,7 @@ impl FdWorkspace {
         &mut self.dynamics
     }
 
-    pub(crate) fn check(&self, robot: &Robot, q: &[f64], qd: &[f64], tau: &[f64]) -> Result<(), SimError> {
+    pub(crate) fn check(&self, robot: &Robot, q: &[f64], qd: &[f64], tau: &[f64]) -> Result<(), DynamicsError> {
         linalg::check_workspace(self.n, robot.dof())?;
         robot.check_vector("q", q)?;
         robot.check_vector("qd", qd)?;
@@ -71,7 +68,7 @@ pub(crate) type MassMatrixFn = for<'w> fn(&Robot, &'w mut DynamicsWorkspace, &[f
 /// `ws.bias`, M by `mass`, then `q̈ = M⁻¹(τ − τ′)` by a Cholesky solve into `ws.qdd`.
 ///
 /// # Errors
-/// [`SimError::Linalg`] if M is not positive definite.
+/// [`DynamicsError::Linalg`] if M is not positive definite.
 pub(crate) fn dense_forward_dynamics(
     robot: &Robot,
     ws: &mut FdWorkspace,
@@ -80,7 +77,7 @@ pub(crate) fn dense_forward_dynamics(
     tau: &[f64],
     opts: RneaOptions,
     mass: MassMatrixFn,
-) -> Result<(), SimError> {
+) -> Result<(), DynamicsError> {
     let bias = bias_torques_unchecked(robot, &mut ws.dynamics, q, qd, opts);
     ws.bias.copy_from_slice(bias);
     for ((x, t), b) in ws.qdd.iter_mut().zip(tau).zip(bias) {
@@ -96,7 +93,7 @@ pub(crate) fn dense_forward_dynamics(
 /// evaluation, or NaN in every entry where the checked form reports a numerical failure (a
 /// mass matrix that is not positive definite, a joint without inertia).
 #[inline]
-pub(crate) fn qdd_or_nan(ws: &mut FdWorkspace, r: Result<(), SimError>) -> &[f64] {
+pub(crate) fn qdd_or_nan(ws: &mut FdWorkspace, r: Result<(), DynamicsError>) -> &[f64] {
     if r.is_err() {
         ws.qdd.fill(f64::NAN);
     }

@@ -1,14 +1,14 @@
 //! Forward dynamics by the composite-rigid-body algorithm and a Cholesky solve (Featherstone
 //! 2008, ch. 6: "the joint-space inertia matrix", §6.5 sparse factorisation aside).
 
+use crate::{RneaOptions, crba_unchecked};
 use dh_model::Robot;
-use rnea_dynamics::{RneaOptions, crba_unchecked};
 
-use crate::workspace::{dense_forward_dynamics, qdd_or_nan};
-use crate::{FdWorkspace, SimError};
+use crate::fd_workspace::{dense_forward_dynamics, qdd_or_nan};
+use crate::{DynamicsError, FdWorkspace};
 
 /// Forward dynamics `q̈ = M(q)⁻¹·(τ − τ′(q, q̇))` with M(q) by the composite-rigid-body
-/// algorithm ([`crba`](rnea_dynamics::crba), O(n²)) and τ′ = C·q̇ + g (+ friction) by one RNEA
+/// algorithm ([`crba`](crate::crba), O(n²)) and τ′ = C·q̇ + g (+ friction) by one RNEA
 /// pass with q̈ = 0, solved by Cholesky (`L·Lᵀ = M`; solved with, not inverted: see
 /// [`fd_rnea_columns`](crate::fd_rnea_columns)). Pinocchio's `crba` + `nonLinearEffects` +
 /// `cholesky::solve`.
@@ -17,8 +17,8 @@ use crate::{FdWorkspace, SimError};
 /// length `robot.dof()`; the result lands in [`FdWorkspace::qdd`].
 ///
 /// # Errors
-/// [`SimError::Input`] for a bad vector or a workspace built for another robot size;
-/// [`SimError::Linalg`] if M is not positive definite.
+/// [`DynamicsError::Input`] for a bad vector or a workspace built for another robot size;
+/// [`DynamicsError::Linalg`] if M is not positive definite.
 pub fn fd_crba<'w>(
     robot: &Robot,
     ws: &'w mut FdWorkspace,
@@ -26,7 +26,7 @@ pub fn fd_crba<'w>(
     qd: &[f64],
     tau: &[f64],
     opts: RneaOptions,
-) -> Result<&'w [f64], SimError> {
+) -> Result<&'w [f64], DynamicsError> {
     ws.check(robot, q, qd, tau)?;
     dense_forward_dynamics(robot, ws, q, qd, tau, opts, crba_unchecked)?;
     Ok(&ws.qdd)

@@ -1,22 +1,22 @@
 //! Forward dynamics by a method chosen at run time.
 
 use dh_model::Robot;
-use rnea_dynamics::{
-    DynamicsError, RneaOptions, aba_supports, aba_unchecked, crba_unchecked, mass_matrix_rnea_unchecked,
-};
 
-use crate::workspace::{dense_forward_dynamics, qdd_or_nan};
-use crate::{FdWorkspace, SimError};
+use crate::fd_workspace::{dense_forward_dynamics, qdd_or_nan};
+use crate::{
+    DynamicsError, FdWorkspace, RneaOptions, aba_supports, aba_unchecked, crba_unchecked, mass_matrix_rnea_unchecked,
+};
 
 /// How forward dynamics is computed. All methods give the same q̈ to rounding: the tests check
 /// 1e-10 relative agreement with each other and with the reference data's `qdd_fd`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum FdMethod {
-    /// The seed's method: M from n RNEA columns + Cholesky ([`fd_rnea_columns`](crate::fd_rnea_columns)), O(n³).
+    /// The report's method: M from n RNEA columns + Cholesky ([`fd_rnea_columns`](crate::fd_rnea_columns)),
+    /// O(n³).
     RneaColumns,
     /// CRBA + Cholesky ([`fd_crba`](crate::fd_crba)), O(n³) but with a small constant.
     Crba,
-    /// Articulated-body algorithm ([`aba`](rnea_dynamics::aba)), O(n); not for the full rotor
+    /// Articulated-body algorithm ([`aba`](crate::aba)), O(n); not for the full rotor
     /// model.
     Aba,
     /// ABA where it supports the model, CRBA + Cholesky otherwise (the full rotor model). The
@@ -35,6 +35,21 @@ impl FdMethod {
             FdMethod::Auto => FdMethod::Crba,
             m => m,
         }
+    }
+
+    /// [`FdMethod::resolve`], if the method supports `robot` with `opts`.
+    ///
+    /// # Errors
+    /// [`DynamicsError::Unsupported`] for [`FdMethod::Aba`] on a model it does not support.
+    pub fn resolve_supported(self, robot: &Robot, opts: RneaOptions) -> Result<FdMethod, DynamicsError> {
+        let method = self.resolve(robot, opts);
+        if method == FdMethod::Aba && !aba_supports(robot, opts) {
+            return Err(DynamicsError::Unsupported {
+                algorithm: "aba",
+                feature: "the full rotor model (rotor coupling)",
+            });
+        }
+        Ok(method)
     }
 
     /// Short name (`"rnea_columns"`, `"crba"`, `"aba"`, `"auto"`).
@@ -69,10 +84,9 @@ impl std::str::FromStr for FdMethod {
 /// The result (rad/s² or m/s², length n) lands in [`FdWorkspace::qdd`].
 ///
 /// # Errors
-/// [`SimError::Input`] for a bad vector or a workspace built for another robot size,
-/// [`SimError::Linalg`] (M not positive definite), and for [`FdMethod::Aba`]
-/// [`SimError::Dynamics`]: [`DynamicsError::Unsupported`] (full rotor model) or
-/// [`DynamicsError::Singular`].
+/// [`DynamicsError::Input`] for a bad vector or a workspace built for another robot size,
+/// [`DynamicsError::Linalg`] (M not positive definite), and for [`FdMethod::Aba`]
+/// [`DynamicsError::Unsupported`] (full rotor model) or [`DynamicsError::Singular`].
 pub fn forward_dynamics<'w>(
     robot: &Robot,
     ws: &'w mut FdWorkspace,
@@ -81,9 +95,9 @@ pub fn forward_dynamics<'w>(
     qd: &[f64],
     tau: &[f64],
     opts: RneaOptions,
-) -> Result<&'w [f64], SimError> {
+) -> Result<&'w [f64], DynamicsError> {
     ws.check(robot, q, qd, tau)?;
-    let method = resolve_supported(method, robot, opts)?;
+    let method = method.resolve_supported(robot, opts)?;
     forward_dynamics_core(robot, ws, method, q, qd, tau, opts)?;
     Ok(&ws.qdd)
 }
@@ -105,27 +119,14 @@ pub fn forward_dynamics_unchecked<'w>(
     qdd_or_nan(ws, r)
 }
 
-/// `method` resolved on `robot` with `opts`, if it supports them.
+/// [`forward_dynamics`] without the input checks but with the numerical failures reported:
+/// the evaluation behind [`forward_dynamics`], [`forward_dynamics_unchecked`] and the
+/// simulator of `fdyn-sim`, which checks its state once per step.
 ///
 /// # Errors
-/// [`DynamicsError::Unsupported`] for [`FdMethod::Aba`] on a model it does not support.
-pub(crate) fn resolve_supported(method: FdMethod, robot: &Robot, opts: RneaOptions) -> Result<FdMethod, SimError> {
-    let method = method.resolve(robot, opts);
-    if method == FdMethod::Aba && !aba_supports(robot, opts) {
-        return Err(
-            DynamicsError::Unsupported { algorithm: "aba", feature: "the full rotor model (rotor coupling)" }.into()
-        );
-    }
-    Ok(method)
-}
-
-/// The evaluation behind [`forward_dynamics`], [`forward_dynamics_unchecked`] and the
-/// simulator: no input checks, numerical failures reported.
-///
-/// # Errors
-/// [`SimError::Linalg`] (M not positive definite), [`SimError::Dynamics`] with
-/// [`DynamicsError::Singular`] (ABA, D_i ≤ 0).
-pub(crate) fn forward_dynamics_core(
+/// [`DynamicsError::Linalg`] (M not positive definite), [`DynamicsError::Singular`] (ABA,
+/// D_i ≤ 0).
+pub fn forward_dynamics_core(
     robot: &Robot,
     ws: &mut FdWorkspace,
     method: FdMethod,
@@ -133,14 +134,14 @@ pub(crate) fn forward_dynamics_core(
     qd: &[f64],
     tau: &[f64],
     opts: RneaOptions,
-) -> Result<(), SimError> {
+) -> Result<(), DynamicsError> {
     match method.resolve(robot, opts) {
         FdMethod::RneaColumns => dense_forward_dynamics(robot, ws, q, qd, tau, opts, mass_matrix_rnea_unchecked),
         FdMethod::Crba | FdMethod::Auto => dense_forward_dynamics(robot, ws, q, qd, tau, opts, crba_unchecked),
         FdMethod::Aba => {
             let qdd = aba_unchecked(robot, &mut ws.dynamics, q, qd, tau, opts);
             ws.qdd.copy_from_slice(qdd);
-            Ok(ws.dynamics.check_articulated_inertias()?)
+            ws.dynamics.check_articulated_inertias()
         }
     }
 }

@@ -2,9 +2,10 @@
 //! supports the file's model.
 
 use dh_model::RotorModel;
-use fdyn_sim::{DynamicsError, FdMethod, FdWorkspace, RneaOptions, SimError, forward_dynamics};
 use linalg::InputError;
-use rnea_dynamics::{DynamicsWorkspace, aba_supports, rnea};
+use rnea_dynamics::{
+    DynamicsError, DynamicsWorkspace, FdMethod, FdWorkspace, RneaOptions, aba_supports, forward_dynamics, rnea,
+};
 use test_kit::quantity::{Checked, Tol, Via, for_each_case};
 use test_kit::{RandomRobotOptions, SplitMix64, max_rel_err, random_configuration, random_robot, random_vector};
 
@@ -62,7 +63,7 @@ fn methods_agree_and_round_trip_through_rnea_on_random_robots() {
                             "seed {seed} {method:?}: {:e}",
                             max_rel_err(qdd, &base)
                         ),
-                        Err(SimError::Dynamics(DynamicsError::Unsupported { .. })) => {
+                        Err(DynamicsError::Unsupported { .. }) => {
                             assert!(method == FdMethod::Aba && !aba_supports(&robot, opts));
                         }
                         Err(e) => panic!("seed {seed} {method:?}: {e}"),
@@ -81,18 +82,18 @@ fn bad_inputs_are_errors() {
     for method in METHODS {
         assert!(matches!(
             forward_dynamics(&robot, &mut ws, method, &[0.0; 5], &z, &z, RneaOptions::FULL),
-            Err(SimError::Input(InputError::DimensionMismatch { what: "q", expected: 6, got: 5 }))
+            Err(DynamicsError::Input(InputError::DimensionMismatch { what: "q", expected: 6, got: 5 }))
         ));
         let mut nan = z;
         nan[3] = f64::NAN;
         assert!(matches!(
             forward_dynamics(&robot, &mut ws, method, &z, &nan, &z, RneaOptions::FULL),
-            Err(SimError::Input(InputError::NonFinite { what: "qd", index: 3, .. }))
+            Err(DynamicsError::Input(InputError::NonFinite { what: "qd", index: 3, .. }))
         ));
         let other = dh_model::Robot::builtin("planar3").unwrap();
         assert!(matches!(
             forward_dynamics(&other, &mut ws, method, &[0.0; 3], &[0.0; 3], &[0.0; 3], RneaOptions::FULL),
-            Err(SimError::Input(InputError::WorkspaceMismatch { workspace: 6, robot: 3 }))
+            Err(DynamicsError::Input(InputError::WorkspaceMismatch { workspace: 6, robot: 3 }))
         ));
     }
     // the full rotor model with coupling: ABA refuses, the others handle it
@@ -100,7 +101,7 @@ fn bad_inputs_are_errors() {
     let mut ws = FdWorkspace::new(&pendulum);
     let z = [0.0; 3];
     let e = forward_dynamics(&pendulum, &mut ws, FdMethod::Aba, &z, &z, &z, RneaOptions::FULL).unwrap_err();
-    assert!(matches!(e, SimError::Dynamics(DynamicsError::Unsupported { algorithm: "aba", .. })), "{e:?}");
+    assert!(matches!(e, DynamicsError::Unsupported { algorithm: "aba", .. }), "{e:?}");
     assert!(e.to_string().contains("full rotor model"), "{e}");
     assert_eq!(FdMethod::Auto.resolve(&pendulum, RneaOptions::FULL), FdMethod::Crba);
     assert!(forward_dynamics(&pendulum, &mut ws, FdMethod::Aba, &z, &z, &z, RneaOptions::RIGID).is_ok());
