@@ -37,9 +37,11 @@ pub enum Lanes {
     /// forces it where the CPU has wider lanes, to test or time it. Without SSE 4.2, and on
     /// other architectures, the same as [`Lanes::Auto`].
     Sse42,
-    /// The same SIMD-kernel source at one lane (pulp's `Scalar`): for tests and comparisons.
+    /// The lane path at one lane (pulp's `Scalar`: the SoA buffers and chunking, unfused
+    /// arithmetic): for tests and comparisons.
     One,
-    /// No SIMD kernel: every row through the scalar crates' kernels (the reference path).
+    /// No lanes: every row on its own through the one-state entry points of `kinematics` and
+    /// `rnea_dynamics` (the same algorithms at `f64`, with their input checks).
     PerRow,
 }
 

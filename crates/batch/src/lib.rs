@@ -56,11 +56,11 @@
 //! `rnea_dynamics::BASE_FRAME_FROM` joints or more, [`ik`], and the derivatives
 //! ([`rnea_derivatives`], [`forward_dynamics_derivatives`]: microseconds a row, in tasks of 4
 //! rows).
-//! Results agree with the scalar kernels to 1e-14 relative to a row's largest entry (floor 1;
-//! the lanes use fused multiply-adds where the CPU has them, so the last bits may differ); a torque whose rigid-link
-//! part and rotor and friction terms cancel agrees to 1e-14 of the larger part.
-//! [`BatchModel::with_lanes`] picks a narrower width than the CPU's widest ([`Lanes::Avx2`],
-//! [`Lanes::Sse42`]), the one-lane instantiation or the scalar kernels instead, for
+//! Results agree with the one-state results to 1e-14 relative to a row's largest entry (floor
+//! 1; the lanes use fused multiply-adds where the CPU has them, so the last bits may differ);
+//! a torque whose rigid-link part and rotor and friction terms cancel agrees to 1e-14 of the
+//! larger part. [`BatchModel::with_lanes`] picks a narrower width than the CPU's widest
+//! ([`Lanes::Avx2`], [`Lanes::Sse42`]), the one-lane path or one state at a time instead, for
 //! comparisons; [`Lanes::width`] says how many configurations a choice evaluates side by side
 //! on this CPU.
 //!

@@ -63,7 +63,7 @@ pub use file::{parse_json, parse_toml, read_spec};
 pub use joint::{Convention, Drive, Joint, JointType, LinkInertia, RotorModel};
 pub use reference::{RefValue, ReferenceCase, ReferenceFile, load_reference, parse_reference};
 pub use robot::Robot;
-pub use robot_arg::{is_urdf_file, names_a_file};
+pub use robot_arg::{RobotArg, is_urdf_file, names_a_file};
 pub use spec::{CoulombSpec, InertiaSpec, JointSpec, RobotSpec};
 pub use urdf::{SERIALINK_NS, UrdfError, UrdfImport, UrdfOptions, UrdfReport, load_urdf, load_urdf_str};
 pub use validate::symmetric_eigenvalues;

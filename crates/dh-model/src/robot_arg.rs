@@ -1,8 +1,11 @@
 //! The ROBOT argument rule that every interface shares (the command line, Python): which text
-//! names a robot file rather than a built-in robot, and which robot file is a URDF.
+//! names a robot file rather than a built-in robot, which robot file is a URDF ([`RobotArg`]),
+//! and how each is loaded.
 
 use std::io::Read;
 use std::path::Path;
+
+use crate::{ModelError, Robot, UrdfOptions, UrdfReport};
 
 /// Whether a ROBOT argument names a file: it contains a path separator or ends in `.toml`,
 /// `.json` or `.urdf` (any case). Anything else is a built-in name, even when a file of that
@@ -24,6 +27,47 @@ pub fn is_urdf_file(path: &Path) -> bool {
         Some(e) if e == "urdf" => true,
         Some(e) if e == "toml" || e == "json" => false,
         _ => starts_with_a_tag_on_disk(path),
+    }
+}
+
+/// What a ROBOT argument names, by the rule every interface shares ([`names_a_file`],
+/// [`is_urdf_file`]): a built-in robot, a DH robot file, or a URDF file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RobotArg<'a> {
+    /// A built-in name ([`Robot::builtin`]).
+    Builtin(&'a str),
+    /// A DH robot file (TOML or JSON, [`Robot::from_file`]).
+    File(&'a Path),
+    /// A URDF file ([`load_urdf`](crate::load_urdf)).
+    Urdf(&'a Path),
+}
+
+impl<'a> RobotArg<'a> {
+    /// What `arg` names.
+    #[must_use]
+    pub fn parse(arg: &'a str) -> Self {
+        if !names_a_file(arg) {
+            return Self::Builtin(arg);
+        }
+        let path = Path::new(arg);
+        if is_urdf_file(path) { Self::Urdf(path) } else { Self::File(path) }
+    }
+
+    /// Loads the robot, a URDF with `urdf`'s chain and convention, and for a URDF the report
+    /// of what the load merged and locked.
+    ///
+    /// # Errors
+    /// The [`ModelError`] of [`Robot::builtin`], [`Robot::from_file`] or
+    /// [`load_urdf`](crate::load_urdf) (a URDF's as [`ModelError::Urdf`]).
+    pub fn load(self, urdf: &UrdfOptions) -> Result<(Robot, Option<UrdfReport>), ModelError> {
+        match self {
+            Self::Builtin(name) => Ok((Robot::builtin(name)?, None)),
+            Self::File(path) => Ok((Robot::from_file(path)?, None)),
+            Self::Urdf(path) => {
+                let import = crate::load_urdf(path, urdf).map_err(|e| ModelError::Urdf(Box::new(e)))?;
+                Ok((import.robot, Some(import.report)))
+            }
+        }
     }
 }
 
@@ -72,6 +116,20 @@ mod tests {
         // the extension decides, whatever the text
         assert!(!is_urdf_file(&write("e.toml", "<robot/>")));
         assert!(is_urdf_file(&write("f.URDF", "name = \"x\"")));
+        // what a ROBOT argument names, and its load
+        let arm = write("g.urdf", "<robot name=\"r\"><link name=\"a\"/></robot>");
+        let arm = arm.to_str().unwrap();
+        assert!(matches!(RobotArg::parse(arm), RobotArg::Urdf(_)));
+        assert!(matches!(RobotArg::parse("planar3"), RobotArg::Builtin("planar3")));
+        let toml = dir.join("c");
+        assert!(matches!(RobotArg::parse(toml.to_str().unwrap()), RobotArg::File(_)));
+        let (planar, report) = RobotArg::parse("planar3").load(&UrdfOptions::default()).unwrap();
+        assert!(planar.dof() == 3 && report.is_none());
+        assert!(matches!(RobotArg::parse(arm).load(&UrdfOptions::default()), Err(ModelError::Urdf(_))));
+        assert!(matches!(
+            RobotArg::parse("nosuchrobot").load(&UrdfOptions::default()),
+            Err(ModelError::UnknownRobot { .. })
+        ));
         // a folder, or nothing at all, is no URDF
         assert!(!is_urdf_file(&dir));
         assert!(!is_urdf_file(&dir.join("missing")));

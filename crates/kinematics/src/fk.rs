@@ -39,18 +39,28 @@ impl FkJoint {
 
 /// `Rx(α)ᵀ` applied to the (y, z) components of two frame axes: `(y·ca + z·sa, z·ca − y·sa)`
 /// component by component, by the joint's [`Twist`].
+/// One decision on the twist for all three components.
 #[inline(always)]
 fn rx_t3<T: Real>(tw: Twist, sa: T, ca: T, y: V3<T>, z: V3<T>) -> (V3<T>, V3<T>) {
-    let (yx, zx) = tw.rx_t(sa, ca, y.x, z.x);
-    let (yy, zy) = tw.rx_t(sa, ca, y.y, z.y);
-    let (yz, zz) = tw.rx_t(sa, ca, y.z, z.z);
-    (V3::new(yx, yy, yz), V3::new(zx, zy, zz))
+    match tw {
+        Twist::Zero => (y, z),
+        Twist::Pi => (-y, -z),
+        Twist::Plus => (z, -y),
+        Twist::Minus => (-z, y),
+        Twist::General => {
+            let (yx, zx) = Twist::General.rx_t(sa, ca, y.x, z.x);
+            let (yy, zy) = Twist::General.rx_t(sa, ca, y.y, z.y);
+            let (yz, zz) = Twist::General.rx_t(sa, ca, y.z, z.z);
+            (V3::new(yx, yy, yz), V3::new(zx, zy, zz))
+        }
+    }
 }
 
-/// `p + axis·len` of a constant `len`, `p` itself where it is zero.
+/// `p + axis·len` of a constant `len`, `p` itself where it is zero (on lanes: one state
+/// computes it, the multiply-add costing less than the branch).
 #[inline(always)]
 fn along<T: Real>(s: T::Simd, p: V3<T>, axis: V3<T>, len: f64) -> V3<T> {
-    if len == 0.0 { p } else { axis.scale_add(T::splat(s, len), p) }
+    if T::LANES > 1 && len == 0.0 { p } else { axis.scale_add(T::splat(s, len), p) }
 }
 
 /// `p + axis·len` of a per-lane offset, `p` where it is a known zero.
@@ -143,7 +153,12 @@ pub fn fk_kernel<T: Real, const STANDARD: bool, O: FkSink<T>>(
     for (i, joint) in joints.iter().enumerate() {
         let at = i * stride + g * T::LANES;
         let (st, ct) = (T::load(s, sin, at), T::load(s, cos, at));
-        let dk = if joint.revolute { K::splat(s, joint.d) } else { K::lanes(T::load(s, d, at)) };
+        // one state: a branch per joint costs more than the multiply-adds it saves
+        let dk = match (joint.revolute, T::LANES > 1) {
+            (true, true) => K::splat(s, joint.d),
+            (true, false) => K::lanes(T::splat(s, joint.d)),
+            (false, _) => K::lanes(T::load(s, d, at)),
+        };
         let (rn, pn) = dh_step::<T, STANDARD>(s, (&r, p), (st, ct), joint.twist, joint.a, dk);
         if STANDARD {
             sink.joint(i, r.z, p, &rn, pn);

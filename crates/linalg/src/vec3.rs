@@ -4,7 +4,7 @@
 //! `a·b ± c` as [`Real::mul_add`], so that `f64` reproduces glam's `DVec3`/`DMat3` results
 //! and a [`Pack`](crate::Pack) reproduces them to rounding.
 
-use std::ops::{Add, AddAssign, Sub};
+use std::ops::{Add, AddAssign, Neg, Sub};
 
 use glam::{DMat3, DVec3};
 
@@ -93,6 +93,14 @@ impl<T: Real> AddAssign for V3<T> {
     #[inline(always)]
     fn add_assign(&mut self, o: Self) {
         *self = *self + o;
+    }
+}
+
+impl<T: Real> Neg for V3<T> {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        Self::new(-self.x, -self.y, -self.z)
     }
 }
 

@@ -365,7 +365,7 @@ pub fn aba_kernel<T: Real, const MODIFIED: bool>(
     // Pass 1, base to tip: velocities, velocity-product accelerations, rigid bias forces.
     let (mut w_par, mut v_par) = (z3, z3);
     for i in 0..n {
-        let j = model.joints[i];
+        let j = &model.joints[i];
         let st = step(s, model, data, i, g);
         let mut w = to_child(&st, w_par);
         let mut v = to_child(&st, v_par + cross_unfused(w_par, st.r));
@@ -400,7 +400,7 @@ pub fn aba_kernel<T: Real, const MODIFIED: bool>(
     let one = T::splat(s, 1.0);
     let mut from_child: Option<ToParent<T>> = None;
     for i in (0..n).rev() {
-        let j = model.joints[i];
+        let j = &model.joints[i];
         let b = if rotors { &j.with_rotor } else { &j.rigid };
         let (m, h, io) = (T::splat(s, b.m), V3::splat(s, b.h), Sym::splat(s, &b.i_o));
         let (mut pa_n, mut pa_f) = (V3::load_packed(s, data.p, 6 * i), V3::load_packed(s, data.p, 6 * i + 3));
@@ -462,7 +462,7 @@ pub fn aba_kernel<T: Real, const MODIFIED: bool>(
     let mut a_ang = z3;
     let mut a_lin = V3::splat(s, gravity);
     for i in 0..n {
-        let j = model.joints[i];
+        let j = &model.joints[i];
         let st = step(s, model, data, i, g);
         let mut w = to_child(&st, a_ang) + V3::load_packed(s, data.c, 6 * i);
         let mut l = to_child(&st, a_lin + cross_unfused(a_ang, st.r)) + V3::load_packed(s, data.c, 6 * i + 3);

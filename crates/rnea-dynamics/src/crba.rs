@@ -191,7 +191,7 @@ fn group<T: Real, const MODIFIED: bool>(s: T::Simd, model: &CrbaModel, data: &mu
     let k = Consts::new(s);
     let mut child = SymBody::zero(s);
     for i in (0..n).rev() {
-        let j = model.joints[i];
+        let j = &model.joints[i];
         // carry the columns of the subtree into joint i's frame and project on its axis
         let carry = if MODIFIED { i + 1 } else { i };
         if carry < n {
@@ -248,7 +248,7 @@ fn group_long<T: Real, const MODIFIED: bool>(s: T::Simd, model: &CrbaModel, data
     // base → tip: the frames' poses in frame {0}, the columns and the axes there
     let (mut rot, mut org) = (M3::splat(s, &DMat3::IDENTITY), V3::splat(s, DVec3::ZERO)); // frame {i−1}
     for i in 0..n {
-        let j = model.joints[i];
+        let j = &model.joints[i];
         let st = step::<T, MODIFIED>(s, model, data, i, g);
         let (rot_prev, org_prev) = (rot, org);
         (rot, org) = st.pose::<MODIFIED>(s, &rot_prev, org_prev);
@@ -311,7 +311,7 @@ fn composite<T: Real, const MODIFIED: bool>(
     child: &mut SymBody<T>,
 ) {
     let n = model.joints.len();
-    let j = model.joints[i];
+    let j = &model.joints[i];
     let sub = SymBody::sum(s, &j.body, child); // subtree i, frame {i}
     // the composite in joint i's frame: {i−1} (standard) or {i} (modified)
     let comp = if MODIFIED {

@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use dh_model::{Convention, UrdfOptions, names_a_file};
+use dh_model::{Convention, RobotArg, UrdfOptions};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
@@ -123,15 +123,15 @@ impl PyRobot {
     #[pyo3(signature = (robot, *, tip=None, root=None, convention=None))]
     fn load(robot: PathBuf, tip: Option<String>, root: Option<String>, convention: Option<String>) -> PyResult<Self> {
         let arg = robot.to_string_lossy().into_owned();
-        let urdf = names_a_file(&arg) && dh_model::is_urdf_file(&robot);
-        if urdf {
+        let parsed = RobotArg::parse(&arg);
+        if matches!(parsed, RobotArg::Urdf(_)) {
             let opts = urdf_options(tip, root, convention.as_deref())?;
             return Self::wrap(dh_model::Robot::from_urdf(&robot, &opts).map_err(model_error)?);
         }
         if tip.is_some() || root.is_some() || convention.is_some() {
             return Err(value_error(format!("tip, root and convention apply to URDF files only, not to `{arg}`")));
         }
-        let r = if names_a_file(&arg) {
+        let r = if let RobotArg::File(_) = parsed {
             // an error that names the file already is not prefixed with its name again
             dh_model::Robot::from_file(&robot).map_err(|e| {
                 let text = e.to_string();

@@ -3,7 +3,7 @@
 use std::path::Path;
 
 pub use dh_model::names_a_file;
-use dh_model::{Convention, ModelError, Robot, UrdfError, UrdfOptions, UrdfReport};
+use dh_model::{Convention, ModelError, Robot, RobotArg, UrdfError, UrdfOptions, UrdfReport};
 
 use batch::MAX_THREADS;
 
@@ -19,14 +19,17 @@ pub fn robot_file(arg: &str) -> Option<&Path> {
 /// Loads ROBOT: a robot file or a built-in name, by the rule of [`names_a_file`]. File errors
 /// carry the path; an unknown name lists the built-in ones.
 pub fn load_robot(arg: &str) -> Result<Robot, CliError> {
-    if names_a_file(arg) {
-        return Robot::from_file(arg).map_err(|e| match e {
-            // these name the path themselves
-            ModelError::Io { .. } | ModelError::UnknownFormat { .. } => CliError::Robot(e),
-            other => CliError::RobotFile { path: arg.to_string(), source: other },
-        });
-    }
-    Robot::builtin(arg).map_err(|e| match e {
+    let name = match RobotArg::parse(arg) {
+        RobotArg::File(path) | RobotArg::Urdf(path) => {
+            return Robot::from_file(path).map_err(|e| match e {
+                // these name the path themselves
+                ModelError::Io { .. } | ModelError::UnknownFormat { .. } => CliError::Robot(e),
+                other => CliError::RobotFile { path: arg.to_string(), source: other },
+            });
+        }
+        RobotArg::Builtin(name) => name,
+    };
+    Robot::builtin(name).map_err(|e| match e {
         ModelError::UnknownRobot { .. } if Path::new(arg).exists() => CliError::Usage(format!(
             "{e}; a file `{arg}` exists here, but a ROBOT without a path separator or a .toml/.json/.urdf \
              extension is a built-in name: write `./{arg}` to read the file"
@@ -35,11 +38,11 @@ pub fn load_robot(arg: &str) -> Result<Robot, CliError> {
     })
 }
 
-/// Whether a ROBOT argument names a URDF file: a file ([`names_a_file`]) that dh-model reads
-/// as a URDF ([`dh_model::is_urdf_file`]: by its `.urdf` extension, or by its content).
+/// Whether a ROBOT argument names a URDF file ([`RobotArg::Urdf`]: a file that dh-model reads
+/// as a URDF, by its `.urdf` extension or by its content).
 #[must_use]
 pub fn is_urdf(arg: &str) -> bool {
-    names_a_file(arg) && dh_model::is_urdf_file(Path::new(arg))
+    matches!(RobotArg::parse(arg), RobotArg::Urdf(_))
 }
 
 /// A robot read from ROBOT, with the report of the URDF load when ROBOT is a URDF file.
