@@ -7,7 +7,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use fdyn_sim::{Integrator, Motors, RneaOptions, SimOptions, Simulator, ZeroTorque};
-use rnea_dynamics::{DynamicsWorkspace, FdWorkspace, aba_unchecked, fd_crba_unchecked, fd_rnea_columns_unchecked};
+use rnea_dynamics::{DynamicsWorkspace, FdMethod, FdWorkspace, aba_unchecked, forward_dynamics_unchecked};
 use serialink_benches::{BENCH_ROBOTS, robot, state_group, states};
 use std::hint::black_box;
 
@@ -16,10 +16,26 @@ const OPTS: RneaOptions = RneaOptions { gravity: true, friction: false, motors: 
 
 fn bench(c: &mut Criterion) {
     state_group(c, "fd_rnea_columns", BENCH_ROBOTS, FdWorkspace::new, |r, ws, s, k| {
-        black_box(fd_rnea_columns_unchecked(r, ws, black_box(&s.q[k]), black_box(&s.qd[k]), &s.qdd[k], OPTS));
+        black_box(forward_dynamics_unchecked(
+            r,
+            ws,
+            FdMethod::RneaColumns,
+            black_box(&s.q[k]),
+            black_box(&s.qd[k]),
+            &s.qdd[k],
+            OPTS,
+        ));
     });
     state_group(c, "fd_crba", BENCH_ROBOTS, FdWorkspace::new, |r, ws, s, k| {
-        black_box(fd_crba_unchecked(r, ws, black_box(&s.q[k]), black_box(&s.qd[k]), &s.qdd[k], OPTS));
+        black_box(forward_dynamics_unchecked(
+            r,
+            ws,
+            FdMethod::Crba,
+            black_box(&s.q[k]),
+            black_box(&s.qd[k]),
+            &s.qdd[k],
+            OPTS,
+        ));
     });
     state_group(c, "fd_aba", BENCH_ROBOTS, DynamicsWorkspace::new, |r, ws, s, k| {
         black_box(aba_unchecked(r, ws, black_box(&s.q[k]), black_box(&s.qd[k]), &s.qdd[k], OPTS));

@@ -2,7 +2,7 @@
 //! of `cargo bench --bench forward_dynamics`): `cargo run --release -p fdyn-sim --example fd_timing`.
 use dh_model::Robot;
 use fdyn_sim::{Motors, RneaOptions};
-use rnea_dynamics::{DynamicsWorkspace, FdWorkspace, aba_unchecked, fd_crba_unchecked, fd_rnea_columns_unchecked};
+use rnea_dynamics::{DynamicsWorkspace, FdMethod, FdWorkspace, aba_unchecked, forward_dynamics_unchecked};
 use std::hint::black_box;
 use std::time::Instant;
 use test_kit::{SplitMix64, random_configuration, random_vector};
@@ -46,11 +46,19 @@ fn main() {
         let mut aw = DynamicsWorkspace::new(&r);
         let cols = time(|k| {
             let k = k % 1000;
-            black_box(fd_rnea_columns_unchecked(&r, &mut ws, black_box(&qs[k]), &vs[k], &ts[k], OPTS));
+            black_box(forward_dynamics_unchecked(
+                &r,
+                &mut ws,
+                FdMethod::RneaColumns,
+                black_box(&qs[k]),
+                &vs[k],
+                &ts[k],
+                OPTS,
+            ));
         });
         let crba = time(|k| {
             let k = k % 1000;
-            black_box(fd_crba_unchecked(&r, &mut ws, black_box(&qs[k]), &vs[k], &ts[k], OPTS));
+            black_box(forward_dynamics_unchecked(&r, &mut ws, FdMethod::Crba, black_box(&qs[k]), &vs[k], &ts[k], OPTS));
         });
         let aba = time(|k| {
             let k = k % 1000;

@@ -63,8 +63,8 @@ impl FdWorkspace {
 /// A mass-matrix algorithm of rnea-dynamics (CRBA or RNEA columns), unchecked form.
 pub(crate) type MassMatrixFn = for<'w> fn(&Robot, &'w mut DynamicsWorkspace, &[f64], Motors) -> linalg::MatRef<'w>;
 
-/// The dense forward-dynamics body shared by [`fd_crba`](crate::fd_crba) and
-/// [`fd_rnea_columns`](crate::fd_rnea_columns): τ′ by one RNEA pass with q̈ = 0 into
+/// The dense forward-dynamics body of [`FdMethod::Crba`](crate::FdMethod::Crba) and
+/// [`FdMethod::RneaColumns`](crate::FdMethod::RneaColumns): τ′ by one RNEA pass with q̈ = 0 into
 /// `ws.bias`, M by `mass`, then `q̈ = M⁻¹(τ − τ′)` by a Cholesky solve into `ws.qdd`.
 ///
 /// # Errors

@@ -1,4 +1,5 @@
-//! Forward dynamics by a method chosen at run time.
+//! Forward dynamics q̈(q, q̇, τ) by a method chosen at run time ([`FdMethod`]): the one
+//! function that dispatches it, [`forward_dynamics`].
 
 use dh_model::Robot;
 
@@ -11,10 +12,17 @@ use crate::{
 /// 1e-10 relative agreement with each other and with the reference data's `qdd_fd`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum FdMethod {
-    /// The report's method: M from n RNEA columns + Cholesky ([`fd_rnea_columns`](crate::fd_rnea_columns)),
-    /// O(n³).
+    /// The method of the Advanced Robotics report this project reproduces (Siciliano et al.
+    /// 2009, §7.6; Walker & Orin 1982, method 1): M(q) from n RNEA columns
+    /// ([`mass_matrix_rnea`](crate::mass_matrix_rnea)), τ′ = C(q, q̇)·q̇ + g(q) (+ friction)
+    /// from RNEA with q̈ = 0, then `L·Lᵀ = M` and two triangular solves. M is *solved with*,
+    /// never inverted (the report computes M⁻¹): a Cholesky factorisation and two solves cost
+    /// n³/6 + 2n² flops against ≈ n³ + n² for an inverse and a product, are backward stable,
+    /// and report an indefinite M (a broken model). O(n³). Every rotor model.
     RneaColumns,
-    /// CRBA + Cholesky ([`fd_crba`](crate::fd_crba)), O(n³) but with a small constant.
+    /// M(q) by the composite-rigid-body algorithm ([`crba`](crate::crba), O(n²)) and τ′ by one
+    /// RNEA pass with q̈ = 0, solved by Cholesky (Pinocchio's `crba` + `nonLinearEffects` +
+    /// `cholesky::solve`). Every rotor model.
     Crba,
     /// Articulated-body algorithm ([`aba`](crate::aba)), O(n); not for the full rotor
     /// model.

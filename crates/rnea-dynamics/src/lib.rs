@@ -13,8 +13,9 @@
 //!   2008, ch. 7), O(n): rigid links, reflected rotor inertia (armature) and rotor masses;
 //!   Siciliano's full rotor model is refused ([`aba_supports`]), never ignored.
 //! * [`forward_dynamics`]: q̈ by a method chosen at run time ([`FdMethod`]): the ABA, CRBA +
-//!   Cholesky ([`fd_crba`]) or RNEA columns + Cholesky ([`fd_rnea_columns`], the method of the
-//!   Advanced Robotics report this project reproduces, solved with M instead of inverting it),
+//!   Cholesky ([`FdMethod::Crba`]) or RNEA columns + Cholesky ([`FdMethod::RneaColumns`], the
+//!   method of the Advanced Robotics report this project reproduces, solved with M instead of
+//!   inverting it),
 //!   all in one [`FdWorkspace`]; they agree to 1e-10 with each other and with the reference
 //!   data's `qdd_fd`.
 //! * [`coriolis_matrix`]: C(q,q̇) of the Christoffel symbols, `Ṁ − 2C` skew-symmetric.
@@ -84,9 +85,7 @@ mod crba;
 mod derivatives_workspace;
 mod energy;
 mod error;
-mod fd_crba;
 mod fd_derivatives;
-mod fd_rnea;
 mod fd_workspace;
 mod forward;
 mod friction;
@@ -106,11 +105,9 @@ pub use crba::{BASE_FRAME_FROM, CrbaData, CrbaModel, crba, crba_kernel, crba_unc
 pub use derivatives_workspace::DerivativesWorkspace;
 pub use energy::{kinetic_energy, potential_energy};
 pub use error::DynamicsError;
-pub use fd_crba::{fd_crba, fd_crba_unchecked};
 pub use fd_derivatives::{
     FdDerivatives, Linearization, forward_dynamics_derivatives, forward_dynamics_derivatives_unchecked, linearize,
 };
-pub use fd_rnea::{fd_rnea_columns, fd_rnea_columns_unchecked};
 pub use fd_workspace::FdWorkspace;
 pub use forward::{FdMethod, forward_dynamics, forward_dynamics_core, forward_dynamics_unchecked};
 pub use friction::friction_torques;
