@@ -75,7 +75,7 @@ fn along_k<T: Real>(len: K<T>, p: V3<T>, axis: V3<T>) -> V3<T> {
 /// One DH step: the frame {i} (rotation `r` by columns, origin `p`) of the parent frame
 /// {i−1}, applied to the parent's axes directly: `Rz(θ)·Tz(d)·Tx(a)·Rx(α)` (`STANDARD`) or
 /// `Tx(a)·Rx(α)·Rz(θ)·Tz(d)` (modified), about a third of the multiplies of a general
-/// transform product. `(st, ct)`: sin/cos θ; `(tw, sa, ca)`: the twist ([`joint_twist`]);
+/// transform product. `(st, ct)`: sin/cos θ; `(tw, sa, ca)`: the twist ([`Twist::classify`]);
 /// `d` the offset along z, with its structural zero.
 #[inline(always)]
 #[must_use]

@@ -2,7 +2,9 @@
 //!
 //! Model/Data split: the [`Robot`](dh_model::Robot) is immutable, a [`KinematicsWorkspace`]
 //! built once from it holds every frame and the Jacobian; [`forward_kinematics`] and
-//! [`jacobian`] fill it and never allocate.
+//! [`jacobian`] fill it and never allocate. The frame recursion is written once over the
+//! number type ([`fk_kernel`] over `linalg::Real`): these entry points run it at `f64`, the
+//! `batch` crate on SIMD lanes of many configurations.
 //!
 //! # Conventions
 //! Frames and vectors in the world (base) frame unless stated; `T = base·A_1⋯A_n·tool`;

@@ -49,9 +49,11 @@
 //! Every recursion runs in the local DH link frames: one sin/cos per joint (all joints in one
 //! vectorised pass, `linalg::fast_sin_cos_slice`, fdlibm kernels), the DH rotation
 //! `Rz(θ)·Rx(α)` (or `Rx(α)·Rz(θ)`) applied to vectors and symmetric inertias without forming
-//! matrices (the CRBA skips the identity `Rx(0)` of α = 0 steps), link bodies (rotor masses and full-model
-//! rotor inertias folded in) precomputed in the workspace, the rotor spin terms skipped
-//! unless some rotor is coupled. The RNEA-column mass matrix drops the terms that vanish at
+//! matrices (`Rx(α)` of α = 0, ±π/2, π as the identity or a swap), link bodies (rotor masses
+//! and full-model rotor inertias folded in) derived once from the robot, the rotor spin terms
+//! skipped unless some rotor is coupled. RNEA, CRBA and the ABA are written once over the
+//! number type (`rnea_kernel`, `crba_kernel`, `aba_kernel` over `linalg::Real`): the entry
+//! points here run them at `f64`, the `batch` crate on SIMD lanes of many states. The RNEA-column mass matrix drops the terms that vanish at
 //! q̇ = 0 and for the links before the accelerated joint (still n passes, O(n²) in all, a
 //! fraction of the multiplies of n full RNEA calls); the CRBA carries all columns together (independent transforms)
 //! and, for long chains, projects in the base frame ([`BASE_FRAME_FROM`]).

@@ -251,7 +251,7 @@ struct JointConsts {
 
 /// What the recursive Newton–Euler algorithm needs of a robot, derived once (the derived
 /// model data beside [`Robot`]): each joint's constants, the link bodies without and with
-/// their rotors ([`link_bodies`]), and the spin terms of coupled full-model rotors.
+/// their rotors, and the spin terms of coupled full-model rotors.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RneaModel {
     modified: bool,
