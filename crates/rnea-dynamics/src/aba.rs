@@ -147,10 +147,7 @@ pub fn torques_less_friction(
         out.copy_from_slice(&tau[col.clone()]);
         if friction {
             for (t, &v) in out.iter_mut().zip(&qd[col]) {
-                // `Joint::friction` branch-free (random signs would defeat the branch
-                // predictor): the same value, up to the sign of a zero Coulomb term
-                let c = f64::from(u8::from(v > 0.0)) * j.coulomb[0] + f64::from(u8::from(v < 0.0)) * j.coulomb[1];
-                *t -= j.viscous * v + c;
+                *t -= crate::friction::link_side_friction(j.viscous, j.coulomb, v);
             }
         }
     }

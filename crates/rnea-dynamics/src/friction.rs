@@ -20,3 +20,13 @@ pub fn friction_torques(robot: &Robot, qd: &[f64], out: &mut [f64]) -> Result<()
     }
     Ok(())
 }
+
+/// The link-side friction law `viscous·q̇ + Tc(q̇)` of one joint, `coulomb` = [Tc⁺, Tc⁻]: Tc⁺
+/// for q̇ > 0, Tc⁻ for q̇ < 0, 0 at rest. Branch-free (random signs would defeat the branch
+/// predictor in the loops over many states); the value of `Joint::friction`, up to the sign
+/// of a zero Coulomb term.
+#[inline(always)]
+pub(crate) fn link_side_friction(viscous: f64, coulomb: [f64; 2], v: f64) -> f64 {
+    let c = f64::from(u8::from(v > 0.0)) * coulomb[0] + f64::from(u8::from(v < 0.0)) * coulomb[1];
+    viscous * v + c
+}

@@ -330,10 +330,7 @@ pub fn joint_local_torques(
             (m, true) => {
                 for ((t, &v), &a) in t.iter_mut().zip(&qd[col.clone()]).zip(&qdd[col]) {
                     let rr = if m { j.reflected * a } else { 0.0 };
-                    // Tc⁺ for q̇ > 0, Tc⁻ for q̇ < 0, 0 at rest; branch-free (random signs would
-                    // defeat the branch predictor), exactly the value of the branching form
-                    let c = f64::from(u8::from(v > 0.0)) * j.coulomb[0] + f64::from(u8::from(v < 0.0)) * j.coulomb[1];
-                    *t = rr + (j.viscous * v + c);
+                    *t = rr + crate::friction::link_side_friction(j.viscous, j.coulomb, v);
                 }
             }
         }

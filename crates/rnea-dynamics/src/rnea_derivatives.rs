@@ -154,9 +154,8 @@ fn joint_local_terms(ws: &mut DerivativesWorkspace, qd: &[f64], qdd: &[f64], opt
         let mut t = if model { j.reflected * qdd[i] } else { 0.0 };
         kink[i] = false;
         if opts.friction {
-            // the RNEA's branch-free Coulomb term, exactly
-            let c = f64::from(u8::from(v > 0.0)) * j.coulomb[0] + f64::from(u8::from(v < 0.0)) * j.coulomb[1];
-            t += j.viscous * v + c;
+            // the RNEA's friction term, exactly
+            t += crate::friction::link_side_friction(j.viscous, j.coulomb, v);
             kink[i] = v == 0.0 && (j.coulomb[0] != 0.0 || j.coulomb[1] != 0.0);
         }
         tau[i] = t;
