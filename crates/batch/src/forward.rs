@@ -204,17 +204,10 @@ impl AbaLanes {
         let n = self.n;
         dh_soa(robot, q, rows, pad, &mut self.theta, &mut self.d);
         to_soa(qd, n, rows, pad, 0.0, &mut self.qd);
-        // τ into `qdd` first, then τ less friction into `tau` (q̈ is computed after)
-        to_soa(tau, n, rows, pad, 0.0, &mut self.qdd);
-        rnea_dynamics::torques_less_friction(
-            &self.model,
-            self.opts.friction,
-            &self.qd,
-            &self.qdd,
-            CHUNK_ROWS,
-            pad,
-            &mut self.tau,
-        );
+        to_soa(tau, n, rows, pad, 0.0, &mut self.tau);
+        if self.opts.friction {
+            rnea_dynamics::subtract_friction(&self.model, &self.qd, CHUNK_ROWS, pad, &mut self.tau);
+        }
     }
 }
 

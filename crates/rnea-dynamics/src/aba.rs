@@ -128,33 +128,21 @@ impl AbaModel {
     }
 }
 
-/// τ minus the joints' link-side friction at q̇ into `tau_out` (joint i's `pad` states at
-/// `i·stride ..`, q̇ and τ in the same layout): what the articulated-body algorithm
-/// accelerates with.
+/// τ minus the joints' link-side friction at q̇, in place (joint i's `pad` states at
+/// `i·stride ..`, q̇ in the same layout): what the articulated-body algorithm accelerates
+/// with.
 #[inline(always)]
-pub fn torques_less_friction(
-    model: &AbaModel,
-    friction: bool,
-    qd: &[f64],
-    tau: &[f64],
-    stride: usize,
-    pad: usize,
-    tau_out: &mut [f64],
-) {
+pub fn subtract_friction(model: &AbaModel, qd: &[f64], stride: usize, pad: usize, tau: &mut [f64]) {
     for (i, j) in model.joints.iter().enumerate() {
         let col = i * stride..i * stride + pad;
-        let out = &mut tau_out[col.clone()];
-        out.copy_from_slice(&tau[col.clone()]);
-        if friction {
-            for (t, &v) in out.iter_mut().zip(&qd[col]) {
-                *t -= crate::friction::link_side_friction(j.viscous, j.coulomb, v);
-            }
+        for (t, &v) in tau[col.clone()].iter_mut().zip(&qd[col]) {
+            *t -= crate::friction::link_side_friction(j.viscous, j.coulomb, v);
         }
     }
 }
 
 /// The buffers of one [`aba_kernel`] call. `sin`, `cos`, `d`, `qd`, `tau` (less friction:
-/// [`torques_less_friction`]) and the results `dd` (D_i), `qdd`: joint i at
+/// [`subtract_friction`]) and the results `dd` (D_i), `qdd`: joint i at
 /// `i·stride + g·LANES`; the others scratch of one lane group, quantity k at `k·LANES`: `c`
 /// and `p` 6n (velocity-product accelerations, rigid bias forces), `u6` 6n (U_i = I^A_i·S_i),
 /// `u` n.
@@ -289,7 +277,10 @@ pub fn aba_unchecked<'w>(
     let n = ws.n;
     let DynamicsWorkspace { sin_theta, cos_theta, d, aba, .. } = ws;
     let AbaBuffers { model, tau: tau_f, c, p, u6, u, d: dd, qdd } = aba;
-    torques_less_friction(model, opts.friction, &qd[..n], &tau[..n], 1, 1, tau_f);
+    tau_f.copy_from_slice(&tau[..n]);
+    if opts.friction {
+        subtract_friction(model, &qd[..n], 1, 1, tau_f);
+    }
     let mut data = AbaData { sin: sin_theta, cos: cos_theta, d, qd, tau: tau_f, stride: 1, c, p, u6, u, dd, qdd };
     let gravity = if opts.gravity { -(robot.base().matrix3.transpose() * robot.gravity()) } else { DVec3::ZERO };
     if model.modified {

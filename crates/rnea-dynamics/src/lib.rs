@@ -101,7 +101,7 @@ mod spatial;
 mod spd_inverse;
 mod workspace;
 
-pub use aba::{AbaData, AbaModel, aba, aba_kernel, aba_supports, aba_unchecked, torques_less_friction};
+pub use aba::{AbaData, AbaModel, aba, aba_kernel, aba_supports, aba_unchecked, subtract_friction};
 pub use coriolis::coriolis_matrix;
 pub use crba::{BASE_FRAME_FROM, CrbaData, CrbaModel, crba, crba_kernel, crba_unchecked};
 pub use derivatives_workspace::DerivativesWorkspace;
