@@ -59,8 +59,8 @@ fn column<const MODIFIED: bool>(ws: &mut DynamicsWorkspace, col: usize, motors: 
     let n = ws.n;
     let model = motors == Motors::Model;
     let spin = model && ws.any_rotor_coupled;
-    let DynamicsWorkspace { joints, rigid, with_rotors, steps, link_force, link_moment, mass, .. } = ws;
-    let bodies = if model { &with_rotors[..n] } else { &rigid[..n] };
+    let DynamicsWorkspace { joints, rnea, steps, link_force, link_moment, mass, .. } = ws;
+    let bodies = &rnea.bodies(motors)[..n];
     let (joints, steps) = (&joints[..n], &steps[..n]);
     let (link_force, link_moment) = (&mut link_force[..n], &mut link_moment[..n]);
     let out = &mut mass[col * n..(col + 1) * n];

@@ -305,6 +305,11 @@ impl RneaModel {
     pub fn dof(&self) -> usize {
         self.joints.len()
     }
+
+    /// The link bodies, rigid or with their rotors.
+    pub(crate) fn bodies(&self, motors: Motors) -> &[Body] {
+        if motors == Motors::Model { &self.with_rotors } else { &self.rigid }
+    }
 }
 
 /// The joint-local torques of `opts` (reflected rotor inertia G²·Jm·q̈, link-side friction
@@ -437,7 +442,7 @@ pub fn rnea_kernel<T: Real, const MODIFIED: bool, O: RneaSink<T>>(
 ) {
     let n = model.joints.len();
     let rotors = motors == Motors::Model;
-    let bodies = if rotors { &model.with_rotors } else { &model.rigid };
+    let bodies = model.bodies(motors);
     let zero = T::splat(s, 0.0);
     let two = T::splat(s, 2.0);
     let z3 = V3::new(zero, zero, zero);

@@ -2,7 +2,7 @@ use dh_model::{Convention, Robot, RotorModel};
 use linalg::{DVec3, MatRef};
 
 use crate::aba::AbaBuffers;
-use crate::spatial::{Body, Step, link_bodies};
+use crate::spatial::{Body, Step};
 use crate::{CrbaModel, RneaModel};
 use crate::{DynamicsError, Motors};
 
@@ -55,11 +55,6 @@ pub struct DynamicsWorkspace {
     pub(crate) n: usize,
     pub(crate) modified: bool,
     pub(crate) joints: Vec<JointData>,
-    /// Link bodies alone, link i in frame {i} about its origin.
-    pub(crate) rigid: Vec<Body>,
-    /// Link bodies with the rotor masses (and, full model, the rotors' inertia about their
-    /// spin axes) of the rotors they carry.
-    pub(crate) with_rotors: Vec<Body>,
     /// Some rotor adds more than the reflected diagonal: rotor masses on moving links or
     /// coupled full-model rotors.
     pub(crate) coupled: bool,
@@ -136,8 +131,6 @@ impl DynamicsWorkspace {
                 }
             })
             .collect();
-        let rigid = link_bodies(robot, false);
-        let with_rotors = link_bodies(robot, true);
         let aba = AbaBuffers::new(robot);
         let any_rotor_coupled = joints.iter().any(|j| j.rotor_coupled);
         let coupled = any_rotor_coupled || robot.joints().iter().skip(1).any(|j| j.drive().motor_mass > 0.0);
@@ -145,8 +138,6 @@ impl DynamicsWorkspace {
             n,
             modified,
             joints,
-            rigid,
-            with_rotors,
             coupled,
             any_rotor_coupled,
             rnea: RneaModel::new(robot),
@@ -230,11 +221,10 @@ impl DynamicsWorkspace {
         &self.aba.qdd
     }
 
+    /// The link bodies, link i in frame {i} about its origin: rigid (`Motors::None`) or with
+    /// the rotors they carry (`Motors::Model`), derived once in [`RneaModel`].
     pub(crate) fn bodies(&self, motors: Motors) -> &[Body] {
-        match motors {
-            Motors::None => &self.rigid,
-            Motors::Model => &self.with_rotors,
-        }
+        self.rnea.bodies(motors)
     }
 
     #[inline]
