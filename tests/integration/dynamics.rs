@@ -63,17 +63,7 @@ fn kinetic_energy_from_fk(robot: &Robot, q: &[f64], qd: &[f64], motors: Motors) 
 }
 
 fn random_robots() -> Vec<Robot> {
-    let mut v = Vec::new();
-    for seed in 0..24u64 {
-        let opts = RandomRobotOptions {
-            convention: if seed % 2 == 0 { Convention::Standard } else { Convention::Modified },
-            prismatic_probability: 0.35,
-            drives: seed % 3 != 0,
-            rotor_model: if seed % 4 < 2 { RotorModel::Full } else { RotorModel::Reflected },
-            base_and_tool: true,
-        };
-        v.push(random_robot(seed, 1 + (seed as usize % 8), opts));
-    }
+    let mut v = test_kit::random_robots(24);
     v.extend(["puma560", "stanford", "panda", "pendulum1", "pendulum3"].map(|n| Robot::builtin(n).unwrap()));
     v
 }

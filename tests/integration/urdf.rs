@@ -108,16 +108,7 @@ fn dh_robots() -> Vec<Robot> {
     v.extend(reference_files().iter().map(|p| load_reference(p).unwrap().robot));
     // and random ones: both conventions, prismatic joints, rotors of both models, friction,
     // base and tool
-    for seed in 0..24u64 {
-        let opts = RandomRobotOptions {
-            convention: if seed % 2 == 0 { Convention::Standard } else { Convention::Modified },
-            prismatic_probability: 0.35,
-            drives: seed % 3 != 0,
-            rotor_model: if seed % 4 < 2 { RotorModel::Full } else { RotorModel::Reflected },
-            base_and_tool: true,
-        };
-        v.push(random_robot(seed, 1 + (seed as usize % 8), opts));
-    }
+    v.extend(test_kit::random_robots(24));
     v
 }
 

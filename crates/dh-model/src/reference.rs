@@ -39,6 +39,22 @@ pub struct ReferenceCase {
 }
 
 impl ReferenceCase {
+    /// Case `index` of a file for a robot of `n` joints from its keys: the inputs `q`, `qd`,
+    /// `qdd`, `tau_in` taken out, every other key kept in [`values`](Self::values).
+    ///
+    /// # Errors
+    /// [`ModelError::Parse`] (path `cases[index].key`) for an input that is missing, not a
+    /// vector, or not of length n.
+    pub fn from_values(mut values: BTreeMap<String, RefValue>, index: usize, n: usize) -> Result<Self, ModelError> {
+        Ok(Self {
+            q: take_vector(&mut values, "q", index, n)?,
+            qd: take_vector(&mut values, "qd", index, n)?,
+            qdd: take_vector(&mut values, "qdd", index, n)?,
+            tau_in: take_vector(&mut values, "tau_in", index, n)?,
+            values,
+        })
+    }
+
     /// A vector quantity, if present and a vector.
     #[must_use]
     pub fn vector(&self, key: &str) -> Option<&[f64]> {
@@ -115,15 +131,7 @@ pub fn parse_reference(text: &str) -> Result<ReferenceFile, ModelError> {
         .cases
         .into_iter()
         .enumerate()
-        .map(|(i, mut c)| {
-            Ok(ReferenceCase {
-                q: take_vector(&mut c, "q", i, n)?,
-                qd: take_vector(&mut c, "qd", i, n)?,
-                qdd: take_vector(&mut c, "qdd", i, n)?,
-                tau_in: take_vector(&mut c, "tau_in", i, n)?,
-                values: c,
-            })
-        })
+        .map(|(i, c)| ReferenceCase::from_values(c, i, n))
         .collect::<Result<_, ModelError>>()?;
     Ok(ReferenceFile { robot, cases })
 }

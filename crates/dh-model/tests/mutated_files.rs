@@ -4,7 +4,7 @@
 use dh_model::{ModelError, Robot};
 use proptest::prelude::*;
 use proptest::test_runner::Config;
-use test_kit::mutate;
+use test_kit::mutate::{self, Edit};
 
 /// Valid robot files to mutate: every built-in written as TOML and as JSON, plus a reference
 /// file as it is kept in the repository.
@@ -18,25 +18,6 @@ fn seeds() -> Vec<(bool, String)> {
     let reference = test_kit::reference::reference_dir().join("planar3.json");
     v.push((false, std::fs::read_to_string(reference).unwrap()));
     v
-}
-
-/// One random edit of a robot file's text.
-#[derive(Debug, Clone)]
-enum Edit {
-    /// Delete `len` bytes at relative position `at` (0..1).
-    Delete { at: f64, len: usize },
-    /// Insert a string at a relative position.
-    Insert { at: f64, text: &'static str },
-    /// Replace one character at a relative position.
-    Replace { at: f64, with: char },
-    /// Replace the `which`-th number of the file by a special value.
-    Number { which: usize, with: &'static str },
-    /// Drop the `which`-th `key = value` line / `"key": value` pair.
-    DropKey { which: usize },
-    /// Duplicate the `which`-th line.
-    DuplicateLine { which: usize },
-    /// Keep only the first fraction of the text.
-    Truncate { keep: f64 },
 }
 
 const SPECIAL_NUMBERS: &[&str] = &[
@@ -101,35 +82,6 @@ fn edit_strategy() -> impl Strategy<Value = Edit> {
     ]
 }
 
-fn apply(text: &str, edit: &Edit) -> String {
-    let mut t = text.to_string();
-    match *edit {
-        Edit::Delete { at, len } => mutate::delete(&mut t, at, len),
-        Edit::Insert { at, text } => mutate::insert(&mut t, at, text),
-        Edit::Replace { at, with } => {
-            let s = mutate::offset(&t, at);
-            if let Some(c) = t[s..].chars().next() {
-                t.replace_range(s..s + c.len_utf8(), with.encode_utf8(&mut [0; 4]));
-            }
-        }
-        Edit::Number { which, with } => {
-            let nums = mutate::numbers(&t);
-            mutate::replace_nth(&mut t, &nums, which, with);
-        }
-        Edit::DropKey { which } => {
-            let lines: Vec<&str> = t.lines().collect();
-            let keyed: Vec<usize> =
-                (0..lines.len()).filter(|&i| lines[i].contains('=') || lines[i].contains("\": ")).collect();
-            if !keyed.is_empty() {
-                t = mutate::drop_line(&t, keyed[which % keyed.len()]);
-            }
-        }
-        Edit::DuplicateLine { which } => t = mutate::duplicate_line(&t, which),
-        Edit::Truncate { keep } => mutate::truncate(&mut t, keep),
-    }
-    t
-}
-
 /// Loads the text; what matters is that this returns. Checks what the result says.
 fn load(toml: bool, text: &str) -> Result<Robot, ModelError> {
     let r = if toml { Robot::from_toml_str(text) } else { Robot::from_json_str(text) };
@@ -173,7 +125,7 @@ proptest! {
         let (toml, text) = &seeds[seed % seeds.len()];
         let mut t = text.clone();
         for e in &edits {
-            t = apply(&t, e);
+            t = mutate::apply(&t, e);
         }
         let _ = load(*toml, &t);
         // the same text through the other parser, too
@@ -191,13 +143,13 @@ fn seeds_are_valid_and_edits_do_something() {
     for (toml, text) in seeds_cached() {
         assert!(load(*toml, text).is_ok());
         // each kind of edit produces a file that is rejected at least for some positions
-        let broken = apply(text, &Edit::Insert { at: 0.5, text: "\"masss\": 1.0,\nmasss = 1.0\n" });
+        let broken = mutate::apply(text, &Edit::Insert { at: 0.5, text: "\"masss\": 1.0,\nmasss = 1.0\n" });
         assert!(load(*toml, &broken).is_err());
-        let nan = apply(text, &Edit::Number { which: 3, with: "nan" });
+        let nan = mutate::apply(text, &Edit::Number { which: 3, with: "nan" });
         assert_ne!(&nan, text);
         // half a JSON file is never a JSON file (half a TOML file may be a valid one)
         if !toml {
-            assert!(load(false, &apply(text, &Edit::Truncate { keep: 0.5 })).is_err());
+            assert!(load(false, &mutate::apply(text, &Edit::Truncate { keep: 0.5 })).is_err());
         }
     }
 }

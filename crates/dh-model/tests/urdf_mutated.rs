@@ -4,7 +4,7 @@
 use dh_model::{Convention, Robot, UrdfOptions};
 use proptest::prelude::*;
 use proptest::test_runner::Config;
-use test_kit::mutate;
+use test_kit::mutate::{self, Edit};
 
 /// URDFs to mutate, each with the tip to ask for: the URDF reference files and URDFs exported
 /// from DH robots with rotors (so that the `<serialink:…>` elements get mutated too).
@@ -29,25 +29,6 @@ fn seeds() -> Vec<(String, Option<String>)> {
 fn seeds_cached() -> &'static [(String, Option<String>)] {
     static SEEDS: std::sync::OnceLock<Vec<(String, Option<String>)>> = std::sync::OnceLock::new();
     SEEDS.get_or_init(seeds)
-}
-
-/// One random edit of URDF text.
-#[derive(Debug, Clone)]
-enum Edit {
-    /// Delete `len` bytes at relative position `at` (0..1).
-    Delete { at: f64, len: usize },
-    /// Insert a string at a relative position.
-    Insert { at: f64, text: &'static str },
-    /// Replace the `which`-th number of the text by a special value.
-    Number { which: usize, with: &'static str },
-    /// Replace the `which`-th attribute value (between quotes) by another text.
-    Attribute { which: usize, with: &'static str },
-    /// Drop the `which`-th line.
-    DropLine { which: usize },
-    /// Duplicate the `which`-th line.
-    DuplicateLine { which: usize },
-    /// Keep only the first fraction of the text.
-    Truncate { keep: f64 },
 }
 
 const SPECIAL_NUMBERS: &[&str] = &[
@@ -118,26 +99,6 @@ fn edit_strategy() -> impl Strategy<Value = Edit> {
     ]
 }
 
-fn apply(text: &str, edit: &Edit) -> String {
-    let mut t = text.to_string();
-    match *edit {
-        Edit::Delete { at, len } => mutate::delete(&mut t, at, len),
-        Edit::Insert { at, text } => mutate::insert(&mut t, at, text),
-        Edit::Number { which, with } => {
-            let r = mutate::numbers(&t);
-            mutate::replace_nth(&mut t, &r, which, with);
-        }
-        Edit::Attribute { which, with } => {
-            let r = mutate::quoted(&t);
-            mutate::replace_nth(&mut t, &r, which, with);
-        }
-        Edit::DropLine { which } => t = mutate::drop_line(&t, which),
-        Edit::DuplicateLine { which } => t = mutate::duplicate_line(&t, which),
-        Edit::Truncate { keep } => mutate::truncate(&mut t, keep),
-    }
-    t
-}
-
 /// Loads the text; what matters is that this returns. A robot that loads is valid and
 /// round-trips through its own URDF.
 fn load(text: &str, tip: &Option<String>, convention: Convention) {
@@ -178,7 +139,7 @@ proptest! {
         let (text, tip) = &seeds_cached()[seed];
         let mut t = text.clone();
         for e in &edits {
-            t = apply(&t, e);
+            t = mutate::apply(&t, e);
         }
         let convention = if standard { Convention::Standard } else { Convention::Modified };
         load(&t, tip, convention);

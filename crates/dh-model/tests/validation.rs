@@ -128,20 +128,9 @@ fn arrays_of_the_wrong_length() {
 #[test]
 fn nan_and_infinity_anywhere() {
     // TOML can write nan and inf: every numeric field of a joint and of the robot
-    let joint_fields = [
-        "a",
-        "alpha",
-        "offset",
-        "mass",
-        "motor_inertia",
-        "motor_mass",
-        "gear_ratio",
-        "viscous",
-        "coulomb",
-        "link_viscous",
-        "link_coulomb",
-    ];
-    for field in joint_fields {
+    let joint_fields =
+        "a alpha offset mass motor_inertia motor_mass gear_ratio viscous coulomb link_viscous link_coulomb";
+    for field in joint_fields.split(' ') {
         for (text, bad) in [("nan", f64::NAN), ("inf", f64::INFINITY), ("-inf", f64::NEG_INFINITY)] {
             let e = toml_err("", "", &format!("{field} = {text}"));
             match e {

@@ -53,13 +53,7 @@ impl DenseBackend for FaerBackend {
     }
 
     fn cholesky(&mut self, a: MatRef<'_>) -> Result<(), LinalgError> {
-        let k = a.nrows();
-        if a.ncols() != k {
-            return Err(LinalgError::DimensionMismatch { what: "square matrix columns", expected: k, got: a.ncols() });
-        }
-        if k > self.cap_n {
-            return Err(LinalgError::CapacityExceeded { what: "matrix size", needed: k, capacity: self.cap_n });
-        }
+        let k = crate::native::check_square(a, self.cap_n)?;
         self.k = None;
         Self::factor(&mut self.l, a, k, &mut self.scratch)?;
         self.k = Some(k);

@@ -44,7 +44,9 @@ fn copy_lower(a: MatRef<'_>, buf: &mut [f64], k: usize) {
     }
 }
 
-fn check_square(a: MatRef<'_>, cap: usize) -> Result<usize, LinalgError> {
+/// The order k of the square matrix `a` (k × k, k ≤ `cap`) a backend of capacity `cap`
+/// factors.
+pub(crate) fn check_square(a: MatRef<'_>, cap: usize) -> Result<usize, LinalgError> {
     let k = a.nrows();
     if a.ncols() != k {
         return Err(LinalgError::DimensionMismatch { what: "square matrix columns", expected: k, got: a.ncols() });

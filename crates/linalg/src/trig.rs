@@ -74,22 +74,25 @@ fn rem_pio2(x: f64) -> (i64, f64, f64) {
     let ex = biased_exponent(x);
     if ex - biased_exponent(y0) > 16 {
         // x is close to a multiple of π/2: 33 more bits of π/2
-        let t = r;
-        w = f * PIO2_2;
-        r = t - w;
-        w = f * PIO2_2T - ((t - r) - w);
-        y0 = r - w;
+        (r, w, y0) = next_piece(r, f, PIO2_2, PIO2_2T);
         if ex - biased_exponent(y0) > 49 {
             // very close: the last piece (118 bits of π/2 in all)
-            let t = r;
-            w = f * PIO2_3;
-            r = t - w;
-            w = f * PIO2_3T - ((t - r) - w);
-            y0 = r - w;
+            (r, w, y0) = next_piece(r, f, PIO2_3, PIO2_3T);
         }
     }
     let y1 = (r - y0) - w;
     (k, y0, y1)
+}
+
+/// One more piece `p` (its tail `tail`) of π/2 taken off the remainder `r` of `x − f·π/2`
+/// (fdlibm's `__ieee754_rem_pio2`, medium case): the new remainder, the correction `w` and
+/// the head `y0 = r − w`.
+#[inline(always)]
+fn next_piece(r: f64, f: f64, p: f64, tail: f64) -> (f64, f64, f64) {
+    let w = f * p;
+    let rn = r - w;
+    let w = f * tail - ((r - rn) - w);
+    (rn, w, rn - w)
 }
 
 /// sin(x + y) for |x| ≤ π/4, |y| ≤ ulp(x)/2 (fdlibm `__kernel_sin` with iy = 1). `FUSED`:

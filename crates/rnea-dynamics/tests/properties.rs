@@ -16,17 +16,7 @@ use test_kit::{
 };
 
 fn robot(seed: u64, n: usize, modified: bool, drives: bool, full: bool) -> Robot {
-    random_robot(
-        seed,
-        n,
-        RandomRobotOptions {
-            convention: if modified { Convention::Modified } else { Convention::Standard },
-            prismatic_probability: 0.35,
-            drives,
-            rotor_model: if full { RotorModel::Full } else { RotorModel::Reflected },
-            base_and_tool: true,
-        },
-    )
+    random_robot(seed, n, RandomRobotOptions::dynamics(modified, drives, full))
 }
 
 struct State {

@@ -59,7 +59,7 @@ pub mod urdf;
 
 pub use alloc::{Allocations, CountingAllocator, count_allocations};
 pub use random::{
-    RandomRobotOptions, SplitMix64, random_configuration, random_robot, random_robot_spec, random_vector,
+    RandomRobotOptions, SplitMix64, random_configuration, random_robot, random_robot_spec, random_robots, random_vector,
 };
 pub use rel::{
     SCALE_FLOOR, max_abs, max_abs_diff, max_abs_mat, max_err_over_max, max_rel_err, max_rel_err_mat, rel_err, rows,

@@ -101,6 +101,102 @@ pub fn duplicate_line(text: &str, which: usize) -> String {
     out.join("\n")
 }
 
+/// One edit of a file's text: what the loaders' property tests draw at random.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Edit {
+    /// Delete bytes at a relative position.
+    Delete {
+        /// Relative position (0..1).
+        at: f64,
+        /// Bytes to delete.
+        len: usize,
+    },
+    /// Insert a string at a relative position.
+    Insert {
+        /// Relative position (0..1).
+        at: f64,
+        /// What to insert.
+        text: &'static str,
+    },
+    /// Replace one character at a relative position.
+    Replace {
+        /// Relative position (0..1).
+        at: f64,
+        /// The new character.
+        with: char,
+    },
+    /// Replace a number of the text by another text.
+    Number {
+        /// Which number (wraps around).
+        which: usize,
+        /// The new text.
+        with: &'static str,
+    },
+    /// Replace an attribute value (between double quotes) by another text.
+    Attribute {
+        /// Which attribute value (wraps around).
+        which: usize,
+        /// The new text.
+        with: &'static str,
+    },
+    /// Drop a line.
+    DropLine {
+        /// Which line (wraps around).
+        which: usize,
+    },
+    /// Drop a `key = value` line or `"key": value` pair (TOML, JSON).
+    DropKey {
+        /// Which of the keyed lines (wraps around).
+        which: usize,
+    },
+    /// Duplicate a line.
+    DuplicateLine {
+        /// Which line (wraps around).
+        which: usize,
+    },
+    /// Keep only the first fraction of the text.
+    Truncate {
+        /// The fraction kept (0..1).
+        keep: f64,
+    },
+}
+
+/// `text` with `edit` applied.
+#[must_use]
+pub fn apply(text: &str, edit: &Edit) -> String {
+    let mut t = text.to_string();
+    match *edit {
+        Edit::Delete { at, len } => delete(&mut t, at, len),
+        Edit::Insert { at, text } => insert(&mut t, at, text),
+        Edit::Replace { at, with } => {
+            let s = offset(&t, at);
+            if let Some(c) = t[s..].chars().next() {
+                t.replace_range(s..s + c.len_utf8(), with.encode_utf8(&mut [0; 4]));
+            }
+        }
+        Edit::Number { which, with } => {
+            let r = numbers(&t);
+            replace_nth(&mut t, &r, which, with);
+        }
+        Edit::Attribute { which, with } => {
+            let r = quoted(&t);
+            replace_nth(&mut t, &r, which, with);
+        }
+        Edit::DropLine { which } => t = drop_line(&t, which),
+        Edit::DropKey { which } => {
+            let lines: Vec<&str> = t.lines().collect();
+            let keyed: Vec<usize> =
+                (0..lines.len()).filter(|&i| lines[i].contains('=') || lines[i].contains("\": ")).collect();
+            if !keyed.is_empty() {
+                t = drop_line(&t, keyed[which % keyed.len()]);
+            }
+        }
+        Edit::DuplicateLine { which } => t = duplicate_line(&t, which),
+        Edit::Truncate { keep } => truncate(&mut t, keep),
+    }
+    t
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -122,5 +218,22 @@ mod tests {
         assert_eq!(drop_line("a\nb\nc", 4), "a\nc");
         assert_eq!(duplicate_line("a\nb", 1), "a\nb\nb");
         assert_eq!(drop_line("", 3), "");
+    }
+
+    #[test]
+    fn each_edit_applies_its_primitive() {
+        let t = "a = 1\n\"b\": \"x\"\nc";
+        assert_eq!(apply(t, &Edit::Delete { at: 0.0, len: 4 }), "1\n\"b\": \"x\"\nc");
+        assert_eq!(apply(t, &Edit::Insert { at: 0.0, text: "<" }), format!("<{t}"));
+        assert_eq!(apply(t, &Edit::Replace { at: 0.0, with: 'é' }), "é = 1\n\"b\": \"x\"\nc");
+        assert_eq!(apply(t, &Edit::Number { which: 0, with: "nan" }), "a = nan\n\"b\": \"x\"\nc");
+        // two quoted values: which = 3 wraps to the second
+        assert_eq!(apply(t, &Edit::Attribute { which: 3, with: "y" }), "a = 1\n\"b\": \"y\"\nc");
+        assert_eq!(apply(t, &Edit::DropLine { which: 2 }), "a = 1\n\"b\": \"x\"");
+        // the keyed lines are the first two: which = 3 wraps to the second
+        assert_eq!(apply(t, &Edit::DropKey { which: 3 }), "a = 1\nc");
+        assert_eq!(apply("c", &Edit::DropKey { which: 0 }), "c");
+        assert_eq!(apply(t, &Edit::DuplicateLine { which: 0 }), format!("a = 1\n{t}"));
+        assert_eq!(apply(t, &Edit::Truncate { keep: 0.0 }), "");
     }
 }

@@ -35,6 +35,35 @@ impl Default for RandomRobotOptions {
     }
 }
 
+impl RandomRobotOptions {
+    /// Everything the dynamics model: the convention (`modified`), prismatic joints
+    /// (probability 0.35), drives (rotors and friction) in the reflected or the full rotor
+    /// model (`full`), a random base and tool.
+    #[must_use]
+    pub fn dynamics(modified: bool, drives: bool, full: bool) -> Self {
+        Self {
+            convention: if modified { Convention::Modified } else { Convention::Standard },
+            prismatic_probability: 0.35,
+            drives,
+            rotor_model: if full { RotorModel::Full } else { RotorModel::Reflected },
+            base_and_tool: true,
+        }
+    }
+}
+
+/// `count` random robots of every kind the dynamics model, seed k of 1 + k mod 8 joints:
+/// [`RandomRobotOptions::dynamics`] with the modified convention for odd seeds, drives unless
+/// k mod 3 = 0, the full rotor model for k mod 4 < 2.
+#[must_use]
+pub fn random_robots(count: u64) -> Vec<Robot> {
+    (0..count)
+        .map(|seed| {
+            let opts = RandomRobotOptions::dynamics(seed % 2 == 1, seed % 3 != 0, seed % 4 < 2);
+            random_robot(seed, 1 + (seed as usize % 8), opts)
+        })
+        .collect()
+}
+
 fn random_rotation_rows(rng: &mut SplitMix64) -> [[f64; 3]; 3] {
     let axis = linalg::DVec3::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0));
     let axis = if axis.length() < 1e-3 { linalg::DVec3::Z } else { axis.normalize() };

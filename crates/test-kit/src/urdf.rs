@@ -69,16 +69,6 @@ impl UrdfReference {
     }
 }
 
-fn take(case: &mut BTreeMap<String, RefValue>, key: &str, index: usize, n: usize) -> Result<Vec<f64>, String> {
-    match case.remove(key) {
-        Some(RefValue::Vector(v)) if v.len() == n => Ok(v),
-        Some(RefValue::Vector(v)) => {
-            Err(format!("case {index}: `{key}` has {} entries, the chain {n} joints", v.len()))
-        }
-        _ => Err(format!("case {index} has no vector `{key}`")),
-    }
-}
-
 /// Parses a URDF reference file (`path` names the URDF beside it and the messages).
 ///
 /// # Errors
@@ -91,15 +81,7 @@ pub fn parse_urdf_reference(path: &Path, text: &str) -> Result<UrdfReference, St
         .cases
         .into_iter()
         .enumerate()
-        .map(|(i, mut c)| {
-            Ok(ReferenceCase {
-                q: take(&mut c, "q", i, n)?,
-                qd: take(&mut c, "qd", i, n)?,
-                qdd: take(&mut c, "qdd", i, n)?,
-                tau_in: take(&mut c, "tau_in", i, n)?,
-                values: c,
-            })
-        })
+        .map(|(i, c)| ReferenceCase::from_values(c, i, n).map_err(|e| e.to_string()))
         .collect::<Result<_, String>>()?;
     let dir = path.parent().unwrap_or(Path::new("."));
     Ok(UrdfReference { name: file_label(path), urdf: dir.join(raw.urdf), tip: raw.tip, joints: raw.joints, cases })

@@ -7,7 +7,7 @@ use quick_xml::events::{BytesStart, Event};
 use quick_xml::name::ResolveResult;
 
 use super::UrdfError;
-use crate::RotorModel;
+use crate::{Drive, RotorModel};
 
 /// The XML namespace of serialink's URDF extension elements: what URDF has no element for,
 /// written by [`Robot::to_urdf`](crate::Robot::to_urdf) and read back by the loader. Other URDF
@@ -31,30 +31,13 @@ use crate::RotorModel;
 /// `rotor_model` (`reflected` or `full`).
 pub const SERIALINK_NS: &str = "urn:serialink:urdf";
 
-/// `<serialink:drive>` of one joint.
-#[derive(Debug, Clone, PartialEq)]
+/// `<serialink:drive>` of one joint: the motor side of its [`Drive`] (the link-side viscous
+/// friction is URDF's `<dynamics damping>`), and what overrides URDF's own elements.
+#[derive(Debug, Clone, PartialEq, Default)]
 pub(crate) struct DriveExt {
-    pub(crate) motor_inertia: f64,
-    pub(crate) motor_mass: f64,
-    pub(crate) gear_ratio: f64,
-    pub(crate) viscous: f64,
-    pub(crate) coulomb: [f64; 2],
+    pub(crate) motor: Drive,
     pub(crate) link_coulomb: Option<[f64; 2]>,
     pub(crate) qlim: Option<[f64; 2]>,
-}
-
-impl Default for DriveExt {
-    fn default() -> Self {
-        Self {
-            motor_inertia: 0.0,
-            motor_mass: 0.0,
-            gear_ratio: 1.0,
-            viscous: 0.0,
-            coulomb: [0.0; 2],
-            link_coulomb: None,
-            qlim: None,
-        }
-    }
 }
 
 /// `<serialink:model>`.
@@ -119,19 +102,19 @@ fn drive(element: &str, attrs: &[(String, String)]) -> Result<DriveExt, UrdfErro
     let one = |a: &str| get(a).map(|t| numbers::<1>(element, a, t).map(|v| v[0])).transpose();
     let two = |a: &str| get(a).map(|t| numbers::<2>(element, a, t)).transpose();
     if let Some(v) = one("motor_inertia")? {
-        d.motor_inertia = v;
+        d.motor.motor_inertia = v;
     }
     if let Some(v) = one("motor_mass")? {
-        d.motor_mass = v;
+        d.motor.motor_mass = v;
     }
     if let Some(v) = one("gear_ratio")? {
-        d.gear_ratio = v;
+        d.motor.gear_ratio = v;
     }
     if let Some(v) = one("viscous")? {
-        d.viscous = v;
+        d.motor.viscous = v;
     }
     if let Some(v) = two("coulomb")? {
-        d.coulomb = v;
+        d.motor.coulomb = v;
     }
     d.link_coulomb = two("link_coulomb")?;
     d.qlim = two("qlim")?;
