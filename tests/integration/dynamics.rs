@@ -9,7 +9,7 @@ use rnea_dynamics::{
     DynamicsWorkspace, EndEffectorWrench, Motors, RneaOptions, crba, kinetic_energy, rnea, rnea_with_wrench,
 };
 use test_kit::quantity::{Tol, check_reference, ways};
-use test_kit::{RandomRobotOptions, SplitMix64, max_rel_err, random_configuration, random_robot, random_vector};
+use test_kit::{SplitMix64, max_rel_err, random_configuration, random_vector};
 
 /// Every dynamics quantity of every reference file, every case, by every algorithm that
 /// computes it (M and M_rigid by CRBA and by RNEA columns).

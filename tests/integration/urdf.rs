@@ -14,7 +14,7 @@ use test_kit::max_rel_err as rel_diff;
 use test_kit::quantity::{Checked, Evaluator, Tol, ways};
 use test_kit::reference::reference_files;
 use test_kit::urdf::{URDF_QUANTITIES, UrdfReference, urdf_dir, urdf_references};
-use test_kit::{RandomRobotOptions, SplitMix64, random_configuration, random_robot, random_vector};
+use test_kit::{SplitMix64, random_configuration, random_vector};
 
 const CONVENTIONS: [Convention; 2] = [Convention::Standard, Convention::Modified];
 

@@ -4,14 +4,14 @@
 //! `a·b ± c` as [`Real::mul_add`], so that `f64` reproduces glam's `DVec3`/`DMat3` results
 //! and a [`Pack`](crate::Pack) reproduces them to rounding.
 
-use std::ops::{Add, AddAssign, Neg, Sub};
+use std::ops::{Add, AddAssign, Mul, Neg, Sub};
 
 use glam::{DMat3, DVec3};
 
 use crate::Real;
 
 /// A 3-vector of [`Real`]s.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct V3<T: Real> {
     /// The x component.
     pub x: T,
@@ -104,6 +104,15 @@ impl<T: Real> Neg for V3<T> {
     }
 }
 
+impl<T: Real> Mul<T> for V3<T> {
+    type Output = Self;
+    /// [`V3::scale`].
+    #[inline(always)]
+    fn mul(self, k: T) -> Self {
+        self.scale(k)
+    }
+}
+
 impl<T: Real> Sub for V3<T> {
     type Output = Self;
     #[inline(always)]
@@ -113,7 +122,7 @@ impl<T: Real> Sub for V3<T> {
 }
 
 /// A 3 × 3 matrix of per-joint constants (columns, as glam's `DMat3`), applied lane-wise.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct M3<T: Real> {
     /// The x column.
     pub x: V3<T>,
@@ -346,6 +355,16 @@ pub fn skew<T: Real>(zero: T, p: V3<T>) -> M3<T> {
 }
 
 impl V3<f64> {
+    /// The zero vector.
+    pub const ZERO: Self = Self { x: 0.0, y: 0.0, z: 0.0 };
+
+    /// The glam vector `v`.
+    #[inline(always)]
+    #[must_use]
+    pub fn from_dvec3(v: DVec3) -> Self {
+        Self::new(v.x, v.y, v.z)
+    }
+
     /// As a glam vector.
     #[inline(always)]
     #[must_use]
@@ -355,6 +374,17 @@ impl V3<f64> {
 }
 
 impl M3<f64> {
+    /// The identity.
+    pub const IDENTITY: Self =
+        Self { x: V3 { x: 1.0, y: 0.0, z: 0.0 }, y: V3 { x: 0.0, y: 1.0, z: 0.0 }, z: V3 { x: 0.0, y: 0.0, z: 1.0 } };
+
+    /// The glam matrix `m`.
+    #[inline(always)]
+    #[must_use]
+    pub fn from_dmat3(m: &DMat3) -> Self {
+        Self::splat((), m)
+    }
+
     /// As a glam matrix.
     #[inline(always)]
     #[must_use]
@@ -404,6 +434,18 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// The f64 forms are glam's: conversions both ways, the zero, the identity, `v·k`, `M·v`.
+    #[test]
+    fn f64_forms_are_glams() {
+        let (a, m) = (DVec3::new(0.3, -1.2, 2.5), DMat3::from_rotation_y(0.4) * 1.5);
+        assert_eq!(V3::from_dvec3(a).to_dvec3(), a);
+        assert_eq!(M3::from_dmat3(&m).to_dmat3(), m);
+        assert_eq!(V3::ZERO.to_dvec3(), DVec3::ZERO);
+        assert_eq!(M3::IDENTITY.to_dmat3(), DMat3::IDENTITY);
+        assert_eq!((V3::from_dvec3(a) * -0.5).to_dvec3(), a * -0.5);
+        assert_eq!(M3::from_dmat3(&m).mul(V3::from_dvec3(a)).to_dvec3(), m * a);
     }
 
     /// The cross products of [`KV3`] equal `V3::cross` for every pattern of zero components.

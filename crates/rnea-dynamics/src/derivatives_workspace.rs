@@ -3,10 +3,10 @@
 //! [`linearize`](crate::linearize)).
 
 use dh_model::Robot;
-use linalg::{DMat3, DVec3, MatRef};
+use linalg::{M3, MatRef, V3};
 
 use crate::rnea_derivatives::{Composite, Force};
-use crate::spatial::SymBody;
+use crate::spatial::generic::SymBody;
 use crate::spd_inverse::SpdInverse;
 use crate::{DynamicsError, DynamicsWorkspace};
 
@@ -25,20 +25,20 @@ pub struct DerivativesWorkspace {
     /// Net spatial force I_i·a_i + v_i ×* I_i·v_i (plus the full-model rotor couple).
     pub(crate) body_force: Vec<Force>,
     /// Rate of the body's spatial inertia, v ×* I − I·v× (a "massless inertia": ḣ, İ_O).
-    pub(crate) inertia_rate: Vec<SymBody>,
+    pub(crate) inertia_rate: Vec<SymBody<f64>>,
     /// Full rotor model: the vector e of the skew term `[e]×` that the carried rotor's
     /// gyroscopic couple adds to the body's velocity-derivative operator.
-    pub(crate) rotor_skew: Vec<DVec3>,
+    pub(crate) rotor_skew: Vec<V3<f64>>,
     // ---- per joint, in joint i's frame (the frame whose z axis is joint i's axis)
     /// Link i − 1's angular velocity ω, the velocity ν of its point at the frame's origin,
     /// its angular acceleration ω̇ and spatial linear acceleration α = p̈ − ω × ν (α of the
     /// base: −g).
-    pub(crate) parent_motion: Vec<[DVec3; 4]>,
+    pub(crate) parent_motion: Vec<[V3<f64>; 4]>,
     /// Composites of subtree i (inertia, inertia rate, momentum, force, rotor skew).
     pub(crate) composite: Vec<Composite>,
     /// Pose of joint i's frame in the base frame.
-    pub(crate) joint_rot: Vec<DMat3>,
-    pub(crate) joint_org: Vec<DVec3>,
+    pub(crate) joint_rot: Vec<M3<f64>>,
+    pub(crate) joint_org: Vec<V3<f64>>,
     // ---- per joint, base frame: the vectors whose dot products are the entries (motion
     // vectors `[wx, wy, wz, vx, vy, vz]`, force vectors `[nx, ny, nz, fx, fy, fz]`, linear
     // part and moment at the base origin)
@@ -82,11 +82,11 @@ impl DerivativesWorkspace {
             momentum: vec![Force::ZERO; n],
             body_force: vec![Force::ZERO; n],
             inertia_rate: vec![SymBody::ZERO; n],
-            rotor_skew: vec![DVec3::ZERO; n],
-            parent_motion: vec![[DVec3::ZERO; 4]; n],
+            rotor_skew: vec![V3::ZERO; n],
+            parent_motion: vec![[V3::ZERO; 4]; n],
             composite: vec![Composite::ZERO; n],
-            joint_rot: vec![DMat3::IDENTITY; n],
-            joint_org: vec![DVec3::ZERO; n],
+            joint_rot: vec![M3::IDENTITY; n],
+            joint_org: vec![V3::ZERO; n],
             axis_b: vec![[0.0; 6]; n],
             col_lower: vec![[[0.0; 12]; 2]; n],
             rows: vec![[0.0; 12]; n],

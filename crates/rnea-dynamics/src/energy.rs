@@ -1,7 +1,7 @@
 //! Kinetic and potential energy of links and rotors.
 
 use dh_model::Robot;
-use linalg::DVec3;
+use linalg::{M3, V3, dot};
 
 use crate::{DynamicsError, DynamicsWorkspace, Motors};
 
@@ -31,7 +31,7 @@ fn kinetic<const MODIFIED: bool>(ws: &DynamicsWorkspace, qd: &[f64], motors: Mot
     let n = ws.n;
     let model = motors == Motors::Model;
     let bodies = ws.bodies(motors);
-    let (mut w, mut v) = (DVec3::ZERO, DVec3::ZERO);
+    let (mut w, mut v) = (V3::ZERO, V3::ZERO);
     let mut t = 0.0;
     for i in 0..n {
         let (s, j, b, qdi) = (&ws.steps[i], &ws.joints[i], &bodies[i], qd[i]);
@@ -40,7 +40,7 @@ fn kinetic<const MODIFIED: bool>(ws: &DynamicsWorkspace, qd: &[f64], motors: Mot
             // ½·Jm·(z·ω)² of a coupled rotor is part of link i − 1's inertia already
             t += 0.5 * j.reflected * qdi * qdi;
             if j.rotor_coupled {
-                t += j.gear * j.jm * qdi * j.rotor_axis.dot(w);
+                t += j.gear * j.jm * qdi * dot(j.rotor_axis, w);
             }
         }
         if MODIFIED {
@@ -53,13 +53,14 @@ fn kinetic<const MODIFIED: bool>(ws: &DynamicsWorkspace, qd: &[f64], motors: Mot
                 v.z += qdi;
             }
         } else if j.revolute {
-            w = s.rot_t::<false>(DVec3::new(w.x, w.y, w.z + qdi));
+            w = s.rot_t::<false>(V3::new(w.x, w.y, w.z + qdi));
             v = s.rot_t::<false>(v) + w.cross(s.r);
         } else {
             w = s.rot_t::<false>(w);
-            v = s.rot_t::<false>(DVec3::new(v.x, v.y, v.z + qdi)) + w.cross(s.r);
+            v = s.rot_t::<false>(V3::new(v.x, v.y, v.z + qdi)) + w.cross(s.r);
         }
-        t += 0.5 * b.m * v.dot(v) + v.dot(w.cross(b.h)) + 0.5 * w.dot(b.i_o * w);
+        let (bh, bi) = (V3::from_dvec3(b.h), M3::from_dmat3(&b.i_o));
+        t += 0.5 * b.m * dot(v, v) + dot(v, w.cross(bh)) + 0.5 * dot(w, bi.mul(w));
     }
     t
 }
@@ -86,11 +87,11 @@ pub fn potential_energy(
 /// Σ m·p_com = Σ (m·p_O + R·h) over the frames composed from the workspace's DH steps.
 fn potential<const MODIFIED: bool>(robot: &Robot, ws: &DynamicsWorkspace, motors: Motors) -> f64 {
     let base = robot.base();
-    let (mut rot, mut org) = (base.matrix3, base.translation);
-    let mut first_moment = DVec3::ZERO;
+    let (mut rot, mut org) = (M3::from_dmat3(&base.matrix3), V3::from_dvec3(base.translation));
+    let mut first_moment = V3::ZERO;
     for (s, b) in ws.steps[..ws.n].iter().zip(ws.bodies(motors)) {
-        (rot, org) = s.pose::<MODIFIED>(&rot, org);
-        first_moment += org * b.m + rot * b.h;
+        (rot, org) = s.pose::<MODIFIED>((), &rot, org);
+        first_moment += org * b.m + rot.mul(V3::from_dvec3(b.h));
     }
-    -robot.gravity().dot(first_moment)
+    -dot(V3::from_dvec3(robot.gravity()), first_moment)
 }

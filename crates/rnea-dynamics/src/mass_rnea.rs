@@ -1,7 +1,7 @@
 //! The joint-space inertia matrix from n RNEA calls (the seed's method).
 
 use dh_model::Robot;
-use linalg::{DVec3, MatRef};
+use linalg::{M3, MatRef, V3, dot};
 
 use crate::{DynamicsError, DynamicsWorkspace, Motors};
 
@@ -69,10 +69,11 @@ fn column<const MODIFIED: bool>(ws: &mut DynamicsWorkspace, col: usize, motors: 
         out[col] = joints[col].reflected;
     }
     // forward pass from link `col`: ω = 0, ω̇ and the origin acceleration in frame {i}
-    let mut dw = DVec3::ZERO;
-    let mut acc = DVec3::ZERO;
+    let mut dw = V3::ZERO;
+    let mut acc = V3::ZERO;
     for i in col..n {
         let (s, j, b) = (&steps[i], &joints[i], &bodies[i]);
+        let (bh, bi) = (V3::from_dvec3(b.h), M3::from_dmat3(&b.i_o));
         let unit = i == col;
         if MODIFIED {
             let ap = acc + dw.cross(s.r);
@@ -95,15 +96,15 @@ fn column<const MODIFIED: bool>(ws: &mut DynamicsWorkspace, col: usize, motors: 
             }
             acc = s.rot_t::<false>(acc) + dw.cross(s.r);
         }
-        link_force[i] = acc * b.m + dw.cross(b.h);
-        link_moment[i] = b.i_o * dw + b.h.cross(acc);
+        link_force[i] = acc * b.m + dw.cross(bh);
+        link_moment[i] = bi.mul(dw) + bh.cross(acc);
         if spin && i + 1 < n && joints[i + 1].rotor_coupled {
             let jn = &joints[i + 1];
-            out[i + 1] += jn.gear * jn.jm * jn.rotor_axis.dot(dw);
+            out[i + 1] += jn.gear * jn.jm * dot(jn.rotor_axis, dw);
         }
     }
     // backward pass
-    let (mut fc, mut nc) = (DVec3::ZERO, DVec3::ZERO);
+    let (mut fc, mut nc) = (V3::ZERO, V3::ZERO);
     for i in (0..n).rev() {
         let s = &steps[i];
         let (mut f, mut m) = (fc, nc);

@@ -169,13 +169,14 @@ pub fn coriolis_torques<'w>(
 /// base transform included (k = 0: the base).
 fn frame_pose(robot: &Robot, ws: &DynamicsWorkspace, k: usize) -> (DMat3, DVec3) {
     let base = robot.base();
-    let start = (base.matrix3, base.translation);
+    let start = (M3::from_dmat3(&base.matrix3), V3::from_dvec3(base.translation));
     let steps = &ws.steps[..k];
-    if ws.modified {
-        steps.iter().fold(start, |(rot, org), s| s.pose::<true>(&rot, org))
+    let (rot, org) = if ws.modified {
+        steps.iter().fold(start, |(rot, org), s| s.pose::<true>((), &rot, org))
     } else {
-        steps.iter().fold(start, |(rot, org), s| s.pose::<false>(&rot, org))
-    }
+        steps.iter().fold(start, |(rot, org), s| s.pose::<false>((), &rot, org))
+    };
+    (rot.to_dmat3(), org.to_dvec3())
 }
 
 fn check3(robot: &Robot, ws: &DynamicsWorkspace, q: &[f64], qd: &[f64], qdd: &[f64]) -> Result<(), DynamicsError> {

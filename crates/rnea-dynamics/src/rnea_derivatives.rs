@@ -35,9 +35,10 @@
 //! inertia and friction do not depend on q.
 
 use dh_model::Robot;
-use linalg::{DMat3, DVec3, MatRef};
+use linalg::{M3, MatRef, V3, dot as dot3};
 
-use crate::spatial::{Body, Step, Sym, SymBody};
+use crate::spatial::Body;
+use crate::spatial::generic::{Consts, Step, Sym, SymBody};
 use crate::{DerivativesWorkspace, DynamicsError, Motors, RneaOptions};
 
 /// The result of [`rnea_derivatives`]: borrows into the [`DerivativesWorkspace`].
@@ -125,7 +126,8 @@ pub(crate) fn derivatives_at_steps(
     opts: RneaOptions,
 ) {
     joint_local_terms(ws, qd, qdd, opts);
-    let gravity = if opts.gravity { -(robot.base().matrix3.transpose() * robot.gravity()) } else { DVec3::ZERO };
+    let gravity =
+        if opts.gravity { V3::from_dvec3(-(robot.base().matrix3.transpose() * robot.gravity())) } else { V3::ZERO };
     let spin = opts.motors == Motors::Model && ws.dynamics.any_rotor_coupled;
     match (ws.dynamics.modified, spin) {
         (true, true) => passes::<true, true>(ws, qd, qdd, opts.motors, gravity),
@@ -166,64 +168,44 @@ fn joint_local_terms(ws: &mut DerivativesWorkspace, qd: &[f64], qdd: &[f64], opt
 /// 2008 §2.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Motion {
-    pub w: DVec3,
-    pub v: DVec3,
+    pub w: V3<f64>,
+    pub v: V3<f64>,
 }
 
 /// A spatial force vector (moment `n` about a point, force `f`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Force {
-    pub n: DVec3,
-    pub f: DVec3,
+    pub n: V3<f64>,
+    pub f: V3<f64>,
 }
 
 /// `a × e_z`.
 #[inline(always)]
-fn cross_z(a: DVec3) -> DVec3 {
-    DVec3::new(a.y, -a.x, 0.0)
+fn cross_z(a: V3<f64>) -> V3<f64> {
+    V3::new(a.y, -a.x, 0.0)
 }
 
 /// `e_z × a`.
 #[inline(always)]
-fn z_cross(a: DVec3) -> DVec3 {
-    DVec3::new(-a.y, a.x, 0.0)
-}
-
-/// `S·v` for a symmetric S.
-#[inline(always)]
-fn sym_mul(s: &Sym, v: DVec3) -> DVec3 {
-    DVec3::new(
-        s.xx * v.x + s.xy * v.y + s.xz * v.z,
-        s.xy * v.x + s.yy * v.y + s.yz * v.z,
-        s.xz * v.x + s.yz * v.y + s.zz * v.z,
-    )
+fn z_cross(a: V3<f64>) -> V3<f64> {
+    V3::new(-a.y, a.x, 0.0)
 }
 
 /// A spatial inertia (or inertia rate, m = 0) times a motion vector: `(I·ω + h × ν, m·ν − h × ω)`.
 #[inline(always)]
-fn inertia_mul(c: &SymBody, m: Motion) -> Force {
-    Force { n: sym_mul(&c.i, m.w) + c.h.cross(m.v), f: m.v * c.m - c.h.cross(m.w) }
-}
-
-#[inline(always)]
-fn sym_add(a: &SymBody, b: &SymBody) -> SymBody {
-    let (x, y) = (&a.i, &b.i);
-    SymBody {
-        m: a.m + b.m,
-        h: a.h + b.h,
-        i: Sym { xx: x.xx + y.xx, yy: x.yy + y.yy, zz: x.zz + y.zz, xy: x.xy + y.xy, xz: x.xz + y.xz, yz: x.yz + y.yz },
-    }
+fn inertia_mul(c: &SymBody<f64>, m: Motion) -> Force {
+    Force { n: c.i.mul(m.w) + c.h.cross(m.v), f: m.v * c.m - c.h.cross(m.w) }
 }
 
 /// The rate of a body's spatial inertia moving with velocity (ω, ν) (about the frame's
 /// origin, in its axes): `v ×* I − I·v×` = (m = 0, ḣ = m·ν + ω × h,
 /// İ_O = [ω]×·I_O − I_O·[ω]× + 2(h·ν)·1 − ν·hᵀ − h·νᵀ).
 #[inline(always)]
-fn inertia_rate(b: &Body, w: DVec3, nu: DVec3) -> SymBody {
-    let i = &b.i_o;
-    let (cx, cy, cz) = (w.cross(i.x_axis), w.cross(i.y_axis), w.cross(i.z_axis)); // [ω]×·I by columns
-    let h = b.h;
-    let s = 2.0 * h.dot(nu);
+fn inertia_rate(b: &Body, w: V3<f64>, nu: V3<f64>) -> SymBody<f64> {
+    let i = M3::from_dmat3(&b.i_o);
+    let (cx, cy, cz) = (w.cross(i.x), w.cross(i.y), w.cross(i.z)); // [ω]×·I by columns
+    let h = V3::from_dvec3(b.h);
+    let s = 2.0 * dot3(h, nu);
     SymBody {
         m: 0.0,
         h: nu * b.m + w.cross(h),
@@ -241,30 +223,30 @@ fn inertia_rate(b: &Body, w: DVec3, nu: DVec3) -> SymBody {
 impl Motion {
     /// Joint frame → base frame (rotation `r`, origin `o`); linear part at the base origin.
     #[inline(always)]
-    fn to_base(self, r: &DMat3, o: DVec3) -> [f64; 6] {
-        let w = *r * self.w;
-        let v = *r * self.v + o.cross(w);
+    fn to_base(self, r: &M3<f64>, o: V3<f64>) -> [f64; 6] {
+        let w = r.mul(self.w);
+        let v = r.mul(self.v) + o.cross(w);
         [w.x, w.y, w.z, v.x, v.y, v.z]
     }
 }
 
 impl Force {
-    pub(crate) const ZERO: Self = Self { n: DVec3::ZERO, f: DVec3::ZERO };
+    pub(crate) const ZERO: Self = Self { n: V3::ZERO, f: V3::ZERO };
 
     #[inline(always)]
     fn add(self, o: Self) -> Self {
         Self { n: self.n + o.n, f: self.f + o.f }
     }
     #[inline(always)]
-    fn to_parent<const MODIFIED: bool>(self, s: &Step) -> Self {
+    fn to_parent<const MODIFIED: bool>(self, s: &Step<f64>) -> Self {
         let (f, n) = s.wrench_to_parent::<MODIFIED>(self.f, self.n);
         Self { n, f }
     }
     /// Joint frame → base frame; moment about the base origin.
     #[inline(always)]
-    fn to_base(self, r: &DMat3, o: DVec3) -> [f64; 6] {
-        let f = *r * self.f;
-        let n = *r * self.n + o.cross(f);
+    fn to_base(self, r: &M3<f64>, o: V3<f64>) -> [f64; 6] {
+        let f = r.mul(self.f);
+        let n = r.mul(self.n) + o.cross(f);
         [n.x, n.y, n.z, f.x, f.y, f.z]
     }
 }
@@ -274,30 +256,25 @@ impl Force {
 /// of the rotor skew operator `[e]×` (full rotor model).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Composite {
-    pub inertia: SymBody,
-    pub rate: SymBody,
+    pub inertia: SymBody<f64>,
+    pub rate: SymBody<f64>,
     pub momentum: Force,
     pub force: Force,
-    pub skew: DVec3,
+    pub skew: V3<f64>,
 }
 
 impl Composite {
-    pub(crate) const ZERO: Self = Self {
-        inertia: SymBody::ZERO,
-        rate: SymBody::ZERO,
-        momentum: Force::ZERO,
-        force: Force::ZERO,
-        skew: DVec3::ZERO,
-    };
+    pub(crate) const ZERO: Self =
+        Self { inertia: SymBody::ZERO, rate: SymBody::ZERO, momentum: Force::ZERO, force: Force::ZERO, skew: V3::ZERO };
 
     #[inline(always)]
-    fn moved_to_parent<const MODIFIED: bool, const SPIN: bool>(&self, s: &Step) -> Self {
+    fn moved_to_parent<const MODIFIED: bool, const SPIN: bool>(&self, s: &Step<f64>) -> Self {
         Self {
-            inertia: self.inertia.moved_to_parent::<MODIFIED>(s),
-            rate: self.rate.moved_to_parent::<MODIFIED>(s),
+            inertia: self.inertia.moved_to_parent::<MODIFIED>(&Consts::F64, s),
+            rate: self.rate.moved_to_parent::<MODIFIED>(&Consts::F64, s),
             momentum: self.momentum.to_parent::<MODIFIED>(s),
             force: self.force.to_parent::<MODIFIED>(s),
-            skew: if SPIN { s.rot::<MODIFIED>(self.skew) } else { DVec3::ZERO },
+            skew: if SPIN { s.rot::<MODIFIED>(self.skew) } else { V3::ZERO },
         }
     }
 }
@@ -311,7 +288,7 @@ fn passes<const MODIFIED: bool, const SPIN: bool>(
     qd: &[f64],
     qdd: &[f64],
     motors: Motors,
-    gravity: DVec3,
+    gravity: V3<f64>,
 ) {
     poses::<MODIFIED>(ws);
     forward::<MODIFIED, SPIN>(ws, qd, qdd, motors, gravity);
@@ -326,20 +303,20 @@ fn poses<const MODIFIED: bool>(ws: &mut DerivativesWorkspace) {
     let n = ws.dof();
     let steps = &ws.dynamics.steps[..n];
     let (joint_rot, joint_org) = (&mut ws.joint_rot[..n], &mut ws.joint_org[..n]);
-    let (mut rot, mut org) = (DMat3::IDENTITY, DVec3::ZERO);
+    let (mut rot, mut org) = (M3::IDENTITY, V3::ZERO);
     for i in 0..n {
         let s = &steps[i];
-        let (x, y, z) = (rot.x_axis, rot.y_axis, rot.z_axis);
+        let (x, y, z) = (rot.x, rot.y, rot.z);
         let rot_i = if MODIFIED {
             // R·Rx(α)·Rz(θ)
             let (y1, z1) = (y * s.ca + z * s.sa, z * s.ca - y * s.sa);
-            DMat3::from_cols(x * s.ct + y1 * s.st, y1 * s.ct - x * s.st, z1)
+            M3 { x: x * s.ct + y1 * s.st, y: y1 * s.ct - x * s.st, z: z1 }
         } else {
             // R·Rz(θ)·Rx(α)
             let t = y * s.ct - x * s.st;
-            DMat3::from_cols(x * s.ct + y * s.st, t * s.ca + z * s.sa, z * s.ca - t * s.sa)
+            M3 { x: x * s.ct + y * s.st, y: t * s.ca + z * s.sa, z: z * s.ca - t * s.sa }
         };
-        let org_i = if MODIFIED { org + rot * s.r } else { org + rot_i * s.r };
+        let org_i = if MODIFIED { org + rot.mul(s.r) } else { org + rot_i.mul(s.r) };
         (joint_rot[i], joint_org[i]) = if MODIFIED { (rot_i, org_i) } else { (rot, org) };
         (rot, org) = (rot_i, org_i);
     }
@@ -353,7 +330,7 @@ fn forward<const MODIFIED: bool, const SPIN: bool>(
     qd: &[f64],
     qdd: &[f64],
     motors: Motors,
-    gravity: DVec3,
+    gravity: V3<f64>,
 ) {
     let n = ws.dof();
     let DerivativesWorkspace {
@@ -366,9 +343,10 @@ fn forward<const MODIFIED: bool, const SPIN: bool>(
     let (rotor_skew, parent_motion) = (&mut rotor_skew[..n], &mut parent_motion[..n]);
     // link i − 1's spatial velocity (w, nu) and acceleration (dw, al) at the origin of its
     // frame, in its frame
-    let (mut w, mut nu, mut dw, mut al) = (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO, gravity);
+    let (mut w, mut nu, mut dw, mut al) = (V3::ZERO, V3::ZERO, V3::ZERO, gravity);
     for i in 0..n {
         let (s, j, b) = (&steps[i], &joints[i], &bodies[i]);
+        let (bh, bi) = (V3::from_dvec3(b.h), M3::from_dmat3(&b.i_o));
         let (v, a) = (qd[i], qdd[i]);
         let r = s.r;
         // link i − 1's motion in joint i's frame: {i−1} (standard), {i} (modified)
@@ -386,13 +364,13 @@ fn forward<const MODIFIED: bool, const SPIN: bool>(
         // link i: v_i = v_{i−1} + S·q̇, a_i = a_{i−1} + S·q̈ + Ψ̇·q̇ (Ψ̇ = v_{i−1} × S)
         let (bw, bnu, bdw, bal) = if j.revolute {
             (
-                DVec3::new(jw.x, jw.y, jw.z + v),
+                V3::new(jw.x, jw.y, jw.z + v),
                 jnu,
-                DVec3::new(jdw.x + jw.y * v, jdw.y - jw.x * v, jdw.z + a),
-                DVec3::new(jal.x + jnu.y * v, jal.y - jnu.x * v, jal.z),
+                V3::new(jdw.x + jw.y * v, jdw.y - jw.x * v, jdw.z + a),
+                V3::new(jal.x + jnu.y * v, jal.y - jnu.x * v, jal.z),
             )
         } else {
-            (jw, DVec3::new(jnu.x, jnu.y, jnu.z + v), jdw, DVec3::new(jal.x + jw.y * v, jal.y - jw.x * v, jal.z + a))
+            (jw, V3::new(jnu.x, jnu.y, jnu.z + v), jdw, V3::new(jal.x + jw.y * v, jal.y - jw.x * v, jal.z + a))
         };
         // in link i's own frame {i}
         if MODIFIED {
@@ -404,15 +382,15 @@ fn forward<const MODIFIED: bool, const SPIN: bool>(
             al = s.rot_t::<false>(bal) + dw.cross(r);
         }
         // momentum, net force and inertia rate of body i in {i}
-        let p = Force { n: b.i_o * w + b.h.cross(nu), f: nu * b.m + w.cross(b.h) };
+        let p = Force { n: bi.mul(w) + bh.cross(nu), f: nu * b.m + w.cross(bh) };
         let mut f = Force {
-            n: b.i_o * dw + b.h.cross(al) + w.cross(p.n) + nu.cross(p.f),
-            f: al * b.m + dw.cross(b.h) + w.cross(p.f),
+            n: bi.mul(dw) + bh.cross(al) + w.cross(p.n) + nu.cross(p.f),
+            f: al * b.m + dw.cross(bh) + w.cross(p.f),
         };
         rate[i] = inertia_rate(b, w, nu);
         momentum[i] = p;
         if SPIN {
-            let mut e = DVec3::ZERO;
+            let mut e = V3::ZERO;
             if i + 1 < n && joints[i + 1].rotor_coupled {
                 // rotor i + 1 on link i (the RNEA's spin terms)
                 let jn = &joints[i + 1];
@@ -420,7 +398,7 @@ fn forward<const MODIFIED: bool, const SPIN: bool>(
                 let (vn, an) = (qd[i + 1], qdd[i + 1]);
                 let g = jn.gear * jn.jm;
                 f.n += (z * an + w.cross(z) * vn) * g;
-                tau[i + 1] += g * z.dot(dw);
+                tau[i + 1] += g * dot3(z, dw);
                 e = z * (-g * vn);
             }
             rotor_skew[i] = e;
@@ -443,11 +421,11 @@ fn backward<const MODIFIED: bool, const SPIN: bool>(ws: &mut DerivativesWorkspac
     for i in (0..n).rev() {
         let s = &steps[i];
         let own = Composite {
-            inertia: SymBody::sum(&bodies[i], &child.inertia),
-            rate: sym_add(&rate[i], &child.rate),
+            inertia: SymBody::sum((), &bodies[i], &child.inertia),
+            rate: SymBody { m: rate[i].m + child.rate.m, h: rate[i].h + child.rate.h, i: rate[i].i.add(&child.rate.i) },
             momentum: momentum[i].add(child.momentum),
             force: body_force[i].add(child.force),
-            skew: if SPIN { rotor_skew[i] + child.skew } else { DVec3::ZERO },
+            skew: if SPIN { rotor_skew[i] + child.skew } else { V3::ZERO },
         };
         // joint i's frame: {i} (modified), {i−1} (standard)
         let c = if MODIFIED {
@@ -493,7 +471,7 @@ fn joint_vectors<const SPIN: bool>(ws: &mut DerivativesWorkspace) {
         let c = &composite[i];
         let (ic, id, p, f) = (&c.inertia, &c.rate, c.momentum, c.force);
         let (r, o) = (&joint_rot[i], joint_org[i]);
-        let z = r.z_axis;
+        let z = r.z;
         // in joint i's frame S = e_z: Ψ̇ = v_{i−1} × S, Ψ̈ = a_{i−1} × S + v_{i−1} × Ψ̇,
         // u = 2·Bᶜᵀ·S = İᶜ·S − S ×* p, w = Iᶜ·S, y_q = 2·Bᶜ·Ψ̇ + Iᶜ·Ψ̈ + S ×* F,
         // y_q̇ = 2·Bᶜ·S + 2·Iᶜ·Ψ̇ (2·Bᶜ·x = İᶜ·x + x ×* p); vectors whose z components vanish
@@ -502,8 +480,8 @@ fn joint_vectors<const SPIN: bool>(ws: &mut DerivativesWorkspace) {
         if j.revolute {
             let (a, b) = (jw.y, -jw.x); // Ψ̇ angular: ω × e_z
             let (cx, cy) = (jnu.y, -jnu.x); // Ψ̇ linear: ν × e_z
-            let pd_w = DVec3::new(a, b, 0.0);
-            let pd_v = DVec3::new(cx, cy, 0.0);
+            let pd_w = V3::new(a, b, 0.0);
+            let pd_v = V3::new(cx, cy, 0.0);
             let pdd = Motion { w: cross_z(jdw) + jw.cross(pd_w), v: cross_z(jal) + jw.cross(pd_v) + jnu.cross(pd_w) };
             // İᶜ·Ψ̇ + Ψ̇ ×* p (massless İᶜ), Iᶜ·Ψ̇
             let bpd = Force {
@@ -518,8 +496,8 @@ fn joint_vectors<const SPIN: bool>(ws: &mut DerivativesWorkspace) {
             // f parts with zero z: İᶜ·S → e_z × ḣ, S ×* p → e_z × p_f, Iᶜ·S → e_z × h
             let (ufx, ufy) = (p.f.y - id.h.y, id.h.x - p.f.x);
             let (wfx, wfy) = (-ic.h.y, ic.h.x);
-            u = Force { n: ids_n - sp_n, f: DVec3::new(ufx, ufy, 0.0) };
-            w = Force { n: ic.i_z(), f: DVec3::new(wfx, wfy, 0.0) };
+            u = Force { n: ids_n - sp_n, f: V3::new(ufx, ufy, 0.0) };
+            w = Force { n: ic.i_z(), f: V3::new(wfx, wfy, 0.0) };
             yq = Force { n: bpd.n + ipdd.n + sf_n, f: bpd.f + ipdd.f + sf_f };
             let ids_f = z_cross(id.h);
             yqd = Force { n: ids_n + sp_n + ipd.n * 2.0, f: ids_f + z_cross(p.f) + ipd.f * 2.0 };
@@ -539,21 +517,21 @@ fn joint_vectors<const SPIN: bool>(ws: &mut DerivativesWorkspace) {
             }
         } else {
             let (cx, cy) = (jw.y, -jw.x); // Ψ̇ = (0, ω × e_z)
-            let pd_v = DVec3::new(cx, cy, 0.0);
+            let pd_v = V3::new(cx, cy, 0.0);
             let pdd_v = cross_z(jdw) + jw.cross(pd_v);
             // İᶜ·Ψ̇ + Ψ̇ ×* p, Iᶜ·Ψ̇, Iᶜ·Ψ̈ with Ψ̇, Ψ̈ purely linear
-            let bpd = Force { n: cross_xy(id.h, cx, cy) + xy_cross(cx, cy, p.f), f: DVec3::ZERO };
+            let bpd = Force { n: cross_xy(id.h, cx, cy) + xy_cross(cx, cy, p.f), f: V3::ZERO };
             let ipd = Force { n: cross_xy(ic.h, cx, cy), f: pd_v * ic.m };
             let ipdd = Force { n: ic.h.cross(pdd_v), f: pdd_v * ic.m };
             let sp_n = z_cross(p.f);
-            u = Force { n: cross_z(id.h) - sp_n, f: DVec3::ZERO };
-            w = Force { n: cross_z(ic.h), f: DVec3::new(0.0, 0.0, ic.m) };
+            u = Force { n: cross_z(id.h) - sp_n, f: V3::ZERO };
+            w = Force { n: cross_z(ic.h), f: V3::new(0.0, 0.0, ic.m) };
             yq = Force { n: bpd.n + ipdd.n + z_cross(f.f), f: ipdd.f };
             yqd = Force { n: cross_z(id.h) + sp_n + ipd.n * 2.0, f: ipd.f * 2.0 };
             axis = [0.0, 0.0, 0.0, z.x, z.y, z.z];
             let pv = rot_xy(r, cx, cy);
             pd_b = [0.0, 0.0, 0.0, pv.x, pv.y, pv.z];
-            let pv = *r * pdd_v;
+            let pv = r.mul(pdd_v);
             pdd_b = [0.0, 0.0, 0.0, pv.x, pv.y, pv.z];
         }
         if SPIN && j.rotor_coupled {
@@ -581,26 +559,26 @@ fn joint_vectors<const SPIN: bool>(ws: &mut DerivativesWorkspace) {
 
 /// `S·(x, y, 0)` for a symmetric S.
 #[inline(always)]
-fn sym_mul_xy(s: &Sym, x: f64, y: f64) -> DVec3 {
-    DVec3::new(s.xx * x + s.xy * y, s.xy * x + s.yy * y, s.xz * x + s.yz * y)
+fn sym_mul_xy(s: &Sym<f64>, x: f64, y: f64) -> V3<f64> {
+    V3::new(s.xx * x + s.xy * y, s.xy * x + s.yy * y, s.xz * x + s.yz * y)
 }
 
 /// `h × (x, y, 0)`.
 #[inline(always)]
-fn cross_xy(h: DVec3, x: f64, y: f64) -> DVec3 {
-    DVec3::new(-h.z * y, h.z * x, h.x * y - h.y * x)
+fn cross_xy(h: V3<f64>, x: f64, y: f64) -> V3<f64> {
+    V3::new(-h.z * y, h.z * x, h.x * y - h.y * x)
 }
 
 /// `(x, y, 0) × v`.
 #[inline(always)]
-fn xy_cross(x: f64, y: f64, v: DVec3) -> DVec3 {
-    DVec3::new(y * v.z, -x * v.z, x * v.y - y * v.x)
+fn xy_cross(x: f64, y: f64, v: V3<f64>) -> V3<f64> {
+    V3::new(y * v.z, -x * v.z, x * v.y - y * v.x)
 }
 
 /// `R·(x, y, 0)`.
 #[inline(always)]
-fn rot_xy(r: &DMat3, x: f64, y: f64) -> DVec3 {
-    r.x_axis * x + r.y_axis * y
+fn rot_xy(r: &M3<f64>, x: f64, y: f64) -> V3<f64> {
+    r.x * x + r.y * y
 }
 
 /// The n² entries from the base-frame vectors: column c of ∂τ/∂q is `S_r·y_q,c` above the
@@ -643,6 +621,8 @@ fn dot<const N: usize>(a: &[f64; N], b: &[f64; N]) -> f64 {
 
 #[cfg(test)]
 mod tests {
+    use linalg::{DMat3, DVec3};
+
     use super::*;
 
     /// 6 × 6 spatial matrices (angular first) to check the structured products.
@@ -691,11 +671,11 @@ mod tests {
         m
     }
 
-    fn sym6(s: &SymBody) -> M6 {
+    fn sym6(s: &SymBody<f64>) -> M6 {
         let i = &s.i;
         let body = Body {
             m: s.m,
-            h: s.h,
+            h: s.h.to_dvec3(),
             i_o: DMat3::from_cols(
                 DVec3::new(i.xx, i.xy, i.xz),
                 DVec3::new(i.xy, i.yy, i.yz),
@@ -723,15 +703,15 @@ mod tests {
         let i6 = inertia6(&b);
         let a = mul(&force_cross(w, nu), &i6);
         let c = mul(&i6, &motion_cross(w, nu));
-        let got = sym6(&inertia_rate(&b, w, nu));
+        let got = sym6(&inertia_rate(&b, V3::from_dvec3(w), V3::from_dvec3(nu)));
         for r in 0..6 {
             for k in 0..6 {
                 assert!((got[r][k] - (a[r][k] - c[r][k])).abs() < 1e-14, "({r}, {k})");
             }
         }
         // the structured product of a spatial inertia with a motion vector
-        let m = Motion { w, v: nu };
-        let f = inertia_mul(&SymBody::sum(&b, &SymBody::ZERO), m);
+        let m = Motion { w: V3::from_dvec3(w), v: V3::from_dvec3(nu) };
+        let f = inertia_mul(&SymBody::sum((), &b, &SymBody::ZERO), m);
         let x = [w.x, w.y, w.z, nu.x, nu.y, nu.z];
         let want: Vec<f64> = (0..6).map(|r| (0..6).map(|k| i6[r][k] * x[k]).sum()).collect();
         let got = [f.n.x, f.n.y, f.n.z, f.f.x, f.f.y, f.f.z];

@@ -1,8 +1,9 @@
 use dh_model::{Convention, Robot, RotorModel};
-use linalg::{DVec3, MatRef};
+use linalg::{DVec3, MatRef, Twist, V3};
 
 use crate::aba::AbaBuffers;
-use crate::spatial::{Body, Step};
+use crate::spatial::Body;
+use crate::spatial::generic::Step;
 use crate::{CrbaModel, RneaModel};
 use crate::{DynamicsError, Motors};
 
@@ -12,6 +13,9 @@ pub(crate) struct JointData {
     pub revolute: bool,
     /// a_i (standard) or Craig's a_{i−1} (modified), m.
     pub a: f64,
+    /// The twist α as the spatial layer applies it, with its sine and cosine (exact where
+    /// the twist is special: [`Twist::classify`]).
+    pub form: Twist,
     pub sa: f64,
     pub ca: f64,
     /// The DH variable the joint does not move: d (revolute, m) or θ (prismatic, rad).
@@ -28,7 +32,7 @@ pub(crate) struct JointData {
     pub coulomb: [f64; 2],
     /// Spin axis of rotor i in the frame of the link carrying it (link i − 1): standard
     /// (0, 0, 1), modified (0, −sin α_i, cos α_i).
-    pub rotor_axis: DVec3,
+    pub rotor_axis: V3<f64>,
     /// Full rotor model and a rotor inertia on a moving link: the rotor's spin couples with
     /// link i − 1's rotation.
     pub rotor_coupled: bool,
@@ -66,15 +70,15 @@ pub struct DynamicsWorkspace {
     pub(crate) crba_rigid: CrbaModel,
     pub(crate) crba_model: CrbaModel,
     /// DH steps at the last configuration.
-    pub(crate) steps: Vec<Step>,
+    pub(crate) steps: Vec<Step<f64>>,
     /// The RNEA's link forces and moments of its forward pass, 6 per link.
     pub(crate) links: Vec<f64>,
     /// DH offsets d_i at the last configuration (m).
     pub(crate) d: Vec<f64>,
     /// Per link: net force and moment (about the link frame's origin, link frame) of the
     /// forward pass.
-    pub(crate) link_force: Vec<DVec3>,
-    pub(crate) link_moment: Vec<DVec3>,
+    pub(crate) link_force: Vec<V3<f64>>,
+    pub(crate) link_moment: Vec<V3<f64>>,
     /// Joint reactions of the last backward pass (see the type's doc).
     pub(crate) joint_force: Vec<DVec3>,
     pub(crate) joint_moment: Vec<DVec3>,
@@ -113,12 +117,15 @@ impl DynamicsWorkspace {
             .enumerate()
             .map(|(i, j)| {
                 let d = j.drive();
-                let rotor_axis = if modified { DVec3::new(0.0, -j.sin_alpha(), j.cos_alpha()) } else { DVec3::Z };
+                let rotor_axis =
+                    if modified { V3::new(0.0, -j.sin_alpha(), j.cos_alpha()) } else { V3::new(0.0, 0.0, 1.0) };
+                let (form, sa, ca) = Twist::classify(j.sin_alpha(), j.cos_alpha());
                 JointData {
                     revolute: j.is_revolute(),
                     a: j.a(),
-                    sa: j.sin_alpha(),
-                    ca: j.cos_alpha(),
+                    form,
+                    sa,
+                    ca,
                     fixed: if j.is_revolute() { j.d() } else { j.theta() },
                     offset: j.offset(),
                     gear: d.gear_ratio,
@@ -146,8 +153,8 @@ impl DynamicsWorkspace {
             steps: vec![Step::IDENTITY; n],
             links: vec![0.0; 6 * n],
             d: vec![0.0; n],
-            link_force: vec![DVec3::ZERO; n],
-            link_moment: vec![DVec3::ZERO; n],
+            link_force: vec![V3::ZERO; n],
+            link_moment: vec![V3::ZERO; n],
             joint_force: vec![DVec3::ZERO; n],
             joint_moment: vec![DVec3::ZERO; n],
             tau: vec![0.0; n],
@@ -258,8 +265,8 @@ impl DynamicsWorkspace {
         for ((((s, &d), j), &st), &ct) in
             steps[..n].iter_mut().zip(&dv[..n]).zip(&joints[..n]).zip(&*sin_theta).zip(&*cos_theta)
         {
-            let r = if modified { DVec3::new(j.a, -d * j.sa, d * j.ca) } else { DVec3::new(j.a, d * j.sa, d * j.ca) };
-            *s = Step { st, ct, sa: j.sa, ca: j.ca, r };
+            let r = if modified { V3::new(j.a, -d * j.sa, d * j.ca) } else { V3::new(j.a, d * j.sa, d * j.ca) };
+            *s = Step::new((), st, ct, j.sa, j.ca, j.form, r);
         }
     }
 }

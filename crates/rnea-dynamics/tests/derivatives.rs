@@ -4,7 +4,7 @@
 //! against central differences of this crate's own `rnea`, `gravity_torques` and forward
 //! dynamics.
 
-use dh_model::{Convention, Robot, RotorModel, load_reference};
+use dh_model::{Robot, RotorModel, load_reference};
 use linalg::{AutoBackend, DenseBackend, Mat, MatRef};
 use rnea_dynamics::{
     DerivativesWorkspace, DynamicsError, DynamicsWorkspace, Motors, RneaOptions, bias_torques, coriolis_matrix, crba,

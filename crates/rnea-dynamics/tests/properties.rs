@@ -2,7 +2,7 @@
 //! and prismatic joints, off-diagonal inertias, random base/tool, with and without rotors
 //! (both rotor models) and friction.
 
-use dh_model::{Convention, Robot, RotorModel};
+use dh_model::{Convention, Robot};
 use linalg::{AutoBackend, DenseBackend, InputError, Mat};
 use proptest::prelude::*;
 use rnea_dynamics::{

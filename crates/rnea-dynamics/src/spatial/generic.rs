@@ -5,11 +5,26 @@
 //! with `a·b ± c` as [`Real::mul_add`].
 //!
 //! Notation: `R_i` is the rotation of frame {i} relative to {i−1} (standard: `Rz(θ)·Rx(α)`,
-//! modified: `Rx(α)·Rz(θ)`), `rot` maps {i} → {i−1}.
+//! modified: `Rx(α)·Rz(θ)`), `rot` maps {i} → {i−1}, `rot_t` the other way. At `f64` it is
+//! the spatial layer of the one-state algorithms that have no batch form (the derivatives,
+//! the RNEA-column mass matrix, the energies, the end-effector wrench's frame).
 
 use linalg::{DMat3, M3, Real, Twist, V3, cross_add, dot};
 
 use super::Body;
+
+impl Step<f64> {
+    /// The step of θ = 0, α = 0 without offset: the identity.
+    pub(crate) const IDENTITY: Self = Self {
+        st: 0.0,
+        ct: 1.0,
+        sa: 0.0,
+        ca: 1.0,
+        alpha: AlphaConsts { c: 1.0, s: 0.0, c2: 1.0, s2: 0.0, hs2: 0.0, ss: 0.0 },
+        r: V3::ZERO,
+        form: Twist::Zero,
+    };
+}
 
 /// The six entries of a symmetric matrix per lane.
 #[derive(Debug, Clone, Copy)]
@@ -181,6 +196,12 @@ pub(crate) struct SymBody<T: Real> {
     pub i: Sym<T>,
 }
 
+impl SymBody<f64> {
+    /// The body without mass.
+    pub(crate) const ZERO: Self =
+        Self { m: 0.0, h: V3::ZERO, i: Sym { xx: 0.0, yy: 0.0, zz: 0.0, xy: 0.0, xz: 0.0, yz: 0.0 } };
+}
+
 impl<T: Real> SymBody<T> {
     #[inline(always)]
     pub(crate) fn zero(s: T::Simd) -> Self {
@@ -259,6 +280,11 @@ pub(crate) struct Consts<T: Real> {
     pub two: T,
 }
 
+impl Consts<f64> {
+    /// The constants at `f64`.
+    pub(crate) const F64: Self = Self { zero: 0.0, two: 2.0 };
+}
+
 impl<T: Real> Consts<T> {
     #[inline(always)]
     pub(crate) fn new(s: T::Simd) -> Self {
@@ -292,6 +318,26 @@ impl<T: Real> Step<T> {
     #[inline(always)]
     pub(crate) fn rot<const MODIFIED: bool>(&self, v: V3<T>) -> V3<T> {
         if MODIFIED { self.rot_x(self.rot_z(v)) } else { self.rot_z(self.rot_x(v)) }
+    }
+
+    /// `R_iᵀ·v` (frame {i−1} → frame {i}).
+    #[inline(always)]
+    pub(crate) fn rot_t<const MODIFIED: bool>(&self, v: V3<T>) -> V3<T> {
+        if MODIFIED { self.rot_z_t(self.rot_x_t(v)) } else { self.rot_x_t(self.rot_z_t(v)) }
+    }
+
+    /// `Rz(θ)ᵀ·v`.
+    #[inline(always)]
+    fn rot_z_t(&self, v: V3<T>) -> V3<T> {
+        let (st, ct) = (self.st, self.ct);
+        V3::new(ct.mul_add(v.x, st * v.y), ct.mul_sub(v.y, st * v.x), v.z)
+    }
+
+    /// `Rx(α)ᵀ·v`.
+    #[inline(always)]
+    fn rot_x_t(&self, v: V3<T>) -> V3<T> {
+        let (y, z) = self.form.rx_t(self.sa, self.ca, v.y, v.z);
+        V3::new(v.x, y, z)
     }
 
     /// `Rz(θ)·v`.
@@ -456,6 +502,8 @@ mod tests {
                     (s.rot::<false>(v3(v)), s.wrench_to_parent::<false>(v3(f), v3(n)))
                 };
                 assert!(close(rv, r * v, 1e-15), "α {alpha}");
+                let rtv = if modified { s.rot_t::<true>(v3(v)) } else { s.rot_t::<false>(v3(v)) };
+                assert!(close(rtv, r.transpose() * v, 1e-15), "α {alpha}");
                 // the moment about the parent's origin: {i}'s origin at r (modified: in {i−1})
                 let p = if modified { s.r.to_dvec3() } else { r * s.r.to_dvec3() };
                 assert!(close(fp, r * f, 1e-15) && close(np, r * n + p.cross(r * f), 1e-14), "α {alpha}");
