@@ -19,14 +19,22 @@ commands:
       on any FAIL, unreadable file or MISSING row (a reference key the workspace cannot
       compute: never a pass). --allow-missing: MISSING rows are reported but do not fail
       the run. --no-checks: the reference files of DIR only. --json FILE writes the same rows as JSON.
-  bench [--quick] [--filter PATTERN] [--report-only] [--anchors FILE]
-      Runs the criterion benchmarks of benches/ (`cargo bench -p serialink-benches`) and
-      writes target/bench/report.json, report.md and SVG plots. --quick: short warm-up and
-      measurement times (smoke run, < 3 min once built). --filter: criterion's regex on
-      `group/robot`; the report holds what this run measured. --report-only: skip the run
-      and report the criterion results already on disk (--filter: a substring of the id).
-      --anchors FILE: Pinocchio results (JSON lines of anchors/pinocchio) for the comparison
-      column instead of benches/anchors/pinocchio_results_cpp.jsonl, e.g. a run made side by side.
+  bench [--quick] [--filter PATTERN] [--report-only] [--anchors FILE] [--cpu-calib FILE]
+      Runs the criterion benchmarks of benches/ (`cargo bench -p serialink-benches`), with
+      cpu_calib (the machine's effective clock and FMA rates) built and run right before and
+      right after, and writes target/bench/report.json, report.md and SVG plots; a full run
+      (none of --quick, --filter, --report-only) also replaces the generated block of
+      benches/RESULTS.md (date, machine, command, calibration, tables), which the other runs
+      leave alone. --quick: short warm-up and measurement times (smoke run, < 3 min once
+      built). --filter: criterion's regex on `group/robot`; the report holds what this run
+      measured. --report-only: skip the run and report the criterion results already on disk
+      (--filter: a substring of the id). --anchors FILE: Pinocchio results (JSON lines of
+      anchors/pinocchio) for the comparison column instead of
+      benches/anchors/pinocchio_results_cpp.jsonl, e.g. a run made side by side.
+      --cpu-calib FILE: the cpu_calib.cpp to build (else $SERIALINK_CPU_CALIB, else
+      ../shared/anchors/pinocchio/cpu_calib.cpp beside the repository); built with $CXX or
+      g++. Where the default file or the compiler is missing, the report says the calibration
+      was not measured and why; a FILE given that does not exist is an error.
   help
       This text.";
 
@@ -54,6 +62,8 @@ pub struct BenchArgs {
     pub report_only: bool,
     /// Pinocchio anchor file to compare with (default: the committed copy).
     pub anchors: Option<PathBuf>,
+    /// The `cpu_calib.cpp` to build (default: `$SERIALINK_CPU_CALIB`, else the shared folder's).
+    pub cpu_calib: Option<PathBuf>,
 }
 
 /// A parsed command line.
@@ -105,6 +115,7 @@ pub fn parse(args: &[String]) -> Result<Command, XtaskError> {
                     "--filter" => a.filter = Some(value(flag, &mut it)?.clone()),
                     "--report-only" => a.report_only = true,
                     "--anchors" => a.anchors = Some(PathBuf::from(value(flag, &mut it)?)),
+                    "--cpu-calib" => a.cpu_calib = Some(PathBuf::from(value(flag, &mut it)?)),
                     other => return Err(usage(format!("unknown option `{other}` of `bench`"))),
                 }
             }
@@ -116,6 +127,8 @@ pub fn parse(args: &[String]) -> Result<Command, XtaskError> {
 
 #[cfg(test)]
 mod tests {
+    use std::path::Path;
+
     use super::*;
 
     fn args(s: &str) -> Vec<String> {
@@ -147,9 +160,15 @@ mod tests {
                 quick: true,
                 filter: Some("fk/puma".into()),
                 report_only: false,
-                anchors: None
+                anchors: None,
+                cpu_calib: None,
             })
         );
+        let c = parse(&args("bench --cpu-calib /s/cpu_calib.cpp")).unwrap();
+        assert!(
+            matches!(c, Command::Bench(BenchArgs { cpu_calib: Some(p), .. }) if p == Path::new("/s/cpu_calib.cpp"))
+        );
+        assert!(parse(&args("bench --cpu-calib")).unwrap_err().to_string().contains("needs a value"));
         assert_eq!(parse(&[]).unwrap(), Command::Help);
     }
 

@@ -49,6 +49,50 @@ pub enum XtaskError {
         /// The filter given, if any.
         filter: String,
     },
+    /// The source of `cpu_calib` is not where it was looked for.
+    #[error("{}: no such file (cpu_calib source; set --cpu-calib FILE or ${env})", path.display())]
+    CalibSourceMissing {
+        /// Where it was looked for.
+        path: PathBuf,
+        /// The environment variable that overrides the default place.
+        env: &'static str,
+    },
+    /// `cpu_calib` ran but its output is not the JSON lines it prints.
+    #[error("`{command}` printed {message}")]
+    CalibOutput {
+        /// The calibration binary.
+        command: String,
+        /// What was wrong with the output.
+        message: String,
+    },
+    /// `benches/RESULTS.md` lacks a marker of its generated block.
+    #[error("{}: no line `{marker}` (the generated block's marker)", path.display())]
+    ResultsMarkerMissing {
+        /// The results file.
+        path: PathBuf,
+        /// The missing marker line.
+        marker: &'static str,
+    },
+    /// `benches/RESULTS.md` has a marker of its generated block more than once.
+    #[error("{}: `{marker}` on lines {lines:?}: the generated block's markers must appear once each", path.display())]
+    ResultsMarkerDuplicated {
+        /// The results file.
+        path: PathBuf,
+        /// The repeated marker line.
+        marker: &'static str,
+        /// The lines it is on (1-based).
+        lines: Vec<usize>,
+    },
+    /// `benches/RESULTS.md` has the end marker of its generated block before the begin marker.
+    #[error("{}: the end marker (line {end}) comes before the begin marker (line {begin})", path.display())]
+    ResultsMarkersOutOfOrder {
+        /// The results file.
+        path: PathBuf,
+        /// Line of the begin marker (1-based).
+        begin: usize,
+        /// Line of the end marker (1-based).
+        end: usize,
+    },
 }
 
 impl XtaskError {

@@ -2,9 +2,11 @@
 //!
 //! * [`validate`]: every reference file against the workspace's algorithms, then cross-crate
 //!   checks on the built-in and seeded random robots; one table of PASS/FAIL/MISSING rows.
-//! * [`bench`](mod@bench): runs the criterion benchmarks of `benches/` and writes
+//! * [`bench`](mod@bench): runs the criterion benchmarks of `benches/` between two runs of
+//!   `cpu_calib` (the machine's effective clock and FMA rates) and writes
 //!   `target/bench/report.{json,md}` with the Pinocchio anchor and the `k` peer side by side,
-//!   and log-log SVG plots of time against the number of joints.
+//!   and log-log SVG plots of time against the number of joints; a full run also replaces the
+//!   generated block of `benches/RESULTS.md`.
 //!
 //! The logic lives in this library so that it is tested like any other code; `main.rs` only
 //! parses the command line ([`cli`]) and dispatches.

@@ -20,7 +20,7 @@ fn main() -> ExitCode {
             Ok(true)
         }
         Command::Validate(args) => validate::run_cli(&args),
-        Command::Bench(args) => bench::run_cli(&args),
+        Command::Bench(bench_args) => bench::run_cli(&bench_args, &args),
     };
     match result {
         Ok(true) => ExitCode::SUCCESS,

@@ -1,13 +1,16 @@
-//! `cargo xtask bench` report generation from criterion output on disk (the criterion run
-//! itself is exercised by `cargo xtask bench --quick`, not by the test suite).
+//! `cargo xtask bench` report generation from criterion output on disk, and the update of
+//! `benches/RESULTS.md` (the criterion run itself is exercised by `cargo xtask bench --quick`,
+//! not by the test suite).
 
 use std::path::{Path, PathBuf};
 
 use serde_json::{Value, json};
 use xtask::bench::{
-    BATCH_DOF_SVG, BATCH_STATES_SVG, BenchPaths, FORWARD_DYNAMICS_SVG, MASS_MATRIX_SVG, default_anchor_path,
-    report_from,
+    BATCH_DOF_SVG, BATCH_STATES_SVG, BEGIN_MARKER, BenchPaths, CalibReading, END_MARKER, FORWARD_DYNAMICS_SVG,
+    MASS_MATRIX_SVG, Machine, RESULTS_FILE, Report, ResultsUpdate, RunHeader, criterion_command, default_anchor_path,
+    report_from, update_results,
 };
+use xtask::cli::BenchArgs;
 
 fn scratch(name: &str) -> PathBuf {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("xtask-bench-{name}-{}", std::process::id()));
@@ -16,6 +19,18 @@ fn scratch(name: &str) -> PathBuf {
     }
     std::fs::create_dir_all(&dir).unwrap();
     dir
+}
+
+/// The paths of a scratch run: criterion output in `criterion`, reports in `<root>/bench`, no
+/// anchor, the results file `<root>/RESULTS.md`.
+fn paths(root: &Path, criterion: PathBuf) -> BenchPaths {
+    BenchPaths {
+        criterion_dir: criterion,
+        out_dir: root.join("bench"),
+        anchor: None,
+        results: root.join("RESULTS.md"),
+        calib_source: root.join("cpu_calib.cpp"),
+    }
 }
 
 /// What criterion 0.8 writes for one benchmark.
@@ -63,12 +78,8 @@ fn report_files_from_criterion_output() {
             criterion_result(&criterion, group, robot, base * n);
         }
     }
-    let paths = BenchPaths {
-        criterion_dir: criterion,
-        out_dir: root.join("bench"),
-        anchor: default_anchor_path(&xtask::workspace_root()),
-    };
-    let (rows, written) = report_from(&paths, None, None, true).unwrap();
+    let paths = BenchPaths { anchor: default_anchor_path(&xtask::workspace_root()), ..paths(&root, criterion) };
+    let Report { rows, written, .. } = report_from(&paths, None, None, true, None).unwrap();
     assert_eq!(rows.len(), 32);
 
     let json: Value = serde_json::from_str(&std::fs::read_to_string(&written.json).unwrap()).unwrap();
@@ -112,8 +123,8 @@ fn batch_sweeps_in_the_report_and_plots() {
         }
     }
     criterion_result(&criterion, "batch/rnea_t1", "panda", 61.0);
-    let paths = BenchPaths { criterion_dir: criterion, out_dir: root.join("bench"), anchor: None };
-    let (rows, written) = report_from(&paths, None, None, false).unwrap();
+    let paths = paths(&root, criterion);
+    let Report { rows, written, .. } = report_from(&paths, None, None, false, None).unwrap();
     assert_eq!(rows.len(), 18 + 12 + 1);
     assert_eq!(written.plots, [paths.out_dir.join(BATCH_STATES_SVG), paths.out_dir.join(BATCH_DOF_SVG)]);
 
@@ -148,7 +159,48 @@ fn batch_sweeps_in_the_report_and_plots() {
 #[test]
 fn no_results_is_an_error() {
     let root = scratch("none");
-    let paths = BenchPaths { criterion_dir: root.join("criterion"), out_dir: root.join("bench"), anchor: None };
-    let err = report_from(&paths, None, Some("fk"), false).unwrap_err();
+    let paths = paths(&root, root.join("criterion"));
+    let err = report_from(&paths, None, Some("fk"), false, None).unwrap_err();
     assert!(err.to_string().contains("no criterion results"), "{err}");
+}
+
+#[test]
+fn a_full_run_on_the_committed_results_file_keeps_everything_outside_the_markers() {
+    let root = scratch("results");
+    let criterion = root.join("criterion");
+    criterion_result(&criterion, "fk", "puma560", 180.0);
+    criterion_result(&criterion, "batch/fk_t1", "panda", 16.0);
+    criterion_result(&criterion, "batch/fk_t2", "panda", 9.0);
+    let committed = std::fs::read_to_string(xtask::workspace_root().join(RESULTS_FILE)).unwrap();
+    let paths = BenchPaths { anchor: default_anchor_path(&xtask::workspace_root()), ..paths(&root, criterion) };
+    std::fs::write(&paths.results, &committed).unwrap();
+    let header = RunHeader {
+        date: "2027-01-04 10:22 UTC".into(),
+        machine: Machine { cpu: "AMD EPYC".into(), logical_cpus: 2, lanes: 4 },
+        command: "cargo xtask bench".into(),
+        criterion_command: Some(criterion_command(false, None)),
+        before: CalibReading::NotMeasured("no g++".into()),
+        after: CalibReading::NotMeasured("no g++".into()),
+    };
+    let report = report_from(&paths, None, None, false, Some(&header)).unwrap();
+    let md = std::fs::read_to_string(&report.written.markdown).unwrap();
+    assert!(md.contains("| calibration (`cpu_calib`) | not measured: no g++ |"), "{md}");
+
+    let quick = BenchArgs { quick: true, ..BenchArgs::default() };
+    let update = update_results(&paths.results, &quick, &header, &report.rows, report.anchor.as_ref()).unwrap();
+    assert!(matches!(update, ResultsUpdate::Skipped(_)));
+    assert_eq!(std::fs::read_to_string(&paths.results).unwrap(), committed);
+
+    let full = BenchArgs::default();
+    update_results(&paths.results, &full, &header, &report.rows, report.anchor.as_ref()).unwrap();
+    let text = std::fs::read_to_string(&paths.results).unwrap();
+    let outside = |t: &str| {
+        let (head, rest) = t.split_once(BEGIN_MARKER).unwrap();
+        let (_, tail) = rest.split_once(END_MARKER).unwrap();
+        (head.to_string(), tail.to_string())
+    };
+    assert_eq!(outside(&text), outside(&committed));
+    assert!(text.contains("| `fk` | 180 ns (0.87×) |"), "{text}");
+    assert!(text.contains("| `fk` | panda | 16 ns | 9 ns | 1.78× |"), "{text}");
+    assert!(text.contains("## Change records"), "{text}");
 }

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
+use super::calib::Calibration;
 use crate::XtaskError;
 
 /// The build of the anchor the report compares against (the fastest one).
@@ -47,14 +48,17 @@ pub struct Anchor {
     pub source: PathBuf,
     /// Median ns by (algo, robot).
     pub ns: BTreeMap<(String, String), f64>,
+    /// The machine's `cpu_calib` figures recorded in the file (its `{"calib": …}` lines), if any.
+    pub calib: Calibration,
 }
 
 impl Anchor {
     /// Parses the JSON lines of the anchor script, keeping `build`; calibration lines
-    /// (`{"calib": …}`) and blank lines are skipped.
+    /// (`{"calib": …}`) go to [`Anchor::calib`], blank lines are skipped.
     ///
     /// # Errors
-    /// [`XtaskError::Json`] naming the line that does not parse.
+    /// [`XtaskError::Json`] naming the line that does not parse; [`XtaskError::CalibOutput`]
+    /// for a calibration line without a numeric value.
     pub fn parse(text: &str, build: &str, source: &Path) -> Result<Self, XtaskError> {
         let mut anchor = Anchor { source: source.to_path_buf(), ..Anchor::default() };
         for (i, line) in text.lines().enumerate() {
@@ -76,6 +80,7 @@ impl Anchor {
             }
             anchor.ns.insert((algo, robot), ns);
         }
+        anchor.calib = Calibration::parse(text, &source.display().to_string())?;
         Ok(anchor)
     }
 
@@ -118,6 +123,7 @@ mod tests {
 {"lib":"pinocchio-4.1.0","robot":"planar3","dof":3,"algo":"mass_by_n_rnea","ns_median":900.5,"build":"O3-march-native"}"#;
         let a = Anchor::parse(text, ANCHOR_BUILD, Path::new("x")).unwrap();
         assert_eq!(a.lib, "pinocchio-4.1.0");
+        assert_eq!(a.calib.clock_ghz, Some(3.5));
         assert_eq!(a.for_group("mass_crba", "puma560"), Some(343.1));
         assert_eq!(a.for_group("mass_rnea_columns", "planar3"), Some(900.5));
         assert_eq!(a.for_group("ik_dls", "puma560"), None);

@@ -208,12 +208,16 @@ fn algorithm_plots(rows: &[BenchRow], anchor: Option<&Anchor>) -> (Option<String
     (mass.flatten(), fd.flatten())
 }
 
-/// `report.md`: the table of every benchmark (median, 95 % interval, Pinocchio and ratio),
-/// the `k` peer table, and links to the plots that exist.
+/// `report.md`: `header` (the run's date, machine, command and calibration, Markdown, may be
+/// empty) under the title, the table of every benchmark (median, 95 % interval, Pinocchio and
+/// ratio), the `k` peer table, the batch sweeps, and links to the plots that exist.
 #[must_use]
-pub fn to_markdown(rows: &[BenchRow], anchor: Option<&Anchor>, plots: &[&str], quick: bool) -> String {
+pub fn to_markdown(rows: &[BenchRow], anchor: Option<&Anchor>, plots: &[&str], quick: bool, header: &str) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "# serialink benchmarks\n");
+    if !header.is_empty() {
+        let _ = writeln!(s, "{}\n", header.trim_end());
+    }
     let _ = writeln!(
         s,
         "Criterion medians per call with the 95 % confidence interval of the median{}.",
@@ -255,6 +259,20 @@ pub fn to_markdown(rows: &[BenchRow], anchor: Option<&Anchor>, plots: &[&str], q
         );
     }
 
+    peer_table(&mut s, rows, "##");
+    batch_sweep_tables(&mut s, rows, "##");
+
+    for (file, title) in PLOTS {
+        if plots.contains(file) {
+            let _ = writeln!(s, "\n## {title}\n\n![{title}]({file})");
+        }
+    }
+    s
+}
+
+/// The `k` peer table: per robot, serialink's `fk` and `fk_jacobian` beside `k`'s and their
+/// ratio; nothing without `k_fk`/`k_jacobian` rows. `heading`: the Markdown heading marks.
+pub(super) fn peer_table(s: &mut String, rows: &[BenchRow], heading: &str) {
     let peer_robots: Vec<&str> = rows
         .iter()
         .filter(|r| r.group == "k_fk" || r.group == "k_jacobian")
@@ -266,7 +284,7 @@ pub fn to_markdown(rows: &[BenchRow], anchor: Option<&Anchor>, plots: &[&str], q
             v
         });
     if !peer_robots.is_empty() {
-        let _ = writeln!(s, "\n## The `k` crate as a peer\n");
+        let _ = writeln!(s, "\n{heading} The `k` crate as a peer\n");
         let _ = writeln!(
             s,
             "Same robots built as `k` chains from the same DH rows (poses and Jacobians checked equal to 1e-12 \
@@ -294,25 +312,17 @@ pub fn to_markdown(rows: &[BenchRow], anchor: Option<&Anchor>, plots: &[&str], q
             );
         }
     }
-
-    batch_sweep_tables(&mut s, rows);
-
-    for (file, title) in PLOTS {
-        if plots.contains(file) {
-            let _ = writeln!(s, "\n## {title}\n\n![{title}]({file})");
-        }
-    }
-    s
 }
 
 /// The tables of the batch sweeps: time per configuration, one row per N (per robot) and one
 /// row per joint count, a column per kernel, and the scalar loop / batch ratio per algorithm.
-fn batch_sweep_tables(s: &mut String, rows: &[BenchRow]) {
+/// `heading`: the Markdown heading marks of the two tables' titles.
+pub(super) fn batch_sweep_tables(s: &mut String, rows: &[BenchRow], heading: &str) {
     let t = |x: Option<f64>| x.map_or_else(|| "-".to_string(), format_ns);
     let states: Vec<&BenchRow> = rows.iter().filter(|r| r.group.starts_with(BATCH_STATES)).collect();
     if !states.is_empty() {
         let groups = distinct(&states, |r| r.group.clone());
-        let _ = writeln!(s, "\n## Batch kernels against the states per call N\n");
+        let _ = writeln!(s, "\n{heading} Batch kernels against the states per call N\n");
         let _ = writeln!(s, "Time per configuration (criterion median of one call over N states, divided by N).\n");
         let names: Vec<&str> = groups.iter().map(|g| &g[BATCH_STATES.len()..]).collect();
         let _ = writeln!(s, "| robot | N | {} |", names.join(" | "));
@@ -338,7 +348,7 @@ fn batch_sweep_tables(s: &mut String, rows: &[BenchRow]) {
             .filter_map(|k| k.strip_suffix("_scalar"))
             .filter(|a| names.contains(&format!("{a}_t1").as_str()))
             .collect();
-        let _ = writeln!(s, "\n## Batch kernels against the joint count n\n");
+        let _ = writeln!(s, "\n{heading} Batch kernels against the joint count n\n");
         let _ = writeln!(
             s,
             "Time per configuration on planar chains; `<algo> scalar/t1` = scalar loop / one-thread batch \
@@ -368,11 +378,18 @@ fn batch_sweep_tables(s: &mut String, rows: &[BenchRow]) {
     }
 }
 
-/// Writes `report.json`, `report.md` and the plots into `out_dir` (created if needed).
+/// Writes `report.json`, `report.md` (with `header`, as [`to_markdown`]) and the plots into
+/// `out_dir` (created if needed).
 ///
 /// # Errors
 /// [`XtaskError::Io`] if a file cannot be written.
-pub fn write(out_dir: &Path, rows: &[BenchRow], anchor: Option<&Anchor>, quick: bool) -> Result<Written, XtaskError> {
+pub fn write(
+    out_dir: &Path,
+    rows: &[BenchRow],
+    anchor: Option<&Anchor>,
+    quick: bool,
+    header: &str,
+) -> Result<Written, XtaskError> {
     std::fs::create_dir_all(out_dir).map_err(|e| XtaskError::io(out_dir, &e))?;
     let put = |name: &str, text: &str| -> Result<PathBuf, XtaskError> {
         let path = out_dir.join(name);
@@ -394,7 +411,7 @@ pub fn write(out_dir: &Path, rows: &[BenchRow], anchor: Option<&Anchor>, quick: 
         }
     }
     let json = put("report.json", &to_json(rows))?;
-    let markdown = put("report.md", &to_markdown(rows, anchor, &plot_names, quick))?;
+    let markdown = put("report.md", &to_markdown(rows, anchor, &plot_names, quick, header))?;
     Ok(Written { json, markdown, plots: plot_paths })
 }
 
@@ -450,7 +467,7 @@ mod tests {
         assert!(svg(MASS_MATRIX_SVG).unwrap().matches("<polyline").count() == 2, "serialink CRBA and Pinocchio CRBA");
         assert!(svg(FORWARD_DYNAMICS_SVG).is_none());
         assert!(svg(BATCH_STATES_SVG).is_none() && svg(BATCH_DOF_SVG).is_none(), "no batch sweep rows");
-        let md = to_markdown(&rows, Some(&a), &[MASS_MATRIX_SVG], true);
+        let md = to_markdown(&rows, Some(&a), &[MASS_MATRIX_SVG], true, "");
         assert!(md.contains("| fk | puma560 | 6 | 150 ns | 142 ns – 158 ns | 200 ns | 0.75 |"), "{md}");
         assert!(md.contains("| mass_crba | planar3 | 3 | 100 ns |") && md.contains("| 2.00 |"), "{md}");
         assert!(md.contains("| puma560 | 150 ns | 600 ns | 4.00 | 300 ns | 1.50 µs | 5.00 |"), "{md}");
@@ -497,7 +514,7 @@ mod tests {
         assert!(dof.contains("rnea, scalar loop") && dof.contains("N = 4096") && dof.contains("joints n"), "{dof}");
         assert_eq!(dof.matches("stroke-dasharray").count(), 2, "the scalar loop dashed, in the legend too");
 
-        let md = to_markdown(&rows, None, &[BATCH_STATES_SVG, BATCH_DOF_SVG], false);
+        let md = to_markdown(&rows, None, &[BATCH_STATES_SVG, BATCH_DOF_SVG], false, "");
         // the fixed-N group stays in the main table, the sweeps move to their own tables
         assert!(md.contains("| batch/rnea_t1 | panda | 7 | 61 ns |"), "{md}");
         assert!(!md.contains("| batch_states/rnea_t1 |"), "{md}");
@@ -517,11 +534,11 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         std::fs::write(dir.join(FORWARD_DYNAMICS_SVG), "old").unwrap();
         std::fs::write(dir.join(BATCH_DOF_SVG), "old").unwrap();
-        let w = write(&dir, &[row("mass_rnea_columns", "planar7", 700.0)], None, false).unwrap();
+        let w = write(&dir, &[row("mass_rnea_columns", "planar7", 700.0)], None, false, "").unwrap();
         assert!(w.json.is_file() && w.markdown.is_file());
         assert_eq!(w.plots, [dir.join(MASS_MATRIX_SVG)]);
         assert!(!dir.join(FORWARD_DYNAMICS_SVG).exists() && !dir.join(BATCH_DOF_SVG).exists());
-        let w = write(&dir, &sweep_rows(), None, false).unwrap();
+        let w = write(&dir, &sweep_rows(), None, false, "").unwrap();
         assert_eq!(w.plots, [dir.join(BATCH_STATES_SVG), dir.join(BATCH_DOF_SVG)]);
         assert!(!dir.join(MASS_MATRIX_SVG).exists());
         assert!(std::fs::read_to_string(dir.join(BATCH_DOF_SVG)).unwrap().starts_with("<svg"));
