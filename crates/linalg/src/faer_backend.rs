@@ -61,10 +61,7 @@ impl DenseBackend for FaerBackend {
     }
 
     fn cholesky_solve_in_place(&self, b: &mut [f64]) -> Result<(), LinalgError> {
-        let k = self.k.ok_or(LinalgError::NotFactored)?;
-        if b.len() != k {
-            return Err(LinalgError::DimensionMismatch { what: "right-hand side", expected: k, got: b.len() });
-        }
+        let k = crate::native::check_rhs(self.k, b)?;
         let rhs = faer::MatMut::from_column_major_slice_mut(b, k, 1);
         llt::solve::solve_in_place_with_conj(
             self.l.as_ref().submatrix(0, 0, k, k),

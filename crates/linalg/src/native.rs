@@ -44,6 +44,17 @@ fn copy_lower(a: MatRef<'_>, buf: &mut [f64], k: usize) {
     }
 }
 
+/// The order k of the factor `factored` (`None`: nothing factored yet) that the right-hand
+/// side `b` must match.
+pub(crate) fn check_rhs(factored: Option<usize>, b: &[f64]) -> Result<usize, LinalgError> {
+    let k = factored.ok_or(LinalgError::NotFactored)?;
+    if b.len() == k {
+        Ok(k)
+    } else {
+        Err(LinalgError::DimensionMismatch { what: "right-hand side", expected: k, got: b.len() })
+    }
+}
+
 /// The order k of the square matrix `a` (k × k, k ≤ `cap`) a backend of capacity `cap`
 /// factors.
 pub(crate) fn check_square(a: MatRef<'_>, cap: usize) -> Result<usize, LinalgError> {
@@ -72,10 +83,7 @@ impl DenseBackend for NativeBackend {
     }
 
     fn cholesky_solve_in_place(&self, b: &mut [f64]) -> Result<(), LinalgError> {
-        let k = self.k.ok_or(LinalgError::NotFactored)?;
-        if b.len() != k {
-            return Err(LinalgError::DimensionMismatch { what: "right-hand side", expected: k, got: b.len() });
-        }
+        let k = crate::native::check_rhs(self.k, b)?;
         crate::cholesky_solve::<f64>((), &self.l, &self.inv_diag, b, k, 0, 1);
         Ok(())
     }

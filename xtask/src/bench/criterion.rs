@@ -28,6 +28,22 @@ pub struct BenchRow {
     pub ns_high: f64,
 }
 
+#[cfg(test)]
+impl BenchRow {
+    /// A row of `group`/`robot` at `ns` ns, its interval ±5 %: for the reports' tests.
+    pub(crate) fn sample(group: &str, robot: &str, ns: f64) -> Self {
+        Self {
+            group: group.into(),
+            robot: robot.into(),
+            dof: builtin_dof(robot),
+            states: None,
+            ns_median: ns,
+            ns_low: ns * 0.95,
+            ns_high: ns * 1.05,
+        }
+    }
+}
+
 #[derive(Deserialize)]
 struct Interval {
     lower_bound: f64,

@@ -176,36 +176,44 @@ pub fn plots(rows: &[BenchRow], anchor: Option<&Anchor>) -> Vec<(&'static str, O
     ]
 }
 
-fn algorithm_plots(rows: &[BenchRow], anchor: Option<&Anchor>) -> (Option<String>, Option<String>) {
+/// A plot of time against N over the planar chains: its title, serialink's series (criterion
+/// group, label, colour) and Pinocchio's (anchor algorithm, label, colour).
+type PlanarPlot = (
+    &'static str,
+    &'static [(&'static str, &'static str, &'static str)],
+    &'static [(&'static str, &'static str, &'static str)],
+);
+
+const MASS_PLOT: PlanarPlot = (
+    "Mass matrix M(q), planar chains",
+    &[("mass_rnea_columns", "serialink: N RNEA columns", "#d62728"), ("mass_crba", "serialink: CRBA", "#1f77b4")],
+    &[("mass_by_n_rnea", "Pinocchio: N RNEA calls", "#ff9896"), ("crba_sym", "Pinocchio: CRBA", "#aec7e8")],
+);
+
+const FD_PLOT: PlanarPlot = (
+    "Forward dynamics q̈(q, q̇, τ), planar chains",
+    &[
+        ("fd_aba", "serialink: ABA", "#2ca02c"),
+        ("fd_crba", "serialink: CRBA + Cholesky", "#9467bd"),
+        ("fd_rnea_columns", "serialink: RNEA columns + Cholesky", "#8c564b"),
+    ],
+    &[("aba", "Pinocchio: ABA", "#98df8a"), ("fd_crba_chol", "Pinocchio: CRBA + Cholesky", "#c5b0d5")],
+);
+
+/// `plot` as SVG, if some planar chain of one of its groups was measured.
+fn planar_plot(rows: &[BenchRow], anchor: Option<&Anchor>, plot: &PlanarPlot) -> Option<String> {
+    let (title, mine, peer) = plot;
     let has = |g: &str| rows.iter().any(|r| r.group == g && planar_n(&r.robot).is_some());
-    let mass = (has("mass_rnea_columns") || has("mass_crba")).then(|| {
-        loglog_svg(
-            "Mass matrix M(q), planar chains",
-            "joints N",
-            "time per call",
-            &[
-                ours(rows, "mass_rnea_columns", "serialink: N RNEA columns", "#d62728"),
-                ours(rows, "mass_crba", "serialink: CRBA", "#1f77b4"),
-                theirs(anchor, "mass_by_n_rnea", "Pinocchio: N RNEA calls", "#ff9896"),
-                theirs(anchor, "crba_sym", "Pinocchio: CRBA", "#aec7e8"),
-            ],
-        )
-    });
-    let fd = (has("fd_aba") || has("fd_crba") || has("fd_rnea_columns")).then(|| {
-        loglog_svg(
-            "Forward dynamics q̈(q, q̇, τ), planar chains",
-            "joints N",
-            "time per call",
-            &[
-                ours(rows, "fd_aba", "serialink: ABA", "#2ca02c"),
-                ours(rows, "fd_crba", "serialink: CRBA + Cholesky", "#9467bd"),
-                ours(rows, "fd_rnea_columns", "serialink: RNEA columns + Cholesky", "#8c564b"),
-                theirs(anchor, "aba", "Pinocchio: ABA", "#98df8a"),
-                theirs(anchor, "fd_crba_chol", "Pinocchio: CRBA + Cholesky", "#c5b0d5"),
-            ],
-        )
-    });
-    (mass.flatten(), fd.flatten())
+    if !mine.iter().any(|(g, _, _)| has(g)) {
+        return None;
+    }
+    let mut series: Vec<Series> = mine.iter().map(|(g, label, color)| ours(rows, g, label, color)).collect();
+    series.extend(peer.iter().map(|(a, label, color)| theirs(anchor, a, label, color)));
+    loglog_svg(title, "joints N", "time per call", &series)
+}
+
+fn algorithm_plots(rows: &[BenchRow], anchor: Option<&Anchor>) -> (Option<String>, Option<String>) {
+    (planar_plot(rows, anchor, &MASS_PLOT), planar_plot(rows, anchor, &FD_PLOT))
 }
 
 /// `report.md`: `header` (the run's date, machine, command and calibration, Markdown, may be
@@ -420,15 +428,7 @@ mod tests {
     use super::*;
 
     fn row(group: &str, robot: &str, ns: f64) -> BenchRow {
-        BenchRow {
-            group: group.into(),
-            robot: robot.into(),
-            dof: super::super::criterion::builtin_dof(robot),
-            states: None,
-            ns_median: ns,
-            ns_low: ns * 0.95,
-            ns_high: ns * 1.05,
-        }
+        BenchRow::sample(group, robot, ns)
     }
 
     fn anchor() -> Anchor {

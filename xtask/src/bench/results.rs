@@ -475,15 +475,7 @@ mod tests {
     use super::*;
 
     fn row(group: &str, robot: &str, ns: f64) -> BenchRow {
-        BenchRow {
-            group: group.into(),
-            robot: robot.into(),
-            dof: super::super::criterion::builtin_dof(robot),
-            states: None,
-            ns_median: ns,
-            ns_low: ns * 0.95,
-            ns_high: ns * 1.05,
-        }
+        BenchRow::sample(group, robot, ns)
     }
 
     fn header() -> RunHeader {
