@@ -32,7 +32,7 @@
 use dh_model::{Convention, Robot, RotorModel};
 use linalg::{DMat3, DVec3, M3, Real, Twist, V3, m_mul_skew, m_sub, m_sub_outer, m_t, skew, soa_index};
 
-use crate::spatial::generic::{Consts, Step, Sym, SymBody};
+use crate::spatial::generic::{AlphaConsts, Consts, Step, Sym, SymBody};
 use crate::spatial::{Body, link_bodies};
 use crate::{DynamicsError, DynamicsWorkspace, Motors, RneaOptions};
 
@@ -45,6 +45,8 @@ struct AbaJoint {
     sa: f64,
     ca: f64,
     form: Twist,
+    /// The constants of ᾱ_i for the steps.
+    alpha: AlphaConsts<f64>,
     /// Rigid link in B_i, about B_i's origin.
     rigid: Body,
     /// The same with the rotor mass of the next joint (carried by this link).
@@ -59,7 +61,7 @@ struct AbaJoint {
 /// Link i's body (frame {i}, about its origin) moved into B_i = {i}·(Tx(a_i)·Rx(α_i))⁻¹ of
 /// standard DH: joint i's standard DH step at θ = 0, d = 0.
 fn standard_body_in_joint_frame(b: &Body, a: f64, sa: f64, ca: f64) -> Body {
-    let step = Step::<f64>::new((), 0.0, 1.0, sa, ca, Twist::of(sa, ca), V3::new(a, 0.0, 0.0));
+    let step = Step::<f64>::new((), 0.0, 1.0, &AlphaConsts::of(ca, sa), Twist::of(sa, ca), V3::new(a, 0.0, 0.0));
     let moved = SymBody::sum((), b, &SymBody::zero(())).moved_to_parent::<false>(&Consts::new(()), &step);
     let Sym { xx, yy, zz, xy, xz, yz } = moved.i;
     let i_o = DMat3::from_cols(DVec3::new(xx, xy, xz), DVec3::new(xy, yy, yz), DVec3::new(xz, yz, zz));
@@ -110,6 +112,7 @@ impl AbaModel {
                     sa,
                     ca,
                     form: Twist::of(sa, ca),
+                    alpha: AlphaConsts::of(ca, sa),
                     rigid,
                     with_rotor,
                     reflected: j.reflected_inertia(),
@@ -299,7 +302,7 @@ fn step<T: Real>(s: T::Simd, model: &AbaModel, data: &AbaData<'_>, i: usize, g: 
     let k = soa_index::<T>(i, g, data.stride);
     let (st, ct, d) = (T::load(s, data.sin, k), T::load(s, data.cos, k), T::load(s, data.d, k));
     let r = V3::new(T::splat(s, j.a), T::splat(s, -j.sa) * d, T::splat(s, j.ca) * d);
-    Step::new(s, st, ct, j.sa, j.ca, j.form, r)
+    Step::new(s, st, ct, &j.alpha, j.form, r)
 }
 
 /// Parent coordinates → B_i: `Rz(−θ)·Rx(−ᾱ)·x`, `Rx` skipped where ᾱ = 0. Neither fused nor

@@ -6,7 +6,7 @@
 use dh_model::{Convention, Robot};
 use linalg::{DMat3, DVec3, M3, MatRef, Real, Twist, V3, dot, soa_index};
 
-use crate::spatial::generic::{Consts, Step, SymBody};
+use crate::spatial::generic::{AlphaConsts, Consts, Step, SymBody};
 use crate::spatial::{Body, link_bodies, rotor_axis, rotor_coupled};
 use crate::{DynamicsError, DynamicsWorkspace, Motors};
 
@@ -75,6 +75,8 @@ struct CrbaJoint {
     sa: f64,
     ca: f64,
     form: Twist,
+    /// The constants of α_i for the steps.
+    alpha: AlphaConsts<f64>,
     /// Link i in frame {i} about its origin, with its rotors for [`Motors::Model`].
     body: Body,
     /// G²·Jm for [`Motors::Model`], else 0.
@@ -108,6 +110,7 @@ impl CrbaModel {
                 sa: j.sin_alpha(),
                 ca: j.cos_alpha(),
                 form: Twist::of(j.sin_alpha(), j.cos_alpha()),
+                alpha: AlphaConsts::of(j.cos_alpha(), j.sin_alpha()),
                 body: bodies[i],
                 reflected: if model { j.reflected_inertia() } else { 0.0 },
                 spin: (model && rotor_coupled(robot, i))
@@ -173,7 +176,7 @@ fn step<T: Real, const MODIFIED: bool>(
     let (sa, ca) = (T::splat(s, j.sa), T::splat(s, j.ca));
     let a = T::splat(s, j.a);
     let r = if MODIFIED { V3::new(a, -(d * sa), d * ca) } else { V3::new(a, d * sa, d * ca) };
-    Step::new(s, st, ct, j.sa, j.ca, j.form, r)
+    Step::new(s, st, ct, &j.alpha, j.form, r)
 }
 
 /// Wrench a composite needs for a unit acceleration of a joint along/about its z axis, at rest.

@@ -3,7 +3,7 @@ use linalg::{DVec3, MatRef, Twist, V3};
 
 use crate::aba::AbaBuffers;
 use crate::spatial::Body;
-use crate::spatial::generic::Step;
+use crate::spatial::generic::{AlphaConsts, Step};
 use crate::{CrbaModel, RneaModel};
 use crate::{DynamicsError, Motors};
 
@@ -18,6 +18,8 @@ pub(crate) struct JointData {
     pub form: Twist,
     pub sa: f64,
     pub ca: f64,
+    /// The constants of α for the steps.
+    pub alpha: AlphaConsts<f64>,
     /// The DH variable the joint does not move: d (revolute, m) or θ (prismatic, rad).
     pub fixed: f64,
     pub offset: f64,
@@ -126,6 +128,7 @@ impl DynamicsWorkspace {
                     form,
                     sa,
                     ca,
+                    alpha: AlphaConsts::of(ca, sa),
                     fixed: if j.is_revolute() { j.d() } else { j.theta() },
                     offset: j.offset(),
                     gear: d.gear_ratio,
@@ -266,7 +269,7 @@ impl DynamicsWorkspace {
             steps[..n].iter_mut().zip(&dv[..n]).zip(&joints[..n]).zip(&*sin_theta).zip(&*cos_theta)
         {
             let r = if modified { V3::new(j.a, -d * j.sa, d * j.ca) } else { V3::new(j.a, d * j.sa, d * j.ca) };
-            *s = Step::new((), st, ct, j.sa, j.ca, j.form, r);
+            *s = Step::new((), st, ct, &j.alpha, j.form, r);
         }
     }
 }

@@ -163,7 +163,7 @@ impl<T: Real> Sym<T> {
 }
 
 /// The constants of a joint's α for [`Sym::rot_x`], computed once in the scalar order.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct AlphaConsts<T: Real> {
     pub c: T,
     pub s: T,
@@ -173,17 +173,26 @@ pub(crate) struct AlphaConsts<T: Real> {
     pub ss: T,
 }
 
-impl<T: Real> AlphaConsts<T> {
-    #[inline(always)]
-    pub(crate) fn new(simd: T::Simd, c: f64, s: f64) -> Self {
+impl AlphaConsts<f64> {
+    /// The constants of cos α = `c`, sin α = `s`: what a joint's derived data holds, computed
+    /// once per robot.
+    pub(crate) fn of(c: f64, s: f64) -> Self {
         let (c2, s2) = (c * c - s * s, 2.0 * c * s);
+        Self { c, s, c2, s2, hs2: 0.5 * s2, ss: s * s }
+    }
+}
+
+impl<T: Real> AlphaConsts<T> {
+    /// The constants `k` in every lane.
+    #[inline(always)]
+    pub(crate) fn splat(simd: T::Simd, k: &AlphaConsts<f64>) -> Self {
         Self {
-            c: T::splat(simd, c),
-            s: T::splat(simd, s),
-            c2: T::splat(simd, c2),
-            s2: T::splat(simd, s2),
-            hs2: T::splat(simd, 0.5 * s2),
-            ss: T::splat(simd, s * s),
+            c: T::splat(simd, k.c),
+            s: T::splat(simd, k.s),
+            c2: T::splat(simd, k.c2),
+            s2: T::splat(simd, k.s2),
+            hs2: T::splat(simd, k.hs2),
+            ss: T::splat(simd, k.ss),
         }
     }
 }
@@ -307,11 +316,19 @@ pub(crate) struct Step<T: Real> {
 }
 
 impl<T: Real> Step<T> {
-    /// The step of α = (sin `sa`, cos `ca`, of the form `form`) at sin/cos θ `st`, `ct`,
-    /// offset `r`.
+    /// The step of the twist α (its constants `alpha`, of the form `form`) at sin/cos θ
+    /// `st`, `ct`, offset `r`.
     #[inline(always)]
-    pub(crate) fn new(s: T::Simd, st: T, ct: T, sa: f64, ca: f64, form: Twist, r: V3<T>) -> Self {
-        Self { st, ct, sa: T::splat(s, sa), ca: T::splat(s, ca), alpha: AlphaConsts::new(s, ca, sa), r, form }
+    pub(crate) fn new(s: T::Simd, st: T, ct: T, alpha: &AlphaConsts<f64>, form: Twist, r: V3<T>) -> Self {
+        Self {
+            st,
+            ct,
+            sa: T::splat(s, alpha.s),
+            ca: T::splat(s, alpha.c),
+            alpha: AlphaConsts::splat(s, alpha),
+            r,
+            form,
+        }
     }
 
     /// `R_i·v`.
@@ -468,7 +485,8 @@ mod tests {
             .map(|alpha: f64| {
                 let (tw, sa, ca) = Twist::classify(alpha.sin(), alpha.cos());
                 let t: f64 = 0.7;
-                (Step::new((), t.sin(), t.cos(), sa, ca, tw, v3(DVec3::new(0.1, 0.2, 0.3))), t, alpha)
+                let k = AlphaConsts::of(ca, sa);
+                (Step::new((), t.sin(), t.cos(), &k, tw, v3(DVec3::new(0.1, 0.2, 0.3))), t, alpha)
             })
             .collect()
     }
