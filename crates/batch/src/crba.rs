@@ -20,7 +20,7 @@ use crate::{BatchError, BatchModel};
 /// `q`: N × n; `mass`: N × n², each row the symmetric n × n matrix row-major.
 ///
 /// # Errors
-/// [`BatchError::Shape`]/[`BatchError::Length`] for buffers of the wrong size,
+/// [`BatchError::Length`] for buffers of the wrong size,
 /// [`BatchError::Input`] naming the row for a NaN/∞.
 pub fn mass_matrix(m: &BatchModel, q: &[f64], mass: &mut [f64]) -> Result<(), BatchError> {
     mass_matrix_with(m, q, mass, Motors::Model)
@@ -35,12 +35,12 @@ pub fn mass_matrix_rigid(m: &BatchModel, q: &[f64], mass: &mut [f64]) -> Result<
     mass_matrix_with(m, q, mass, Motors::None)
 }
 
-fn mass_matrix_with(m: &BatchModel, q: &[f64], mass: &mut [f64], motors: Motors) -> Result<(), BatchError> {
+pub(crate) fn mass_matrix_with(m: &BatchModel, q: &[f64], mass: &mut [f64], motors: Motors) -> Result<(), BatchError> {
     let n = m.dof();
     let rows = m.rows("q", q)?;
     check_len("mass", mass, rows, n * n)?;
     let robot = m.robot();
-    if m.lanes() != Lanes::PerRow && crba_lanes_cover(robot) {
+    if m.on_lanes(rows) && crba_lanes_cover(robot) {
         return drive1(
             rows,
             RowCost::crba(n),

@@ -48,7 +48,7 @@ pub struct ForwardDynamicsDerivativesOut<'a> {
 /// links with gravity), as [`rnea_dynamics::rnea_derivatives`] gives them row by row.
 ///
 /// # Errors
-/// [`BatchError::Shape`]/[`BatchError::Length`] for buffers of the wrong size,
+/// [`BatchError::Length`] for buffers of the wrong size,
 /// [`BatchError::Input`] naming the row for a NaN/∞, [`BatchError::NonFinite`] for a result
 /// that overflows (`index` counts the row's entries of τ, then ∂τ/∂q, then ∂τ/∂q̇).
 ///
@@ -192,7 +192,7 @@ where
                 [(f64::first_bad(vr), n), (f64::first_bad(ar), nn), (f64::first_bad(br), nn), (C::first_bad(cr), nn)]
             {
                 if let Some((i, value)) = bad {
-                    return Err(BatchError::NonFinite { row: r, index: offset + i, value });
+                    return Err(BatchError::NonFinite { row: r, index: offset + i, value, quantity: None });
                 }
                 offset += len;
             }

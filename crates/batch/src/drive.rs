@@ -150,7 +150,7 @@ fn checked<A: Output, B: Output>(
     r?;
     for (bad, w) in [(A::first_bad(a), wa), (B::first_bad(b), wb)] {
         if let Some((i, value)) = bad {
-            return Err(BatchError::NonFinite { row: first + i / w, index: i % w, value });
+            return Err(BatchError::NonFinite { row: first + i / w, index: i % w, value, quantity: None });
         }
     }
     Ok(())
@@ -460,7 +460,7 @@ mod tests {
                     |task, i| {
                         ran.lock().unwrap()[*task] += 1;
                         if i % 300 == 299 {
-                            Err(BatchError::NonFinite { row: i, index: 0, value: f64::NAN })
+                            Err(BatchError::NonFinite { row: i, index: 0, value: f64::NAN, quantity: None })
                         } else {
                             Ok(())
                         }

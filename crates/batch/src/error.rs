@@ -30,29 +30,19 @@ pub enum BatchError {
         /// The bad entry.
         source: linalg::InputError,
     },
-    /// An input buffer is not a whole number of rows.
-    #[error("`{what}` has {got} values, not a whole number of rows of {width}")]
-    Shape {
-        /// Which argument (`"q"`).
-        what: &'static str,
-        /// Values per row.
-        width: usize,
-        /// Values received.
-        got: usize,
-    },
-    /// A buffer's length does not match the number of rows of `q`.
-    #[error("`{what}` has {got} values, expected {expected} ({rows} rows of {width})")]
+    /// A buffer that does not hold the call's rows: the state buffer whose length sets them
+    /// (`q`, `q0`) not a whole number of rows (`rows: None`), or another one (`qd`, `tau`,
+    /// `poses`, `jac` …) whose length is not `rows` × `width`.
+    #[error("`{what}` has {got} values, {}", expected_rows(*rows, *width))]
     Length {
-        /// Which argument (`"qd"`, `"tau"`, `"poses"`, `"jac"` …).
+        /// Which argument (`"q"`, `"qd"`, `"tau"`, `"poses"` …).
         what: &'static str,
-        /// Values expected.
-        expected: usize,
         /// Values received.
         got: usize,
-        /// Rows (configurations) of the call.
-        rows: usize,
         /// Values per row.
         width: usize,
+        /// Rows (configurations) of the call; `None` for the buffer that sets them.
+        rows: Option<usize>,
     },
     /// The robot could not be loaded ([`BatchModel::builtin`](crate::BatchModel::builtin)).
     #[error(transparent)]
@@ -67,7 +57,7 @@ pub enum BatchError {
     },
     /// One row's result is not finite although its inputs are (they overflow the arithmetic,
     /// e.g. q̇ = 1e200): a NaN/∞ is never handed back as a result.
-    #[error("row {row}: the result is not finite (entry {index} is {value}): the inputs overflow")]
+    #[error("row {row}: {} is not finite (entry {index} is {value}): the inputs overflow", result_of(*quantity))]
     NonFinite {
         /// 0-based row index.
         row: usize,
@@ -75,22 +65,13 @@ pub enum BatchError {
         index: usize,
         /// Its value (NaN or ±∞).
         value: f64,
-    },
-    /// [`BatchError::NonFinite`] of one of several quantities a call computes, named by its
-    /// reference key (`tau`, `M`, `T`, `J`, `qdd_fd`, `dtau`, `dqdd`): [`for_each_chunk`]'s
-    /// error, where the row alone does not say which result overflowed.
-    ///
-    /// [`for_each_chunk`]: crate::for_each_chunk
-    #[error("row {row}: `{quantity}` is not finite (entry {index} is {value}): the inputs overflow")]
-    NonFiniteResult {
-        /// The quantity's reference key (`T or J` for the pose and Jacobian computed together).
-        quantity: &'static str,
-        /// 0-based row index.
-        row: usize,
-        /// The entry within the row's result.
-        index: usize,
-        /// Its value (NaN or ±∞).
-        value: f64,
+        /// Which of several quantities a call computes, by its result's name (`tau`, `M`, `T`,
+        /// `J`, `qdd_fd`, `dtau`, `dqdd`; `T or J` for the pose and Jacobian computed
+        /// together): [`for_each_chunk`]'s errors, where the row alone does not say which
+        /// result overflowed. `None` for a call of one quantity.
+        ///
+        /// [`for_each_chunk`]: crate::for_each_chunk
+        quantity: Option<&'static str>,
     },
     /// One row's IK target is invalid (not finite, not a rotation, an empty mask).
     #[error("row {row}: {source}")]
@@ -104,6 +85,26 @@ pub enum BatchError {
     /// solves do not record trajectories).
     #[error("IK options: {0}")]
     Options(ik_solver::IkError),
+    /// A name that is none of the quantities asked among (`known`, as listed in the message).
+    #[error("unknown key `{name}`; the keys are {known}")]
+    UnknownQuantity {
+        /// The name given.
+        name: String,
+        /// The names accepted, comma-separated.
+        known: &'static str,
+    },
+    /// An empty name in a list of quantities.
+    #[error("an empty key; give one or more of {known} separated by commas")]
+    EmptyQuantity {
+        /// The names accepted, comma-separated.
+        known: &'static str,
+    },
+    /// A quantity named twice in a list.
+    #[error("`{name}` is given twice")]
+    RepeatedQuantity {
+        /// The name given twice.
+        name: String,
+    },
 }
 
 impl BatchError {
@@ -114,8 +115,7 @@ impl BatchError {
             Self::Input { row, .. }
             | Self::Algorithm { row, .. }
             | Self::Target { row, .. }
-            | Self::NonFinite { row, .. }
-            | Self::NonFiniteResult { row, .. } => Some(*row),
+            | Self::NonFinite { row, .. } => Some(*row),
             _ => None,
         }
     }
@@ -127,20 +127,21 @@ impl BatchError {
         if let Self::Input { row, .. }
         | Self::Algorithm { row, .. }
         | Self::Target { row, .. }
-        | Self::NonFinite { row, .. }
-        | Self::NonFiniteResult { row, .. } = &mut self
+        | Self::NonFinite { row, .. } = &mut self
         {
             *row += offset;
         }
         self
     }
 
-    /// The error with a [`BatchError::NonFinite`] named as the result `quantity`'s
-    /// ([`BatchError::NonFiniteResult`]); any other error as it is.
+    /// The error with a [`BatchError::NonFinite`] named as the result `quantity`'s; any other
+    /// error as it is.
     #[must_use]
     pub(crate) fn of_quantity(self, quantity: &'static str) -> Self {
         match self {
-            Self::NonFinite { row, index, value } => Self::NonFiniteResult { quantity, row, index, value },
+            Self::NonFinite { row, index, value, .. } => {
+                Self::NonFinite { row, index, value, quantity: Some(quantity) }
+            }
             e => e,
         }
     }
@@ -161,4 +162,17 @@ impl BatchError {
             e => Self::Algorithm { row, source: AlgorithmError::Kinematics(e) },
         }
     }
+}
+
+/// The end of [`BatchError::Length`]'s message: what the buffer should hold.
+fn expected_rows(rows: Option<usize>, width: usize) -> String {
+    match rows {
+        None => format!("not a whole number of rows of {width}"),
+        Some(rows) => format!("expected {} ({rows} rows of {width})", rows.saturating_mul(width)),
+    }
+}
+
+/// What [`BatchError::NonFinite`]'s message says is not finite.
+fn result_of(quantity: Option<&'static str>) -> String {
+    quantity.map_or_else(|| "the result".to_string(), |q| format!("`{q}`"))
 }

@@ -1,7 +1,7 @@
 //! Forward kinematics and the geometric Jacobian of many configurations.
 
 use dh_model::{Convention, Robot};
-use kinematics::{FkSink, KinematicsWorkspace, forward_kinematics, jacobian};
+use kinematics::{FkSink, KinematicsWorkspace, forward_kinematics};
 use linalg::{M3, Pack, Real, V3};
 use pulp::{Simd, WithSimd};
 
@@ -20,14 +20,14 @@ pub const POSE_WIDTH: usize = 16;
 /// transform row-major (last row 0 0 0 1).
 ///
 /// # Errors
-/// [`BatchError::Shape`]/[`BatchError::Length`] for buffers of the wrong size,
+/// [`BatchError::Length`] for buffers of the wrong size,
 /// [`BatchError::Input`] naming the row for a NaN/∞.
 pub fn fk(m: &BatchModel, q: &[f64], poses: &mut [f64]) -> Result<(), BatchError> {
     let n = m.dof();
     let rows = m.rows("q", q)?;
     check_len("poses", poses, rows, POSE_WIDTH)?;
     let robot = m.robot();
-    if m.lanes() != Lanes::PerRow {
+    if m.on_lanes(rows) {
         return drive1(
             rows,
             RowCost::fk(n),
@@ -68,7 +68,7 @@ pub fn fk_jacobian(m: &BatchModel, q: &[f64], poses: &mut [f64], jac: &mut [f64]
     check_len("poses", poses, rows, POSE_WIDTH)?;
     check_len("jac", jac, rows, 6 * n)?;
     let robot = m.robot();
-    if m.lanes() != Lanes::PerRow {
+    if m.on_lanes(rows) {
         return drive(
             rows,
             RowCost::fk_jacobian(n),
@@ -92,20 +92,65 @@ pub fn fk_jacobian(m: &BatchModel, q: &[f64], poses: &mut [f64], jac: &mut [f64]
         || m.workspaces().lease(0, || KinematicsWorkspace::new(robot)),
         |ws, range, out_t, out_j| {
             for (k, row) in range.enumerate() {
-                let qr = &q[row * n..(row + 1) * n];
-                let j = jacobian(robot, ws, qr).map_err(|e| BatchError::kinematics(row, e))?;
-                let dst = &mut out_j[k * 6 * n..(k + 1) * 6 * n];
-                for r in 0..6 {
-                    for c in 0..n {
-                        dst[r * n + c] = j[(r, c)];
-                    }
-                }
+                let j = jacobian_row(robot, ws, q, row)?;
+                linalg::mat_to_rows(j, &mut out_j[k * 6 * n..(k + 1) * 6 * n]);
                 // the Jacobian call computed every frame: the end effector is in the workspace
                 write_pose(ws.end_effector(), &mut out_t[k * POSE_WIDTH..(k + 1) * POSE_WIDTH]);
             }
             Ok(())
         },
     )
+}
+
+/// Geometric Jacobians alone (as [`fk_jacobian`], the poses computed in a chunk's scratch
+/// and not handed back): `q` N × n, `jac` N × 6n.
+///
+/// # Errors
+/// As [`fk_jacobian`].
+pub(crate) fn jacobians(m: &BatchModel, q: &[f64], jac: &mut [f64]) -> Result<(), BatchError> {
+    let n = m.dof();
+    let rows = m.rows("q", q)?;
+    check_len("jac", jac, rows, 6 * n)?;
+    let robot = m.robot();
+    if m.on_lanes(rows) {
+        return drive1(
+            rows,
+            RowCost::fk_jacobian(n),
+            jac,
+            6 * n,
+            || m.workspaces().lease(0, || FkLanes::new(robot)),
+            |ws, range, out| {
+                let mut poses = [0.0; CHUNK_ROWS * POSE_WIDTH];
+                let q = &q[range.start * n..range.end * n];
+                ws.run(robot, m.lanes(), q, range.start, &mut poses[..range.len() * POSE_WIDTH], Some(out))
+            },
+        );
+    }
+    drive1(
+        rows,
+        RowCost::PER_ROW,
+        jac,
+        6 * n,
+        || m.workspaces().lease(0, || KinematicsWorkspace::new(robot)),
+        |ws, range, out| {
+            for (k, row) in range.enumerate() {
+                let j = jacobian_row(robot, ws, q, row)?;
+                linalg::mat_to_rows(j, &mut out[k * 6 * n..(k + 1) * 6 * n]);
+            }
+            Ok(())
+        },
+    )
+}
+
+/// The Jacobian of row `row` of `q` by the scalar kernel.
+fn jacobian_row<'w>(
+    robot: &Robot,
+    ws: &'w mut KinematicsWorkspace,
+    q: &[f64],
+    row: usize,
+) -> Result<linalg::MatRef<'w>, BatchError> {
+    let n = robot.dof();
+    kinematics::jacobian(robot, ws, &q[row * n..(row + 1) * n]).map_err(|e| BatchError::kinematics(row, e))
 }
 
 /// `t` as 16 values, row-major.

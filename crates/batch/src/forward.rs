@@ -28,7 +28,7 @@ use crate::{BatchError, BatchModel};
 /// `q`, `qd`, `tau`: N × n (τ link side, N·m or N); `qdd`: N × n (rad/s² or m/s²).
 ///
 /// # Errors
-/// [`BatchError::Shape`]/[`BatchError::Length`] for buffers of the wrong size,
+/// [`BatchError::Length`] for buffers of the wrong size,
 /// [`BatchError::Input`] naming the row for a NaN/∞, [`BatchError::Algorithm`] naming the row
 /// where M is not positive definite or a joint has no inertia.
 pub fn forward_dynamics(m: &BatchModel, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) -> Result<(), BatchError> {
@@ -50,7 +50,7 @@ pub fn forward_dynamics_rigid(
     forward_dynamics_with(m, q, qd, tau, qdd, RneaOptions::RIGID)
 }
 
-fn forward_dynamics_with(
+pub(crate) fn forward_dynamics_with(
     m: &BatchModel,
     q: &[f64],
     qd: &[f64],
@@ -64,31 +64,11 @@ fn forward_dynamics_with(
     check_len("tau", tau, rows, n)?;
     check_len("qdd", qdd, rows, n)?;
     let robot = m.robot();
-    if m.lanes() != Lanes::PerRow && aba_supports(robot, opts) {
-        return drive1(
-            rows,
-            RowCost::aba(n),
-            qdd,
-            n,
-            || m.workspaces().lease(variant(opts), || AbaLanes::new(robot, opts)),
-            |ws, range, out| {
-                let r = range.start * n..range.end * n;
-                ws.run(robot, m.lanes(), &q[r.clone()], &qd[r.clone()], &tau[r], range.start, out)
-            },
-        );
+    if m.on_lanes(rows) && aba_supports(robot, opts) {
+        return on_lanes::<AbaLanes>(m, RowCost::aba(n), [q, qd, tau], qdd, opts);
     }
-    if m.lanes() != Lanes::PerRow && fd_crba_lanes_cover(robot) {
-        return drive1(
-            rows,
-            RowCost::crba_cholesky(n),
-            qdd,
-            n,
-            || m.workspaces().lease(variant(opts), || FdCrbaLanes::new(robot, opts)),
-            |ws, range, out| {
-                let r = range.start * n..range.end * n;
-                ws.run(robot, m.lanes(), &q[r.clone()], &qd[r.clone()], &tau[r], range.start, out)
-            },
-        );
+    if m.on_lanes(rows) && fd_crba_lanes_cover(robot) {
+        return on_lanes::<FdCrbaLanes>(m, RowCost::crba_cholesky(n), [q, qd, tau], qdd, opts);
     }
     drive1(
         rows,
@@ -104,6 +84,74 @@ fn forward_dynamics_with(
                 out[k * n..(k + 1) * n].copy_from_slice(a);
             }
             Ok(())
+        },
+    )
+}
+
+/// A chunk's states (rows × n each, rows ≤ CHUNK_ROWS), checked finite, `first_row` its first
+/// row in the call.
+struct Chunk<'a> {
+    q: &'a [f64],
+    qd: &'a [f64],
+    tau: &'a [f64],
+    rows: usize,
+    first_row: usize,
+}
+
+/// A lane kernel of forward dynamics: its per-chunk buffers, built once per rayon task.
+trait FdLanes: Send + 'static {
+    /// Buffers for `robot` with `opts`.
+    fn new(robot: &Robot, opts: RneaOptions) -> Self;
+
+    /// Joints n.
+    fn dof(&self) -> usize;
+
+    /// q̈ (rows × n into `qdd`) of the chunk's finite states.
+    ///
+    /// # Errors
+    /// The lowest row where the algorithm fails on the lanes.
+    fn solve(&mut self, robot: &Robot, lanes: Lanes, chunk: Chunk<'_>, qdd: &mut [f64]) -> Result<(), BatchError>;
+
+    /// q̈ (rows × n into `qdd`) of the chunk's `q`, `qd`, `tau` (rows × n, rows ≤
+    /// CHUNK_ROWS), `first_row` its first row in the call.
+    ///
+    /// # Errors
+    /// The lowest row's NaN/∞ (q before q̇ before τ within a row), else [`FdLanes::solve`]'s.
+    #[allow(clippy::too_many_arguments)]
+    fn run(
+        &mut self,
+        robot: &Robot,
+        lanes: Lanes,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        first_row: usize,
+        qdd: &mut [f64],
+    ) -> Result<(), BatchError> {
+        let n = self.dof();
+        check_states(q, qd, tau, n, first_row)?;
+        self.solve(robot, lanes, Chunk { q, qd, tau, rows: q.len() / n, first_row }, qdd)
+    }
+}
+
+/// Forward dynamics of the states `[q, qd, tau]` into `qdd` on the lane kernel `W`.
+fn on_lanes<W: FdLanes>(
+    m: &BatchModel,
+    cost: RowCost,
+    [q, qd, tau]: [&[f64]; 3],
+    qdd: &mut [f64],
+    opts: RneaOptions,
+) -> Result<(), BatchError> {
+    let (n, robot) = (m.dof(), m.robot());
+    drive1(
+        q.len() / n,
+        cost,
+        qdd,
+        n,
+        || m.workspaces().lease(variant(opts), || W::new(robot, opts)),
+        |ws, range, out| {
+            let r = range.start * n..range.end * n;
+            ws.run(robot, m.lanes(), &q[r.clone()], &qd[r.clone()], &tau[r], range.start, out)
         },
     )
 }
@@ -134,10 +182,10 @@ pub(crate) struct AbaLanes {
     qdd: Vec<f64>,
 }
 
-impl AbaLanes {
+impl FdLanes for AbaLanes {
     /// Buffers for `robot` with `opts` (which the ABA must support:
     /// `rnea_dynamics::aba_supports`).
-    pub(crate) fn new(robot: &Robot, opts: RneaOptions) -> Self {
+    fn new(robot: &Robot, opts: RneaOptions) -> Self {
         let n = robot.dof();
         let z = |k: usize| vec![0.0; k * CHUNK_ROWS];
         Self {
@@ -159,26 +207,16 @@ impl AbaLanes {
         }
     }
 
-    /// q̈ (rows × n into `qdd`) of the chunk's `q`, `qd`, `tau` (rows × n, rows ≤
-    /// CHUNK_ROWS), `first_row` its first row in the call.
-    ///
+    fn dof(&self) -> usize {
+        self.n
+    }
+
     /// # Errors
-    /// The lowest row's NaN/∞ (q before q̇ before τ within a row), else the lowest row where a
-    /// joint has no articulated inertia (D_i ≤ 0 or not finite, the joint nearest the tip, as
-    /// the scalar kernel reports it).
-    pub(crate) fn run(
-        &mut self,
-        robot: &Robot,
-        lanes: Lanes,
-        q: &[f64],
-        qd: &[f64],
-        tau: &[f64],
-        first_row: usize,
-        qdd: &mut [f64],
-    ) -> Result<(), BatchError> {
+    /// The lowest row where a joint has no articulated inertia (D_i ≤ 0 or not finite, the
+    /// joint nearest the tip, as the scalar kernel reports it).
+    fn solve(&mut self, robot: &Robot, lanes: Lanes, chunk: Chunk<'_>, qdd: &mut [f64]) -> Result<(), BatchError> {
+        let Chunk { q, qd, tau, rows, first_row } = chunk;
         let n = self.n;
-        let rows = q.len() / n;
-        check_states(q, qd, tau, n, first_row)?;
         let lane_count = lane_count(lanes);
         let pad = padded(rows, lane_count);
         let modified = robot.convention() == Convention::Modified;
@@ -197,7 +235,9 @@ impl AbaLanes {
         from_soa(&self.qdd, n, rows, qdd);
         Ok(())
     }
+}
 
+impl AbaLanes {
     /// The chunk's inputs in SoA: θ, d, q̇ and τ minus friction.
     #[inline(always)]
     fn prepare(&mut self, robot: &Robot, q: &[f64], qd: &[f64], tau: &[f64], rows: usize, pad: usize) {
@@ -281,9 +321,8 @@ pub(crate) struct FdCrbaLanes {
     scalar: Option<FdWorkspace>,
 }
 
-impl FdCrbaLanes {
-    /// Buffers for `robot` with `opts`.
-    pub(crate) fn new(robot: &Robot, opts: RneaOptions) -> Self {
+impl FdLanes for FdCrbaLanes {
+    fn new(robot: &Robot, opts: RneaOptions) -> Self {
         let n = robot.dof();
         let z = |k: usize| vec![0.0; k * CHUNK_ROWS];
         Self {
@@ -300,26 +339,16 @@ impl FdCrbaLanes {
         }
     }
 
-    /// q̈ (rows × n into `qdd`) of the chunk's `q`, `qd`, `tau` (rows × n, rows ≤
-    /// CHUNK_ROWS), `first_row` its first row in the call.
-    ///
+    fn dof(&self) -> usize {
+        self.n
+    }
+
     /// # Errors
-    /// The lowest row's NaN/∞ (q before q̇ before τ within a row), else the lowest row whose
-    /// M is not positive definite (the scalar kernel's error for that row, which also gives
-    /// the q̈ of a row whose factorisation failed on the lanes alone).
-    pub(crate) fn run(
-        &mut self,
-        robot: &Robot,
-        lanes: Lanes,
-        q: &[f64],
-        qd: &[f64],
-        tau: &[f64],
-        first_row: usize,
-        qdd: &mut [f64],
-    ) -> Result<(), BatchError> {
+    /// The lowest row whose M is not positive definite (the scalar kernel's error for that
+    /// row, which also gives the q̈ of a row whose factorisation failed on the lanes alone).
+    fn solve(&mut self, robot: &Robot, lanes: Lanes, chunk: Chunk<'_>, qdd: &mut [f64]) -> Result<(), BatchError> {
+        let Chunk { q, qd, tau, rows, first_row } = chunk;
         let n = self.n;
-        let rows = q.len() / n;
-        check_states(q, qd, tau, n, first_row)?;
         // M straight into l in SoA form (its padded lanes are M at q = 0, which factors
         // harmlessly)
         self.crba.run(robot, lanes, q, first_row, MassOut::Soa(&mut self.l))?;
@@ -335,7 +364,9 @@ impl FdCrbaLanes {
         from_soa(&self.b, n, rows, qdd);
         self.settle_failed_rows(robot, q, qd, tau, first_row, qdd)
     }
+}
 
+impl FdCrbaLanes {
     /// The rows whose M did not factor on the lanes (a pivot ≤ 0 or not finite) decided by
     /// the scalar kernel: its q̈ into `qdd`, or its error (the lowest such row's).
     fn settle_failed_rows(

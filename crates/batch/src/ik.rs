@@ -19,7 +19,7 @@ pub type IkRowStatus = IkOutcome;
 ///
 /// # Errors
 /// [`BatchError::Options`] for invalid options or `opts.record_trajectory` (batch solves do
-/// not record trajectories), [`BatchError::Shape`]/[`BatchError::Length`] for buffers of the
+/// not record trajectories), [`BatchError::Length`] for buffers of the
 /// wrong size, [`BatchError::Input`] naming the row for a NaN/∞ in `q0`,
 /// [`BatchError::Target`] naming the row for an invalid target.
 pub fn ik(

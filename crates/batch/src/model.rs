@@ -76,25 +76,29 @@ impl BatchModel {
     /// Rows of a joint-space buffer (`what`: its name in errors): `buf.len() / n`.
     ///
     /// # Errors
-    /// [`BatchError::Shape`] if `buf.len()` is not a multiple of n.
+    /// [`BatchError::Length`] if `buf.len()` is not a multiple of n.
     pub fn rows(&self, what: &'static str, buf: &[f64]) -> Result<usize, BatchError> {
         let n = self.dof();
         if buf.len().is_multiple_of(n) {
             Ok(buf.len() / n)
         } else {
-            Err(BatchError::Shape { what, width: n, got: buf.len() })
+            Err(BatchError::Length { what, got: buf.len(), width: n, rows: None })
         }
+    }
+
+    /// Whether a call of `rows` states runs on the SIMD lanes: more than one state, and a lane
+    /// setting other than [`Lanes::PerRow`]. One state runs the scalar kernels (with the
+    /// workspaces the model keeps), which take less time than a chunk's transposition.
+    pub(crate) fn on_lanes(&self, rows: usize) -> bool {
+        rows > 1 && self.lanes != Lanes::PerRow
     }
 }
 
 /// Checks that `buf` holds `rows` rows of `width` values.
 pub(crate) fn check_len<T>(what: &'static str, buf: &[T], rows: usize, width: usize) -> Result<(), BatchError> {
-    // rows·width cannot overflow: rows comes from a slice of at least rows·n f64 values and
-    // width ≤ max(16, 6n, n²) is checked against a real slice length below.
-    let expected = rows.checked_mul(width);
-    if expected == Some(buf.len()) {
+    if rows.checked_mul(width) == Some(buf.len()) {
         Ok(())
     } else {
-        Err(BatchError::Length { what, expected: expected.unwrap_or(usize::MAX), got: buf.len(), rows, width })
+        Err(BatchError::Length { what, got: buf.len(), width, rows: Some(rows) })
     }
 }

@@ -21,7 +21,7 @@ use crate::{BatchError, BatchModel};
 /// (N·m or N, link side).
 ///
 /// # Errors
-/// [`BatchError::Shape`]/[`BatchError::Length`] for buffers of the wrong size,
+/// [`BatchError::Length`] for buffers of the wrong size,
 /// [`BatchError::Input`] naming the row and the argument for a NaN/∞.
 pub fn rnea(m: &BatchModel, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) -> Result<(), BatchError> {
     rnea_with(m, q, qd, qdd, tau, RneaOptions::FULL)
@@ -64,18 +64,7 @@ pub fn gravity(m: &BatchModel, q: &[f64], tau: &mut [f64]) -> Result<(), BatchEr
 /// # Errors
 /// As [`rnea`].
 pub fn bias(m: &BatchModel, q: &[f64], qd: &[f64], tau: &mut [f64]) -> Result<(), BatchError> {
-    let n = m.dof();
-    let rows = m.rows("q", q)?;
-    check_len("qd", qd, rows, n)?;
-    check_len("tau", tau, rows, n)?;
-    let robot = m.robot();
-    inverse_dynamics(m, rows, [q, qd, &[]], tau, RneaOptions::FULL, |ws, row, out| {
-        let r = row * n..(row + 1) * n;
-        let t = bias_torques(robot, ws, &q[r.clone()], &qd[r], RneaOptions::FULL)
-            .map_err(|e| BatchError::dynamics(row, e))?;
-        out.copy_from_slice(t);
-        Ok(())
-    })
+    torques(m, q, qd, None, tau, RneaOptions::FULL)
 }
 
 /// [`rnea`] with explicit options (gravity, friction, rotors).
@@ -90,17 +79,35 @@ pub fn rnea_with(
     tau: &mut [f64],
     opts: RneaOptions,
 ) -> Result<(), BatchError> {
+    torques(m, q, qd, Some(qdd), tau, opts)
+}
+
+/// τ(q, q̇, q̈) with `opts`, or the bias torques τ(q, q̇, 0) (`rnea_dynamics::bias_torques`)
+/// where `qdd` is `None`.
+pub(crate) fn torques(
+    m: &BatchModel,
+    q: &[f64],
+    qd: &[f64],
+    qdd: Option<&[f64]>,
+    tau: &mut [f64],
+    opts: RneaOptions,
+) -> Result<(), BatchError> {
     let n = m.dof();
     let rows = m.rows("q", q)?;
     check_len("qd", qd, rows, n)?;
-    check_len("qdd", qdd, rows, n)?;
+    if let Some(qdd) = qdd {
+        check_len("qdd", qdd, rows, n)?;
+    }
     check_len("tau", tau, rows, n)?;
     let robot = m.robot();
-    inverse_dynamics(m, rows, [q, qd, qdd], tau, opts, |ws, row, out| {
+    inverse_dynamics(m, rows, [q, qd, qdd.unwrap_or(&[])], tau, opts, |ws, row, out| {
         let r = row * n..(row + 1) * n;
-        let t = rnea_dynamics::rnea(robot, ws, &q[r.clone()], &qd[r.clone()], &qdd[r], opts)
-            .map_err(|e| BatchError::dynamics(row, e))?;
-        out.copy_from_slice(t);
+        let (q, qd) = (&q[r.clone()], &qd[r.clone()]);
+        let t = match qdd {
+            Some(qdd) => rnea_dynamics::rnea(robot, ws, q, qd, &qdd[r], opts),
+            None => bias_torques(robot, ws, q, qd, opts),
+        };
+        out.copy_from_slice(t.map_err(|e| BatchError::dynamics(row, e))?);
         Ok(())
     })
 }
@@ -111,7 +118,7 @@ fn part(v: &[f64], r: Range<usize>) -> Option<&[f64]> {
 }
 
 /// The inverse-dynamics family over `rows` states `[q, qd, qdd]` (an empty `qd`/`qdd`: zero,
-/// not read), model `opts`: on the lane kernel, or (`Lanes::PerRow`) row by row through
+/// not read), model `opts`: on the lane kernel, or (one state, `Lanes::PerRow`) row by row through
 /// `scalar(ws, row, out)`, which writes row `row`'s n torques into `out`.
 fn inverse_dynamics(
     m: &BatchModel,
@@ -123,7 +130,7 @@ fn inverse_dynamics(
 ) -> Result<(), BatchError> {
     let n = m.dof();
     let robot = m.robot();
-    if m.lanes() != Lanes::PerRow {
+    if m.on_lanes(rows) {
         return drive1(
             rows,
             RowCost::rnea(n),

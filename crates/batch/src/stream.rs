@@ -1,52 +1,116 @@
 //! The streaming form: states in chunks the caller fills, results handed to the caller chunk
 //! by chunk, so that 10⁹ states never need to be held at once.
 
-use rnea_dynamics::RneaOptions;
+use crate::quantity::{Input, Quantity, States, Terms, compute};
+use crate::{BatchError, BatchModel, fk_jacobian};
 
-use crate::fk::POSE_WIDTH;
-use crate::{
-    BatchError, BatchModel, ForwardDynamicsDerivativesOut, RneaDerivativesOut, fk, fk_jacobian, forward_dynamics,
-    forward_dynamics_derivatives, mass_matrix, rnea, rnea_derivatives,
-};
-
-/// Which quantities a stream computes (the CLI's `--compute tau,M,T,J,qdd,dtau,dqdd`).
+/// Which quantities a stream computes (the CLI's `--compute tau,M,T,J,qdd,dtau,dqdd`): a set
+/// of the full model's [`Quantities::STREAMED`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Quantities {
-    /// τ of the full model ([`rnea`], reference key `tau`): needs q, q̇, q̈.
+    /// τ of the full model ([`Quantity::Torque`], reference key `tau`): needs q, q̇, q̈.
     pub tau: bool,
-    /// M of the full model ([`mass_matrix`], `M`): needs q.
+    /// M of the full model ([`Quantity::MassMatrix`], `M`): needs q.
     pub mass: bool,
-    /// The end-effector pose ([`fk`], `T`): needs q.
+    /// The end-effector pose ([`Quantity::Pose`], `T`): needs q.
     pub pose: bool,
-    /// The geometric Jacobian ([`fk_jacobian`], `J`): needs q.
+    /// The geometric Jacobian ([`Quantity::Jacobian`], `J`): needs q.
     pub jacobian: bool,
-    /// Forward dynamics of the full model ([`forward_dynamics`], `qdd_fd`): needs q, q̇, τ.
+    /// Forward dynamics of the full model ([`Quantity::Acceleration`], `qdd_fd`): needs q, q̇, τ.
     pub qdd: bool,
-    /// ∂τ/∂q and ∂τ/∂q̇ of the full model ([`rnea_derivatives`], `dtau_dq`, `dtau_dqd`): needs
-    /// q, q̇, q̈.
+    /// ∂τ/∂q and ∂τ/∂q̇ of the full model ([`Quantity::TorqueDerivatives`], `dtau_dq`,
+    /// `dtau_dqd`): needs q, q̇, q̈.
     pub tau_derivatives: bool,
-    /// ∂q̈/∂q, ∂q̈/∂q̇ and ∂q̈/∂τ of the full model ([`forward_dynamics_derivatives`],
+    /// ∂q̈/∂q, ∂q̈/∂q̇ and ∂q̈/∂τ of the full model ([`Quantity::AccelerationDerivatives`],
     /// `dqdd_dq`, `dqdd_dqd`, `dqdd_dtau`): needs q, q̇, τ.
     pub qdd_derivatives: bool,
 }
 
 impl Quantities {
+    /// The quantities a stream computes, in the order of its results (a table's columns).
+    pub const STREAMED: [Quantity; 7] = [
+        Quantity::Torque(Terms::Full),
+        Quantity::MassMatrix(Terms::Full),
+        Quantity::Pose,
+        Quantity::Jacobian,
+        Quantity::Acceleration(Terms::Full),
+        Quantity::TorqueDerivatives(Terms::Full),
+        Quantity::AccelerationDerivatives(Terms::Full),
+    ];
+
+    /// Their names, as an error lists them.
+    pub const NAMES: &'static str = "tau, M, T, J, qdd, dtau, dqdd";
+
+    /// The flags of [`Quantities::STREAMED`], in its order.
+    fn flags(&self) -> [bool; 7] {
+        let Self { tau, mass, pose, jacobian, qdd, tau_derivatives, qdd_derivatives } = *self;
+        [tau, mass, pose, jacobian, qdd, tau_derivatives, qdd_derivatives]
+    }
+
+    /// The flag of `quantity`, if a stream computes it.
+    fn flag(&mut self, quantity: Quantity) -> Option<&mut bool> {
+        let k = Self::STREAMED.iter().position(|&q| q == quantity)?;
+        let Self { tau, mass, pose, jacobian, qdd, tau_derivatives, qdd_derivatives } = self;
+        [tau, mass, pose, jacobian, qdd, tau_derivatives, qdd_derivatives].into_iter().nth(k)
+    }
+
+    /// The quantities of the set, in the order of [`Quantities::STREAMED`].
+    pub fn iter(&self) -> impl Iterator<Item = Quantity> + use<> {
+        Self::STREAMED.into_iter().zip(self.flags()).filter_map(|(q, on)| on.then_some(q))
+    }
+
+    /// Whether the set holds `quantity`.
+    #[must_use]
+    pub fn contains(&self, quantity: Quantity) -> bool {
+        self.iter().any(|q| q == quantity)
+    }
+
+    /// Parses a comma-separated list of names (`tau, M, T, J, qdd, dtau, dqdd`; white space
+    /// around a name is ignored).
+    ///
+    /// # Errors
+    /// [`BatchError::EmptyQuantity`] for an empty name, [`BatchError::UnknownQuantity`] for a
+    /// name that is none of [`Quantities::STREAMED`], [`BatchError::RepeatedQuantity`] for a
+    /// name given twice.
+    pub fn parse(text: &str) -> Result<Self, BatchError> {
+        let mut set = Self::default();
+        for name in text.split(',').map(str::trim) {
+            if name.is_empty() {
+                return Err(BatchError::EmptyQuantity { known: Self::NAMES });
+            }
+            let unknown = || BatchError::UnknownQuantity { name: name.to_string(), known: Self::NAMES };
+            let quantity = name.parse::<Quantity>().map_err(|_| unknown())?;
+            let flag = set.flag(quantity).ok_or_else(unknown)?;
+            if *flag {
+                return Err(BatchError::RepeatedQuantity { name: name.to_string() });
+            }
+            *flag = true;
+        }
+        Ok(set)
+    }
+
+    /// Whether a quantity of the set reads `input`.
+    #[must_use]
+    pub fn reads(&self, input: Input) -> bool {
+        self.iter().any(|q| q.reads(input))
+    }
+
     /// Whether q̇ is read.
     #[must_use]
     pub fn needs_qd(&self) -> bool {
-        self.tau || self.qdd || self.tau_derivatives || self.qdd_derivatives
+        self.reads(Input::Qd)
     }
 
     /// Whether q̈ is read.
     #[must_use]
     pub fn needs_qdd(&self) -> bool {
-        self.tau || self.tau_derivatives
+        self.reads(Input::Qdd)
     }
 
     /// Whether the input torques τ_in are read.
     #[must_use]
     pub fn needs_tau_in(&self) -> bool {
-        self.qdd || self.qdd_derivatives
+        self.reads(Input::Tau)
     }
 }
 
@@ -210,18 +274,11 @@ where
     let n = m.dof();
     let cap = chunk_rows.max(1);
     let mut states = StateChunk::new(n, cap);
-    let buf = |on: bool, width: usize| if on { vec![0.0; cap * width] } else { Vec::new() };
-    let mut tau = buf(what.tau, n);
-    let mut mass = buf(what.mass, n * n);
-    let mut poses = buf(what.pose || what.jacobian, POSE_WIDTH);
-    let mut jac = buf(what.jacobian, 6 * n);
-    let mut qdd = buf(what.qdd, n);
-    let (dt, dq) = (what.tau_derivatives, what.qdd_derivatives);
-    let mut dtau = [buf(dt, n * n), buf(dt, n * n)];
-    let mut dqdd = [buf(dq, n * n), buf(dq, n * n), buf(dq, n * n)];
-    // the derivatives' own τ or q̈ and Coulomb-kink flags, not handed on
-    let mut scratch = buf(dt || dq, n);
-    let mut kink = vec![false; if dt || dq { cap * n } else { 0 }];
+    let flags = what.flags();
+    // one buffer per quantity of [`Quantities::STREAMED`], empty for those not asked for
+    let mut bufs: [Vec<f64>; 7] =
+        std::array::from_fn(|k| if flags[k] { vec![0.0; cap * Quantities::STREAMED[k].width(n)] } else { Vec::new() });
+    let (pose, jacobian) = (2, 3);
     let mut first_row = 0usize;
     loop {
         states.len = 0;
@@ -231,54 +288,38 @@ where
             return Ok(first_row);
         }
         let at = |quantity: &'static str| move |e: BatchError| E::from(e.of_quantity(quantity).offset_row(first_row));
-        let (q, qd, qdd_in, tau_in) = (states.q(), states.qd(), states.qdd(), states.tau());
-        let cut = |v: &[f64], w: usize| 0..if v.is_empty() { 0 } else { rows * w };
-        let (rt, rm, rp, rj, rq) =
-            (cut(&tau, n), cut(&mass, n * n), cut(&poses, POSE_WIDTH), cut(&jac, 6 * n), cut(&qdd, n));
-        if what.tau {
-            rnea(m, q, qd, qdd_in, &mut tau[rt.clone()]).map_err(at("tau"))?;
-        }
-        if what.mass {
-            mass_matrix(m, q, &mut mass[rm.clone()]).map_err(at("M"))?;
-        }
-        if what.jacobian {
-            fk_jacobian(m, q, &mut poses[rp.clone()], &mut jac[rj.clone()]).map_err(at("T or J"))?;
-        } else if what.pose {
-            fk(m, q, &mut poses[rp.clone()]).map_err(at("T"))?;
-        }
-        if what.qdd {
-            forward_dynamics(m, q, qd, tau_in, &mut qdd[rq.clone()]).map_err(at("qdd_fd"))?;
-        }
-        if dt || dq {
-            let rd = 0..rows * n * n;
-            let (sv, sk) = (&mut scratch[..rows * n], &mut kink[..rows * n]);
-            if dt {
-                let [a, b] = &mut dtau;
-                let (a, b) = (&mut a[rd.clone()], &mut b[rd.clone()]);
-                let out = RneaDerivativesOut { tau: sv, dtau_dq: a, dtau_dqd: b, coulomb_kink: sk };
-                rnea_derivatives(m, q, qd, qdd_in, RneaOptions::FULL, out).map_err(at("dtau"))?;
+        let inputs = States { q: states.q(), qd: states.qd(), qdd: states.qdd(), tau: states.tau() };
+        let used = |k: usize| rows * Quantities::STREAMED[k].width(n);
+        for (k, quantity) in Quantities::STREAMED.into_iter().enumerate().filter(|&(k, _)| flags[k]) {
+            if k == pose && flags[jacobian] {
+                // the poses come with the Jacobians
+                continue;
             }
-            if dq {
-                let [a, b, c] = &mut dqdd;
-                let (a, b, c) = (&mut a[rd.clone()], &mut b[rd.clone()], &mut c[rd]);
-                let out =
-                    ForwardDynamicsDerivativesOut { qdd: sv, dqdd_dq: a, dqdd_dqd: b, dqdd_dtau: c, coulomb_kink: sk };
-                forward_dynamics_derivatives(m, q, qd, tau_in, RneaOptions::FULL, out).map_err(at("dqdd"))?;
+            if k == jacobian && flags[pose] {
+                let [.., t, j, _, _, _] = &mut bufs;
+                let (t, j) = (&mut t[..used(pose)], &mut j[..used(jacobian)]);
+                fk_jacobian(m, inputs.q, t, j).map_err(at("T or J"))?;
+                continue;
             }
+            compute(m, quantity, inputs, &mut bufs[k][..used(k)]).map_err(at(quantity.result_name()))?;
         }
+        let part = |k: usize, p: usize| {
+            let len = rows * Quantities::STREAMED[k].shape(n).len();
+            if flags[k] { &bufs[k][p * len..(p + 1) * len] } else { &[][..] }
+        };
         let results = ChunkResults {
             first_row,
             states: &states,
-            tau: &tau[rt],
-            mass: &mass[rm],
-            poses: if what.pose { &poses[rp] } else { &[] },
-            jacobian: &jac[rj],
-            qdd: &qdd[rq],
-            dtau_dq: &dtau[0][cut(&dtau[0], n * n)],
-            dtau_dqd: &dtau[1][cut(&dtau[1], n * n)],
-            dqdd_dq: &dqdd[0][cut(&dqdd[0], n * n)],
-            dqdd_dqd: &dqdd[1][cut(&dqdd[1], n * n)],
-            dqdd_dtau: &dqdd[2][cut(&dqdd[2], n * n)],
+            tau: part(0, 0),
+            mass: part(1, 0),
+            poses: part(pose, 0),
+            jacobian: part(jacobian, 0),
+            qdd: part(4, 0),
+            dtau_dq: part(5, 0),
+            dtau_dqd: part(5, 1),
+            dqdd_dq: part(6, 0),
+            dqdd_dqd: part(6, 1),
+            dqdd_dtau: part(6, 2),
         };
         consume(&results)?;
         first_row += rows;

@@ -49,3 +49,22 @@ fn allocations_do_not_grow_with_the_number_of_configurations() {
         check("forward_dynamics", &mut || batch::forward_dynamics(&m, &q, &qd, &qd, &mut out[..rows * n]).unwrap());
     }
 }
+
+#[test]
+fn a_one_state_call_of_any_quantity_allocates_nothing_once_its_workspaces_are_kept() {
+    for robot in ["panda", "pendulum3"] {
+        let m = BatchModel::builtin(robot).unwrap();
+        let n = m.dof();
+        let mut rng = SplitMix64::new(5);
+        let q = random_configuration(m.robot(), &mut rng);
+        let x = random_vector(n, -1.0, 1.0, &mut rng);
+        let states = batch::States { q: &q, qd: &x, qdd: &x, tau: &x };
+        for quantity in batch::Quantity::ALL {
+            let mut out = vec![0.0; quantity.width(n)];
+            batch::compute(&m, quantity, states, &mut out).unwrap();
+            let (r, a) = test_kit::count_allocations(|| batch::compute(&m, quantity, states, &mut out));
+            r.unwrap();
+            assert_eq!(a.this_thread, 0, "{robot} {quantity}: allocations on the second one-state call");
+        }
+    }
+}

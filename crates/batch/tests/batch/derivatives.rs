@@ -138,14 +138,14 @@ fn bad_input_names_the_lowest_row_and_wrong_sizes_are_typed_errors() {
     let mut out = d.inverse_out();
     out.dtau_dqd = &mut std::mem::take(&mut out.dtau_dqd)[..3 * n * n - 1];
     let e = batch::rnea_derivatives(&m, &s.q, &s.qd, &s.qdd, RneaOptions::FULL, out).unwrap_err();
-    assert!(matches!(e, BatchError::Length { what: "dtau_dqd", rows: 3, .. }), "{e:?}");
+    assert!(matches!(e, BatchError::Length { what: "dtau_dqd", rows: Some(3), .. }), "{e:?}");
     let mut d = Derivs::zeros(3, n, 3);
     let mut out = d.forward_out();
     out.coulomb_kink = &mut std::mem::take(&mut out.coulomb_kink)[..1];
     let e = batch::forward_dynamics_derivatives(&m, &s.q, &s.qd, &s.tau, RneaOptions::FULL, out).unwrap_err();
     assert!(matches!(e, BatchError::Length { what: "coulomb_kink", .. }), "{e:?}");
     let e = inverse(&m, &States { q: vec![0.0; 7], ..s }, RneaOptions::FULL).unwrap_err();
-    assert!(matches!(e, BatchError::Shape { what: "q", .. }), "{e:?}");
+    assert!(matches!(e, BatchError::Length { what: "q", rows: None, .. }), "{e:?}");
 }
 
 #[test]

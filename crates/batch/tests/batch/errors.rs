@@ -65,19 +65,21 @@ fn wrong_sizes_are_typed_errors() {
     let s = states(m.robot(), 4, 3);
     let mut out = vec![0.0; 4 * n];
     let e = batch::gravity(&m, &s.q[..4 * n - 1], &mut out).unwrap_err();
-    assert!(matches!(e, BatchError::Shape { what: "q", width: 6, got: 23 }), "{e:?}");
+    assert!(matches!(e, BatchError::Length { what: "q", width: 6, got: 23, rows: None }), "{e:?}");
+    assert_eq!(e.to_string(), "`q` has 23 values, not a whole number of rows of 6");
     let e = batch::rnea(&m, &s.q, &s.qd[..3 * n], &s.qdd, &mut out).unwrap_err();
-    assert!(matches!(e, BatchError::Length { what: "qd", expected: 24, got: 18, rows: 4, width: 6 }), "{e:?}");
+    assert!(matches!(e, BatchError::Length { what: "qd", got: 18, rows: Some(4), width: 6 }), "{e:?}");
+    assert_eq!(e.to_string(), "`qd` has 18 values, expected 24 (4 rows of 6)");
     let mut poses = vec![0.0; 3 * 16];
     let e = batch::fk(&m, &s.q, &mut poses).unwrap_err();
-    assert!(matches!(e, BatchError::Length { what: "poses", expected: 64, .. }), "{e:?}");
+    assert!(matches!(e, BatchError::Length { what: "poses", rows: Some(4), width: 16, .. }), "{e:?}");
     let mut poses = vec![0.0; 4 * 16];
     let mut jac = vec![0.0; 4 * 6 * n + 1];
     let e = batch::fk_jacobian(&m, &s.q, &mut poses, &mut jac).unwrap_err();
     assert!(matches!(e, BatchError::Length { what: "jac", .. }), "{e:?}");
     let mut mm = vec![0.0; 4 * n];
     let e = batch::mass_matrix(&m, &s.q, &mut mm).unwrap_err();
-    assert!(matches!(e, BatchError::Length { what: "mass", expected: 144, .. }), "{e:?}");
+    assert!(matches!(e, BatchError::Length { what: "mass", rows: Some(4), width: 36, .. }), "{e:?}");
     assert!(BatchModel::builtin("no-such-robot").is_err());
 }
 

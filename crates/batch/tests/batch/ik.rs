@@ -59,7 +59,7 @@ fn bad_targets_and_options_are_errors() {
     let e = batch::ik(&m, &[good, good, bad], &q0, &IkOptions::default(), &mut q).unwrap_err();
     assert!(matches!(e, BatchError::Target { row: 2, .. }), "{e:?}");
     let e = batch::ik(&m, &[good, good], &q0, &IkOptions::default(), &mut q).unwrap_err();
-    assert!(matches!(e, BatchError::Length { what: "targets", expected: 3, got: 2, .. }), "{e:?}");
+    assert!(matches!(e, BatchError::Length { what: "targets", got: 2, rows: Some(3), width: 1 }), "{e:?}");
     let e = batch::ik(&m, &[good; 3], &q0, &IkOptions::seed(), &mut q).unwrap_err();
     assert!(matches!(e, BatchError::Options(_)), "{e:?}");
     let mut q0_bad = q0.clone();

@@ -4,6 +4,7 @@ mod derivatives;
 mod errors;
 mod ik;
 mod lanes;
+mod quantity;
 mod scalar;
 mod stream;
 mod support;

@@ -152,7 +152,7 @@ fn a_result_that_overflows_is_named_by_its_quantity_and_stream_row() {
         };
         let e = error_of_100_rows(&m, what, set, |_| Ok(()));
         assert!(
-            matches!(e, BatchError::NonFiniteResult { quantity: q, row: 57, .. } if q == quantity),
+            matches!(e, BatchError::NonFinite { quantity: Some(q), row: 57, .. } if q == quantity),
             "{quantity}: {e:?}"
         );
         assert!(e.to_string().starts_with(&format!("row 57: `{quantity}` is not finite")), "{e}");
