@@ -63,7 +63,7 @@ impl Input {
 
     /// Its reference-data key, which also names its table columns: `q`, `qd`, `qdd`, `tau_in`.
     #[must_use]
-    pub fn key(self) -> &'static str {
+    pub const fn key(self) -> &'static str {
         match self {
             Self::Q => "q",
             Self::Qd => "qd",

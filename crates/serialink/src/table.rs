@@ -13,15 +13,15 @@ use std::fs::File;
 use std::io::{BufWriter, IsTerminal, Write};
 use std::path::Path;
 
-use batch::{BatchModel, ChunkResults, Quantities, StateChunk, for_each_chunk};
+use batch::{BatchModel, ChunkResults, Input, Quantities, StateChunk, for_each_chunk};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use crate::error::CliError;
 use crate::outfile::AtomicFile;
 use crate::output::diag;
 
-/// The state blocks, in column order.
-pub const STATE_BLOCKS: [&str; 4] = ["q", "qd", "qdd", "tau_in"];
+/// The state blocks, in column order: the inputs' reference keys.
+pub const STATE_BLOCKS: [&str; 4] = [Input::Q.key(), Input::Qd.key(), Input::Qdd.key(), Input::Tau.key()];
 
 /// Rows per chunk of a stream, at most.
 pub const CHUNK_ROWS: usize = 4096;
@@ -36,45 +36,29 @@ fn chunk_rows(columns: usize) -> usize {
     (CHUNK_VALUES / columns.max(1)).clamp(1, CHUNK_ROWS)
 }
 
-/// The `--compute` keys, in column order.
-const KEYS: &str = "tau, M, T, J, qdd, dtau, dqdd";
-
 /// Parses `--compute`: comma-separated keys `tau`, `M`, `T`, `J`, `qdd`, `dtau` (∂τ/∂q and
-/// ∂τ/∂q̇), `dqdd` (∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ).
+/// ∂τ/∂q̇), `dqdd` (∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ): the batch crate's names of the quantities
+/// ([`Quantities::parse`]).
 ///
 /// # Errors
 /// [`CliError::InvalidValue`] for an unknown or repeated key or an empty list.
 pub fn parse_compute(text: &str) -> Result<Quantities, CliError> {
-    let bad = |reason: String| CliError::InvalidValue { flag: "compute", value: text.to_string(), reason };
-    let mut q = Quantities::default();
-    for key in text.split(',').map(str::trim) {
-        let slot = match key {
-            "tau" => &mut q.tau,
-            "M" => &mut q.mass,
-            "T" => &mut q.pose,
-            "J" => &mut q.jacobian,
-            "qdd" => &mut q.qdd,
-            "dtau" => &mut q.tau_derivatives,
-            "dqdd" => &mut q.qdd_derivatives,
-            "" => return Err(bad(format!("an empty key; give one or more of {KEYS} separated by commas"))),
-            k => return Err(bad(format!("unknown key `{k}`; the keys are {KEYS}"))),
-        };
-        if *slot {
-            return Err(bad(format!("`{key}` is given twice")));
-        }
-        *slot = true;
-    }
-    Ok(q)
+    Quantities::parse(text).map_err(|e| CliError::InvalidValue {
+        flag: "compute",
+        value: text.to_string(),
+        reason: e.to_string(),
+    })
 }
 
-/// The state blocks (q, q̇, q̈, τ_in) that computing `what` reads.
+/// The state blocks (q, q̇, q̈, τ_in) that computing `what` reads (q always).
 #[must_use]
 pub fn needed_blocks(what: Quantities) -> [bool; 4] {
-    [true, what.needs_qd(), what.needs_qdd(), what.needs_tau_in()]
+    Input::ALL.map(|input| input == Input::Q || what.reads(input))
 }
 
 /// The column names of a table with the state blocks `blocks` and the results `what`, for a
-/// robot of `n` joints.
+/// robot of `n` joints: each block's and each result part's name (its reference key) with the
+/// entry's 1-based index, `name{i}` for a vector, `name{r}_{c}` for a matrix (row-major).
 #[must_use]
 pub fn column_names(n: usize, blocks: [bool; 4], what: Quantities) -> Vec<String> {
     let mut names = Vec::new();
@@ -84,36 +68,21 @@ pub fn column_names(n: usize, blocks: [bool; 4], what: Quantities) -> Vec<String
             vector(&mut names, b);
         }
     }
-    if what.tau {
-        vector(&mut names, "tau");
-    }
-    let matrix = |names: &mut Vec<String>, prefix: &str, rows: usize, cols: usize| {
-        for r in 1..=rows {
-            names.extend((1..=cols).map(|c| format!("{prefix}{r}_{c}")));
+    for quantity in what.iter() {
+        let shape = quantity.shape(n);
+        for prefix in quantity.part_names() {
+            match shape.dims() {
+                [_] => vector(&mut names, prefix),
+                dims => {
+                    for r in 1..=dims[0] {
+                        names.extend((1..=dims[1]).map(|c| format!("{prefix}{r}_{c}")));
+                    }
+                }
+            }
         }
-    };
-    if what.mass {
-        matrix(&mut names, "M", n, n);
-    }
-    if what.pose {
-        matrix(&mut names, "T", 4, 4);
-    }
-    if what.jacobian {
-        matrix(&mut names, "J", 6, n);
-    }
-    if what.qdd {
-        vector(&mut names, "qdd_fd");
-    }
-    let derivatives = [(what.tau_derivatives, &DTAU[..]), (what.qdd_derivatives, &DQDD[..])];
-    for prefix in derivatives.iter().filter(|(on, _)| *on).flat_map(|(_, p)| p.iter()) {
-        matrix(&mut names, prefix, n, n);
     }
     names
 }
-
-/// The column prefixes of `dtau` and of `dqdd` (reference keys).
-const DTAU: [&str; 2] = ["dtau_dq", "dtau_dqd"];
-const DQDD: [&str; 3] = ["dqdd_dq", "dqdd_dqd", "dqdd_dtau"];
 
 /// A table file format, from the path's extension.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -211,8 +180,8 @@ fn npy_header(rows: u64, cols: usize) -> Vec<u8> {
 const CSV_ROWS_PER_TASK: usize = 256;
 
 /// Row `r` of a computed chunk in column order into `row` (cleared first): the state blocks
-/// `blocks`, then the results. Returns the index of the first result column.
-fn gather_row(res: &ChunkResults<'_>, r: usize, n: usize, blocks: [bool; 4], row: &mut Vec<f64>) -> usize {
+/// `blocks`, then the results.
+fn gather_row(res: &ChunkResults<'_>, r: usize, n: usize, blocks: [bool; 4], row: &mut Vec<f64>) {
     let states = [res.states.q(), res.states.qd(), res.states.qdd(), res.states.tau()];
     let nn = n * n;
     let results: [(&[f64], usize); 10] = [
@@ -233,45 +202,20 @@ fn gather_row(res: &ChunkResults<'_>, r: usize, n: usize, blocks: [bool; 4], row
             row.extend_from_slice(&s[r * n..(r + 1) * n]);
         }
     }
-    let first_result = row.len();
     for (v, w) in results {
         if !v.is_empty() {
             row.extend_from_slice(&v[r * w..(r + 1) * w]);
         }
     }
-    first_result
 }
 
-/// [`CliError::Overflow`] naming row `r` of the chunk and the column, for the first result
-/// of `row` (from `first_result` on) that is not finite.
-fn check_row(
-    res: &ChunkResults<'_>,
-    r: usize,
-    row: &[f64],
-    first_result: usize,
-    names: &[String],
-) -> Result<(), CliError> {
-    match row[first_result..].iter().position(|x| !x.is_finite()) {
-        None => Ok(()),
-        Some(k) => {
-            let k = first_result + k;
-            Err(CliError::Overflow {
-                quantity: format!("row {}: {}", res.first_row + r, names[k]),
-                value: row[k],
-                inputs: "the states are",
-            })
-        }
-    }
-}
-
-/// Writes the rows of one computed chunk: the state blocks `blocks`, then the results, each
-/// checked finite (a non-finite result is an error naming the row and the column, never
-/// written). CSV text is made on the thread pool, [`CSV_ROWS_PER_TASK`] rows a task, each
+/// Writes the rows of one computed chunk: the state blocks `blocks`, then the results (the
+/// batch kernels checked them finite: a non-finite result is their error naming the row and
+/// the quantity, never written). CSV text is made on the thread pool, [`CSV_ROWS_PER_TASK`] rows a task, each
 /// number in its shortest round-trip form (`zmij`), and written in row order.
 ///
 /// # Errors
-/// [`CliError::Overflow`] for a non-finite result (the lowest row), [`CliError::Write`]
-/// (through `io_err`) for a write error.
+/// [`CliError::Write`] (through `io_err`) for a write error.
 pub fn write_chunk(
     sink: &mut Sink<'_>,
     res: &ChunkResults<'_>,
@@ -290,13 +234,13 @@ pub fn write_chunk(
                 let mut text = Vec::with_capacity(CSV_ROWS_PER_TASK * names.len() * 20);
                 let mut number = zmij::Buffer::new();
                 for r in task * CSV_ROWS_PER_TASK..rows.min((task + 1) * CSV_ROWS_PER_TASK) {
-                    let first_result = gather_row(res, r, n, blocks, &mut row);
-                    check_row(res, r, &row, first_result, names)?;
+                    gather_row(res, r, n, blocks, &mut row);
                     for (k, &v) in row.iter().enumerate() {
                         if k > 0 {
                             text.push(b',');
                         }
-                        // every value is finite: the states were checked as they were read
+                        // every value is finite: the states were checked as they were read, the
+                        // results by the batch kernels
                         text.extend_from_slice(number.format(v).as_bytes());
                     }
                     text.push(b'\n');
@@ -311,8 +255,7 @@ pub fn write_chunk(
         Sink::Npy { out, rows: left, bytes } => {
             bytes.clear();
             for r in 0..rows {
-                let first_result = gather_row(res, r, n, blocks, row_buf);
-                check_row(res, r, row_buf, first_result, names)?;
+                gather_row(res, r, n, blocks, row_buf);
                 for v in row_buf.iter() {
                     bytes.extend_from_slice(&v.to_le_bytes());
                 }
