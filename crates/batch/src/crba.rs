@@ -23,7 +23,7 @@ use crate::{BatchError, BatchModel};
 /// [`BatchError::Length`] for buffers of the wrong size,
 /// [`BatchError::Input`] naming the row for a NaN/∞.
 pub fn mass_matrix(m: &BatchModel, q: &[f64], mass: &mut [f64]) -> Result<(), BatchError> {
-    mass_matrix_with(m, q, mass, Motors::Model)
+    mass_matrix_with(m, m.lanes(), q, mass, Motors::Model)
 }
 
 /// Mass matrices of the **rigid links alone** ([`Motors::None`]: the reference key
@@ -32,24 +32,29 @@ pub fn mass_matrix(m: &BatchModel, q: &[f64], mass: &mut [f64]) -> Result<(), Ba
 /// # Errors
 /// As [`mass_matrix`].
 pub fn mass_matrix_rigid(m: &BatchModel, q: &[f64], mass: &mut [f64]) -> Result<(), BatchError> {
-    mass_matrix_with(m, q, mass, Motors::None)
+    mass_matrix_with(m, m.lanes(), q, mass, Motors::None)
 }
 
-pub(crate) fn mass_matrix_with(m: &BatchModel, q: &[f64], mass: &mut [f64], motors: Motors) -> Result<(), BatchError> {
+/// M(q) with `motors` at `lanes` ([`Lanes::PerRow`]: the scalar CRBA row by row).
+pub(crate) fn mass_matrix_with(
+    m: &BatchModel,
+    lanes: Lanes,
+    q: &[f64],
+    mass: &mut [f64],
+    motors: Motors,
+) -> Result<(), BatchError> {
     let n = m.dof();
     let rows = m.rows("q", q)?;
     check_len("mass", mass, rows, n * n)?;
     let robot = m.robot();
-    if m.on_lanes(rows) && crba_lanes_cover(robot) {
+    if lanes != Lanes::PerRow && crba_lanes_cover(robot) {
         return drive1(
             rows,
             RowCost::crba(n),
             mass,
             n * n,
             || m.workspaces().lease(motors_variant(motors), || CrbaLanes::new(robot, motors)),
-            |ws, range, out| {
-                ws.run(robot, m.lanes(), &q[range.start * n..range.end * n], range.start, MassOut::Rows(out))
-            },
+            |ws, range, out| ws.run(robot, lanes, &q[range.start * n..range.end * n], range.start, MassOut::Rows(out)),
         );
     }
     drive1(

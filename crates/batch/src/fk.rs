@@ -23,18 +23,23 @@ pub const POSE_WIDTH: usize = 16;
 /// [`BatchError::Length`] for buffers of the wrong size,
 /// [`BatchError::Input`] naming the row for a NaN/∞.
 pub fn fk(m: &BatchModel, q: &[f64], poses: &mut [f64]) -> Result<(), BatchError> {
+    fk_at(m, m.lanes(), q, poses)
+}
+
+/// [`fk`] at `lanes` ([`Lanes::PerRow`]: the scalar kernel row by row).
+pub(crate) fn fk_at(m: &BatchModel, lanes: Lanes, q: &[f64], poses: &mut [f64]) -> Result<(), BatchError> {
     let n = m.dof();
     let rows = m.rows("q", q)?;
     check_len("poses", poses, rows, POSE_WIDTH)?;
     let robot = m.robot();
-    if m.on_lanes(rows) {
+    if lanes != Lanes::PerRow {
         return drive1(
             rows,
             RowCost::fk(n),
             poses,
             POSE_WIDTH,
             || m.workspaces().lease(0, || FkLanes::new(robot)),
-            |ws, range, out| ws.run(robot, m.lanes(), &q[range.start * n..range.end * n], range.start, out, None),
+            |ws, range, out| ws.run(robot, lanes, &q[range.start * n..range.end * n], range.start, out, None),
         );
     }
     drive1(
@@ -68,7 +73,7 @@ pub fn fk_jacobian(m: &BatchModel, q: &[f64], poses: &mut [f64], jac: &mut [f64]
     check_len("poses", poses, rows, POSE_WIDTH)?;
     check_len("jac", jac, rows, 6 * n)?;
     let robot = m.robot();
-    if m.on_lanes(rows) {
+    if m.lanes() != Lanes::PerRow {
         return drive(
             rows,
             RowCost::fk_jacobian(n),
@@ -103,16 +108,16 @@ pub fn fk_jacobian(m: &BatchModel, q: &[f64], poses: &mut [f64], jac: &mut [f64]
 }
 
 /// Geometric Jacobians alone (as [`fk_jacobian`], the poses computed in a chunk's scratch
-/// and not handed back): `q` N × n, `jac` N × 6n.
+/// and not handed back) at `lanes`: `q` N × n, `jac` N × 6n.
 ///
 /// # Errors
 /// As [`fk_jacobian`].
-pub(crate) fn jacobians(m: &BatchModel, q: &[f64], jac: &mut [f64]) -> Result<(), BatchError> {
+pub(crate) fn jacobians(m: &BatchModel, lanes: Lanes, q: &[f64], jac: &mut [f64]) -> Result<(), BatchError> {
     let n = m.dof();
     let rows = m.rows("q", q)?;
     check_len("jac", jac, rows, 6 * n)?;
     let robot = m.robot();
-    if m.on_lanes(rows) {
+    if lanes != Lanes::PerRow {
         return drive1(
             rows,
             RowCost::fk_jacobian(n),
@@ -122,7 +127,7 @@ pub(crate) fn jacobians(m: &BatchModel, q: &[f64], jac: &mut [f64]) -> Result<()
             |ws, range, out| {
                 let mut poses = [0.0; CHUNK_ROWS * POSE_WIDTH];
                 let q = &q[range.start * n..range.end * n];
-                ws.run(robot, m.lanes(), q, range.start, &mut poses[..range.len() * POSE_WIDTH], Some(out))
+                ws.run(robot, lanes, q, range.start, &mut poses[..range.len() * POSE_WIDTH], Some(out))
             },
         );
     }

@@ -32,7 +32,7 @@ use crate::{BatchError, BatchModel};
 /// [`BatchError::Input`] naming the row for a NaN/∞, [`BatchError::Algorithm`] naming the row
 /// where M is not positive definite or a joint has no inertia.
 pub fn forward_dynamics(m: &BatchModel, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) -> Result<(), BatchError> {
-    forward_dynamics_with(m, q, qd, tau, qdd, RneaOptions::FULL)
+    forward_dynamics_with(m, m.lanes(), [q, qd, tau], qdd, RneaOptions::FULL)
 }
 
 /// Forward dynamics of the **rigid links alone** with gravity (no rotors, no friction: the
@@ -47,14 +47,15 @@ pub fn forward_dynamics_rigid(
     tau: &[f64],
     qdd: &mut [f64],
 ) -> Result<(), BatchError> {
-    forward_dynamics_with(m, q, qd, tau, qdd, RneaOptions::RIGID)
+    forward_dynamics_with(m, m.lanes(), [q, qd, tau], qdd, RneaOptions::RIGID)
 }
 
+/// q̈ of the states `[q, qd, tau]` with `opts` at `lanes` ([`Lanes::PerRow`]: the scalar
+/// kernel row by row).
 pub(crate) fn forward_dynamics_with(
     m: &BatchModel,
-    q: &[f64],
-    qd: &[f64],
-    tau: &[f64],
+    lanes: Lanes,
+    [q, qd, tau]: [&[f64]; 3],
     qdd: &mut [f64],
     opts: RneaOptions,
 ) -> Result<(), BatchError> {
@@ -64,11 +65,11 @@ pub(crate) fn forward_dynamics_with(
     check_len("tau", tau, rows, n)?;
     check_len("qdd", qdd, rows, n)?;
     let robot = m.robot();
-    if m.on_lanes(rows) && aba_supports(robot, opts) {
-        return on_lanes::<AbaLanes>(m, RowCost::aba(n), [q, qd, tau], qdd, opts);
+    if lanes != Lanes::PerRow && aba_supports(robot, opts) {
+        return on_lanes::<AbaLanes>(m, lanes, RowCost::aba(n), [q, qd, tau], qdd, opts);
     }
-    if m.on_lanes(rows) && fd_crba_lanes_cover(robot) {
-        return on_lanes::<FdCrbaLanes>(m, RowCost::crba_cholesky(n), [q, qd, tau], qdd, opts);
+    if lanes != Lanes::PerRow && fd_crba_lanes_cover(robot) {
+        return on_lanes::<FdCrbaLanes>(m, lanes, RowCost::crba_cholesky(n), [q, qd, tau], qdd, opts);
     }
     drive1(
         rows,
@@ -134,9 +135,10 @@ trait FdLanes: Send + 'static {
     }
 }
 
-/// Forward dynamics of the states `[q, qd, tau]` into `qdd` on the lane kernel `W`.
+/// Forward dynamics of the states `[q, qd, tau]` into `qdd` on the lane kernel `W` at `lanes`.
 fn on_lanes<W: FdLanes>(
     m: &BatchModel,
+    lanes: Lanes,
     cost: RowCost,
     [q, qd, tau]: [&[f64]; 3],
     qdd: &mut [f64],
@@ -151,7 +153,7 @@ fn on_lanes<W: FdLanes>(
         || m.workspaces().lease(variant(opts), || W::new(robot, opts)),
         |ws, range, out| {
             let r = range.start * n..range.end * n;
-            ws.run(robot, m.lanes(), &q[r.clone()], &qd[r.clone()], &tau[r], range.start, out)
+            ws.run(robot, lanes, &q[r.clone()], &qd[r.clone()], &tau[r], range.start, out)
         },
     )
 }

@@ -23,11 +23,11 @@
 //!
 //! [`compute`] is the one entry point every interface uses: it evaluates any [`Quantity`] (the
 //! one vocabulary of the quantities: name as the command line spells it, shape per state,
-//! inputs read, reference keys) at N states, N = 1 included. One state runs the scalar
-//! kernels of `kinematics` and `rnea_dynamics` on the calling thread with the workspaces the
-//! model keeps (no allocation once they are built); more run as the functions above do. Every
-//! function of the table picks the same way, and checks every result it writes for
-//! finiteness: a caller does not check again.
+//! inputs read, reference keys) at N states, as the functions above do (a batch of one
+//! included, whose rows agree bit for bit with a larger batch's). [`compute_one`] is its form
+//! for one state given as such: the scalar kernels of `kinematics` and `rnea_dynamics` on the
+//! calling thread with the workspaces the model keeps (no allocation once they are built).
+//! Both check every result they write for finiteness: a caller does not check again.
 //!
 //! [`for_each_chunk`] is the streaming form: the caller fills chunks of states and receives
 //! the results chunk by chunk, in memory independent of the stream's length.
@@ -126,7 +126,7 @@ pub use forward::{forward_dynamics, forward_dynamics_rigid};
 pub use ik::{IkRowStatus, ik};
 pub use lanes::Lanes;
 pub use model::BatchModel;
-pub use quantity::{Input, Quantity, Shape, States, Terms, compute};
+pub use quantity::{Input, Quantity, Shape, States, Terms, compute, compute_one};
 pub use rnea::{bias, gravity, rnea, rnea_rigid, rnea_with};
 pub use stream::{ChunkResults, Quantities, StateChunk, StateRowMut, for_each_chunk};
 

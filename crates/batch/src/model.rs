@@ -85,13 +85,6 @@ impl BatchModel {
             Err(BatchError::Length { what, got: buf.len(), width: n, rows: None })
         }
     }
-
-    /// Whether a call of `rows` states runs on the SIMD lanes: more than one state, and a lane
-    /// setting other than [`Lanes::PerRow`]. One state runs the scalar kernels (with the
-    /// workspaces the model keeps), which take less time than a chunk's transposition.
-    pub(crate) fn on_lanes(&self, rows: usize) -> bool {
-        rows > 1 && self.lanes != Lanes::PerRow
-    }
 }
 
 /// Checks that `buf` holds `rows` rows of `width` values.

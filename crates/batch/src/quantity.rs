@@ -8,7 +8,7 @@ use std::str::FromStr;
 use rnea_dynamics::{Motors, RneaOptions};
 
 use crate::derivatives::{ForwardDynamicsDerivativesOut, RneaDerivativesOut};
-use crate::{BatchError, BatchModel};
+use crate::{BatchError, BatchModel, Lanes};
 
 /// Which terms of the model a dynamics quantity includes (docs/conventions.md).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -329,9 +329,9 @@ struct DerivativeScratch {
 /// `quantity` at the N states `states` (N = `states.q.len() / n`) into `out`, N ×
 /// `quantity.width(n)` values: each state's result row-major, for the derivatives each part
 /// (in the order of [`Quantity::part_names`]) N × n² after the other. The one entry point
-/// every interface computes through: one state runs the scalar kernels on the calling thread
-/// with the workspaces the model keeps (no allocation once they are built), more run on the
-/// SIMD lanes and threads as the functions of this crate do; every result is checked finite.
+/// every interface computes a batch through: on the SIMD lanes and threads as the functions
+/// of this crate (at the model's [`Lanes`](crate::Lanes)), every result checked finite. One
+/// state given as such (not a batch of one) is [`compute_one`]'s.
 ///
 /// # Errors
 /// [`BatchError::Length`] for buffers of the wrong size, [`BatchError::Input`] naming the row
@@ -352,15 +352,41 @@ struct DerivativeScratch {
 /// # Ok::<(), batch::BatchError>(())
 /// ```
 pub fn compute(m: &BatchModel, quantity: Quantity, states: States<'_>, out: &mut [f64]) -> Result<(), BatchError> {
+    compute_at(m, m.lanes(), quantity, states, out)
+}
+
+/// `quantity` at one state (each input it reads n values, `out` `quantity.width(n)`) on the
+/// scalar kernels of `kinematics` and `rnea_dynamics`, on the calling thread, with the
+/// workspaces the model keeps: no allocation once they are built, no chunk transposition, no
+/// thread pool; the result checked finite. The errors are [`compute`]'s, of row 0.
+///
+/// # Errors
+/// As [`compute`]; [`BatchError::Length`] also for a `q` of more than one state.
+pub fn compute_one(m: &BatchModel, quantity: Quantity, states: States<'_>, out: &mut [f64]) -> Result<(), BatchError> {
+    let n = m.dof();
+    if states.q.len() != n {
+        return Err(BatchError::Length { what: "q", got: states.q.len(), width: n, rows: Some(1) });
+    }
+    compute_at(m, Lanes::PerRow, quantity, states, out)
+}
+
+/// [`compute`] at `lanes`.
+fn compute_at(
+    m: &BatchModel,
+    lanes: Lanes,
+    quantity: Quantity,
+    states: States<'_>,
+    out: &mut [f64],
+) -> Result<(), BatchError> {
     let States { q, qd, qdd, tau } = states;
     match quantity {
-        Quantity::Pose => crate::fk(m, q, out),
-        Quantity::Jacobian => crate::fk::jacobians(m, q, out),
-        Quantity::Torque(t) => crate::rnea_with(m, q, qd, qdd, out, t.options()),
-        Quantity::Gravity => crate::gravity(m, q, out),
-        Quantity::Bias(t) => crate::rnea::torques(m, q, qd, None, out, t.options()),
-        Quantity::MassMatrix(t) => crate::crba::mass_matrix_with(m, q, out, t.motors()),
-        Quantity::Acceleration(t) => crate::forward::forward_dynamics_with(m, q, qd, tau, out, t.options()),
+        Quantity::Pose => crate::fk::fk_at(m, lanes, q, out),
+        Quantity::Jacobian => crate::fk::jacobians(m, lanes, q, out),
+        Quantity::Torque(t) => crate::rnea::torques(m, lanes, [q, qd], Some(qdd), out, t.options()),
+        Quantity::Gravity => crate::rnea::gravity_at(m, lanes, q, out),
+        Quantity::Bias(t) => crate::rnea::torques(m, lanes, [q, qd], None, out, t.options()),
+        Quantity::MassMatrix(t) => crate::crba::mass_matrix_with(m, lanes, q, out, t.motors()),
+        Quantity::Acceleration(t) => crate::forward::forward_dynamics_with(m, lanes, [q, qd, tau], out, t.options()),
         Quantity::TorqueDerivatives(t) => derivatives(m, q, out, |v, kink, out| {
             let (dtau_dq, dtau_dqd) = out.split_at_mut(out.len() / 2);
             let out = RneaDerivativesOut { tau: v, dtau_dq, dtau_dqd, coulomb_kink: kink };

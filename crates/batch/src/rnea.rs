@@ -43,12 +43,17 @@ pub fn rnea_rigid(m: &BatchModel, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut 
 /// # Errors
 /// As [`rnea`].
 pub fn gravity(m: &BatchModel, q: &[f64], tau: &mut [f64]) -> Result<(), BatchError> {
+    gravity_at(m, m.lanes(), q, tau)
+}
+
+/// [`gravity`] at `lanes` ([`Lanes::PerRow`]: the scalar kernel row by row).
+pub(crate) fn gravity_at(m: &BatchModel, lanes: Lanes, q: &[f64], tau: &mut [f64]) -> Result<(), BatchError> {
     let n = m.dof();
     let rows = m.rows("q", q)?;
     check_len("tau", tau, rows, n)?;
     let robot = m.robot();
     let opts = RneaOptions { gravity: true, friction: false, motors: Motors::Model };
-    inverse_dynamics(m, rows, [q, &[], &[]], tau, opts, |ws, row, out| {
+    inverse_dynamics((m, lanes), rows, [q, &[], &[]], tau, opts, |ws, row, out| {
         let r = row * n..(row + 1) * n;
         out.copy_from_slice(
             gravity_torques(robot, ws, &q[r], Motors::Model).map_err(|e| BatchError::dynamics(row, e))?,
@@ -64,7 +69,7 @@ pub fn gravity(m: &BatchModel, q: &[f64], tau: &mut [f64]) -> Result<(), BatchEr
 /// # Errors
 /// As [`rnea`].
 pub fn bias(m: &BatchModel, q: &[f64], qd: &[f64], tau: &mut [f64]) -> Result<(), BatchError> {
-    torques(m, q, qd, None, tau, RneaOptions::FULL)
+    torques(m, m.lanes(), [q, qd], None, tau, RneaOptions::FULL)
 }
 
 /// [`rnea`] with explicit options (gravity, friction, rotors).
@@ -79,15 +84,15 @@ pub fn rnea_with(
     tau: &mut [f64],
     opts: RneaOptions,
 ) -> Result<(), BatchError> {
-    torques(m, q, qd, Some(qdd), tau, opts)
+    torques(m, m.lanes(), [q, qd], Some(qdd), tau, opts)
 }
 
 /// τ(q, q̇, q̈) with `opts`, or the bias torques τ(q, q̇, 0) (`rnea_dynamics::bias_torques`)
-/// where `qdd` is `None`.
+/// where `qdd` is `None`, at `lanes` ([`Lanes::PerRow`]: the scalar kernel row by row).
 pub(crate) fn torques(
     m: &BatchModel,
-    q: &[f64],
-    qd: &[f64],
+    lanes: Lanes,
+    [q, qd]: [&[f64]; 2],
     qdd: Option<&[f64]>,
     tau: &mut [f64],
     opts: RneaOptions,
@@ -100,7 +105,7 @@ pub(crate) fn torques(
     }
     check_len("tau", tau, rows, n)?;
     let robot = m.robot();
-    inverse_dynamics(m, rows, [q, qd, qdd.unwrap_or(&[])], tau, opts, |ws, row, out| {
+    inverse_dynamics((m, lanes), rows, [q, qd, qdd.unwrap_or(&[])], tau, opts, |ws, row, out| {
         let r = row * n..(row + 1) * n;
         let (q, qd) = (&q[r.clone()], &qd[r.clone()]);
         let t = match qdd {
@@ -118,10 +123,10 @@ fn part(v: &[f64], r: Range<usize>) -> Option<&[f64]> {
 }
 
 /// The inverse-dynamics family over `rows` states `[q, qd, qdd]` (an empty `qd`/`qdd`: zero,
-/// not read), model `opts`: on the lane kernel, or (one state, `Lanes::PerRow`) row by row through
+/// not read), model `opts`: on the lane kernel, or (`Lanes::PerRow`) row by row through
 /// `scalar(ws, row, out)`, which writes row `row`'s n torques into `out`.
 fn inverse_dynamics(
-    m: &BatchModel,
+    (m, lanes): (&BatchModel, Lanes),
     rows: usize,
     [q, qd, qdd]: [&[f64]; 3],
     tau: &mut [f64],
@@ -130,7 +135,7 @@ fn inverse_dynamics(
 ) -> Result<(), BatchError> {
     let n = m.dof();
     let robot = m.robot();
-    if m.on_lanes(rows) {
+    if lanes != Lanes::PerRow {
         return drive1(
             rows,
             RowCost::rnea(n),
@@ -139,7 +144,7 @@ fn inverse_dynamics(
             || m.workspaces().lease(variant(opts), || RneaLanes::new(robot, opts)),
             |ws, range, out| {
                 let r = range.start * n..range.end * n;
-                ws.run(robot, m.lanes(), &q[r.clone()], part(qd, r.clone()), part(qdd, r.clone()), range.start, out)
+                ws.run(robot, lanes, &q[r.clone()], part(qd, r.clone()), part(qdd, r.clone()), range.start, out)
             },
         );
     }

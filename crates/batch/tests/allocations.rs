@@ -61,8 +61,8 @@ fn a_one_state_call_of_any_quantity_allocates_nothing_once_its_workspaces_are_ke
         let states = batch::States { q: &q, qd: &x, qdd: &x, tau: &x };
         for quantity in batch::Quantity::ALL {
             let mut out = vec![0.0; quantity.width(n)];
-            batch::compute(&m, quantity, states, &mut out).unwrap();
-            let (r, a) = test_kit::count_allocations(|| batch::compute(&m, quantity, states, &mut out));
+            batch::compute_one(&m, quantity, states, &mut out).unwrap();
+            let (r, a) = test_kit::count_allocations(|| batch::compute_one(&m, quantity, states, &mut out));
             r.unwrap();
             assert_eq!(a.this_thread, 0, "{robot} {quantity}: allocations on the second one-state call");
         }

@@ -9,7 +9,7 @@ use numpy::{
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::error::{Failure, try_repeat, type_error, value_error};
+use crate::error::{Error, try_repeat, type_error, value_error};
 
 /// An input array: float64, C-contiguous, aligned, borrowed read-only from Python; or, once
 /// [`broadcast`](Self::broadcast) to more states than it holds, its one state repeated.
@@ -88,7 +88,7 @@ impl<'py> Input<'py> {
     /// Makes [`values`](Self::values) hold `rows` states of `width` values where the array
     /// holds one (shape (…) or (1, …)) and `rows` is not 1: that state repeated, as numpy
     /// broadcasts it.
-    pub fn broadcast(&mut self, rows: usize, width: usize) -> Result<(), Failure> {
+    pub fn broadcast(&mut self, rows: usize, width: usize) -> Result<(), Error> {
         let v = self.values();
         if v.len() == width && rows != 1 {
             self.repeated = Some(try_repeat(v, rows, self.name)?);

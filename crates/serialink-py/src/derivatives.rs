@@ -2,13 +2,13 @@
 //! derivatives (`batch::rnea_derivatives`, `batch::forward_dynamics_derivatives`: the scalar
 //! kernels row by row, the rows in parallel tasks; one state on the calling thread).
 
-use batch::{BatchError, BatchModel, ForwardDynamicsDerivativesOut, RneaDerivativesOut, RneaOptions};
+use batch::{BatchError, BatchModel, ForwardDynamicsDerivativesOut, Quantity, RneaDerivativesOut, Terms};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::arrays::{Input, Lead, common_lead, output};
 use crate::dispatch::Model;
-use crate::error::{Failure, memory_error, try_filled, value_error};
+use crate::error::{Error, memory_error, try_filled};
 use crate::threads::in_blocks;
 
 /// The flat outputs of one derivative call: the vector (n per state), the matrices (n² per
@@ -60,20 +60,16 @@ fn run<'py>(
             matrices: mats,
             kink: &mut out.kink[r.start * n..r.end * n],
         };
-        call(model.batch(), slices.map(|s| &s[r.start * n..r.end * n]), block).map_err(|e| e.offset_row(r.start))
+        call(model.batch(), slices.map(|s| &s[r.start * n..r.end * n]), block)
+            .map_err(|e| Error::batch(e.offset_row(r.start), lead == Lead::One))
     };
     if lead == Lead::One {
         // a microsecond or two on the calling thread; the message names no row
-        return match block(&mut out, 0..1) {
-            Ok(()) => Ok((lead, out)),
-            Err(e) => {
-                let text = e.to_string();
-                Err(value_error(text.strip_prefix("row 0: ").unwrap_or(&text)))
-            }
-        };
+        block(&mut out, 0..1)?;
+        return Ok((lead, out));
     }
     // block by block, Ctrl-C looked for in between
-    in_blocks(py, rows, DERIVATIVE_ROWS_PER_BLOCK, |r| block(&mut out, r).map_err(|e| Failure::Value(e.to_string())))?;
+    in_blocks(py, rows, DERIVATIVE_ROWS_PER_BLOCK, |r| block(&mut out, r))?;
     Ok((lead, out))
 }
 
@@ -87,26 +83,38 @@ fn kink_array<'py>(py: Python<'py>, kink: Vec<bool>, lead: Lead, n: usize) -> Py
     Ok(flat.reshape(shape)?.into_any())
 }
 
+/// The dict of a derivative call's outputs: the vector under `vector`, the matrices under the
+/// part names of `quantity` (its full model's reference keys, whatever the terms), the
+/// Coulomb-kink flags under `coulomb_kink`.
+fn to_dict<'py>(
+    py: Python<'py>,
+    (lead, out): (Lead, Outputs),
+    n: usize,
+    vector: &str,
+    quantity: Quantity,
+) -> PyResult<Bound<'py, PyDict>> {
+    let dict = PyDict::new(py);
+    dict.set_item(vector, output(py, out.vector, lead, &[n])?)?;
+    for (key, m) in quantity.part_names().iter().zip(out.matrices) {
+        dict.set_item(key, output(py, m, lead, &[n, n])?)?;
+    }
+    dict.set_item("coulomb_kink", kink_array(py, out.kink, lead, n)?)?;
+    Ok(dict)
+}
+
 /// ∂τ/∂q, ∂τ/∂q̇ and τ at (q, q̇, q̈).
 pub(crate) fn inverse<'py>(
     py: Python<'py>,
     model: &Model,
     args: [&Bound<'py, PyAny>; 3],
-    opts: RneaOptions,
+    terms: Terms,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let n = model.robot().dof();
-    let (lead, out) = run(py, model, ["q", "qd", "qdd"], args, 2, |m, [q, qd, qdd], b| {
+    let out = run(py, model, ["q", "qd", "qdd"], args, 2, |m, [q, qd, qdd], b| {
         let [dtau_dq, dtau_dqd, _] = b.matrices;
         let out = RneaDerivativesOut { tau: b.vector, dtau_dq, dtau_dqd, coulomb_kink: b.kink };
-        batch::rnea_derivatives(m, q, qd, qdd, opts, out)
+        batch::rnea_derivatives(m, q, qd, qdd, terms.options(), out)
     })?;
-    let dict = PyDict::new(py);
-    let [dq, dqd, _] = out.matrices;
-    dict.set_item("tau", output(py, out.vector, lead, &[n])?)?;
-    dict.set_item("dtau_dq", output(py, dq, lead, &[n, n])?)?;
-    dict.set_item("dtau_dqd", output(py, dqd, lead, &[n, n])?)?;
-    dict.set_item("coulomb_kink", kink_array(py, out.kink, lead, n)?)?;
-    Ok(dict)
+    to_dict(py, out, model.robot().dof(), "tau", Quantity::TorqueDerivatives(Terms::Full))
 }
 
 /// ∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ and q̈ at (q, q̇, τ).
@@ -114,20 +122,12 @@ pub(crate) fn forward<'py>(
     py: Python<'py>,
     model: &Model,
     args: [&Bound<'py, PyAny>; 3],
-    opts: RneaOptions,
+    terms: Terms,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let n = model.robot().dof();
-    let (lead, out) = run(py, model, ["q", "qd", "tau"], args, 3, |m, [q, qd, tau], b| {
+    let out = run(py, model, ["q", "qd", "tau"], args, 3, |m, [q, qd, tau], b| {
         let [dqdd_dq, dqdd_dqd, dqdd_dtau] = b.matrices;
         let out = ForwardDynamicsDerivativesOut { qdd: b.vector, dqdd_dq, dqdd_dqd, dqdd_dtau, coulomb_kink: b.kink };
-        batch::forward_dynamics_derivatives(m, q, qd, tau, opts, out)
+        batch::forward_dynamics_derivatives(m, q, qd, tau, terms.options(), out)
     })?;
-    let dict = PyDict::new(py);
-    let [dq, dqd, dtau] = out.matrices;
-    dict.set_item("qdd", output(py, out.vector, lead, &[n])?)?;
-    dict.set_item("dqdd_dq", output(py, dq, lead, &[n, n])?)?;
-    dict.set_item("dqdd_dqd", output(py, dqd, lead, &[n, n])?)?;
-    dict.set_item("dqdd_dtau", output(py, dtau, lead, &[n, n])?)?;
-    dict.set_item("coulomb_kink", kink_array(py, out.kink, lead, n)?)?;
-    Ok(dict)
+    to_dict(py, out, model.robot().dof(), "qdd", Quantity::AccelerationDerivatives(Terms::Full))
 }

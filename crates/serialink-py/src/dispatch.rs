@@ -1,21 +1,18 @@
-//! Where a call runs: one state on the scalar kernels, a batch of states (shape (N, n)) on
-//! the batch kernels, across all cores.
+//! The robot's batch model and the calls every array method makes through it: any quantity
+//! through `batch::compute_one` for one state (shape (n,): the scalar kernels) and
+//! `batch::compute` for N (shape (N, n): the batch kernels), which check every result; IK
+//! through `batch::ik`.
 
-use std::sync::Mutex;
-
-use batch::{BatchModel, IkOptions, RneaOptions, Target};
+use batch::{BatchError, BatchModel, IkOptions, Quantity, States, Target};
 use dh_model::Robot;
-use rnea_dynamics::Motors;
 
 use crate::arrays::Lead;
-use crate::error::{Failure, try_filled, try_repeat, try_with_capacity};
-use crate::kernels::{Quantity, Workspaces, eval_rows};
+use crate::error::{Error, try_filled, try_repeat, try_with_capacity};
 
-/// The robot and its batch model, built once per `Robot` object, and the scalar kernels'
-/// workspaces of its one-state calls, kept between calls.
+/// The robot and its batch model, built once per `Robot` object; the batch model keeps the
+/// kernels' workspaces between calls (a one-state call allocates nothing once they are built).
 pub(crate) struct Model {
     batch: BatchModel,
-    scalar: Mutex<Option<Workspaces>>,
 }
 
 /// Values per task of the parallel zero fill of an output: 32 Ki
@@ -24,8 +21,8 @@ pub(crate) const PAR_CHUNK: usize = 1 << 15;
 
 /// A zeroed output of `len` values, written by the thread pool's threads in chunks (a fresh
 /// multi-megabyte buffer costs its page faults and zeroing, which one thread would do alone
-/// before the kernel starts); [`Failure::Memory`] where the system refuses the memory.
-pub(crate) fn zeroed(len: usize) -> Result<Vec<f64>, Failure> {
+/// before the kernel starts); [`Error::Memory`] where the system refuses the memory.
+pub(crate) fn zeroed(len: usize) -> Result<Vec<f64>, Error> {
     use rayon::prelude::*;
     if len < PAR_CHUNK {
         return try_filled(len, 0.0, "the result");
@@ -35,19 +32,35 @@ pub(crate) fn zeroed(len: usize) -> Result<Vec<f64>, Failure> {
     Ok(v)
 }
 
-impl Model {
-    pub fn new(robot: Robot) -> Result<Self, String> {
-        Ok(Self { batch: BatchModel::new(&robot).map_err(|e| e.to_string())?, scalar: Mutex::new(None) })
-    }
+/// The IK problems of a block of rows: targets (rows × 16), starts (one of n values when
+/// `shared_start`, else rows × n) and the outputs `q`, `converged`, `error` of the rows.
+pub(crate) struct IkRows<'a> {
+    pub targets: &'a [f64],
+    pub q0: &'a [f64],
+    pub shared_start: bool,
+    pub q: &'a mut [f64],
+    pub converged: &'a mut [bool],
+    pub error: &'a mut [f64],
+}
 
-    /// `f` with the kept scalar workspaces, built on first use (a one-state call that builds
-    /// them spends more time allocating than computing); fresh ones while another thread
-    /// holds them.
-    fn with_scalar<R>(&self, f: impl FnOnce(&mut Workspaces) -> R) -> R {
-        match self.scalar.try_lock() {
-            Ok(mut kept) => f(kept.get_or_insert_with(|| Workspaces::new(self.robot()))),
-            Err(_) => f(&mut Workspaces::new(self.robot())),
+impl IkRows<'_> {
+    /// The rows `r` of these problems, for a robot of `n` joints.
+    pub fn block(&mut self, r: std::ops::Range<usize>, n: usize) -> IkRows<'_> {
+        let q0 = if self.shared_start { self.q0 } else { &self.q0[r.start * n..r.end * n] };
+        IkRows {
+            targets: &self.targets[r.start * 16..r.end * 16],
+            q0,
+            shared_start: self.shared_start,
+            q: &mut self.q[r.start * n..r.end * n],
+            converged: &mut self.converged[r.clone()],
+            error: &mut self.error[r],
         }
+    }
+}
+
+impl Model {
+    pub fn new(robot: Robot) -> Result<Self, BatchError> {
+        Ok(Self { batch: BatchModel::new(&robot)? })
     }
 
     pub fn robot(&self) -> &Robot {
@@ -58,8 +71,9 @@ impl Model {
         &self.batch
     }
 
-    /// `quantity` of `lead.rows()` states (flat row-major `inputs`) into `out`; `first_row`:
-    /// the row of the first state in the whole call, for the messages.
+    /// `quantity` of `lead.rows()` states (flat row-major `inputs`, in the order of
+    /// `quantity.inputs()`) into `out`; `first_row`: the row of the first state in the whole
+    /// call, for the messages.
     pub fn eval(
         &self,
         quantity: Quantity,
@@ -67,94 +81,39 @@ impl Model {
         lead: Lead,
         out: &mut [f64],
         first_row: usize,
-    ) -> Result<(), Failure> {
-        let robot = self.robot();
-        let Lead::Many(rows) = lead else {
-            return Ok(self.with_scalar(|ws| eval_rows(robot, ws, quantity, inputs, 1, None, out))?);
-        };
-        let m = &self.batch;
-        let e = |e: batch::BatchError| e.offset_row(first_row).to_string();
-        let n = robot.dof();
-        match quantity {
-            Quantity::Fk => batch::fk(m, inputs[0], out).map_err(e)?,
-            Quantity::Jacobian => {
-                let mut poses = try_filled(rows * batch::POSE_WIDTH, 0.0, "the poses")?;
-                batch::fk_jacobian(m, inputs[0], &mut poses, out).map_err(e)?;
-            }
-            Quantity::Rnea(opts) => batch::rnea_with(m, inputs[0], inputs[1], inputs[2], out, opts).map_err(e)?,
-            Quantity::Gravity => batch::gravity(m, inputs[0], out).map_err(e)?,
-            Quantity::Bias(opts) if opts == RneaOptions::FULL => {
-                batch::bias(m, inputs[0], inputs[1], out).map_err(e)?
-            }
-            Quantity::Bias(opts) => {
-                // τ(q, q̇, 0) is the bias by definition (rnea_dynamics::bias_torques)
-                let zeros = try_filled(rows * n, 0.0, "the accelerations")?;
-                batch::rnea_with(m, inputs[0], inputs[1], &zeros, out, opts).map_err(e)?;
-            }
-            Quantity::MassMatrix(Motors::Model) => batch::mass_matrix(m, inputs[0], out).map_err(e)?,
-            Quantity::MassMatrix(Motors::None) => batch::mass_matrix_rigid(m, inputs[0], out).map_err(e)?,
-            Quantity::ForwardDynamics(opts) if opts == RneaOptions::FULL => {
-                batch::forward_dynamics(m, inputs[0], inputs[1], inputs[2], out).map_err(e)?;
-            }
-            Quantity::ForwardDynamics(opts) if opts == RneaOptions::RIGID => {
-                batch::forward_dynamics_rigid(m, inputs[0], inputs[1], inputs[2], out).map_err(e)?;
-            }
-            Quantity::ForwardDynamics(_) => {
-                return Ok(self.with_scalar(|ws| eval_rows(robot, ws, quantity, inputs, rows, Some(first_row), out))?);
-            }
-        }
-        // the batch kernels check every result they write (`BatchError::NonFinite`)
-        Ok(())
+    ) -> Result<(), Error> {
+        let states = quantity.inputs().iter().zip(inputs).fold(States::default(), |s, (&i, &v)| s.with(i, v));
+        let one = lead == Lead::One;
+        let call = if one { batch::compute_one } else { batch::compute };
+        call(&self.batch, quantity, states, out).map_err(|e| Error::batch(e.offset_row(first_row), one))
     }
 
-    /// One IK solve per row of `targets` (N × 16), from `q0` (one start of n values when
-    /// `shared_start`, else N × n), into `q`, `converged` and `error`; `first_row`: the row of
-    /// the first target in the whole call, for the messages.
-    pub fn ik(
-        &self,
-        opts: &IkOptions,
-        targets: &[f64],
-        q0: &[f64],
-        shared_start: bool,
-        q: &mut [f64],
-        converged: &mut [bool],
-        error: &mut [f64],
-        batched: bool,
-        first_row: usize,
-    ) -> Result<(), Failure> {
+    /// One IK solve per row of `rows`; `batched`: on the batch kernels (else one solver on the
+    /// calling thread, errors naming no row); `first_row`: the row of the first target in the
+    /// whole call, for the messages.
+    pub fn ik(&self, opts: &IkOptions, rows: IkRows<'_>, batched: bool, first_row: usize) -> Result<(), Error> {
         if !batched {
-            return Ok(crate::ik::solve_rows(
-                self.robot(),
-                opts,
-                targets,
-                q0,
-                shared_start,
-                q,
-                converged,
-                error,
-                false,
-            )?);
+            return crate::ik::solve_rows(self.robot(), opts, rows, false);
         }
-        let rows = converged.len();
-        let mut poses: Vec<Target> = try_with_capacity(rows, "the targets")?;
-        for r in 0..rows {
+        let count = rows.converged.len();
+        let mut poses: Vec<Target> = try_with_capacity(count, "the targets")?;
+        for r in 0..count {
             poses.push(
-                crate::ik::pose_target(&targets[16 * r..16 * (r + 1)])
-                    .map_err(|m| format!("row {}: {m}", first_row + r))?,
+                crate::ik::pose_target(&rows.targets[16 * r..16 * (r + 1)]).map_err(|e| e.at_row(first_row + r))?,
             );
         }
-        let targets = poses;
         let starts: Vec<f64>;
-        let q0 = if shared_start {
-            starts = try_repeat(q0, rows, "the start configurations")?;
+        let q0 = if rows.shared_start {
+            starts = try_repeat(rows.q0, count, "the start configurations")?;
             &starts
         } else {
-            q0
+            rows.q0
         };
-        let status = batch::ik(&self.batch, &targets, q0, opts, q).map_err(|e| e.offset_row(first_row).to_string())?;
+        let status = batch::ik(&self.batch, &poses, q0, opts, rows.q)
+            .map_err(|e| Error::batch(e.offset_row(first_row), false))?;
         for (r, s) in status.iter().enumerate() {
-            converged[r] = s.converged();
-            error[r] = s.error.norm;
+            rows.converged[r] = s.converged();
+            rows.error[r] = s.error.norm;
         }
         Ok(())
     }

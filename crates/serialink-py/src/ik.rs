@@ -6,8 +6,8 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
 use crate::arrays::{Input, Lead, lead_of, output, output_bool, output_scalar};
-use crate::dispatch::Model;
-use crate::error::{memory_error, try_filled, value_error};
+use crate::dispatch::{IkRows, Model};
+use crate::error::{Error, memory_error, try_filled, value_error};
 use crate::threads::in_blocks;
 
 /// The options of a preset name.
@@ -21,10 +21,13 @@ pub(crate) fn preset_options(preset: &str) -> PyResult<IkOptions> {
 }
 
 /// The target of a row-major 4 × 4 homogeneous transform (its last row must be 0 0 0 1).
-pub(crate) fn pose_target(t: &[f64]) -> Result<Target, String> {
+///
+/// # Errors
+/// [`Error::Target`] (of no row) for another last row.
+pub(crate) fn pose_target(t: &[f64]) -> Result<Target, Error> {
     let last = [t[12], t[13], t[14], t[15]];
     if last != [0.0, 0.0, 0.0, 1.0] {
-        return Err(format!("target: the last row of a homogeneous transform must be [0, 0, 0, 1], got {last:?}"));
+        return Err(Error::Target { row: None, last });
     }
     let rows: [[f64; 4]; 4] = std::array::from_fn(|i| std::array::from_fn(|j| t[4 * i + j]));
     Ok(Target::pose(rows_to_affine(&rows)))
@@ -75,24 +78,16 @@ pub(crate) fn solve<'py>(
     let mut error = try_filled(rows, 0.0, "the errors")?;
     let t = targets.values();
     let batched = matches!(lead, Lead::Many(_));
+    let mut all =
+        IkRows { targets: t, q0: q0_values, shared_start, q: &mut q, converged: &mut converged, error: &mut error };
     if !batched {
         // one target: on the calling thread, never through a thread pool
-        py.detach(|| model.ik(&opts, t, q0_values, true, &mut q, &mut converged, &mut error, false, 0))?;
+        py.detach(|| model.ik(&opts, all.block(0..1, n), false, 0))?;
     } else {
         // block by block, Ctrl-C looked for in between
         in_blocks(py, rows, IK_ROWS_PER_BLOCK, |r| {
-            let q0 = if shared_start { q0_values } else { &q0_values[r.start * n..r.end * n] };
-            model.ik(
-                &opts,
-                &t[r.start * 16..r.end * 16],
-                q0,
-                shared_start,
-                &mut q[r.start * n..r.end * n],
-                &mut converged[r.clone()],
-                &mut error[r.clone()],
-                batched,
-                r.start,
-            )
+            let first = r.start;
+            model.ik(&opts, all.block(r, n), batched, first)
         })?;
     }
     let q = output(py, q, lead, &[n])?;
@@ -217,26 +212,24 @@ impl IkResult {
     }
 }
 
-/// The scalar path: one `IkSolver`, one solve per row.
+/// The scalar path: one `IkSolver`, one solve per row of `rows`; `batched`: errors name the
+/// row.
 pub(crate) fn solve_rows(
     robot: &dh_model::Robot,
     opts: &IkOptions,
-    targets: &[f64],
-    q0: &[f64],
-    shared_start: bool,
-    q: &mut [f64],
-    converged: &mut [bool],
-    error: &mut [f64],
+    rows: IkRows<'_>,
     batched: bool,
-) -> Result<(), String> {
+) -> Result<(), Error> {
     let n = robot.dof();
-    let mut solver = IkSolver::new(robot, *opts).map_err(|e| e.to_string())?;
+    let IkRows { targets, q0, shared_start, q, converged, error } = rows;
+    let mut solver = IkSolver::new(robot, *opts).map_err(|source| Error::Ik { row: None, source })?;
     for r in 0..converged.len() {
-        let at = |m: String| if batched { format!("row {r}: {m}") } else { m };
+        let at = |e: Error| if batched { e.at_row(r) } else { e };
         let target = pose_target(&targets[16 * r..16 * (r + 1)]).map_err(at)?;
         let qr = &mut q[r * n..(r + 1) * n];
         qr.copy_from_slice(if shared_start { q0 } else { &q0[r * n..(r + 1) * n] });
-        let outcome = solver.solve_in_place(robot, &target, qr, None).map_err(|e| at(e.to_string()))?;
+        let outcome =
+            solver.solve_in_place(robot, &target, qr, None).map_err(|source| at(Error::Ik { row: None, source }))?;
         converged[r] = outcome.converged();
         error[r] = outcome.error.norm;
     }

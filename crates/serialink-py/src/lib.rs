@@ -24,7 +24,6 @@ mod derivatives;
 mod dispatch;
 mod error;
 mod ik;
-mod kernels;
 mod robot;
 mod simulate;
 mod threads;

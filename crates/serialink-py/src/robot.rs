@@ -11,9 +11,12 @@ use pyo3::types::{PyDict, PyTuple};
 use crate::arrays::{Input, Lead, common_lead, out_array, output};
 use crate::dispatch::{Model, PAR_CHUNK, zeroed};
 use crate::error::{memory_error, model_error, try_filled, value_error};
-use crate::kernels::{Quantity, options};
 use crate::threads::{ROWS_PER_BLOCK, in_blocks, pool, run_on};
 use crate::{derivatives, ik, simulate};
+use batch::{Quantity, Terms};
+
+/// A Python object.
+type Any<'py> = Bound<'py, PyAny>;
 
 /// A serial robot arm: a Denavit–Hartenberg table with link inertias, drives (rotors, gear
 /// ratios, friction), gravity, base and tool. Immutable; safe to share between threads.
@@ -63,13 +66,13 @@ impl PyRobot {
         &self,
         py: Python<'py>,
         quantity: Quantity,
-        args: &[(&'static str, &Bound<'py, PyAny>)],
-        out: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
+        args: &[(&'static str, &Any<'py>)],
+        out: Option<&Any<'py>>,
+    ) -> PyResult<Any<'py>> {
         let n = self.robot().dof();
         let mut inputs = args.iter().map(|(name, obj)| Input::new(name, obj)).collect::<PyResult<Vec<_>>>()?;
         let lead = common_lead(&mut inputs, n)?;
-        let trailing = quantity.trailing(n);
+        let trailing = quantity.shape(n).dims().to_vec();
         let slices: Vec<&[f64]> = inputs.iter().map(Input::values).collect();
         let model = &self.model;
         let width = quantity.width(n);
@@ -251,7 +254,7 @@ impl PyRobot {
     /// Joint limits, shape (n, 2): [min, max] of q per joint (rad or m), -inf/inf where a
     /// joint has none.
     #[getter]
-    fn qlim<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+    fn qlim<'py>(&self, py: Python<'py>) -> PyResult<Any<'py>> {
         let v: Vec<f64> =
             self.robot().joints().iter().flat_map(|j| j.qlim().unwrap_or([f64::NEG_INFINITY, f64::INFINITY])).collect();
         output(py, v, crate::arrays::Lead::Many(self.robot().dof()), &[2])
@@ -263,13 +266,8 @@ impl PyRobot {
     /// shape, sharing no memory with an input) filled in place and returned instead of a new
     /// array; anything else is a ``ValueError`` (after an error its content is unspecified).
     #[pyo3(signature = (q, *, out=None))]
-    fn fk<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        out: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        self.compute(py, Quantity::Fk, &[("q", q)], out)
+    fn fk<'py>(&self, py: Python<'py>, q: &Any<'py>, out: Option<&Any<'py>>) -> PyResult<Any<'py>> {
+        self.compute(py, Quantity::Pose, &[("q", q)], out)
     }
 
     /// Geometric Jacobian of the tool-frame origin in the base frame, rows vx vy vz wx wy wz:
@@ -278,12 +276,7 @@ impl PyRobot {
     /// shape, sharing no memory with an input) filled in place and returned instead of a new
     /// array; anything else is a ``ValueError`` (after an error its content is unspecified).
     #[pyo3(signature = (q, *, out=None))]
-    fn jacobian<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        out: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
+    fn jacobian<'py>(&self, py: Python<'py>, q: &Any<'py>, out: Option<&Any<'py>>) -> PyResult<Any<'py>> {
         self.compute(py, Quantity::Jacobian, &[("q", q)], out)
     }
 
@@ -301,13 +294,13 @@ impl PyRobot {
     fn rnea<'py>(
         &self,
         py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-        qdd: &Bound<'py, PyAny>,
+        q: &Any<'py>,
+        qd: &Any<'py>,
+        qdd: &Any<'py>,
         rigid: bool,
-        out: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        self.compute(py, Quantity::Rnea(options(rigid)), &[("q", q), ("qd", qd), ("qdd", qdd)], out)
+        out: Option<&Any<'py>>,
+    ) -> PyResult<Any<'py>> {
+        self.compute(py, Quantity::Torque(Terms::of(rigid)), &[("q", q), ("qd", qd), ("qdd", qdd)], out)
     }
 
     /// Gravity torques g(q) = tau(q, 0, 0) without friction, rotor masses included: q (n,)
@@ -316,12 +309,7 @@ impl PyRobot {
     /// shape, sharing no memory with an input) filled in place and returned instead of a new
     /// array; anything else is a ``ValueError`` (after an error its content is unspecified).
     #[pyo3(signature = (q, *, out=None))]
-    fn gravity_torques<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        out: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
+    fn gravity_torques<'py>(&self, py: Python<'py>, q: &Any<'py>, out: Option<&Any<'py>>) -> PyResult<Any<'py>> {
         self.compute(py, Quantity::Gravity, &[("q", q)], out)
     }
 
@@ -334,12 +322,12 @@ impl PyRobot {
     fn bias<'py>(
         &self,
         py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
+        q: &Any<'py>,
+        qd: &Any<'py>,
         rigid: bool,
-        out: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        self.compute(py, Quantity::Bias(options(rigid)), &[("q", q), ("qd", qd)], out)
+        out: Option<&Any<'py>>,
+    ) -> PyResult<Any<'py>> {
+        self.compute(py, Quantity::Bias(Terms::of(rigid)), &[("q", q), ("qd", qd)], out)
     }
 
     /// Joint-space inertia matrix M(q) by the composite-rigid-body algorithm: q (n,) or
@@ -351,11 +339,11 @@ impl PyRobot {
     fn mass_matrix<'py>(
         &self,
         py: Python<'py>,
-        q: &Bound<'py, PyAny>,
+        q: &Any<'py>,
         rigid: bool,
-        out: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        self.compute(py, Quantity::MassMatrix(options(rigid).motors), &[("q", q)], out)
+        out: Option<&Any<'py>>,
+    ) -> PyResult<Any<'py>> {
+        self.compute(py, Quantity::MassMatrix(Terms::of(rigid)), &[("q", q)], out)
     }
 
     /// Forward dynamics: the joint accelerations qdd with rnea(q, qd, qdd) = tau (ABA where
@@ -368,13 +356,13 @@ impl PyRobot {
     fn forward_dynamics<'py>(
         &self,
         py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-        tau: &Bound<'py, PyAny>,
+        q: &Any<'py>,
+        qd: &Any<'py>,
+        tau: &Any<'py>,
         rigid: bool,
-        out: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        self.compute(py, Quantity::ForwardDynamics(options(rigid)), &[("q", q), ("qd", qd), ("tau", tau)], out)
+        out: Option<&Any<'py>>,
+    ) -> PyResult<Any<'py>> {
+        self.compute(py, Quantity::Acceleration(Terms::of(rigid)), &[("q", q), ("qd", qd), ("tau", tau)], out)
     }
 
     /// Analytic derivatives of the inverse dynamics at (q, qd, qdd): a dict with ``tau``
@@ -385,12 +373,12 @@ impl PyRobot {
     fn derivatives<'py>(
         &self,
         py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-        qdd: &Bound<'py, PyAny>,
+        q: &Any<'py>,
+        qd: &Any<'py>,
+        qdd: &Any<'py>,
         rigid: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
-        derivatives::inverse(py, self.model(), [q, qd, qdd], options(rigid))
+        derivatives::inverse(py, self.model(), [q, qd, qdd], Terms::of(rigid))
     }
 
     /// Analytic derivatives of the forward dynamics at (q, qd, tau): a dict with ``qdd``
@@ -399,12 +387,12 @@ impl PyRobot {
     fn forward_dynamics_derivatives<'py>(
         &self,
         py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-        tau: &Bound<'py, PyAny>,
+        q: &Any<'py>,
+        qd: &Any<'py>,
+        tau: &Any<'py>,
         rigid: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
-        derivatives::forward(py, self.model(), [q, qd, tau], options(rigid))
+        derivatives::forward(py, self.model(), [q, qd, tau], Terms::of(rigid))
     }
 
     /// Inverse kinematics of end-effector poses: ``targets`` (4, 4) or (N, 4, 4) homogeneous
@@ -422,8 +410,8 @@ impl PyRobot {
     fn ik<'py>(
         &self,
         py: Python<'py>,
-        targets: &Bound<'py, PyAny>,
-        q0: Option<&Bound<'py, PyAny>>,
+        targets: &Any<'py>,
+        q0: Option<&Any<'py>>,
         preset: &str,
     ) -> PyResult<ik::IkResult> {
         ik::solve(py, &self.model, targets, q0, preset)
@@ -442,13 +430,13 @@ impl PyRobot {
     fn simulate<'py>(
         &self,
         py: Python<'py>,
-        q0: &Bound<'py, PyAny>,
-        qd0: Option<&Bound<'py, PyAny>>,
+        q0: &Any<'py>,
+        qd0: Option<&Any<'py>>,
         duration: f64,
         dt: f64,
         integrator: &str,
         record_every: usize,
-        tau: Option<&Bound<'py, PyAny>>,
+        tau: Option<&Any<'py>>,
         rigid: bool,
         stick_slip: bool,
     ) -> PyResult<Bound<'py, PyDict>> {

@@ -11,7 +11,6 @@ use pyo3::types::PyDict;
 
 use crate::arrays::{Input, Lead, lead_of, output};
 use crate::error::value_error;
-use crate::kernels::options;
 
 /// The options of a run as Python gives them.
 pub(crate) struct Run<'a> {
@@ -114,7 +113,7 @@ pub(crate) fn simulate<'py>(
         dt: run.dt,
         duration: run.duration,
         record_every: run.record_every,
-        model: options(run.rigid),
+        model: batch::Terms::of(run.rigid).options(),
         stick_slip: run.stick_slip,
         ..SimOptions::default()
     };

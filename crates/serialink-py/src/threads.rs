@@ -16,7 +16,7 @@ use std::sync::{Arc, PoisonError, RwLock};
 use pyo3::prelude::*;
 use pyo3::types::PyBool;
 
-use crate::error::{Failure, type_error, value_error};
+use crate::error::{Error, type_error, value_error};
 
 /// The most threads `set_num_threads` starts ([`batch::MAX_THREADS`]).
 const MAX_THREADS: i64 = batch::MAX_THREADS as i64;
@@ -174,7 +174,7 @@ pub(crate) fn in_blocks(
     py: Python<'_>,
     rows: usize,
     block: usize,
-    mut f: impl FnMut(Range<usize>) -> Result<(), Failure> + Send,
+    mut f: impl FnMut(Range<usize>) -> Result<(), Error> + Send,
 ) -> PyResult<()> {
     let pool = pool()?;
     let mut start = 0;

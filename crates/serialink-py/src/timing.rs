@@ -11,8 +11,7 @@ use pyo3::prelude::*;
 
 use crate::arrays::{Input, Lead, common_lead};
 use crate::dispatch::zeroed;
-use crate::error::value_error;
-use crate::kernels::options;
+use crate::error::{Error, value_error};
 use crate::robot::PyRobot;
 use crate::threads::{pool, run_on};
 
@@ -42,24 +41,26 @@ pub(crate) fn _time_batch_rnea<'py>(
     let mut tau = vec![0.0; rows * n];
     tau.fill(1.0);
     std::hint::black_box(&mut tau);
-    let opts = options(rigid);
+    let opts = batch::Terms::of(rigid).options();
     let pool = pool()?;
+    let rnea =
+        |tau: &mut [f64]| batch::rnea_with(model.batch(), q, qd, qdd, tau, opts).map_err(|e| Error::batch(e, false));
     py.detach(|| {
         run_on(pool.as_deref(), || {
             (0..repeats)
                 .map(|_| {
                     let t = Instant::now();
                     if fresh {
-                        let mut tau = zeroed(rows * n).map_err(|e| format!("{e:?}"))?;
-                        batch::rnea_with(model.batch(), q, qd, qdd, &mut tau, opts).map_err(|e| e.to_string())?;
+                        let mut tau = zeroed(rows * n)?;
+                        rnea(&mut tau)?;
                         drop(std::hint::black_box(tau));
                     } else {
-                        batch::rnea_with(model.batch(), q, qd, qdd, &mut tau, opts).map_err(|e| e.to_string())?;
+                        rnea(&mut tau)?;
                     }
                     Ok(t.elapsed().as_secs_f64())
                 })
-                .collect::<Result<Vec<f64>, String>>()
+                .collect::<Result<Vec<f64>, Error>>()
         })
     })
-    .map_err(value_error)
+    .map_err(PyErr::from)
 }

@@ -31,28 +31,21 @@ def test_fk_and_jacobian(reference):
 def test_dynamics(reference, rigid):
     robot, cases, _ = reference
     sfx = "_rigid" if rigid else ""
-    Q, QD, QDD, TAU = (stack(cases, k) for k in ("q", "qd", "qdd", "tau_in"))
-    check(
-        lambda c: robot.rnea(c["q"], c["qd"], c["qdd"], rigid=rigid),
-        lambda: robot.rnea(Q, QD, QDD, rigid=rigid),
-        cases,
-        lambda c: c["tau" + sfx],
-        "tau" + sfx,
-    )
-    check(
-        lambda c: robot.mass_matrix(c["q"], rigid=rigid),
-        lambda: robot.mass_matrix(Q, rigid=rigid),
-        cases,
-        lambda c: c["M" + sfx],
-        "M" + sfx,
-    )
-    check(
-        lambda c: robot.forward_dynamics(c["q"], c["qd"], c["tau_in"], rigid=rigid),
-        lambda: robot.forward_dynamics(Q, QD, TAU, rigid=rigid),
-        cases,
-        lambda c: c["qdd_fd" + sfx],
-        "qdd_fd" + sfx,
-    )
+    Q, QD = stack(cases, "q"), stack(cases, "qd")
+    stacked = {k: stack(cases, k) for k in ("q", "qd", "qdd", "tau_in")}
+    # each method with the reference inputs it reads and the key of its result
+    for method, inputs, key in (
+        (robot.rnea, ("q", "qd", "qdd"), "tau"),
+        (robot.mass_matrix, ("q",), "M"),
+        (robot.forward_dynamics, ("q", "qd", "tau_in"), "qdd_fd"),
+    ):
+        check(
+            lambda c, f=method, ins=inputs: f(*(c[k] for k in ins), rigid=rigid),
+            lambda f=method, ins=inputs: f(*(stacked[k] for k in ins), rigid=rigid),
+            cases,
+            lambda c, k=key + sfx: c[k],
+            key + sfx,
+        )
     # tau = M qdd + bias: the bias torques are the reference tau less M qdd
     check(
         lambda c: robot.bias(c["q"], c["qd"], rigid=rigid),

@@ -1,7 +1,7 @@
 //! `compute`, the one entry point: every quantity equals the function of its own at every
 //! lane setting, one state runs the scalar kernels, and the stream's set parses names.
 
-use batch::{BatchError, BatchModel, Lanes, Quantities, Quantity, RneaOptions, States, Terms, compute};
+use batch::{BatchError, BatchModel, Lanes, Quantities, Quantity, RneaOptions, States, Terms, compute, compute_one};
 
 use crate::support::{ROWS, all_lanes, assert_rows_close, states};
 
@@ -68,7 +68,7 @@ fn every_quantity_equals_its_own_function_at_every_lane_setting() {
 
 #[test]
 fn one_state_runs_the_scalar_kernels() {
-    // bit for bit the one-state path of `Lanes::PerRow`, whatever the lane setting
+    // bit for bit the scalar path of `Lanes::PerRow`, whatever the lane setting
     let m = BatchModel::builtin("panda").unwrap();
     let per_row = m.clone().with_lanes(Lanes::PerRow);
     let s = states(m.robot(), 1, 8);
@@ -76,10 +76,15 @@ fn one_state_runs_the_scalar_kernels() {
     for quantity in Quantity::ALL {
         let width = quantity.width(m.dof());
         let (mut got, mut want) = (vec![0.0; width], vec![1.0; width]);
-        compute(&m, quantity, inputs, &mut got).unwrap();
+        compute_one(&m, quantity, inputs, &mut got).unwrap();
         compute(&per_row, quantity, inputs, &mut want).unwrap();
         assert_eq!(got, want, "{quantity}");
     }
+    // one state, not two
+    let two = states(m.robot(), 2, 8);
+    let e = compute_one(&m, Quantity::Pose, States { q: &two.q, ..States::default() }, &mut [0.0; 16]).unwrap_err();
+    assert!(matches!(e, BatchError::Length { what: "q", got: 14, width: 7, rows: Some(1) }), "{e:?}");
+    assert_eq!(e.to_string(), "`q` has 14 values, expected 7 (1 rows of 7)");
 }
 
 #[test]
@@ -102,7 +107,7 @@ fn compute_checks_what_it_reads_and_what_it_writes() {
     // one state that overflows: the error of the scalar kernels' result, row 0
     s.qd[1] = 1e200;
     let one = States { q: &s.q[..n], qd: &s.qd[..n], ..States::default() };
-    let e = compute(&m, Quantity::Bias(Terms::Rigid), one, &mut out[..n]).unwrap_err();
+    let e = compute_one(&m, Quantity::Bias(Terms::Rigid), one, &mut out[..n]).unwrap_err();
     assert!(matches!(e, BatchError::NonFinite { row: 0, quantity: None, .. }), "{e:?}");
 }
 

@@ -208,18 +208,7 @@ def _run_chunk(
     robot = _robot(text)
     # refs nested in a dict are not resolved by Ray: get them here (zero-copy, read-only)
     states = {k: ray.get(v)[start:stop] for k, v in refs.items()}
-    try:
-        result = _evaluate(robot, states, compute)
-    except ValueError as e:
-        raise ValueError(_shift_rows(str(e), start)) from None
-    if out_file is None:
-        return result
-    import pyarrow.parquet as pq
-
-    columns = {k: states[k] for k in keep}
-    columns.update(result)
-    pq.write_table(_to_table(columns), out_file)
-    return stop - start
+    return _compute_rows(robot, states, compute, keep, out_file, "", start)
 
 
 @ray.remote
@@ -236,17 +225,34 @@ def _run_file(
     _use_assigned_cpus()
     robot = _robot(text)
     states = _from_table(pq.read_table(in_file))
+    return _compute_rows(robot, states, compute, keep, out_file, f"{in_file}: ", offset)
+
+
+def _compute_rows(
+    robot: Robot,
+    states: Mapping[str, np.ndarray],
+    compute: Sequence[str],
+    keep: Sequence[str],
+    out_file: Optional[str],
+    where: str,
+    offset: int,
+) -> Union[Dict[str, np.ndarray], int]:
+    """`compute` at `states` (a task's rows, the first of them row `offset` of the whole
+    input): the results, or, with `out_file`, the number of rows written there as a Parquet
+    file with the inputs `keep` beside the results. A bad row's ValueError names its row in
+    the whole input, after `where`."""
     try:
         result = _evaluate(robot, states, compute)
     except ValueError as e:
-        raise ValueError(f"{in_file}: {_shift_rows(str(e), offset)}") from None
+        raise ValueError(where + _shift_rows(str(e), offset)) from None
     if out_file is None:
         return result
+    import pyarrow.parquet as pq
+
     columns = {k: states[k] for k in keep if k in states}
     columns.update(result)
     pq.write_table(_to_table(columns), out_file)
-    n = len(next(iter(states.values())))
-    return n
+    return len(next(iter(states.values())))
 
 
 def _check_compute(compute: Iterable[str], available: Iterable[str]) -> List[str]:
