@@ -91,6 +91,7 @@ pub(crate) fn forward_dynamics_with(
 
 /// A chunk's states (rows × n each, rows ≤ CHUNK_ROWS), checked finite, `first_row` its first
 /// row in the call.
+#[derive(Clone, Copy)]
 struct Chunk<'a> {
     q: &'a [f64],
     qd: &'a [f64],
@@ -364,22 +365,15 @@ impl FdLanes for FdCrbaLanes {
         to_soa(&self.bias, n, rows, pad, 0.0, &mut self.b);
         dispatch(lanes, CholeskyOp { n, ws: self, groups: pad / lane_count });
         from_soa(&self.b, n, rows, qdd);
-        self.settle_failed_rows(robot, q, qd, tau, first_row, qdd)
+        self.settle_failed_rows(robot, chunk, qdd)
     }
 }
 
 impl FdCrbaLanes {
     /// The rows whose M did not factor on the lanes (a pivot ≤ 0 or not finite) decided by
     /// the scalar kernel: its q̈ into `qdd`, or its error (the lowest such row's).
-    fn settle_failed_rows(
-        &mut self,
-        robot: &Robot,
-        q: &[f64],
-        qd: &[f64],
-        tau: &[f64],
-        first_row: usize,
-        qdd: &mut [f64],
-    ) -> Result<(), BatchError> {
+    fn settle_failed_rows(&mut self, robot: &Robot, chunk: Chunk<'_>, qdd: &mut [f64]) -> Result<(), BatchError> {
+        let Chunk { q, qd, tau, first_row, .. } = chunk;
         let n = self.n;
         let bad = |p: f64| !p.is_finite() || p <= 0.0;
         for r in (0..q.len() / n).filter(|&r| (0..n).any(|c| bad(self.pivots[c * CHUNK_ROWS + r]))) {
@@ -446,7 +440,7 @@ mod tests {
         let lanes = qdd.clone();
         qdd[2 * n..3 * n].fill(f64::NAN);
         ws.pivots[CHUNK_ROWS + 2] = -1.0;
-        ws.settle_failed_rows(&robot, &q, &qd, &tau, 0, &mut qdd).unwrap();
+        ws.settle_failed_rows(&robot, Chunk { q: &q, qd: &qd, tau: &tau, rows, first_row: 0 }, &mut qdd).unwrap();
         let mut fdw = FdWorkspace::new(&robot);
         let at = 2 * n..3 * n;
         let want = rnea_dynamics::forward_dynamics(
