@@ -33,14 +33,7 @@ pub(crate) fn fk_at(m: &BatchModel, lanes: Lanes, q: &[f64], poses: &mut [f64]) 
     check_len("poses", poses, rows, POSE_WIDTH)?;
     let robot = m.robot();
     if lanes != Lanes::PerRow {
-        return drive1(
-            rows,
-            RowCost::fk(n),
-            poses,
-            POSE_WIDTH,
-            || m.workspaces().lease(0, || FkLanes::new(robot)),
-            |ws, range, out| ws.run(robot, lanes, &q[range.start * n..range.end * n], range.start, out, None),
-        );
+        return fk_lanes::<false>(m, lanes, q, poses);
     }
     drive1(
         rows,
@@ -118,18 +111,7 @@ pub(crate) fn jacobians(m: &BatchModel, lanes: Lanes, q: &[f64], jac: &mut [f64]
     check_len("jac", jac, rows, 6 * n)?;
     let robot = m.robot();
     if lanes != Lanes::PerRow {
-        return drive1(
-            rows,
-            RowCost::fk_jacobian(n),
-            jac,
-            6 * n,
-            || m.workspaces().lease(0, || FkLanes::new(robot)),
-            |ws, range, out| {
-                let mut poses = [0.0; CHUNK_ROWS * POSE_WIDTH];
-                let q = &q[range.start * n..range.end * n];
-                ws.run(robot, lanes, q, range.start, &mut poses[..range.len() * POSE_WIDTH], Some(out))
-            },
-        );
+        return fk_lanes::<true>(m, lanes, q, jac);
     }
     drive1(
         rows,
@@ -145,6 +127,23 @@ pub(crate) fn jacobians(m: &BatchModel, lanes: Lanes, q: &[f64], jac: &mut [f64]
             Ok(())
         },
     )
+}
+
+/// The lane path of [`fk`] (`out`: rows × 16 poses) or, with `JAC`, of [`jacobians`] (`out`:
+/// rows × 6n Jacobians, the poses in a chunk's scratch), at `lanes`.
+fn fk_lanes<const JAC: bool>(m: &BatchModel, lanes: Lanes, q: &[f64], out: &mut [f64]) -> Result<(), BatchError> {
+    let (n, robot) = (m.dof(), m.robot());
+    let (cost, width) = if JAC { (RowCost::fk_jacobian(n), 6 * n) } else { (RowCost::fk(n), POSE_WIDTH) };
+    let lease = || m.workspaces().lease(0, || FkLanes::new(robot));
+    drive1(q.len() / n, cost, out, width, lease, |ws, range, out| {
+        let q = &q[range.start * n..range.end * n];
+        if JAC {
+            let mut poses = [0.0; CHUNK_ROWS * POSE_WIDTH];
+            ws.run(robot, lanes, q, range.start, &mut poses[..range.len() * POSE_WIDTH], Some(out))
+        } else {
+            ws.run(robot, lanes, q, range.start, out, None)
+        }
+    })
 }
 
 /// The Jacobian of row `row` of `q` by the scalar kernel.
