@@ -1,7 +1,7 @@
 //! Forward kinematics and the geometric Jacobian of many configurations.
 
 use dh_model::{Convention, Robot};
-use kinematics::{FkSink, KinematicsWorkspace, forward_kinematics, jacobian};
+use kinematics::{FkSink, KinematicsWorkspace, forward_kinematics};
 use linalg::{M3, Pack, Real, V3};
 use pulp::{Simd, WithSimd};
 
@@ -20,22 +20,20 @@ pub const POSE_WIDTH: usize = 16;
 /// transform row-major (last row 0 0 0 1).
 ///
 /// # Errors
-/// [`BatchError::Shape`]/[`BatchError::Length`] for buffers of the wrong size,
+/// [`BatchError::Length`] for buffers of the wrong size,
 /// [`BatchError::Input`] naming the row for a NaN/∞.
 pub fn fk(m: &BatchModel, q: &[f64], poses: &mut [f64]) -> Result<(), BatchError> {
+    fk_at(m, m.lanes(), q, poses)
+}
+
+/// [`fk`] at `lanes` ([`Lanes::PerRow`]: the scalar kernel row by row).
+pub(crate) fn fk_at(m: &BatchModel, lanes: Lanes, q: &[f64], poses: &mut [f64]) -> Result<(), BatchError> {
     let n = m.dof();
     let rows = m.rows("q", q)?;
     check_len("poses", poses, rows, POSE_WIDTH)?;
     let robot = m.robot();
-    if m.lanes() != Lanes::PerRow {
-        return drive1(
-            rows,
-            RowCost::fk(n),
-            poses,
-            POSE_WIDTH,
-            || m.workspaces().lease(0, || FkLanes::new(robot)),
-            |ws, range, out| ws.run(robot, m.lanes(), &q[range.start * n..range.end * n], range.start, out, None),
-        );
+    if lanes != Lanes::PerRow {
+        return fk_lanes::<false>(m, lanes, q, poses);
     }
     drive1(
         rows,
@@ -92,20 +90,71 @@ pub fn fk_jacobian(m: &BatchModel, q: &[f64], poses: &mut [f64], jac: &mut [f64]
         || m.workspaces().lease(0, || KinematicsWorkspace::new(robot)),
         |ws, range, out_t, out_j| {
             for (k, row) in range.enumerate() {
-                let qr = &q[row * n..(row + 1) * n];
-                let j = jacobian(robot, ws, qr).map_err(|e| BatchError::kinematics(row, e))?;
-                let dst = &mut out_j[k * 6 * n..(k + 1) * 6 * n];
-                for r in 0..6 {
-                    for c in 0..n {
-                        dst[r * n + c] = j[(r, c)];
-                    }
-                }
+                let j = jacobian_row(robot, ws, q, row)?;
+                linalg::mat_to_rows(j, &mut out_j[k * 6 * n..(k + 1) * 6 * n]);
                 // the Jacobian call computed every frame: the end effector is in the workspace
                 write_pose(ws.end_effector(), &mut out_t[k * POSE_WIDTH..(k + 1) * POSE_WIDTH]);
             }
             Ok(())
         },
     )
+}
+
+/// Geometric Jacobians alone (as [`fk_jacobian`], the poses computed in a chunk's scratch
+/// and not handed back) at `lanes`: `q` N × n, `jac` N × 6n.
+///
+/// # Errors
+/// As [`fk_jacobian`].
+pub(crate) fn jacobians(m: &BatchModel, lanes: Lanes, q: &[f64], jac: &mut [f64]) -> Result<(), BatchError> {
+    let n = m.dof();
+    let rows = m.rows("q", q)?;
+    check_len("jac", jac, rows, 6 * n)?;
+    let robot = m.robot();
+    if lanes != Lanes::PerRow {
+        return fk_lanes::<true>(m, lanes, q, jac);
+    }
+    drive1(
+        rows,
+        RowCost::PER_ROW,
+        jac,
+        6 * n,
+        || m.workspaces().lease(0, || KinematicsWorkspace::new(robot)),
+        |ws, range, out| {
+            for (k, row) in range.enumerate() {
+                let j = jacobian_row(robot, ws, q, row)?;
+                linalg::mat_to_rows(j, &mut out[k * 6 * n..(k + 1) * 6 * n]);
+            }
+            Ok(())
+        },
+    )
+}
+
+/// The lane path of [`fk`] (`out`: rows × 16 poses) or, with `JAC`, of [`jacobians`] (`out`:
+/// rows × 6n Jacobians, the poses in a chunk's scratch), at `lanes`.
+fn fk_lanes<const JAC: bool>(m: &BatchModel, lanes: Lanes, q: &[f64], out: &mut [f64]) -> Result<(), BatchError> {
+    let (n, robot) = (m.dof(), m.robot());
+    let (cost, width) = if JAC { (RowCost::fk_jacobian(n), 6 * n) } else { (RowCost::fk(n), POSE_WIDTH) };
+    let lease = || m.workspaces().lease(0, || FkLanes::new(robot));
+    drive1(q.len() / n, cost, out, width, lease, |ws, range, out| {
+        let q = &q[range.start * n..range.end * n];
+        if JAC {
+            let mut poses = [0.0; CHUNK_ROWS * POSE_WIDTH];
+            ws.run(robot, lanes, q, range.start, &mut poses[..range.len() * POSE_WIDTH], Some(out))
+        } else {
+            ws.run(robot, lanes, q, range.start, out, None)
+        }
+    })
+}
+
+/// The Jacobian of row `row` of `q` by the scalar kernel.
+fn jacobian_row<'w>(
+    robot: &Robot,
+    ws: &'w mut KinematicsWorkspace,
+    q: &[f64],
+    row: usize,
+) -> Result<linalg::MatRef<'w>, BatchError> {
+    let n = robot.dof();
+    kinematics::jacobian(robot, ws, &q[row * n..(row + 1) * n]).map_err(|e| BatchError::kinematics(row, e))
 }
 
 /// `t` as 16 values, row-major.
