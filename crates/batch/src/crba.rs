@@ -6,7 +6,7 @@
 use dh_model::{Convention, Robot};
 use linalg::{Pack, Real, soa_index};
 use pulp::{Simd, WithSimd};
-use rnea_dynamics::{BASE_FRAME_FROM, CrbaData, CrbaModel, DynamicsWorkspace, Motors, crba};
+use rnea_dynamics::{BASE_FRAME_FROM, CrbaData, CrbaModel, DhVariables, DynamicsWorkspace, Motors, crba};
 
 use crate::drive::{CHUNK_ROWS, RowCost, drive1};
 use crate::lanes::{Lanes, MAX_LANES, check_rows, dh_soa, dispatch, lane_count, padded, sin_cos_soa};
@@ -191,7 +191,8 @@ impl WithSimd for CrbaOp<'_> {
         sin_cos_soa::<S>(ws.n, pad, true, &ws.theta, &mut ws.sin, &mut ws.cos);
         for g in 0..groups {
             let CrbaLanes { model, sin, cos, d, wrench, lines, group_mass, .. } = &mut *ws;
-            let mut data = CrbaData { sin, cos, d, stride: CHUNK_ROWS, wrench, lines, mass: group_mass };
+            let dh = DhVariables { sin, cos, d, stride: CHUNK_ROWS };
+            let mut data = CrbaData { dh, wrench, lines, mass: group_mass };
             if modified {
                 rnea_dynamics::crba_kernel::<Pack<S>, true>(s, model, &mut data, g);
             } else {

@@ -8,7 +8,8 @@ use dh_model::{Convention, Robot};
 use linalg::{DVec3, Pack, Real, soa_index};
 use pulp::{Simd, WithSimd};
 use rnea_dynamics::{
-    AbaData, AbaModel, DynamicsError, FdMethod, FdWorkspace, RneaOptions, aba_supports, forward_dynamics as fd,
+    AbaData, AbaModel, DhVariables, DynamicsError, FdMethod, FdWorkspace, RneaOptions, aba_supports,
+    forward_dynamics as fd,
 };
 
 use crate::crba::{CrbaLanes, MassOut, crba_lanes_cover};
@@ -280,7 +281,8 @@ impl WithSimd for AbaOp<'_> {
         // (stanford's rigid q̈ amplifies their rounding: see `to_child`)
         sin_cos_soa::<S>(ws.n, pad, false, &ws.theta, &mut ws.sin, &mut ws.cos);
         let AbaLanes { opts, model, sin, cos, d, qd, tau, c, p, u6, u, dd, qdd, .. } = &mut *ws;
-        let mut data = AbaData { sin, cos, d, qd, tau, stride: CHUNK_ROWS, c, p, u6, u, dd, qdd };
+        let dh = DhVariables { sin, cos, d, stride: CHUNK_ROWS };
+        let mut data = AbaData { dh, qd, tau, c, p, u6, u, dd, qdd };
         for g in 0..groups {
             if modified {
                 rnea_dynamics::aba_kernel::<Pack<S>, true>(s, model, opts.motors, &mut data, g, gravity);

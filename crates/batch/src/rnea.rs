@@ -5,7 +5,9 @@ use std::ops::Range;
 use dh_model::{Convention, Robot};
 use linalg::Pack;
 use pulp::{Simd, WithSimd};
-use rnea_dynamics::{DynamicsWorkspace, Motors, RneaInputs, RneaModel, RneaOptions, bias_torques, gravity_torques};
+use rnea_dynamics::{
+    DhVariables, DynamicsWorkspace, Motors, RneaInputs, RneaModel, RneaOptions, bias_torques, gravity_torques,
+};
 
 use crate::drive::{CHUNK_ROWS, RowCost, drive1};
 use crate::lanes::{Lanes, check_rows, dh_soa, dispatch, first_bad_row, lane_count, padded, to_soa};
@@ -278,7 +280,7 @@ impl WithSimd for RneaOp<'_> {
 #[inline(always)]
 fn group<S: Simd, const MODIFIED: bool>(s: S, robot: &Robot, ws: &mut RneaLanes, g: usize) {
     let RneaLanes { opts, model, sin, cos, d, qd, qdd, tau, links, .. } = ws;
-    let inp = RneaInputs { sin, cos, d, qd, qdd, stride: CHUNK_ROWS };
+    let inp = RneaInputs { dh: DhVariables { sin, cos, d, stride: CHUNK_ROWS }, qd, qdd };
     rnea_dynamics::rnea_kernel::<Pack<S>, MODIFIED, ()>(
         s,
         robot,

@@ -4,11 +4,11 @@
 //! of configurations for many ([`crba_kernel`], which the `batch` crate calls).
 
 use dh_model::{Convention, Robot};
-use linalg::{DMat3, DVec3, M3, MatRef, Real, Twist, V3, dot, soa_index};
+use linalg::{DMat3, DVec3, M3, MatRef, Real, Twist, V3, dot};
 
 use crate::spatial::generic::{AlphaConsts, Consts, Step, SymBody};
 use crate::spatial::{Body, link_bodies, rotor_axis, rotor_coupled};
-use crate::{DynamicsError, DynamicsWorkspace, Motors};
+use crate::{DhVariables, DynamicsError, DynamicsWorkspace, Motors};
 
 /// Joint-space inertia matrix M(q) (n × n, symmetric) by the composite-rigid-body algorithm
 /// (Featherstone 2008, ch. 6): composite inertias of the subtrees tip → base, then column i
@@ -49,12 +49,20 @@ pub fn crba_unchecked<'w>(robot: &Robot, ws: &'w mut DynamicsWorkspace, q: &[f64
     crba_at_dh(ws, motors)
 }
 
+/// [`crba_unchecked`] at the DH variables the last call put in the workspace (`q` is not
+/// read): the mass matrix of the CRBA + Cholesky forward dynamics, whose bias pass has just
+/// computed them at the same q.
+pub(crate) fn crba_at_last_dh<'w>(_: &Robot, ws: &'w mut DynamicsWorkspace, _: &[f64], motors: Motors) -> MatRef<'w> {
+    crba_at_dh(ws, motors)
+}
+
 /// [`crba_unchecked`] at the DH variables already in the workspace
 /// (`DynamicsWorkspace::update_dh` or `update_steps`).
 pub(crate) fn crba_at_dh(ws: &mut DynamicsWorkspace, motors: Motors) -> MatRef<'_> {
     let DynamicsWorkspace { crba_rigid, crba_model, sin_theta, cos_theta, d, links, axis_lines, mass, .. } = ws;
     let model = if motors == Motors::Model { &*crba_model } else { &*crba_rigid };
-    let mut data = CrbaData { sin: sin_theta, cos: cos_theta, d, stride: 1, wrench: links, lines: axis_lines, mass };
+    let dh = DhVariables { sin: sin_theta, cos: cos_theta, d, stride: 1 };
+    let mut data = CrbaData { dh, wrench: links, lines: axis_lines, mass };
     if model.modified {
         crba_kernel::<f64, true>((), model, &mut data, 0);
     } else {
@@ -127,21 +135,14 @@ impl CrbaModel {
     }
 }
 
-/// The buffers of one [`crba_kernel`] call. `sin`, `cos`, `d`: sin θ_i, cos θ_i, d_i of joint
-/// i at `i·stride + g·LANES`; the others are scratch of one lane group, quantity k at
+/// The buffers of one [`crba_kernel`] call: the DH variables, and scratch of one lane group, quantity k at
 /// `k·LANES`: `wrench` 6n (each column's wrench on its way to the base), `lines` 6n (long
 /// chains: the joint axes as Plücker lines in frame {0}, coordinate k of joint i at
 /// `k·n + i`), `mass` n² (M, entry (r, c) at `r·n + c`, both triangles).
 #[derive(Debug)]
 pub struct CrbaData<'a> {
-    /// sin θ_i.
-    pub sin: &'a [f64],
-    /// cos θ_i.
-    pub cos: &'a [f64],
-    /// d_i.
-    pub d: &'a [f64],
-    /// States per quantity of `sin`, `cos`, `d`.
-    pub stride: usize,
+    /// sin θ_i, cos θ_i, d_i.
+    pub dh: DhVariables<'a>,
     /// Scratch: the columns' wrenches.
     pub wrench: &'a mut [f64],
     /// Scratch: the joint axes of long chains.
@@ -171,8 +172,7 @@ fn step<T: Real, const MODIFIED: bool>(
     g: usize,
 ) -> Step<T> {
     let j = &model.joints[i];
-    let k = soa_index::<T>(i, g, data.stride);
-    let (st, ct, d) = (T::load(s, data.sin, k), T::load(s, data.cos, k), T::load(s, data.d, k));
+    let (st, ct, d) = data.dh.load::<T>(s, i, g);
     let (sa, ca) = (T::splat(s, j.sa), T::splat(s, j.ca));
     let a = T::splat(s, j.a);
     let r = if MODIFIED { V3::new(a, -(d * sa), d * ca) } else { V3::new(a, d * sa, d * ca) };

@@ -65,7 +65,7 @@ pub(crate) type MassMatrixFn = for<'w> fn(&Robot, &'w mut DynamicsWorkspace, &[f
 
 /// The dense forward-dynamics body of [`FdMethod::Crba`](crate::FdMethod::Crba) and
 /// [`FdMethod::RneaColumns`](crate::FdMethod::RneaColumns): τ′ by one RNEA pass with q̈ = 0 into
-/// `ws.bias`, M by `mass`, then `q̈ = M⁻¹(τ − τ′)` by a Cholesky solve into `ws.qdd`.
+/// `ws.bias`, M by `mass` (called after that pass, at the same q), then `q̈ = M⁻¹(τ − τ′)` by a Cholesky solve into `ws.qdd`.
 ///
 /// # Errors
 /// [`DynamicsError::Linalg`] if M is not positive definite.

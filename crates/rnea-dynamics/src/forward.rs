@@ -3,10 +3,9 @@
 
 use dh_model::Robot;
 
+use crate::crba::crba_at_last_dh;
 use crate::fd_workspace::{dense_forward_dynamics, qdd_or_nan};
-use crate::{
-    DynamicsError, FdWorkspace, RneaOptions, aba_supports, aba_unchecked, crba_unchecked, mass_matrix_rnea_unchecked,
-};
+use crate::{DynamicsError, FdWorkspace, RneaOptions, aba_supports, aba_unchecked, mass_matrix_rnea_unchecked};
 
 /// How forward dynamics is computed. All methods give the same q̈ to rounding: the tests check
 /// 1e-10 relative agreement with each other and with the reference data's `qdd_fd`.
@@ -145,7 +144,8 @@ pub fn forward_dynamics_core(
 ) -> Result<(), DynamicsError> {
     match method.resolve(robot, opts) {
         FdMethod::RneaColumns => dense_forward_dynamics(robot, ws, q, qd, tau, opts, mass_matrix_rnea_unchecked),
-        FdMethod::Crba | FdMethod::Auto => dense_forward_dynamics(robot, ws, q, qd, tau, opts, crba_unchecked),
+        // the bias pass leaves the DH variables at q in the workspace
+        FdMethod::Crba | FdMethod::Auto => dense_forward_dynamics(robot, ws, q, qd, tau, opts, crba_at_last_dh),
         FdMethod::Aba => {
             let qdd = aba_unchecked(robot, &mut ws.dynamics, q, qd, tau, opts);
             ws.qdd.copy_from_slice(qdd);

@@ -85,6 +85,7 @@ mod aba;
 mod coriolis;
 mod crba;
 mod derivatives_workspace;
+mod dh_variables;
 mod energy;
 mod error;
 mod fd_derivatives;
@@ -105,6 +106,7 @@ pub use aba::{AbaData, AbaModel, aba, aba_kernel, aba_supports, aba_unchecked, s
 pub use coriolis::coriolis_matrix;
 pub use crba::{BASE_FRAME_FROM, CrbaData, CrbaModel, crba, crba_kernel, crba_unchecked};
 pub use derivatives_workspace::DerivativesWorkspace;
+pub use dh_variables::DhVariables;
 pub use energy::{kinetic_energy, potential_energy};
 pub use error::DynamicsError;
 pub use fd_derivatives::{

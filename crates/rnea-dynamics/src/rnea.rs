@@ -3,10 +3,10 @@
 //! rotors of §7.5 and the ROTORS paragraph of the reference data).
 
 use dh_model::{Convention, Robot};
-use linalg::{DMat3, DVec3, K, KV3, M3, Real, Twist, V3, dot, soa_index};
+use linalg::{DMat3, DVec3, K, KV3, M3, Real, Twist, V3, dot};
 
 use crate::spatial::{Body, link_bodies, rotor_axis, rotor_coupled};
-use crate::{DynamicsError, DynamicsWorkspace, Motors, RneaOptions};
+use crate::{DhVariables, DynamicsError, DynamicsWorkspace, Motors, RneaOptions};
 
 /// An external wrench at the end effector: what the end effector exerts **on the
 /// environment** (Siciliano's f_{n+1}, μ_{n+1}), in the world frame, the moment about the
@@ -202,7 +202,7 @@ pub(crate) fn pass(
     let DynamicsWorkspace { rnea, sin_theta, cos_theta, d, links, tau, joint_force, joint_moment, .. } = ws;
     let (qd, qdd) = (&qd[..n], &qdd[..n]);
     joint_local_torques(rnea, opts, qd, qdd, 1, 1, tau);
-    let inp = RneaInputs { sin: sin_theta, cos: cos_theta, d, qd, qdd, stride: 1 };
+    let inp = RneaInputs { dh: DhVariables { sin: sin_theta, cos: cos_theta, d, stride: 1 }, qd, qdd };
     let mut sink = Reactions { force: joint_force, moment: joint_moment };
     if rnea.modified {
         rnea_kernel::<f64, true, _>((), robot, rnea, opts.motors, opts.gravity, &inp, 0, ext, links, tau, &mut sink);
@@ -403,22 +403,15 @@ fn offset<T: Real, const MODIFIED: bool>(s: T::Simd, jc: &JointConsts, d: T) -> 
     KV3 { x: K::splat(s, jc.a), y, z }
 }
 
-/// The inputs of one [`rnea_kernel`] call: sin θ_i, cos θ_i, d_i, q̇_i, q̈_i of joint i at
-/// `i·stride + g·LANES` (`Joint::dh_variables`).
+/// The inputs of one [`rnea_kernel`] call: the DH variables and q̇_i, q̈_i in their layout.
 #[derive(Debug, Clone, Copy)]
 pub struct RneaInputs<'a> {
-    /// sin θ_i.
-    pub sin: &'a [f64],
-    /// cos θ_i.
-    pub cos: &'a [f64],
-    /// d_i.
-    pub d: &'a [f64],
+    /// sin θ_i, cos θ_i, d_i.
+    pub dh: DhVariables<'a>,
     /// q̇_i.
     pub qd: &'a [f64],
     /// q̈_i.
     pub qdd: &'a [f64],
-    /// States per quantity.
-    pub stride: usize,
 }
 
 /// The recursion of [`rnea`] for one group of [`Real::LANES`] states `g`: the forward pass
@@ -451,11 +444,11 @@ pub fn rnea_kernel<T: Real, const MODIFIED: bool, O: RneaSink<T>>(
     let mut dw = z3;
     let mut acc = if gravity { V3::splat(s, -(robot.base().matrix3.transpose() * robot.gravity())) } else { z3 };
     for i in 0..n {
-        let k = soa_index::<T>(i, g, inp.stride);
+        let k = inp.dh.index::<T>(i, g);
         let (jc, b) = (&model.joints[i], &bodies[i]);
-        let (st, ct) = (T::load(s, inp.sin, k), T::load(s, inp.cos, k));
+        let (st, ct, d) = inp.dh.load::<T>(s, i, g);
         let (tw, sa, ca) = (jc.twist, T::splat(s, jc.sa), T::splat(s, jc.ca));
-        let r = offset::<T, MODIFIED>(s, jc, T::load(s, inp.d, k));
+        let r = offset::<T, MODIFIED>(s, jc, d);
         let (v, a) = (T::load(s, inp.qd, k), T::load(s, inp.qdd, k));
         if MODIFIED {
             let ap = acc + r.rcross(dw, zero) + w.cross(r.rcross(w, zero));
@@ -493,7 +486,7 @@ pub fn rnea_kernel<T: Real, const MODIFIED: bool, O: RneaSink<T>>(
         if rotors && let Some(sp) = model.spins[i] {
             // rotor i+1 on link i: spin terms beyond its rigid inertia Jm·z·zᵀ (in body i)
             let (z, gj) = (V3::splat(s, sp.axis), T::splat(s, sp.gj));
-            let kn = soa_index::<T>(i + 1, g, inp.stride);
+            let kn = inp.dh.index::<T>(i + 1, g);
             let (vn, an) = (T::load(s, inp.qd, kn), T::load(s, inp.qdd, kn));
             nm += (z.scale(an) + w.cross(z).scale(vn)).scale(gj);
             (T::load(s, tau, kn) + gj * dot(z, dw)).store(tau, kn);
@@ -507,11 +500,11 @@ pub fn rnea_kernel<T: Real, const MODIFIED: bool, O: RneaSink<T>>(
         None => (z3, z3),
     };
     for i in (0..n).rev() {
-        let k = soa_index::<T>(i, g, inp.stride);
+        let k = inp.dh.index::<T>(i, g);
         let jc = &model.joints[i];
-        let (st, ct) = (T::load(s, inp.sin, k), T::load(s, inp.cos, k));
+        let (st, ct, d) = inp.dh.load::<T>(s, i, g);
         let (tw, sa, ca) = (jc.twist, T::splat(s, jc.sa), T::splat(s, jc.ca));
-        let r = offset::<T, MODIFIED>(s, jc, T::load(s, inp.d, k));
+        let r = offset::<T, MODIFIED>(s, jc, d);
         let f = V3::load_packed(s, links, 6 * i) + fc;
         let m = V3::load_packed(s, links, 6 * i + 3) + nc;
         let mut t = T::load(s, tau, k);

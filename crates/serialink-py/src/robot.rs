@@ -25,6 +25,11 @@ type Any<'py> = Bound<'py, PyAny>;
 /// and return arrays whose leading dimension mirrors the input's. SI units: m, rad, s, kg,
 /// N, N·m. float64 C-contiguous arrays are read without a copy; anything else is converted
 /// once. Batches run with the GIL released.
+///
+/// ``out`` (of every array method that takes it): a numpy array (float64, C-contiguous,
+/// writeable, of the result's shape, sharing no memory with an input) filled in place and
+/// returned instead of a new array; anything else is a ``ValueError`` (after an error its
+/// content is unspecified).
 #[pyclass(frozen, module = "serialink", name = "Robot")]
 pub(crate) struct PyRobot {
     model: Model,
@@ -262,9 +267,7 @@ impl PyRobot {
 
     /// End-effector (tool-frame) pose in the base frame: q (n,) or (N, n) → (4, 4) or
     /// (N, 4, 4). Raises ``ValueError`` for a wrong shape or a NaN/inf.
-    /// ``out``: an optional numpy array (float64, C-contiguous, writeable, of the result's
-    /// shape, sharing no memory with an input) filled in place and returned instead of a new
-    /// array; anything else is a ``ValueError`` (after an error its content is unspecified).
+    /// ``out``: an optional array to fill in place and return (see the class's ``out`` rule).
     #[pyo3(signature = (q, *, out=None))]
     fn fk<'py>(&self, py: Python<'py>, q: &Any<'py>, out: Option<&Any<'py>>) -> PyResult<Any<'py>> {
         self.compute(py, Quantity::Pose, &[("q", q)], out)
@@ -272,9 +275,7 @@ impl PyRobot {
 
     /// Geometric Jacobian of the tool-frame origin in the base frame, rows vx vy vz wx wy wz:
     /// q (n,) or (N, n) → (6, n) or (N, 6, n).
-    /// ``out``: an optional numpy array (float64, C-contiguous, writeable, of the result's
-    /// shape, sharing no memory with an input) filled in place and returned instead of a new
-    /// array; anything else is a ``ValueError`` (after an error its content is unspecified).
+    /// ``out``: an optional array to fill in place and return (see the class's ``out`` rule).
     #[pyo3(signature = (q, *, out=None))]
     fn jacobian<'py>(&self, py: Python<'py>, q: &Any<'py>, out: Option<&Any<'py>>) -> PyResult<Any<'py>> {
         self.compute(py, Quantity::Jacobian, &[("q", q)], out)
@@ -287,9 +288,7 @@ impl PyRobot {
     /// ``<dynamics damping friction>`` adds viscous damping·qd and Coulomb friction·sign(qd);
     /// reference key ``tau``); ``rigid=True``: the links alone (``tau_rigid``), what
     /// Pinocchio's ``rnea`` computes from the same URDF.
-    /// ``out``: an optional numpy array (float64, C-contiguous, writeable, of the result's
-    /// shape, sharing no memory with an input) filled in place and returned instead of a new
-    /// array; anything else is a ``ValueError`` (after an error its content is unspecified).
+    /// ``out``: an optional array to fill in place and return (see the class's ``out`` rule).
     #[pyo3(signature = (q, qd, qdd, *, rigid=false, out=None))]
     fn rnea<'py>(
         &self,
@@ -305,9 +304,7 @@ impl PyRobot {
 
     /// Gravity torques g(q) = tau(q, 0, 0) without friction, rotor masses included: q (n,)
     /// or (N, n) → same shape.
-    /// ``out``: an optional numpy array (float64, C-contiguous, writeable, of the result's
-    /// shape, sharing no memory with an input) filled in place and returned instead of a new
-    /// array; anything else is a ``ValueError`` (after an error its content is unspecified).
+    /// ``out``: an optional array to fill in place and return (see the class's ``out`` rule).
     #[pyo3(signature = (q, *, out=None))]
     fn gravity_torques<'py>(&self, py: Python<'py>, q: &Any<'py>, out: Option<&Any<'py>>) -> PyResult<Any<'py>> {
         self.compute(py, Quantity::Gravity, &[("q", q)], out)
@@ -315,9 +312,7 @@ impl PyRobot {
 
     /// Bias torques tau(q, qd, 0) = C(q, qd)·qd + g(q) (+ friction unless ``rigid``): what
     /// ``rnea`` gives with zero acceleration.
-    /// ``out``: an optional numpy array (float64, C-contiguous, writeable, of the result's
-    /// shape, sharing no memory with an input) filled in place and returned instead of a new
-    /// array; anything else is a ``ValueError`` (after an error its content is unspecified).
+    /// ``out``: an optional array to fill in place and return (see the class's ``out`` rule).
     #[pyo3(signature = (q, qd, *, rigid=false, out=None))]
     fn bias<'py>(
         &self,
@@ -332,9 +327,7 @@ impl PyRobot {
 
     /// Joint-space inertia matrix M(q) by the composite-rigid-body algorithm: q (n,) or
     /// (N, n) → (n, n) or (N, n, n); rotors included unless ``rigid``.
-    /// ``out``: an optional numpy array (float64, C-contiguous, writeable, of the result's
-    /// shape, sharing no memory with an input) filled in place and returned instead of a new
-    /// array; anything else is a ``ValueError`` (after an error its content is unspecified).
+    /// ``out``: an optional array to fill in place and return (see the class's ``out`` rule).
     #[pyo3(signature = (q, *, rigid=false, out=None))]
     fn mass_matrix<'py>(
         &self,
@@ -349,9 +342,7 @@ impl PyRobot {
     /// Forward dynamics: the joint accelerations qdd with rnea(q, qd, qdd) = tau (ABA where
     /// it applies, CRBA + Cholesky otherwise). q, qd, tau (n,) or (N, n); ``rigid`` as in
     /// ``rnea``.
-    /// ``out``: an optional numpy array (float64, C-contiguous, writeable, of the result's
-    /// shape, sharing no memory with an input) filled in place and returned instead of a new
-    /// array; anything else is a ``ValueError`` (after an error its content is unspecified).
+    /// ``out``: an optional array to fill in place and return (see the class's ``out`` rule).
     #[pyo3(signature = (q, qd, tau, *, rigid=false, out=None))]
     fn forward_dynamics<'py>(
         &self,
