@@ -79,11 +79,29 @@ fn x_on_line(p: &DAffine3, n: DVec3, foot: DVec3, scale: f64) -> bool {
     x.cross(n).length() <= MATCH_ANGLE && (p.translation - foot).cross(n).length() <= MATCH_LENGTH * scale
 }
 
+/// The first of `candidates` that `on_normal` accepts and that is a DH frame of `convention`
+/// (origin where the normal meets the current axis, modified, or the next axis, standard:
+/// `dh_origin`), else the first that `on_normal` accepts. A URDF written by
+/// [`Robot::to_urdf`](crate::Robot::to_urdf) in standard DH has two frames on such a normal
+/// for parallel axes (the joint's turned frame {k−1} and frame {k}); frame {k} is the one its
+/// table was made of.
+fn preferred<'c>(
+    candidates: &'c [DAffine3],
+    convention: Convention,
+    on_normal: impl Fn(&DAffine3) -> bool,
+    dh_origin: impl Fn(&DAffine3, Convention) -> bool,
+) -> Option<&'c DAffine3> {
+    let mut matching = candidates.iter().filter(|c| on_normal(c));
+    let first = matching.clone().next();
+    matching.find(|c| dh_origin(c, convention)).or(first)
+}
+
 /// The step from a frame whose z axis is the current joint axis to the next axis, given in
 /// the frame's coordinates as the line `p + t·u` (u unit). `candidates`: poses (same
 /// coordinates) of URDF link frames riding on the current body, whose x axes, where they lie
-/// on a common normal, decide the normal's sign and, for parallel axes, which normal.
-pub(crate) fn step(p: DVec3, u: DVec3, candidates: &[DAffine3]) -> Step {
+/// on a common normal, decide the normal's sign and, for parallel axes, which normal; a frame
+/// that is a DH frame of `convention` wins over one that only lies on a normal ([`preferred`]).
+pub(crate) fn step(convention: Convention, p: DVec3, u: DVec3, candidates: &[DAffine3]) -> Step {
     let scale = 1.0 + p.length();
     let s = u.x.hypot(u.y);
     if s <= PARALLEL_SIN {
@@ -91,7 +109,7 @@ pub(crate) fn step(p: DVec3, u: DVec3, candidates: &[DAffine3]) -> Step {
         // otherwise the one through this frame's origin (d = 0)
         let alpha = if u.z > 0.0 { 0.0 } else { PI };
         let at_height = |h: f64| DVec3::new(p.x - (p.z - h) / u.z * u.x, p.y - (p.z - h) / u.z * u.y, 0.0);
-        let hit = candidates.iter().find(|c| {
+        let on_normal = |c: &DAffine3| {
             let (x, o) = (c.matrix3.x_axis, c.translation);
             if x.z.abs() > MATCH_ANGLE {
                 return false;
@@ -100,7 +118,16 @@ pub(crate) fn step(p: DVec3, u: DVec3, candidates: &[DAffine3]) -> Step {
             let r = at_height(o.z);
             let meets_next = ((r.x - o.x) * x.y - (r.y - o.y) * x.x).abs() <= MATCH_LENGTH * scale;
             meets_z && meets_next
-        });
+        };
+        let dh_origin = |c: &DAffine3, convention: Convention| {
+            let o = c.translation;
+            let at = match convention {
+                Convention::Modified => DVec3::ZERO,
+                Convention::Standard => at_height(o.z),
+            };
+            (o.x - at.x).hypot(o.y - at.y) <= MATCH_LENGTH * scale
+        };
+        let hit = preferred(candidates, convention, on_normal, dh_origin);
         let d = hit.map_or(0.0, |c| c.translation.z);
         let r = at_height(d);
         let rho = r.length();
@@ -118,7 +145,14 @@ pub(crate) fn step(p: DVec3, u: DVec3, candidates: &[DAffine3]) -> Step {
     let a = p.dot(n);
     let d = (p.z - u.z * p.dot(u)) / (s * s);
     let foot = DVec3::new(0.0, 0.0, d);
-    let sign = match candidates.iter().find(|c| x_on_line(c, n, foot, scale)) {
+    let dh_origin = |c: &DAffine3, convention: Convention| {
+        let at = match convention {
+            Convention::Modified => foot,
+            Convention::Standard => foot + n * a,
+        };
+        (c.translation - at).length() <= MATCH_LENGTH * scale
+    };
+    let sign = match preferred(candidates, convention, |c| x_on_line(c, n, foot, scale), dh_origin) {
         Some(c) => c.matrix3.x_axis.dot(n).signum(),
         None if a.abs() > INTERSECTING * scale => a.signum(),
         // intersecting axes: x along z × u or its opposite, whichever keeps |θ| ≤ π/2
@@ -213,7 +247,7 @@ pub(crate) fn extract(convention: Convention, axes: &[Axis], bodies: &[Vec<DAffi
         let st = if k + 1 < n {
             let next = &axes[k + 1];
             let u = (inv.matrix3 * next.dir).normalize();
-            step(inv.transform_point3(next.point), u, &local)
+            step(convention, inv.transform_point3(next.point), u, &local)
         } else {
             end_step(convention, &local)
         };
@@ -292,16 +326,16 @@ mod tests {
         ];
         for (p, u) in cases {
             let u = u.normalize();
-            let s = step(p, u, &[]);
+            let s = step(Convention::Standard, p, u, &[]);
             let g = s.transform();
             assert!(line_close(&g, &Axis { point: p, dir: u }), "{p} {u}: {s:?}");
             assert!(s.a >= 0.0, "{s:?}");
         }
         // parallel: d = 0; intersecting: a = 0, α in (0, π)
-        let par = step(DVec3::new(0.4, 0.3, 0.5), DVec3::Z, &[]);
+        let par = step(Convention::Modified, DVec3::new(0.4, 0.3, 0.5), DVec3::Z, &[]);
         assert_eq!(par.d, 0.0);
         assert!((par.a - 0.5).abs() < 1e-15);
-        let int = step(DVec3::new(0.0, 0.0, 0.5), DVec3::X, &[]);
+        let int = step(Convention::Modified, DVec3::new(0.0, 0.0, 0.5), DVec3::X, &[]);
         assert!(int.a.abs() < 1e-15 && (int.d - 0.5).abs() < 1e-15);
         assert!(int.theta.abs() <= PI / 2.0, "{int:?}");
     }
@@ -311,12 +345,31 @@ mod tests {
         // parallel axes: a frame on the normal at height 0.25 moves the normal there
         let p = DVec3::new(0.4, 0.0, 0.5);
         let c = DAffine3::from_translation(DVec3::new(0.1, 0.0, 0.25));
-        let s = step(p, DVec3::Z, &[c]);
+        let s = step(Convention::Modified, p, DVec3::Z, &[c]);
         assert_eq!(s.d, 0.25);
         // the same frame turned by π about z: the normal's sign flips, a becomes negative
         let flipped = c * DAffine3::from_rotation_z(PI);
-        let s = step(p, DVec3::Z, &[flipped]);
+        let s = step(Convention::Modified, p, DVec3::Z, &[flipped]);
         assert!((s.a + 0.4).abs() < 1e-15 && (s.theta.abs() - PI).abs() < 1e-15, "{s:?}");
         assert!(line_close(&s.transform(), &Axis { point: p, dir: DVec3::Z }));
+    }
+
+    #[test]
+    fn a_dh_frame_of_the_convention_wins_over_another_frame_on_a_normal() {
+        // parallel axes 0.3 m apart along −x: the frame at the origin (x = +X, a modified DH
+        // frame) and a standard DH frame {k} on the next axis at height 0.1 (x = −X) both
+        // lie on a common normal
+        let p = DVec3::new(-0.3, 0.0, 0.5);
+        let here = DAffine3::IDENTITY;
+        let there = DAffine3::from_translation(DVec3::new(-0.3, 0.0, 0.1)) * DAffine3::from_rotation_z(PI);
+        let standard = step(Convention::Standard, p, DVec3::Z, &[here, there]);
+        assert_eq!(standard.d, 0.1);
+        assert!((standard.a - 0.3).abs() < 1e-15 && (standard.theta.abs() - PI).abs() < 1e-15, "{standard:?}");
+        let modified = step(Convention::Modified, p, DVec3::Z, &[here, there]);
+        assert_eq!((modified.d, modified.theta), (0.0, 0.0));
+        assert!((modified.a + 0.3).abs() < 1e-15, "{modified:?}");
+        // with only the other kind of frame, that frame still decides
+        let only = step(Convention::Modified, p, DVec3::Z, &[there]);
+        assert_eq!(only.d, 0.1);
     }
 }

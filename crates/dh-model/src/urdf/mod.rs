@@ -36,7 +36,9 @@
 //!
 //! Where the URDF has a link frame riding on the body between the two joints whose x axis lies
 //! on a common normal (every DH frame is such a frame, in both conventions), that frame wins:
-//! it fixes the normal's direction and, for parallel or coincident axes, which normal. So a
+//! it fixes the normal's direction and, for parallel or coincident axes, which normal; of
+//! several, the first that is a DH frame of the chosen convention (origin where the normal
+//! meets joint k's axis, modified, or joint k+1's, standard), else the first. So a
 //! URDF written by [`Robot::to_urdf`] loads back in its convention as the same DH table, base
 //! and tool. Frame {0} is the last link frame before joint 1 whose z axis is joint 1's axis
 //! (or, in modified DH, whose x axis meets it at a right angle: then a₀, α₀ ≠ 0), else the
