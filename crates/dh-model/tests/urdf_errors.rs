@@ -249,3 +249,41 @@ fn axes_a_few_nanoradians_from_parallel_load_exactly_or_say_why() {
         }
     }
 }
+
+/// `j1` about x at the root, `j2` about z 0.3 m up, `j3` 0.5 m along x from `j2` about z tilted
+/// by `tilt` rad towards x: `j2` and `j3` are nearly parallel in one plane, `j1` is
+/// perpendicular to both.
+fn nearly_parallel_second_pair(tilt: f64) -> String {
+    let joint = |name: &str, parent: &str, child: &str, xyz: &str, axis: &str| {
+        format!(
+            "<joint name=\"{name}\" type=\"revolute\"><parent link=\"{parent}\"/><child link=\"{child}\"/>\
+             <origin xyz=\"{xyz}\"/><axis xyz=\"{axis}\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>"
+        )
+    };
+    format!(
+        "<robot name=\"three\"><link name=\"a\"/><link name=\"b\"/><link name=\"c\"/><link name=\"d\"/>{}{}{}</robot>",
+        joint("j1", "a", "b", "0 0 0", "1 0 0"),
+        joint("j2", "b", "c", "0 0 0.3", "0 0 1"),
+        joint("j3", "c", "d", "0.5 0 0", &format!("{:?} 0 {:?}", tilt.sin(), tilt.cos())),
+    )
+}
+
+#[test]
+fn an_ill_conditioned_refusal_names_the_nearly_parallel_pair() {
+    let text = nearly_parallel_second_pair(1e-8);
+    for convention in [Convention::Standard, Convention::Modified] {
+        let opts = UrdfOptions::default().with_convention(convention);
+        let e = check(&text, &opts, &["`j2` and `j3`", "too close to parallel"]);
+        match e {
+            UrdfError::IllConditioned { joint, next, angle, .. } => {
+                assert_eq!((joint.as_str(), next.as_str()), ("j2", "j3"), "{convention:?}");
+                assert!((angle - 1e-8).abs() < 1e-15, "{convention:?}: angle {angle:e}");
+            }
+            other => panic!("{convention:?}: {other}"),
+        }
+    }
+    // the same chain with the pair parallel or well apart loads
+    for tilt in [0.0, 0.3] {
+        assert_eq!(Robot::from_urdf_str(&nearly_parallel_second_pair(tilt), &UrdfOptions::default()).unwrap().dof(), 3);
+    }
+}

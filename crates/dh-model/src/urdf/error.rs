@@ -246,11 +246,11 @@ pub enum UrdfError {
         "joints `{joint}` and `{next}`: axes at {angle:e} rad are too close to parallel for an accurate DH table (error {error:e})"
     )]
     IllConditioned {
-        /// The first joint.
+        /// The first joint of the nearly parallel pair.
         joint: String,
-        /// The next joint.
+        /// The next joint (the one after it on the chain).
         next: String,
-        /// The angle between their axes.
+        /// The angle between their axes as lines, in [0, π/2] (rad).
         angle: f64,
         /// The deviation of the DH model from the URDF at q = 0.
         error: f64,

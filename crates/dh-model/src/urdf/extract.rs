@@ -273,18 +273,46 @@ pub(crate) fn extract(convention: Convention, axes: &[Axis], bodies: &[Vec<DAffi
     Extraction { rows, base, tool, frames }
 }
 
-/// Largest deviation of the extracted model's joint axes from the URDF's at q = 0: direction
-/// (rad) and, for revolute joints, distance of the URDF axis point from the DH axis (m per m
-/// from the root), with the index of the worst joint; at least the rounding that DH numbers
-/// of this size (nearly parallel axes: kilometres) leave in FK away from q = 0.
-pub(crate) fn axis_error(convention: Convention, ex: &Extraction, axes: &[Axis], revolute: &[bool]) -> (usize, f64) {
+/// How far an extracted model's joint axes lie from the URDF's at q = 0 ([`axis_error`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct AxisError {
+    /// The largest deviation (rad, and m per m from the root).
+    pub(crate) error: f64,
+    /// The consecutive joints (`pair`, `pair + 1`) (0-based) the deviation is first seen at
+    /// beyond the tolerance: the pair whose step put a DH frame far out (nearly parallel
+    /// axes), or whose second axis ended up off its line (axes snapped parallel); with no
+    /// deviation beyond it, the pair of the largest. 0 for a single joint.
+    pub(crate) pair: usize,
+}
+
+/// Deviation of the extracted model's joint axes from the URDF's at q = 0: direction (rad)
+/// and, for revolute joints, distance of the URDF axis point from the DH axis (m per m from
+/// the root); at least the rounding that DH numbers of this size (nearly parallel axes:
+/// kilometres) leave in FK away from q = 0. Row k's numbers and frame come from the step
+/// between joints k and k+1, joint k's axis from the steps before it: they are charged to
+/// pairs (k, k+1) and (k−1, k), and the first pair in the chain over `tolerance` is named.
+pub(crate) fn axis_error(
+    convention: Convention,
+    ex: &Extraction,
+    axes: &[Axis],
+    revolute: &[bool],
+    tolerance: f64,
+) -> AxisError {
     let size = axes.iter().fold(1.0f64, |m, a| m.max(a.point.length()));
-    let mut worst = (0, 0.0f64);
-    for (k, r) in ex.rows.iter().enumerate() {
-        let e = 8.0 * f64::EPSILON * r.a.abs().max(r.d.abs()).max(ex.frames[k + 1].translation.length()) / size;
-        if e > worst.1 {
-            worst = (k, e);
+    let last_pair = axes.len().saturating_sub(2);
+    let mut worst = AxisError { error: 0.0, pair: 0 };
+    let mut first_over: Option<usize> = None;
+    let mut charge = |pair: usize, e: f64| {
+        let pair = pair.min(last_pair);
+        if e > worst.error || (e.is_nan() && !worst.error.is_nan()) {
+            worst = AxisError { error: e, pair };
         }
+        if !(e <= tolerance) {
+            first_over = Some(first_over.map_or(pair, |p| p.min(pair)));
+        }
+    };
+    for (k, r) in ex.rows.iter().enumerate() {
+        charge(k, 8.0 * f64::EPSILON * r.a.abs().max(r.d.abs()).max(ex.frames[k + 1].translation.length()) / size);
     }
     for (k, ax) in axes.iter().enumerate() {
         let f = match convention {
@@ -297,11 +325,9 @@ pub(crate) fn axis_error(convention: Convention, ex: &Extraction, axes: &[Axis],
             let v = ax.point - f.translation;
             e = e.max((v - z * v.dot(z)).length() / (1.0 + ax.point.length()));
         }
-        if e > worst.1 {
-            worst = (k, e);
-        }
+        charge(k.saturating_sub(1), e);
     }
-    worst
+    AxisError { pair: first_over.unwrap_or(worst.pair), ..worst }
 }
 
 #[cfg(test)]

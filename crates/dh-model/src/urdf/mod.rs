@@ -53,7 +53,10 @@
 //! parallel are taken as parallel (URDFs that write π/2 with 12 digits leave 5e−12 rad; the
 //! error is that angle times the arm's size); axes between that and ~1e−7 rad have no
 //! well-conditioned DH table (the common normal lies kilometres away): if the extracted axes
-//! deviate from the URDF's by more than 1e−8 the load fails with [`UrdfError::IllConditioned`].
+//! deviate from the URDF's by more than 1e−8 the load fails with [`UrdfError::IllConditioned`],
+//! which names the consecutive joints where the deviation first appears along the chain (the
+//! nearly parallel pair: its step puts a DH frame far out, or its second axis off its line
+//! where the pair was snapped parallel) and the angle between their axes.
 //!
 //! # Inertia, limits, friction
 //! Every link's `<inertial>` (mass, COM and inertia with the inertial origin's rpy) is
@@ -113,7 +116,7 @@ mod read;
 
 use std::path::Path;
 
-use linalg::{DMat3, affine_to_rows, mat3_to_rows};
+use linalg::{DMat3, DVec3, affine_to_rows, mat3_to_rows};
 
 pub use error::UrdfError;
 pub use ext::SERIALINK_NS;
@@ -272,6 +275,12 @@ fn qlim(kind: Kind, l: &parse::Limit) -> Option<Vec<f64>> {
     usable.then(|| vec![l.lower, l.upper])
 }
 
+/// The angle between two lines of unit directions `u` and `v`, in [0, π/2] (rad): 0 for
+/// parallel and anti-parallel lines, exact for small angles (no acos).
+fn line_angle(u: DVec3, v: DVec3) -> f64 {
+    u.cross(v).length().atan2(u.dot(v).abs())
+}
+
 fn positive(v: f64) -> Option<f64> {
     (v.is_finite() && v > 0.0).then_some(v)
 }
@@ -297,14 +306,14 @@ fn build(tree: &parse::Tree, ext: &ext::Extensions, opts: &UrdfOptions) -> Resul
     }
     let ex = extract::extract(opts.convention, &axes, &bodies, &chain.pose[chain.tip]);
     let revolute: Vec<bool> = chain.movable.iter().map(|&j| tree.joints[j].kind != Kind::Prismatic).collect();
-    let (worst, error) = extract::axis_error(opts.convention, &ex, &axes, &revolute);
-    if error > AXIS_TOLERANCE || !error.is_finite() {
-        let (a, b) = if n == 1 { (0, 0) } else { (worst.clamp(1, n - 1) - 1, worst.clamp(1, n - 1)) };
+    let deviation = extract::axis_error(opts.convention, &ex, &axes, &revolute, AXIS_TOLERANCE);
+    if !(deviation.error <= AXIS_TOLERANCE) {
+        let (a, b) = (deviation.pair, (deviation.pair + 1).min(n - 1));
         return Err(UrdfError::IllConditioned {
             joint: tree.joints[chain.movable[a]].name.clone(),
             next: tree.joints[chain.movable[b]].name.clone(),
-            angle: axes[a].dir.cross(axes[b].dir).length(),
-            error,
+            angle: line_angle(axes[a].dir, axes[b].dir),
+            error: deviation.error,
         });
     }
     // mass properties, in the DH frame of the body each link rides on
