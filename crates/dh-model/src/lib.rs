@@ -65,5 +65,5 @@ pub use reference::{RefValue, ReferenceCase, ReferenceFile, load_reference, pars
 pub use robot::Robot;
 pub use robot_arg::{RobotArg, is_urdf_file, names_a_file};
 pub use spec::{CoulombSpec, InertiaSpec, JointSpec, RobotSpec};
-pub use urdf::{SERIALINK_NS, UrdfError, UrdfImport, UrdfOptions, UrdfReport, load_urdf, load_urdf_str};
+pub use urdf::{SERIALINK_NS, UrdfError, UrdfImport, UrdfOptions, UrdfReport, UrdfWarning, load_urdf, load_urdf_str};
 pub use validate::symmetric_eigenvalues;

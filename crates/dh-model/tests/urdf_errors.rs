@@ -1,7 +1,7 @@
 //! Bad URDFs: each a clear error naming the element, never a panic; and the URDFs that look
 //! odd but are fine (joints off the chain of any type, no inertials at all).
 
-use dh_model::{Convention, Robot, UrdfError, UrdfOptions, load_urdf_str};
+use dh_model::{Convention, Robot, UrdfError, UrdfOptions, UrdfWarning, load_urdf_str};
 
 /// Three links a → b → c, revolute joints `j1`, `j2`, with `{J1}`/`{J2}` replaced.
 fn arm(j1: &str, j2: &str) -> String {
@@ -285,5 +285,74 @@ fn an_ill_conditioned_refusal_names_the_nearly_parallel_pair() {
     // the same chain with the pair parallel or well apart loads
     for tilt in [0.0, 0.3] {
         assert_eq!(Robot::from_urdf_str(&nearly_parallel_second_pair(tilt), &UrdfOptions::default()).unwrap().dof(), 3);
+    }
+}
+
+/// The good arm with a link `antenna` of `inertial` (an `<inertial>` element) hanging from
+/// link `parent` by a joint of `kind` (`fixed`, or `revolute`: locked off the chain).
+fn with_antenna(parent: &str, kind: &str, inertial: &str) -> String {
+    good().replace(
+        "</robot>",
+        &format!(
+            "<link name=\"antenna\">{inertial}</link><joint name=\"mount\" type=\"{kind}\"><parent link=\"{parent}\"/>\
+             <child link=\"antenna\"/><origin xyz=\"0.1 0 0.05\"/><axis xyz=\"0 1 0\"/>\
+             <limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint></robot>"
+        ),
+    )
+}
+
+/// A 1 mg antenna whose inertia has the principal moment 1e-7 − 1.35e-7 = −3.5e-8 kg·m².
+const BAD_ANTENNA: &str = "<inertial><mass value=\"1e-6\"/>\
+    <inertia ixx=\"1e-7\" ixy=\"1.35e-7\" ixz=\"0\" iyy=\"1e-7\" iyz=\"0\" izz=\"1e-7\"/></inertial>";
+
+#[test]
+fn a_non_physical_link_fixed_to_the_root_loads_with_a_warning() {
+    let opts = UrdfOptions::default().with_tip("c");
+    let without = Robot::from_urdf_str(&good(), &opts).unwrap();
+    let negative_mass = BAD_ANTENNA.replace("1e-6", "-1e-9").replace("1.35e-7", "0");
+    for kind in ["fixed", "revolute"] {
+        let import = load_urdf_str(&with_antenna("a", kind, BAD_ANTENNA), &opts).unwrap();
+        assert_eq!(import.robot, without, "{kind}: the antenna takes no part in the model");
+        assert_eq!(import.report.links.iter().find(|(l, _)| l == "antenna"), Some(&("antenna".to_string(), None)));
+        match import.report.warnings.as_slice() {
+            [w @ UrdfWarning::StaticInertiaNotPositiveSemidefinite { link, eigenvalue }] => {
+                assert_eq!(link, "antenna");
+                assert!((eigenvalue + 3.5e-8).abs() < 1e-20, "{eigenvalue:e}");
+                assert!(w.to_string().contains("link `antenna`") && w.to_string().contains("-3.5"), "{w}");
+            }
+            other => panic!("{kind}: {other:?}"),
+        }
+        let import = load_urdf_str(&with_antenna("a", kind, &negative_mass), &opts).unwrap();
+        assert_eq!(import.robot, without);
+        assert_eq!(import.report.warnings, [UrdfWarning::StaticNegativeMass { link: "antenna".into(), mass: -1e-9 }]);
+    }
+    // a physical robot has no warnings
+    assert!(load_urdf_str(&good(), &opts).unwrap().report.warnings.is_empty());
+}
+
+#[test]
+fn a_non_physical_link_that_moves_is_refused_naming_it() {
+    let opts = UrdfOptions::default().with_tip("c");
+    for (parent, kind) in [("b", "fixed"), ("c", "fixed"), ("b", "revolute")] {
+        let e =
+            check(&with_antenna(parent, kind, BAD_ANTENNA), &opts, &["link `antenna`", "negative principal moment"]);
+        assert!(matches!(e, UrdfError::InertiaNotPositiveSemidefinite { .. }), "{parent} {kind}: {e}");
+        let negative_mass = BAD_ANTENNA.replace("1e-6", "-1e-9");
+        let e = check(&with_antenna(parent, kind, &negative_mass), &opts, &["link `antenna`"]);
+        assert_eq!(e, UrdfError::NegativeMass { link: "antenna".into(), mass: -1e-9 });
+    }
+    // rounding (a moment of −1e-13 of the largest entry) is no refusal and no warning
+    let rounding = BAD_ANTENNA.replace("1.35e-7", "1.00000000000001e-7");
+    let import = load_urdf_str(&with_antenna("c", "fixed", &rounding), &opts).unwrap();
+    assert!(import.report.warnings.is_empty(), "{:?}", import.report.warnings);
+}
+
+#[test]
+fn a_link_fixed_to_the_root_still_needs_finite_numbers() {
+    let opts = UrdfOptions::default().with_tip("c");
+    for (attribute, value) in [("ixy=\"1.35e-7\"", "ixy=\"NaN\""), ("value=\"1e-6\"", "value=\"inf\"")] {
+        let text = with_antenna("a", "fixed", &BAD_ANTENNA.replace(attribute, value));
+        let e = check(&text, &opts, &["link `antenna`", "not finite"]);
+        assert!(matches!(e, UrdfError::NonFinite { .. }), "{e}");
     }
 }

@@ -61,7 +61,15 @@
 //! # Inertia, limits, friction
 //! Every link's `<inertial>` (mass, COM and inertia with the inertial origin's rpy) is
 //! re-expressed in the DH frame of the body it rides on; links rigidly attached to one body
-//! are combined by the parallel-axis theorem. Links without `<inertial>` are massless.
+//! are combined by the parallel-axis theorem. Links without `<inertial>` are massless. Every
+//! number must be finite ([`UrdfError::NonFinite`], naming the link). A negative mass or a
+//! principal moment below −1e−12 of the inertia's largest entry is refused on a link that
+//! moves with a DH joint ([`UrdfError::NegativeMass`],
+//! [`UrdfError::InertiaNotPositiveSemidefinite`], naming the link) or lies outside the
+//! root's subtree; on a link fixed to the root (merged into the base, or locked off the chain
+//! without moving with any DH joint), whose mass properties take no part in the dynamics, it
+//! is a [`UrdfWarning`] in [`UrdfReport::warnings`] and the robot loads (a mobile base's
+//! 1 mg antenna with a moment of −3.5e−8 kg·m² does not refuse the arm).
 //! `<limit lower upper>` → qlim (continuous joints, and lower = upper, which exporters write
 //! for "unset", give none); `<limit velocity effort>` → the joint's velocity and effort limits
 //! (0 or ∞: none). `<dynamics damping friction>` → link-side viscous and symmetric Coulomb
@@ -113,6 +121,7 @@ mod limits;
 mod parse;
 mod pose;
 mod read;
+mod warning;
 
 use std::path::Path;
 
@@ -121,6 +130,7 @@ use linalg::{DMat3, DVec3, affine_to_rows, mat3_to_rows};
 pub use error::UrdfError;
 pub use ext::SERIALINK_NS;
 pub use limits::{MAX_ATTRIBUTES, MAX_DEPTH, MAX_ELEMENTS, MAX_FALLBACK_ELEMENTS, MAX_LINKS};
+pub use warning::UrdfWarning;
 
 use crate::spec::{CoulombSpec, InertiaSpec, JointSpec, RobotSpec};
 use crate::{Convention, JointType, Robot};
@@ -168,7 +178,8 @@ impl UrdfOptions {
     }
 }
 
-/// What a URDF load did, for tools that show it (`info`).
+/// What a URDF load did, for tools that show it (`info`): the chain, what was merged,
+/// locked and ignored, and the warnings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct UrdfReport {
     /// The root link.
@@ -186,6 +197,9 @@ pub struct UrdfReport {
     pub links: Vec<(String, Option<usize>)>,
     /// Links outside the root's subtree (ignored).
     pub ignored_links: Vec<String>,
+    /// What was accepted but should be known (non-physical mass properties of links fixed
+    /// to the root), in link order.
+    pub warnings: Vec<UrdfWarning>,
 }
 
 /// A robot loaded from a URDF and the report of the load.
@@ -193,7 +207,7 @@ pub struct UrdfReport {
 pub struct UrdfImport {
     /// The DH robot.
     pub robot: Robot,
-    /// What was merged, locked and ignored.
+    /// What was merged, locked and ignored, and what was accepted with a warning.
     pub report: UrdfReport,
 }
 
@@ -285,8 +299,26 @@ fn positive(v: f64) -> Option<f64> {
     (v.is_finite() && v > 0.0).then_some(v)
 }
 
+/// Refuses a link whose mass properties no rigid body has where they can enter the
+/// dynamics (a link that moves with a DH joint, or one outside the root's subtree, which is
+/// checked as before), and returns a warning for each such link fixed to the root (body 0:
+/// its mass properties are dropped, [`UrdfWarning`]).
+fn check_mass_properties(tree: &parse::Tree, chain: &chain::Chain) -> Result<Vec<UrdfWarning>, UrdfError> {
+    let mut warnings = Vec::new();
+    for (l, link) in tree.links.iter().enumerate() {
+        if let Some(u) = link.inertial.unphysical {
+            match chain.body[l] {
+                Some(0) => warnings.push(u.warning(&link.name)),
+                _ => return Err(u.error(&link.name)),
+            }
+        }
+    }
+    Ok(warnings)
+}
+
 fn build(tree: &parse::Tree, ext: &ext::Extensions, opts: &UrdfOptions) -> Result<UrdfImport, UrdfError> {
     let chain = chain::select(tree, opts)?;
+    let warnings = check_mass_properties(tree, &chain)?;
     let n = chain.movable.len();
     let axes: Vec<Axis> = chain
         .movable
@@ -383,6 +415,7 @@ fn build(tree: &parse::Tree, ext: &ext::Extensions, opts: &UrdfOptions) -> Resul
         locked_joints: chain.locked.iter().map(|&j| tree.joints[j].name.clone()).collect(),
         links: (0..tree.links.len()).filter_map(|l| chain.body[l].map(|b| (name(l), b.checked_sub(1)))).collect(),
         ignored_links: (0..tree.links.len()).filter(|&l| chain.body[l].is_none()).map(name).collect(),
+        warnings,
     };
     Ok(UrdfImport { robot, report })
 }

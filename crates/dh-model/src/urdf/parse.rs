@@ -7,8 +7,8 @@ use std::collections::HashMap;
 
 use linalg::{DAffine3, DMat3, DVec3};
 
-use super::UrdfError;
 use super::pose;
+use super::{UrdfError, UrdfWarning};
 use crate::symmetric_eigenvalues;
 
 /// A URDF joint type.
@@ -41,15 +41,51 @@ impl Kind {
     }
 }
 
-/// Mass properties of a URDF link: `<inertial>` (all zero when absent).
+/// Why a link's finite mass properties describe no rigid body.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Unphysical {
+    /// The mass (kg), < 0.
+    NegativeMass(f64),
+    /// The most negative principal moment (kg·m²), below −1e−12 of the largest entry.
+    NegativeMoment(f64),
+}
+
+impl Unphysical {
+    /// The refusal for a link that moves with the chain.
+    pub(crate) fn error(self, link: &str) -> UrdfError {
+        match self {
+            Unphysical::NegativeMass(mass) => UrdfError::NegativeMass { link: link.to_string(), mass },
+            Unphysical::NegativeMoment(eigenvalue) => {
+                UrdfError::InertiaNotPositiveSemidefinite { link: link.to_string(), eigenvalue }
+            }
+        }
+    }
+
+    /// The warning for a link fixed to the root, whose mass properties take no part in the
+    /// dynamics.
+    pub(crate) fn warning(self, link: &str) -> UrdfWarning {
+        match self {
+            Unphysical::NegativeMass(mass) => UrdfWarning::StaticNegativeMass { link: link.to_string(), mass },
+            Unphysical::NegativeMoment(eigenvalue) => {
+                UrdfWarning::StaticInertiaNotPositiveSemidefinite { link: link.to_string(), eigenvalue }
+            }
+        }
+    }
+}
+
+/// Mass properties of a URDF link: `<inertial>` (all zero when absent), every number finite.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Inertial {
-    /// kg, ≥ 0.
+    /// kg (< 0 only with `unphysical`).
     pub(crate) mass: f64,
     /// Pose of the inertial frame (COM at its origin) in the link frame.
     pub(crate) frame: DAffine3,
-    /// Inertia about the COM in the inertial frame's axes, symmetric PSD.
+    /// Inertia about the COM in the inertial frame's axes, symmetric (PSD unless
+    /// `unphysical`).
     pub(crate) inertia: DMat3,
+    /// Why no rigid body has these mass properties (`None`: physical to rounding). The
+    /// loader refuses such a link where it moves with the chain and warns where it does not.
+    pub(crate) unphysical: Option<Unphysical>,
 }
 
 #[derive(Debug, Clone)]
@@ -132,9 +168,7 @@ fn inertial(link: &urdf_rs::Link) -> Result<Inertial, UrdfError> {
     let i = &link.inertial;
     let frame = pose_of(|a| format!("link `{name}` <inertial><origin {a}>"), &i.origin)?;
     let mass = finite(|| format!("link `{name}` <mass value>"), i.mass.value)?;
-    if mass < 0.0 {
-        return Err(UrdfError::NegativeMass { link: name.clone(), mass });
-    }
+    let mut unphysical = (mass < 0.0).then_some(Unphysical::NegativeMass(mass));
     let t = &i.inertia;
     let at = |a: &str| format!("link `{name}` <inertia {a}>");
     let (xx, xy, xz) = (finite(|| at("ixx"), t.ixx)?, finite(|| at("ixy"), t.ixy)?, finite(|| at("ixz"), t.ixz)?);
@@ -143,11 +177,11 @@ fn inertial(link: &urdf_rs::Link) -> Result<Inertial, UrdfError> {
     let scale = inertia.to_cols_array().iter().fold(0.0f64, |m, v| m.max(v.abs()));
     if scale > 0.0 {
         let ev = symmetric_eigenvalues(&(inertia * (1.0 / scale)))[0] * scale;
-        if ev < -1e-12 * scale {
-            return Err(UrdfError::InertiaNotPositiveSemidefinite { link: name.clone(), eigenvalue: ev });
+        if ev < -1e-12 * scale && unphysical.is_none() {
+            unphysical = Some(Unphysical::NegativeMoment(ev));
         }
     }
-    Ok(Inertial { mass, frame, inertia })
+    Ok(Inertial { mass, frame, inertia, unphysical })
 }
 
 fn joint(j: &urdf_rs::Joint, link_index: &HashMap<String, usize>) -> Result<Joint, UrdfError> {
@@ -510,9 +544,12 @@ mod tests {
             "<link name=\"b\"/>",
             "<link name=\"b\"><inertial><mass value=\"-1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial></link>",
         );
-        assert_eq!(err(&neg), UrdfError::NegativeMass { link: "b".into(), mass: -1.0 });
+        // mass properties are checked where the chain is known (link b moves with joint j)
+        let load = |text: &str| super::super::load_urdf_str(text, &super::super::UrdfOptions::default()).unwrap_err();
+        assert_eq!(parse(&neg).unwrap().links[1].inertial.unphysical, Some(Unphysical::NegativeMass(-1.0)));
+        assert_eq!(load(&neg), UrdfError::NegativeMass { link: "b".into(), mass: -1.0 });
         let bad_inertia = neg.replace("\"-1\"", "\"1\"").replace("ixy=\"0\"", "ixy=\"5\"");
-        assert!(matches!(err(&bad_inertia), UrdfError::InertiaNotPositiveSemidefinite { .. }));
+        assert!(matches!(load(&bad_inertia), UrdfError::InertiaNotPositiveSemidefinite { .. }));
         let damping = TWO.replace("</joint>", "<dynamics damping=\"-0.1\"/></joint>");
         assert!(err(&damping).to_string().contains("<dynamics damping>"), "{}", err(&damping));
     }
