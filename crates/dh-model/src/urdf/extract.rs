@@ -85,12 +85,12 @@ fn x_on_line(p: &DAffine3, n: DVec3, foot: DVec3, scale: f64) -> bool {
 /// [`Robot::to_urdf`](crate::Robot::to_urdf) in standard DH has two frames on such a normal
 /// for parallel axes (the joint's turned frame {k−1} and frame {k}); frame {k} is the one its
 /// table was made of.
-fn preferred<'c>(
-    candidates: &'c [DAffine3],
+fn preferred(
+    candidates: &[DAffine3],
     convention: Convention,
     on_normal: impl Fn(&DAffine3) -> bool,
     dh_origin: impl Fn(&DAffine3, Convention) -> bool,
-) -> Option<&'c DAffine3> {
+) -> Option<&DAffine3> {
     let mut matching = candidates.iter().filter(|c| on_normal(c));
     let first = matching.clone().next();
     matching.find(|c| dh_origin(c, convention)).or(first)
@@ -307,7 +307,7 @@ pub(crate) fn axis_error(
         if e > worst.error || (e.is_nan() && !worst.error.is_nan()) {
             worst = AxisError { error: e, pair };
         }
-        if !(e <= tolerance) {
+        if e > tolerance || e.is_nan() {
             first_over = Some(first_over.map_or(pair, |p| p.min(pair)));
         }
     };

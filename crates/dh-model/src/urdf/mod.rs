@@ -339,7 +339,7 @@ fn build(tree: &parse::Tree, ext: &ext::Extensions, opts: &UrdfOptions) -> Resul
     let ex = extract::extract(opts.convention, &axes, &bodies, &chain.pose[chain.tip]);
     let revolute: Vec<bool> = chain.movable.iter().map(|&j| tree.joints[j].kind != Kind::Prismatic).collect();
     let deviation = extract::axis_error(opts.convention, &ex, &axes, &revolute, AXIS_TOLERANCE);
-    if !(deviation.error <= AXIS_TOLERANCE) {
+    if deviation.error > AXIS_TOLERANCE || !deviation.error.is_finite() {
         let (a, b) = (deviation.pair, (deviation.pair + 1).min(n - 1));
         return Err(UrdfError::IllConditioned {
             joint: tree.joints[chain.movable[a]].name.clone(),
