@@ -36,7 +36,9 @@
 //!
 //! Where the URDF has a link frame riding on the body between the two joints whose x axis lies
 //! on a common normal (every DH frame is such a frame, in both conventions), that frame wins:
-//! it fixes the normal's direction and, for parallel or coincident axes, which normal. So a
+//! it fixes the normal's direction and, for parallel or coincident axes, which normal; of
+//! several, the first that is a DH frame of the chosen convention (origin where the normal
+//! meets joint k's axis, modified, or joint k+1's, standard), else the first. So a
 //! URDF written by [`Robot::to_urdf`] loads back in its convention as the same DH table, base
 //! and tool. Frame {0} is the last link frame before joint 1 whose z axis is joint 1's axis
 //! (or, in modified DH, whose x axis meets it at a right angle: then a₀, α₀ ≠ 0), else the
@@ -51,12 +53,23 @@
 //! parallel are taken as parallel (URDFs that write π/2 with 12 digits leave 5e−12 rad; the
 //! error is that angle times the arm's size); axes between that and ~1e−7 rad have no
 //! well-conditioned DH table (the common normal lies kilometres away): if the extracted axes
-//! deviate from the URDF's by more than 1e−8 the load fails with [`UrdfError::IllConditioned`].
+//! deviate from the URDF's by more than 1e−8 the load fails with [`UrdfError::IllConditioned`],
+//! which names the consecutive joints where the deviation first appears along the chain (the
+//! nearly parallel pair: its step puts a DH frame far out, or its second axis off its line
+//! where the pair was snapped parallel) and the angle between their axes.
 //!
 //! # Inertia, limits, friction
 //! Every link's `<inertial>` (mass, COM and inertia with the inertial origin's rpy) is
 //! re-expressed in the DH frame of the body it rides on; links rigidly attached to one body
-//! are combined by the parallel-axis theorem. Links without `<inertial>` are massless.
+//! are combined by the parallel-axis theorem. Links without `<inertial>` are massless. Every
+//! number must be finite ([`UrdfError::NonFinite`], naming the link). A negative mass or a
+//! principal moment below −1e−12 of the inertia's largest entry is refused on a link that
+//! moves with a DH joint ([`UrdfError::NegativeMass`],
+//! [`UrdfError::InertiaNotPositiveSemidefinite`], naming the link) or lies outside the
+//! root's subtree; on a link fixed to the root (merged into the base, or locked off the chain
+//! without moving with any DH joint), whose mass properties take no part in the dynamics, it
+//! is a [`UrdfWarning`] in [`UrdfReport::warnings`] and the robot loads (a mobile base's
+//! 1 mg antenna with a moment of −3.5e−8 kg·m² does not refuse the arm).
 //! `<limit lower upper>` → qlim (continuous joints, and lower = upper, which exporters write
 //! for "unset", give none); `<limit velocity effort>` → the joint's velocity and effort limits
 //! (0 or ∞: none). `<dynamics damping friction>` → link-side viscous and symmetric Coulomb
@@ -108,14 +121,16 @@ mod limits;
 mod parse;
 mod pose;
 mod read;
+mod warning;
 
 use std::path::Path;
 
-use linalg::{DMat3, affine_to_rows, mat3_to_rows};
+use linalg::{DMat3, DVec3, affine_to_rows, mat3_to_rows};
 
 pub use error::UrdfError;
 pub use ext::SERIALINK_NS;
 pub use limits::{MAX_ATTRIBUTES, MAX_DEPTH, MAX_ELEMENTS, MAX_FALLBACK_ELEMENTS, MAX_LINKS};
+pub use warning::UrdfWarning;
 
 use crate::spec::{CoulombSpec, InertiaSpec, JointSpec, RobotSpec};
 use crate::{Convention, JointType, Robot};
@@ -163,7 +178,8 @@ impl UrdfOptions {
     }
 }
 
-/// What a URDF load did, for tools that show it (`info`).
+/// What a URDF load did, for tools that show it (`info`): the chain, what was merged,
+/// locked and ignored, and the warnings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct UrdfReport {
     /// The root link.
@@ -181,6 +197,9 @@ pub struct UrdfReport {
     pub links: Vec<(String, Option<usize>)>,
     /// Links outside the root's subtree (ignored).
     pub ignored_links: Vec<String>,
+    /// What was accepted but should be known (non-physical mass properties of links fixed
+    /// to the root), in link order.
+    pub warnings: Vec<UrdfWarning>,
 }
 
 /// A robot loaded from a URDF and the report of the load.
@@ -188,7 +207,7 @@ pub struct UrdfReport {
 pub struct UrdfImport {
     /// The DH robot.
     pub robot: Robot,
-    /// What was merged, locked and ignored.
+    /// What was merged, locked and ignored, and what was accepted with a warning.
     pub report: UrdfReport,
 }
 
@@ -270,12 +289,36 @@ fn qlim(kind: Kind, l: &parse::Limit) -> Option<Vec<f64>> {
     usable.then(|| vec![l.lower, l.upper])
 }
 
+/// The angle between two lines of unit directions `u` and `v`, in [0, π/2] (rad): 0 for
+/// parallel and anti-parallel lines, exact for small angles (no acos).
+fn line_angle(u: DVec3, v: DVec3) -> f64 {
+    u.cross(v).length().atan2(u.dot(v).abs())
+}
+
 fn positive(v: f64) -> Option<f64> {
     (v.is_finite() && v > 0.0).then_some(v)
 }
 
+/// Refuses a link whose mass properties no rigid body has where they can enter the
+/// dynamics (a link that moves with a DH joint, or one outside the root's subtree, which is
+/// checked as before), and returns a warning for each such link fixed to the root (body 0:
+/// its mass properties are dropped, [`UrdfWarning`]).
+fn check_mass_properties(tree: &parse::Tree, chain: &chain::Chain) -> Result<Vec<UrdfWarning>, UrdfError> {
+    let mut warnings = Vec::new();
+    for (l, link) in tree.links.iter().enumerate() {
+        if let Some(u) = link.inertial.unphysical {
+            match chain.body[l] {
+                Some(0) => warnings.push(u.warning(&link.name)),
+                _ => return Err(u.error(&link.name)),
+            }
+        }
+    }
+    Ok(warnings)
+}
+
 fn build(tree: &parse::Tree, ext: &ext::Extensions, opts: &UrdfOptions) -> Result<UrdfImport, UrdfError> {
     let chain = chain::select(tree, opts)?;
+    let warnings = check_mass_properties(tree, &chain)?;
     let n = chain.movable.len();
     let axes: Vec<Axis> = chain
         .movable
@@ -295,14 +338,14 @@ fn build(tree: &parse::Tree, ext: &ext::Extensions, opts: &UrdfOptions) -> Resul
     }
     let ex = extract::extract(opts.convention, &axes, &bodies, &chain.pose[chain.tip]);
     let revolute: Vec<bool> = chain.movable.iter().map(|&j| tree.joints[j].kind != Kind::Prismatic).collect();
-    let (worst, error) = extract::axis_error(opts.convention, &ex, &axes, &revolute);
-    if error > AXIS_TOLERANCE || !error.is_finite() {
-        let (a, b) = if n == 1 { (0, 0) } else { (worst.clamp(1, n - 1) - 1, worst.clamp(1, n - 1)) };
+    let deviation = extract::axis_error(opts.convention, &ex, &axes, &revolute, AXIS_TOLERANCE);
+    if deviation.error > AXIS_TOLERANCE || !deviation.error.is_finite() {
+        let (a, b) = (deviation.pair, (deviation.pair + 1).min(n - 1));
         return Err(UrdfError::IllConditioned {
             joint: tree.joints[chain.movable[a]].name.clone(),
             next: tree.joints[chain.movable[b]].name.clone(),
-            angle: axes[a].dir.cross(axes[b].dir).length(),
-            error,
+            angle: line_angle(axes[a].dir, axes[b].dir),
+            error: deviation.error,
         });
     }
     // mass properties, in the DH frame of the body each link rides on
@@ -372,6 +415,7 @@ fn build(tree: &parse::Tree, ext: &ext::Extensions, opts: &UrdfOptions) -> Resul
         locked_joints: chain.locked.iter().map(|&j| tree.joints[j].name.clone()).collect(),
         links: (0..tree.links.len()).filter_map(|l| chain.body[l].map(|b| (name(l), b.checked_sub(1)))).collect(),
         ignored_links: (0..tree.links.len()).filter(|&l| chain.body[l].is_none()).map(name).collect(),
+        warnings,
     };
     Ok(UrdfImport { robot, report })
 }
