@@ -20,11 +20,23 @@ def check(single, batched, cases, want, what):
     assert err < TOL, f"{what} batched: rel err {err:e}"
 
 
+def check_method(method, inputs, cases, key, **kwargs):
+    """`method(*inputs, **kwargs)` of the reference inputs `inputs` (keys of a case), per case
+    and on all cases stacked, against the reference key `key`."""
+    stacked = {k: stack(cases, k) for k in inputs}
+    check(
+        lambda c: method(*(c[k] for k in inputs), **kwargs),
+        lambda: method(*(stacked[k] for k in inputs), **kwargs),
+        cases,
+        lambda c: c[key],
+        key,
+    )
+
+
 def test_fk_and_jacobian(reference):
     robot, cases, _ = reference
-    Q = stack(cases, "q")
-    check(lambda c: robot.fk(c["q"]), lambda: robot.fk(Q), cases, lambda c: c["T"], "T")
-    check(lambda c: robot.jacobian(c["q"]), lambda: robot.jacobian(Q), cases, lambda c: c["J"], "J")
+    check_method(robot.fk, ("q",), cases, "T")
+    check_method(robot.jacobian, ("q",), cases, "J")
 
 
 @pytest.mark.parametrize("rigid", [False, True], ids=["full", "rigid"])
@@ -32,20 +44,13 @@ def test_dynamics(reference, rigid):
     robot, cases, _ = reference
     sfx = "_rigid" if rigid else ""
     Q, QD = stack(cases, "q"), stack(cases, "qd")
-    stacked = {k: stack(cases, k) for k in ("q", "qd", "qdd", "tau_in")}
     # each method with the reference inputs it reads and the key of its result
     for method, inputs, key in (
         (robot.rnea, ("q", "qd", "qdd"), "tau"),
         (robot.mass_matrix, ("q",), "M"),
         (robot.forward_dynamics, ("q", "qd", "tau_in"), "qdd_fd"),
     ):
-        check(
-            lambda c, f=method, ins=inputs: f(*(c[k] for k in ins), rigid=rigid),
-            lambda f=method, ins=inputs: f(*(stacked[k] for k in ins), rigid=rigid),
-            cases,
-            lambda c, k=key + sfx: c[k],
-            key + sfx,
-        )
+        check_method(method, inputs, cases, key + sfx, rigid=rigid)
     # tau = M qdd + bias: the bias torques are the reference tau less M qdd
     check(
         lambda c: robot.bias(c["q"], c["qd"], rigid=rigid),
@@ -58,14 +63,7 @@ def test_dynamics(reference, rigid):
 
 def test_gravity_torques(reference):
     robot, cases, _ = reference
-    Q = stack(cases, "q")
-    check(
-        lambda c: robot.gravity_torques(c["q"]),
-        lambda: robot.gravity_torques(Q),
-        cases,
-        lambda c: c["gravity_torque"],
-        "gravity_torque",
-    )
+    check_method(robot.gravity_torques, ("q",), cases, "gravity_torque")
 
 
 DERIVATIVES = sorted((REFERENCE / "derivatives").glob("*.derivatives.json"))
@@ -118,30 +116,12 @@ def test_urdf(path, convention):
     assert text.to_toml() == robot.to_toml()
     assert robot.convention == convention
     cases = ref["cases"]
-    Q, QD, QDD = (stack(cases, k) for k in ("q", "qd", "qdd"))
-    check(lambda c: robot.fk(c["q"]), lambda: robot.fk(Q), cases, lambda c: c["T"], "T")
-    check(lambda c: robot.jacobian(c["q"]), lambda: robot.jacobian(Q), cases, lambda c: c["J"], "J")
-    check(
-        lambda c: robot.rnea(c["q"], c["qd"], c["qdd"], rigid=True),
-        lambda: robot.rnea(Q, QD, QDD, rigid=True),
-        cases,
-        lambda c: c["tau_rigid"],
-        "tau_rigid",
-    )
-    check(
-        lambda c: robot.mass_matrix(c["q"], rigid=True),
-        lambda: robot.mass_matrix(Q, rigid=True),
-        cases,
-        lambda c: c["M_rigid"],
-        "M_rigid",
-    )
-    check(
-        lambda c: robot.gravity_torques(c["q"]),
-        lambda: robot.gravity_torques(Q),
-        cases,
-        lambda c: c["gravity_torque"],
-        "gravity_torque",
-    )
+    Q, QD = (stack(cases, k) for k in ("q", "qd"))
+    check_method(robot.fk, ("q",), cases, "T")
+    check_method(robot.jacobian, ("q",), cases, "J")
+    check_method(robot.rnea, ("q", "qd", "qdd"), cases, "tau_rigid", rigid=True)
+    check_method(robot.mass_matrix, ("q",), cases, "M_rigid", rigid=True)
+    check_method(robot.gravity_torques, ("q",), cases, "gravity_torque")
     check(
         lambda c: robot.bias(c["q"], c["qd"], rigid=True) - robot.gravity_torques(c["q"]),
         lambda: robot.bias(Q, QD, rigid=True) - robot.gravity_torques(Q),
@@ -150,14 +130,7 @@ def test_urdf(path, convention):
         "coriolis_torque",
     )
     if "qdd_fd_rigid" in cases[0]:
-        TAU = stack(cases, "tau_in")
-        check(
-            lambda c: robot.forward_dynamics(c["q"], c["qd"], c["tau_in"], rigid=True),
-            lambda: robot.forward_dynamics(Q, QD, TAU, rigid=True),
-            cases,
-            lambda c: c["qdd_fd_rigid"],
-            "qdd_fd_rigid",
-        )
+        check_method(robot.forward_dynamics, ("q", "qd", "tau_in"), cases, "qdd_fd_rigid", rigid=True)
 
 
 def test_ik_reaches_reference_poses(reference):

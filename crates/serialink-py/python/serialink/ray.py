@@ -24,7 +24,7 @@ from __future__ import annotations
 import os
 import pathlib
 import re
-from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Union, cast
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union, cast
 
 import numpy as np
 
@@ -195,37 +195,28 @@ def _threads_of_a_task() -> int:
 
 
 @ray.remote
-def _run_chunk(
+def _run_task(
     text: str,
-    refs: Mapping[str, Any],
-    start: int,
-    stop: int,
+    source: Tuple[Any, ...],
     compute: Sequence[str],
     keep: Sequence[str],
     out_file: Optional[str],
 ) -> Union[Dict[str, np.ndarray], int]:
+    """One task's rows: `source` is ("rows", refs, start, stop), rows start..stop of the
+    arrays put in Ray's object store, or ("file", path, offset), a Parquet file whose first
+    row is row `offset` of the whole input; as `_compute_rows`."""
     _use_assigned_cpus()
     robot = _robot(text)
-    # refs nested in a dict are not resolved by Ray: get them here (zero-copy, read-only)
-    states = {k: ray.get(v)[start:stop] for k, v in refs.items()}
-    return _compute_rows(robot, states, compute, keep, out_file, "", start)
+    if source[0] == "file":
+        import pyarrow.parquet as pq
 
-
-@ray.remote
-def _run_file(
-    text: str,
-    in_file: str,
-    offset: int,
-    compute: Sequence[str],
-    keep: Sequence[str],
-    out_file: Optional[str],
-) -> Union[Dict[str, np.ndarray], int]:
-    import pyarrow.parquet as pq
-
-    _use_assigned_cpus()
-    robot = _robot(text)
-    states = _from_table(pq.read_table(in_file))
-    return _compute_rows(robot, states, compute, keep, out_file, f"{in_file}: ", offset)
+        _, path, offset = source
+        states, where = _from_table(pq.read_table(path)), f"{path}: "
+    else:
+        # refs nested in a tuple are not resolved by Ray: get them here (zero-copy, read-only)
+        _, refs, offset, stop = source
+        states, where = {k: ray.get(v)[offset:stop] for k, v in refs.items()}, ""
+    return _compute_rows(robot, states, compute, keep, out_file, where, offset)
 
 
 def _compute_rows(
@@ -321,6 +312,10 @@ def map_batches(
         ray.init(address=address)
     text = robot.to_toml()
 
+    def part(i: int) -> Optional[str]:
+        """Where task i writes its rows, with `output`."""
+        return None if out_dir is None else str(out_dir / f"part-{i:05d}.parquet")
+
     if isinstance(states, (str, os.PathLike)):
         import pyarrow.parquet as pq
 
@@ -336,7 +331,7 @@ def map_batches(
             offsets.append(total)
             total += pq.ParquetFile(f).metadata.num_rows
         refs = [
-            _run_file.options(num_cpus=num_cpus).remote(text, str(f), off, compute, keep, None if out_dir is None else str(out_dir / f"part-{i:05d}.parquet"))
+            _run_task.options(num_cpus=num_cpus).remote(text, ("file", str(f), off), compute, keep, part(i))
             for i, (f, off) in enumerate(zip(files, offsets))
         ]
     else:
@@ -360,7 +355,7 @@ def map_batches(
         put = {k: ray.put(v) for k, v in arrays.items()}
         bounds = [(s, min(s + chunk, total)) for s in range(0, total, chunk)]
         refs = [
-            _run_chunk.options(num_cpus=num_cpus).remote(text, put, s, e, compute, keep, None if out_dir is None else str(out_dir / f"part-{i:05d}.parquet"))
+            _run_task.options(num_cpus=num_cpus).remote(text, ("rows", put, s, e), compute, keep, part(i))
             for i, (s, e) in enumerate(bounds)
         ]
 

@@ -140,6 +140,9 @@ fn import_note(input: &str, robot: &Robot, report: &UrdfReport) -> String {
         list(&report.merged_fixed_joints),
         list(&report.locked_joints),
     );
+    for w in &report.warnings {
+        let _ = write!(s, "; warning: {w}");
+    }
     escape_control(&s, false).into_owned()
 }
 

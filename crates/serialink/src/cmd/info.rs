@@ -50,6 +50,12 @@ pub fn urdf_section(r: &UrdfReport) -> String {
     if !r.ignored_links.is_empty() {
         let _ = writeln!(s, "  ignored (not below the root): {}", list(&r.ignored_links));
     }
+    if !r.warnings.is_empty() {
+        let _ = writeln!(s, "  warnings:");
+        for w in &r.warnings {
+            let _ = writeln!(s, "    {}", esc(&w.to_string()));
+        }
+    }
     s
 }
 

@@ -166,6 +166,39 @@ fn info_of_a_urdf_shows_the_table_limits_and_what_was_merged_and_locked() {
     assert!(!ok(&["info", "planar3"]).contains("URDF chain"));
 }
 
+/// A non-physical link fixed to the root (an antenna whose inertia has a negative principal
+/// moment) loads: `info` and `convert`'s note name it in a warning; on a moving link it is
+/// refused (exit 2) naming the link.
+#[test]
+fn a_non_physical_link_fixed_to_the_root_is_a_warning_in_info_and_convert() {
+    let urdf = |parent: &str| {
+        format!(
+            r#"<robot name="r">
+  <link name="base"/> <link name="l1"/> <link name="l2"/>
+  <link name="antenna"><inertial><mass value="1e-6"/>
+    <inertia ixx="-3.5e-8" ixy="0" ixz="0" iyy="1e-9" iyz="0" izz="1e-9"/></inertial></link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="0.5 0 0"/>
+    <axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="fix" type="fixed"><parent link="{parent}"/><child link="antenna"/></joint>
+</robot>"#
+        )
+    };
+    let dir = fresh_dir("urdf-antenna");
+    let (fixed, moving) = (dir.join("fixed.urdf"), dir.join("moving.urdf"));
+    std::fs::write(&fixed, urdf("base")).unwrap();
+    std::fs::write(&moving, urdf("l1")).unwrap();
+    let text = ok(&["info", s(&fixed), "--tip", "l2"]);
+    assert!(text.contains("warnings:") && text.contains("link `antenna`"), "{text}");
+    let (code, _, err) = run(&["convert", s(&fixed), s(&dir.join("fixed.toml")), "--tip", "l2"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("warning: link `antenna`"), "{err}");
+    let (code, _, err) = run(&["info", s(&moving), "--tip", "l2"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("antenna"), "{err}");
+}
+
 #[test]
 fn urdf_flags_on_a_robot_that_is_no_urdf_are_usage_errors() {
     user_error(&["fk", "planar3", "--q", "0,0,0", "--tip", "x"], &["--tip", "URDF files only", "built-in"]);
