@@ -6,10 +6,10 @@
 use dh_model::{Convention, Robot};
 use linalg::{Pack, Real, soa_index};
 use pulp::{Simd, WithSimd};
-use rnea_dynamics::{BASE_FRAME_FROM, CrbaData, CrbaModel, DhVariables, DynamicsWorkspace, Motors, crba};
+use rnea_dynamics::{BASE_FRAME_FROM, CrbaData, CrbaModel, DynamicsWorkspace, Motors, crba};
 
 use crate::drive::{CHUNK_ROWS, RowCost, drive1};
-use crate::lanes::{Lanes, MAX_LANES, check_rows, dh_soa, dispatch, lane_count, padded, sin_cos_soa};
+use crate::lanes::{ChunkDh, Lanes, MAX_LANES, check_rows, dispatch, lane_count, padded};
 use crate::model::check_len;
 use crate::workspaces::motors_variant;
 use crate::{BatchError, BatchModel};
@@ -88,11 +88,8 @@ pub(crate) fn crba_lanes_cover(robot: &Robot) -> bool {
 pub(crate) struct CrbaLanes {
     n: usize,
     model: CrbaModel,
-    /// θ_i, sin θ_i, cos θ_i, d_i of the chunk's rows, n × CHUNK_ROWS each.
-    theta: Vec<f64>,
-    sin: Vec<f64>,
-    cos: Vec<f64>,
-    d: Vec<f64>,
+    /// The DH variables of the chunk's rows.
+    dh: ChunkDh,
     /// Each column's wrench (force, moment) on its way to the base, 6n vectors of the current
     /// lane group.
     wrench: Vec<f64>,
@@ -125,10 +122,7 @@ impl CrbaLanes {
         Self {
             n,
             model: CrbaModel::new(robot, motors),
-            theta: z(n),
-            sin: z(n),
-            cos: z(n),
-            d: z(n),
+            dh: ChunkDh::new(n),
             wrench: z(6 * n),
             lines,
             group_mass: vec![0.0; n * n * MAX_LANES],
@@ -187,12 +181,10 @@ impl WithSimd for CrbaOp<'_> {
     fn with_simd<S: Simd>(self, s: S) {
         let Self { robot, ws, q, rows, pad, groups, modified, mut out } = self;
         // inside the dispatched target features: these loops vectorise at this width
-        dh_soa(robot, q, rows, pad, &mut ws.theta, &mut ws.d);
-        sin_cos_soa::<S>(ws.n, pad, true, &ws.theta, &mut ws.sin, &mut ws.cos);
+        ws.dh.fill::<S>(robot, q, rows, pad, true);
         for g in 0..groups {
-            let CrbaLanes { model, sin, cos, d, wrench, lines, group_mass, .. } = &mut *ws;
-            let dh = DhVariables { sin, cos, d, stride: CHUNK_ROWS };
-            let mut data = CrbaData { dh, wrench, lines, mass: group_mass };
+            let CrbaLanes { model, dh, wrench, lines, group_mass, .. } = &mut *ws;
+            let mut data = CrbaData { dh: dh.vars(), wrench, lines, mass: group_mass };
             if modified {
                 rnea_dynamics::crba_kernel::<Pack<S>, true>(s, model, &mut data, g);
             } else {

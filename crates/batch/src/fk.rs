@@ -6,7 +6,7 @@ use linalg::{M3, Pack, Real, V3};
 use pulp::{Simd, WithSimd};
 
 use crate::drive::{CHUNK_ROWS, RowCost, drive, drive1};
-use crate::lanes::{Lanes, check_rows, dh_soa, dispatch, lane_count, padded, sin_cos_soa};
+use crate::lanes::{ChunkDh, Lanes, check_rows, dispatch, lane_count, padded};
 use crate::model::check_len;
 use crate::{BatchError, BatchModel};
 
@@ -173,11 +173,8 @@ const POSE_SOA: usize = 12;
 #[derive(Debug)]
 pub(crate) struct FkLanes {
     n: usize,
-    /// θ_i, then sin θ_i, cos θ_i, and d_i of the chunk's rows (n × CHUNK_ROWS each).
-    theta: Vec<f64>,
-    sin: Vec<f64>,
-    cos: Vec<f64>,
-    d: Vec<f64>,
+    /// The DH variables of the chunk's rows.
+    dh: ChunkDh,
     /// Each joint's constants (`kinematics::FkJoint`).
     consts: Vec<kinematics::FkJoint>,
     /// Joint axis z and a point p on it per joint (6n vectors of the current lane group), for
@@ -192,7 +189,7 @@ impl FkLanes {
         let n = robot.dof();
         let z = |k: usize| vec![0.0; k * CHUNK_ROWS];
         let consts = kinematics::FkJoint::of_robot(robot);
-        Self { n, theta: z(n), sin: z(n), cos: z(n), d: z(n), consts, axes: z(6 * n), out: z(POSE_SOA + 6 * n) }
+        Self { n, dh: ChunkDh::new(n), consts, axes: z(6 * n), out: z(POSE_SOA + 6 * n) }
     }
 
     /// Poses (`poses`: rows × 16) and, when `jac` is given, Jacobians (rows × 6n) of the
@@ -252,8 +249,7 @@ impl WithSimd for FkOp<'_> {
     fn with_simd<S: Simd>(self, s: S) {
         let Self { robot, ws, q, rows, pad, groups, want_jac } = self;
         // inside the dispatched target features: these loops vectorise at this width
-        dh_soa(robot, q, rows, pad, &mut ws.theta, &mut ws.d);
-        sin_cos_soa::<S>(ws.n, pad, true, &ws.theta, &mut ws.sin, &mut ws.cos);
+        ws.dh.fill::<S>(robot, q, rows, pad, true);
         let standard = robot.convention() == Convention::Standard;
         for g in 0..groups {
             match (standard, want_jac) {
@@ -288,15 +284,8 @@ fn group<S: Simd, const STANDARD: bool, const JAC: bool>(s: S, robot: &Robot, ws
     type T<S> = Pack<S>;
     let n = ws.n;
     let mut sink = Axes::<JAC> { axes: &mut ws.axes };
-    let (r, p) = kinematics::fk_kernel::<T<S>, STANDARD, _>(
-        s,
-        robot,
-        &ws.consts,
-        (&ws.sin, &ws.cos, &ws.d),
-        CHUNK_ROWS,
-        g,
-        &mut sink,
-    );
+    let (r, p) =
+        kinematics::fk_kernel::<T<S>, STANDARD, _>(s, robot, &ws.consts, ws.dh.sin_cos_d(), CHUNK_ROWS, g, &mut sink);
     let at = |k: usize| k * CHUNK_ROWS + g * T::<S>::LANES;
     // pose rows: T[row][col] = R col `col` component `row`, T[row][3] = p[row]
     let out = &mut ws.out;

@@ -8,13 +8,12 @@ use dh_model::{Convention, Robot};
 use linalg::{DVec3, Pack, Real, soa_index};
 use pulp::{Simd, WithSimd};
 use rnea_dynamics::{
-    AbaData, AbaModel, DhVariables, DynamicsError, FdMethod, FdWorkspace, RneaOptions, aba_supports,
-    forward_dynamics as fd,
+    AbaData, AbaModel, DynamicsError, FdMethod, FdWorkspace, RneaOptions, aba_supports, forward_dynamics as fd,
 };
 
 use crate::crba::{CrbaLanes, MassOut, crba_lanes_cover};
 use crate::drive::{CHUNK_ROWS, RowCost, drive1};
-use crate::lanes::{Lanes, check_states, dh_soa, dispatch, from_soa, lane_count, padded, sin_cos_soa, to_soa};
+use crate::lanes::{ChunkDh, Lanes, check_states, dispatch, from_soa, lane_count, padded, to_soa};
 use crate::model::check_len;
 use crate::rnea::RneaLanes;
 use crate::workspaces::variant;
@@ -166,12 +165,8 @@ pub(crate) struct AbaLanes {
     n: usize,
     opts: RneaOptions,
     model: AbaModel,
-    /// θ_i, sin θ_i, cos θ_i, d_i, q̇_i and τ_i minus friction of the chunk's rows,
-    /// n × CHUNK_ROWS each.
-    theta: Vec<f64>,
-    sin: Vec<f64>,
-    cos: Vec<f64>,
-    d: Vec<f64>,
+    /// The DH variables, q̇_i and τ_i minus friction of the chunk's rows, n × CHUNK_ROWS each.
+    dh: ChunkDh,
     qd: Vec<f64>,
     tau: Vec<f64>,
     /// Velocity-product accelerations c_i (angular, linear) and rigid bias forces p_i
@@ -196,10 +191,7 @@ impl FdLanes for AbaLanes {
             n,
             opts,
             model: AbaModel::new(robot),
-            theta: z(n),
-            sin: z(n),
-            cos: z(n),
-            d: z(n),
+            dh: ChunkDh::new(n),
             qd: z(n),
             tau: z(n),
             c: z(6 * n),
@@ -242,11 +234,13 @@ impl FdLanes for AbaLanes {
 }
 
 impl AbaLanes {
-    /// The chunk's inputs in SoA: θ, d, q̇ and τ minus friction.
+    /// The chunk's inputs in SoA: the DH variables, with linalg's unfused fdlibm sines and
+    /// cosines (the scalar kernels' bit for bit: stanford's rigid q̈ amplifies their rounding,
+    /// see `rnea_dynamics`'s ABA), q̇ and τ minus friction.
     #[inline(always)]
-    fn prepare(&mut self, robot: &Robot, q: &[f64], qd: &[f64], tau: &[f64], rows: usize, pad: usize) {
+    fn prepare<S: Simd>(&mut self, robot: &Robot, q: &[f64], qd: &[f64], tau: &[f64], rows: usize, pad: usize) {
         let n = self.n;
-        dh_soa(robot, q, rows, pad, &mut self.theta, &mut self.d);
+        self.dh.fill::<S>(robot, q, rows, pad, false);
         to_soa(qd, n, rows, pad, 0.0, &mut self.qd);
         to_soa(tau, n, rows, pad, 0.0, &mut self.tau);
         if self.opts.friction {
@@ -276,13 +270,9 @@ impl WithSimd for AbaOp<'_> {
     fn with_simd<S: Simd>(self, s: S) -> bool {
         let Self { robot, ws, q, qd, tau, rows, pad, groups, modified, gravity } = self;
         // inside the dispatched target features: these loops vectorise at this width
-        ws.prepare(robot, q, qd, tau, rows, pad);
-        // linalg's unfused fdlibm kernel, the scalar kernels' sines and cosines bit for bit
-        // (stanford's rigid q̈ amplifies their rounding: see `to_child`)
-        sin_cos_soa::<S>(ws.n, pad, false, &ws.theta, &mut ws.sin, &mut ws.cos);
-        let AbaLanes { opts, model, sin, cos, d, qd, tau, c, p, u6, u, dd, qdd, .. } = &mut *ws;
-        let dh = DhVariables { sin, cos, d, stride: CHUNK_ROWS };
-        let mut data = AbaData { dh, qd, tau, c, p, u6, u, dd, qdd };
+        ws.prepare::<S>(robot, q, qd, tau, rows, pad);
+        let AbaLanes { opts, model, dh, qd, tau, c, p, u6, u, dd, qdd, .. } = &mut *ws;
+        let mut data = AbaData { dh: dh.vars(), qd, tau, c, p, u6, u, dd, qdd };
         for g in 0..groups {
             if modified {
                 rnea_dynamics::aba_kernel::<Pack<S>, true>(s, model, opts.motors, &mut data, g, gravity);

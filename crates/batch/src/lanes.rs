@@ -12,6 +12,8 @@
 
 use pulp::Simd;
 
+use rnea_dynamics::DhVariables;
+
 use crate::drive::CHUNK_ROWS;
 
 /// The most f64 lanes of any of pulp's vector types (AVX-512's 8), the size of a group-local
@@ -152,6 +154,52 @@ fn pad_columns(width: usize, rows: usize, padded: usize, pad: f64, buf: &mut [f6
         for k in 0..width {
             buf[k * CHUNK_ROWS + rows..k * CHUNK_ROWS + padded].fill(pad);
         }
+    }
+}
+
+/// The DH variables of a chunk's states in SoA form (joint i's states at `i·CHUNK_ROWS`):
+/// θ_i, its sine and cosine, d_i; n × CHUNK_ROWS each, allocated once per workspace.
+#[derive(Debug)]
+pub(crate) struct ChunkDh {
+    n: usize,
+    theta: Vec<f64>,
+    sin: Vec<f64>,
+    cos: Vec<f64>,
+    d: Vec<f64>,
+}
+
+impl ChunkDh {
+    /// Buffers for `n` joints.
+    pub(crate) fn new(n: usize) -> Self {
+        let z = || vec![0.0; n * CHUNK_ROWS];
+        Self { n, theta: z(), sin: z(), cos: z(), d: z() }
+    }
+
+    /// θ_i and d_i of the `rows` states of `q` (rows × n), then sin θ_i and cos θ_i
+    /// ([`sin_cos_soa`], `fused` as there), lanes up to `padded`.
+    #[inline(always)]
+    pub(crate) fn fill<S: Simd>(
+        &mut self,
+        robot: &dh_model::Robot,
+        q: &[f64],
+        rows: usize,
+        padded: usize,
+        fused: bool,
+    ) {
+        dh_soa(robot, q, rows, padded, &mut self.theta, &mut self.d);
+        sin_cos_soa::<S>(self.n, padded, fused, &self.theta, &mut self.sin, &mut self.cos);
+    }
+
+    /// (sin θ, cos θ, d), as FK reads them.
+    #[inline(always)]
+    pub(crate) fn sin_cos_d(&self) -> (&[f64], &[f64], &[f64]) {
+        (&self.sin, &self.cos, &self.d)
+    }
+
+    /// The variables as the dynamics kernels read them.
+    #[inline(always)]
+    pub(crate) fn vars(&self) -> DhVariables<'_> {
+        DhVariables { sin: &self.sin, cos: &self.cos, d: &self.d, stride: CHUNK_ROWS }
     }
 }
 

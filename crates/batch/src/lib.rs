@@ -126,7 +126,7 @@ pub use forward::{forward_dynamics, forward_dynamics_rigid};
 pub use ik::{IkRowStatus, ik};
 pub use lanes::Lanes;
 pub use model::BatchModel;
-pub use quantity::{Input, Quantity, Shape, States, Terms, compute, compute_one};
+pub use quantity::{Input, Quantity, Shape, States, Terms, compute, compute_one, quantity_named};
 pub use rnea::{bias, gravity, rnea, rnea_rigid, rnea_with};
 pub use stream::{ChunkResults, Quantities, StateChunk, StateRowMut, for_each_chunk};
 

@@ -5,12 +5,10 @@ use std::ops::Range;
 use dh_model::{Convention, Robot};
 use linalg::Pack;
 use pulp::{Simd, WithSimd};
-use rnea_dynamics::{
-    DhVariables, DynamicsWorkspace, Motors, RneaInputs, RneaModel, RneaOptions, bias_torques, gravity_torques,
-};
+use rnea_dynamics::{DynamicsWorkspace, Motors, RneaInputs, RneaModel, RneaOptions, bias_torques, gravity_torques};
 
 use crate::drive::{CHUNK_ROWS, RowCost, drive1};
-use crate::lanes::{Lanes, check_rows, dh_soa, dispatch, first_bad_row, lane_count, padded, to_soa};
+use crate::lanes::{ChunkDh, Lanes, check_rows, dispatch, first_bad_row, lane_count, padded, to_soa};
 use crate::model::check_len;
 use crate::workspaces::variant;
 use crate::{BatchError, BatchModel};
@@ -171,12 +169,9 @@ pub(crate) struct RneaLanes {
     n: usize,
     opts: RneaOptions,
     model: RneaModel,
-    /// θ_i, sin θ_i, cos θ_i, d_i, q̇_i, q̈_i and the joint-local torque (reflected inertia,
-    /// friction) of the chunk's rows, n × CHUNK_ROWS each.
-    theta: Vec<f64>,
-    sin: Vec<f64>,
-    cos: Vec<f64>,
-    d: Vec<f64>,
+    /// The DH variables, q̇_i, q̈_i and the joint-local torque (reflected inertia, friction)
+    /// of the chunk's rows, n × CHUNK_ROWS each.
+    dh: ChunkDh,
     qd: Vec<f64>,
     qdd: Vec<f64>,
     tau: Vec<f64>,
@@ -193,10 +188,7 @@ impl RneaLanes {
             n,
             opts,
             model: RneaModel::new(robot),
-            theta: z(n),
-            sin: z(n),
-            cos: z(n),
-            d: z(n),
+            dh: ChunkDh::new(n),
             qd: z(n),
             qdd: z(n),
             tau: z(n),
@@ -229,12 +221,20 @@ impl RneaLanes {
         Ok(())
     }
 
-    /// The chunk's inputs in SoA, and the joint-local torque (reflected inertia, friction),
-    /// in the scalar kernel's order.
+    /// The chunk's inputs in SoA (the DH variables with their sines and cosines), and the
+    /// joint-local torque (reflected inertia, friction), in the scalar kernel's order.
     #[inline(always)]
-    fn prepare(&mut self, robot: &Robot, q: &[f64], qd: Option<&[f64]>, qdd: Option<&[f64]>, rows: usize, pad: usize) {
+    fn prepare<S: Simd>(
+        &mut self,
+        robot: &Robot,
+        q: &[f64],
+        qd: Option<&[f64]>,
+        qdd: Option<&[f64]>,
+        rows: usize,
+        pad: usize,
+    ) {
         let n = self.n;
-        dh_soa(robot, q, rows, pad, &mut self.theta, &mut self.d);
+        self.dh.fill::<S>(robot, q, rows, pad, true);
         for (src, dst) in [(qd, &mut self.qd), (qdd, &mut self.qdd)] {
             match src {
                 Some(v) => to_soa(v, n, rows, pad, 0.0, dst),
@@ -262,9 +262,8 @@ impl WithSimd for RneaOp<'_> {
     fn with_simd<S: Simd>(self, s: S) {
         let Self { robot, ws, q, qd, qdd, rows, pad, lane_count } = self;
         // inside the dispatched target features: these loops vectorise at this width
-        ws.prepare(robot, q, qd, qdd, rows, pad);
+        ws.prepare::<S>(robot, q, qd, qdd, rows, pad);
         let groups = pad / lane_count;
-        crate::lanes::sin_cos_soa::<S>(ws.n, pad, true, &ws.theta, &mut ws.sin, &mut ws.cos);
         let modified = robot.convention() == Convention::Modified;
         for g in 0..groups {
             if modified {
@@ -279,8 +278,8 @@ impl WithSimd for RneaOp<'_> {
 /// One lane group: `rnea_dynamics::rnea_kernel` on the chunk's SoA buffers.
 #[inline(always)]
 fn group<S: Simd, const MODIFIED: bool>(s: S, robot: &Robot, ws: &mut RneaLanes, g: usize) {
-    let RneaLanes { opts, model, sin, cos, d, qd, qdd, tau, links, .. } = ws;
-    let inp = RneaInputs { dh: DhVariables { sin, cos, d, stride: CHUNK_ROWS }, qd, qdd };
+    let RneaLanes { opts, model, dh, qd, qdd, tau, links, .. } = ws;
+    let inp = RneaInputs { dh: dh.vars(), qd, qdd };
     rnea_dynamics::rnea_kernel::<Pack<S>, MODIFIED, ()>(
         s,
         robot,

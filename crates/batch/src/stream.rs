@@ -79,7 +79,7 @@ impl Quantities {
                 return Err(BatchError::EmptyQuantity { known: Self::NAMES });
             }
             let unknown = || BatchError::UnknownQuantity { name: name.to_string(), known: Self::NAMES };
-            let quantity = name.parse::<Quantity>().map_err(|_| unknown())?;
+            let quantity = Quantity::from_name(name).ok_or_else(unknown)?;
             let flag = set.flag(quantity).ok_or_else(unknown)?;
             if *flag {
                 return Err(BatchError::RepeatedQuantity { name: name.to_string() });

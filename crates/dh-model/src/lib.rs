@@ -49,6 +49,7 @@ mod file;
 mod joint;
 mod matlab;
 mod principal;
+mod quantity;
 mod reference;
 mod robot;
 mod robot_arg;
@@ -61,6 +62,7 @@ pub use builtin::{BUILTIN_NAMES, MAX_PLANAR_JOINTS, PlanarParams, builtin_names,
 pub use error::{Location, ModelError, ModelWarning};
 pub use file::{parse_json, parse_toml, read_spec};
 pub use joint::{Convention, Drive, Joint, JointType, LinkInertia, RotorModel};
+pub use quantity::{Input, Quantity, Shape, Terms};
 pub use reference::{RefValue, ReferenceCase, ReferenceFile, load_reference, parse_reference};
 pub use robot::Robot;
 pub use robot_arg::{RobotArg, is_urdf_file, names_a_file};

@@ -1,3 +1,5 @@
+use dh_model::Terms;
+
 /// Which motor rotors the dynamics include.
 ///
 /// `None` is the rigid links alone (the reference data's `tau_rigid`, `M_rigid`,
@@ -35,6 +37,17 @@ impl RneaOptions {
     /// Neither gravity nor friction, with the robot's rotors: inertial and velocity terms only
     /// (`coriolis_torque` at q̈ = 0, the mass-matrix columns at q̇ = 0).
     pub const INERTIAL: Self = Self { gravity: false, friction: false, motors: Motors::Model };
+}
+
+impl RneaOptions {
+    /// The options of a quantity's terms: [`RneaOptions::FULL`] or [`RneaOptions::RIGID`].
+    #[must_use]
+    pub const fn of(terms: Terms) -> Self {
+        match terms {
+            Terms::Full => Self::FULL,
+            Terms::Rigid => Self::RIGID,
+        }
+    }
 }
 
 impl Default for RneaOptions {

@@ -112,7 +112,7 @@ pub(crate) fn inverse<'py>(
     let out = run(py, model, ["q", "qd", "qdd"], args, 2, |m, [q, qd, qdd], b| {
         let [dtau_dq, dtau_dqd, _] = b.matrices;
         let out = RneaDerivativesOut { tau: b.vector, dtau_dq, dtau_dqd, coulomb_kink: b.kink };
-        batch::rnea_derivatives(m, q, qd, qdd, terms.options(), out)
+        batch::rnea_derivatives(m, q, qd, qdd, batch::RneaOptions::of(terms), out)
     })?;
     to_dict(py, out, model.robot().dof(), "tau", Quantity::TorqueDerivatives(Terms::Full))
 }
@@ -127,7 +127,7 @@ pub(crate) fn forward<'py>(
     let out = run(py, model, ["q", "qd", "tau"], args, 3, |m, [q, qd, tau], b| {
         let [dqdd_dq, dqdd_dqd, dqdd_dtau] = b.matrices;
         let out = ForwardDynamicsDerivativesOut { qdd: b.vector, dqdd_dq, dqdd_dqd, dqdd_dtau, coulomb_kink: b.kink };
-        batch::forward_dynamics_derivatives(m, q, qd, tau, terms.options(), out)
+        batch::forward_dynamics_derivatives(m, q, qd, tau, batch::RneaOptions::of(terms), out)
     })?;
     to_dict(py, out, model.robot().dof(), "qdd", Quantity::AccelerationDerivatives(Terms::Full))
 }

@@ -113,7 +113,7 @@ pub(crate) fn simulate<'py>(
         dt: run.dt,
         duration: run.duration,
         record_every: run.record_every,
-        model: batch::Terms::of(run.rigid).options(),
+        model: batch::RneaOptions::of(batch::Terms::of(run.rigid)),
         stick_slip: run.stick_slip,
         ..SimOptions::default()
     };

@@ -41,7 +41,7 @@ pub(crate) fn _time_batch_rnea<'py>(
     let mut tau = vec![0.0; rows * n];
     tau.fill(1.0);
     std::hint::black_box(&mut tau);
-    let opts = batch::Terms::of(rigid).options();
+    let opts = batch::RneaOptions::of(batch::Terms::of(rigid));
     let pool = pool()?;
     let rnea =
         |tau: &mut [f64]| batch::rnea_with(model.batch(), q, qd, qdd, tau, opts).map_err(|e| Error::batch(e, false));

@@ -192,6 +192,26 @@ pub fn check_outputs(input: Option<&Path>, outputs: &[(&'static str, &Path)]) ->
     Ok(())
 }
 
+/// [`check_outputs`] of a command that writes a data file (`data`: its flag and path, if
+/// given) and a figure (`--plot`, if given), the figure's name checked by
+/// [`check_figure_path`](crate::args::check_figure_path) too.
+///
+/// # Errors
+/// As [`check_outputs`] and [`check_figure_path`](crate::args::check_figure_path).
+pub fn check_data_and_plot(
+    input: Option<&Path>,
+    data: (&'static str, Option<&Path>),
+    plot: Option<&Path>,
+) -> Result<(), CliError> {
+    let outputs: Vec<(&'static str, &Path)> =
+        [data, ("plot", plot)].into_iter().filter_map(|(flag, p)| p.map(|p| (flag, p))).collect();
+    check_outputs(input, &outputs)?;
+    if let Some(plot) = plot {
+        crate::args::check_figure_path("plot", plot)?;
+    }
+    Ok(())
+}
+
 /// A counter that makes temporary names unique within the process.
 static TEMP_COUNTER: AtomicUsize = AtomicUsize::new(0);
 

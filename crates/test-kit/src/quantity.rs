@@ -13,7 +13,7 @@
 
 use std::fmt;
 
-use dh_model::{ReferenceCase, Robot};
+use dh_model::{Quantity, ReferenceCase, Robot};
 use kinematics::{KinematicsWorkspace, forward_kinematics, jacobian};
 use linalg::affine_to_rows;
 use rnea_dynamics::{
@@ -76,29 +76,39 @@ impl fmt::Display for Via {
 }
 
 /// Every way the workspace computes the reference quantity `key`, the one validate uses
-/// first; empty for a key outside the reference format.
+/// first; empty for a key outside the reference format. The quantity of a key is the
+/// vocabulary's ([`Quantity::of_reference_key`]); `coriolis_torque` and `kinetic_energy` are
+/// reference quantities no interface computes per state, outside it.
 #[must_use]
 pub fn ways(key: &str) -> &'static [Via] {
+    match Quantity::of_reference_key(key) {
+        Some(q) => ways_of(q),
+        None if key == "coriolis_torque" => &[Via::CoriolisTorques],
+        None if key == "kinetic_energy" => &[Via::KineticEnergy],
+        None => &[],
+    }
+}
+
+/// Every way the workspace computes `quantity` (either terms), the one validate uses first.
+#[must_use]
+pub fn ways_of(quantity: Quantity) -> &'static [Via] {
     const FD: &[Via] = &[
         Via::ForwardDynamics(FdMethod::Auto),
         Via::ForwardDynamics(FdMethod::RneaColumns),
         Via::ForwardDynamics(FdMethod::Crba),
         Via::ForwardDynamics(FdMethod::Aba),
     ];
-    match key {
-        "T" => &[Via::Fk],
-        "J" => &[Via::Jacobian],
-        "tau" | "tau_rigid" => &[Via::Rnea],
-        "M" | "M_rigid" => &[Via::Crba, Via::RneaColumns],
-        "gravity_torque" => &[Via::GravityTorques],
-        "coriolis_torque" => &[Via::CoriolisTorques],
-        "kinetic_energy" => &[Via::KineticEnergy],
-        "qdd_fd" | "qdd_fd_rigid" => FD,
-        "dtau_dq" | "dtau_dqd" | "dtau_dq_rigid" | "dtau_dqd_rigid" => &[Via::RneaDerivatives],
-        "dqdd_dq" | "dqdd_dqd" | "dqdd_dtau" | "dqdd_dq_rigid" | "dqdd_dqd_rigid" | "dqdd_dtau_rigid" => {
-            &[Via::FdDerivatives]
-        }
-        _ => &[],
+    match quantity {
+        Quantity::Pose => &[Via::Fk],
+        Quantity::Jacobian => &[Via::Jacobian],
+        Quantity::Torque(_) => &[Via::Rnea],
+        Quantity::Gravity => &[Via::GravityTorques],
+        // no reference key: the bias torques are checked through τ and M
+        Quantity::Bias(_) => &[],
+        Quantity::MassMatrix(_) => &[Via::Crba, Via::RneaColumns],
+        Quantity::Acceleration(_) => FD,
+        Quantity::TorqueDerivatives(_) => &[Via::RneaDerivatives],
+        Quantity::AccelerationDerivatives(_) => &[Via::FdDerivatives],
     }
 }
 
@@ -192,46 +202,59 @@ impl<'r> Evaluator<'r> {
         let robot = self.robot;
         let (q, qd, qdd, tau_in) = (&case.q, &case.qd, &case.qdd, &case.tau_in);
         // the model options each key stands for (tests/data/reference/README.md)
-        let rnea_options = if key.ends_with("_rigid") { RneaOptions::RIGID } else { RneaOptions::FULL };
+        let quantity = Quantity::of_reference_key(key);
+        let rnea_options = match quantity {
+            Some(
+                Quantity::Torque(t)
+                | Quantity::Bias(t)
+                | Quantity::MassMatrix(t)
+                | Quantity::Acceleration(t)
+                | Quantity::TorqueDerivatives(t)
+                | Quantity::AccelerationDerivatives(t),
+            ) => RneaOptions::of(t),
+            _ => RneaOptions::FULL,
+        };
         let motors = rnea_options.motors;
         let dynamics = &mut self.dynamics;
         let kin_error = |e: kinematics::KinematicsError| NotComputed::Error(e.to_string());
-        match (key, via) {
-            ("T", Via::Fk) => {
+        match (quantity, via) {
+            (Some(Quantity::Pose), Via::Fk) => {
                 let t = forward_kinematics(robot, &mut self.kin, q).map_err(kin_error)?;
                 Ok(Values { values: affine_to_rows(t).concat(), shape: (4, 4) })
             }
-            ("J", Via::Jacobian) => Ok(Values::matrix(jacobian(robot, &mut self.kin, q).map_err(kin_error)?)),
-            ("tau" | "tau_rigid", Via::Rnea) => {
+            (Some(Quantity::Jacobian), Via::Jacobian) => {
+                Ok(Values::matrix(jacobian(robot, &mut self.kin, q).map_err(kin_error)?))
+            }
+            (Some(Quantity::Torque(_)), Via::Rnea) => {
                 Ok(Values::vector(rnea(robot, dynamics, q, qd, qdd, rnea_options).map_err(dynamics_error)?))
             }
-            ("M" | "M_rigid", Via::Crba) => {
+            (Some(Quantity::MassMatrix(_)), Via::Crba) => {
                 Ok(Values::matrix(crba(robot, dynamics, q, motors).map_err(dynamics_error)?))
             }
-            ("M" | "M_rigid", Via::RneaColumns) => {
+            (Some(Quantity::MassMatrix(_)), Via::RneaColumns) => {
                 Ok(Values::matrix(mass_matrix_rnea(robot, dynamics, q, motors).map_err(dynamics_error)?))
             }
-            ("gravity_torque", Via::GravityTorques) => {
+            (Some(Quantity::Gravity), Via::GravityTorques) => {
                 Ok(Values::vector(gravity_torques(robot, dynamics, q, Motors::Model).map_err(dynamics_error)?))
             }
-            ("coriolis_torque", Via::CoriolisTorques) => {
+            (None, Via::CoriolisTorques) if key == "coriolis_torque" => {
                 Ok(Values::vector(coriolis_torques(robot, dynamics, q, qd, Motors::Model).map_err(dynamics_error)?))
             }
-            ("kinetic_energy", Via::KineticEnergy) => {
+            (None, Via::KineticEnergy) if key == "kinetic_energy" => {
                 Ok(Values::scalar(kinetic_energy(robot, dynamics, q, qd, Motors::Model).map_err(dynamics_error)?))
             }
-            ("qdd_fd" | "qdd_fd_rigid", Via::Aba) => {
+            (Some(Quantity::Acceleration(_)), Via::Aba) => {
                 Ok(Values::vector(aba(robot, dynamics, q, qd, tau_in, rnea_options).map_err(dynamics_error)?))
             }
-            ("qdd_fd" | "qdd_fd_rigid", Via::ForwardDynamics(method)) => Ok(Values::vector(
+            (Some(Quantity::Acceleration(_)), Via::ForwardDynamics(method)) => Ok(Values::vector(
                 forward_dynamics(robot, &mut self.fd, method, q, qd, tau_in, rnea_options).map_err(dynamics_error)?,
             )),
-            (_, Via::RneaDerivatives) if ways(key) == [Via::RneaDerivatives] => {
+            (Some(Quantity::TorqueDerivatives(_)), Via::RneaDerivatives) => {
                 let d =
                     rnea_derivatives(robot, &mut self.derivatives, q, qd, qdd, rnea_options).map_err(dynamics_error)?;
                 Ok(Values::matrix(if key.starts_with("dtau_dqd") { d.dtau_dqd } else { d.dtau_dq }))
             }
-            (_, Via::FdDerivatives) if ways(key) == [Via::FdDerivatives] => {
+            (Some(Quantity::AccelerationDerivatives(_)), Via::FdDerivatives) => {
                 let d = forward_dynamics_derivatives(robot, &mut self.derivatives, q, qd, tau_in, rnea_options)
                     .map_err(dynamics_error)?;
                 Ok(Values::matrix(match key.trim_end_matches("_rigid") {

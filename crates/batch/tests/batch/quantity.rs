@@ -14,7 +14,7 @@ fn by_its_function(m: &BatchModel, quantity: Quantity, s: States<'_>, out: &mut 
     match quantity {
         Quantity::Pose => batch::fk(m, s.q, out),
         Quantity::Jacobian => batch::fk_jacobian(m, s.q, &mut vec![0.0; rows * 16], out),
-        Quantity::Torque(t) => batch::rnea_with(m, s.q, s.qd, s.qdd, out, t.options()),
+        Quantity::Torque(t) => batch::rnea_with(m, s.q, s.qd, s.qdd, out, RneaOptions::of(t)),
         Quantity::Gravity => batch::gravity(m, s.q, out),
         Quantity::Bias(Terms::Full) => batch::bias(m, s.q, s.qd, out),
         Quantity::Bias(Terms::Rigid) => batch::rnea_with(m, s.q, s.qd, &scratch.clone(), out, RneaOptions::RIGID),
@@ -25,7 +25,7 @@ fn by_its_function(m: &BatchModel, quantity: Quantity, s: States<'_>, out: &mut 
         Quantity::TorqueDerivatives(t) => {
             let (a, b) = out.split_at_mut(rows * n * n);
             let o = batch::RneaDerivativesOut { tau: &mut scratch, dtau_dq: a, dtau_dqd: b, coulomb_kink: &mut kink };
-            batch::rnea_derivatives(m, s.q, s.qd, s.qdd, t.options(), o)
+            batch::rnea_derivatives(m, s.q, s.qd, s.qdd, RneaOptions::of(t), o)
         }
         Quantity::AccelerationDerivatives(t) => {
             let (a, rest) = out.split_at_mut(rows * n * n);
@@ -37,9 +37,8 @@ fn by_its_function(m: &BatchModel, quantity: Quantity, s: States<'_>, out: &mut 
                 dqdd_dtau: c,
                 coulomb_kink: &mut kink,
             };
-            batch::forward_dynamics_derivatives(m, s.q, s.qd, s.tau, t.options(), o)
+            batch::forward_dynamics_derivatives(m, s.q, s.qd, s.tau, RneaOptions::of(t), o)
         }
-        q => panic!("{q}: no function of its own"),
     }
 }
 

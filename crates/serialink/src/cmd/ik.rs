@@ -13,7 +13,7 @@ use crate::args::{joint_vector, joint_vector_or_zero, task_vector};
 use crate::cli::{IkArgs, Preset};
 use crate::error::CliError;
 use crate::figures::{self, Format, TargetMark, error_text, ik_figure, ik_trajectory_csv, write_figure};
-use crate::outfile::{check_outputs, write_atomic};
+use crate::outfile::{check_data_and_plot, write_atomic};
 use crate::output::{
     check_finite, check_finite_rows, diag, emit, g, ik_status_text, json_text, matrix_text, robot_line, transform_rows,
     vector_text,
@@ -132,19 +132,12 @@ fn outside_limits(robot: &Robot, q: &[f64]) -> Vec<usize> {
 /// Runs the command.
 pub fn run(args: &IkArgs) -> Result<(), CliError> {
     let robot = args.robot.load()?;
-    let outputs: Vec<(&'static str, &std::path::Path)> = [("trajectory", &args.trajectory), ("plot", &args.plot)]
-        .into_iter()
-        .filter_map(|(flag, p)| p.as_deref().map(|p| (flag, p)))
-        .collect();
-    check_outputs(args.robot.file(), &outputs)?;
-    if let Some(plot) = &args.plot {
-        crate::args::check_figure_path("plot", plot)?;
-    }
+    check_data_and_plot(args.robot.file(), ("trajectory", args.trajectory.as_deref()), args.plot.as_deref())?;
     let (target, mark, target_text) = target_of(args, &robot)?;
     let q0 = joint_vector_or_zero("q0", args.q0.as_deref(), &robot)?;
     let q_des = args.q_des.as_deref().map(|t| joint_vector("q-des", t, &robot)).transpose()?;
     let secondary = q_des.is_some() && !args.no_secondary;
-    let opts = options(args.preset, secondary, !outputs.is_empty());
+    let opts = options(args.preset, secondary, args.trajectory.is_some() || args.plot.is_some());
     let mut solver = IkSolver::new(&robot, opts).map_err(|e| CliError::algorithm("inverse kinematics", e))?;
     let r = match &q_des {
         Some(qd) => solver.solve_with_secondary(&robot, &target, &q0, qd),

@@ -5,8 +5,6 @@ use std::fmt::Write as _;
 use std::io::{IsTerminal, Write as _};
 use std::time::{Duration, Instant};
 
-use std::path::Path;
-
 use dh_model::Robot;
 use fdyn_sim::{
     Actuation, ComputedTorque, ConstantTorque, Dopri5Options, Integrator, MAX_STEPS, PdController, RneaOptions, Sample,
@@ -18,7 +16,7 @@ use crate::args::{joint_vector, joint_vector_or_zero, parse_vector, positive, re
 use crate::cli::{IntegratorArg, SimulateArgs};
 use crate::error::CliError;
 use crate::figures::{self, Format, trajectory_panels, write_figure};
-use crate::outfile::{AtomicFile, check_outputs};
+use crate::outfile::{AtomicFile, check_data_and_plot};
 use crate::output::{check_finite, clean, diag, emit, fixed, g, json_text, robot_line, vector_text};
 
 /// What overflows when a simulated quantity is not finite at the first step.
@@ -288,14 +286,7 @@ fn step_count(duration: f64, dt: f64, opts: &SimOptions) -> Result<usize, CliErr
 /// is not finite at the first step means the inputs overflow (exit code 2, no file written).
 pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     let robot = args.robot.load()?;
-    let outputs: Vec<(&'static str, &Path)> = [("csv", &args.csv), ("plot", &args.plot)]
-        .into_iter()
-        .filter_map(|(flag, p)| p.as_deref().map(|p| (flag, p)))
-        .collect();
-    check_outputs(args.robot.file(), &outputs)?;
-    if let Some(plot) = &args.plot {
-        crate::args::check_figure_path("plot", plot)?;
-    }
+    check_data_and_plot(args.robot.file(), ("csv", args.csv.as_deref()), args.plot.as_deref())?;
     require_dense_size("simulate", &robot)?;
     let q0 = joint_vector_or_zero("q0", args.q0.as_deref(), &robot)?;
     let qd0 = joint_vector_or_zero("qd0", args.qd0.as_deref(), &robot)?;

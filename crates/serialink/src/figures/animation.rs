@@ -31,32 +31,22 @@ pub fn animation_svg(title: &str, frames: &[Vec<(f64, f64)>], times: &[f64], axi
     let _ = writeln!(s, r#"<text x="{}" y="28" font-size="20" text-anchor="middle">{}</text>"#, w / 2.0, xml(title));
     // grid with 1 m (or a suitable step) spacing and axis labels
     let step = nice_step(side / 6.0);
-    let mut g = (x0 / step).ceil() * step;
-    while g <= x1 {
-        let _ = writeln!(
-            s,
-            r##"<line x1="{0:.1}" y1="{1:.1}" x2="{0:.1}" y2="{2:.1}" stroke="#e6e6e6"/><text x="{0:.1}" y="{3:.1}" font-size="12" text-anchor="middle">{4}</text>"##,
-            px(g),
-            py(y1),
-            py(y0),
-            py(y0) + 16.0,
-            trim(g)
-        );
-        g += step;
-    }
-    let mut g = (y0 / step).ceil() * step;
-    while g <= y1 {
-        let _ = writeln!(
-            s,
-            r##"<line x1="{1:.1}" y1="{0:.1}" x2="{2:.1}" y2="{0:.1}" stroke="#e6e6e6"/><text x="{3:.1}" y="{4:.1}" font-size="12" text-anchor="end">{5}</text>"##,
-            py(g),
-            px(x0),
-            px(x1),
-            px(x0) - 6.0,
-            py(g) + 4.0,
-            trim(g)
-        );
-        g += step;
+    // vertical lines at x = g labelled below the plot, horizontal ones at y = g labelled left
+    for (vertical, lo, hi) in [(true, x0, x1), (false, y0, y1)] {
+        let mut g = (lo / step).ceil() * step;
+        while g <= hi {
+            let ((ax, ay, bx, by), (tx, ty), anchor) = if vertical {
+                ((px(g), py(y1), px(g), py(y0)), (px(g), py(y0) + 16.0), "middle")
+            } else {
+                ((px(x0), py(g), px(x1), py(g)), (px(x0) - 6.0, py(g) + 4.0), "end")
+            };
+            let _ = writeln!(
+                s,
+                r##"<line x1="{ax:.1}" y1="{ay:.1}" x2="{bx:.1}" y2="{by:.1}" stroke="#e6e6e6"/><text x="{tx:.1}" y="{ty:.1}" font-size="12" text-anchor="{anchor}">{}</text>"##,
+                trim(g)
+            );
+            g += step;
+        }
     }
     let _ = writeln!(s, r##"<rect x="{margin}" y="{top}" width="{size}" height="{size}" fill="none" stroke="#999"/>"##);
     let _ = writeln!(

@@ -5,8 +5,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::layout::{
-    ARM_FRAME, builder, draw_legend_at, draw_line, equal_scale, legend_origin, padded_range, plot_size, spot_for, tick,
-    titled,
+    ARM_FRAME, builder, draw_grid, draw_legend_at, draw_line, equal_scale, legend_origin, padded_range, plot_size,
+    spot_for, titled,
 };
 use super::legend::{self, Entry, Marker, Spot, Stroke};
 use super::render::{Drawing, render};
@@ -201,21 +201,7 @@ impl Drawing for Arm<'_> {
         }
         let mut chart =
             builder(&root, ARM_FRAME, reserve, k).build_cartesian_2d(xr.0..xr.1, yr.0..yr.1).map_err(perr)?;
-        chart
-            .configure_mesh()
-            .x_desc(&fig.axis_labels.0)
-            .y_desc(&fig.axis_labels.1)
-            .x_label_formatter(&tick)
-            .y_label_formatter(&tick)
-            .label_style(k.font(14.0))
-            .axis_desc_style(k.font(16.0))
-            .bold_line_style(RGBColor(220, 220, 220).stroke_width(k.u(1.0)))
-            .light_line_style(RGBColor(240, 240, 240).stroke_width(k.u(1.0)))
-            .axis_style(BLACK.stroke_width(k.u(1.0)))
-            .set_all_tick_mark_size(k.i(5.0))
-            .max_light_lines(4)
-            .draw()
-            .map_err(perr)?;
+        draw_grid(&mut chart, &fig.axis_labels.0, &fig.axis_labels.1, k)?;
 
         for g in &fig.ghosts {
             draw_line(&mut chart, g.points.clone(), &GHOST, k)?;

@@ -7,8 +7,8 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use super::layout::{
-    CHART_FRAME, builder, draw_legend_at, draw_line, free_corners_for, legend_origin, padded_range, plot_size, tick,
-    titled,
+    CHART_FRAME, builder, draw_grid, draw_legend_at, draw_line, free_corners_for, legend_origin, padded_range,
+    plot_size, titled,
 };
 use super::legend::{self, Entry, Marker, Spot, Stroke};
 use super::render::{Drawing, render};
@@ -283,21 +283,7 @@ where
     DB: DrawingBackend + 'a,
     Y: Ranged<ValueType = f64> + ValueFormatter<f64> + 'a,
 {
-    chart
-        .configure_mesh()
-        .x_desc(&panel.x_label)
-        .y_desc(&panel.y_label)
-        .x_label_formatter(&tick)
-        .y_label_formatter(&tick)
-        .label_style(k.font(14.0))
-        .axis_desc_style(k.font(16.0))
-        .bold_line_style(RGBColor(215, 215, 215).stroke_width(k.u(1.0)))
-        .light_line_style(RGBColor(238, 238, 238).stroke_width(k.u(1.0)))
-        .axis_style(BLACK.stroke_width(k.u(1.0)))
-        .set_all_tick_mark_size(k.i(5.0))
-        .max_light_lines(4)
-        .draw()
-        .map_err(perr)?;
+    draw_grid(&mut chart, &panel.x_label, &panel.y_label, k)?;
     let log = panel.log_y;
     for s in &panel.series {
         let points: Vec<(f64, f64)> = s.points.iter().copied().filter(|p| !log || p.1 > 0.0).collect();
@@ -325,6 +311,7 @@ pub fn chart(title: &str, panels: &[Panel], width: u32, panel_height: u32, forma
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::figures::layout::tick;
     use crate::figures::style::color;
     use crate::figures::testkit::{count, decode};
     #[test]

@@ -3,6 +3,7 @@
 //! legend goes ([`super::legend`]: a corner without data, or outside the plotting area).
 
 use plotters::coord::Shift;
+use plotters::coord::ranged1d::ValueFormatter;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -153,6 +154,34 @@ pub(super) fn tick(v: &f64) -> String {
     let s = format!("{v:.4}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
     if s == "-0" { "0".into() } else { s.to_string() }
+}
+
+/// The grid, tick labels and axis descriptions of a chart or an arm figure, in one style.
+pub(super) fn draw_grid<'a, DB, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, Y>>,
+    x_label: &str,
+    y_label: &str,
+    k: Scale,
+) -> PlotResult<()>
+where
+    DB: DrawingBackend + 'a,
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64> + 'a,
+{
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
+        .label_style(k.font(14.0))
+        .axis_desc_style(k.font(16.0))
+        .bold_line_style(RGBColor(215, 215, 215).stroke_width(k.u(1.0)))
+        .light_line_style(RGBColor(238, 238, 238).stroke_width(k.u(1.0)))
+        .axis_style(BLACK.stroke_width(k.u(1.0)))
+        .set_all_tick_mark_size(k.i(5.0))
+        .max_light_lines(4)
+        .draw()
+        .map_err(perr)
 }
 
 /// A line through `points`, solid or dashed as `stroke` says, in data coordinates.
