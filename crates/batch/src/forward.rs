@@ -8,7 +8,8 @@ use dh_model::{Convention, Robot};
 use linalg::{DVec3, Pack, Real, soa_index};
 use pulp::{Simd, WithSimd};
 use rnea_dynamics::{
-    AbaData, AbaModel, DynamicsError, FdMethod, FdWorkspace, RneaOptions, aba_supports, forward_dynamics as fd,
+    AbaData, AbaModel, DhVariables, DynamicsError, FdMethod, FdWorkspace, RneaOptions, aba_supports,
+    forward_dynamics as fd,
 };
 
 use crate::crba::{CrbaLanes, MassOut, crba_lanes_cover};
@@ -272,7 +273,8 @@ impl WithSimd for AbaOp<'_> {
         // inside the dispatched target features: these loops vectorise at this width
         ws.prepare::<S>(robot, q, qd, tau, rows, pad);
         let AbaLanes { opts, model, dh, qd, tau, c, p, u6, u, dd, qdd, .. } = &mut *ws;
-        let mut data = AbaData { dh: dh.vars(), qd, tau, c, p, u6, u, dd, qdd };
+        let DhVariables { sin, cos, d, stride } = dh.vars();
+        let mut data = AbaData { sin, cos, d, qd, tau, stride, c, p, u6, u, dd, qdd };
         for g in 0..groups {
             if modified {
                 rnea_dynamics::aba_kernel::<Pack<S>, true>(s, model, opts.motors, &mut data, g, gravity);

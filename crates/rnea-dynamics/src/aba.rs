@@ -30,23 +30,20 @@
 //! [`DynamicsError::Unsupported`] for it instead of ignoring it ([`aba_supports`]).
 
 use dh_model::{Convention, Robot, RotorModel};
-use linalg::{DMat3, DVec3, M3, Real, Twist, V3, m_mul_skew, m_sub, m_sub_outer, m_t, skew};
+use linalg::{DMat3, DVec3, M3, Real, Twist, V3, m_mul_skew, m_sub, m_sub_outer, m_t, skew, soa_index};
 
-use crate::spatial::generic::{AlphaConsts, Consts, Step, Sym, SymBody};
+use crate::spatial::generic::{Consts, JointTwist, Step, Sym, SymBody};
 use crate::spatial::{Body, link_bodies};
-use crate::{DhVariables, DynamicsError, DynamicsWorkspace, Motors, RneaOptions};
+use crate::{DynamicsError, DynamicsWorkspace, Motors, RneaOptions};
 
 /// What the articulated-body algorithm needs of one joint and its link, computed once.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct AbaJoint {
     revolute: bool,
-    /// ā_i, sin ᾱ_i, cos ᾱ_i of the constant part Tx(ā)·Rx(ᾱ) of the step into B_i.
+    /// ā_i and ᾱ_i of the constant part Tx(ā)·Rx(ᾱ) of the step into B_i (its sine and
+    /// cosine as computed: see `to_child`).
     a: f64,
-    sa: f64,
-    ca: f64,
-    form: Twist,
-    /// The constants of ᾱ_i for the steps.
-    alpha: AlphaConsts<f64>,
+    twist: JointTwist,
     /// Rigid link in B_i, about B_i's origin.
     rigid: Body,
     /// The same with the rotor mass of the next joint (carried by this link).
@@ -61,7 +58,7 @@ struct AbaJoint {
 /// Link i's body (frame {i}, about its origin) moved into B_i = {i}·(Tx(a_i)·Rx(α_i))⁻¹ of
 /// standard DH: joint i's standard DH step at θ = 0, d = 0.
 fn standard_body_in_joint_frame(b: &Body, a: f64, sa: f64, ca: f64) -> Body {
-    let step = Step::<f64>::new((), 0.0, 1.0, &AlphaConsts::of(ca, sa), Twist::of(sa, ca), V3::new(a, 0.0, 0.0));
+    let step = Step::<f64>::new((), 0.0, 1.0, &JointTwist::of(sa, ca), V3::new(a, 0.0, 0.0));
     let moved = SymBody::sum((), b, &SymBody::zero(())).moved_to_parent::<false>(&Consts::new(()), &step);
     let Sym { xx, yy, zz, xy, xz, yz } = moved.i;
     let i_o = DMat3::from_cols(DVec3::new(xx, xy, xz), DVec3::new(xy, yy, yz), DVec3::new(xz, yz, zz));
@@ -109,10 +106,7 @@ impl AbaModel {
                 AbaJoint {
                     revolute: j.is_revolute(),
                     a,
-                    sa,
-                    ca,
-                    form: Twist::of(sa, ca),
-                    alpha: AlphaConsts::of(ca, sa),
+                    twist: JointTwist::of(sa, ca),
                     rigid,
                     with_rotor,
                     reflected: j.reflected_inertia(),
@@ -151,12 +145,20 @@ pub fn subtract_friction(model: &AbaModel, qd: &[f64], stride: usize, pad: usize
 /// `u` n.
 #[derive(Debug)]
 pub struct AbaData<'a> {
-    /// sin θ_i, cos θ_i, d_i; `qd`, `tau`, `dd` and `qdd` share their layout.
-    pub dh: DhVariables<'a>,
+    // the DH variables as fields of their own, not a `DhVariables`: the lane kernel
+    // compiles to slower code with them nested (see the commit that made this choice)
+    /// sin θ_i.
+    pub sin: &'a [f64],
+    /// cos θ_i.
+    pub cos: &'a [f64],
+    /// d_i.
+    pub d: &'a [f64],
     /// q̇_i.
     pub qd: &'a [f64],
     /// τ_i less friction.
     pub tau: &'a [f64],
+    /// States per quantity.
+    pub stride: usize,
     /// Scratch.
     pub c: &'a mut [f64],
     /// Scratch.
@@ -278,8 +280,7 @@ pub fn aba_unchecked<'w>(
     if opts.friction {
         subtract_friction(model, &qd[..n], 1, 1, tau_f);
     }
-    let dh = DhVariables { sin: sin_theta, cos: cos_theta, d, stride: 1 };
-    let mut data = AbaData { dh, qd, tau: tau_f, c, p, u6, u, dd, qdd };
+    let mut data = AbaData { sin: sin_theta, cos: cos_theta, d, qd, tau: tau_f, stride: 1, c, p, u6, u, dd, qdd };
     let gravity = if opts.gravity { -(robot.base().matrix3.transpose() * robot.gravity()) } else { DVec3::ZERO };
     if model.modified {
         aba_kernel::<f64, true>((), model, opts.motors, &mut data, 0, gravity);
@@ -294,9 +295,10 @@ pub fn aba_unchecked<'w>(
 #[inline(always)]
 fn step<T: Real>(s: T::Simd, model: &AbaModel, data: &AbaData<'_>, i: usize, g: usize) -> Step<T> {
     let j = &model.joints[i];
-    let (st, ct, d) = data.dh.load::<T>(s, i, g);
-    let r = V3::new(T::splat(s, j.a), T::splat(s, -j.sa) * d, T::splat(s, j.ca) * d);
-    Step::new(s, st, ct, &j.alpha, j.form, r)
+    let k = soa_index::<T>(i, g, data.stride);
+    let (st, ct, d) = (T::load(s, data.sin, k), T::load(s, data.cos, k), T::load(s, data.d, k));
+    let r = V3::new(T::splat(s, j.a), T::splat(s, -j.twist.sa) * d, T::splat(s, j.twist.ca) * d);
+    Step::new(s, st, ct, &j.twist, r)
 }
 
 /// Parent coordinates → B_i: `Rz(−θ)·Rx(−ᾱ)·x`, `Rx` skipped where ᾱ = 0. Neither fused nor
@@ -354,7 +356,7 @@ pub fn aba_kernel<T: Real, const MODIFIED: bool>(
         let st = step(s, model, data, i, g);
         let mut w = to_child(&st, w_par);
         let mut v = to_child(&st, v_par + cross_unfused(w_par, st.r));
-        let qdi = T::load(s, data.qd, data.dh.index::<T>(i, g));
+        let qdi = T::load(s, data.qd, soa_index::<T>(i, g, data.stride));
         let (c_ang, c_lin) = if j.revolute {
             w = V3::new(w.x, w.y, w.z + qdi);
             (V3::new(w.y * qdi, -w.x * qdi, zero), V3::new(v.y * qdi, -v.x * qdi, zero))
@@ -398,7 +400,7 @@ pub fn aba_kernel<T: Real, const MODIFIED: bool>(
             let c = Sym { xx: m, yy: m, zz: m, xy: zero, xz: zero, yz: zero };
             (io, skew(zero, h), c)
         };
-        let tau_i = T::load(s, data.tau, data.dh.index::<T>(i, g));
+        let tau_i = T::load(s, data.tau, soa_index::<T>(i, g, data.stride));
         let (ut, ub, mut di, ui) = if j.revolute {
             (a.z(), V3::new(b.x.z, b.y.z, b.z.z), a.zz, tau_i - pa_n.z)
         } else {
@@ -409,7 +411,7 @@ pub fn aba_kernel<T: Real, const MODIFIED: bool>(
         }
         ut.store_packed(data.u6, 6 * i);
         ub.store_packed(data.u6, 6 * i + 3);
-        di.store(data.dd, data.dh.index::<T>(i, g));
+        di.store(data.dd, soa_index::<T>(i, g, data.stride));
         ui.store(data.u, i * T::LANES);
         if i == 0 {
             break;
@@ -453,13 +455,13 @@ pub fn aba_kernel<T: Real, const MODIFIED: bool>(
         let mut l = to_child(&st, a_lin + cross_unfused(a_ang, st.r)) + V3::load_packed(s, data.c, 6 * i + 3);
         let (ut, ub) = (V3::load_packed(s, data.u6, 6 * i), V3::load_packed(s, data.u6, 6 * i + 3));
         let num = T::load(s, data.u, i * T::LANES) - dot_unfused(ut, w) - dot_unfused(ub, l);
-        let qdd_i = num / T::load(s, data.dd, data.dh.index::<T>(i, g));
+        let qdd_i = num / T::load(s, data.dd, soa_index::<T>(i, g, data.stride));
         if j.revolute {
             w = V3::new(w.x, w.y, w.z + qdd_i);
         } else {
             l = V3::new(l.x, l.y, l.z + qdd_i);
         }
-        qdd_i.store(data.qdd, data.dh.index::<T>(i, g));
+        qdd_i.store(data.qdd, soa_index::<T>(i, g, data.stride));
         a_ang = w;
         a_lin = l;
     }

@@ -4,9 +4,9 @@
 //! of configurations for many ([`crba_kernel`], which the `batch` crate calls).
 
 use dh_model::{Convention, Robot};
-use linalg::{DMat3, DVec3, M3, MatRef, Real, Twist, V3, dot};
+use linalg::{DMat3, DVec3, M3, MatRef, Real, V3, dot};
 
-use crate::spatial::generic::{AlphaConsts, Consts, Step, SymBody};
+use crate::spatial::generic::{Consts, JointTwist, Step, SymBody};
 use crate::spatial::{Body, link_bodies, rotor_axis, rotor_coupled};
 use crate::{DhVariables, DynamicsError, DynamicsWorkspace, Motors};
 
@@ -80,11 +80,7 @@ pub const BASE_FRAME_FROM: usize = 10;
 struct CrbaJoint {
     revolute: bool,
     a: f64,
-    sa: f64,
-    ca: f64,
-    form: Twist,
-    /// The constants of α_i for the steps.
-    alpha: AlphaConsts<f64>,
+    twist: JointTwist,
     /// Link i in frame {i} about its origin, with its rotors for [`Motors::Model`].
     body: Body,
     /// G²·Jm for [`Motors::Model`], else 0.
@@ -115,10 +111,7 @@ impl CrbaModel {
             .map(|(i, j)| CrbaJoint {
                 revolute: j.is_revolute(),
                 a: j.a(),
-                sa: j.sin_alpha(),
-                ca: j.cos_alpha(),
-                form: Twist::of(j.sin_alpha(), j.cos_alpha()),
-                alpha: AlphaConsts::of(j.cos_alpha(), j.sin_alpha()),
+                twist: JointTwist::of(j.sin_alpha(), j.cos_alpha()),
                 body: bodies[i],
                 reflected: if model { j.reflected_inertia() } else { 0.0 },
                 spin: (model && rotor_coupled(robot, i))
@@ -173,10 +166,10 @@ fn step<T: Real, const MODIFIED: bool>(
 ) -> Step<T> {
     let j = &model.joints[i];
     let (st, ct, d) = data.dh.load::<T>(s, i, g);
-    let (sa, ca) = (T::splat(s, j.sa), T::splat(s, j.ca));
+    let (sa, ca) = (T::splat(s, j.twist.sa), T::splat(s, j.twist.ca));
     let a = T::splat(s, j.a);
     let r = if MODIFIED { V3::new(a, -(d * sa), d * ca) } else { V3::new(a, d * sa, d * ca) };
-    Step::new(s, st, ct, &j.alpha, j.form, r)
+    Step::new(s, st, ct, &j.twist, r)
 }
 
 /// Wrench a composite needs for a unit acceleration of a joint along/about its z axis, at rest.

@@ -1,9 +1,9 @@
 use dh_model::{Convention, Robot, RotorModel};
-use linalg::{DVec3, MatRef, Twist, V3};
+use linalg::{DVec3, MatRef, V3};
 
 use crate::aba::AbaBuffers;
 use crate::spatial::Body;
-use crate::spatial::generic::{AlphaConsts, Step};
+use crate::spatial::generic::{JointTwist, Step};
 use crate::{CrbaModel, RneaModel};
 use crate::{DynamicsError, Motors};
 
@@ -13,13 +13,9 @@ pub(crate) struct JointData {
     pub revolute: bool,
     /// a_i (standard) or Craig's a_{i−1} (modified), m.
     pub a: f64,
-    /// The twist α as the spatial layer applies it, with its sine and cosine (exact where
-    /// the twist is special: [`Twist::classify`]).
-    pub form: Twist,
-    pub sa: f64,
-    pub ca: f64,
-    /// The constants of α for the steps.
-    pub alpha: AlphaConsts<f64>,
+    /// The twist α as the spatial layer applies it, its sine and cosine exact where the twist
+    /// is special ([`JointTwist::exact`]).
+    pub twist: JointTwist,
     /// The DH variable the joint does not move: d (revolute, m) or θ (prismatic, rad).
     pub fixed: f64,
     pub offset: f64,
@@ -121,14 +117,10 @@ impl DynamicsWorkspace {
                 let d = j.drive();
                 let rotor_axis =
                     if modified { V3::new(0.0, -j.sin_alpha(), j.cos_alpha()) } else { V3::new(0.0, 0.0, 1.0) };
-                let (form, sa, ca) = Twist::classify(j.sin_alpha(), j.cos_alpha());
                 JointData {
                     revolute: j.is_revolute(),
                     a: j.a(),
-                    form,
-                    sa,
-                    ca,
-                    alpha: AlphaConsts::of(ca, sa),
+                    twist: JointTwist::exact(j.sin_alpha(), j.cos_alpha()),
                     fixed: if j.is_revolute() { j.d() } else { j.theta() },
                     offset: j.offset(),
                     gear: d.gear_ratio,
@@ -268,8 +260,9 @@ impl DynamicsWorkspace {
         for ((((s, &d), j), &st), &ct) in
             steps[..n].iter_mut().zip(&dv[..n]).zip(&joints[..n]).zip(&*sin_theta).zip(&*cos_theta)
         {
-            let r = if modified { V3::new(j.a, -d * j.sa, d * j.ca) } else { V3::new(j.a, d * j.sa, d * j.ca) };
-            *s = Step::new((), st, ct, &j.alpha, j.form, r);
+            let (sa, ca) = (j.twist.sa, j.twist.ca);
+            let r = if modified { V3::new(j.a, -d * sa, d * ca) } else { V3::new(j.a, d * sa, d * ca) };
+            *s = Step::new((), st, ct, &j.twist, r);
         }
     }
 }

@@ -301,6 +301,30 @@ impl<T: Real> Consts<T> {
     }
 }
 
+/// A joint's twist α as the steps apply it, derived once per robot: the form `Rx(α)` takes,
+/// the sine and cosine the steps compute with, and the constants of `Rx(α)·S·Rx(α)ᵀ`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct JointTwist {
+    pub form: Twist,
+    pub sa: f64,
+    pub ca: f64,
+    pub k: AlphaConsts<f64>,
+}
+
+impl JointTwist {
+    /// The twist of sin α = `sa`, cos α = `ca` as given (only `Rx` itself takes a special
+    /// twist as exact).
+    pub(crate) fn of(sa: f64, ca: f64) -> Self {
+        Self { form: Twist::of(sa, ca), sa, ca, k: AlphaConsts::of(ca, sa) }
+    }
+
+    /// The twist with the exact sine and cosine of a special twist ([`Twist::classify`]).
+    pub(crate) fn exact(sa: f64, ca: f64) -> Self {
+        let (form, sa, ca) = Twist::classify(sa, ca);
+        Self { form, sa, ca, k: AlphaConsts::of(ca, sa) }
+    }
+}
+
 /// One joint's DH step per lane (the scalar `Step`): sin/cos θ per lane, α per joint, the
 /// offset `r` (standard: origin of {i} from {i−1} in {i}; modified: in {i−1}).
 #[derive(Debug, Clone, Copy)]
@@ -316,18 +340,17 @@ pub(crate) struct Step<T: Real> {
 }
 
 impl<T: Real> Step<T> {
-    /// The step of the twist α (its constants `alpha`, of the form `form`) at sin/cos θ
-    /// `st`, `ct`, offset `r`.
+    /// The step of the twist `twist` at sin/cos θ `st`, `ct`, offset `r`.
     #[inline(always)]
-    pub(crate) fn new(s: T::Simd, st: T, ct: T, alpha: &AlphaConsts<f64>, form: Twist, r: V3<T>) -> Self {
+    pub(crate) fn new(s: T::Simd, st: T, ct: T, twist: &JointTwist, r: V3<T>) -> Self {
         Self {
             st,
             ct,
-            sa: T::splat(s, alpha.s),
-            ca: T::splat(s, alpha.c),
-            alpha: AlphaConsts::splat(s, alpha),
+            sa: T::splat(s, twist.sa),
+            ca: T::splat(s, twist.ca),
+            alpha: AlphaConsts::splat(s, &twist.k),
             r,
-            form,
+            form: twist.form,
         }
     }
 
@@ -483,10 +506,9 @@ mod tests {
         [-1.3, 0.0, FRAC_PI_2, -FRAC_PI_2, PI]
             .into_iter()
             .map(|alpha: f64| {
-                let (tw, sa, ca) = Twist::classify(alpha.sin(), alpha.cos());
+                let tw = JointTwist::exact(alpha.sin(), alpha.cos());
                 let t: f64 = 0.7;
-                let k = AlphaConsts::of(ca, sa);
-                (Step::new((), t.sin(), t.cos(), &k, tw, v3(DVec3::new(0.1, 0.2, 0.3))), t, alpha)
+                (Step::new((), t.sin(), t.cos(), &tw, v3(DVec3::new(0.1, 0.2, 0.3))), t, alpha)
             })
             .collect()
     }
