@@ -1,6 +1,7 @@
-//! The one vocabulary of the quantities every interface computes ([`Quantity`]: its name as
-//! the command line spells it, its shape per state, the inputs it reads, its reference-data
-//! keys) and the one entry point that evaluates any of them for N states ([`compute`]).
+//! The one entry point that evaluates any quantity of dh-model's vocabulary ([`Quantity`]:
+//! its name as the command line spells it, its shape per state, the inputs it reads, its
+//! reference-data keys; re-exported here) for N states ([`compute`]), or for one state given
+//! as such ([`compute_one`]).
 
 use rnea_dynamics::RneaOptions;
 
