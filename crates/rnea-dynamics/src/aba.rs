@@ -247,10 +247,7 @@ pub fn aba<'w>(
     tau: &[f64],
     opts: RneaOptions,
 ) -> Result<&'w [f64], DynamicsError> {
-    ws.check_robot(robot)?;
-    robot.check_vector("q", q)?;
-    robot.check_vector("qd", qd)?;
-    robot.check_vector("tau", tau)?;
+    ws.check(robot, [("q", q), ("qd", qd), ("tau", tau)])?;
     if !aba_supports(robot, opts) {
         return Err(DynamicsError::Unsupported { algorithm: "aba", feature: "the full rotor model (rotor coupling)" });
     }

@@ -27,9 +27,7 @@ pub fn coriolis_matrix<'w>(
     qd: &[f64],
     motors: Motors,
 ) -> Result<MatRef<'w>, DynamicsError> {
-    ws.check_robot(robot)?;
-    robot.check_vector("q", q)?;
-    robot.check_vector("qd", qd)?;
+    ws.check(robot, [("q", q), ("qd", qd)])?;
     let n = ws.n;
     ws.update_steps(q);
     let opts = RneaOptions { gravity: false, friction: false, motors };

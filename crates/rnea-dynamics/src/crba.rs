@@ -35,8 +35,7 @@ pub fn crba<'w>(
     q: &[f64],
     motors: Motors,
 ) -> Result<MatRef<'w>, DynamicsError> {
-    ws.check_robot(robot)?;
-    robot.check_vector("q", q)?;
+    ws.check(robot, [("q", q)])?;
     Ok(crba_unchecked(robot, ws, q, motors))
 }
 

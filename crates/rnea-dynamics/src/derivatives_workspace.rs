@@ -145,10 +145,6 @@ impl DerivativesWorkspace {
 
     #[inline]
     pub(crate) fn check(&self, robot: &Robot, vectors: [(&'static str, &[f64]); 3]) -> Result<(), DynamicsError> {
-        self.dynamics.check_robot(robot)?;
-        for (what, v) in vectors {
-            robot.check_vector(what, v)?;
-        }
-        Ok(())
+        self.dynamics.check(robot, vectors)
     }
 }

@@ -20,9 +20,7 @@ pub fn kinetic_energy(
     qd: &[f64],
     motors: Motors,
 ) -> Result<f64, DynamicsError> {
-    ws.check_robot(robot)?;
-    robot.check_vector("q", q)?;
-    robot.check_vector("qd", qd)?;
+    ws.check(robot, [("q", q), ("qd", qd)])?;
     ws.update_steps(q);
     Ok(if ws.modified { kinetic::<true>(ws, qd, motors) } else { kinetic::<false>(ws, qd, motors) })
 }
@@ -78,8 +76,7 @@ pub fn potential_energy(
     q: &[f64],
     motors: Motors,
 ) -> Result<f64, DynamicsError> {
-    ws.check_robot(robot)?;
-    robot.check_vector("q", q)?;
+    ws.check(robot, [("q", q)])?;
     ws.update_steps(q);
     Ok(if ws.modified { potential::<true>(robot, ws, motors) } else { potential::<false>(robot, ws, motors) })
 }

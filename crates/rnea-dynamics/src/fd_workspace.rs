@@ -52,11 +52,7 @@ impl FdWorkspace {
     }
 
     pub(crate) fn check(&self, robot: &Robot, q: &[f64], qd: &[f64], tau: &[f64]) -> Result<(), DynamicsError> {
-        linalg::check_workspace(self.n, robot.dof())?;
-        robot.check_vector("q", q)?;
-        robot.check_vector("qd", qd)?;
-        robot.check_vector("tau", tau)?;
-        Ok(())
+        self.dynamics.check(robot, [("q", q), ("qd", qd), ("tau", tau)])
     }
 }
 

@@ -26,8 +26,7 @@ pub fn mass_matrix_rnea<'w>(
     q: &[f64],
     motors: Motors,
 ) -> Result<MatRef<'w>, DynamicsError> {
-    ws.check_robot(robot)?;
-    robot.check_vector("q", q)?;
+    ws.check(robot, [("q", q)])?;
     Ok(mass_matrix_rnea_unchecked(robot, ws, q, motors))
 }
 

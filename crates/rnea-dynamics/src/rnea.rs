@@ -49,7 +49,7 @@ pub fn rnea<'w>(
     qdd: &[f64],
     opts: RneaOptions,
 ) -> Result<&'w [f64], DynamicsError> {
-    check3(robot, ws, q, qd, qdd)?;
+    ws.check(robot, [("q", q), ("qd", qd), ("qdd", qdd)])?;
     Ok(rnea_unchecked(robot, ws, q, qd, qdd, opts))
 }
 
@@ -83,7 +83,7 @@ pub fn rnea_with_wrench<'w>(
     opts: RneaOptions,
     wrench: &EndEffectorWrench,
 ) -> Result<&'w [f64], DynamicsError> {
-    check3(robot, ws, q, qd, qdd)?;
+    ws.check(robot, [("q", q), ("qd", qd), ("qdd", qdd)])?;
     let (fw, mw) = (wrench.force, wrench.moment);
     linalg::check_finite("wrench", &[fw.x, fw.y, fw.z, mw.x, mw.y, mw.z])?;
     ws.update_steps(q);
@@ -108,9 +108,7 @@ pub fn bias_torques<'w>(
     qd: &[f64],
     opts: RneaOptions,
 ) -> Result<&'w [f64], DynamicsError> {
-    ws.check_robot(robot)?;
-    robot.check_vector("q", q)?;
-    robot.check_vector("qd", qd)?;
+    ws.check(robot, [("q", q), ("qd", qd)])?;
     Ok(bias_torques_unchecked(robot, ws, q, qd, opts))
 }
 
@@ -140,8 +138,7 @@ pub fn gravity_torques<'w>(
     q: &[f64],
     motors: Motors,
 ) -> Result<&'w [f64], DynamicsError> {
-    ws.check_robot(robot)?;
-    robot.check_vector("q", q)?;
+    ws.check(robot, [("q", q)])?;
     ws.update_dh(q);
     let zeros = std::mem::take(&mut ws.zeros);
     pass(robot, ws, &zeros, &zeros, RneaOptions { gravity: true, friction: false, motors }, None);
@@ -177,14 +174,6 @@ fn frame_pose(robot: &Robot, ws: &DynamicsWorkspace, k: usize) -> (DMat3, DVec3)
         steps.iter().fold(start, |(rot, org), s| s.pose::<false>((), &rot, org))
     };
     (rot.to_dmat3(), org.to_dvec3())
-}
-
-fn check3(robot: &Robot, ws: &DynamicsWorkspace, q: &[f64], qd: &[f64], qdd: &[f64]) -> Result<(), DynamicsError> {
-    ws.check_robot(robot)?;
-    robot.check_vector("q", q)?;
-    robot.check_vector("qd", qd)?;
-    robot.check_vector("qdd", qdd)?;
-    Ok(())
 }
 
 /// The recursion at the sines and cosines already in the workspace

@@ -234,6 +234,24 @@ impl DynamicsWorkspace {
         Ok(linalg::check_workspace(self.n, robot.dof())?)
     }
 
+    /// The checks of every checked algorithm: the workspace serves `robot`, then each named
+    /// joint vector in turn has the robot's length and finite entries.
+    ///
+    /// # Errors
+    /// [`DynamicsError::Input`]: the workspace's size, else the first bad vector's.
+    #[inline]
+    pub(crate) fn check<const K: usize>(
+        &self,
+        robot: &Robot,
+        vectors: [(&'static str, &[f64]); K],
+    ) -> Result<(), DynamicsError> {
+        self.check_robot(robot)?;
+        for (what, v) in vectors {
+            robot.check_vector(what, v)?;
+        }
+        Ok(())
+    }
+
     /// The DH variables at configuration `q`: θ_i, d_i and the sines and cosines of every θ_i,
     /// from one pass of [`linalg::fast_sin_cos_slice`] (bit for bit [`linalg::fast_sin_cos`],
     /// vectorised): what the generic kernels (RNEA, CRBA, ABA) read.
