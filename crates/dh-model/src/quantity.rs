@@ -184,6 +184,21 @@ impl Quantity {
         }
     }
 
+    /// The terms of a dynamics quantity; `None` for the pose, the Jacobian and the gravity
+    /// torques (which have one form).
+    #[must_use]
+    pub fn terms(self) -> Option<Terms> {
+        match self {
+            Self::Pose | Self::Jacobian | Self::Gravity => None,
+            Self::Torque(t)
+            | Self::Bias(t)
+            | Self::MassMatrix(t)
+            | Self::Acceleration(t)
+            | Self::TorqueDerivatives(t)
+            | Self::AccelerationDerivatives(t) => Some(t),
+        }
+    }
+
     /// The quantity of a [`name`](Quantity::name), if any.
     #[must_use]
     pub fn from_name(name: &str) -> Option<Self> {
@@ -273,6 +288,8 @@ mod tests {
             }
         }
         assert_eq!(Quantity::from_name("dM"), None);
+        assert_eq!(Quantity::MassMatrix(Terms::Rigid).terms(), Some(Terms::Rigid));
+        assert_eq!(Quantity::Gravity.terms(), None);
         assert_eq!(Quantity::of_reference_key("kinetic_energy"), None);
         let listed: Vec<&str> = Quantity::NAMES.split(", ").collect();
         assert_eq!(listed, Quantity::ALL.map(Quantity::name));

@@ -3,7 +3,7 @@
 //! a SIMD pack of configurations for many (the `batch` crate calls [`fk_kernel`]).
 
 use dh_model::{Convention, Joint, Robot};
-use linalg::{DAffine3, DVec3, K, M3, Real, Twist, V3, fast_sin_cos_slice};
+use linalg::{DAffine3, DVec3, K, M3, Real, Twist, V3, fast_sin_cos_slice, soa_index};
 
 use crate::{KinematicsError, KinematicsWorkspace};
 
@@ -151,7 +151,7 @@ pub fn fk_kernel<T: Real, const STANDARD: bool, O: FkSink<T>>(
     let mut r = M3::splat(s, &base.matrix3);
     let mut p = V3::splat(s, base.translation);
     for (i, joint) in joints.iter().enumerate() {
-        let at = i * stride + g * T::LANES;
+        let at = soa_index::<T>(i, g, stride);
         let (st, ct) = (T::load(s, sin, at), T::load(s, cos, at));
         // one state: a branch per joint costs more than the multiply-adds it saves
         let dk = match (joint.revolute, T::LANES > 1) {

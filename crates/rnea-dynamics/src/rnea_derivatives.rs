@@ -37,7 +37,6 @@
 use dh_model::Robot;
 use linalg::{M3, MatRef, V3, dot as dot3};
 
-use crate::spatial::Body;
 use crate::spatial::generic::{Consts, Step, Sym, SymBody};
 use crate::{DerivativesWorkspace, DynamicsError, Motors, RneaOptions};
 
@@ -201,14 +200,12 @@ fn inertia_mul(c: &SymBody<f64>, m: Motion) -> Force {
 /// origin, in its axes): `v ×* I − I·v×` = (m = 0, ḣ = m·ν + ω × h,
 /// İ_O = [ω]×·I_O − I_O·[ω]× + 2(h·ν)·1 − ν·hᵀ − h·νᵀ).
 #[inline(always)]
-fn inertia_rate(b: &Body, w: V3<f64>, nu: V3<f64>) -> SymBody<f64> {
-    let i = M3::from_dmat3(&b.i_o);
+fn inertia_rate((m, h, i): (f64, V3<f64>, &M3<f64>), w: V3<f64>, nu: V3<f64>) -> SymBody<f64> {
     let (cx, cy, cz) = (w.cross(i.x), w.cross(i.y), w.cross(i.z)); // [ω]×·I by columns
-    let h = V3::from_dvec3(b.h);
     let s = 2.0 * dot3(h, nu);
     SymBody {
         m: 0.0,
-        h: nu * b.m + w.cross(h),
+        h: nu * m + w.cross(h),
         i: Sym {
             xx: 2.0 * (cx.x - nu.x * h.x) + s,
             yy: 2.0 * (cy.y - nu.y * h.y) + s,
@@ -387,7 +384,7 @@ fn forward<const MODIFIED: bool, const SPIN: bool>(
             n: bi.mul(dw) + bh.cross(al) + w.cross(p.n) + nu.cross(p.f),
             f: al * b.m + dw.cross(bh) + w.cross(p.f),
         };
-        rate[i] = inertia_rate(b, w, nu);
+        rate[i] = inertia_rate((b.m, bh, &bi), w, nu);
         momentum[i] = p;
         if SPIN {
             let mut e = V3::ZERO;
@@ -623,6 +620,8 @@ fn dot<const N: usize>(a: &[f64; N], b: &[f64; N]) -> f64 {
 mod tests {
     use linalg::{DMat3, DVec3};
 
+    use crate::spatial::Body;
+
     use super::*;
 
     /// 6 × 6 spatial matrices (angular first) to check the structured products.
@@ -703,7 +702,8 @@ mod tests {
         let i6 = inertia6(&b);
         let a = mul(&force_cross(w, nu), &i6);
         let c = mul(&i6, &motion_cross(w, nu));
-        let got = sym6(&inertia_rate(&b, V3::from_dvec3(w), V3::from_dvec3(nu)));
+        let body = (b.m, V3::from_dvec3(b.h), &M3::from_dmat3(&b.i_o));
+        let got = sym6(&inertia_rate(body, V3::from_dvec3(w), V3::from_dvec3(nu)));
         for r in 0..6 {
             for k in 0..6 {
                 assert!((got[r][k] - (a[r][k] - c[r][k])).abs() < 1e-14, "({r}, {k})");

@@ -1,9 +1,9 @@
-use dh_model::{Convention, Robot, RotorModel};
+use dh_model::{Convention, Robot};
 use linalg::{DVec3, MatRef, V3};
 
 use crate::aba::AbaBuffers;
-use crate::spatial::Body;
 use crate::spatial::generic::{JointTwist, Step};
+use crate::spatial::{Body, rotor_axis, rotor_coupled};
 use crate::{CrbaModel, RneaModel};
 use crate::{DynamicsError, Motors};
 
@@ -108,15 +108,12 @@ impl DynamicsWorkspace {
     pub fn new(robot: &Robot) -> Self {
         let n = robot.dof();
         let modified = robot.convention() == Convention::Modified;
-        let full = robot.rotor_model() == RotorModel::Full;
         let joints: Vec<JointData> = robot
             .joints()
             .iter()
             .enumerate()
             .map(|(i, j)| {
                 let d = j.drive();
-                let rotor_axis =
-                    if modified { V3::new(0.0, -j.sin_alpha(), j.cos_alpha()) } else { V3::new(0.0, 0.0, 1.0) };
                 JointData {
                     revolute: j.is_revolute(),
                     a: j.a(),
@@ -128,8 +125,8 @@ impl DynamicsWorkspace {
                     reflected: j.reflected_inertia(),
                     viscous: j.viscous_link_side(),
                     coulomb: j.coulomb_link_side(),
-                    rotor_axis,
-                    rotor_coupled: full && i > 0 && d.motor_inertia > 0.0,
+                    rotor_axis: V3::from_dvec3(rotor_axis(robot, i)),
+                    rotor_coupled: rotor_coupled(robot, i),
                 }
             })
             .collect();

@@ -203,17 +203,7 @@ impl<'r> Evaluator<'r> {
         let (q, qd, qdd, tau_in) = (&case.q, &case.qd, &case.qdd, &case.tau_in);
         // the model options each key stands for (tests/data/reference/README.md)
         let quantity = Quantity::of_reference_key(key);
-        let rnea_options = match quantity {
-            Some(
-                Quantity::Torque(t)
-                | Quantity::Bias(t)
-                | Quantity::MassMatrix(t)
-                | Quantity::Acceleration(t)
-                | Quantity::TorqueDerivatives(t)
-                | Quantity::AccelerationDerivatives(t),
-            ) => RneaOptions::of(t),
-            _ => RneaOptions::FULL,
-        };
+        let rnea_options = quantity.and_then(Quantity::terms).map_or(RneaOptions::FULL, RneaOptions::of);
         let motors = rnea_options.motors;
         let dynamics = &mut self.dynamics;
         let kin_error = |e: kinematics::KinematicsError| NotComputed::Error(e.to_string());
